@@ -1,0 +1,59 @@
+#!/usr/bin/python3
+"""figures - redraw every figure from the CSVs already in a results directory.
+
+    figures.py [--results DIR] [--out DIR]
+
+Runs nothing but the figure scripts: DIR/sweep_ctm.csv -> fig3_delay.png and
+fig_messages.png; DIR/fig4/ -> fig4_spacetime.png; DIR/compare/ ->
+fig_macro_micro.png; DIR/sweep_sumo.csv, if present, -> fig3_delay_sumo.png.
+Figures go to --out (default DIR/figures).  Draws everything it can; then, if an
+input was missing or a script failed, says which on stderr and exits 1.
+"""
+
+import argparse
+import os
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--results", default="results")
+    ap.add_argument("--out", help="figure directory (default RESULTS/figures)")
+    a = ap.parse_args()
+    res = a.results
+    out = a.out or os.path.join(res, "figures")
+    sweep_ctm = os.path.join(res, "sweep_ctm.csv")
+    sweep_sumo = os.path.join(res, "sweep_sumo.csv")
+    # (script, input, extra args, output, required)
+    jobs = [
+        ("fig3_delay", sweep_ctm, ["--plant", "ctm"], "fig3_delay.png", True),
+        ("fig_messages", sweep_ctm, ["--plant", "ctm"], "fig_messages.png", True),
+        ("fig4_spacetime", os.path.join(res, "fig4"), [], "fig4_spacetime.png", True),
+        ("fig_macro_micro", os.path.join(res, "compare"), [], "fig_macro_micro.png", True),
+        ("fig3_delay", sweep_sumo, ["--plant", "sumo"], "fig3_delay_sumo.png", False),
+    ]
+    problems = []
+    for script, src, extra, png, required in jobs:
+        target = os.path.join(out, png)
+        if not os.path.exists(src):
+            if required:
+                problems.append(f"missing input {src} (for {target})")
+            else:
+                print(f"figures: skipping {target}: no {src}", file=sys.stderr)
+            continue
+        cmd = [sys.executable, os.path.join(HERE, script + ".py"), src, target] + extra
+        r = subprocess.run(cmd)
+        if r.returncode == 0:
+            print(f"figures: wrote {target}")
+        else:
+            problems.append(f"{script}.py failed on {src} (exit {r.returncode})")
+    for p in problems:
+        print(f"figures: {p}", file=sys.stderr)
+    return 1 if problems else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
