@@ -1,0 +1,288 @@
+/*
+ * params.c - the paper's default parameters, their validation, and the
+ * derived quantities of the fundamental diagram (see params.h).
+ *
+ * params_default() is the single place where the numbers of the paper's
+ * Table II and the defaults chosen in MODEL_NOTES live in C.  params_check()
+ * is the gate every params passes before a run: it checks each value's range
+ * and the relations between values (sigma < P, the CFL condition T*V <= L,
+ * p_p + p_a <= 1, ...) and fills the derived grid sizes.  A failure names
+ * the offending value by its scenario key (the INI spelling, e.g. "step_s",
+ * "u_min_kmh") so that the scenario reader can point at the line that set
+ * it.  Nothing here prints or touches a file.
+ */
+#include "params.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+/* Relative tolerance for "is an integer" and for the CFL comparison, so
+ * that 5 / 0.1 or 3.6 * 100 / 3600 are not rejected over rounding. */
+#define PARAMS_INT_TOL 1e-9
+
+/* Upper bound on the number of time steps of one run (memory of the
+ * per-step outputs, and it must fit an int). */
+#define PARAMS_MAX_STEPS 100000000.0
+
+static const char *const case_names[CASE_COUNT] = {
+    "none", "predefined", "adaptive", "all", "full",
+};
+
+/* The name of case c ("none", "predefined", "adaptive", "all", "full"), or
+ * "?" for a value outside the enum. */
+const char *control_case_name(enum control_case c)
+{
+    if ((int)c < 0 || c >= CASE_COUNT)
+        return "?";
+    return case_names[c];
+}
+
+/* The case spelt name (exact, lower case), or -1. */
+int control_case_parse(const char *name)
+{
+    if (!name)
+        return -1;
+    for (int c = 0; c < CASE_COUNT; c++)
+        if (strcmp(name, case_names[c]) == 0)
+            return c;
+    return -1;
+}
+
+/*
+ * Fill p with the paper's scenario: Table II (q0, sigma, alpha, V, W,
+ * u_min; l = 5 km, 1 h) and the MODEL_NOTES defaults for what the paper
+ * leaves open (P, L, T, sigma_b, delta, the random draw, G, p_p, p_a).
+ * The derived fields are left 0 until params_check().
+ */
+void params_default(struct params *p)
+{
+    memset(p, 0, sizeof *p);
+    snprintf(p->name, sizeof p->name, "%s", "paper");
+
+    p->road_km = 5.0;
+    p->cell_km = 0.1;
+    p->step_s = 3.6;
+    p->duration_h = 1.0;
+
+    p->v_kmh = 100.0;
+    p->w_kmh = 50.0;
+    p->sigma = 40.0;
+    p->p_jam = 120.0;
+    p->alpha = 0.25;
+
+    p->sigma_b = 20.0;
+    p->u_min_kmh = 30.0;
+    p->delta_km = 0.5;
+
+    p->q0_vehh = 3200.0;
+    p->inflow_block_s = 360.0;
+    p->inflow_spread = 0.1;
+    p->rho0_spread = 0.2;
+
+    p->waves_min = 1;
+    p->waves_max = 3;
+    p->wave_start_max_h = 0.8;
+    p->wave_rho_c_min = 100.0;
+    p->wave_rho_c_max = 120.0;
+    p->wave_spill_min_s = 30.0;
+    p->wave_spill_max_s = 120.0;
+
+    p->gap_km = 0.5;
+    p->p_probe = 0.1;
+    p->p_actuator = 0.3;
+
+    p->seed = 1;
+}
+
+/* Helpers for params_check: each returns CAV_OK or fills d. */
+static int need_positive(struct diag *d, const char *key, double v, const char *what)
+{
+    if (isfinite(v) && v > 0.0)
+        return CAV_OK;
+    return diag_set(d, CAV_EINVAL, NULL, 0, key, "%s (%g) must be positive", what, v);
+}
+
+static int need_in(struct diag *d, const char *key, double v, double lo, bool lo_open,
+                   double hi, bool hi_open)
+{
+    bool ok = isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+    if (ok)
+        return CAV_OK;
+    return diag_set(d, CAV_EINVAL, NULL, 0, key, "%s (%g) must be in %c%g, %g%c", key, v,
+                    lo_open ? '(' : '[', lo, hi, hi_open ? ')' : ']');
+}
+
+/* If x is an integer to within PARAMS_INT_TOL (relative), store it in *n
+ * and return true. */
+static bool near_integer(double x, double *n)
+{
+    double r = round(x);
+    if (!isfinite(x) || fabs(x - r) > PARAMS_INT_TOL * fmax(1.0, fabs(r)))
+        return false;
+    *n = r;
+    return true;
+}
+
+/*
+ * Check every range and relation; on success fill n_cells and n_steps and
+ * return CAV_OK.  On failure return CAV_EINVAL with d->field the scenario
+ * key at fault (file and line left empty: the caller knows them) and p's
+ * derived fields untouched.  Checks run in key order, so the first bad key
+ * of a file is the one reported.
+ */
+int params_check(struct params *p, struct diag *d)
+{
+    int rc;
+#define TRY(expr)                                                                          \
+    do {                                                                                   \
+        if ((rc = (expr)) != CAV_OK)                                                       \
+            return rc;                                                                     \
+    } while (0)
+
+    if (p->name[0] == '\0' || memchr(p->name, '\0', sizeof p->name) == NULL)
+        return diag_set(d, CAV_EINVAL, NULL, 0, "name", "name must be 1 to %d characters",
+                        PARAMS_NAME_MAX - 1);
+
+    /* road and discretisation */
+    TRY(need_positive(d, "road_km", p->road_km, "road length l"));
+    TRY(need_positive(d, "cell_km", p->cell_km, "cell length L"));
+    TRY(need_positive(d, "step_s", p->step_s, "time step T"));
+    TRY(need_positive(d, "duration_h", p->duration_h, "simulated time"));
+
+    /* fundamental diagram */
+    TRY(need_positive(d, "v_kmh", p->v_kmh, "free-flow speed V"));
+    TRY(need_positive(d, "w_kmh", p->w_kmh, "congestion wave speed W"));
+    TRY(need_positive(d, "sigma", p->sigma, "critical density sigma"));
+    TRY(need_positive(d, "p_jam", p->p_jam, "jam density P"));
+    if (!(p->sigma < p->p_jam))
+        return diag_set(d, CAV_EINVAL, NULL, 0, "sigma",
+                        "sigma (%g) must be below jam density p_jam (%g)", p->sigma, p->p_jam);
+    TRY(need_in(d, "alpha", p->alpha, 0.0, false, 1.0, false));
+
+    double cells, steps;
+    if (!near_integer(p->road_km / p->cell_km, &cells))
+        return diag_set(d, CAV_EINVAL, NULL, 0, "cell_km",
+                        "road length l = %g km is not a whole number of cells of L = %g km "
+                        "(l/L = %.12g)",
+                        p->road_km, p->cell_km, p->road_km / p->cell_km);
+    if (cells < 1.0 || cells > PARAMS_MAX_CELLS)
+        return diag_set(d, CAV_EINVAL, NULL, 0, "cell_km",
+                        "l/L = %g cells, must be 1 to %d", cells, PARAMS_MAX_CELLS);
+    double travel_km = p->step_s * p->v_kmh / 3600.0;
+    if (travel_km > p->cell_km * (1.0 + PARAMS_INT_TOL))
+        return diag_set(d, CAV_EINVAL, NULL, 0, "step_s",
+                        "T*V = %g km exceeds cell length L = %g km (CFL)", travel_km,
+                        p->cell_km);
+    if (!near_integer(p->duration_h * 3600.0 / p->step_s, &steps))
+        return diag_set(d, CAV_EINVAL, NULL, 0, "duration_h",
+                        "duration %g h is not a whole number of steps of T = %g s "
+                        "(%.12g steps)",
+                        p->duration_h, p->step_s, p->duration_h * 3600.0 / p->step_s);
+    if (steps < 1.0 || steps > PARAMS_MAX_STEPS)
+        return diag_set(d, CAV_EINVAL, NULL, 0, "duration_h",
+                        "%g time steps, must be 1 to %g", steps, PARAMS_MAX_STEPS);
+
+    /* moving bottleneck and control */
+    if (!(isfinite(p->sigma_b) && p->sigma_b >= 0.0 && p->sigma_b < p->sigma))
+        return diag_set(d, CAV_EINVAL, NULL, 0, "sigma_b",
+                        "sigma_b (%g) must be in [0, sigma = %g)", p->sigma_b, p->sigma);
+    if (!(isfinite(p->u_min_kmh) && p->u_min_kmh > 0.0 && p->u_min_kmh <= p->v_kmh))
+        return diag_set(d, CAV_EINVAL, NULL, 0, "u_min_kmh",
+                        "u_min_kmh (%g) must be in (0, V = %g]", p->u_min_kmh, p->v_kmh);
+    if (!(isfinite(p->delta_km) && p->delta_km >= 0.0))
+        return diag_set(d, CAV_EINVAL, NULL, 0, "delta_km",
+                        "trigger distance delta_km (%g) must be >= 0", p->delta_km);
+
+    /* demand and initial state */
+    TRY(need_positive(d, "q0_vehh", p->q0_vehh, "mean inflow q0"));
+    if (!(p->q0_vehh < params_capacity(p)))
+        return diag_set(d, CAV_EINVAL, NULL, 0, "q0_vehh",
+                        "mean inflow q0 (%g veh/h) must be below capacity V*sigma (%g veh/h)",
+                        p->q0_vehh, params_capacity(p));
+    TRY(need_positive(d, "inflow_block_s", p->inflow_block_s, "inflow block length"));
+    TRY(need_in(d, "inflow_spread", p->inflow_spread, 0.0, false, 1.0, true));
+    TRY(need_in(d, "rho0_spread", p->rho0_spread, 0.0, false, 1.0, true));
+
+    /* waves */
+    if (p->waves_min < 0 || p->waves_min > PARAMS_MAX_WAVES)
+        return diag_set(d, CAV_EINVAL, NULL, 0, "waves_min",
+                        "waves_min (%d) must be in [0, %d]", p->waves_min, PARAMS_MAX_WAVES);
+    if (p->waves_max < p->waves_min || p->waves_max > PARAMS_MAX_WAVES)
+        return diag_set(d, CAV_EINVAL, NULL, 0, "waves_max",
+                        "waves_max (%d) must be in [waves_min = %d, %d]", p->waves_max,
+                        p->waves_min, PARAMS_MAX_WAVES);
+    if (!(isfinite(p->wave_start_max_h) && p->wave_start_max_h >= 0.0 &&
+          p->wave_start_max_h <= p->duration_h))
+        return diag_set(d, CAV_EINVAL, NULL, 0, "wave_start_max_h",
+                        "wave_start_max_h (%g) must be in [0, duration_h = %g]",
+                        p->wave_start_max_h, p->duration_h);
+    if (!(isfinite(p->wave_rho_c_min) && p->wave_rho_c_min > p->sigma &&
+          p->wave_rho_c_min <= p->p_jam))
+        return diag_set(d, CAV_EINVAL, NULL, 0, "wave_rho_c_min",
+                        "wave_rho_c_min (%g) must be in (sigma = %g, p_jam = %g]",
+                        p->wave_rho_c_min, p->sigma, p->p_jam);
+    if (!(isfinite(p->wave_rho_c_max) && p->wave_rho_c_max >= p->wave_rho_c_min &&
+          p->wave_rho_c_max <= p->p_jam))
+        return diag_set(d, CAV_EINVAL, NULL, 0, "wave_rho_c_max",
+                        "wave_rho_c_max (%g) must be in [wave_rho_c_min = %g, p_jam = %g]",
+                        p->wave_rho_c_max, p->wave_rho_c_min, p->p_jam);
+    if (!(isfinite(p->wave_spill_min_s) && p->wave_spill_min_s >= 0.0))
+        return diag_set(d, CAV_EINVAL, NULL, 0, "wave_spill_min_s",
+                        "wave_spill_min_s (%g) must be >= 0", p->wave_spill_min_s);
+    if (!(isfinite(p->wave_spill_max_s) && p->wave_spill_max_s >= p->wave_spill_min_s))
+        return diag_set(d, CAV_EINVAL, NULL, 0, "wave_spill_max_s",
+                        "wave_spill_max_s (%g) must be >= wave_spill_min_s (%g)",
+                        p->wave_spill_max_s, p->wave_spill_min_s);
+
+    /* CAVs */
+    TRY(need_positive(d, "gap_km", p->gap_km, "mean CAV gap G"));
+    TRY(need_in(d, "p_probe", p->p_probe, 0.0, false, 1.0, false));
+    TRY(need_in(d, "p_actuator", p->p_actuator, 0.0, false, 1.0, false));
+    if (p->p_probe + p->p_actuator > 1.0 + PARAMS_INT_TOL)
+        return diag_set(d, CAV_EINVAL, NULL, 0, "p_probe",
+                        "p_probe + p_actuator = %g + %g = %g exceeds 1", p->p_probe,
+                        p->p_actuator, p->p_probe + p->p_actuator);
+#undef TRY
+
+    p->n_cells = (int)cells;
+    p->n_steps = (int)steps;
+    return CAV_OK;
+}
+
+/* Capacity V*sigma, veh/h (both lanes). */
+double params_capacity(const struct params *p)
+{
+    return p->v_kmh * p->sigma;
+}
+
+/* Discharge density of a jam of density rho_c (veh/km):
+ * rho_d = (W/V)(P - (1 - alpha) sigma - alpha rho_c), veh/km. */
+double params_rho_discharge(const struct params *p, double rho_c)
+{
+    return p->w_kmh / p->v_kmh *
+           (p->p_jam - (1.0 - p->alpha) * p->sigma - p->alpha * rho_c);
+}
+
+/* Speed of a wave's head, lambda_d = -V(1 - alpha)sigma / (P - (1 - alpha)sigma),
+ * km/h; negative (upstream).  About -33.3 km/h with the defaults. */
+double params_lambda_d(const struct params *p)
+{
+    double s = (1.0 - p->alpha) * p->sigma;
+    return -p->v_kmh * s / (p->p_jam - s);
+}
+
+/* Density held behind a moving bottleneck at speed u (km/h):
+ * rho_b = (W P - (V - u)(sigma - sigma_b)) / (u + W), veh/km. */
+double params_rho_bottleneck(const struct params *p, double u_kmh)
+{
+    return (p->w_kmh * p->p_jam - (p->v_kmh - u_kmh) * (p->sigma - p->sigma_b)) /
+           (u_kmh + p->w_kmh);
+}
+
+/* Lower bound of TTS, q0/V * l * t_sim, veh*h: the free-flow density times
+ * the road length times the simulated time. */
+double params_tts_min(const struct params *p)
+{
+    return p->q0_vehh / p->v_kmh * p->road_km * p->duration_h;
+}

@@ -1,0 +1,784 @@
+/*
+ * scenario.c - the scenario file: INI text <-> struct params + sweep grid.
+ *
+ * One static table, key_table[], describes every key a scenario may hold:
+ * its section, its name, its type, where it lives (struct params or struct
+ * sweep_grid), its default as it would be written in a file, its range and
+ * a one-line meaning.  That table drives everything here: the defaults a
+ * missing key takes, parsing and range checks (scenario_load and
+ * scenario_override go through the same set_value()), writing a resolved
+ * file that reads back to identical bits (scenario_write), the fingerprint,
+ * and the key list of `cavsim run --help` (scenario_print_keys).
+ *
+ * Files are parsed with libinih.  Its handler is not told line numbers, so
+ * the file is fed through ini_parse_stream() with our own line reader that
+ * counts lines; the line each key was set on is remembered so that a later
+ * consistency failure (params_check, which only names a key) can point at
+ * it.  The first error stops the parse; diagnostics are "file:line: key:
+ * reason" and nothing is printed here.
+ *
+ * A key is identified by (section, key).  gap_km, p_probe and p_actuator
+ * exist both in [cavs] (the single-run value) and in [sweep] (the grid
+ * lists); in an override a bare key means the non-sweep one and
+ * "sweep.gap_km" (generally "section.key") names a key by section.
+ *
+ * Fingerprint: FNV-1a 64 over the text scenario_write() produces, minus its
+ * comment lines (path, overrides, meanings), minus the [run] seed line and
+ * minus the [sweep] runs line, so a sweep may be resumed with more runs.
+ * Every other key, including the scenario name, is part of it.
+ */
+#include "scenario.h"
+
+#include <assert.h>
+#include <ctype.h>
+#include <errno.h>
+#include <ini.h>
+#include <limits.h>
+#include <math.h>
+#include <stddef.h>
+#include <stdlib.h>
+#include <string.h>
+
+enum key_type {
+    KT_DOUBLE, /* double                                        */
+    KT_INT,    /* int                                           */
+    KT_U64,    /* uint64_t                                      */
+    KT_STRING, /* char[PARAMS_NAME_MAX]                         */
+    KT_DLIST,  /* double[SWEEP_MAX_VALUES] with an int count     */
+    KT_CASES   /* enum control_case[CASE_COUNT] with an int count */
+};
+
+enum key_home { IN_PARAMS, IN_GRID };
+
+/* flags */
+#define MIN_OPEN 1u /* the range excludes min */
+#define MAX_OPEN 2u /* the range excludes max */
+
+struct key_def {
+    const char *section;
+    const char *key;
+    const char *id;      /* unique name in overrides and diagnostics */
+    enum key_type type;
+    enum key_home home;
+    size_t off;          /* offset of the value (of the array for lists) */
+    size_t count_off;    /* lists: offset of the int element count       */
+    const char *def;     /* default, spelt as in a file                  */
+    double min, max;     /* range of the value (of each element); strings: length */
+    unsigned flags;
+    const char *meaning; /* one line, with units                         */
+};
+
+#define P_(field) IN_PARAMS, offsetof(struct params, field), 0
+#define G_(field, count) IN_GRID, offsetof(struct sweep_grid, field), \
+                         offsetof(struct sweep_grid, count)
+#define INF INFINITY
+
+static const struct key_def key_table[] = {
+    {"scenario", "name", "name", KT_STRING, P_(name), "paper", 1, PARAMS_NAME_MAX - 1, 0,
+     "scenario name, written to the outputs (letters, digits, _ . + -)"},
+
+    {"road", "road_km", "road_km", KT_DOUBLE, P_(road_km), "5", 0, INF, MIN_OPEN,
+     "l, length of the observed segment, km (paper)"},
+    {"road", "cell_km", "cell_km", KT_DOUBLE, P_(cell_km), "0.1", 0, INF, MIN_OPEN,
+     "L, cell length, km; l/L whole, at most 1000 cells"},
+    {"road", "step_s", "step_s", KT_DOUBLE, P_(step_s), "3.6", 0, INF, MIN_OPEN,
+     "T, time step, s; CFL: T*V <= L"},
+    {"road", "duration_h", "duration_h", KT_DOUBLE, P_(duration_h), "1", 0, INF, MIN_OPEN,
+     "t_sim, simulated time, h; a whole number of steps"},
+
+    {"fd", "v_kmh", "v_kmh", KT_DOUBLE, P_(v_kmh), "100", 0, INF, MIN_OPEN,
+     "V, free-flow speed, km/h (Table II)"},
+    {"fd", "w_kmh", "w_kmh", KT_DOUBLE, P_(w_kmh), "50", 0, INF, MIN_OPEN,
+     "W, congestion wave speed, km/h (Table II)"},
+    {"fd", "sigma", "sigma", KT_DOUBLE, P_(sigma), "40", 0, INF, MIN_OPEN,
+     "critical density, veh/km both lanes (Table II); below p_jam"},
+    {"fd", "p_jam", "p_jam", KT_DOUBLE, P_(p_jam), "120", 0, INF, MIN_OPEN,
+     "P, jam density, veh/km; sigma(V+W)/W"},
+    {"fd", "alpha", "alpha", KT_DOUBLE, P_(alpha), "0.25", 0, 1, 0,
+     "capacity-drop parameter (Table II)"},
+
+    {"control", "sigma_b", "sigma_b", KT_DOUBLE, P_(sigma_b), "20", 0, INF, 0,
+     "density passing a slow CAV, veh/km; below sigma"},
+    {"control", "u_min_kmh", "u_min_kmh", KT_DOUBLE, P_(u_min_kmh), "30", 0, INF, MIN_OPEN,
+     "lowest commanded actuator speed, km/h (Table II); at most V"},
+    {"control", "delta_km", "delta_km", KT_DOUBLE, P_(delta_km), "0.5", 0, INF, 0,
+     "delta, trigger distance of the adaptive case, km"},
+
+    {"demand", "q0_vehh", "q0_vehh", KT_DOUBLE, P_(q0_vehh), "3200", 0, INF, MIN_OPEN,
+     "mean inflow q0, veh/h (Table II); below V*sigma"},
+    {"demand", "inflow_block_s", "inflow_block_s", KT_DOUBLE, P_(inflow_block_s), "360", 0,
+     INF, MIN_OPEN, "the inflow is constant over blocks of this length, s"},
+    {"demand", "inflow_spread", "inflow_spread", KT_DOUBLE, P_(inflow_spread), "0.1", 0, 1,
+     MAX_OPEN, "s: block inflow q_in = q0*U[1-s, 1+s]"},
+    {"demand", "rho0_spread", "rho0_spread", KT_DOUBLE, P_(rho0_spread), "0.2", 0, 1,
+     MAX_OPEN, "s: initial density rho_i(0) = q0/V*U[1-s, 1+s]"},
+
+    {"waves", "waves_min", "waves_min", KT_INT, P_(waves_min), "1", 0, PARAMS_MAX_WAVES, 0,
+     "fewest stop-and-go waves per run"},
+    {"waves", "waves_max", "waves_max", KT_INT, P_(waves_max), "3", 0, PARAMS_MAX_WAVES, 0,
+     "most stop-and-go waves per run; at least waves_min"},
+    {"waves", "wave_start_max_h", "wave_start_max_h", KT_DOUBLE, P_(wave_start_max_h), "0.8",
+     0, INF, 0, "wave start t_k ~ U[0, this], h; at most duration_h"},
+    {"waves", "wave_rho_c_min", "wave_rho_c_min", KT_DOUBLE, P_(wave_rho_c_min), "100", 0,
+     INF, MIN_OPEN, "jam density rho_c ~ U[min, max], veh/km; above sigma"},
+    {"waves", "wave_rho_c_max", "wave_rho_c_max", KT_DOUBLE, P_(wave_rho_c_max), "120", 0,
+     INF, MIN_OPEN, "upper end of rho_c, veh/km; at most p_jam"},
+    {"waves", "wave_spill_min_s", "wave_spill_min_s", KT_DOUBLE, P_(wave_spill_min_s), "30",
+     0, INF, 0, "spill-back time tau_k ~ U[min, max], s"},
+    {"waves", "wave_spill_max_s", "wave_spill_max_s", KT_DOUBLE, P_(wave_spill_max_s), "120",
+     0, INF, 0, "upper end of tau_k, s; at least wave_spill_min_s"},
+
+    {"cavs", "gap_km", "gap_km", KT_DOUBLE, P_(gap_km), "0.5", 0, INF, MIN_OPEN,
+     "G, mean spacing of CAVs in free flow, km (single run)"},
+    {"cavs", "p_probe", "p_probe", KT_DOUBLE, P_(p_probe), "0.1", 0, 1, 0,
+     "p_p, probability a CAV is a probe (single run)"},
+    {"cavs", "p_actuator", "p_actuator", KT_DOUBLE, P_(p_actuator), "0.3", 0, 1, 0,
+     "p_a, probability a CAV is an actuator; p_p + p_a <= 1"},
+
+    {"run", "seed", "seed", KT_U64, P_(seed), "1", 0, 0, 0,
+     "base seed of the random draw (run i uses a seed derived from it)"},
+
+    {"sweep", "gap_km", "sweep.gap_km", KT_DLIST, G_(gap_km, n_gap), "0.5,1,1.5,2.5", 0, INF,
+     MIN_OPEN, "list of G to sweep, km"},
+    {"sweep", "p_probe", "sweep.p_probe", KT_DLIST, G_(p_probe, n_probe), "0.1,0.3,0.5,0.7",
+     0, 1, 0, "list of p_p to sweep"},
+    {"sweep", "p_actuator", "sweep.p_actuator", KT_DLIST, G_(p_actuator, n_actuator), "0.3",
+     0, 1, 0, "list of p_a to sweep; max p_p + max p_a <= 1"},
+    {"sweep", "cases", "cases", KT_CASES, G_(cases, n_cases),
+     "none,predefined,adaptive,all,full", 0, 0, 0,
+     "cases to run for every draw; must include none (run first)"},
+    {"sweep", "runs", "runs", KT_INT, IN_GRID, offsetof(struct sweep_grid, runs), 0, "100",
+     1, 1000000, 0, "random draws per (G, p_p, p_a) combination"},
+};
+
+#define N_KEYS ((int)(sizeof key_table / sizeof key_table[0]))
+
+/* ---- values ---------------------------------------------------------- */
+
+static void *key_ptr(const struct key_def *k, struct scenario *s)
+{
+    char *base = k->home == IN_PARAMS ? (char *)&s->p : (char *)&s->grid;
+    return base + k->off;
+}
+
+static const void *key_cptr(const struct key_def *k, const struct scenario *s)
+{
+    const char *base = k->home == IN_PARAMS ? (const char *)&s->p : (const char *)&s->grid;
+    return base + k->off;
+}
+
+static int *key_count(const struct key_def *k, struct scenario *s)
+{
+    return (int *)(void *)((char *)&s->grid + k->count_off);
+}
+
+static int key_ccount(const struct key_def *k, const struct scenario *s)
+{
+    return *(const int *)(const void *)((const char *)&s->grid + k->count_off);
+}
+
+static int key_find(const char *section, const char *key)
+{
+    for (int i = 0; i < N_KEYS; i++)
+        if (strcmp(key_table[i].section, section) == 0 && strcmp(key_table[i].key, key) == 0)
+            return i;
+    return -1;
+}
+
+static int key_find_id(const char *id)
+{
+    for (int i = 0; i < N_KEYS; i++)
+        if (strcmp(key_table[i].id, id) == 0)
+            return i;
+    return -1;
+}
+
+/* Describe k's range in buf: "> 0", "[0, 1)", ">= 0", "any". */
+static void range_text(const struct key_def *k, char *buf, size_t size)
+{
+    if (k->type == KT_U64) {
+        snprintf(buf, size, "0..2^64-1");
+    } else if (k->type == KT_STRING) {
+        snprintf(buf, size, "%g-%g chars", k->min, k->max);
+    } else if (k->type == KT_CASES) {
+        snprintf(buf, size, "case names");
+    } else if (isinf(k->max)) {
+        snprintf(buf, size, "%s%s %.15g", k->type == KT_DLIST ? "each " : "",
+                 (k->flags & MIN_OPEN) ? ">" : ">=", k->min);
+    } else {
+        snprintf(buf, size, "%s%c%.15g, %.15g%c", k->type == KT_DLIST ? "each " : "",
+                 (k->flags & MIN_OPEN) ? '(' : '[', k->min, k->max,
+                 (k->flags & MAX_OPEN) ? ')' : ']');
+    }
+}
+
+static bool in_range(const struct key_def *k, double v)
+{
+    if ((k->flags & MIN_OPEN) ? !(v > k->min) : !(v >= k->min))
+        return false;
+    if ((k->flags & MAX_OPEN) ? !(v < k->max) : !(v <= k->max))
+        return false;
+    return true;
+}
+
+/* Where an error is reported: file and line of the value being set. */
+struct where {
+    const char *file;
+    long line;
+};
+
+static int parse_double(const char *text, double *out)
+{
+    char *end;
+    errno = 0;
+    double v = strtod(text, &end);
+    if (end == text || *end != '\0' || !isfinite(v))
+        return -1;
+    *out = v;
+    return 0;
+}
+
+static int parse_double_checked(const struct key_def *k, const char *text, double *out,
+                                struct where w, struct diag *d)
+{
+    double v;
+    if (parse_double(text, &v) != 0)
+        return diag_set(d, CAV_EPARSE, w.file, w.line, k->id, "not a number: '%s'", text);
+    if (!in_range(k, v)) {
+        char r[64];
+        range_text(k, r, sizeof r);
+        const char *rt = strncmp(r, "each ", 5) == 0 ? r + 5 : r;
+        return diag_set(d, CAV_EINVAL, w.file, w.line, k->id, "%s (%g) must be %s%s", k->id, v,
+                        isinf(k->max) ? "" : "in ", rt);
+    }
+    *out = v;
+    return CAV_OK;
+}
+
+static bool name_char_ok(char c)
+{
+    return isalnum((unsigned char)c) || c == '_' || c == '.' || c == '+' || c == '-';
+}
+
+/* Split text at commas into items (trimmed, in buf); returns the count or
+ * -1 if an item is empty, -2 if there are too many. */
+static int split_list(const char *text, char *buf, size_t size, char **items, int max)
+{
+    snprintf(buf, size, "%s", text);
+    int n = 0;
+    char *p = buf;
+    for (;;) {
+        char *comma = strchr(p, ',');
+        if (comma)
+            *comma = '\0';
+        while (isspace((unsigned char)*p))
+            p++;
+        char *e = p + strlen(p);
+        while (e > p && isspace((unsigned char)e[-1]))
+            *--e = '\0';
+        if (*p == '\0')
+            return -1;
+        if (n == max)
+            return -2;
+        items[n++] = p;
+        if (!comma)
+            return n;
+        p = comma + 1;
+    }
+}
+
+/*
+ * Parse text as the value of key k and store it in s.  Returns CAV_OK,
+ * CAV_EPARSE (missing value, not a number) or CAV_EINVAL (out of range),
+ * with d naming w and k->id.  On error s is unchanged.
+ */
+static int set_value(const struct key_def *k, struct scenario *s, const char *text,
+                     struct where w, struct diag *d)
+{
+    if (text[0] == '\0')
+        return diag_set(d, CAV_EPARSE, w.file, w.line, k->id, "missing value");
+
+    switch (k->type) {
+    case KT_DOUBLE: {
+        double v;
+        int rc = parse_double_checked(k, text, &v, w, d);
+        if (rc == CAV_OK)
+            *(double *)key_ptr(k, s) = v;
+        return rc;
+    }
+    case KT_INT: {
+        char *end;
+        errno = 0;
+        long long v = strtoll(text, &end, 10);
+        if (end == text || *end != '\0')
+            return diag_set(d, CAV_EPARSE, w.file, w.line, k->id, "not an integer: '%s'",
+                            text);
+        if (errno == ERANGE || v < INT_MIN || v > INT_MAX || !in_range(k, (double)v)) {
+            char r[64];
+            range_text(k, r, sizeof r);
+            return diag_set(d, CAV_EINVAL, w.file, w.line, k->id, "%s (%s) must be in %s",
+                            k->id, text, r);
+        }
+        *(int *)key_ptr(k, s) = (int)v;
+        return CAV_OK;
+    }
+    case KT_U64: {
+        char *end;
+        const char *t = text;
+        while (isspace((unsigned char)*t))
+            t++;
+        errno = 0;
+        unsigned long long v = strtoull(t, &end, 10);
+        if (*t == '-' || *t == '+' || end == t || *end != '\0')
+            return diag_set(d, CAV_EPARSE, w.file, w.line, k->id,
+                            "not an unsigned integer: '%s'", text);
+        if (errno == ERANGE)
+            return diag_set(d, CAV_EINVAL, w.file, w.line, k->id,
+                            "%s (%s) must be below 2^64", k->id, text);
+        *(uint64_t *)key_ptr(k, s) = (uint64_t)v;
+        return CAV_OK;
+    }
+    case KT_STRING: {
+        size_t n = strlen(text);
+        if ((double)n < k->min || (double)n > k->max)
+            return diag_set(d, CAV_EINVAL, w.file, w.line, k->id,
+                            "%s must be %g to %g characters, not %zu", k->id, k->min, k->max,
+                            n);
+        for (size_t i = 0; i < n; i++)
+            if (!name_char_ok(text[i]))
+                return diag_set(d, CAV_EINVAL, w.file, w.line, k->id,
+                                "%s '%s' has a character other than letters, digits, _ . + -",
+                                k->id, text);
+        snprintf((char *)key_ptr(k, s), PARAMS_NAME_MAX, "%s", text);
+        return CAV_OK;
+    }
+    case KT_DLIST:
+    case KT_CASES: {
+        char buf[1024];
+        char *items[SWEEP_MAX_VALUES + 1];
+        if (strlen(text) >= sizeof buf)
+            return diag_set(d, CAV_EINVAL, w.file, w.line, k->id, "list too long");
+        int max = k->type == KT_DLIST ? SWEEP_MAX_VALUES : CASE_COUNT;
+        int n = split_list(text, buf, sizeof buf, items, max);
+        if (n == -1)
+            return diag_set(d, CAV_EPARSE, w.file, w.line, k->id,
+                            "missing value in list '%s'", text);
+        if (n == -2)
+            return diag_set(d, CAV_EINVAL, w.file, w.line, k->id,
+                            "more than %d values in list", max);
+        if (k->type == KT_DLIST) {
+            double v[SWEEP_MAX_VALUES] = {0};
+            for (int i = 0; i < n; i++) {
+                int rc = parse_double_checked(k, items[i], &v[i], w, d);
+                if (rc != CAV_OK)
+                    return rc;
+                for (int j = 0; j < i; j++)
+                    if (v[j] == v[i])
+                        return diag_set(d, CAV_EINVAL, w.file, w.line, k->id,
+                                        "value %g listed twice", v[i]);
+            }
+            memcpy(key_ptr(k, s), v, (size_t)n * sizeof v[0]);
+            *key_count(k, s) = n;
+            return CAV_OK;
+        }
+        enum control_case c[CASE_COUNT];
+        int at_none = -1;
+        for (int i = 0; i < n; i++) {
+            int ci = control_case_parse(items[i]);
+            if (ci < 0)
+                return diag_set(d, CAV_EPARSE, w.file, w.line, k->id,
+                                "unknown case '%s'", items[i]);
+            for (int j = 0; j < i; j++)
+                if ((int)c[j] == ci)
+                    return diag_set(d, CAV_EINVAL, w.file, w.line, k->id,
+                                    "case '%s' listed twice", items[i]);
+            c[i] = (enum control_case)ci;
+            if (ci == CASE_NONE)
+                at_none = i;
+        }
+        if (at_none < 0)
+            return diag_set(d, CAV_EINVAL, w.file, w.line, k->id,
+                            "cases must include 'none' (the delay ratio needs it)");
+        /* 'none' first, the others in the given order */
+        enum control_case *dst = key_ptr(k, s);
+        dst[0] = CASE_NONE;
+        for (int i = 0, j = 1; i < n; i++)
+            if (i != at_none)
+                dst[j++] = c[i];
+        *key_count(k, s) = n;
+        return CAV_OK;
+    }
+    }
+    return diag_set(d, CAV_EINVAL, w.file, w.line, k->id, "bad key type"); /* defensive */
+}
+
+/* Shortest %.*g (15 to 17 digits) that reads back as exactly v. */
+static void format_double(double v, char *buf, size_t size)
+{
+    for (int prec = 15; prec <= 17; prec++) {
+        snprintf(buf, size, "%.*g", prec, v);
+        if (strtod(buf, NULL) == v)
+            return;
+    }
+}
+
+/* k's value in s as it is written in a file. */
+static void format_value(const struct key_def *k, const struct scenario *s, char *buf,
+                         size_t size)
+{
+    const void *ptr = key_cptr(k, s);
+    buf[0] = '\0';
+    switch (k->type) {
+    case KT_DOUBLE:
+        format_double(*(const double *)ptr, buf, size);
+        break;
+    case KT_INT:
+        snprintf(buf, size, "%d", *(const int *)ptr);
+        break;
+    case KT_U64:
+        snprintf(buf, size, "%llu", (unsigned long long)*(const uint64_t *)ptr);
+        break;
+    case KT_STRING:
+        snprintf(buf, size, "%s", (const char *)ptr);
+        break;
+    case KT_DLIST:
+    case KT_CASES: {
+        size_t n = 0;
+        int count = key_ccount(k, s);
+        for (int i = 0; i < count && n < size; i++) {
+            char item[32];
+            if (k->type == KT_DLIST)
+                format_double(((const double *)ptr)[i], item, sizeof item);
+            else
+                snprintf(item, sizeof item, "%s",
+                         control_case_name(((const enum control_case *)ptr)[i]));
+            n += (size_t)snprintf(buf + n, size - n, "%s%s", i ? "," : "", item);
+        }
+        break;
+    }
+    }
+}
+
+/* ---- checking -------------------------------------------------------- */
+
+/* Fill s with every key's default. */
+static void scenario_defaults(struct scenario *s)
+{
+    memset(s, 0, sizeof *s);
+    for (int i = 0; i < N_KEYS; i++) {
+        struct where w = {"(defaults)", 0};
+        int rc = set_value(&key_table[i], s, key_table[i].def, w, NULL);
+        assert(rc == CAV_OK); /* the table's defaults are valid */
+        (void)rc;
+    }
+}
+
+/*
+ * Consistency of the whole scenario: params_check() and the grid's own
+ * relation.  lines[] (may be NULL) gives the line each key was set on, for
+ * the diagnostic; file is where the values came from.
+ */
+static int scenario_check(struct scenario *s, const char *file, const long *lines,
+                          struct diag *d)
+{
+    struct diag pd;
+    diag_clear(&pd);
+    int rc = params_check(&s->p, &pd);
+    if (rc != CAV_OK) {
+        int i = key_find_id(pd.field);
+        long line = (lines && i >= 0) ? lines[i] : 0;
+        return diag_set(d, rc, file, line, pd.field, "%s", pd.reason);
+    }
+    const struct sweep_grid *g = &s->grid;
+    double pp = 0, pa = 0;
+    for (int i = 0; i < g->n_probe; i++)
+        pp = fmax(pp, g->p_probe[i]);
+    for (int i = 0; i < g->n_actuator; i++)
+        pa = fmax(pa, g->p_actuator[i]);
+    if (pp + pa > 1.0 + 1e-9) {
+        int i = key_find_id("sweep.p_probe");
+        return diag_set(d, CAV_EINVAL, file, lines ? lines[i] : 0, "sweep.p_probe",
+                        "largest p_probe + largest p_actuator = %g + %g exceeds 1", pp, pa);
+    }
+    return CAV_OK;
+}
+
+/* ---- loading ----------------------------------------------------------- */
+
+struct load_ctx {
+    struct scenario *s;
+    const char *path;
+    FILE *f;
+    long line;          /* line of the text last handed to inih */
+    long lines[N_KEYS]; /* line each key was set on, 0 = default */
+    int rc;             /* first error, CAV_OK if none */
+    struct diag err;
+};
+
+/* ini_reader: fgets that counts lines and refuses lines inih would split. */
+static char *load_reader(char *str, int num, void *stream)
+{
+    struct load_ctx *c = stream;
+    if (c->rc != CAV_OK)
+        return NULL; /* stop at the first error */
+    if (!fgets(str, num, c->f))
+        return NULL;
+    c->line++;
+    size_t n = strlen(str);
+    if (n > 0 && str[n - 1] != '\n' && !feof(c->f)) {
+        c->rc = diag_set(&c->err, CAV_EPARSE, c->path, c->line, NULL,
+                         "line longer than %d characters", num - 2);
+        return NULL;
+    }
+    return str;
+}
+
+static int load_handler(void *user, const char *section, const char *name, const char *value)
+{
+    struct load_ctx *c = user;
+    if (c->rc != CAV_OK)
+        return 0;
+    int i = key_find(section, name);
+    if (i < 0) {
+        bool section_known = false;
+        const char *home = NULL;
+        for (int j = 0; j < N_KEYS; j++) {
+            if (strcmp(key_table[j].section, section) == 0)
+                section_known = true;
+            if (strcmp(key_table[j].key, name) == 0 && !home)
+                home = key_table[j].section;
+        }
+        char where[96];
+        if (section[0] == '\0')
+            snprintf(where, sizeof where, "outside any section");
+        else if (!section_known)
+            snprintf(where, sizeof where, "in unknown section [%.60s]", section);
+        else
+            snprintf(where, sizeof where, "in [%.60s]", section);
+        if (home)
+            c->rc = diag_set(&c->err, CAV_EPARSE, c->path, c->line, name,
+                             "unknown key %s (it belongs in [%s])", where, home);
+        else
+            c->rc = diag_set(&c->err, CAV_EPARSE, c->path, c->line, name, "unknown key %s",
+                             where);
+        return 0;
+    }
+    if (c->lines[i] != 0) {
+        c->rc = diag_set(&c->err, CAV_EPARSE, c->path, c->line, key_table[i].id,
+                         "repeated key (first set on line %ld)", c->lines[i]);
+        return 0;
+    }
+    struct where w = {c->path, c->line};
+    c->rc = set_value(&key_table[i], c->s, value, w, &c->err);
+    if (c->rc != CAV_OK)
+        return 0;
+    c->lines[i] = c->line;
+    return 1;
+}
+
+/*
+ * Read and check path into s (see scenario.h).  Keys absent from the file
+ * keep their defaults; s->overrides is "".  On error s is unchanged.
+ */
+int scenario_load(struct scenario *s, const char *path, struct diag *d)
+{
+    static const struct load_ctx zero_ctx;
+    struct scenario tmp;
+    struct load_ctx c = zero_ctx;
+
+    scenario_defaults(&tmp);
+    snprintf(tmp.path, sizeof tmp.path, "%s", path);
+    c.s = &tmp;
+    c.path = path;
+    c.f = fopen(path, "r");
+    if (!c.f)
+        return diag_set(d, CAV_EIO, path, 0, NULL, "cannot open: %s", strerror(errno));
+    int ret = ini_parse_stream(load_reader, &c, load_handler, &c);
+    bool read_error = ferror(c.f) != 0;
+    fclose(c.f);
+
+    if (read_error)
+        return diag_set(d, CAV_EIO, path, 0, NULL, "read error");
+    if (ret > 0 && (c.rc == CAV_OK || ret < c.err.line))
+        return diag_set(d, CAV_EPARSE, path, ret, NULL,
+                        "syntax error: expected [section] or key = value");
+    if (c.rc != CAV_OK) {
+        if (d)
+            *d = c.err;
+        return c.rc;
+    }
+    int rc = scenario_check(&tmp, path, c.lines, d);
+    if (rc != CAV_OK)
+        return rc;
+    *s = tmp;
+    return CAV_OK;
+}
+
+/*
+ * Apply "key=value" to s and re-check everything (see scenario.h).  key is
+ * a key's id (bare, or sweep.gap_km/sweep.p_probe/sweep.p_actuator) or
+ * "section.key".  The override is appended to s->overrides.  Diagnostics
+ * name "--set", line 0.
+ */
+int scenario_override(struct scenario *s, const char *key_value, struct diag *d)
+{
+    const char *file = "--set";
+    const char *eq = strchr(key_value, '=');
+    if (!eq)
+        return diag_set(d, CAV_EPARSE, file, 0, NULL, "expected key=value, got '%s'",
+                        key_value);
+
+    char key[128], value[1024];
+    const char *kb = key_value, *ke = eq;
+    while (kb < ke && isspace((unsigned char)*kb))
+        kb++;
+    while (ke > kb && isspace((unsigned char)ke[-1]))
+        ke--;
+    if ((size_t)(ke - kb) >= sizeof key)
+        return diag_set(d, CAV_EPARSE, file, 0, NULL, "key too long");
+    memcpy(key, kb, (size_t)(ke - kb));
+    key[ke - kb] = '\0';
+    const char *vb = eq + 1;
+    while (isspace((unsigned char)*vb))
+        vb++;
+    if (strlen(vb) >= sizeof value)
+        return diag_set(d, CAV_EINVAL, file, 0, key, "value too long");
+    snprintf(value, sizeof value, "%s", vb);
+    size_t vn = strlen(value);
+    while (vn > 0 && isspace((unsigned char)value[vn - 1]))
+        value[--vn] = '\0';
+
+    int i = key_find_id(key);
+    if (i < 0) {
+        char *dot = strchr(key, '.');
+        if (dot) {
+            *dot = '\0';
+            i = key_find(key, dot + 1);
+            *dot = '.';
+        }
+    }
+    if (i < 0)
+        return diag_set(d, CAV_EPARSE, file, 0, key, "unknown key");
+
+    struct scenario tmp = *s;
+    struct where w = {file, 0};
+    int rc = set_value(&key_table[i], &tmp, value, w, d);
+    if (rc != CAV_OK)
+        return rc;
+    rc = scenario_check(&tmp, file, NULL, d);
+    if (rc != CAV_OK)
+        return rc;
+    size_t used = strlen(tmp.overrides);
+    int n = snprintf(tmp.overrides + used, sizeof tmp.overrides - used, "%s%s=%s",
+                     used ? ";" : "", key, value);
+    if (n < 0 || (size_t)n >= sizeof tmp.overrides - used)
+        return diag_set(d, CAV_EINVAL, file, 0, key, "too many overrides (over %d characters)",
+                        SCENARIO_OVERRIDES_MAX - 1);
+    *s = tmp;
+    return CAV_OK;
+}
+
+/* ---- writing and fingerprint ------------------------------------------- */
+
+/* Receives the lines of a resolved file; k is NULL for comments and
+ * section headers, is_comment true for comments. */
+typedef void (*emit_fn)(void *ctx, const struct key_def *k, bool is_comment, const char *line);
+
+static void scenario_emit(const struct scenario *s, emit_fn emit, void *ctx)
+{
+    char line[1200], value[1024];
+    emit(ctx, NULL, true, "; cavsim scenario: every parameter, resolved\n");
+    if (s->path[0]) {
+        snprintf(line, sizeof line, "; read from: %s\n", s->path);
+        emit(ctx, NULL, true, line);
+    }
+    if (s->overrides[0]) {
+        snprintf(line, sizeof line, "; overrides: %.1000s\n", s->overrides);
+        emit(ctx, NULL, true, line);
+    }
+    const char *section = "";
+    for (int i = 0; i < N_KEYS; i++) {
+        const struct key_def *k = &key_table[i];
+        if (strcmp(k->section, section) != 0) {
+            section = k->section;
+            snprintf(line, sizeof line, "\n[%s]\n", section);
+            emit(ctx, NULL, false, line);
+        }
+        snprintf(line, sizeof line, "; %s\n", k->meaning);
+        emit(ctx, NULL, true, line);
+        format_value(k, s, value, sizeof value);
+        snprintf(line, sizeof line, "%s = %s\n", k->key, value);
+        emit(ctx, k, false, line);
+    }
+}
+
+struct write_ctx {
+    FILE *f;
+    bool failed;
+};
+
+static void write_emit(void *ctx, const struct key_def *k, bool is_comment, const char *line)
+{
+    struct write_ctx *w = ctx;
+    (void)k;
+    (void)is_comment;
+    if (fputs(line, w->f) == EOF)
+        w->failed = true;
+}
+
+/* Write s as a complete INI file (see scenario.h); numbers are written with
+ * the fewest digits (15 to 17) that read back to the same double. */
+int scenario_write(const struct scenario *s, FILE *f)
+{
+    struct write_ctx w = {f, false};
+    scenario_emit(s, write_emit, &w);
+    if (fflush(f) != 0 || ferror(f))
+        w.failed = true;
+    return w.failed ? CAV_EIO : CAV_OK;
+}
+
+static void hash_emit(void *ctx, const struct key_def *k, bool is_comment, const char *line)
+{
+    unsigned long long *h = ctx;
+    if (is_comment)
+        return;
+    if (k && ((strcmp(k->section, "run") == 0 && strcmp(k->key, "seed") == 0) ||
+              (strcmp(k->section, "sweep") == 0 && strcmp(k->key, "runs") == 0)))
+        return;
+    for (const unsigned char *p = (const unsigned char *)line; *p; p++) {
+        *h ^= *p;
+        *h *= 1099511628211ULL; /* FNV-1a 64 prime */
+    }
+}
+
+/* FNV-1a 64 of the written file minus comments, seed and runs (see the
+ * file comment). */
+unsigned long long scenario_fingerprint(const struct scenario *s)
+{
+    unsigned long long h = 14695981039346656037ULL; /* FNV-1a 64 offset basis */
+    scenario_emit(s, hash_emit, &h);
+    return h;
+}
+
+/* The key table for `cavsim run --help`. */
+void scenario_print_keys(FILE *f)
+{
+    fprintf(f, "Scenario keys (a missing key takes the default):\n\n");
+    fprintf(f, "%-10s %-17s %-34s %-14s %s\n", "section", "key", "default", "range",
+            "meaning");
+    for (int i = 0; i < N_KEYS; i++) {
+        const struct key_def *k = &key_table[i];
+        char sec[32], r[64];
+        snprintf(sec, sizeof sec, "[%s]", k->section);
+        range_text(k, r, sizeof r);
+        fprintf(f, "%-10s %-17s %-34s %-14s %s\n", sec, k->key, k->def, r, k->meaning);
+    }
+    fprintf(f,
+            "\nAlso: sigma < p_jam; l/L and t_sim/T whole numbers; T*V <= L (CFL);\n"
+            "sigma_b < sigma; u_min_kmh <= v_kmh; q0_vehh < v_kmh*sigma;\n"
+            "waves_min <= waves_max; wave_start_max_h <= duration_h;\n"
+            "sigma < wave_rho_c_min <= wave_rho_c_max <= p_jam;\n"
+            "wave_spill_min_s <= wave_spill_max_s; p_probe + p_actuator <= 1.\n"
+            "Lists are comma separated.  --set key=value overrides a key; a bare\n"
+            "gap_km/p_probe/p_actuator is the [cavs] value, sweep.gap_km etc. the list.\n");
+}

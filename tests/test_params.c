@@ -1,0 +1,208 @@
+/*
+ * test_params.c - params_default(), params_check() and the derived
+ * quantities, against values worked out by hand from the paper's Table II
+ * and the MODEL_NOTES defaults.
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <string.h>
+
+#include "params.h"
+
+#define EPS 1e-12
+
+/* cmocka's assert_float_equal works in float; compare doubles here. */
+#define assert_double_equal(a, b, eps)                                                     \
+    do {                                                                                   \
+        double a_ = (a), b_ = (b);                                                         \
+        if (!(fabs(a_ - b_) <= (eps)))                                                     \
+            fail_msg("%.17g != %.17g", a_, b_);                                            \
+    } while (0)
+
+static void defaults_check_and_derive(void **state)
+{
+    (void)state;
+    struct params p;
+    struct diag d;
+    params_default(&p);
+    assert_string_equal(p.name, "paper");
+    assert_int_equal(params_check(&p, &d), CAV_OK);
+    assert_int_equal(p.n_cells, 50);   /* 5 km / 0.1 km */
+    assert_int_equal(p.n_steps, 1000); /* 3600 s / 3.6 s */
+    assert_true(p.seed == 1);
+}
+
+static void derived_quantities(void **state)
+{
+    (void)state;
+    struct params p;
+    params_default(&p);
+    /* V sigma = 100 * 40 */
+    assert_double_equal(params_capacity(&p), 4000.0, EPS);
+    /* (W/V)(P - (1-a)sigma - a rho_c) = 0.5 (120 - 30 - 27.5) */
+    assert_double_equal(params_rho_discharge(&p, 110.0), 31.25, EPS);
+    /* -V (1-a) sigma / (P - (1-a) sigma) = -100 * 30 / 90 */
+    assert_double_equal(params_lambda_d(&p), -100.0 * 30.0 / 90.0, EPS);
+    /* (W P - (V - u)(sigma - sigma_b)) / (u + W) = (6000 - 70*20) / 80 */
+    assert_double_equal(params_rho_bottleneck(&p, 30.0), 57.5, EPS);
+    /* at u = V the bottleneck is gone: W P / (V + W) = sigma */
+    assert_double_equal(params_rho_bottleneck(&p, 100.0), 40.0, EPS);
+    /* q0/V * l * t = 32 * 5 * 1 */
+    assert_double_equal(params_tts_min(&p), 160.0, EPS);
+}
+
+/* params_check on defaults with one change must fail naming field. */
+static void expect_bad(struct params *p, const char *field)
+{
+    struct diag d;
+    diag_clear(&d);
+    int n_cells = p->n_cells;
+    assert_int_equal(params_check(p, &d), CAV_EINVAL);
+    assert_string_equal(d.field, field);
+    assert_true(d.reason[0] != '\0');
+    assert_int_equal(p->n_cells, n_cells); /* derived fields untouched */
+}
+
+static void bad_values_name_their_key(void **state)
+{
+    (void)state;
+    struct params p;
+    struct diag d;
+
+    params_default(&p);
+    p.sigma = 130;
+    expect_bad(&p, "sigma");
+    params_default(&p);
+    p.sigma = 130;
+    params_check(&p, &d);
+    assert_string_equal(d.reason, "sigma (130) must be below jam density p_jam (120)");
+
+    params_default(&p);
+    p.alpha = 1.5;
+    expect_bad(&p, "alpha");
+    params_default(&p);
+    p.alpha = -0.1;
+    expect_bad(&p, "alpha");
+
+    params_default(&p);
+    p.step_s = 4.0; /* 4 s at 100 km/h = 0.111 km > 0.1 km */
+    expect_bad(&p, "step_s");
+    params_default(&p);
+    p.step_s = 4.0;
+    params_check(&p, &d);
+    assert_non_null(strstr(d.reason, "CFL"));
+
+    params_default(&p);
+    p.p_probe = 0.8; /* + 0.3 > 1 */
+    expect_bad(&p, "p_probe");
+    params_default(&p);
+    p.p_probe = 0.7; /* + 0.3 = 1: allowed */
+    assert_int_equal(params_check(&p, &d), CAV_OK);
+
+    params_default(&p);
+    p.cell_km = 0.3; /* 5 / 0.3 not whole */
+    expect_bad(&p, "cell_km");
+    params_default(&p);
+    p.road_km = 200; /* 2000 cells */
+    expect_bad(&p, "cell_km");
+    params_default(&p);
+    p.duration_h = 1.0005; /* 1000.5 steps */
+    expect_bad(&p, "duration_h");
+
+    params_default(&p);
+    p.sigma_b = 40;
+    expect_bad(&p, "sigma_b");
+    params_default(&p);
+    p.u_min_kmh = 120;
+    expect_bad(&p, "u_min_kmh");
+    params_default(&p);
+    p.u_min_kmh = 0;
+    expect_bad(&p, "u_min_kmh");
+    params_default(&p);
+    p.w_kmh = 0;
+    expect_bad(&p, "w_kmh");
+    params_default(&p);
+    p.delta_km = -1;
+    expect_bad(&p, "delta_km");
+    params_default(&p);
+    p.q0_vehh = 4000; /* = capacity */
+    expect_bad(&p, "q0_vehh");
+    params_default(&p);
+    p.inflow_spread = 1;
+    expect_bad(&p, "inflow_spread");
+    params_default(&p);
+    p.rho0_spread = -0.1;
+    expect_bad(&p, "rho0_spread");
+    params_default(&p);
+    p.waves_min = 4; /* > waves_max 3 */
+    expect_bad(&p, "waves_max");
+    params_default(&p);
+    p.waves_max = PARAMS_MAX_WAVES + 1;
+    expect_bad(&p, "waves_max");
+    params_default(&p);
+    p.wave_start_max_h = 1.5;
+    expect_bad(&p, "wave_start_max_h");
+    params_default(&p);
+    p.wave_rho_c_min = 40; /* = sigma */
+    expect_bad(&p, "wave_rho_c_min");
+    params_default(&p);
+    p.wave_rho_c_max = 121;
+    expect_bad(&p, "wave_rho_c_max");
+    params_default(&p);
+    p.wave_spill_max_s = 10;
+    expect_bad(&p, "wave_spill_max_s");
+    params_default(&p);
+    p.gap_km = 0;
+    expect_bad(&p, "gap_km");
+    params_default(&p);
+    p.v_kmh = NAN;
+    expect_bad(&p, "v_kmh");
+    params_default(&p);
+    p.name[0] = '\0';
+    expect_bad(&p, "name");
+}
+
+static void short_scenario_sizes(void **state)
+{
+    (void)state;
+    struct params p;
+    struct diag d;
+    params_default(&p);
+    p.road_km = 2;
+    p.duration_h = 0.2;
+    p.wave_start_max_h = 0.1;
+    assert_int_equal(params_check(&p, &d), CAV_OK);
+    assert_int_equal(p.n_cells, 20);
+    assert_int_equal(p.n_steps, 200);
+}
+
+static void case_names(void **state)
+{
+    (void)state;
+    const char *names[] = {"none", "predefined", "adaptive", "all", "full"};
+    for (int c = 0; c < CASE_COUNT; c++) {
+        assert_string_equal(control_case_name((enum control_case)c), names[c]);
+        assert_int_equal(control_case_parse(names[c]), c);
+    }
+    assert_int_equal(control_case_parse("None"), -1);
+    assert_int_equal(control_case_parse(""), -1);
+    assert_int_equal(control_case_parse(NULL), -1);
+    assert_string_equal(control_case_name(CASE_COUNT), "?");
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(defaults_check_and_derive),
+        cmocka_unit_test(derived_quantities),
+        cmocka_unit_test(bad_values_name_their_key),
+        cmocka_unit_test(short_scenario_sizes),
+        cmocka_unit_test(case_names),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,323 @@
+/*
+ * test_scenario.c - reading, checking, overriding, writing and
+ * fingerprinting scenario files.  Each bad input is a small INI written to
+ * a temporary file; the test checks the error code, the line and the key
+ * the diagnostic names.  Run from the repository root (scenarios/).
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "params.h"
+#include "scenario.h"
+
+/* Write text to a new temporary file; its name goes to path. */
+static void write_temp(const char *text, char *path, size_t size)
+{
+    const char *dir = getenv("TMPDIR");
+    snprintf(path, size, "%s/cavsim_scen_XXXXXX", dir && dir[0] ? dir : "/tmp");
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    FILE *f = fdopen(fd, "w");
+    assert_non_null(f);
+    assert_true(fputs(text, f) >= 0);
+    assert_int_equal(fclose(f), 0);
+}
+
+/* Load text; return the code, leave the diagnostic in d. */
+static int load_text(const char *text, struct scenario *s, struct diag *d)
+{
+    char path[512];
+    write_temp(text, path, sizeof path);
+    diag_clear(d);
+    int rc = scenario_load(s, path, d);
+    unlink(path);
+    return rc;
+}
+
+static void expect_error(const char *text, int code, long line, const char *field)
+{
+    struct scenario s;
+    struct diag d;
+    int rc = load_text(text, &s, &d);
+    if (rc != code || d.line != line || strcmp(d.field, field) != 0)
+        fail_msg("for\n%s\ngot rc %d line %ld field '%s' (%s), want rc %d line %ld field '%s'",
+                 text, rc, d.line, d.field, d.reason, code, line, field);
+    assert_true(d.reason[0] != '\0');
+    assert_true(d.file[0] != '\0');
+}
+
+static void empty_file_gives_paper_defaults(void **state)
+{
+    (void)state;
+    struct scenario s;
+    struct diag d;
+    assert_int_equal(load_text("", &s, &d), CAV_OK);
+    struct params p;
+    params_default(&p);
+    assert_int_equal(params_check(&p, &d), CAV_OK);
+    assert_memory_equal(&s.p, &p, sizeof p);
+    assert_string_equal(s.overrides, "");
+
+    const struct sweep_grid *g = &s.grid;
+    assert_int_equal(g->n_gap, 4);
+    assert_true(g->gap_km[0] == 0.5 && g->gap_km[1] == 1.0 && g->gap_km[2] == 1.5 &&
+                g->gap_km[3] == 2.5);
+    assert_int_equal(g->n_probe, 4);
+    assert_true(g->p_probe[0] == 0.1 && g->p_probe[3] == 0.7);
+    assert_int_equal(g->n_actuator, 1);
+    assert_true(g->p_actuator[0] == 0.3);
+    assert_int_equal(g->n_cases, CASE_COUNT);
+    for (int c = 0; c < CASE_COUNT; c++)
+        assert_int_equal(g->cases[c], c);
+    assert_int_equal(g->runs, 100);
+}
+
+static void shipped_scenarios_load(void **state)
+{
+    (void)state;
+    struct scenario paper, empty, shrt;
+    struct diag d;
+    diag_clear(&d);
+    int rc = scenario_load(&paper, "scenarios/paper.ini", &d);
+    if (rc != CAV_OK)
+        fail_msg("paper.ini: %s:%ld: %s: %s", d.file, d.line, d.field, d.reason);
+    assert_int_equal(load_text("", &empty, &d), CAV_OK);
+    /* paper.ini spells out exactly the defaults */
+    assert_memory_equal(&paper.p, &empty.p, sizeof paper.p);
+    assert_memory_equal(&paper.grid, &empty.grid, sizeof paper.grid);
+
+    rc = scenario_load(&shrt, "scenarios/short.ini", &d);
+    if (rc != CAV_OK)
+        fail_msg("short.ini: %s:%ld: %s: %s", d.file, d.line, d.field, d.reason);
+    assert_string_equal(shrt.p.name, "short");
+    assert_int_equal(shrt.p.n_cells, 20);
+    assert_int_equal(shrt.p.n_steps, 200);
+    assert_int_equal(shrt.p.waves_min, 1);
+    assert_int_equal(shrt.p.waves_max, 1);
+}
+
+static void values_and_lines(void **state)
+{
+    (void)state;
+    struct scenario s;
+    struct diag d;
+    const char *text = "; comment\n"
+                       "[fd]\n"
+                       "sigma = 35   ; inline comment\n"
+                       "[sweep]\n"
+                       "cases = all, none\n"
+                       "gap_km = 2\n"
+                       "runs = 7\n"
+                       "[run]\n"
+                       "seed = 18446744073709551615\n";
+    assert_int_equal(load_text(text, &s, &d), CAV_OK);
+    assert_true(s.p.sigma == 35.0);
+    assert_int_equal(s.grid.n_cases, 2);
+    assert_int_equal(s.grid.cases[0], CASE_NONE); /* moved first */
+    assert_int_equal(s.grid.cases[1], CASE_ALL);
+    assert_int_equal(s.grid.n_gap, 1);
+    assert_true(s.grid.gap_km[0] == 2.0);
+    assert_true(s.p.gap_km == 0.5); /* [cavs] gap_km untouched */
+    assert_int_equal(s.grid.runs, 7);
+    assert_true(s.p.seed == UINT64_MAX);
+}
+
+static void bad_files(void **state)
+{
+    (void)state;
+    /* unknown key, wrong section, unknown section, outside any section */
+    expect_error("[road]\nroad_km = 5\nlanes = 2\n", CAV_EPARSE, 3, "lanes");
+    expect_error("[road]\n\nsigma = 40\n", CAV_EPARSE, 3, "sigma");
+    expect_error("[roads]\nroad_km = 5\n", CAV_EPARSE, 2, "road_km");
+    expect_error("road_km = 5\n", CAV_EPARSE, 1, "road_km");
+    /* repeated key, also across two [fd] blocks */
+    expect_error("[fd]\nsigma = 40\nsigma = 41\n", CAV_EPARSE, 3, "sigma");
+    expect_error("[fd]\nsigma = 40\n[road]\n[fd]\nsigma = 40\n", CAV_EPARSE, 5, "sigma");
+    /* missing value, not a number, not an integer */
+    expect_error("[fd]\nalpha =\n", CAV_EPARSE, 2, "alpha");
+    expect_error("[fd]\nalpha = abc\n", CAV_EPARSE, 2, "alpha");
+    expect_error("[fd]\nalpha = 0.2x\n", CAV_EPARSE, 2, "alpha");
+    expect_error("[fd]\nalpha = nan\n", CAV_EPARSE, 2, "alpha");
+    expect_error("[fd]\nv_kmh = inf\n", CAV_EPARSE, 2, "v_kmh");
+    expect_error("[waves]\nwaves_max = 2.5\n", CAV_EPARSE, 2, "waves_max");
+    expect_error("[run]\nseed = -1\n", CAV_EPARSE, 2, "seed");
+    /* syntax */
+    expect_error("[road\nroad_km = 5\n", CAV_EPARSE, 1, "");
+    expect_error("[road]\nroad_km 5\n", CAV_EPARSE, 2, "");
+    /* ranges */
+    expect_error("[fd]\nalpha = 1.5\n", CAV_EINVAL, 2, "alpha");
+    expect_error("[road]\nroad_km = -5\n", CAV_EINVAL, 2, "road_km");
+    expect_error("[waves]\nwaves_max = 17\n", CAV_EINVAL, 2, "waves_max");
+    expect_error("[scenario]\nname = a b\n", CAV_EINVAL, 2, "name");
+    /* consistency, with the line of the named key */
+    expect_error("[fd]\n\nsigma = 130\n", CAV_EINVAL, 3, "sigma");
+    expect_error("[fd]\np_jam = 30\n", CAV_EINVAL, 0, "sigma"); /* sigma is a default */
+    expect_error("[road]\nstep_s = 4\n", CAV_EINVAL, 2, "step_s");
+    expect_error("[cavs]\np_actuator = 0.5\np_probe = 0.6\n", CAV_EINVAL, 3, "p_probe");
+    expect_error("[road]\ncell_km = 0.3\n", CAV_EINVAL, 2, "cell_km");
+    /* sweep */
+    expect_error("[sweep]\ngap_km = 0.5,,1\n", CAV_EPARSE, 2, "sweep.gap_km");
+    expect_error("[sweep]\ngap_km = 0.5,x\n", CAV_EPARSE, 2, "sweep.gap_km");
+    expect_error("[sweep]\ngap_km = 0.5,0\n", CAV_EINVAL, 2, "sweep.gap_km");
+    expect_error("[sweep]\ngap_km = 1,1\n", CAV_EINVAL, 2, "sweep.gap_km");
+    expect_error("[sweep]\ncases = predefined,all\n", CAV_EINVAL, 2, "cases");
+    expect_error("[sweep]\ncases = none,fast\n", CAV_EPARSE, 2, "cases");
+    expect_error("[sweep]\ncases = none,all,none\n", CAV_EINVAL, 2, "cases");
+    expect_error("[sweep]\nruns = 0\n", CAV_EINVAL, 2, "runs");
+    expect_error("[sweep]\np_probe = 0.1, 0.8\n", CAV_EINVAL, 2, "sweep.p_probe");
+
+    struct scenario s;
+    struct diag d;
+    assert_int_equal(scenario_load(&s, "/nonexistent/x.ini", &d), CAV_EIO);
+}
+
+static void overrides(void **state)
+{
+    (void)state;
+    struct scenario s, before;
+    struct diag d;
+    assert_int_equal(load_text("", &s, &d), CAV_OK);
+    before = s;
+
+    diag_clear(&d);
+    assert_int_equal(scenario_override(&s, "sigma=130", &d), CAV_EINVAL);
+    assert_string_equal(d.file, "--set");
+    assert_int_equal(d.line, 0);
+    assert_string_equal(d.field, "sigma");
+    assert_memory_equal(&s, &before, sizeof s);
+
+    assert_int_equal(scenario_override(&s, "lanes=2", &d), CAV_EPARSE);
+    assert_int_equal(scenario_override(&s, "sigma", &d), CAV_EPARSE);
+    assert_int_equal(scenario_override(&s, "sigma=", &d), CAV_EPARSE);
+    assert_int_equal(scenario_override(&s, "sigma=x", &d), CAV_EPARSE);
+    assert_int_equal(scenario_override(&s, "alpha=2", &d), CAV_EINVAL);
+    assert_string_equal(d.field, "alpha");
+    assert_memory_equal(&s, &before, sizeof s);
+
+    assert_int_equal(scenario_override(&s, "gap_km=1.5", &d), CAV_OK);
+    assert_true(s.p.gap_km == 1.5);
+    assert_int_equal(s.grid.n_gap, 4); /* the sweep list is untouched */
+    assert_int_equal(scenario_override(&s, "sweep.gap_km=0.5,1", &d), CAV_OK);
+    assert_int_equal(s.grid.n_gap, 2);
+    assert_true(s.grid.gap_km[1] == 1.0);
+    assert_int_equal(scenario_override(&s, "fd.sigma=35", &d), CAV_OK);
+    assert_true(s.p.sigma == 35.0);
+    assert_int_equal(scenario_override(&s, "seed=42", &d), CAV_OK);
+    assert_true(s.p.seed == 42);
+    assert_int_equal(scenario_override(&s, "runs=5", &d), CAV_OK);
+    assert_int_equal(s.grid.runs, 5);
+    assert_string_equal(s.overrides, "gap_km=1.5;sweep.gap_km=0.5,1;fd.sigma=35;seed=42;runs=5");
+
+    /* a change that breaks a relation with another key */
+    before = s;
+    assert_int_equal(scenario_override(&s, "v_kmh=200", &d), CAV_EINVAL);
+    assert_string_equal(d.field, "step_s");
+    assert_memory_equal(&s, &before, sizeof s);
+}
+
+/* Write s to a temporary file and load it back into out. */
+static void round_trip(const struct scenario *s, struct scenario *out)
+{
+    char path[512];
+    write_temp("", path, sizeof path);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    assert_int_equal(scenario_write(s, f), CAV_OK);
+    assert_int_equal(fclose(f), 0);
+    struct diag d;
+    diag_clear(&d);
+    int rc = scenario_load(out, path, &d);
+    if (rc != CAV_OK)
+        fail_msg("reload: %s:%ld: %s: %s", d.file, d.line, d.field, d.reason);
+    unlink(path);
+}
+
+static void write_round_trips(void **state)
+{
+    (void)state;
+    struct scenario s, back;
+    struct diag d;
+    assert_int_equal(load_text("", &s, &d), CAV_OK);
+    /* values that need all 17 digits */
+    assert_int_equal(scenario_override(&s, "alpha=0.1234567890123456789", &d), CAV_OK);
+    assert_int_equal(scenario_override(&s, "sweep.p_probe=0.1,0.2,0.30000000000000004", &d),
+                     CAV_OK);
+    assert_int_equal(scenario_override(&s, "cases=full,none", &d), CAV_OK);
+    assert_int_equal(scenario_override(&s, "seed=12345678901234567890", &d), CAV_OK);
+    round_trip(&s, &back);
+    assert_memory_equal(&back.p, &s.p, sizeof s.p);
+    assert_memory_equal(&back.grid, &s.grid, sizeof s.grid);
+    assert_true(scenario_fingerprint(&back) == scenario_fingerprint(&s));
+}
+
+static void fingerprint(void **state)
+{
+    (void)state;
+    struct scenario a, b;
+    struct diag d;
+    assert_int_equal(load_text("", &a, &d), CAV_OK);
+    b = a;
+    unsigned long long fa = scenario_fingerprint(&a);
+    assert_true(fa == scenario_fingerprint(&b));
+
+    assert_int_equal(scenario_override(&b, "seed=99", &d), CAV_OK);
+    assert_true(scenario_fingerprint(&b) == fa); /* seed is not part of it */
+    assert_int_equal(scenario_override(&b, "runs=200", &d), CAV_OK);
+    assert_true(scenario_fingerprint(&b) == fa); /* nor the number of runs */
+
+    b = a;
+    assert_int_equal(scenario_override(&b, "sigma=39", &d), CAV_OK);
+    assert_true(scenario_fingerprint(&b) != fa);
+    b = a;
+    assert_int_equal(scenario_override(&b, "sweep.p_actuator=0.2", &d), CAV_OK);
+    assert_true(scenario_fingerprint(&b) != fa);
+    b = a;
+    assert_int_equal(scenario_override(&b, "gap_km=1", &d), CAV_OK);
+    assert_true(scenario_fingerprint(&b) != fa);
+}
+
+static void print_keys_lists_every_key(void **state)
+{
+    (void)state;
+    char buf[16384];
+    FILE *f = tmpfile();
+    assert_non_null(f);
+    scenario_print_keys(f);
+    rewind(f);
+    size_t n = fread(buf, 1, sizeof buf - 1, f);
+    buf[n] = '\0';
+    fclose(f);
+    const char *keys[] = {"name", "road_km", "cell_km", "step_s", "duration_h", "v_kmh",
+                          "w_kmh", "sigma", "p_jam", "alpha", "sigma_b", "u_min_kmh",
+                          "delta_km", "q0_vehh", "inflow_block_s", "inflow_spread",
+                          "rho0_spread", "waves_min", "waves_max", "wave_start_max_h",
+                          "wave_rho_c_min", "wave_rho_c_max", "wave_spill_min_s",
+                          "wave_spill_max_s", "gap_km", "p_probe", "p_actuator", "seed",
+                          "cases", "runs", "[sweep]", NULL};
+    for (int i = 0; keys[i]; i++)
+        if (!strstr(buf, keys[i]))
+            fail_msg("key %s missing from scenario_print_keys", keys[i]);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(empty_file_gives_paper_defaults),
+        cmocka_unit_test(shipped_scenarios_load),
+        cmocka_unit_test(values_and_lines),
+        cmocka_unit_test(bad_files),
+        cmocka_unit_test(overrides),
+        cmocka_unit_test(write_round_trips),
+        cmocka_unit_test(fingerprint),
+        cmocka_unit_test(print_keys_lists_every_key),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
