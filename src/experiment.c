@@ -1,0 +1,243 @@
+/*
+ * experiment.c - the closed loop of one run (see experiment.h).
+ *
+ * Per step t:
+ *   1. observe the plant (truth rho(t), CAVs);
+ *   2. the base sensing set reports: rho_hat takes their cells;
+ *   3. adaptive case: CAVs near estimated congestion switch on and report;
+ *   4. the tracker re-finds the waves on rho_hat(t);
+ *   5. the controller sets actuator speeds;
+ *   6. rows are written, the plant is commanded and advanced;
+ *   7. the observer predicts rho_hat(t + T), the tracker moves its heads.
+ */
+#include "experiment.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "controller.h"
+#include "observer.h"
+#include "tracker.h"
+#include "trigger.h"
+
+/* Scratch arrays of one run, allocated once. */
+struct loop_work {
+    bool *sensing;    /* [max CAVs] */
+    bool *cells;      /* [n_cells]  */
+    double *u_kmh;    /* [max CAVs] */
+    int *ids;         /* [max CAVs] */
+    int *bottleneck_cell;                /* [max CAVs] */
+    struct observer_bottleneck *commanded; /* [max CAVs] */
+    double *last_u;   /* [draw CAVs] speed commanded at the last step, by id */
+};
+
+static void work_free(struct loop_work *w)
+{
+    free(w->sensing);
+    free(w->cells);
+    free(w->u_kmh);
+    free(w->ids);
+    free(w->bottleneck_cell);
+    free(w->commanded);
+    free(w->last_u);
+}
+
+static int work_alloc(struct loop_work *w, int n_cavs, int n_cells)
+{
+    size_t m = (size_t)(n_cavs > 0 ? n_cavs : 1);
+    w->sensing = calloc(m, sizeof *w->sensing);
+    w->cells = calloc((size_t)n_cells, sizeof *w->cells);
+    w->u_kmh = calloc(m, sizeof *w->u_kmh);
+    w->ids = calloc(m, sizeof *w->ids);
+    w->bottleneck_cell = calloc(m, sizeof *w->bottleneck_cell);
+    w->commanded = calloc(m, sizeof *w->commanded);
+    w->last_u = calloc(m, sizeof *w->last_u);
+    if (!w->sensing || !w->cells || !w->u_kmh || !w->ids || !w->bottleneck_cell || !w->commanded ||
+        !w->last_u) {
+        work_free(w);
+        return CAV_ENOMEM;
+    }
+    return CAV_OK;
+}
+
+double experiment_delay_ratio(double tts, double tts_unc, double tts_min)
+{
+    double denom = tts_unc - tts_min;
+    if (denom == 0.0)
+        return NAN;
+    return (tts - tts_min) / denom;
+}
+
+static void write_cells(struct csv_writer *w, double t_s, const double *rho, int n)
+{
+    for (int i = 0; i < n; i++) {
+        csv_field_num(w, t_s, 10);
+        csv_field_int(w, i);
+        csv_field_num(w, rho[i], 10);
+        csv_row_end(w);
+    }
+}
+
+static void write_cavs(struct csv_writer *w, double t_s, const struct plant_view *v,
+                       const double *u, const bool *sensing)
+{
+    for (int k = 0; k < v->n_cavs; k++) {
+        csv_field_num(w, t_s, 10);
+        csv_field_int(w, v->cavs[k].id);
+        csv_field_str(w, cav_type_name(v->cavs[k].type));
+        csv_field_num(w, v->cavs[k].y_km, 10);
+        csv_field_num(w, v->cavs[k].v_kmh, 10);
+        csv_field_num(w, u[k], 10);
+        csv_field_int(w, sensing[k]);
+        csv_row_end(w);
+    }
+}
+
+static void write_wave(struct csv_writer *w, double t_s, int id, int tail, int head,
+                       double z_km, double rho_c, const char *source)
+{
+    csv_field_num(w, t_s, 10);
+    csv_field_int(w, id);
+    csv_field_int(w, tail);
+    csv_field_int(w, head);
+    csv_field_num(w, z_km, 10);
+    csv_field_num(w, rho_c, 10);
+    csv_field_str(w, source);
+    csv_row_end(w);
+}
+
+static void write_waves(struct csv_writer *w, double t_s, const struct plant_view *v,
+                        const struct tracker *tr)
+{
+    for (int k = 0; k < v->n_waves; k++)
+        write_wave(w, t_s, v->waves[k].id, v->waves[k].tail_cell, v->waves[k].head_cell,
+                   v->waves[k].head_km, v->waves[k].rho_c, "plant");
+    for (int k = 0; k < tr->n; k++)
+        write_wave(w, t_s, tr->w[k].id, tr->w[k].tail_cell, tr->w[k].head_cell, tr->w[k].z_km,
+                   tr->w[k].rho_c, "tracker");
+}
+
+/* Steps 2-3: fill the sensing flags and feed the measured cells to o. */
+static int sense(enum control_case c, const struct params *p, const struct plant_view *v,
+                 struct observer *o, struct loop_work *w)
+{
+    const int n = v->n_cells;
+    observer_begin(o);
+    if (c == CASE_FULL) {
+        for (int i = 0; i < n; i++)
+            observer_measure(o, i, v->rho[i]);
+    }
+    trigger_base(c, v->cavs, v->n_cavs, w->sensing);
+    memset(w->cells, 0, (size_t)n * sizeof *w->cells);
+    trigger_cells(p, v->cavs, v->n_cavs, w->sensing, w->cells);
+    if (c == CASE_ADAPTIVE) {
+        for (int i = 0; i < n; i++)
+            if (w->cells[i])
+                observer_measure(o, i, v->rho[i]);
+        if (trigger_adaptive(p, v->cavs, v->n_cavs, o->est.rho, w->sensing) > 0)
+            trigger_cells(p, v->cavs, v->n_cavs, w->sensing, w->cells);
+    }
+    int reports = 0;
+    for (int i = 0; i < n; i++)
+        if (w->cells[i])
+            observer_measure(o, i, v->rho[i]);
+    for (int k = 0; k < v->n_cavs; k++)
+        reports += w->sensing[k];
+    return c == CASE_FULL ? n : reports;
+}
+
+int experiment_run(const struct params *p, const struct draw *dr, enum control_case c,
+                   const struct plant_factory *pf, const struct run_outputs *out,
+                   struct run_result *res, struct diag *d)
+{
+    struct timespec t0, t1;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    memset(res, 0, sizeof *res);
+    struct plant plant = { 0 };
+    struct observer o;
+    struct tracker tr;
+    struct loop_work w = { 0 };
+    struct plant_view v = { 0 };
+    int rc = pf->open(pf->ctx, p, dr, &plant, d);
+    if (rc != CAV_OK)
+        return rc;
+    if (observer_init(&o, p) != CAV_OK) {
+        plant.ops->destroy(plant.impl);
+        return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory for the observer");
+    }
+    if (work_alloc(&w, dr->n_cavs, p->n_cells) != CAV_OK) {
+        rc = diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory for the run");
+        goto out_observer;
+    }
+    tracker_init(&tr);
+    for (int j = 0; j < dr->n_cavs; j++)
+        w.last_u[j] = p->v_kmh;
+    const bool control = c != CASE_NONE;
+    double sq_err = 0.0;
+
+    for (int step = 0; step < p->n_steps; step++) {
+        if ((rc = plant.ops->observe(plant.impl, &v, d)) != CAV_OK)
+            goto out;
+        res->messages += sense(c, p, &v, &o, &w);
+
+        int n_bn = 0;
+        for (int k = 0; k < v.n_cavs; k++) {
+            w.ids[k] = v.cavs[k].id;
+            if (w.last_u[w.ids[k]] < p->v_kmh) /* its queue is not a wave */
+                w.bottleneck_cell[n_bn++] = ctm_cell_of(p, v.cavs[k].y_km);
+        }
+        if (control) {
+            tracker_update(&tr, p, o.est.rho, o.measured, w.bottleneck_cell, n_bn);
+            controller_compute(p, v.cavs, v.n_cavs, o.est.rho, &tr, w.u_kmh, NULL);
+            n_bn = 0;
+            for (int k = 0; k < v.n_cavs; k++) {
+                w.last_u[w.ids[k]] = w.u_kmh[k];
+                if (w.u_kmh[k] < p->v_kmh)
+                    w.commanded[n_bn++] = (struct observer_bottleneck){ v.cavs[k].y_km, w.u_kmh[k] };
+            }
+        } else {
+            tracker_update(&tr, p, o.est.rho, o.measured, NULL, 0);
+            for (int k = 0; k < v.n_cavs; k++)
+                w.u_kmh[k] = p->v_kmh;
+        }
+        for (int i = 0; i < v.n_cells; i++) {
+            double e = o.est.rho[i] - v.rho[i];
+            sq_err += e * e;
+        }
+        double t_s = step * p->step_s;
+        if (out && out->density)
+            write_cells(out->density, t_s, v.rho, v.n_cells);
+        if (out && out->estimate)
+            write_cells(out->estimate, t_s, o.est.rho, v.n_cells);
+        if (out && out->cavs)
+            write_cavs(out->cavs, t_s, &v, w.u_kmh, w.sensing);
+        if (out && out->waves)
+            write_waves(out->waves, t_s, &v, &tr);
+
+        struct plant_command cmd = { v.n_cavs, w.ids, w.u_kmh, w.sensing };
+        if ((rc = plant.ops->command(plant.impl, &cmd, d)) != CAV_OK)
+            goto out;
+        if ((rc = plant.ops->advance(plant.impl, d)) != CAV_OK)
+            goto out;
+        observer_predict(&o, p, &tr, w.commanded, n_bn);
+        tracker_predict(&tr, p);
+    }
+    if ((rc = plant.ops->observe(plant.impl, &v, d)) != CAV_OK)
+        goto out;
+    res->tts_veh_h = v.tts_veh_h;
+    res->tts_min_veh_h = params_tts_min(p);
+    res->veh_in = v.entered_veh;
+    res->veh_out = v.left_veh;
+    res->queue_end_veh = v.queue_veh;
+    res->rmse = sqrt(sq_err / ((double)p->n_steps * p->n_cells));
+out:
+    work_free(&w);
+out_observer:
+    observer_release(&o);
+    plant.ops->destroy(plant.impl);
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    res->wall_s = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+    return rc;
+}

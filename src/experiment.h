@@ -1,0 +1,63 @@
+/*
+ * experiment.h - one closed-loop run: a plant, the observer, the wave
+ * tracker, the trigger and the controller, stepped together.
+ *
+ * experiment_run() owns the loop of plant.h: observe, measure, estimate,
+ * trigger, control, command, advance; it accumulates TTS, messages and the
+ * reconstruction error, and optionally streams the per-step tables
+ * (density, estimate, cavs, waves) to CSV.  It knows nothing about which
+ * plant it drives: a plant_factory opens one for a (params, draw) pair.
+ */
+#ifndef CAVSIM_EXPERIMENT_H
+#define CAVSIM_EXPERIMENT_H
+
+#include <stdbool.h>
+
+#include "csvio.h"
+#include "diag.h"
+#include "draw.h"
+#include "params.h"
+#include "plant.h"
+
+/* Opens a plant on (p, dr); the caller destroys it. */
+struct plant_factory {
+    const char *name; /* "ctm" or "sumo", written to the plant column */
+    int (*open)(void *ctx, const struct params *p, const struct draw *dr,
+                struct plant *out, struct diag *d);
+    void *ctx;
+};
+
+/* The CTM plant's factory (ctx unused). */
+extern const struct plant_factory plant_ctm_factory;
+
+/* Per-step CSV outputs; any may be NULL. */
+struct run_outputs {
+    struct csv_writer *density;   /* t_s,cell,rho_veh_per_km           */
+    struct csv_writer *estimate;  /* t_s,cell,rho_hat                  */
+    struct csv_writer *cavs;      /* t_s,id,type,y_km,v_kmh,u_kmh,sensing */
+    struct csv_writer *waves;     /* t_s,wave,tail_cell,head_cell,head_km,rho_c */
+};
+
+struct run_result {
+    double tts_veh_h;      /* total time spent on segment + queue     */
+    double tts_min_veh_h;  /* q0/V * l * t_sim                        */
+    double veh_in, veh_out;/* vehicles that entered / left the segment */
+    double queue_end_veh;  /* n_0 at the end                          */
+    long long messages;    /* sensing reports: sensing CAVs x steps (full: cells x steps) */
+    double rmse;           /* RMSE of rho_hat against rho over all cells and steps, veh/km */
+    double wall_s;         /* wall-clock time of the run              */
+};
+
+/*
+ * Run case c on a plant opened by pf for (p, dr).  out may be NULL.
+ * Returns CAV_OK or the plant's / the writers' error with d filled; rows
+ * already written stay written.
+ */
+int experiment_run(const struct params *p, const struct draw *dr, enum control_case c,
+                   const struct plant_factory *pf, const struct run_outputs *out,
+                   struct run_result *res, struct diag *d);
+
+/* (tts - tts_min) / (tts_unc - tts_min); NaN if the denominator is 0. */
+double experiment_delay_ratio(double tts, double tts_unc, double tts_min);
+
+#endif

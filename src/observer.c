@@ -1,0 +1,70 @@
+/*
+ * observer.c - density reconstruction (see observer.h).
+ */
+#include "observer.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "profile.h"
+
+int observer_init(struct observer *o, const struct params *p)
+{
+    memset(o, 0, sizeof *o);
+    if (ctm_init(&o->est, p) != CAV_OK)
+        return CAV_ENOMEM;
+    o->measured = calloc((size_t)p->n_cells, sizeof *o->measured);
+    o->ref = malloc(PROFILE_MAX * sizeof *o->ref);
+    if (!o->measured || !o->ref) {
+        observer_release(o);
+        return CAV_ENOMEM;
+    }
+    o->inflow_vehh = p->q0_vehh;
+    for (int i = 0; i < p->n_cells; i++)
+        o->est.rho[i] = p->q0_vehh / p->v_kmh;
+    return CAV_OK;
+}
+
+void observer_release(struct observer *o)
+{
+    ctm_release(&o->est);
+    free(o->measured);
+    free(o->ref);
+    memset(o, 0, sizeof *o);
+}
+
+void observer_begin(struct observer *o)
+{
+    memset(o->measured, 0, (size_t)o->est.n * sizeof *o->measured);
+}
+
+void observer_measure(struct observer *o, int cell, double rho)
+{
+    if (cell < 0 || cell >= o->est.n)
+        return;
+    o->est.rho[cell] = rho;
+    o->measured[cell] = true;
+}
+
+void observer_predict(struct observer *o, const struct params *p, const struct tracker *tr,
+                      const struct observer_bottleneck *b, int n_bottlenecks)
+{
+    const double T_h = p->step_s / 3600.0;
+    const double step_km = params_lambda_d(p) * T_h;
+    int first, count;
+    ctm_reset_speeds(&o->est, p);
+    for (int k = 0; k < tr->n; k++) {
+        const struct tracked_wave *w = &tr->w[k];
+        count = profile_wave(p, w->z_km + step_km, w->tail_cell, w->rho_c, w->rho_d, o->ref,
+                             &first);
+        ctm_impose_profile(&o->est, p, first, count, o->ref);
+    }
+    for (int k = 0; k < n_bottlenecks; k++) {
+        int cell = ctm_cell_of(p, b[k].y_km);
+        if (b[k].u_kmh >= o->est.speed[cell])
+            continue; /* the traffic around it is slower: no bottleneck */
+        count = profile_bottleneck(p, b[k].y_km + b[k].u_kmh * T_h, b[k].u_kmh, o->ref, &first);
+        ctm_impose_profile(&o->est, p, first, count, o->ref);
+    }
+    ctm_step(&o->est, p, o->inflow_vehh, p->v_kmh * p->sigma);
+}

@@ -1,0 +1,53 @@
+/*
+ * observer.h - reconstruction of the density from Lagrangian measurements
+ * (paper Sec. IV-A).
+ *
+ * rho_hat takes the measured value in every cell a sensing CAV reports
+ * (its own and the two neighbours) and the extended CTM's prediction
+ * elsewhere.  The prediction runs on rho_hat with the estimated inflow
+ * q0-bar, a free downstream end, the profiles of the waves the tracker
+ * knows and the bottlenecks of the actuators the controller commands.
+ * rho_hat(0) = q0-bar / V.
+ *
+ * Per step, owned by the caller:
+ *     observer_begin(o)                      clear the measured mask
+ *     observer_measure(o, cell, rho)         per measured cell
+ *     ... tracker, trigger, controller read o->est.rho ...
+ *     observer_predict(o, p, tracker, bottlenecks)   to t + T
+ */
+#ifndef CAVSIM_OBSERVER_H
+#define CAVSIM_OBSERVER_H
+
+#include <stdbool.h>
+
+#include "ctm.h"
+#include "params.h"
+#include "tracker.h"
+
+/* A commanded actuator as the observer models it. */
+struct observer_bottleneck {
+    double y_km;   /* reported position at t  */
+    double u_kmh;  /* commanded speed (< V)   */
+};
+
+struct observer {
+    struct ctm_state est;  /* est.rho is rho_hat                  */
+    bool *measured;        /* [n] measured at this step           */
+    double *ref;           /* [PROFILE_MAX] scratch               */
+    double inflow_vehh;    /* the inflow it assumes               */
+};
+
+/* CAV_OK or CAV_ENOMEM; release with observer_release(). */
+int observer_init(struct observer *o, const struct params *p);
+void observer_release(struct observer *o);
+
+void observer_begin(struct observer *o);
+
+/* Take the measured density of cell i (ignored outside the road). */
+void observer_measure(struct observer *o, int cell, double rho);
+
+/* Predict rho_hat(t + T) with the extended CTM. */
+void observer_predict(struct observer *o, const struct params *p, const struct tracker *tr,
+                      const struct observer_bottleneck *b, int n_bottlenecks);
+
+#endif

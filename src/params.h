@@ -1,0 +1,99 @@
+/*
+ * params.h - the read-only description of one experiment ("the plan").
+ *
+ * Every number the model, the random draw, the estimator and the
+ * controller use lives here, in the units given beside it.  A params is
+ * filled by the scenario reader (scenario.c), checked once by
+ * params_check(), and then shared read-only by every run that uses it.
+ * Densities are per km over both lanes, flows veh/h over both lanes.
+ */
+#ifndef CAVSIM_PARAMS_H
+#define CAVSIM_PARAMS_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "diag.h"
+
+#define PARAMS_MAX_CELLS 1000
+#define PARAMS_MAX_WAVES 16
+#define PARAMS_NAME_MAX 64
+
+/* The five cases of the paper's Table I. */
+enum control_case {
+    CASE_NONE = 0,   /* no sensors, no actuators                     */
+    CASE_PREDEFINED, /* probes and actuators sense                   */
+    CASE_ADAPTIVE,   /* predefined plus CAVs triggered near congestion */
+    CASE_ALL,        /* every CAV senses                             */
+    CASE_FULL,       /* every cell is measured                       */
+    CASE_COUNT
+};
+
+const char *control_case_name(enum control_case c);
+/* Returns the case for name, or -1 if name is not one of the five. */
+int control_case_parse(const char *name);
+
+struct params {
+    char name[PARAMS_NAME_MAX]; /* scenario name, for output            */
+
+    /* road and discretisation */
+    double road_km;     /* l, length of the observed segment, km       */
+    double cell_km;     /* L, cell length, km                           */
+    double step_s;      /* T, time step, s                              */
+    double duration_h;  /* t_sim, simulated time, h                     */
+
+    /* fundamental diagram (triangular, with capacity drop) */
+    double v_kmh;       /* V, free-flow speed, km/h                     */
+    double w_kmh;       /* W, congestion wave speed, km/h               */
+    double sigma;       /* critical density, veh/km                     */
+    double p_jam;       /* P, jam density, veh/km                       */
+    double alpha;       /* capacity-drop parameter, [0, 1]              */
+
+    /* moving bottleneck and control */
+    double sigma_b;     /* density that a slow CAV does not pass, veh/km */
+    double u_min_kmh;   /* lowest commanded actuator speed, km/h        */
+    double delta_km;    /* trigger distance, km                         */
+
+    /* demand and initial state */
+    double q0_vehh;          /* mean inflow q0-bar, veh/h               */
+    double inflow_block_s;   /* inflow is piecewise constant over this   */
+    double inflow_spread;    /* q_in = q0 * U[1 - s, 1 + s]             */
+    double rho0_spread;      /* rho_i(0) = q0/V * U[1 - s, 1 + s]       */
+
+    /* stop-and-go waves entering from downstream */
+    int waves_min, waves_max;        /* number of waves per run, inclusive */
+    double wave_start_max_h;         /* t_k ~ U[0, this]                 */
+    double wave_rho_c_min, wave_rho_c_max; /* rho_c^k ~ U[min, max]       */
+    double wave_spill_min_s, wave_spill_max_s; /* tau_k ~ U[min, max]     */
+
+    /* connected automated vehicles */
+    double gap_km;      /* G, mean spacing between CAVs in free flow    */
+    double p_probe;     /* p_p                                          */
+    double p_actuator;  /* p_a                                          */
+
+    /* run */
+    uint64_t seed;      /* base seed of the random draw                 */
+
+    /* derived by params_check(): */
+    int n_cells;        /* N = l / L                                    */
+    int n_steps;        /* t_sim / T                                    */
+};
+
+/* Fill p with the paper's values (Table II and MODEL_NOTES defaults). */
+void params_default(struct params *p);
+
+/*
+ * Check ranges and consistency and fill the derived fields.  On failure
+ * returns CAV_EINVAL with d->field naming the offending key (the
+ * scenario's key spelling) and d->reason saying why.
+ */
+int params_check(struct params *p, struct diag *d);
+
+/* Derived quantities of the fundamental diagram. */
+double params_capacity(const struct params *p);     /* V*sigma, veh/h   */
+double params_rho_discharge(const struct params *p, double rho_c); /* rho_d */
+double params_lambda_d(const struct params *p);     /* head speed, km/h (<0) */
+double params_rho_bottleneck(const struct params *p, double u_kmh); /* rho_b */
+double params_tts_min(const struct params *p);      /* q0/V * l * t_sim */
+
+#endif

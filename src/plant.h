@@ -1,0 +1,90 @@
+/*
+ * plant.h - the one interface between the estimation/control loop and the
+ * traffic it acts on.
+ *
+ * A plant is "the real road": the CTM plant (plant_ctm.c) simulates it with
+ * the extended CTM, the SUMO plant (plant_sumo.c) with microscopic traffic.
+ * The observer, wave tracker, trigger and controller only ever see a plant
+ * through this table of functions and the plant_view it fills, so they run
+ * unchanged on either.
+ *
+ * The loop owned by the caller (experiment.c) is, per step of T seconds:
+ *     plant->ops->observe(plant->impl, &view)  -- truth and CAVs at time t
+ *     ... estimate, trigger, control ...
+ *     plant->ops->command(plant->impl, &cmd)   -- speeds and sensing flags
+ *     plant->ops->advance(plant->impl, d)      -- move to t + T
+ * and at the end plant->ops->destroy(plant->impl).
+ */
+#ifndef CAVSIM_PLANT_H
+#define CAVSIM_PLANT_H
+
+#include <stdbool.h>
+
+#include "diag.h"
+#include "draw.h"
+#include "params.h"
+
+/* One CAV on the observed segment. */
+struct plant_cav {
+    int id;             /* index into the run's draw (draw.cav[id])       */
+    enum cav_type type;
+    double y_km;        /* position from the upstream end, [0, l)         */
+    double v_kmh;       /* its current speed                              */
+};
+
+/* A stop-and-go wave as the plant knows it (ground truth, for output and
+ * tests only: the estimator never reads it). */
+struct plant_wave {
+    int id;             /* index of the wave in the draw                  */
+    int tail_cell;      /* upstream-most congested cell                   */
+    int head_cell;      /* cell holding the head z (n_cells while spilling back) */
+    double head_km;     /* z, downstream end of the jam                   */
+    double rho_c;       /* jam density, veh/km                            */
+};
+
+/*
+ * What the plant shows at time t.  The arrays are owned by the plant and
+ * stay valid until its next advance().  cavs are ordered downstream first
+ * (y decreasing).
+ */
+struct plant_view {
+    int step;               /* t = step * T                                */
+    int n_cells;
+    const double *rho;      /* [n_cells] true density per cell, veh/km     */
+    int n_cavs;
+    const struct plant_cav *cavs;
+    int n_waves;            /* waves inside or spilling into the segment   */
+    const struct plant_wave *waves; /* may be NULL when n_waves == 0 (SUMO) */
+    double queue_veh;       /* n_0: vehicles waiting to enter              */
+    double entered_veh;     /* cumulative vehicles that entered the segment */
+    double left_veh;        /* cumulative vehicles that left it downstream */
+    double demand_veh;      /* cumulative vehicles that arrived upstream   */
+    double tts_veh_h;       /* sum over steps so far of T*(n_0 + vehicles on segment) */
+};
+
+/*
+ * The commands for the step about to be taken; one entry per CAV of the
+ * last view, in the same order.  u_kmh >= V (or any value >= V) means
+ * "not controlled, drive with the flow".
+ */
+struct plant_command {
+    int n;
+    const int *id;
+    const double *u_kmh;
+    const bool *sensing;    /* shown in SUMO-GUI as a colour change        */
+};
+
+struct plant_ops {
+    const char *name;       /* "ctm" or "sumo"                             */
+    int (*observe)(void *impl, struct plant_view *view, struct diag *d);
+    int (*command)(void *impl, const struct plant_command *cmd, struct diag *d);
+    int (*advance)(void *impl, struct diag *d);
+    void (*destroy)(void *impl);
+};
+
+struct plant {
+    const struct plant_ops *ops;
+    void *impl;
+};
+
+#endif

@@ -1,0 +1,31 @@
+/*
+ * plant_ctm.h - the CTM plant: the extended CTM with the draw's inflow,
+ * waves and CAVs as "the real road" behind the plant interface.
+ */
+#ifndef CAVSIM_PLANT_CTM_H
+#define CAVSIM_PLANT_CTM_H
+
+#include "ctm.h"
+#include "draw.h"
+#include "fleet.h"
+#include "params.h"
+#include "plant.h"
+#include "waves.h"
+
+struct plant_ctm {
+    const struct params *p;  /* borrowed, outlives the plant */
+    const struct draw *dr;   /* borrowed                     */
+    struct ctm_state road;
+    struct wave_set waves;
+    struct fleet fleet;
+    struct plant_wave wave_view[PARAMS_MAX_WAVES];
+    double *ref;             /* [PROFILE_MAX] scratch        */
+    int step;
+    double tts_veh_h;
+};
+
+/* Open a CTM plant on (p, dr); both must outlive it.  CAV_OK/CAV_ENOMEM. */
+int plant_ctm_open(void *ctx, const struct params *p, const struct draw *dr, struct plant *out,
+                   struct diag *d);
+
+#endif

@@ -1,0 +1,76 @@
+/*
+ * scenario.h - reading a scenario file (INI, via libinih) into params and
+ * a sweep grid, with every value validated.
+ *
+ * A scenario file has sections [scenario] [road] [fd] [control] [demand]
+ * [waves] [cavs] [run] [sweep]; each key belongs to exactly one section
+ * (see scenario_print_keys()).  Unknown keys, keys in the wrong section,
+ * repeated keys, values that do not parse, and out-of-range or inconsistent
+ * values are all errors with "file:line: key: reason".  A missing key takes
+ * the paper's default and is listed by scenario_print_keys().
+ * Overrides "key=value" (--set, --seed, --G, --pp) go through the same
+ * checks; an override's diagnostic names "--set" as the file.
+ */
+#ifndef CAVSIM_SCENARIO_H
+#define CAVSIM_SCENARIO_H
+
+#include <stdio.h>
+
+#include "diag.h"
+#include "params.h"
+
+#define SWEEP_MAX_VALUES 32
+#define SCENARIO_OVERRIDES_MAX 1024
+
+/* The [sweep] grid: every combination of gap x p_probe x p_actuator, each
+ * with `runs` random draws, each draw under every listed case. */
+struct sweep_grid {
+    int n_gap;
+    double gap_km[SWEEP_MAX_VALUES];
+    int n_probe;
+    double p_probe[SWEEP_MAX_VALUES];
+    int n_actuator;
+    double p_actuator[SWEEP_MAX_VALUES];
+    int n_cases;
+    enum control_case cases[CASE_COUNT]; /* CASE_NONE always first */
+    int runs;                            /* draws per combination    */
+};
+
+struct scenario {
+    char path[256];                 /* file it was read from          */
+    struct params p;                /* checked (params_check passed)  */
+    struct sweep_grid grid;
+    /* "key=value;key=value" of every override applied, in order, for
+     * summary.csv; "" if none. */
+    char overrides[SCENARIO_OVERRIDES_MAX];
+};
+
+/*
+ * Read and check path.  Returns CAV_OK, CAV_EIO (cannot open), CAV_EPARSE
+ * (syntax, unknown key, bad number) or CAV_EINVAL (range/consistency), with
+ * d filled.  A failed consistency check names the line of the key involved.
+ */
+int scenario_load(struct scenario *s, const char *path, struct diag *d);
+
+/*
+ * Apply one "key=value" override (key as in the file, without section, e.g.
+ * "sigma=130" or "gap_km=1.5"), then re-check everything.  Returns as
+ * scenario_load; on error s is unchanged.
+ */
+int scenario_override(struct scenario *s, const char *key_value, struct diag *d);
+
+/* Write every resolved parameter as an INI file that scenario_load reads
+ * back to the same values (for DIR/params.ini).  Returns CAV_OK/CAV_EIO. */
+int scenario_write(const struct scenario *s, FILE *f);
+
+/* A stable 64-bit fingerprint (FNV-1a) of the resolved parameters and grid:
+ * the scenario_write text without comments, the [run] seed line and the
+ * [sweep] runs line, so that a resumed sweep may add runs but not change
+ * the model or the grid.  Sweep resume refuses a file whose fingerprint
+ * (or base seed, checked separately) differs. */
+unsigned long long scenario_fingerprint(const struct scenario *s);
+
+/* List every key: section, name, default, range, meaning (for --help). */
+void scenario_print_keys(FILE *f);
+
+#endif

@@ -1,0 +1,35 @@
+/*
+ * trigger.h - which CAVs sense at a step (paper Sec. IV-B, Table I).
+ *
+ *   none        no CAV
+ *   predefined  Y_s^0: probes and actuators
+ *   adaptive    Y_s^0 and every CAV with an estimated congested cell
+ *               (rho_hat > sigma) within [0, floor(delta / L)] cells
+ *               downstream of its own
+ *   all         every CAV
+ *   full        every CAV, and every cell is measured besides
+ */
+#ifndef CAVSIM_TRIGGER_H
+#define CAVSIM_TRIGGER_H
+
+#include <stdbool.h>
+
+#include "params.h"
+#include "plant.h"
+
+/* The fixed part of the sensing set: sensing[k] for cavs[k]. */
+void trigger_base(enum control_case c, const struct plant_cav *cavs, int n, bool *sensing);
+
+/*
+ * The adaptive addition: set sensing[k] for every CAV within
+ * floor(delta/L) cells upstream of (or in) a cell with rho_hat > sigma.
+ * Returns the number of CAVs it switched on.
+ */
+int trigger_adaptive(const struct params *p, const struct plant_cav *cavs, int n,
+                     const double *rho_hat, bool *sensing);
+
+/* Cells |i - i_y| <= 1 of every sensing CAV: mark cells[i] (size n_cells). */
+void trigger_cells(const struct params *p, const struct plant_cav *cavs, int n,
+                   const bool *sensing, bool *cells);
+
+#endif

@@ -1,0 +1,63 @@
+/*
+ * waves.h - the stop-and-go waves of a run as they really are (the CTM
+ * plant's ground truth).
+ *
+ * Wave k of the draw goes through three phases:
+ *   pending  until t_k;
+ *   spilling for tau_k: the road beyond x = l accepts only the jam's flow
+ *            W (P - rho_c), so a jam grows back into the segment by the
+ *            CTM's own shock;
+ *   inside   its head enters at z = l and moves at lambda_d; the reference
+ *            profile holds from the tail (the CTM's shock: the upstream end
+ *            of the congested cells, rho > sigma) to the cell after the head;
+ *   gone     when no congested cell is left behind the head (dissipated) or
+ *            the head has left upstream (z < 0).
+ */
+#ifndef CAVSIM_WAVES_H
+#define CAVSIM_WAVES_H
+
+#include <stdbool.h>
+
+#include "ctm.h"
+#include "draw.h"
+#include "params.h"
+#include "plant.h"
+
+enum wave_phase { WAVE_PENDING, WAVE_SPILLING, WAVE_INSIDE, WAVE_GONE };
+
+struct wave_truth {
+    enum wave_phase phase;
+    double start_s, enter_s;  /* t_k and t_k + tau_k                     */
+    double rho_c, rho_d;      /* jam and discharge densities, veh/km     */
+    double z_km;              /* head position (l while spilling)        */
+    int tail_cell, head_cell;
+    double end_s;             /* when it became gone, or -1              */
+    bool dissipated;          /* gone by dissipation (not by leaving)    */
+};
+
+struct wave_set {
+    int n;
+    struct wave_truth w[PARAMS_MAX_WAVES];
+};
+
+void waves_init(struct wave_set *ws, const struct params *p, const struct draw *dr);
+
+/* Start phases due at time t_s; returns the supply beyond x = l, veh/h. */
+double waves_begin_step(struct wave_set *ws, const struct params *p,
+                        const struct ctm_state *s, double t_s);
+
+/* Impose the profiles of the waves inside (targets for t + T). */
+void waves_impose(const struct wave_set *ws, const struct params *p, struct ctm_state *s,
+                  double *ref);
+
+/* After ctm_step: move heads, find tails, retire waves; t_next_s = t + T. */
+void waves_end_step(struct wave_set *ws, const struct params *p, const struct ctm_state *s,
+                    double t_next_s);
+
+/* Upstream-most cell of the congested run ending just behind head_cell. */
+int waves_find_tail(const double *rho, int n, double sigma, int head_cell);
+
+/* Fill out[] with the spilling and inside waves; returns their count. */
+int waves_list(const struct wave_set *ws, struct plant_wave *out);
+
+#endif

@@ -1,0 +1,15 @@
+#!/bin/sh
+# Run every test program given on the command line, then the shell and
+# Python tests (tests/test_*.sh).  Exit non-zero if any failed.
+fail=0
+for t in "$@"; do
+    echo "== $t"
+    "$t" || { echo "FAILED: $t"; fail=1; }
+done
+for s in tests/test_*.sh; do
+    [ -e "$s" ] || continue
+    echo "== $s"
+    sh "$s" || { echo "FAILED: $s"; fail=1; }
+done
+if [ $fail -ne 0 ]; then echo "SOME TESTS FAILED"; exit 1; fi
+echo "ALL TESTS PASSED"
