@@ -1,0 +1,776 @@
+/*
+ * sumo_shim.cpp - SUMO's C++ client API behind the C table of sumo_shim.h.
+ *
+ * This one source is compiled twice:
+ *     -DSHIM_LIBSUMO  against <libsumo/libsumo.h>  -> sumo_shim_libsumo_ops
+ *     -DSHIM_TRACI    against <libsumo/libtraci.h> -> sumo_shim_traci_ops
+ * Everything except the table has internal linkage (anonymous namespace),
+ * so the two objects link into one program without clashing.
+ *
+ * Every entry point is a try block that catches everything: a
+ * libsumo::TraCIException (SUMO refused the request) becomes SHIM_ESUMO and
+ * leaves the handle usable; anything else (a socket error, FatalTraCIError,
+ * a SUMO ProcessError, an unknown exception) becomes SHIM_ECONN and marks
+ * the handle dead, so that every later call fails fast with the same
+ * message.  The message goes into the handle (last_error).
+ *
+ * The traci backend starts SUMO itself with posix_spawn (not with
+ * libtraci::Simulation::start, which goes through a shell and hides the
+ * process id): it picks a free port, sends SUMO's stdout and stderr to a
+ * temporary log file (read back into the error message when SUMO fails),
+ * waits until SUMO listens (Linux: /proc/net/tcp) and then connects with
+ * libtraci::Simulation::init.  SIGPIPE is set to "ignore" when it is at its
+ * default, so that a SUMO that dies turns into an error, not a dead cavsim.
+ */
+#if defined(SHIM_LIBSUMO) == defined(SHIM_TRACI)
+#error "compile with exactly one of -DSHIM_LIBSUMO or -DSHIM_TRACI"
+#endif
+
+#ifdef SHIM_TRACI
+#include <libsumo/libtraci.h>
+#define SHIM_NS libtraci
+#define SHIM_OPS_NAME sumo_shim_traci_ops
+#define SHIM_BACKEND "traci"
+#define SHIM_TAG 0x54524143 /* "TRAC" */
+#else
+#include <libsumo/libsumo.h>
+#define SHIM_NS libsumo
+#define SHIM_OPS_NAME sumo_shim_libsumo_ops
+#define SHIM_BACKEND "libsumo"
+#define SHIM_TAG 0x4c53554d /* "LSUM" */
+#endif
+
+#include "sumo_shim.h"
+
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <exception>
+#include <memory>
+#include <new>
+#include <set>
+#include <string>
+#include <vector>
+
+extern char **environ;
+
+namespace {
+
+namespace S = SHIM_NS;
+
+struct Impl {
+    unsigned tag = SHIM_TAG;
+    bool dead = false;            /* SUMO is gone or unusable            */
+    std::string err;
+    enum sumo_shim_read_method method = SHIM_READ_DEFAULT;
+    std::set<std::string> subscribed; /* edges with a context subscription */
+    /* traci: the SUMO we started */
+    pid_t pid = 0;
+    std::string log_path;
+    /* read_edge buffers */
+    std::vector<char> kind;
+    std::vector<long> num;
+    std::vector<double> pos, speed;
+    std::vector<int> lane;
+};
+
+bool g_open = false; /* one handle per backend and process */
+
+Impl *impl_of(struct sumo_shim *h)
+{
+    Impl *p = reinterpret_cast<Impl *>(h);
+    return (p && p->tag == SHIM_TAG) ? p : nullptr;
+}
+
+const Impl *impl_of(const struct sumo_shim *h)
+{
+    const Impl *p = reinterpret_cast<const Impl *>(h);
+    return (p && p->tag == SHIM_TAG) ? p : nullptr;
+}
+
+/* What SUMO said last in its log: from its last "Error:" line on (joined
+ * into one line), else its last non-empty line; "" if nothing. */
+std::string log_tail(const Impl *p)
+{
+    if (p->log_path.empty())
+        return "";
+    FILE *f = std::fopen(p->log_path.c_str(), "r");
+    if (!f)
+        return "";
+    std::vector<std::string> lines;
+    char buf[1024];
+    std::string line;
+    while (std::fgets(buf, sizeof buf, f)) {
+        line += buf;
+        if (line.back() != '\n')
+            continue;
+        while (!line.empty() && (line.back() == '\n' || line.back() == '\r'))
+            line.pop_back();
+        size_t a = line.find_first_not_of(" \t");
+        if (a != std::string::npos && line.compare(a, 19, "Quitting (on error)") != 0)
+            lines.push_back(line.substr(a));
+        line.clear();
+    }
+    if (!line.empty())
+        lines.push_back(line);
+    std::fclose(f);
+    if (lines.empty())
+        return "";
+    size_t from = lines.size() - 1;
+    for (size_t i = lines.size(); i-- > 0;)
+        if (lines[i].compare(0, 6, "Error:") == 0) {
+            from = i;
+            break;
+        }
+    std::string out;
+    for (size_t i = from; i < lines.size() && out.size() < 400; i++)
+        out += (out.empty() ? "" : " ") + lines[i];
+    return out;
+}
+
+/* A private temporary file for SUMO's messages; "" on failure.  With
+ * fd_out the file stays open and its descriptor is returned there. */
+std::string make_log_file(int *fd_out)
+{
+    const char *tmpdir = std::getenv("TMPDIR");
+    std::string tmpl = std::string(tmpdir && *tmpdir ? tmpdir : "/tmp") + "/cavsim-sumo-XXXXXX";
+    std::vector<char> path(tmpl.begin(), tmpl.end());
+    path.push_back('\0');
+    int fd = mkstemp(path.data());
+    if (fd < 0)
+        return "";
+    if (fd_out)
+        *fd_out = fd;
+    else
+        ::close(fd);
+    return path.data();
+}
+
+/* If the SUMO we started has exited, reap it and say how. */
+std::string child_status(Impl *p)
+{
+    if (p->pid <= 0)
+        return "";
+    int st = 0;
+    pid_t r = waitpid(p->pid, &st, WNOHANG);
+    if (r != p->pid)
+        return "";
+    p->pid = 0;
+    char buf[96];
+    if (WIFSIGNALED(st))
+        std::snprintf(buf, sizeof buf, "sumo process killed by signal %d", WTERMSIG(st));
+    else
+        std::snprintf(buf, sizeof buf, "sumo process exited with status %d", WEXITSTATUS(st));
+    return buf;
+}
+
+/* Turn the exception being handled into a code and a message. */
+int fail_current(Impl *p, const char *what_call)
+{
+    int code = SHIM_ECONN;
+    std::string msg;
+    try {
+        throw;
+    } catch (const libsumo::TraCIException &e) {
+        code = SHIM_ESUMO;
+        msg = e.what();
+    } catch (const std::bad_alloc &) {
+        code = SHIM_ENOMEM;
+        msg = "out of memory";
+    } catch (const std::exception &e) {
+        msg = e.what();
+    } catch (...) {
+        msg = "unknown exception";
+    }
+    bool starting = std::strcmp(what_call, "start") == 0 || std::strcmp(what_call, "load") == 0 ||
+                    std::strcmp(what_call, "connect") == 0;
+    if (code == SHIM_ECONN)
+        p->dead = true;
+    if (code == SHIM_ECONN || starting) {
+        std::string st = child_status(p);
+        std::string tail = log_tail(p);
+        if (!st.empty())
+            msg += (msg.empty() ? "" : "; ") + st;
+        if (!tail.empty() && msg.find(tail) == std::string::npos)
+            msg += " (sumo: " + tail + ")";
+    }
+    for (char &c : msg)
+        if (c == '\n' || c == '\r')
+            c = ' ';
+    while (!msg.empty() && msg.back() == ' ')
+        msg.pop_back();
+    p->err = std::string(SHIM_BACKEND) + " " + what_call + ": " + msg;
+    return code;
+}
+
+/* Every call on a live handle goes through this. */
+#define SHIM_BEGIN(h, call)                                                  \
+    Impl *p = impl_of(h);                                                    \
+    if (!p)                                                                  \
+        return SHIM_EINVAL;                                                  \
+    if (p->dead)                                                             \
+        return SHIM_ECONN;                                                   \
+    const char *shim_call_ = (call);                                         \
+    try {
+#define SHIM_END                                                             \
+    }                                                                        \
+    catch (...) {                                                            \
+        return fail_current(p, shim_call_);                                  \
+    }                                                                        \
+    return SHIM_OK;
+
+#ifndef SHIM_TRACI
+/* libsumo prints why a start or load failed on stderr (the exception only
+ * says "Process Error"): while it starts, fd 2 goes to the log file, which
+ * is emptied first and read back by fail_current(). */
+struct StderrCapture {
+    int saved = -1;
+    explicit StderrCapture(const std::string &path)
+    {
+        if (path.empty())
+            return;
+        int fd = open(path.c_str(), O_WRONLY | O_TRUNC);
+        if (fd < 0)
+            return;
+        std::fflush(stderr);
+        saved = dup(2);
+        if (saved >= 0)
+            dup2(fd, 2);
+        ::close(fd);
+    }
+    ~StderrCapture()
+    {
+        if (saved < 0)
+            return;
+        std::fflush(stderr);
+        dup2(saved, 2);
+        ::close(saved);
+    }
+};
+#endif
+
+std::vector<std::string> to_vector(const char *const *a, int n)
+{
+    std::vector<std::string> v;
+    for (int i = 0; i < n; i++)
+        v.emplace_back(a[i] ? a[i] : "");
+    return v;
+}
+
+#ifdef SHIM_TRACI
+/* A port that is free now (bound to 0 and released). */
+int free_port()
+{
+    int s = socket(AF_INET, SOCK_STREAM, 0);
+    if (s < 0)
+        return -1;
+    struct sockaddr_in a;
+    std::memset(&a, 0, sizeof a);
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    a.sin_port = 0;
+    socklen_t len = sizeof a;
+    int port = -1;
+    if (bind(s, reinterpret_cast<struct sockaddr *>(&a), sizeof a) == 0 &&
+        getsockname(s, reinterpret_cast<struct sockaddr *>(&a), &len) == 0)
+        port = ntohs(a.sin_port);
+    ::close(s);
+    return port;
+}
+
+/* 1 if some socket listens on port (Linux /proc/net/tcp{,6}), 0 if none,
+ * -1 if that cannot be told. */
+int port_listening(int port)
+{
+    const char *files[] = {"/proc/net/tcp", "/proc/net/tcp6"};
+    bool readable = false;
+    for (const char *fn : files) {
+        FILE *f = std::fopen(fn, "r");
+        if (!f)
+            continue;
+        readable = true;
+        char line[512];
+        while (std::fgets(line, sizeof line, f)) {
+            /* "  0: 0100007F:1F95 00000000:0000 0A ..." */
+            const char *c = std::strchr(line, ':');
+            if (!c)
+                continue;
+            c = std::strchr(c + 1, ':');
+            if (!c)
+                continue;
+            unsigned lport = 0, st = 0;
+            char rem[64];
+            if (std::sscanf(c + 1, "%x %63s %x", &lport, rem, &st) == 3 &&
+                (int)lport == port && st == 0x0A) {
+                std::fclose(f);
+                return 1;
+            }
+        }
+        std::fclose(f);
+    }
+    return readable ? 0 : -1;
+}
+
+void sleep_ms(long ms)
+{
+    struct timespec ts = {ms / 1000, (ms % 1000) * 1000000L};
+    nanosleep(&ts, nullptr);
+}
+
+/* Start SUMO as a child process listening on a free port; connect. */
+int traci_spawn_and_connect(Impl *p, const struct sumo_shim_start *st)
+{
+    struct sigaction sa;
+    if (sigaction(SIGPIPE, nullptr, &sa) == 0 && sa.sa_handler == SIG_DFL)
+        signal(SIGPIPE, SIG_IGN);
+
+    int port = free_port();
+    if (port <= 0) {
+        p->err = "traci: no free TCP port";
+        return SHIM_ECONN;
+    }
+    int logfd = -1;
+    p->log_path = make_log_file(&logfd);
+    if (p->log_path.empty()) {
+        p->err = std::string("traci: cannot create a log file for sumo: ") + std::strerror(errno);
+        return SHIM_ECONN;
+    }
+
+    std::string bin = st->binary && *st->binary ? st->binary : "sumo";
+    std::vector<std::string> argv_s;
+    argv_s.push_back(bin);
+    for (int i = 0; i < st->n_args; i++)
+        argv_s.emplace_back(st->args[i] ? st->args[i] : "");
+    argv_s.push_back("--remote-port");
+    argv_s.push_back(std::to_string(port));
+    std::vector<char *> argv;
+    for (std::string &s : argv_s)
+        argv.push_back(&s[0]);
+    argv.push_back(nullptr);
+
+    /* environment: ours, plus SUMO_HOME if it is not set */
+    std::vector<char *> envp;
+    std::string sumo_home = "SUMO_HOME=/usr/share/sumo";
+    bool has_home = false;
+    for (char **e = environ; e && *e; e++) {
+        if (std::strncmp(*e, "SUMO_HOME=", 10) == 0)
+            has_home = true;
+        envp.push_back(*e);
+    }
+    if (!has_home)
+        envp.push_back(&sumo_home[0]);
+    envp.push_back(nullptr);
+
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+    posix_spawn_file_actions_adddup2(&fa, logfd, 1);
+    posix_spawn_file_actions_adddup2(&fa, logfd, 2);
+    posix_spawn_file_actions_addclose(&fa, logfd);
+    pid_t pid = 0;
+    int rc = posix_spawnp(&pid, bin.c_str(), &fa, nullptr, argv.data(), envp.data());
+    posix_spawn_file_actions_destroy(&fa);
+    ::close(logfd);
+    if (rc != 0) {
+        p->err = "traci: cannot start '" + bin + "': " + std::strerror(rc);
+        return SHIM_ECONN;
+    }
+    p->pid = pid;
+
+    /* Wait until SUMO listens (it loads the network first), or dies. */
+    bool known = false;
+    for (int i = 0; i < 60000 / 5; i++) {
+        std::string cs = child_status(p);
+        if (!cs.empty()) {
+            std::string tail = log_tail(p);
+            p->err = "traci: " + bin + " did not start: " + cs + (tail.empty() ? "" : ": " + tail);
+            return SHIM_ECONN;
+        }
+        int l = port_listening(port);
+        if (l != 0) {
+            known = (l == 1);
+            break;
+        }
+        sleep_ms(i < 200 ? 5 : 20);
+    }
+    (void)known;
+    try {
+        S::Simulation::init(port, known ? 5 : 60, "localhost");
+    } catch (...) {
+        return fail_current(p, "connect");
+    }
+    return SHIM_OK;
+}
+#endif
+
+int do_subscribe(Impl *p, const std::string &edge)
+{
+    S::Edge::subscribeContext(edge, libsumo::CMD_GET_VEHICLE_VARIABLE, 1.0,
+                              {libsumo::VAR_LANEPOSITION, libsumo::VAR_SPEED,
+                               libsumo::VAR_LANE_INDEX, libsumo::VAR_ROAD_ID});
+    p->subscribed.insert(edge);
+    return SHIM_OK;
+}
+
+void push_vehicle(Impl *p, const std::string &id, double pos, double v, int lane)
+{
+    long num = -1;
+    size_t k = id.size();
+    while (k > 0 && id[k - 1] >= '0' && id[k - 1] <= '9')
+        k--;
+    if (k < id.size() && id.size() - k < 18)
+        num = std::strtol(id.c_str() + k, nullptr, 10);
+    p->kind.push_back(id.empty() ? '\0' : id[0]);
+    p->num.push_back(num);
+    p->pos.push_back(pos);
+    p->speed.push_back(v);
+    p->lane.push_back(lane);
+}
+
+enum sumo_shim_read_method effective_method(const Impl *p)
+{
+    if (p->method != SHIM_READ_DEFAULT)
+        return p->method;
+#ifdef SHIM_TRACI
+    return SHIM_READ_CONTEXT;
+#else
+    return SHIM_READ_GETTERS;
+#endif
+}
+
+/* ---- the entry points ---------------------------------------------------- */
+
+int shim_open(struct sumo_shim **out, const struct sumo_shim_start *st, char *err,
+              size_t err_size)
+{
+    if (err && err_size)
+        err[0] = '\0';
+    if (!out || !st) {
+        if (err && err_size)
+            std::snprintf(err, err_size, SHIM_BACKEND ": bad arguments");
+        return SHIM_EINVAL;
+    }
+    *out = nullptr;
+    if (g_open) {
+        if (err && err_size)
+            std::snprintf(err, err_size, SHIM_BACKEND ": a SUMO is already open in this process");
+        return SHIM_EBUSY;
+    }
+    Impl *p = new (std::nothrow) Impl;
+    if (!p) {
+        if (err && err_size)
+            std::snprintf(err, err_size, SHIM_BACKEND ": out of memory");
+        return SHIM_ENOMEM;
+    }
+    int rc = SHIM_OK;
+    try {
+        std::vector<std::string> args = to_vector(st->args, st->n_args);
+#ifdef SHIM_TRACI
+        if (st->host && *st->host) {
+            struct sigaction sa;
+            if (sigaction(SIGPIPE, nullptr, &sa) == 0 && sa.sa_handler == SIG_DFL)
+                signal(SIGPIPE, SIG_IGN);
+            S::Simulation::init(st->port, 3, st->host);
+            std::vector<std::string> la = args;
+            S::Simulation::load(la);
+        } else {
+            rc = traci_spawn_and_connect(p, st);
+        }
+#else
+        std::vector<std::string> cmd;
+        cmd.push_back(st->binary && *st->binary ? st->binary : "sumo");
+        cmd.insert(cmd.end(), args.begin(), args.end());
+        p->log_path = make_log_file(nullptr);
+        StderrCapture cap(p->log_path);
+        S::Simulation::start(cmd);
+#endif
+    } catch (...) {
+        rc = fail_current(p, "start");
+        if (rc == SHIM_ESUMO)
+            rc = SHIM_ECONN; /* a failed start is a SUMO that did not start */
+    }
+    if (rc != SHIM_OK) {
+        if (err && err_size)
+            std::snprintf(err, err_size, "%s", p->err.c_str());
+#ifdef SHIM_TRACI
+        /* no Simulation::close(): libtraci crashes closing a link it never made */
+        if (p->pid > 0) {
+            kill(p->pid, SIGKILL);
+            waitpid(p->pid, nullptr, 0);
+        }
+#else
+        try {
+            if (S::Simulation::isLoaded())
+                S::Simulation::close();
+        } catch (...) {
+        }
+#endif
+        if (!p->log_path.empty())
+            unlink(p->log_path.c_str());
+        delete p;
+        return rc;
+    }
+    g_open = true;
+    *out = reinterpret_cast<struct sumo_shim *>(p);
+    return SHIM_OK;
+}
+
+int shim_load(struct sumo_shim *h, const char *const *args, int n_args)
+{
+    SHIM_BEGIN(h, "load")
+    std::vector<std::string> a = to_vector(args, n_args);
+    p->subscribed.clear();
+#ifdef SHIM_TRACI
+    S::Simulation::load(a);
+#else
+    StderrCapture cap(p->log_path);
+    S::Simulation::load(a);
+#endif
+    SHIM_END
+}
+
+void shim_close(struct sumo_shim *h)
+{
+    Impl *p = impl_of(h);
+    if (!p)
+        return;
+    try {
+        if (!p->dead)
+            S::Simulation::close();
+    } catch (...) {
+    }
+#ifdef SHIM_TRACI
+    if (p->pid > 0) {
+        /* SUMO exits after close; give it a moment, then insist. */
+        int st = 0;
+        bool reaped = false;
+        for (int i = 0; i < 200 && !reaped; i++) {
+            if (waitpid(p->pid, &st, WNOHANG) == p->pid)
+                reaped = true;
+            else
+                sleep_ms(10);
+        }
+        if (!reaped) {
+            kill(p->pid, SIGKILL);
+            waitpid(p->pid, &st, 0);
+        }
+    }
+#endif
+    if (!p->log_path.empty())
+        unlink(p->log_path.c_str());
+    p->tag = 0;
+    delete p;
+    g_open = false;
+}
+
+const char *shim_last_error(const struct sumo_shim *h)
+{
+    const Impl *p = impl_of(h);
+    return p ? p->err.c_str() : SHIM_BACKEND ": invalid handle";
+}
+
+long shim_server_pid(const struct sumo_shim *h)
+{
+    const Impl *p = impl_of(h);
+    return p ? (long)p->pid : 0;
+}
+
+int shim_step(struct sumo_shim *h, double t_s)
+{
+    SHIM_BEGIN(h, "step")
+    S::Simulation::step(t_s);
+    SHIM_END
+}
+
+int shim_time(struct sumo_shim *h, double *t_s)
+{
+    SHIM_BEGIN(h, "getTime")
+    *t_s = S::Simulation::getTime();
+    SHIM_END
+}
+
+int shim_add_route(struct sumo_shim *h, const char *route_id, const char *const *edges,
+                   int n_edges)
+{
+    SHIM_BEGIN(h, "Route.add")
+    S::Route::add(route_id, to_vector(edges, n_edges));
+    SHIM_END
+}
+
+int shim_add_vehicle(struct sumo_shim *h, const char *id, const char *route_id,
+                     const char *type_id, const char *depart, const char *depart_lane,
+                     const char *depart_pos, const char *depart_speed)
+{
+    SHIM_BEGIN(h, "Vehicle.add")
+    S::Vehicle::add(id, route_id, type_id, depart, depart_lane, depart_pos, depart_speed);
+    SHIM_END
+}
+
+int shim_set_speed(struct sumo_shim *h, const char *id, double v)
+{
+    SHIM_BEGIN(h, "Vehicle.setSpeed")
+    S::Vehicle::setSpeed(id, v);
+    SHIM_END
+}
+
+int shim_set_speed_mode(struct sumo_shim *h, const char *id, int mode)
+{
+    SHIM_BEGIN(h, "Vehicle.setSpeedMode")
+    S::Vehicle::setSpeedMode(id, mode);
+    SHIM_END
+}
+
+int shim_set_lane_change_mode(struct sumo_shim *h, const char *id, int mode)
+{
+    SHIM_BEGIN(h, "Vehicle.setLaneChangeMode")
+    S::Vehicle::setLaneChangeMode(id, mode);
+    SHIM_END
+}
+
+int shim_set_color(struct sumo_shim *h, const char *id, int r, int g, int b, int a)
+{
+    SHIM_BEGIN(h, "Vehicle.setColor")
+    S::Vehicle::setColor(id, libsumo::TraCIColor(r, g, b, a));
+    SHIM_END
+}
+
+int shim_set_type(struct sumo_shim *h, const char *id, const char *type_id)
+{
+    SHIM_BEGIN(h, "Vehicle.setType")
+    S::Vehicle::setType(id, type_id);
+    SHIM_END
+}
+
+int shim_set_edge_max_speed(struct sumo_shim *h, const char *edge, double v)
+{
+    SHIM_BEGIN(h, "Edge.setMaxSpeed")
+    S::Edge::setMaxSpeed(edge, v);
+    SHIM_END
+}
+
+int shim_read_edge(struct sumo_shim *h, const char *edge, struct sumo_shim_vehicles *out)
+{
+    SHIM_BEGIN(h, "read_edge")
+    p->kind.clear();
+    p->num.clear();
+    p->pos.clear();
+    p->speed.clear();
+    p->lane.clear();
+    const std::string e(edge);
+    if (effective_method(p) == SHIM_READ_CONTEXT) {
+        if (!p->subscribed.count(e))
+            do_subscribe(p, e); /* answers at once with the current step */
+        const libsumo::SubscriptionResults res = S::Edge::getContextSubscriptionResults(e);
+        for (const auto &kv : res) {
+            const libsumo::TraCIResults &r = kv.second;
+            auto road = r.find(libsumo::VAR_ROAD_ID);
+            auto lp = r.find(libsumo::VAR_LANEPOSITION);
+            auto sp = r.find(libsumo::VAR_SPEED);
+            auto li = r.find(libsumo::VAR_LANE_INDEX);
+            if (road == r.end() || lp == r.end() || sp == r.end() || li == r.end())
+                continue;
+            const libsumo::TraCIString *rs =
+                dynamic_cast<const libsumo::TraCIString *>(road->second.get());
+            if (!rs || rs->value != e)
+                continue; /* dist >= 1 also reports vehicles just past the edge */
+            const libsumo::TraCIDouble *pd =
+                dynamic_cast<const libsumo::TraCIDouble *>(lp->second.get());
+            const libsumo::TraCIDouble *sd =
+                dynamic_cast<const libsumo::TraCIDouble *>(sp->second.get());
+            const libsumo::TraCIInt *ld =
+                dynamic_cast<const libsumo::TraCIInt *>(li->second.get());
+            if (!pd || !sd || !ld)
+                continue;
+            push_vehicle(p, kv.first, pd->value, sd->value, ld->value);
+        }
+    } else {
+        const std::vector<std::string> ids = S::Edge::getLastStepVehicleIDs(e);
+        for (const std::string &id : ids)
+            push_vehicle(p, id, S::Vehicle::getLanePosition(id), S::Vehicle::getSpeed(id),
+                         S::Vehicle::getLaneIndex(id));
+    }
+    out->n = (int)p->kind.size();
+    out->kind = p->kind.data();
+    out->num = p->num.data();
+    out->pos_m = p->pos.data();
+    out->speed_ms = p->speed.data();
+    out->lane = p->lane.data();
+    SHIM_END
+}
+
+int shim_set_read_method(struct sumo_shim *h, enum sumo_shim_read_method m)
+{
+    Impl *p = impl_of(h);
+    if (!p || m < SHIM_READ_DEFAULT || m > SHIM_READ_CONTEXT)
+        return SHIM_EINVAL;
+    p->method = m;
+    return SHIM_OK;
+}
+
+int shim_counts(struct sumo_shim *h, struct sumo_shim_counts *c)
+{
+    SHIM_BEGIN(h, "counts")
+    c->running = S::Vehicle::getIDCount();
+    c->pending = (int)S::Simulation::getPendingVehicles().size();
+    c->min_expected = S::Simulation::getMinExpectedNumber();
+    SHIM_END
+}
+
+int shim_edge_vehicle_count(struct sumo_shim *h, const char *edge, int *n)
+{
+    SHIM_BEGIN(h, "Edge.getLastStepVehicleNumber")
+    *n = S::Edge::getLastStepVehicleNumber(edge);
+    SHIM_END
+}
+
+int shim_vtype_info(struct sumo_shim *h, const char *type_id, struct sumo_vtype_info *info)
+{
+    SHIM_BEGIN(h, "VehicleType")
+    const std::string t(type_id);
+    info->length_m = S::VehicleType::getLength(t);
+    info->min_gap_m = S::VehicleType::getMinGap(t);
+    info->tau_s = S::VehicleType::getTau(t);
+    info->accel_ms2 = S::VehicleType::getAccel(t);
+    info->decel_ms2 = S::VehicleType::getDecel(t);
+    info->max_speed_ms = S::VehicleType::getMaxSpeed(t);
+    info->speed_factor = S::VehicleType::getSpeedFactor(t);
+    SHIM_END
+}
+
+} /* namespace */
+
+extern "C" const struct sumo_shim_ops SHIM_OPS_NAME = {
+    SHIM_BACKEND,
+    shim_open,
+    shim_load,
+    shim_close,
+    shim_last_error,
+    shim_server_pid,
+    shim_step,
+    shim_time,
+    shim_add_route,
+    shim_add_vehicle,
+    shim_set_speed,
+    shim_set_speed_mode,
+    shim_set_lane_change_mode,
+    shim_set_color,
+    shim_set_type,
+    shim_set_edge_max_speed,
+    shim_read_edge,
+    shim_set_read_method,
+    shim_counts,
+    shim_edge_vehicle_count,
+    shim_vtype_info,
+};
