@@ -71,7 +71,7 @@ void params_default(struct params *p)
     p->p_jam = 120.0;
     p->alpha = 0.25;
 
-    p->sigma_b = 20.0;
+    p->sigma_b = 25.0;
     p->u_min_kmh = 30.0;
     p->delta_km = 0.5;
 
@@ -85,8 +85,8 @@ void params_default(struct params *p)
     p->wave_start_max_h = 0.8;
     p->wave_rho_c_min = 100.0;
     p->wave_rho_c_max = 120.0;
-    p->wave_spill_min_s = 30.0;
-    p->wave_spill_max_s = 120.0;
+    p->wave_spill_min_s = 15.0;
+    p->wave_spill_max_s = 60.0;
 
     p->gap_km = 0.5;
     p->p_probe = 0.1;

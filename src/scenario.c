@@ -97,7 +97,7 @@ static const struct key_def key_table[] = {
     {"fd", "alpha", "alpha", KT_DOUBLE, P_(alpha), "0.25", 0, 1, 0,
      "capacity-drop parameter (Table II)"},
 
-    {"control", "sigma_b", "sigma_b", KT_DOUBLE, P_(sigma_b), "20", 0, INF, 0,
+    {"control", "sigma_b", "sigma_b", KT_DOUBLE, P_(sigma_b), "25", 0, INF, 0,
      "density passing a slow CAV, veh/km; below sigma"},
     {"control", "u_min_kmh", "u_min_kmh", KT_DOUBLE, P_(u_min_kmh), "30", 0, INF, MIN_OPEN,
      "lowest commanded actuator speed, km/h (Table II); at most V"},
@@ -123,9 +123,9 @@ static const struct key_def key_table[] = {
      INF, MIN_OPEN, "jam density rho_c ~ U[min, max], veh/km; above sigma"},
     {"waves", "wave_rho_c_max", "wave_rho_c_max", KT_DOUBLE, P_(wave_rho_c_max), "120", 0,
      INF, MIN_OPEN, "upper end of rho_c, veh/km; at most p_jam"},
-    {"waves", "wave_spill_min_s", "wave_spill_min_s", KT_DOUBLE, P_(wave_spill_min_s), "30",
+    {"waves", "wave_spill_min_s", "wave_spill_min_s", KT_DOUBLE, P_(wave_spill_min_s), "15",
      0, INF, 0, "spill-back time tau_k ~ U[min, max], s"},
-    {"waves", "wave_spill_max_s", "wave_spill_max_s", KT_DOUBLE, P_(wave_spill_max_s), "120",
+    {"waves", "wave_spill_max_s", "wave_spill_max_s", KT_DOUBLE, P_(wave_spill_max_s), "60",
      0, INF, 0, "upper end of tau_k, s; at least wave_spill_min_s"},
 
     {"cavs", "gap_km", "gap_km", KT_DOUBLE, P_(gap_km), "0.5", 0, INF, MIN_OPEN,

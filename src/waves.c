@@ -25,10 +25,15 @@ void waves_init(struct wave_set *ws, const struct params *p, const struct draw *
     }
 }
 
-int waves_find_tail(const double *rho, int n, double sigma, int head_cell)
+double waves_jam_threshold(const struct params *p, double rho_c)
+{
+    return 0.5 * (p->sigma + rho_c);
+}
+
+int waves_find_tail(const double *rho, int n, double threshold, int head_cell)
 {
     int i = head_cell < n ? head_cell : n;
-    while (i > 0 && rho[i - 1] > sigma)
+    while (i > 0 && rho[i - 1] > threshold)
         i--;
     return i;
 }
@@ -47,7 +52,7 @@ double waves_begin_step(struct wave_set *ws, const struct params *p,
         }
         if (w->phase == WAVE_SPILLING) {
             supply = fmin(supply, p->w_kmh * (p->p_jam - w->rho_c));
-            w->tail_cell = waves_find_tail(s->rho, s->n, p->sigma, s->n);
+            w->tail_cell = waves_find_tail(s->rho, s->n, waves_jam_threshold(p, w->rho_c), s->n);
         }
     }
     return supply;
@@ -83,7 +88,8 @@ void waves_end_step(struct wave_set *ws, const struct params *p, const struct ct
             w->end_s = t_next_s;
             continue;
         }
-        w->tail_cell = waves_find_tail(s->rho, s->n, p->sigma, w->head_cell);
+        w->tail_cell =
+            waves_find_tail(s->rho, s->n, waves_jam_threshold(p, w->rho_c), w->head_cell);
         if (w->tail_cell >= w->head_cell) {
             w->phase = WAVE_GONE;
             w->end_s = t_next_s;

@@ -9,7 +9,7 @@
  *            CTM's own shock;
  *   inside   its head enters at z = l and moves at lambda_d; the reference
  *            profile holds from the tail (the CTM's shock: the upstream end
- *            of the congested cells, rho > sigma) to the cell after the head;
+ *            of the jammed cells behind the head) to the cell after the head;
  *   gone     when no congested cell is left behind the head (dissipated) or
  *            the head has left upstream (z < 0).
  */
@@ -54,8 +54,17 @@ void waves_impose(const struct wave_set *ws, const struct params *p, struct ctm_
 void waves_end_step(struct wave_set *ws, const struct params *p, const struct ctm_state *s,
                     double t_next_s);
 
-/* Upstream-most cell of the congested run ending just behind head_cell. */
-int waves_find_tail(const double *rho, int n, double sigma, int head_cell);
+/*
+ * A cell belongs to wave k's jam when its density is above halfway from
+ * sigma to rho_c.  Congestion that is only above sigma -- the queue behind
+ * a slow actuator, at rho_b -- is not the wave: if it counted, the profile
+ * would hold that queue at rho_c and the wave would never end.
+ */
+double waves_jam_threshold(const struct params *p, double rho_c);
+
+/* Upstream-most cell of the run of cells above threshold that ends just
+ * behind head_cell (head_cell itself if there is none). */
+int waves_find_tail(const double *rho, int n, double threshold, int head_cell);
 
 /* Fill out[] with the spilling and inside waves; returns their count. */
 int waves_list(const struct wave_set *ws, struct plant_wave *out);
