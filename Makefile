@@ -43,6 +43,9 @@ TEST_BINS = $(TEST_SRCS:tests/%.c=$(BUILD)/tests/%)
 BENCH_SRCS = $(wildcard tests/bench_*.c)
 BENCH_BINS = $(BENCH_SRCS:tests/%.c=$(BUILD)/tests/%)
 
+# The default goal comes first, before the fragments add their own rules.
+.DEFAULT_GOAL := all
+
 # Filled by src/sumo.mk: shim objects and the SUMO libraries they need.
 SHIM_OBJS =
 SHIM_LIBS =
