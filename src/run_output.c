@@ -1,0 +1,169 @@
+/*
+ * run_output.c - the files of one run directory (see run_output.h).
+ */
+#define _DEFAULT_SOURCE /* mkdir modes on older libcs */
+#include "run_output.h"
+
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+
+static const char *const table_name[4] = { "density.csv", "estimate.csv", "cavs.csv",
+                                           "waves.csv" };
+static const char *const density_cols[] = { "t_s", "cell", "rho_veh_per_km", NULL };
+static const char *const estimate_cols[] = { "t_s", "cell", "rho_hat", NULL };
+static const char *const cavs_cols[] = { "t_s",   "id",    "type",    "y_km",
+                                         "v_kmh", "u_kmh", "sensing", NULL };
+static const char *const waves_cols[] = { "t_s",     "wave", "tail_cell", "head_cell",
+                                          "head_km", "rho_c", "source",   NULL };
+static const char *const *const table_cols[4] = { density_cols, estimate_cols, cavs_cols,
+                                                  waves_cols };
+
+void run_output_format_num(double v, char *buf, size_t size)
+{
+    snprintf(buf, size, "%.15g", v);
+    if (strtod(buf, NULL) != v)
+        snprintf(buf, size, "%.17g", v);
+}
+
+int run_output_mkdirs(const char *dir, struct diag *d)
+{
+    char buf[RUN_DIR_PATH_MAX];
+    if (!dir[0])
+        return diag_set(d, CAV_EIO, NULL, 0, NULL, "empty output directory name");
+    if (strlen(dir) >= sizeof buf)
+        return diag_set(d, CAV_EIO, dir, 0, NULL, "path too long");
+    snprintf(buf, sizeof buf, "%s", dir);
+    for (char *p = buf + 1;; p++) {
+        bool end = *p == '\0';
+        if (*p == '/' || end) {
+            char saved = *p;
+            *p = '\0';
+            if (mkdir(buf, 0777) != 0 && errno != EEXIST)
+                return diag_set(d, CAV_EIO, buf, 0, NULL, "cannot create directory: %s",
+                                strerror(errno));
+            struct stat st;
+            if (stat(buf, &st) != 0 || !S_ISDIR(st.st_mode))
+                return diag_set(d, CAV_EIO, buf, 0, NULL, "not a directory");
+            *p = saved;
+        }
+        if (end)
+            break;
+    }
+    return CAV_OK;
+}
+
+static int join(char *out, size_t size, const char *dir, const char *name, struct diag *d)
+{
+    int n = snprintf(out, size, "%s/%s", dir, name);
+    if (n < 0 || (size_t)n >= size)
+        return diag_set(d, CAV_EIO, dir, 0, NULL, "path too long");
+    return CAV_OK;
+}
+
+int run_dir_open(struct run_dir *rd, const char *dir, struct diag *d)
+{
+    memset(rd, 0, sizeof *rd);
+    int rc = run_output_mkdirs(dir, d);
+    if (rc != CAV_OK)
+        return rc;
+    snprintf(rd->dir, sizeof rd->dir, "%s", dir);
+    for (int k = 0; k < 4; k++) {
+        if ((rc = join(rd->path[k], sizeof rd->path[k], dir, table_name[k], d)) != CAV_OK)
+            goto fail;
+        if ((rc = csv_writer_open(&rd->w[k], rd->path[k], "w", d)) != CAV_OK)
+            goto fail;
+        rd->n_open++;
+        csv_header(&rd->w[k], table_cols[k]);
+        if (rd->w[k].failed) {
+            rc = diag_set(d, CAV_EIO, rd->path[k], 0, NULL, "write failed");
+            goto fail;
+        }
+    }
+    rd->out.density = &rd->w[0];
+    rd->out.estimate = &rd->w[1];
+    rd->out.cavs = &rd->w[2];
+    rd->out.waves = &rd->w[3];
+    return CAV_OK;
+fail:
+    for (int k = 0; k < rd->n_open; k++)
+        csv_writer_close(&rd->w[k], NULL);
+    rd->n_open = 0;
+    return rc;
+}
+
+int run_dir_close(struct run_dir *rd, struct diag *d)
+{
+    int rc = CAV_OK;
+    for (int k = 0; k < rd->n_open; k++) {
+        int r = csv_writer_close(&rd->w[k], rc == CAV_OK ? d : NULL);
+        if (rc == CAV_OK)
+            rc = r;
+    }
+    rd->n_open = 0;
+    memset(&rd->out, 0, sizeof rd->out);
+    return rc;
+}
+
+int run_output_write_params(const char *dir, const struct scenario *s, struct diag *d)
+{
+    char path[RUN_DIR_PATH_MAX];
+    int rc = join(path, sizeof path, dir, "params.ini", d);
+    if (rc != CAV_OK)
+        return rc;
+    FILE *f = fopen(path, "w");
+    if (!f)
+        return diag_set(d, CAV_EIO, path, 0, NULL, "cannot open for writing: %s",
+                        strerror(errno));
+    rc = scenario_write(s, f);
+    if (fclose(f) != 0)
+        rc = CAV_EIO;
+    if (rc != CAV_OK)
+        return diag_set(d, CAV_EIO, path, 0, NULL, "write failed");
+    return CAV_OK;
+}
+
+int run_output_write_summary(const char *dir, const struct run_summary *s, struct diag *d)
+{
+    static const char *const cols[] = {
+        "scenario",      "plant",       "case",     "seed",     "G_km",   "p_p",
+        "p_a",           "overrides",   "tts_veh_h", "tts_min_veh_h", "tts_unc_veh_h",
+        "delay_ratio",   "messages",    "rmse",     "veh_in",   "veh_out",
+        "queue_end_veh", "wall_s",      NULL
+    };
+    char path[RUN_DIR_PATH_MAX], num[64];
+    int rc = join(path, sizeof path, dir, "summary.csv", d);
+    if (rc != CAV_OK)
+        return rc;
+    struct csv_writer w;
+    if ((rc = csv_writer_open(&w, path, "w", d)) != CAV_OK)
+        return rc;
+    csv_header(&w, cols);
+    csv_field_str(&w, s->scenario);
+    csv_field_str(&w, s->plant);
+    csv_field_str(&w, control_case_name(s->c));
+    snprintf(num, sizeof num, "%llu", (unsigned long long)s->seed);
+    csv_field_str(&w, num);
+    run_output_format_num(s->gap_km, num, sizeof num);
+    csv_field_str(&w, num);
+    run_output_format_num(s->p_probe, num, sizeof num);
+    csv_field_str(&w, num);
+    run_output_format_num(s->p_actuator, num, sizeof num);
+    csv_field_str(&w, num);
+    csv_field_str(&w, s->overrides);
+    csv_field_num(&w, s->res.tts_veh_h, 10);
+    csv_field_num(&w, s->res.tts_min_veh_h, 10);
+    csv_field_num(&w, s->tts_unc_veh_h, 10);
+    csv_field_num(&w, s->delay_ratio, 10);
+    csv_field_int(&w, s->res.messages);
+    csv_field_num(&w, s->res.rmse, 10);
+    csv_field_num(&w, s->res.veh_in, 10);
+    csv_field_num(&w, s->res.veh_out, 10);
+    csv_field_num(&w, s->res.queue_end_veh, 10);
+    csv_field_fixed(&w, s->res.wall_s, 6);
+    csv_row_end(&w);
+    return csv_writer_close(&w, d);
+}

@@ -1,0 +1,71 @@
+/*
+ * run_output.h - the files of one `cavsim run`: a run directory with the
+ * per-step tables, the resolved parameters and a one-row summary.
+ *
+ * run_dir_open() makes DIR (like mkdir -p), creates density.csv,
+ * estimate.csv, cavs.csv and waves.csv with their headers and fills a
+ * struct run_outputs whose writers experiment_run() streams rows into.
+ * run_output_write_params() writes DIR/params.ini, from which the same run
+ * can be redone exactly; run_output_write_summary() writes DIR/summary.csv.
+ * Nothing here prints: errors come back as codes with a diag.
+ */
+#ifndef CAVSIM_RUN_OUTPUT_H
+#define CAVSIM_RUN_OUTPUT_H
+
+#include <stdint.h>
+
+#include "csvio.h"
+#include "diag.h"
+#include "experiment.h"
+#include "params.h"
+#include "scenario.h"
+
+#define RUN_DIR_PATH_MAX 4096
+
+/* An open run directory.  The struct must not move while open: out points
+ * into it. */
+struct run_dir {
+    char dir[RUN_DIR_PATH_MAX];
+    char path[4][RUN_DIR_PATH_MAX]; /* density, estimate, cavs, waves */
+    struct csv_writer w[4];
+    int n_open;                     /* writers opened so far          */
+    struct run_outputs out;         /* points at w[]                  */
+};
+
+/* mkdir -p dir; returns CAV_OK or CAV_EIO naming the component that failed. */
+int run_output_mkdirs(const char *dir, struct diag *d);
+
+/*
+ * Make dir and create the four per-step tables with headers.  Returns
+ * CAV_OK or CAV_EIO (d names the file); on error everything opened so far
+ * is closed.  The caller closes with run_dir_close().
+ */
+int run_dir_open(struct run_dir *rd, const char *dir, struct diag *d);
+
+/* Close every table; returns CAV_OK or the first write error (CAV_EIO). */
+int run_dir_close(struct run_dir *rd, struct diag *d);
+
+/* Write dir/params.ini: every resolved parameter of s (the seed included).
+ * CAV_OK or CAV_EIO. */
+int run_output_write_params(const char *dir, const struct scenario *s, struct diag *d);
+
+/* The one row of summary.csv. */
+struct run_summary {
+    const char *scenario;      /* scenario name                            */
+    const char *plant;         /* plant_factory name                       */
+    enum control_case c;
+    uint64_t seed;             /* seed of the draw                         */
+    double gap_km, p_probe, p_actuator;
+    const char *overrides;     /* "key=value;..." or ""                    */
+    struct run_result res;     /* the run of case c                        */
+    double tts_unc_veh_h;      /* TTS of case none on the same draw        */
+    double delay_ratio;        /* against that none run; 1 for none        */
+};
+
+/* Write dir/summary.csv (header + one row).  CAV_OK or CAV_EIO. */
+int run_output_write_summary(const char *dir, const struct run_summary *s, struct diag *d);
+
+/* Shortest %g text (15 or 17 digits) that reads back as v exactly. */
+void run_output_format_num(double v, char *buf, size_t size);
+
+#endif

@@ -1,0 +1,35 @@
+/*
+ * summarize.h - `cavsim summarize`: medians of a sweep file.
+ *
+ * Rows are grouped by (plant, G, p_p, p_a, case).  Per group: the number of
+ * runs, the median delay ratio (empty/NaN ratios ignored), the reduction of
+ * the delay in % (100 (1 - median)) and the median messages per run.  The
+ * paper's headline reductions are put beside the G = 0.5 km groups (p_a =
+ * 0.3): full ~80 %, all ~72 % at every p_p; predefined ~60 % and adaptive
+ * ~65 % at the paper's lowest p_p, 0.1.
+ */
+#ifndef CAVSIM_SUMMARIZE_H
+#define CAVSIM_SUMMARIZE_H
+
+#include <stdbool.h>
+#include <stdio.h>
+
+#include "diag.h"
+
+/* The columns of `summarize --csv`. */
+#define SUMMARIZE_CSV_HEADER                                                             \
+    "plant,G_km,p_p,p_a,case,runs,median_delay_ratio,reduction_pct,median_messages,"      \
+    "paper_reduction_pct"
+
+/*
+ * Read the sweep file at path and print the summary to out: an aligned
+ * table, or CSV when csv.  Returns CAV_OK, CAV_EIO, CAV_ENOMEM or
+ * CAV_EPARSE (a malformed file: d names file, line and column).
+ */
+int summarize_file(const char *path, bool csv, FILE *out, struct diag *d);
+
+/* The paper's reduction in % for a group, or NaN where it gives none. */
+double summarize_paper_reduction(double gap_km, double p_probe, double p_actuator,
+                                 int control_case);
+
+#endif

@@ -1,0 +1,1087 @@
+/*
+ * sweep.c - the parallel, resumable Monte Carlo sweep (see sweep.h).
+ *
+ * Parent: check or create FILE and FILE.meta, find the jobs still to run,
+ * fork the workers, then loop on poll(): a finished job's rows are written
+ * to FILE with one write(), the worker gets its next job number, progress
+ * goes to stderr.  Worker: read a job number, make the draw, run every case,
+ * send the rows (or its diagnostic) back, until its job pipe closes.
+ *
+ * Messages on a result pipe: struct msg_head, then head.len bytes: the
+ * job's rows, one line per case in grid order, or the formatted diagnostic
+ * when head.code < 0.
+ */
+#define _DEFAULT_SOURCE /* kill, open_memstream, ftruncate, sigaction */
+#include "sweep.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <poll.h>
+#include <signal.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "csvio.h"
+#include "draw.h"
+#include "run_output.h"
+
+#define META_FORMAT "cavsim-sweep 1"
+#define META_TEXT_MAX 4096
+#define JOBS_AHEAD 2 /* job numbers queued at a worker */
+
+/* ---- the grid and its jobs --------------------------------------------- */
+
+struct job_space {
+    const struct sweep_grid *g;
+    int runs;
+    long n_combos;
+    long n_jobs;
+};
+
+static void job_space_init(struct job_space *js, const struct sweep_grid *g, int runs)
+{
+    js->g = g;
+    js->runs = runs;
+    js->n_combos = (long)g->n_gap * g->n_probe * g->n_actuator;
+    js->n_jobs = js->n_combos * runs;
+}
+
+struct job {
+    int i_gap, i_probe, i_act, run;
+};
+
+static struct job job_of(const struct job_space *js, long index)
+{
+    const struct sweep_grid *g = js->g;
+    long combo = index % js->n_combos;
+    struct job j;
+    j.run = (int)(index / js->n_combos);
+    j.i_act = (int)(combo % g->n_actuator);
+    j.i_probe = (int)(combo / g->n_actuator % g->n_probe);
+    j.i_gap = (int)(combo / ((long)g->n_actuator * g->n_probe));
+    return j;
+}
+
+static long job_index(const struct job_space *js, struct job j)
+{
+    const struct sweep_grid *g = js->g;
+    long combo = ((long)j.i_gap * g->n_probe + j.i_probe) * g->n_actuator + j.i_act;
+    return (long)j.run * js->n_combos + combo;
+}
+
+/* Index of v in list (exact, or within rounding of a printed value), or -1. */
+static int list_find(const double *list, int n, double v)
+{
+    for (int i = 0; i < n; i++)
+        if (list[i] == v || fabs(list[i] - v) <= 1e-12 * fmax(1.0, fabs(v)))
+            return i;
+    return -1;
+}
+
+static void format_list(char *buf, size_t size, const double *v, int n)
+{
+    size_t used = 0;
+    buf[0] = '\0';
+    for (int i = 0; i < n && used < size; i++) {
+        char num[64];
+        run_output_format_num(v[i], num, sizeof num);
+        used += (size_t)snprintf(buf + used, size - used, "%s%s", i ? "," : "", num);
+    }
+}
+
+static void format_cases(char *buf, size_t size, const struct sweep_grid *g)
+{
+    size_t used = 0;
+    buf[0] = '\0';
+    for (int i = 0; i < g->n_cases && used < size; i++)
+        used += (size_t)snprintf(buf + used, size - used, "%s%s", i ? "," : "",
+                                 control_case_name(g->cases[i]));
+}
+
+/* ---- the sidecar FILE.meta ------------------------------------------------ */
+
+struct sweep_meta {
+    char format[64];
+    char fingerprint[64];
+    char seed[64];
+    char plant[64];
+    char gap_km[META_TEXT_MAX];
+    char p_probe[META_TEXT_MAX];
+    char p_actuator[META_TEXT_MAX];
+    char cases[256];
+    char runs[64];
+    char shard[64];
+    char scenario[META_TEXT_MAX];
+    char command[META_TEXT_MAX];
+};
+
+static void meta_make(struct sweep_meta *m, const struct scenario *s, const char *plant,
+                      int runs, int shard_k, int shard_m, const char *command)
+{
+    memset(m, 0, sizeof *m);
+    snprintf(m->format, sizeof m->format, "%s", META_FORMAT);
+    snprintf(m->fingerprint, sizeof m->fingerprint, "%016llx", scenario_fingerprint(s));
+    snprintf(m->seed, sizeof m->seed, "%llu", (unsigned long long)s->p.seed);
+    snprintf(m->plant, sizeof m->plant, "%s", plant);
+    format_list(m->gap_km, sizeof m->gap_km, s->grid.gap_km, s->grid.n_gap);
+    format_list(m->p_probe, sizeof m->p_probe, s->grid.p_probe, s->grid.n_probe);
+    format_list(m->p_actuator, sizeof m->p_actuator, s->grid.p_actuator, s->grid.n_actuator);
+    format_cases(m->cases, sizeof m->cases, &s->grid);
+    snprintf(m->runs, sizeof m->runs, "%d", runs);
+    snprintf(m->shard, sizeof m->shard, "%d/%d", shard_k, shard_m);
+    snprintf(m->scenario, sizeof m->scenario, "%s", s->path);
+    snprintf(m->command, sizeof m->command, "%s", command ? command : "");
+}
+
+struct meta_field {
+    const char *key;
+    size_t off, size;
+    bool must_agree; /* a resume or merge refuses a difference */
+};
+
+#define MF(name, agree) { #name, offsetof(struct sweep_meta, name), \
+                          sizeof(((struct sweep_meta *)0)->name), agree }
+static const struct meta_field meta_fields[] = {
+    MF(format, true),   MF(fingerprint, true), MF(seed, true),  MF(plant, true),
+    MF(gap_km, true),   MF(p_probe, true),     MF(p_actuator, true), MF(cases, true),
+    MF(shard, true),    MF(runs, false),       MF(scenario, false), MF(command, false),
+};
+#define N_META_FIELDS ((int)(sizeof meta_fields / sizeof meta_fields[0]))
+
+static char *meta_value(struct sweep_meta *m, int i)
+{
+    return (char *)m + meta_fields[i].off;
+}
+
+static void meta_path(char *buf, size_t size, const char *csv_path)
+{
+    snprintf(buf, size, "%s.meta", csv_path);
+}
+
+/* Write m to path via a temporary file and rename().  CAV_OK or CAV_EIO. */
+static int meta_write(struct sweep_meta *m, const char *path, struct diag *d)
+{
+    char tmp[RUN_DIR_PATH_MAX + 16];
+    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    FILE *f = fopen(tmp, "w");
+    if (!f)
+        return diag_set(d, CAV_EIO, tmp, 0, NULL, "cannot open for writing: %s",
+                        strerror(errno));
+    fprintf(f, "# cavsim sweep sidecar: what made the CSV beside it (key=value)\n");
+    for (int i = 0; i < N_META_FIELDS; i++) {
+        /* keep the file line-based: no line break inside a value */
+        for (char *c = meta_value(m, i); *c; c++)
+            if (*c == '\n' || *c == '\r')
+                *c = ' ';
+        fprintf(f, "%s=%s\n", meta_fields[i].key, meta_value(m, i));
+    }
+    bool bad = ferror(f) != 0;
+    if (fclose(f) != 0 || bad) {
+        remove(tmp);
+        return diag_set(d, CAV_EIO, tmp, 0, NULL, "write failed");
+    }
+    if (rename(tmp, path) != 0)
+        return diag_set(d, CAV_EIO, path, 0, NULL, "cannot rename %s: %s", tmp,
+                        strerror(errno));
+    return CAV_OK;
+}
+
+/* Read path into m.  CAV_OK, CAV_EIO (errno in *err) or CAV_EPARSE. */
+static int meta_read(struct sweep_meta *m, const char *path, int *err, struct diag *d)
+{
+    memset(m, 0, sizeof *m);
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        *err = errno;
+        return diag_set(d, CAV_EIO, path, 0, NULL, "cannot open: %s", strerror(errno));
+    }
+    char line[META_TEXT_MAX + 128];
+    long ln = 0;
+    int rc = CAV_OK;
+    while (fgets(line, sizeof line, f)) {
+        ln++;
+        line[strcspn(line, "\r\n")] = '\0';
+        if (line[0] == '#' || line[0] == '\0')
+            continue;
+        char *eq = strchr(line, '=');
+        if (!eq) {
+            rc = diag_set(d, CAV_EPARSE, path, ln, NULL, "expected key=value");
+            break;
+        }
+        *eq = '\0';
+        for (int i = 0; i < N_META_FIELDS; i++)
+            if (strcmp(line, meta_fields[i].key) == 0)
+                snprintf(meta_value(m, i), meta_fields[i].size, "%s", eq + 1);
+    }
+    fclose(f);
+    if (rc == CAV_OK && strcmp(m->format, META_FORMAT) != 0)
+        rc = diag_set(d, CAV_EPARSE, path, 0, "format", "not a cavsim sweep sidecar");
+    return rc;
+}
+
+/* CAV_OK if a and b agree on every must_agree field, else CAV_ECONFLICT
+ * naming the first difference.  what_a/what_b say where each comes from. */
+static int meta_compare(struct sweep_meta *a, const char *what_a, struct sweep_meta *b,
+                        const char *what_b, const char *file, struct diag *d)
+{
+    for (int i = 0; i < N_META_FIELDS; i++) {
+        if (!meta_fields[i].must_agree)
+            continue;
+        const char *va = meta_value(a, i), *vb = meta_value(b, i);
+        if (strcmp(va, vb) != 0)
+            return diag_set(d, CAV_ECONFLICT, file, 0, NULL,
+                            "refusing to mix sweeps: %s has %s=%s but %s has %s=%s", what_a,
+                            meta_fields[i].key, va, what_b, meta_fields[i].key, vb);
+    }
+    return CAV_OK;
+}
+
+/* ---- reading an existing sweep file ----------------------------------------- */
+
+/* Cut a torn last line (no final '\n') off path.  *cut gets the bytes
+ * removed.  A file whose only line is torn is emptied.  CAV_OK/CAV_EIO. */
+static int cut_torn_tail(const char *path, long *cut, struct diag *d)
+{
+    *cut = 0;
+    int fd = open(path, O_RDWR);
+    if (fd < 0)
+        return diag_set(d, CAV_EIO, path, 0, NULL, "cannot open: %s", strerror(errno));
+    int rc = CAV_OK;
+    off_t size = lseek(fd, 0, SEEK_END);
+    if (size <= 0)
+        goto out;
+    off_t keep = size;
+    char buf[4096];
+    while (keep > 0) {
+        off_t from = keep > (off_t)sizeof buf ? keep - (off_t)sizeof buf : 0;
+        size_t len = (size_t)(keep - from);
+        if (pread(fd, buf, len, from) != (ssize_t)len) {
+            rc = diag_set(d, CAV_EIO, path, 0, NULL, "read error");
+            goto out;
+        }
+        size_t i = len;
+        while (i > 0 && buf[i - 1] != '\n')
+            i--;
+        if (i > 0) {
+            keep = from + (off_t)i;
+            break;
+        }
+        keep = from;
+    }
+    if (keep < size) {
+        if (ftruncate(fd, keep) != 0) {
+            rc = diag_set(d, CAV_EIO, path, 0, NULL, "cannot truncate: %s", strerror(errno));
+            goto out;
+        }
+        *cut = (long)(size - keep);
+    }
+out:
+    close(fd);
+    return rc;
+}
+
+/* Does path start with exactly the sweep header line?  *empty if it has no
+ * bytes at all.  CAV_OK or CAV_EIO. */
+static int header_check(const char *path, bool *matches, bool *empty, struct diag *d)
+{
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return diag_set(d, CAV_EIO, path, 0, NULL, "cannot open: %s", strerror(errno));
+    char line[1024];
+    *empty = false;
+    *matches = false;
+    if (!fgets(line, sizeof line, f)) {
+        *empty = true;
+    } else {
+        line[strcspn(line, "\r\n")] = '\0';
+        *matches = strcmp(line, SWEEP_HEADER) == 0;
+    }
+    fclose(f);
+    return CAV_OK;
+}
+
+static int case_slot(const struct sweep_grid *g, const char *name)
+{
+    int c = control_case_parse(name);
+    for (int i = 0; i < g->n_cases; i++)
+        if ((int)g->cases[i] == c)
+            return i;
+    return -1;
+}
+
+/*
+ * Mark in have[job] (bit per grid case slot) the rows present in path.
+ * Rows outside the current grid or run count are left alone.  A row seen
+ * twice is an error: the file was not made by this program.
+ */
+static int scan_existing(const char *path, const struct job_space *js, const char *plant,
+                         unsigned *have, struct diag *d)
+{
+    struct csv_table t;
+    int rc = csv_read_table(&t, path, true, d);
+    if (rc != CAV_OK)
+        return rc;
+    const char *names[] = { "plant", "G_km", "p_p", "p_a", "run", "case" };
+    int col[6];
+    for (int k = 0; k < 6; k++)
+        if ((col[k] = csv_table_column(&t, names[k])) < 0) {
+            rc = diag_set(d, CAV_ECONFLICT, path, 1, names[k], "column missing");
+            goto out;
+        }
+    for (long r = 0; r < t.n_rows; r++) {
+        double v[3], run;
+        for (int k = 0; k < 3; k++)
+            if ((rc = csv_table_number(&t, r, col[1 + k], path, &v[k], d)) != CAV_OK)
+                goto out;
+        if ((rc = csv_table_number(&t, r, col[4], path, &run, d)) != CAV_OK)
+            goto out;
+        if (strcmp(csv_table_get(&t, r, col[0]), plant) != 0) {
+            rc = diag_set(d, CAV_ECONFLICT, path, t.line[r], "plant",
+                          "row of plant '%s' in a sweep of plant '%s'",
+                          csv_table_get(&t, r, col[0]), plant);
+            goto out;
+        }
+        struct job j;
+        j.i_gap = list_find(js->g->gap_km, js->g->n_gap, v[0]);
+        j.i_probe = list_find(js->g->p_probe, js->g->n_probe, v[1]);
+        j.i_act = list_find(js->g->p_actuator, js->g->n_actuator, v[2]);
+        int slot = case_slot(js->g, csv_table_get(&t, r, col[5]));
+        if (run != floor(run) || run < 0) {
+            rc = diag_set(d, CAV_EPARSE, path, t.line[r], "run", "not a run number");
+            goto out;
+        }
+        if (j.i_gap < 0 || j.i_probe < 0 || j.i_act < 0 || slot < 0 || run >= js->runs)
+            continue;
+        j.run = (int)run;
+        long idx = job_index(js, j);
+        if (have[idx] & (1u << slot)) {
+            rc = diag_set(d, CAV_ECONFLICT, path, t.line[r], NULL,
+                          "row (G %s, p_p %s, p_a %s, run %d, %s) appears twice",
+                          csv_table_get(&t, r, col[1]), csv_table_get(&t, r, col[2]),
+                          csv_table_get(&t, r, col[3]), j.run, csv_table_get(&t, r, col[5]));
+            goto out;
+        }
+        have[idx] |= 1u << slot;
+    }
+out:
+    csv_table_free(&t);
+    return rc;
+}
+
+/* ---- low-level I/O ------------------------------------------------------------ */
+
+static int write_all(int fd, const void *buf, size_t len)
+{
+    const char *p = buf;
+    while (len > 0) {
+        ssize_t n = write(fd, p, len);
+        if (n < 0) {
+            if (errno == EINTR)
+                continue;
+            return -1;
+        }
+        p += n;
+        len -= (size_t)n;
+    }
+    return 0;
+}
+
+/* Read exactly len bytes; 0 on success, 1 on EOF before any byte, -1 error. */
+static int read_all(int fd, void *buf, size_t len)
+{
+    char *p = buf;
+    size_t got = 0;
+    while (got < len) {
+        ssize_t n = read(fd, p + got, len - got);
+        if (n < 0) {
+            if (errno == EINTR)
+                continue;
+            return -1;
+        }
+        if (n == 0)
+            return got == 0 ? 1 : -1;
+        got += (size_t)n;
+    }
+    return 0;
+}
+
+static double now_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* ---- the worker ----------------------------------------------------------------- */
+
+struct msg_head {
+    int32_t job;
+    int32_t code;  /* CAV_OK, or the error of the job */
+    uint32_t len;  /* bytes that follow               */
+};
+
+static void put_num_text(struct csv_writer *w, double v)
+{
+    char num[64];
+    run_output_format_num(v, num, sizeof num);
+    csv_field_str(w, num);
+}
+
+/* Run job idx and write its rows (one per grid case) to w. */
+static int worker_job(const struct scenario *s, const struct job_space *js,
+                      const struct plant_factory *pf, long idx, struct csv_writer *w,
+                      struct diag *d)
+{
+    const struct sweep_grid *g = js->g;
+    struct job j = job_of(js, idx);
+    struct params p = s->p;
+    p.gap_km = g->gap_km[j.i_gap];
+    p.p_probe = g->p_probe[j.i_probe];
+    p.p_actuator = g->p_actuator[j.i_act];
+    p.seed = draw_run_seed(s->p.seed, j.run);
+    struct draw dr;
+    int rc = draw_make(&dr, &p, p.seed);
+    if (rc != CAV_OK)
+        return diag_set(d, rc, NULL, 0, NULL, "cannot make the draw of run %d: %s", j.run,
+                        cav_strerror(rc));
+    double tts_unc = NAN;
+    for (int k = 0; k < g->n_cases; k++) {
+        struct run_result res;
+        if ((rc = experiment_run(&p, &dr, g->cases[k], pf, NULL, &res, d)) != CAV_OK)
+            break;
+        double ratio;
+        if (g->cases[k] == CASE_NONE) {
+            tts_unc = res.tts_veh_h;
+            ratio = 1.0;
+        } else {
+            ratio = experiment_delay_ratio(res.tts_veh_h, tts_unc, res.tts_min_veh_h);
+        }
+        char seed[32];
+        snprintf(seed, sizeof seed, "%llu", (unsigned long long)p.seed);
+        csv_field_str(w, pf->name);
+        put_num_text(w, p.gap_km);
+        put_num_text(w, p.p_probe);
+        put_num_text(w, p.p_actuator);
+        csv_field_int(w, j.run);
+        csv_field_str(w, seed);
+        csv_field_str(w, control_case_name(g->cases[k]));
+        csv_field_num(w, res.tts_veh_h, 10);
+        csv_field_num(w, res.tts_min_veh_h, 10);
+        csv_field_num(w, ratio, 10);
+        csv_field_int(w, res.messages);
+        csv_field_num(w, res.rmse, 10);
+        csv_field_num(w, res.veh_in, 10);
+        csv_field_num(w, res.veh_out, 10);
+        csv_field_num(w, res.queue_end_veh, 10);
+        csv_field_fixed(w, res.wall_s, 6);
+        csv_row_end(w);
+    }
+    draw_release(&dr);
+    return rc;
+}
+
+static int send_msg(int fd, int32_t job, int32_t code, const char *data, size_t len)
+{
+    struct msg_head h = { job, code, (uint32_t)len };
+    if (write_all(fd, &h, sizeof h) != 0)
+        return -1;
+    return len ? write_all(fd, data, len) : 0;
+}
+
+/* The worker process's body; never returns. */
+static void worker_main(const struct scenario *s, const struct job_space *js,
+                        const struct plant_factory *pf, int job_fd, int result_fd)
+{
+    int32_t idx;
+    int status = 0;
+    while (read_all(job_fd, &idx, sizeof idx) == 0) {
+        char *buf = NULL;
+        size_t len = 0;
+        FILE *mem = open_memstream(&buf, &len);
+        struct diag d;
+        diag_clear(&d);
+        int rc;
+        if (!mem) {
+            rc = diag_set(&d, CAV_ENOMEM, NULL, 0, NULL, "out of memory in a worker");
+        } else {
+            struct csv_writer w;
+            csv_writer_wrap(&w, mem, "(rows)");
+            rc = worker_job(s, js, pf, idx, &w, &d);
+            if (rc == CAV_OK && (fflush(mem) != 0 || w.failed))
+                rc = diag_set(&d, CAV_ENOMEM, NULL, 0, NULL, "out of memory in a worker");
+            fclose(mem);
+        }
+        int sent;
+        if (rc == CAV_OK) {
+            sent = send_msg(result_fd, idx, CAV_OK, buf, len);
+        } else {
+            char text[1024];
+            diag_format(&d, text, sizeof text);
+            sent = send_msg(result_fd, idx, rc, text, strlen(text));
+            status = 1;
+        }
+        free(buf);
+        if (sent != 0 || rc != CAV_OK)
+            break;
+    }
+    _exit(status);
+}
+
+/* ---- the parent ------------------------------------------------------------------- */
+
+static volatile sig_atomic_t stop_signal;
+
+static void on_stop_signal(int sig)
+{
+    stop_signal = sig;
+}
+
+struct worker {
+    pid_t pid;
+    int job_fd;     /* parent writes job numbers; -1 once closed */
+    int result_fd;  /* parent reads results; -1 once at EOF      */
+    int queued;     /* jobs sent and not yet answered            */
+};
+
+struct progress {
+    bool on, tty;
+    double t0, last;
+    long done, total;
+};
+
+static void progress_show(struct progress *pg, bool final)
+{
+    if (!pg->on)
+        return;
+    double t = now_s();
+    if (!final && t - pg->last < (pg->tty ? 0.25 : 1.0))
+        return;
+    pg->last = t;
+    double el = t - pg->t0;
+    double rate = el > 0 ? (double)pg->done / el : 0.0;
+    char eta[32] = "?";
+    if (rate > 0) {
+        double left = (double)(pg->total - pg->done) / rate;
+        if (left >= 3600)
+            snprintf(eta, sizeof eta, "%dh%02dm", (int)(left / 3600), (int)fmod(left / 60, 60));
+        else if (left >= 60)
+            snprintf(eta, sizeof eta, "%dm%02ds", (int)(left / 60), (int)fmod(left, 60));
+        else
+            snprintf(eta, sizeof eta, "%.0fs", left);
+    }
+    fprintf(stderr, "%ssweep: %ld/%ld jobs, %.1f jobs/s, elapsed %.1fs, ETA %s%s",
+            pg->tty ? "\r" : "", pg->done, pg->total, rate, el, eta,
+            pg->tty ? (final ? "\n" : "  ") : "\n");
+    fflush(stderr);
+}
+
+static int send_job(struct worker *w, int32_t idx)
+{
+    if (write_all(w->job_fd, &idx, sizeof idx) != 0)
+        return -1;
+    w->queued++;
+    return 0;
+}
+
+static void close_fd(int *fd)
+{
+    if (*fd >= 0)
+        close(*fd);
+    *fd = -1;
+}
+
+static void stop_workers(struct worker *ws, int n, int sig)
+{
+    for (int i = 0; i < n; i++) {
+        close_fd(&ws[i].job_fd);
+        if (ws[i].pid > 0 && sig)
+            kill(ws[i].pid, sig);
+    }
+    for (int i = 0; i < n; i++) {
+        if (ws[i].pid > 0)
+            while (waitpid(ws[i].pid, NULL, 0) < 0 && errno == EINTR)
+                ;
+        ws[i].pid = 0;
+        close_fd(&ws[i].result_fd);
+    }
+}
+
+/*
+ * Append the rows of job idx whose case slot is not yet in have (the whole
+ * job, normally) to out_fd with one write().  rows holds one line per slot.
+ */
+static int append_job(int out_fd, const char *rows, size_t len, unsigned have, int n_slots,
+                      bool torn)
+{
+    char *buf = malloc(len + 1);
+    if (!buf)
+        return -1;
+    size_t n = 0, pos = 0;
+    for (int k = 0; k < n_slots && pos < len; k++) {
+        const char *nl = memchr(rows + pos, '\n', len - pos);
+        size_t line = nl ? (size_t)(nl - (rows + pos)) + 1 : len - pos;
+        if (!(have & (1u << k))) {
+            memcpy(buf + n, rows + pos, line);
+            n += line;
+        }
+        pos += line;
+    }
+    if (torn) { /* testing: leave half a job, not ending on a line break */
+        n /= 2;
+        if (n > 0 && buf[n - 1] == '\n')
+            n--;
+    }
+    int rc = write_all(out_fd, buf, n);
+    free(buf);
+    return rc;
+}
+
+void sweep_options_default(struct sweep_options *o)
+{
+    memset(o, 0, sizeof *o);
+    o->shard_k = o->shard_m = 1;
+    o->progress = true;
+    o->stop_after_jobs = -1;
+    o->pf = &plant_ctm_factory;
+}
+
+int sweep_parse_shard(const char *text, int *k, int *m, struct diag *d)
+{
+    char *end;
+    long a = strtol(text, &end, 10);
+    if (end == text || *end != '/')
+        goto bad;
+    const char *b_text = end + 1;
+    long b = strtol(b_text, &end, 10);
+    if (end == b_text || *end != '\0' || b < 1 || b > 1000000 || a < 1 || a > b)
+        goto bad;
+    *k = (int)a;
+    *m = (int)b;
+    return CAV_OK;
+bad:
+    return diag_set(d, CAV_EPARSE, "--shard", 0, NULL,
+                    "expected K/M with 1 <= K <= M, got '%s'", text);
+}
+
+/* Make sure FILE and FILE.meta exist and agree with m; cut a torn tail. */
+static int prepare_file(const char *path, struct sweep_meta *m, bool *existed,
+                        struct diag *d)
+{
+    char mpath[RUN_DIR_PATH_MAX + 8];
+    meta_path(mpath, sizeof mpath, path);
+    struct stat st;
+    *existed = stat(path, &st) == 0;
+    if (!*existed) {
+        int rc = meta_write(m, mpath, d);
+        if (rc != CAV_OK)
+            return rc;
+        int fd = open(path, O_WRONLY | O_CREAT | O_EXCL, 0666);
+        if (fd < 0)
+            return diag_set(d, CAV_EIO, path, 0, NULL, "cannot create: %s", strerror(errno));
+        const char *h = SWEEP_HEADER "\n";
+        rc = write_all(fd, h, strlen(h)) == 0 ? CAV_OK : CAV_EIO;
+        if (close(fd) != 0)
+            rc = CAV_EIO;
+        return rc == CAV_OK ? CAV_OK : diag_set(d, CAV_EIO, path, 0, NULL, "write failed");
+    }
+    struct sweep_meta old;
+    int err = 0;
+    int rc = meta_read(&old, mpath, &err, d);
+    if (rc == CAV_EIO && err == ENOENT)
+        return diag_set(d, CAV_ECONFLICT, path, 0, NULL,
+                        "exists without its sidecar %s: not resuming into it", mpath);
+    if (rc != CAV_OK)
+        return rc == CAV_EPARSE ? CAV_ECONFLICT : rc;
+    if ((rc = meta_compare(&old, mpath, m, "this sweep", path, d)) != CAV_OK)
+        return rc;
+    long cut;
+    if ((rc = cut_torn_tail(path, &cut, d)) != CAV_OK)
+        return rc;
+    if (cut > 0)
+        fprintf(stderr, "cavsim: %s: dropped a torn last line (%ld bytes)\n", path, cut);
+    bool ok, empty;
+    if ((rc = header_check(path, &ok, &empty, d)) != CAV_OK)
+        return rc;
+    if (empty) { /* the header itself was torn */
+        int fd = open(path, O_WRONLY | O_APPEND);
+        const char *h = SWEEP_HEADER "\n";
+        if (fd < 0 || write_all(fd, h, strlen(h)) != 0) {
+            if (fd >= 0)
+                close(fd);
+            return diag_set(d, CAV_EIO, path, 0, NULL, "write failed");
+        }
+        if (close(fd) != 0)
+            return diag_set(d, CAV_EIO, path, 0, NULL, "write failed");
+    } else if (!ok) {
+        return diag_set(d, CAV_ECONFLICT, path, 1, NULL,
+                        "header is not that of a cavsim sweep file: not resuming into it");
+    }
+    /* keep what made the file, with this call's run count and command */
+    return meta_write(m, mpath, d);
+}
+
+int sweep_run(const struct scenario *s, const struct sweep_options *o,
+              struct sweep_report *report, struct diag *d)
+{
+    memset(report, 0, sizeof *report);
+    const struct plant_factory *pf = o->pf ? o->pf : &plant_ctm_factory;
+    int runs = o->runs > 0 ? o->runs : s->grid.runs;
+    if (s->grid.n_cases < 1 || s->grid.cases[0] != CASE_NONE)
+        return diag_set(d, CAV_EINVAL, s->path, 0, "cases",
+                        "the sweep needs case none, first");
+    if (s->grid.n_cases > 31)
+        return diag_set(d, CAV_EINVAL, s->path, 0, "cases", "too many cases");
+    struct job_space js;
+    job_space_init(&js, &s->grid, runs);
+    if (js.n_jobs > INT32_MAX)
+        return diag_set(d, CAV_EINVAL, NULL, 0, "runs", "too many jobs (%ld)", js.n_jobs);
+
+    struct sweep_meta *m = malloc(sizeof *m);
+    unsigned *have = calloc((size_t)js.n_jobs, sizeof *have);
+    int32_t *todo = malloc((size_t)js.n_jobs * sizeof *todo);
+    struct worker *ws = NULL;
+    int n_workers = 0, out_fd = -1, rc;
+    struct sigaction old_int, old_term, old_pipe;
+    bool handlers = false;
+    if (!m || !have || !todo) {
+        rc = diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory for %ld jobs", js.n_jobs);
+        goto out;
+    }
+    meta_make(m, s, pf->name, runs, o->shard_k, o->shard_m, o->command_line);
+    bool existed;
+    if ((rc = prepare_file(o->out_path, m, &existed, d)) != CAV_OK)
+        goto out;
+    if (existed && (rc = scan_existing(o->out_path, &js, pf->name, have, d)) != CAV_OK)
+        goto out;
+
+    const unsigned all = (1u << s->grid.n_cases) - 1u;
+    long n_todo = 0;
+    for (long j = 0; j < js.n_jobs; j++) {
+        if (j % o->shard_m != o->shard_k - 1)
+            continue;
+        report->jobs_total++;
+        if ((have[j] & all) == all)
+            report->jobs_skipped++;
+        else
+            todo[n_todo++] = (int32_t)j;
+    }
+    long n_cpu = sysconf(_SC_NPROCESSORS_ONLN);
+    n_workers = o->jobs > 0 ? o->jobs : (n_cpu > 0 ? (int)n_cpu : 1);
+    if (n_workers > n_todo)
+        n_workers = (int)n_todo;
+    if (o->progress)
+        fprintf(stderr,
+                "sweep: %ld jobs x %d cases (shard %d/%d), %ld already in %s, %ld to run on "
+                "%d worker%s\n",
+                report->jobs_total, s->grid.n_cases, o->shard_k, o->shard_m,
+                report->jobs_skipped, o->out_path, n_todo, n_workers,
+                n_workers == 1 ? "" : "s");
+    if (n_todo == 0) {
+        rc = CAV_OK;
+        goto out;
+    }
+    out_fd = open(o->out_path, O_WRONLY | O_APPEND);
+    if (out_fd < 0) {
+        rc = diag_set(d, CAV_EIO, o->out_path, 0, NULL, "cannot open for appending: %s",
+                      strerror(errno));
+        goto out;
+    }
+
+    /* signals: the parent stops cleanly; a closed pipe is an error, not death */
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    stop_signal = 0;
+    sigaction(SIGINT, &sa, &old_int);
+    sigaction(SIGTERM, &sa, &old_term);
+    sa.sa_handler = SIG_IGN;
+    sigaction(SIGPIPE, &sa, &old_pipe);
+    handlers = true;
+
+    ws = calloc((size_t)n_workers, sizeof *ws);
+    if (!ws) {
+        rc = diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
+        goto out;
+    }
+    for (int i = 0; i < n_workers; i++)
+        ws[i].job_fd = ws[i].result_fd = -1;
+    fflush(NULL); /* nothing buffered is written twice by a child */
+    for (int i = 0; i < n_workers; i++) {
+        int jp[2], rp[2];
+        if (pipe(jp) != 0) {
+            rc = diag_set(d, CAV_EIO, NULL, 0, NULL, "pipe: %s", strerror(errno));
+            goto out;
+        }
+        if (pipe(rp) != 0) {
+            close(jp[0]);
+            close(jp[1]);
+            rc = diag_set(d, CAV_EIO, NULL, 0, NULL, "pipe: %s", strerror(errno));
+            goto out;
+        }
+        pid_t pid = fork();
+        if (pid < 0) {
+            close(jp[0]), close(jp[1]), close(rp[0]), close(rp[1]);
+            rc = diag_set(d, CAV_EIO, NULL, 0, NULL, "fork: %s", strerror(errno));
+            goto out;
+        }
+        if (pid == 0) {
+            signal(SIGINT, SIG_DFL);
+            signal(SIGTERM, SIG_DFL);
+            signal(SIGPIPE, SIG_DFL);
+            close(jp[1]);
+            close(rp[0]);
+            close(out_fd);
+            for (int k = 0; k < i; k++) { /* the other workers' pipes */
+                close(ws[k].job_fd);
+                close(ws[k].result_fd);
+            }
+            worker_main(s, &js, pf, jp[0], rp[1]);
+        }
+        close(jp[0]);
+        close(rp[1]);
+        ws[i].pid = pid;
+        ws[i].job_fd = jp[1];
+        ws[i].result_fd = rp[0];
+    }
+
+    /* the plants are opened in the workers; here we only hand out jobs */
+    long next = 0;
+    for (int ahead = 0; ahead < JOBS_AHEAD; ahead++)
+        for (int i = 0; i < n_workers && next < n_todo; i++)
+            if (send_job(&ws[i], todo[next]) == 0)
+                next++;
+    for (int i = 0; i < n_workers; i++)
+        if (next >= n_todo)
+            close_fd(&ws[i].job_fd);
+
+    struct progress pg = { o->progress, isatty(STDERR_FILENO) != 0, now_s(), 0, 0, n_todo };
+    pg.last = pg.t0;
+    struct pollfd *pfd = calloc((size_t)n_workers, sizeof *pfd);
+    if (!pfd) {
+        rc = diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
+        goto out;
+    }
+    rc = CAV_OK;
+    while (report->jobs_done < n_todo && rc == CAV_OK) {
+        if (stop_signal)
+            break;
+        for (int i = 0; i < n_workers; i++) {
+            pfd[i].fd = ws[i].result_fd;
+            pfd[i].events = POLLIN;
+            pfd[i].revents = 0;
+        }
+        int np = poll(pfd, (nfds_t)n_workers, 1000);
+        if (np < 0) {
+            if (errno == EINTR)
+                continue;
+            rc = diag_set(d, CAV_EIO, NULL, 0, NULL, "poll: %s", strerror(errno));
+            break;
+        }
+        for (int i = 0; i < n_workers && rc == CAV_OK; i++) {
+            if (!(pfd[i].revents & (POLLIN | POLLHUP | POLLERR)))
+                continue;
+            struct msg_head h;
+            int r = read_all(ws[i].result_fd, &h, sizeof h);
+            if (r != 0) {
+                int st = 0;
+                waitpid(ws[i].pid, &st, 0);
+                ws[i].pid = 0;
+                close_fd(&ws[i].result_fd);
+                if (stop_signal || (r == 1 && ws[i].queued == 0 && ws[i].job_fd < 0))
+                    continue; /* interrupted, or a worker that finished its share */
+                if (WIFSIGNALED(st))
+                    rc = diag_set(d, CAV_EPLANT, NULL, 0, NULL,
+                                  "sweep worker %d died of signal %d", i + 1, WTERMSIG(st));
+                else
+                    rc = diag_set(d, CAV_EPLANT, NULL, 0, NULL,
+                                  "sweep worker %d exited (status %d) with jobs pending",
+                                  i + 1, WIFEXITED(st) ? WEXITSTATUS(st) : -1);
+                break;
+            }
+            char *payload = malloc((size_t)h.len + 1);
+            if (!payload) {
+                rc = diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
+                break;
+            }
+            if (h.len && read_all(ws[i].result_fd, payload, h.len) != 0) {
+                free(payload);
+                rc = diag_set(d, CAV_EPLANT, NULL, 0, NULL, "sweep worker %d: short message",
+                              i + 1);
+                break;
+            }
+            payload[h.len] = '\0';
+            ws[i].queued--;
+            if (h.code != CAV_OK) {
+                /* the worker's diagnostic, already "file:line: field: reason" */
+                rc = diag_set(d, h.code, NULL, 0, NULL, "%s", payload);
+                free(payload);
+                break;
+            }
+            bool torn = o->stop_after_jobs >= 0 && report->jobs_done >= o->stop_after_jobs;
+            if (append_job(out_fd, payload, h.len, have[h.job], s->grid.n_cases, torn) != 0) {
+                rc = diag_set(d, CAV_EIO, o->out_path, 0, NULL, "write failed: %s",
+                              strerror(errno));
+                free(payload);
+                break;
+            }
+            free(payload);
+            if (torn) { /* testing: die like a killed process, mid-file */
+                for (int k = 0; k < n_workers; k++)
+                    if (ws[k].pid > 0)
+                        kill(ws[k].pid, SIGKILL);
+                _exit(99);
+            }
+            report->jobs_done++;
+            pg.done = report->jobs_done;
+            if (next < n_todo && ws[i].job_fd >= 0) {
+                if (send_job(&ws[i], todo[next]) == 0)
+                    next++;
+            }
+            if (next >= n_todo)
+                close_fd(&ws[i].job_fd);
+        }
+        progress_show(&pg, false);
+    }
+    free(pfd);
+    if (stop_signal) {
+        report->signal = stop_signal;
+        rc = diag_set(d, CAV_EIO, o->out_path, 0, NULL,
+                      "interrupted by signal %d after %ld jobs; run the same command to resume",
+                      (int)stop_signal, report->jobs_done);
+    }
+    progress_show(&pg, true);
+out:
+    if (ws) {
+        stop_workers(ws, n_workers, rc == CAV_OK ? 0 : SIGTERM);
+        free(ws);
+    }
+    if (out_fd >= 0 && close(out_fd) != 0 && rc == CAV_OK)
+        rc = diag_set(d, CAV_EIO, o->out_path, 0, NULL, "write failed: %s", strerror(errno));
+    if (handlers) {
+        sigaction(SIGINT, &old_int, NULL);
+        sigaction(SIGTERM, &old_term, NULL);
+        sigaction(SIGPIPE, &old_pipe, NULL);
+    }
+    free(m);
+    free(have);
+    free(todo);
+    return rc;
+}
+
+/* ---- merge ------------------------------------------------------------------------ */
+
+int sweep_merge(const char *out, const char *const *in, int n_in, const char *command_line,
+                struct diag *d)
+{
+    if (n_in < 1)
+        return diag_set(d, CAV_EPARSE, NULL, 0, NULL, "merge needs at least one input");
+    struct stat st;
+    if (stat(out, &st) == 0)
+        return diag_set(d, CAV_ECONFLICT, out, 0, NULL, "exists: not overwriting it");
+    struct sweep_meta *first = malloc(sizeof *first), *m = malloc(sizeof *m);
+    char mpath[RUN_DIR_PATH_MAX + 8];
+    char first_mpath[RUN_DIR_PATH_MAX + 8];
+    int rc = CAV_OK, err;
+    FILE *f = NULL;
+    /* keys seen: "G,p_p,p_a,run,case" strings, kept simple (n is small) */
+    char **keys = NULL;
+    long n_keys = 0, cap_keys = 0;
+    if (!first || !m) {
+        rc = diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
+        goto out;
+    }
+    for (int i = 0; i < n_in; i++) {
+        meta_path(mpath, sizeof mpath, in[i]);
+        struct sweep_meta *mm = i == 0 ? first : m;
+        if ((rc = meta_read(mm, mpath, &err, d)) != CAV_OK) {
+            rc = CAV_ECONFLICT;
+            goto out;
+        }
+        snprintf(mm->shard, sizeof mm->shard, "%s", "1/1"); /* shards may differ */
+        if (i == 0)
+            snprintf(first_mpath, sizeof first_mpath, "%s", mpath);
+        else if ((rc = meta_compare(first, first_mpath, m, mpath, in[i], d)) != CAV_OK)
+            goto out;
+    }
+    f = fopen(out, "w");
+    if (!f) {
+        rc = diag_set(d, CAV_EIO, out, 0, NULL, "cannot open for writing: %s", strerror(errno));
+        goto out;
+    }
+    fputs(SWEEP_HEADER "\n", f);
+    for (int i = 0; i < n_in && rc == CAV_OK; i++) {
+        bool ok, empty;
+        if ((rc = header_check(in[i], &ok, &empty, d)) != CAV_OK)
+            break;
+        if (!ok) {
+            rc = diag_set(d, CAV_ECONFLICT, in[i], 1, NULL, "not a cavsim sweep file header");
+            break;
+        }
+        struct csv_table t;
+        if ((rc = csv_read_table(&t, in[i], true, d)) != CAV_OK)
+            break;
+        const int kc[5] = { 1, 2, 3, 4, 6 }; /* G_km,p_p,p_a,run,case */
+        for (long r = 0; r < t.n_rows && rc == CAV_OK; r++) {
+            char key[512];
+            size_t used = 0;
+            for (int k = 0; k < 5; k++)
+                used += (size_t)snprintf(key + used, sizeof key - used, "%s%s", k ? "," : "",
+                                         csv_table_get(&t, r, kc[k]));
+            for (long q = 0; q < n_keys; q++)
+                if (strcmp(keys[q], key) == 0) {
+                    rc = diag_set(d, CAV_ECONFLICT, in[i], t.line[r], NULL,
+                                  "row (%s) is already in an earlier input", key);
+                    break;
+                }
+            if (rc != CAV_OK)
+                break;
+            if (n_keys == cap_keys) {
+                long nc = cap_keys ? 2 * cap_keys : 1024;
+                char **nk = realloc(keys, (size_t)nc * sizeof *nk);
+                if (!nk) {
+                    rc = diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
+                    break;
+                }
+                keys = nk;
+                cap_keys = nc;
+            }
+            if (!(keys[n_keys] = strdup(key))) {
+                rc = diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
+                break;
+            }
+            n_keys++;
+            struct csv_writer w;
+            csv_writer_wrap(&w, f, out);
+            for (int c = 0; c < t.n_cols; c++)
+                csv_field_str(&w, csv_table_get(&t, r, c));
+            csv_row_end(&w);
+        }
+        csv_table_free(&t);
+    }
+    if (fclose(f) != 0 && rc == CAV_OK)
+        rc = diag_set(d, CAV_EIO, out, 0, NULL, "write failed");
+    f = NULL;
+    if (rc == CAV_OK) {
+        snprintf(first->command, sizeof first->command, "%s", command_line ? command_line : "");
+        meta_path(mpath, sizeof mpath, out);
+        rc = meta_write(first, mpath, d);
+    }
+    if (rc != CAV_OK)
+        remove(out);
+out:
+    for (long q = 0; q < n_keys; q++)
+        free(keys[q]);
+    free(keys);
+    free(first);
+    free(m);
+    return rc;
+}

@@ -1,0 +1,86 @@
+/*
+ * sweep.h - `cavsim sweep`: the scenario's [sweep] grid x runs, on N forked
+ * worker processes, written row by row into one resumable CSV file.
+ *
+ * A job is (G, p_p, p_a, run).  Its draw is made once, from the scenario's
+ * parameters with gap_km = G, p_probe = p_p, p_actuator = p_a and seed
+ * draw_run_seed(base seed, run), and every case of the grid runs on it
+ * (none first; each case's delay ratio is against the none run of the same
+ * job).  Jobs are numbered run-major: job = run * n_combos + combo, combo
+ * = (i_G * n_pp + i_pp) * n_pa + i_pa, so adding runs keeps the numbers of
+ * the jobs already done.  --shard K/M takes the jobs with job % M == K - 1.
+ *
+ * Processes: the parent forks the workers before any plant exists (one SUMO
+ * per process), hands out job numbers through a pipe per worker, and is the
+ * only writer of FILE: a job's rows arrive through the worker's result pipe
+ * and are appended with one write(), so FILE only ever holds whole jobs,
+ * except for a torn last line if the parent itself is killed mid-write.
+ *
+ * Resume: FILE.meta records the scenario fingerprint, the base seed, the
+ * plant, the grid lists, the shard and the command line.  If FILE exists,
+ * its meta must agree (else CAV_ECONFLICT), a torn last line is cut off,
+ * and jobs whose rows are all there are skipped; missing rows only are
+ * added.
+ */
+#ifndef CAVSIM_SWEEP_H
+#define CAVSIM_SWEEP_H
+
+#include <stdbool.h>
+
+#include "diag.h"
+#include "experiment.h"
+#include "scenario.h"
+
+/* The columns of a sweep file, in order. */
+#define SWEEP_HEADER                                                                       \
+    "plant,G_km,p_p,p_a,run,seed,case,tts_veh_h,tts_min_veh_h,delay_ratio,messages,rmse,"   \
+    "veh_in,veh_out,queue_end_veh,wall_s"
+
+struct sweep_options {
+    const char *out_path;        /* FILE.csv; FILE.csv.meta beside it          */
+    int runs;                    /* > 0: replaces grid.runs                    */
+    int jobs;                    /* workers; <= 0: the online CPUs             */
+    int shard_k, shard_m;        /* 1-based K of M; 1/1 is the whole sweep     */
+    const struct plant_factory *pf; /* opened inside the workers only          */
+    const char *command_line;    /* written to the meta file                   */
+    bool progress;               /* progress lines on stderr                   */
+    int stop_after_jobs;         /* testing: >= 0 writes this many jobs, then half
+                                    of the next one, and _exit()s (a simulated kill) */
+};
+
+struct sweep_report {
+    long jobs_total;     /* jobs of this shard                           */
+    long jobs_skipped;   /* already complete in FILE                      */
+    long jobs_done;      /* run and written by this call                  */
+    int signal;          /* SIGINT/SIGTERM that stopped the sweep, or 0   */
+};
+
+/* Fill o with the defaults: all CPUs, shard 1/1, progress on, no stop. */
+void sweep_options_default(struct sweep_options *o);
+
+/* Parse "K/M" (1 <= K <= M).  CAV_OK or CAV_EPARSE. */
+int sweep_parse_shard(const char *text, int *k, int *m, struct diag *d);
+
+/*
+ * Run (or resume) the sweep of s (checked) into o->out_path.  Returns
+ * CAV_OK; CAV_ECONFLICT (FILE from another scenario/seed/plant/grid/shard,
+ * no sidecar, or a foreign header); CAV_EPARSE (FILE unreadable as a sweep
+ * file); CAV_EIO; CAV_ENOMEM; or a worker's error (e.g. CAV_EPLANT) with
+ * its diagnostic.  On SIGINT/SIGTERM the workers are killed, FILE keeps
+ * every whole job, report->signal is set and CAV_EIO is returned.  Rows
+ * already written stay written in every case.
+ */
+int sweep_run(const struct scenario *s, const struct sweep_options *o,
+              struct sweep_report *report, struct diag *d);
+
+/*
+ * Merge sweep files (e.g. the shards of one sweep) into out, which must not
+ * exist.  Every input's sidecar must agree on fingerprint, seed, plant and
+ * grid; a (G, p_p, p_a, run, case) key in two inputs is an error
+ * (CAV_ECONFLICT).  Writes out and out.meta (shard 1/1), so that a sweep
+ * resumed into out fills what the inputs lacked.
+ */
+int sweep_merge(const char *out, const char *const *in, int n_in, const char *command_line,
+                struct diag *d);
+
+#endif
