@@ -749,6 +749,13 @@ int shim_vtype_info(struct sumo_shim *h, const char *type_id, struct sumo_vtype_
     SHIM_END
 }
 
+int shim_lane_length(struct sumo_shim *h, const char *lane_id, double *length_m)
+{
+    SHIM_BEGIN(h, "Lane.getLength")
+    *length_m = S::Lane::getLength(lane_id);
+    SHIM_END
+}
+
 } /* namespace */
 
 extern "C" const struct sumo_shim_ops SHIM_OPS_NAME = {
@@ -773,4 +780,5 @@ extern "C" const struct sumo_shim_ops SHIM_OPS_NAME = {
     shim_counts,
     shim_edge_vehicle_count,
     shim_vtype_info,
+    shim_lane_length,
 };

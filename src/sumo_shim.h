@@ -122,6 +122,7 @@ struct sumo_shim_ops {
     int (*counts)(struct sumo_shim *h, struct sumo_shim_counts *c);
     int (*edge_vehicle_count)(struct sumo_shim *h, const char *edge, int *n);
     int (*vtype_info)(struct sumo_shim *h, const char *type_id, struct sumo_vtype_info *info);
+    int (*lane_length)(struct sumo_shim *h, const char *lane_id, double *length_m);
 };
 
 extern const struct sumo_shim_ops sumo_shim_libsumo_ops;
