@@ -1,0 +1,223 @@
+#!/bin/sh
+# test_cli.sh - the command line: run outputs and their determinism, input
+# errors and exit status, and the sweep's resume, refusal, shards, merge and
+# summary.  Uses $CAVSIM (build/cavsim) and scenarios/short.ini for speed.
+# Expected counts come from the grid of short.ini (G 0.5,1 x p_p 0.1,0.5 x
+# p_a 0.3, 3 runs, 5 cases: 12 jobs, 60 rows), not from a run.
+cd "$(dirname "$0")/.." || exit 1
+CAVSIM=${CAVSIM:-build/cavsim}
+T=$(mktemp -d "${TMPDIR:-/tmp}/cavsim-cli.XXXXXX") || exit 1
+trap 'rm -rf "$T"' EXIT
+fails=0
+ok() { echo "ok   - $1"; }
+bad() { echo "FAIL - $1"; fails=$((fails + 1)); }
+check() { # check NAME COMMAND...: pass if the command succeeds
+    name=$1; shift
+    if "$@"; then ok "$name"; else bad "$name"; fi
+}
+S=scenarios/short.ini
+
+# ---- the expected key set of the sweep of short.ini ----
+for g in 0.5 1; do for pp in 0.1 0.5; do for r in 0 1 2; do
+    for c in none predefined adaptive all full; do echo "$g,$pp,0.3,$r,$c"; done
+done; done; done | sort > "$T/keys.expected"
+n_expected=$(wc -l < "$T/keys.expected")
+[ "$n_expected" -eq 60 ] || bad "expected key set has 60 keys"
+
+keys() { # the (G,p_p,p_a,run,case) keys of a sweep file, sorted, with repeats
+    tail -n +2 "$1" | cut -d, -f2,3,4,5,7 | sort
+}
+nowall() { # rows without the last column (wall_s), sorted
+    tail -n +2 "$1" | sed 's/,[^,]*$//' | sort
+}
+
+# ---- run: outputs, determinism ----
+"$CAVSIM" run "$S" --seed 3 --case adaptive --out "$T/a" > "$T/a.out" 2> "$T/a.err"
+check "run exits 0" [ $? -eq 0 ]
+for f in density estimate cavs waves summary; do
+    check "run writes $f.csv" [ -s "$T/a/$f.csv" ]
+done
+check "run writes params.ini" [ -s "$T/a/params.ini" ]
+# 20 cells x 200 steps of short.ini, plus the header
+check "density.csv has cells x steps rows" [ "$(wc -l < "$T/a/density.csv")" -eq 4001 ]
+check "density.csv header" [ "$(head -1 "$T/a/density.csv")" = "t_s,cell,rho_veh_per_km" ]
+check "waves.csv header" \
+    [ "$(head -1 "$T/a/waves.csv")" = "t_s,wave,tail_cell,head_cell,head_km,rho_c,source" ]
+check "summary.csv has one row" [ "$(wc -l < "$T/a/summary.csv")" -eq 2 ]
+check "summary names case and seed" grep -q '^short,ctm,adaptive,3,' "$T/a/summary.csv"
+check "summary lists the override" grep -q ',seed=3,' "$T/a/summary.csv"
+check "stdout reports the delay ratio" grep -q 'delay ratio' "$T/a.out"
+
+"$CAVSIM" run "$S" --seed 3 --case adaptive --out "$T/b" > /dev/null 2>&1
+same=1
+for f in density estimate cavs waves; do cmp -s "$T/a/$f.csv" "$T/b/$f.csv" || same=0; done
+check "same seed gives byte-identical run files" [ $same -eq 1 ]
+"$CAVSIM" run "$T/a/params.ini" --case adaptive --out "$T/p" > /dev/null 2>&1
+same=1
+for f in density estimate cavs waves; do cmp -s "$T/a/$f.csv" "$T/p/$f.csv" || same=0; done
+check "params.ini redoes the run exactly" [ $same -eq 1 ]
+"$CAVSIM" run "$S" --seed 4 --case adaptive --out "$T/c" > /dev/null 2>&1
+check "a different seed gives different densities" \
+    sh -c "! cmp -s '$T/a/density.csv' '$T/c/density.csv'"
+
+# ---- run: bad input ----
+"$CAVSIM" run scenarios/paper.ini --set sigma=130 --out "$T/x" > /dev/null 2> "$T/x.err"
+check "sigma=130 exits 2" [ $? -eq 2 ]
+check "sigma=130 message names sigma" grep -q sigma "$T/x.err"
+check "the message is one line" [ "$(wc -l < "$T/x.err")" -eq 1 ]
+printf '[scenario]\nname = bad\nbogus_key = 1\n' > "$T/bad.ini"
+"$CAVSIM" run "$T/bad.ini" --out "$T/x" > /dev/null 2> "$T/bad.err"
+check "unknown key exits 2" [ $? -eq 2 ]
+check "unknown key names file:line" grep -q "bad.ini:3:" "$T/bad.err"
+"$CAVSIM" run "$S" --case nonsense --out "$T/x" > /dev/null 2>&1
+check "unknown case exits 2" [ $? -eq 2 ]
+"$CAVSIM" run "$S" > /dev/null 2>&1
+check "missing --out exits 2" [ $? -eq 2 ]
+"$CAVSIM" run "$S" --plant sumo --out "$T/x" > /dev/null 2>&1
+check "--plant sumo (not built) exits 2" [ $? -eq 2 ]
+
+# ---- sweep: an uninterrupted reference ----
+"$CAVSIM" sweep "$S" --jobs 2 --quiet --out "$T/full.csv"
+check "sweep exits 0" [ $? -eq 0 ]
+keys "$T/full.csv" > "$T/keys.full"
+check "full sweep has exactly the expected keys, each once" cmp -s "$T/keys.full" "$T/keys.expected"
+check "full sweep header" [ "$(head -1 "$T/full.csv")" = \
+    "plant,G_km,p_p,p_a,run,seed,case,tts_veh_h,tts_min_veh_h,delay_ratio,messages,rmse,veh_in,veh_out,queue_end_veh,wall_s" ]
+check "case none has delay ratio 1" \
+    sh -c "[ \"\$(tail -n +2 '$T/full.csv' | awk -F, '\$7 == \"none\" && \$10 != 1' | wc -l)\" -eq 0 ]"
+cp "$T/full.csv" "$T/full.before"
+"$CAVSIM" sweep "$S" --jobs 2 --quiet --out "$T/full.csv"
+check "resuming a finished sweep exits 0" [ $? -eq 0 ]
+check "... and changes nothing" cmp -s "$T/full.csv" "$T/full.before"
+
+# ---- sweep: killed mid-write (a torn last line) and resumed ----
+"$CAVSIM" sweep "$S" --jobs 2 --quiet --stop-after-jobs 5 --out "$T/cut.csv" 2> /dev/null
+check "a simulated kill exits non-zero" [ $? -ne 0 ]
+check "the killed file ends in a torn line" \
+    sh -c "[ \"\$(tail -c 1 '$T/cut.csv' | od -An -c | tr -d ' ')\" != '\\n' ]"
+# whole jobs written before the kill: 5 jobs x 5 cases, plus the header
+head -n 26 "$T/cut.csv" > "$T/cut.before"
+check "five whole jobs were written before the kill" [ "$(wc -l < "$T/cut.before")" -eq 26 ]
+"$CAVSIM" sweep "$S" --jobs 2 --quiet --out "$T/cut.csv" 2> "$T/resume.err"
+check "resume exits 0" [ $? -eq 0 ]
+check "resume reports the torn line" grep -q "torn" "$T/resume.err"
+keys "$T/cut.csv" > "$T/keys.cut"
+check "resumed sweep has exactly the expected keys, each once" \
+    cmp -s "$T/keys.cut" "$T/keys.expected"
+check "rows before the kill are kept byte for byte" \
+    sh -c "head -n 26 '$T/cut.csv' | cmp -s - '$T/cut.before'"
+nowall "$T/full.csv" > "$T/full.nowall"
+sed 's/,[^,]*$//' "$T/cut.before" | tail -n +2 | sort > "$T/before.nowall"
+check "rows before the kill equal the uninterrupted sweep's (but wall_s)" \
+    sh -c "[ -z \"\$(comm -23 '$T/before.nowall' '$T/full.nowall')\" ]"
+nowall "$T/cut.csv" > "$T/cut.nowall"
+check "the resumed sweep equals the uninterrupted one (but wall_s)" \
+    cmp -s "$T/cut.nowall" "$T/full.nowall"
+"$CAVSIM" sweep "$S" --jobs 1 --quiet --stop-after-jobs 0 --out "$T/cut0.csv" 2> /dev/null
+"$CAVSIM" sweep "$S" --jobs 1 --quiet --out "$T/cut0.csv" 2> /dev/null
+keys "$T/cut0.csv" > "$T/keys.cut0"
+check "a kill inside the first job is resumed too" cmp -s "$T/keys.cut0" "$T/keys.expected"
+
+# ---- sweep: a real kill (SIGKILL) and an interrupt (SIGTERM) ----
+# 100 one-hour paper runs x 5 cases in one combination: long enough to be
+# caught mid-way; if a fast machine finishes first, the checks still hold.
+P="scenarios/paper.ini --set sweep.gap_km=0.5 --set sweep.p_probe=0.1 --runs 100 --quiet"
+for sig in KILL TERM; do
+    f="$T/sig$sig.csv"
+    # shellcheck disable=SC2086
+    "$CAVSIM" sweep $P --jobs 2 --out "$f" 2> /dev/null &
+    pid=$!
+    i=0
+    while [ $i -lt 500 ] && { [ ! -f "$f" ] || [ "$(wc -l < "$f")" -lt 30 ]; }; do
+        sleep 0.01; i=$((i + 1))
+    done
+    kill -s $sig $pid 2> /dev/null
+    wait $pid
+    st=$?
+    if [ $sig = TERM ] && [ $st -ne 0 ]; then
+        check "SIGTERM exits 143" [ $st -eq 143 ]
+        check "SIGTERM leaves no torn line" \
+            sh -c "[ \"\$(tail -c 1 '$f' | od -An -c | tr -d ' ')\" = '\\n' ]"
+    fi
+    n_before=$(($(wc -l < "$f") - 1))
+    # shellcheck disable=SC2086
+    "$CAVSIM" sweep $P --jobs 2 --out "$f" 2> /dev/null
+    check "resume after SIG$sig ($n_before rows before) exits 0" [ $? -eq 0 ]
+    n_keys=$(keys "$f" | uniq | wc -l)
+    n_rows=$(($(wc -l < "$f") - 1))
+    check "after SIG$sig: 500 distinct keys" [ "$n_keys" -eq 500 ]
+    check "after SIG$sig: 500 rows, none doubled" [ "$n_rows" -eq 500 ]
+done
+
+# ---- sweep: refusals ----
+cp "$T/full.csv" "$T/full.before"
+"$CAVSIM" sweep "$S" --set sigma=35 --quiet --out "$T/full.csv" > /dev/null 2> "$T/conf.err"
+check "resume with another scenario (sigma=35) exits 2" [ $? -eq 2 ]
+check "... with a one-line message" [ "$(wc -l < "$T/conf.err")" -eq 1 ]
+check "... and leaves the file alone" cmp -s "$T/full.csv" "$T/full.before"
+"$CAVSIM" sweep "$S" --seed 8 --quiet --out "$T/full.csv" > /dev/null 2>&1
+check "resume with another base seed exits 2" [ $? -eq 2 ]
+"$CAVSIM" sweep "$S" --set sweep.gap_km=0.5 --quiet --out "$T/full.csv" > /dev/null 2>&1
+check "resume with another grid exits 2" [ $? -eq 2 ]
+cp "$T/full.csv" "$T/nometa.csv"
+"$CAVSIM" sweep "$S" --quiet --out "$T/nometa.csv" > /dev/null 2>&1
+check "a file without its sidecar is refused with 2" [ $? -eq 2 ]
+printf 'a,b\n1,2\n' > "$T/foreign.csv"
+cp "$T/full.csv.meta" "$T/foreign.csv.meta"
+"$CAVSIM" sweep "$S" --quiet --out "$T/foreign.csv" > /dev/null 2>&1
+check "a foreign header is refused with 2" [ $? -eq 2 ]
+
+# ---- sweep: more runs on resume ----
+cp "$T/full.csv" "$T/more.csv"
+cp "$T/full.csv.meta" "$T/more.csv.meta"
+"$CAVSIM" sweep "$S" --runs 4 --quiet --out "$T/more.csv"
+check "adding a run on resume exits 0" [ $? -eq 0 ]
+check "... and adds 4 combinations x 5 cases rows" [ "$(wc -l < "$T/more.csv")" -eq 81 ]
+
+# ---- sweep: shards ----
+for k in 1 2 3; do
+    "$CAVSIM" sweep "$S" --jobs 2 --quiet --shard $k/3 --out "$T/shard$k.csv" || bad "shard $k/3 runs"
+done
+cat "$T/shard1.csv" "$T/shard2.csv" "$T/shard3.csv" | grep -v '^plant,' | cut -d, -f2,3,4,5,7 \
+    | sort > "$T/keys.shards"
+check "shards are disjoint and cover the sweep" cmp -s "$T/keys.shards" "$T/keys.expected"
+for k in 1 2 3; do
+    check "shard $k/3 holds a third of the jobs" [ "$(wc -l < "$T/shard$k.csv")" -eq 21 ]
+done
+cat "$T/shard1.csv" "$T/shard2.csv" "$T/shard3.csv" | grep -v '^plant,' | sed 's/,[^,]*$//' \
+    | sort > "$T/shards.nowall"
+check "the union of the shards equals the full sweep (but wall_s)" \
+    cmp -s "$T/shards.nowall" "$T/full.nowall"
+"$CAVSIM" sweep "$S" --quiet --shard 2/3 --out "$T/shard1.csv" > /dev/null 2>&1
+check "resuming a shard file as another shard exits 2" [ $? -eq 2 ]
+"$CAVSIM" sweep "$S" --quiet --shard 4/3 --out "$T/x.csv" > /dev/null 2>&1
+check "--shard 4/3 exits 2" [ $? -eq 2 ]
+"$CAVSIM" merge "$T/merged.csv" "$T/shard1.csv" "$T/shard2.csv" "$T/shard3.csv"
+check "merge exits 0" [ $? -eq 0 ]
+check "merged keys equal the full sweep's" sh -c "[ \"\$(tail -n +2 '$T/merged.csv' | \
+    cut -d, -f2,3,4,5,7 | sort)\" = \"\$(cat '$T/keys.expected')\" ]"
+cp "$T/merged.csv" "$T/merged.before"
+"$CAVSIM" sweep "$S" --quiet --out "$T/merged.csv"
+check "a merged file resumes as complete" cmp -s "$T/merged.csv" "$T/merged.before"
+"$CAVSIM" merge "$T/merged2.csv" "$T/shard1.csv" "$T/shard1.csv" > /dev/null 2>&1
+check "merging a shard twice exits 2" [ $? -eq 2 ]
+
+# ---- summarize ----
+"$CAVSIM" summarize "$T/full.csv" > "$T/sum.txt"
+check "summarize exits 0" [ $? -eq 0 ]
+check "summarize shows the paper's numbers" grep -q "full ~80%" "$T/sum.txt"
+"$CAVSIM" summarize --csv "$T/full.csv" > "$T/sum.csv"
+# 4 combinations x 5 cases groups, plus the header
+check "summarize --csv has one row per group" [ "$(wc -l < "$T/sum.csv")" -eq 21 ]
+check "summarize --csv: 3 runs per group" \
+    sh -c "[ \"\$(tail -n +2 '$T/sum.csv' | cut -d, -f6 | sort -u)\" = 3 ]"
+check "summarize --csv: none's median ratio is 1" \
+    sh -c "[ \"\$(grep ',none,' '$T/sum.csv' | cut -d, -f7 | sort -u)\" = 1 ]"
+check "summarize --csv: paper's full at G 0.5" grep -q '^ctm,0.5,0.1,0.3,full,3,.*,80$' "$T/sum.csv"
+{ head -3 "$T/full.csv"; echo "ctm,0.5,0.1,0.3,9,1,none,1,1,abc,1,1,1,1,1,1"; } > "$T/mal.csv"
+"$CAVSIM" summarize "$T/mal.csv" > /dev/null 2> "$T/mal.err"
+check "a malformed sweep file exits 2" [ $? -eq 2 ]
+check "... naming file:line: column" grep -q "mal.csv:4: delay_ratio" "$T/mal.err"
+
+[ $fails -eq 0 ] || { echo "$fails CLI check(s) failed"; exit 1; }
+echo "all CLI checks passed"
