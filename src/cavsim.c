@@ -498,7 +498,7 @@ static int cmd_sweep(int argc, char **argv)
     }
     join_argv(cmdline, 8192, argc, argv);
     o.command_line = cmdline;
-    struct sweep_report rep;
+    struct sweep_report rep = { 0 };
     if ((rc = load_with_overrides(s, argv[optind], &ol, &d)) == CAV_OK)
         rc = sweep_run(s, &o, &rep, &d);
     if (rc != CAV_OK)

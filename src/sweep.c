@@ -238,8 +238,11 @@ static int meta_compare(struct sweep_meta *a, const char *what_a, struct sweep_m
         const char *va = meta_value(a, i), *vb = meta_value(b, i);
         if (strcmp(va, vb) != 0)
             return diag_set(d, CAV_ECONFLICT, file, 0, NULL,
-                            "refusing to mix sweeps: %s has %s=%s but %s has %s=%s", what_a,
-                            meta_fields[i].key, va, what_b, meta_fields[i].key, vb);
+                            "refusing to mix sweeps: %s has %s=%s but %s has %s=%s%s", what_a,
+                            meta_fields[i].key, va, what_b, meta_fields[i].key, vb,
+                            strcmp(meta_fields[i].key, "fingerprint") == 0
+                                ? " (another scenario or --set); use another --out"
+                                : "");
     }
     return CAV_OK;
 }
