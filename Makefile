@@ -53,7 +53,7 @@ SHIM_LIBS =
 -include sumo_net/net.mk
 -include analysis/analysis.mk
 
-.PHONY: all test bench clean reproduce figures check-deps
+.PHONY: all test bench clean reproduce deps
 all: $(BUILD)/cavsim $(NET_FILES)
 
 $(BUILD)/obj/%.o: src/%.c
@@ -81,6 +81,36 @@ test: $(BUILD)/cavsim $(TEST_BINS) $(NET_FILES)
 bench: $(BUILD)/cavsim $(BENCH_BINS) $(NET_FILES)
 	@for b in $(BENCH_BINS); do $$b || exit 1; done
 	@CAVSIM=$(CURDIR)/$(BUILD)/cavsim tests/bench_cli.sh
+
+# The main job (README): check/install the Debian packages, build, run the
+# paper's CTM sweep, print its summary, run the Fig. 4 and the CTM-vs-SUMO
+# draws, a small SUMO sweep (FULL=1: the whole grid), and draw every figure.
+RESULTS    ?= results
+FIG4_SEED  ?= 30
+JOBS       ?= $(shell nproc)
+ifeq ($(FULL),1)
+SUMO_SWEEP_ARGS =
+else
+SUMO_SWEEP_ARGS = --runs 2 --set sweep.gap_km=0.5,1.5 --set sweep.p_probe=0.1,0.5
+endif
+
+deps:
+	@.ci/deps.sh --install
+
+reproduce: deps
+	@$(MAKE) --no-print-directory all
+	@mkdir -p $(RESULTS)
+	$(BUILD)/cavsim sweep scenarios/paper.ini --jobs $(JOBS) --out $(RESULTS)/sweep_ctm.csv
+	$(BUILD)/cavsim summarize $(RESULTS)/sweep_ctm.csv | tee $(RESULTS)/summary_ctm.txt
+	$(BUILD)/cavsim summarize $(RESULTS)/sweep_ctm.csv --csv > $(RESULTS)/summary_ctm.csv
+	for c in none predefined adaptive full; do \
+	    $(BUILD)/cavsim run scenarios/paper.ini --seed $(FIG4_SEED) --case $$c \
+	        --out $(RESULTS)/fig4/$$c || exit 1; done
+	$(BUILD)/cavsim compare scenarios/paper.ini --seed $(FIG4_SEED) --out $(RESULTS)/compare
+	$(BUILD)/cavsim sweep scenarios/paper.ini --plant sumo --jobs $(JOBS) $(SUMO_SWEEP_ARGS) \
+	    --out $(RESULTS)/sweep_sumo.csv
+	$(BUILD)/cavsim summarize $(RESULTS)/sweep_sumo.csv | tee $(RESULTS)/summary_sumo.txt
+	@$(MAKE) --no-print-directory figures RESULTS=$(RESULTS)
 
 clean:
 	rm -rf build build-san

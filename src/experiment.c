@@ -124,6 +124,8 @@ static int sense(enum control_case c, const struct params *p, const struct plant
                  struct observer *o, struct loop_work *w)
 {
     const int n = v->n_cells;
+    if (n <= 0)
+        return 0; /* defensive: a plant always has cells */
     observer_begin(o);
     if (c == CASE_FULL) {
         for (int i = 0; i < n; i++)
