@@ -115,7 +115,10 @@ static void raising_pp_only_turns_inactive_into_probes(void **state)
     assert_true(changed > 0);
     /* the traffic itself does not depend on the CAV parameters */
     assert_memory_equal(a.rho0, b.rho0, (size_t)a.n_cells * sizeof *a.rho0);
-    assert_memory_equal(a.wave, b.wave, sizeof a.wave);
+    assert_int_equal(a.n_waves, b.n_waves);
+    for (int k = 0; k < a.n_waves; k++)
+        assert_true(a.wave[k].start_s == b.wave[k].start_s && a.wave[k].rho_c == b.wave[k].rho_c &&
+                    a.wave[k].spill_s == b.wave[k].spill_s);
     draw_release(&a);
     draw_release(&b);
 }
@@ -134,7 +137,10 @@ static void same_seed_same_draw_other_seed_differs(void **state)
     assert_memory_equal(a.rho0, b.rho0, (size_t)a.n_cells * sizeof *a.rho0);
     assert_memory_equal(a.inflow_vehh, b.inflow_vehh, (size_t)a.n_blocks * sizeof(double));
     assert_int_equal(a.n_cavs, b.n_cavs);
-    assert_memory_equal(a.cav, b.cav, (size_t)a.n_cavs * sizeof *a.cav);
+    for (int j = 0; j < a.n_cavs; j++) { /* field by field: the struct has padding */
+        assert_true(a.cav[j].time_s == b.cav[j].time_s && a.cav[j].y0_km == b.cav[j].y0_km);
+        assert_int_equal(a.cav[j].type, b.cav[j].type);
+    }
     assert_true(memcmp(a.rho0, c.rho0, (size_t)a.n_cells * sizeof *a.rho0) != 0);
     assert_true(draw_run_seed(1, 0) != draw_run_seed(1, 1));
     assert_true(draw_run_seed(1, 0) != draw_run_seed(2, 0));
