@@ -35,7 +35,8 @@ struct run_outputs {
     struct csv_writer *density;   /* t_s,cell,rho_veh_per_km           */
     struct csv_writer *estimate;  /* t_s,cell,rho_hat                  */
     struct csv_writer *cavs;      /* t_s,id,type,y_km,v_kmh,u_kmh,sensing */
-    struct csv_writer *waves;     /* t_s,wave,tail_cell,head_cell,head_km,rho_c */
+    struct csv_writer *waves;     /* t_s,wave,tail_cell,head_cell,head_km,rho_c,source
+                                     (source: plant = ground truth, tracker = estimated) */
 };
 
 struct run_result {

@@ -13,7 +13,8 @@ void trigger_base(enum control_case c, const struct plant_cav *cavs, int n, bool
         switch (c) {
         case CASE_NONE: sensing[k] = false; break;
         case CASE_PREDEFINED:
-        case CASE_ADAPTIVE: sensing[k] = cavs[k].type != CAV_INACTIVE; break;
+        case CASE_ADAPTIVE:
+        case CASE_FULL: sensing[k] = cavs[k].type != CAV_INACTIVE; break;
         default: sensing[k] = true; break;
         }
     }

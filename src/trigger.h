@@ -7,7 +7,8 @@
  *               (rho_hat > sigma) within [0, floor(delta / L)] cells
  *               downstream of its own
  *   all         every CAV
- *   full        every CAV, and every cell is measured besides
+ *   full        every cell is measured (by the infrastructure); the CAVs
+ *               that report are those of Y_s^0, as in predefined
  */
 #ifndef CAVSIM_TRIGGER_H
 #define CAVSIM_TRIGGER_H

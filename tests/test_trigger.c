@@ -78,8 +78,9 @@ static void base_sets_per_case(void **state)
     for (int k = 0; k < N_CAVS; k++)
         assert_false(sensing[k]);
 
-    /* predefined and adaptive: exactly the probes and actuators */
-    enum control_case y0_cases[] = { CASE_PREDEFINED, CASE_ADAPTIVE };
+    /* predefined, adaptive and full (the road is measured by other means;
+     * the connected CAVs still report): exactly the probes and actuators */
+    enum control_case y0_cases[] = { CASE_PREDEFINED, CASE_ADAPTIVE, CASE_FULL };
     for (size_t c = 0; c < sizeof y0_cases / sizeof y0_cases[0]; c++) {
         memset(sensing, 1, sizeof sensing);
         trigger_base(y0_cases[c], cavs, N_CAVS, sensing);
@@ -87,8 +88,8 @@ static void base_sets_per_case(void **state)
             assert_int_equal(sensing[k], cav_kind[k] != CAV_INACTIVE);
     }
 
-    /* all and full: every CAV */
-    enum control_case all_cases[] = { CASE_ALL, CASE_FULL };
+    /* all: every CAV */
+    enum control_case all_cases[] = { CASE_ALL };
     for (size_t c = 0; c < sizeof all_cases / sizeof all_cases[0]; c++) {
         memset(sensing, 0, sizeof sensing);
         trigger_base(all_cases[c], cavs, N_CAVS, sensing);
