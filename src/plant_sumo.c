@@ -47,9 +47,10 @@ void sumo_options_default(struct sumo_options *o)
     o->backend = SUMO_BACKEND_LIBSUMO;
     snprintf(o->net_path, sizeof o->net_path, "build/sumo/freeway.net.xml");
     o->connect_port = 0;
-    o->step_length_s = 0.4;
-    snprintf(o->depart_speed, sizeof o->depart_speed, "max");
+    o->step_length_s = 0.6;
+    snprintf(o->depart_speed, sizeof o->depart_speed, "avg");
     o->gate_min_speed_ms = 0.5;
+    o->gate_speed_ms = 0.01; /* closed: see docs/SUMO.md, "How waves are started" */
 }
 
 static int copy_opt(char *dst, size_t size, const char *key, const char *value, struct diag *d)
@@ -97,14 +98,19 @@ int sumo_options_set(struct sumo_options *o, const char *key, const char *value,
             o->backend = SUMO_BACKEND_TRACI;
         return CAV_OK;
     }
-    if (strcmp(key, "sumo-step") == 0) {
+    if (strcmp(key, "sumo-step") == 0 || strcmp(key, "sumo-gate-speed") == 0) {
+        bool step = strcmp(key, "sumo-step") == 0;
         char *end = NULL;
         errno = 0;
         double v = value ? strtod(value, &end) : 0.0;
-        if (!value || end == value || *end || errno || !(v >= 0.01 && v <= 10.0))
-            return diag_set(d, CAV_EINVAL, NULL, 0, key,
-                            "'%s' is not a step length in [0.01, 10] s", value ? value : "");
-        o->step_length_s = v;
+        double lo = step ? 0.01 : 0.0, hi = step ? 10.0 : 50.0;
+        if (!value || end == value || *end || errno || !(v >= lo && v <= hi))
+            return diag_set(d, CAV_EINVAL, NULL, 0, key, "'%s' is not a number in [%g, %g]",
+                            value ? value : "", lo, hi);
+        if (step)
+            o->step_length_s = v;
+        else
+            o->gate_speed_ms = v;
         return CAV_OK;
     }
     if (strcmp(key, "sumo-connect") == 0) {
@@ -295,6 +301,8 @@ static double gate_speed_for(const struct plant_sumo *ps, double rho_c,
                              const struct sumo_vtype_info *vt)
 {
     const struct params *p = ps->p;
+    if (ps->s->opt.gate_speed_ms > 0.0)
+        return ps->s->opt.gate_speed_ms;
     double q = fmax(0.0, p->w_kmh * (p->p_jam - rho_c)) / 2.0 / 3600.0; /* veh/s per lane */
     double s0 = vt->length_m + vt->min_gap_m;
     double den = 1.0 - q * vt->tau_s;

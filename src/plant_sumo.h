@@ -8,10 +8,12 @@
  *   - humans arrive at x = 0 as a Poisson process of rate q_in(t) - V/G
  *     (the CAVs are the rest of the demand), CAVs at draw.cav[].time_s with
  *     their drawn types; SUMO ids "h<k>", "i<k>" (initial), "cav<id>";
- *   - wave k lowers the speed limit of the `gate` edge right after x = l
- *     from start_s for spill_s seconds, to the speed at which SUMO's car
- *     following passes W(P - rho_c), so the jam forms at x = l and grows
- *     upstream as in the CTM;
+ *   - wave k closes the `gate` edge right after x = l (speed limit
+ *     0.01 m/s) from start_s for spill_s seconds, so a standing jam forms
+ *     at x = l and grows upstream as in the CTM; its vehicles stop, and
+ *     SUMO's startupDelay gives the capacity drop that keeps the jam
+ *     travelling upstream (docs/SUMO.md); optionally the gate passes
+ *     W(P - rho_c) instead (gate_speed_ms = 0);
  *   - every T: SUMO advances T / step_length steps, the vehicles on `main`
  *     are binned into the cells (veh/km over both lanes), the CAVs listed;
  *   - commands: u < V sets the actuator's speed (Vehicle.setSpeed, speed
@@ -52,17 +54,21 @@ struct sumo_options {
     char depart_speed[16];           /* departSpeed of arrivals: "max", "avg", "desired" */
     char extra_args[SUMO_ARGS_MAX];  /* further SUMO options, separated by blanks */
     double gate_min_speed_ms;        /* lowest speed limit of the gate during a wave */
+    double gate_speed_ms;            /* > 0: this gate speed for every wave instead of
+                                        the one that passes W (P - rho_c) */
     bool skip_read;                  /* benchmark only: step without reading or binning */
 };
 
-/* The defaults above: libsumo, build/sumo/freeway.net.xml, step 0.4 s ... */
+/* The defaults: libsumo, build/sumo/freeway.net.xml, step 0.6 s,
+ * departSpeed "avg", gate closed at 0.01 m/s during a wave. */
 void sumo_options_default(struct sumo_options *o);
 
 /*
  * Set one option from the command line: key is one of "sumo-backend"
  * (libsumo|traci), "sumo-net", "sumo-vtypes", "sumo-binary", "sumo-connect"
  * (HOST:PORT, implies traci), "gui" (value NULL, "1" or "0"; implies
- * traci), "sumo-step" (s), "sumo-depart-speed", "sumo-args".  Returns
+ * traci), "sumo-step" (s), "sumo-depart-speed", "sumo-args", "sumo-gate-speed"
+ * (m/s, 0 = from rho_c).  Returns
  * CAV_OK, or CAV_EINVAL with d->field = key.
  */
 int sumo_options_set(struct sumo_options *o, const char *key, const char *value,
