@@ -257,7 +257,8 @@ static int exp_bottleneck(struct cal *c, double u_kmh, double *q_down)
     double t_ins = 240;
     char dep[32];
     snprintf(dep, sizeof dep, "%.1f", t_ins);
-    if (c->ops->add_vehicle(c->h, "cav0", "r_main", "cav_actuator", dep, "0", "base", "max") !=
+    /* in the left lane: holding it moves it right, as in the plant */
+    if (c->ops->add_vehicle(c->h, "cav0", "r_main", "cav_actuator", dep, "1", "base", "max") !=
         SHIM_OK)
         return cal_fail(c, "adding the actuator");
     bool held = false;
@@ -278,6 +279,8 @@ static int exp_bottleneck(struct cal *c, double u_kmh, double *q_down)
                 break; /* it left main */
             continue;
         }
+        if (c->ops->change_lane(c->h, "cav0", 0, 2 * CAL_READ_S) != SHIM_OK)
+            return cal_fail(c, "keeping the actuator right");
         if (!held) {
             if (c->ops->set_speed_mode(c->h, "cav0", 31) != SHIM_OK ||
                 c->ops->set_lane_change_mode(c->h, "cav0", 512) != SHIM_OK ||
@@ -428,7 +431,7 @@ int sumo_calibrate(const struct sumo_options *opt, const struct params *p, FILE 
         fprintf(report_csv, "quantity,value,unit,ctm,comment\n");
         fflush(report_csv);
     }
-    double ctm_qd = p->v_kmh * params_rho_discharge(p, 110.0);
+    double ctm_qd = p->v_kmh * params_rho_discharge(p, p->p_jam); /* a standing jam */
     int rc = exp_capacity(&c, &res);
     if (rc == CAV_OK) {
         row(report_csv, "v_free", res.v_free_kmh, "km/h", p->v_kmh, "mean speed, 1200 veh/h");
@@ -438,16 +441,18 @@ int sumo_calibrate(const struct sumo_options *opt, const struct params *p, FILE 
     }
     if (rc == CAV_OK) {
         row(report_csv, "discharge", res.discharge_vehh, "veh/h", ctm_qd,
-            "flow at 4.9 km, 1-5 min after a 4-min jam is released (ctm: q_d at rho_c 110)");
+            "flow at 4.9 km, 1-5 min after a 4-min standing jam is released (ctm: q_d at rho_c = P)");
         row(report_csv, "capacity_drop", 1.0 - res.discharge_vehh / res.capacity_vehh, "1",
             1.0 - ctm_qd / params_capacity(p), "1 - discharge / capacity");
         row(report_csv, "jam_density", res.jam_density, "veh/km", p->p_jam,
             "vehicles on 4.5-4.9 km just before the release");
         row(report_csv, "head_speed", res.head_speed_kmh, "km/h", params_lambda_d(p),
             "downstream end of the released jam (ctm: lambda_d)");
+        double q_up = fmin(4200.0, params_capacity(p));
         row(report_csv, "tail_speed", res.tail_speed_kmh, "km/h",
-            -4200.0 / (p->p_jam - 4200.0 / p->v_kmh),
-            "upstream end while the gate is closed, demand 4200 veh/h");
+            -q_up / (p->p_jam - q_up / p->v_kmh),
+            "upstream end while the gate is closed, demand 4200 veh/h (ctm: capacity flow "
+            "meets the jam)");
         double u[3] = {30, 50, 70};
         for (int k = 0; k < 3 && rc == CAV_OK; k++) {
             res.u_kmh[k] = u[k];

@@ -620,6 +620,10 @@ static int sumo_command(void *impl, const struct plant_command *cmd, struct diag
                     s->ops->set_lane_change_mode(s->h, vid, LC_MODE_KEEP) != SHIM_OK)
                     return plant_fail(ps, d, "taking control of an actuator");
             }
+            /* to the right lane and stay there for this step: humans pass on
+             * the left (SUMO does not overtake on the right) */
+            if (s->ops->change_lane(s->h, vid, 0, ps->p->step_s + ps->dt) != SHIM_OK)
+                return plant_fail(ps, d, "keeping an actuator in the right lane");
             if (fabs(ps->cav_u[id] - u) > 1e-9) {
                 if (s->ops->set_speed(s->h, vid, fmax(0.0, u) / 3.6) != SHIM_OK)
                     return plant_fail(ps, d, "setting an actuator's speed");
@@ -834,6 +838,12 @@ static int plant_sumo_open(void *ctx, const struct params *p, const struct draw 
         }
     }
 
+    if (s->ops->set_read_method(s->h, (enum sumo_shim_read_method)s->opt.read_method) !=
+        SHIM_OK) {
+        sumo_destroy(ps);
+        return diag_set(d, CAV_EINVAL, NULL, 0, NULL, "unknown read method %d",
+                        s->opt.read_method);
+    }
     /* the network must be ours: main as long as the segment */
     double main_m = 0.0;
     if (s->ops->lane_length(s->h, MAIN_EDGE "_0", &main_m) != SHIM_OK) {

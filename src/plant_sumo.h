@@ -57,6 +57,8 @@ struct sumo_options {
     double gate_speed_ms;            /* > 0: this gate speed for every wave instead of
                                         the one that passes W (P - rho_c) */
     bool skip_read;                  /* benchmark only: step without reading or binning */
+    int read_method;                 /* benchmark only: enum sumo_shim_read_method, 0 = the
+                                        backend's cheapest */
 };
 
 /* The defaults: libsumo, build/sumo/freeway.net.xml, step 0.6 s,

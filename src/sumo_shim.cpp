@@ -653,6 +653,13 @@ int shim_set_type(struct sumo_shim *h, const char *id, const char *type_id)
     SHIM_END
 }
 
+int shim_change_lane(struct sumo_shim *h, const char *id, int lane, double duration_s)
+{
+    SHIM_BEGIN(h, "Vehicle.changeLane")
+    S::Vehicle::changeLane(id, lane, duration_s);
+    SHIM_END
+}
+
 int shim_set_edge_max_speed(struct sumo_shim *h, const char *edge, double v)
 {
     SHIM_BEGIN(h, "Edge.setMaxSpeed")
@@ -774,6 +781,7 @@ extern "C" const struct sumo_shim_ops SHIM_OPS_NAME = {
     shim_set_lane_change_mode,
     shim_set_color,
     shim_set_type,
+    shim_change_lane,
     shim_set_edge_max_speed,
     shim_read_edge,
     shim_set_read_method,

@@ -115,6 +115,8 @@ struct sumo_shim_ops {
     int (*set_lane_change_mode)(struct sumo_shim *h, const char *id, int mode);
     int (*set_color)(struct sumo_shim *h, const char *id, int r, int g, int b, int a);
     int (*set_type)(struct sumo_shim *h, const char *id, const char *type_id);
+    /* Vehicle::changeLane: move to lane (0 = right) and stay there for duration_s */
+    int (*change_lane)(struct sumo_shim *h, const char *id, int lane, double duration_s);
     int (*set_edge_max_speed)(struct sumo_shim *h, const char *edge, double speed_ms);
 
     int (*read_edge)(struct sumo_shim *h, const char *edge, struct sumo_shim_vehicles *out);

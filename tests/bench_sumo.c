@@ -1,0 +1,92 @@
+/*
+ * bench_sumo.c - what reading SUMO every T costs, per backend and method.
+ *
+ * One simulated hour of the paper's scenario (5 km, two lanes, 3200 veh/h,
+ * the draw of run 0) on the SUMO plant, no control:
+ *   plain     SUMO stepping with the plant's insertions, no reading
+ *   getters   + every T: vehicle ids of `main` and per-vehicle getters
+ *   context   + every T: an edge context subscription on `main`
+ * for libsumo and for libtraci.  Wall-clock seconds; the figures are noisy
+ * (x2 run to run on a busy machine), so each case is run twice and the
+ * faster run is shown (traci + getters, ~30 s, once).
+ */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "plant_sumo.h"
+#include "sumo_shim.h"
+
+static int one(enum sumo_backend b, bool skip, int method, const struct params *p,
+               const struct draw *dr, const char *net, struct sumo_timing *best)
+{
+    int reps = (b == SUMO_BACKEND_TRACI && method == SHIM_READ_GETTERS) ? 1 : 2; /* ~30 s each */
+    for (int rep = 0; rep < reps; rep++) {
+        struct sumo_options o;
+        sumo_options_default(&o);
+        o.backend = b;
+        o.skip_read = skip;
+        o.read_method = method;
+        snprintf(o.net_path, sizeof o.net_path, "%s", net);
+        struct plant_factory pf;
+        struct diag d;
+        diag_clear(&d);
+        int rc = plant_sumo_factory_init(&pf, &o, &d);
+        struct sumo_timing t;
+        if (rc == CAV_OK)
+            rc = plant_sumo_time_run(&pf, p, dr, &t, &d);
+        plant_sumo_factory_release(&pf);
+        if (rc != CAV_OK) {
+            char buf[1024];
+            diag_format(&d, buf, sizeof buf);
+            fprintf(stderr, "bench_sumo: %s\n", buf);
+            return rc;
+        }
+        if (rep == 0 || t.run_s < best->run_s)
+            *best = t;
+    }
+    return CAV_OK;
+}
+
+int main(void)
+{
+    const char *b = getenv("BUILD");
+    char net[400];
+    snprintf(net, sizeof net, "%s/sumo/freeway.net.xml", b && *b ? b : "build");
+    struct params p;
+    params_default(&p);
+    struct diag d;
+    if (params_check(&p, &d) != CAV_OK)
+        return 1;
+    struct draw dr;
+    if (draw_make(&dr, &p, draw_run_seed(p.seed, 0)) != CAV_OK)
+        return 1;
+    struct sumo_options def;
+    sumo_options_default(&def);
+    printf("bench_sumo: 1 h of the paper's road (%.0f veh/h, %d waves), SUMO step %.1f s, "
+           "read every T = %.1f s\n",
+           p.q0_vehh, dr.n_waves, def.step_length_s, p.step_s);
+    printf("%-8s %-8s %8s %8s %10s %8s\n", "backend", "reading", "open_s", "run_s", "per_T_ms",
+           "veh_in");
+    const char *bn[] = {"libsumo", "traci"};
+    const char *mn[] = {"plain", "getters", "context"};
+    int rc = 0;
+    for (int be = 0; be < 2 && rc == 0; be++) {
+        struct sumo_timing base = {0};
+        for (int m = 0; m < 3 && rc == 0; m++) {
+            struct sumo_timing t;
+            rc = one((enum sumo_backend)be, m == 0, m == 0 ? 0 : m, &p, &dr, net, &t);
+            if (rc)
+                break;
+            if (m == 0)
+                base = t;
+            printf("%-8s %-8s %8.3f %8.3f %10.3f %8.0f\n", bn[be], mn[m], t.open_s, t.run_s,
+                   m == 0 ? 0.0 : 1000.0 * (t.run_s - base.run_s) / t.steps, t.veh_in);
+            fflush(stdout);
+        }
+    }
+    printf("(per_T_ms: extra wall time per step of T for reading and binning; the plant uses "
+           "getters with libsumo, context with traci)\n");
+    draw_release(&dr);
+    return rc ? 1 : 0;
+}
