@@ -19,11 +19,11 @@
            speedDev="0.05" startupDelay="1.5"/>
     <vType id="cav_inactive" vClass="passenger" color="0,0,0" carFollowModel="Krauss"
            length="5" minGap="11.67" tau="1.0" accel="2.6" decel="4.5" sigma="0.5"
-           speedDev="0.05" startupDelay="1.5"/>
+           speedDev="0.05" startupDelay="0"/>
     <vType id="cav_probe" vClass="passenger" color="0,160,0" carFollowModel="Krauss"
            length="5" minGap="11.67" tau="1.0" accel="2.6" decel="4.5" sigma="0.5"
-           speedDev="0.05" startupDelay="1.5"/>
+           speedDev="0.05" startupDelay="0"/>
     <vType id="cav_actuator" vClass="passenger" color="200,0,0" carFollowModel="Krauss"
            length="5" minGap="11.67" tau="1.0" accel="2.6" decel="4.5" sigma="0.5"
-           speedDev="0.05" startupDelay="1.5"/>
+           speedDev="0.05" startupDelay="0"/>
 </additional>
