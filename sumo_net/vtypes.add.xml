@@ -1,10 +1,13 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- cavsim vehicle types (docs/SUMO.md, "Calibration").
-     All four types drive alike; only the colour tells them apart in
-     sumo-gui.  Krauss car following, calibrated to the paper's CTM:
+     All four types drive alike (colour apart), except that the CAVs start
+     without delay (automated; and SUMO 1.15 fails an assertion in
+     MSCFModel::applyStartupDelay for TraCI-controlled vehicles that have a
+     startupDelay, aborting the process).  Krauss car following, calibrated
+     to the paper's CTM:
        length + minGap = 16.67 m  -> jam density 2 lanes / 16.67 m = 120 veh/km (P)
        tau = 1.0 s                -> free-flow capacity ~4000 veh/h on two lanes
-       startupDelay = 1.5 s       -> a vehicle that had to stop starts 1.5 s late:
+       startupDelay = 1.5 s       -> a human that had to stop starts 1.5 s late:
                                      discharge from a jam ~2950 veh/h (capacity
                                      drop ~26 %, alpha ~0.26) and jam heads that
                                      travel upstream at -33 km/h (lambda_d)
