@@ -8,6 +8,7 @@
  * conflicting sweep file); 1 runtime failure (I/O, plant, memory);
  * 128 + signal when a sweep is interrupted.
  */
+#include <errno.h>
 #include <getopt.h>
 #include <math.h>
 #include <signal.h>
@@ -19,6 +20,8 @@
 #include "draw.h"
 #include "experiment.h"
 #include "params.h"
+#include "calibrate.h"
+#include "plant_sumo.h"
 #include "run_output.h"
 #include "scenario.h"
 #include "summarize.h"
@@ -55,21 +58,93 @@ static int usage_error(const char *cmd, const char *fmt, const char *arg)
 }
 
 /*
- * The plant named on the command line.  Only the CTM plant is built.
- * SUMO: add the --plant sumo factory here (plant_sumo.h); sweep workers
- * open it after the fork, so one SUMO runs per worker process.
+ * The plant of a command: its name and, for SUMO, its options.  The SUMO
+ * factory starts nothing when made; sweep workers open it after the fork,
+ * so one SUMO runs per worker process.
  */
-static int plant_choose(const char *name, const struct plant_factory **pf, struct diag *d)
+struct plant_choice {
+    const char *name;            /* "ctm" (default) or "sumo"            */
+    bool sumo_option_seen;       /* a --sumo-* or --gui option was given */
+    struct sumo_options sumo;
+    struct plant_factory sumo_factory;
+    bool sumo_factory_made;
+};
+
+static void plant_choice_init(struct plant_choice *pc)
 {
-    if (!name || strcmp(name, "ctm") == 0) {
+    memset(pc, 0, sizeof *pc);
+    sumo_options_default(&pc->sumo);
+}
+
+static int plant_choose(struct plant_choice *pc, const struct plant_factory **pf, struct diag *d)
+{
+    const char *name = pc->name ? pc->name : pc->sumo_option_seen ? "sumo" : "ctm";
+    if (strcmp(name, "ctm") == 0) {
+        if (pc->sumo_option_seen)
+            return diag_set(d, CAV_EINVAL, "--plant", 0, NULL,
+                            "SUMO options given with --plant ctm");
         *pf = &plant_ctm_factory;
         return CAV_OK;
     }
-    /* ---- SUMO plant goes here: if (strcmp(name, "sumo") == 0) { ... } ---- */
-    if (strcmp(name, "sumo") == 0)
-        return diag_set(d, CAV_EINVAL, "--plant", 0, NULL,
-                        "requires the SUMO plant (not built)");
-    return diag_set(d, CAV_EINVAL, "--plant", 0, NULL, "unknown plant '%s' (ctm)", name);
+    if (strcmp(name, "sumo") == 0) {
+        int rc = plant_sumo_factory_init(&pc->sumo_factory, &pc->sumo, d);
+        if (rc != CAV_OK)
+            return rc;
+        pc->sumo_factory_made = true;
+        *pf = &pc->sumo_factory;
+        return CAV_OK;
+    }
+    return diag_set(d, CAV_EINVAL, "--plant", 0, NULL, "unknown plant '%s' (ctm or sumo)", name);
+}
+
+static void plant_choice_release(struct plant_choice *pc)
+{
+    if (pc->sumo_factory_made)
+        plant_sumo_factory_release(&pc->sumo_factory);
+    pc->sumo_factory_made = false;
+}
+
+/* The SUMO options every plant-using command takes (sumo_options_set keys). */
+#define SUMO_OPTION_BASE 512
+static const char *const sumo_option_names[] = {
+    "sumo-backend", "sumo-net", "sumo-vtypes", "sumo-binary", "sumo-connect", "gui",
+    "sumo-step", "sumo-depart-speed", "sumo-args", "sumo-gate-speed",
+};
+#define N_SUMO_OPTIONS ((int)(sizeof sumo_option_names / sizeof sumo_option_names[0]))
+
+#define SUMO_LONG_OPTIONS                                                                  \
+    { "sumo-backend", required_argument, NULL, SUMO_OPTION_BASE + 0 },                      \
+        { "sumo-net", required_argument, NULL, SUMO_OPTION_BASE + 1 },                      \
+        { "sumo-vtypes", required_argument, NULL, SUMO_OPTION_BASE + 2 },                   \
+        { "sumo-binary", required_argument, NULL, SUMO_OPTION_BASE + 3 },                   \
+        { "sumo-connect", required_argument, NULL, SUMO_OPTION_BASE + 4 },                  \
+        { "gui", no_argument, NULL, SUMO_OPTION_BASE + 5 },                                 \
+        { "sumo-step", required_argument, NULL, SUMO_OPTION_BASE + 6 },                     \
+        { "sumo-depart-speed", required_argument, NULL, SUMO_OPTION_BASE + 7 },             \
+        { "sumo-args", required_argument, NULL, SUMO_OPTION_BASE + 8 },                     \
+        { "sumo-gate-speed", required_argument, NULL, SUMO_OPTION_BASE + 9 }
+
+#define SUMO_HELP                                                                          \
+    "SUMO plant options (any of them implies --plant sumo; docs/SUMO.md):\n"                \
+    "  --sumo-backend B     libsumo (default: SUMO inside this process) or traci\n"        \
+    "  --sumo-connect H:P   traci: connect to a running sumo/sumo-gui (--remote-port P)\n" \
+    "  --gui                traci: start sumo-gui instead of sumo, to watch the run\n"     \
+    "  --sumo-net FILE      network (default build/sumo/freeway.net.xml)\n"                \
+    "  --sumo-vtypes FILE   vehicle types (default vtypes.add.xml beside the network)\n"   \
+    "  --sumo-binary PATH   traci: the sumo program to start\n"                            \
+    "  --sumo-step S        SUMO step length, s (T must be a multiple of it)\n"            \
+    "  --sumo-depart-speed  departSpeed of arrivals (max, avg, desired)\n"                 \
+    "  --sumo-args '...'    further SUMO options\n"                                        \
+    "  --sumo-gate-speed V  m/s of the closed gate during a wave (0: passes W(P-rho_c))\n"
+
+/* true if c was a SUMO option (then *rc says whether it was valid). */
+static bool sumo_option(int c, struct plant_choice *pc, int *rc, struct diag *d)
+{
+    if (c < SUMO_OPTION_BASE || c >= SUMO_OPTION_BASE + N_SUMO_OPTIONS)
+        return false;
+    pc->sumo_option_seen = true;
+    *rc = sumo_options_set(&pc->sumo, sumo_option_names[c - SUMO_OPTION_BASE], optarg, d);
+    return true;
 }
 
 /* The whole command line, for the sweep's sidecar. */
@@ -96,6 +171,8 @@ static void help_main(FILE *f)
           "  sweep SCENARIO --out FILE     the [sweep] grid x runs x cases, resumable\n"
           "  summarize FILE [--csv]        median delay ratios of a sweep file\n"
           "  merge OUT IN1 IN2 ...         join the --shard files of one sweep\n"
+          "  compare SCENARIO --out DIR    one draw on the CTM and on SUMO, every case\n"
+          "  calibrate [SCENARIO] --out F  measure SUMO's traffic against the CTM\n"
           "\n"
           "'cavsim COMMAND --help' describes each command, its options and its output\n"
           "columns; 'cavsim run --keys' lists every scenario key.\n"
@@ -107,7 +184,7 @@ static void help_run(FILE *f)
 {
     fputs("usage: cavsim run SCENARIO [--seed N] [--G km] [--pp p] [--pa p]\n"
           "                  [--case none|predefined|adaptive|all|full] [--set key=value]...\n"
-          "                  [--plant ctm] --out DIR\n"
+          "                  [--plant ctm|sumo] [SUMO options] --out DIR\n"
           "\n"
           "Simulates SCENARIO (an INI file, e.g. scenarios/paper.ini) once, with the draw of\n"
           "the scenario's seed, under one case; for a controlled case it also runs case none\n"
@@ -120,10 +197,10 @@ static void help_run(FILE *f)
           "  --pa p           p_actuator=p: probability a CAV is an actuator\n"
           "  --set key=value  any scenario key (bare name, e.g. sigma=40, or section.key)\n"
           "  --case C         none (default), predefined, adaptive, all or full\n"
-          "  --plant P        ctm (default; sumo when built)\n"
+          "  --plant P        ctm (default) or sumo (microscopic traffic, docs/SUMO.md)\n"
           "  --out DIR        output directory, created if missing (required)\n"
           "  --keys           list every scenario key with default, range and meaning\n"
-          "\n"
+          "\n" SUMO_HELP "\n"
           "files in DIR:\n"
           "  density.csv   t_s,cell,rho_veh_per_km: true density of every cell at every step\n"
           "                (t_s time s, cell 0-based from upstream, density veh/km both lanes)\n"
@@ -153,7 +230,7 @@ static void help_run(FILE *f)
 static void help_sweep(FILE *f)
 {
     fputs("usage: cavsim sweep SCENARIO --out FILE.csv [--runs R] [--jobs N] [--shard K/M]\n"
-          "                    [--set key=value]... [--seed N] [--plant ctm]\n"
+          "                    [--set key=value]... [--seed N] [--plant ctm|sumo] [SUMO options]\n"
           "\n"
           "Runs the scenario's [sweep] grid: every G (sweep.gap_km) x p_p (sweep.p_probe) x\n"
           "p_a (sweep.p_actuator) x run r = 0..R-1 is a job with one traffic draw, seed\n"
@@ -170,9 +247,9 @@ static void help_sweep(FILE *f)
           "                   and together the whole sweep.  Join them with 'cavsim merge'.\n"
           "  --set key=value  override a scenario key (as for run; e.g. sweep.gap_km=0.5,1)\n"
           "  --seed N         the base seed (seed=N)\n"
-          "  --plant P        ctm (default; sumo when built)\n"
+          "  --plant P        ctm (default) or sumo: one headless SUMO per worker process\n"
           "  --quiet          no progress on stderr\n"
-          "\n"
+          "\n" SUMO_HELP "\n"
           "Rows are appended one whole job at a time as jobs finish, so an interrupted sweep\n"
           "loses nothing; running the same command again resumes, adding only missing rows.\n"
           "Resuming into a file from another scenario, seed, plant, grid or shard, or a file\n"
@@ -274,7 +351,75 @@ static bool common_option(int c, struct override_list *ol, int *rc)
     return true;
 }
 
-static int cmd_run(int argc, char **argv)
+/*
+ * Run case cc of s on the draw dr and plant pf into dir: every per-step
+ * table, params.ini and summary.csv.  tts_unc: the TTS of case none on the
+ * same draw and plant, or NULL to run it here (without output).  Fills
+ * *sum; the caller prints.  Rows already written stay written on error.
+ */
+static int run_to_dir(const struct scenario *s, const struct draw *dr, enum control_case cc,
+                      const struct plant_factory *pf, const char *dir, const double *tts_unc,
+                      struct run_summary *sum, struct diag *d)
+{
+    struct run_dir *rd = malloc(sizeof *rd);
+    if (!rd)
+        return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
+    int rc = run_dir_open(rd, dir, d);
+    if (rc != CAV_OK) {
+        free(rd);
+        return rc;
+    }
+    struct run_result res, unc = { 0 };
+    rc = experiment_run(&s->p, dr, cc, pf, &rd->out, &res, d);
+    struct diag d2;
+    diag_clear(&d2);
+    int rc2 = run_dir_close(rd, &d2);
+    free(rd);
+    if (rc == CAV_OK && rc2 != CAV_OK) {
+        rc = rc2;
+        *d = d2;
+    }
+    if (rc == CAV_OK && cc != CASE_NONE && !tts_unc) {
+        rc = experiment_run(&s->p, dr, CASE_NONE, pf, NULL, &unc, d);
+        tts_unc = &unc.tts_veh_h;
+    }
+    if (rc == CAV_OK)
+        rc = run_output_write_params(dir, s, d);
+    if (rc != CAV_OK)
+        return rc;
+    *sum = (struct run_summary){
+        .scenario = s->p.name, .plant = pf->name, .c = cc, .seed = s->p.seed,
+        .gap_km = s->p.gap_km, .p_probe = s->p.p_probe, .p_actuator = s->p.p_actuator,
+        .overrides = s->overrides, .res = res,
+        .tts_unc_veh_h = cc == CASE_NONE ? res.tts_veh_h : *tts_unc,
+    };
+    sum->delay_ratio = cc == CASE_NONE ? 1.0
+                                       : experiment_delay_ratio(res.tts_veh_h, sum->tts_unc_veh_h,
+                                                                res.tts_min_veh_h);
+    return run_output_write_summary(dir, sum, d);
+}
+
+static void print_run(const struct scenario *s, const struct run_summary *sum, const char *dir)
+{
+    printf("%s %s case=%s seed=%llu: tts %.3f veh*h (min %.3f, uncontrolled %.3f), "
+           "delay ratio %.4f, messages %lld -> %s\n",
+           s->p.name, sum->plant, control_case_name(sum->c), (unsigned long long)s->p.seed,
+           sum->res.tts_veh_h, sum->res.tts_min_veh_h, sum->tts_unc_veh_h, sum->delay_ratio,
+           sum->res.messages, dir);
+    fflush(stdout);
+}
+
+/* Parse the options of run and compare; returns -1 to go on, else an exit status. */
+struct run_args {
+    struct override_list ol;
+    const char *out_dir;
+    enum control_case cc;
+    bool all_cases;           /* compare: --case all (the default) */
+    struct plant_choice plant;
+};
+
+static int parse_run_args(const char *cmd, int argc, char **argv, struct run_args *a,
+                          void (*help)(FILE *))
 {
     static const struct option opts[] = {
         { "seed", required_argument, NULL, OPT_SEED }, { "G", required_argument, NULL, OPT_G },
@@ -282,128 +427,254 @@ static int cmd_run(int argc, char **argv)
         { "case", required_argument, NULL, OPT_CASE }, { "set", required_argument, NULL, OPT_SET },
         { "out", required_argument, NULL, OPT_OUT },   { "plant", required_argument, NULL, OPT_PLANT },
         { "keys", no_argument, NULL, OPT_KEYS },       { "help", no_argument, NULL, OPT_HELP },
-        { NULL, 0, NULL, 0 },
+        SUMO_LONG_OPTIONS,                             { NULL, 0, NULL, 0 },
     };
-    struct override_list ol = { 0, calloc((size_t)argc + 1, sizeof(char *)) };
-    const char *out_dir = NULL, *plant_name = NULL;
-    int c, rc = CAV_OK, status = 0;
-    enum control_case cc = CASE_NONE;
+    int c, rc = CAV_OK;
     struct diag d;
     diag_clear(&d);
-    if (!ol.kv)
-        return fail(diag_set(&d, CAV_ENOMEM, NULL, 0, NULL, "out of memory"), &d);
     optind = 1;
     while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
-        if (common_option(c, &ol, &rc)) {
+        if (common_option(c, &a->ol, &rc)) {
             if (rc != CAV_OK)
-                break;
+                return fail(diag_set(&d, rc, NULL, 0, NULL, "out of memory"), &d);
+            continue;
+        }
+        if (sumo_option(c, &a->plant, &rc, &d)) {
+            if (rc != CAV_OK)
+                return fail(rc, &d);
             continue;
         }
         switch (c) {
         case OPT_CASE: {
             int k = control_case_parse(optarg);
-            if (k < 0) {
-                status = usage_error("run", "--case: unknown case '%s'", optarg);
-                goto out;
-            }
-            cc = (enum control_case)k;
+            if (k < 0)
+                return usage_error(cmd, "--case: unknown case '%s'", optarg);
+            a->cc = (enum control_case)k;
+            a->all_cases = false;
             break;
         }
-        case OPT_OUT: out_dir = optarg; break;
-        case OPT_PLANT: plant_name = optarg; break;
-        case OPT_KEYS: scenario_print_keys(stdout); goto out;
-        case OPT_HELP: help_run(stdout); goto out;
-        default: status = usage_error("run", "%s", "bad option"); goto out;
+        case OPT_OUT: a->out_dir = optarg; break;
+        case OPT_PLANT: a->plant.name = optarg; break;
+        case OPT_KEYS: scenario_print_keys(stdout); return 0;
+        case OPT_HELP: help(stdout); return 0;
+        default: return usage_error(cmd, "%s", "bad option");
         }
     }
-    if (rc != CAV_OK) {
-        status = fail(diag_set(&d, rc, NULL, 0, NULL, "out of memory"), &d);
-        goto out;
-    }
-    if (optind != argc - 1) {
-        status = usage_error("run", "%s", optind >= argc ? "expected one SCENARIO file"
-                                                         : "expected exactly one SCENARIO file");
-        goto out;
-    }
-    if (!out_dir) {
-        status = usage_error("run", "%s", "--out DIR is required");
-        goto out;
-    }
-    const struct plant_factory *pf;
-    if ((rc = plant_choose(plant_name, &pf, &d)) != CAV_OK) {
-        status = fail(rc, &d);
-        goto out;
-    }
-    struct scenario *s = malloc(sizeof *s);
-    if (!s) {
-        status = fail(diag_set(&d, CAV_ENOMEM, NULL, 0, NULL, "out of memory"), &d);
-        goto out;
-    }
-    if ((rc = load_with_overrides(s, argv[optind], &ol, &d)) != CAV_OK) {
-        status = fail(rc, &d);
-        goto out_s;
-    }
+    if (optind != argc - 1)
+        return usage_error(cmd, "%s", "expected exactly one SCENARIO file");
+    if (!a->out_dir)
+        return usage_error(cmd, "%s", "--out DIR is required");
+    return -1;
+}
 
-    struct draw dr;
-    if ((rc = draw_make(&dr, &s->p, s->p.seed)) != CAV_OK) {
-        status = fail(diag_set(&d, rc, NULL, 0, NULL, "cannot make the draw"), &d);
-        goto out_s;
-    }
-    struct run_dir *rd = malloc(sizeof *rd);
-    if (!rd) {
-        status = fail(diag_set(&d, CAV_ENOMEM, NULL, 0, NULL, "out of memory"), &d);
-        goto out_draw;
-    }
-    if ((rc = run_dir_open(rd, out_dir, &d)) != CAV_OK) {
-        status = fail(rc, &d);
-        goto out_rd;
-    }
-    struct run_result res, unc = { 0 };
-    rc = experiment_run(&s->p, &dr, cc, pf, &rd->out, &res, &d);
-    struct diag d2;
-    diag_clear(&d2);
-    int rc2 = run_dir_close(rd, &d2);
-    if (rc == CAV_OK && rc2 != CAV_OK) {
-        rc = rc2;
-        d = d2;
-    }
-    if (rc == CAV_OK && cc != CASE_NONE)
-        rc = experiment_run(&s->p, &dr, CASE_NONE, pf, NULL, &unc, &d);
+static int cmd_run(int argc, char **argv)
+{
+    struct run_args a = { { 0, calloc((size_t)argc + 1, sizeof(char *)) }, NULL, CASE_NONE,
+                          false, { 0 } };
+    plant_choice_init(&a.plant);
+    struct diag d;
+    diag_clear(&d);
+    if (!a.ol.kv)
+        return fail(diag_set(&d, CAV_ENOMEM, NULL, 0, NULL, "out of memory"), &d);
+    int status = parse_run_args("run", argc, argv, &a, help_run);
+    if (status >= 0)
+        goto out;
+    status = 0;
+    const struct plant_factory *pf;
+    struct scenario *s = malloc(sizeof *s);
+    struct draw dr = { 0 };
+    struct run_summary sum;
+    int rc = s ? CAV_OK : diag_set(&d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
     if (rc == CAV_OK)
-        rc = run_output_write_params(out_dir, s, &d);
-    if (rc != CAV_OK) {
+        rc = load_with_overrides(s, argv[optind], &a.ol, &d);
+    if (rc == CAV_OK)
+        rc = plant_choose(&a.plant, &pf, &d);
+    if (rc == CAV_OK && (rc = draw_make(&dr, &s->p, s->p.seed)) != CAV_OK)
+        diag_set(&d, rc, NULL, 0, NULL, "cannot make the draw");
+    if (rc == CAV_OK)
+        rc = run_to_dir(s, &dr, a.cc, pf, a.out_dir, NULL, &sum, &d);
+    if (rc == CAV_OK)
+        print_run(s, &sum, a.out_dir);
+    else
         status = fail(rc, &d);
-        goto out_rd;
-    }
-    struct run_summary sum = {
-        .scenario = s->p.name, .plant = pf->name, .c = cc, .seed = s->p.seed,
-        .gap_km = s->p.gap_km, .p_probe = s->p.p_probe, .p_actuator = s->p.p_actuator,
-        .overrides = s->overrides, .res = res,
-        .tts_unc_veh_h = cc == CASE_NONE ? res.tts_veh_h : unc.tts_veh_h,
-    };
-    sum.delay_ratio = cc == CASE_NONE ? 1.0
-                                      : experiment_delay_ratio(res.tts_veh_h, sum.tts_unc_veh_h,
-                                                               res.tts_min_veh_h);
-    if ((rc = run_output_write_summary(out_dir, &sum, &d)) != CAV_OK) {
-        status = fail(rc, &d);
-        goto out_rd;
-    }
-    printf("%s %s case=%s seed=%llu: tts %.3f veh*h (min %.3f, uncontrolled %.3f), "
-           "delay ratio %.4f, messages %lld -> %s\n",
-           s->p.name, pf->name, control_case_name(cc), (unsigned long long)s->p.seed,
-           res.tts_veh_h, res.tts_min_veh_h, sum.tts_unc_veh_h, sum.delay_ratio, res.messages,
-           out_dir);
-    if (fflush(stdout) != 0)
-        status = EXIT_RUNTIME;
-out_rd:
-    free(rd);
-out_draw:
     draw_release(&dr);
-out_s:
+    plant_choice_release(&a.plant);
     free(s);
 out:
-    override_free(&ol);
+    override_free(&a.ol);
     return status;
+}
+
+/* ---- compare -------------------------------------------------------------------------- */
+
+static void help_compare(FILE *f)
+{
+    fputs("usage: cavsim compare SCENARIO [--seed N] [--case C] [--set key=value]...\n"
+          "                      [SUMO options] --out DIR\n"
+          "\n"
+          "Runs one draw (the scenario's seed) on both plants, the CTM and SUMO, under\n"
+          "case none and case C (default: all five cases), and writes\n"
+          "  DIR/ctm/<case>/, DIR/sumo/<case>/  run directories as 'cavsim run' writes them\n"
+          "                                     (both density fields, estimates, CAVs, ...)\n"
+          "  DIR/compare.csv  plant,case,seed,tts_veh_h,tts_min_veh_h,delay_ratio,messages,\n"
+          "                   rmse: one row per plant and case (delay ratio against case\n"
+          "                   none of the same plant; rmse of the reconstruction)\n"
+          "\n"
+          "Options --seed --G --pp --pa --set --case as for 'cavsim run'.\n"
+          "\n" SUMO_HELP,
+          f);
+}
+
+static int cmd_compare(int argc, char **argv)
+{
+    struct run_args a = { { 0, calloc((size_t)argc + 1, sizeof(char *)) }, NULL, CASE_NONE,
+                          true, { 0 } };
+    plant_choice_init(&a.plant);
+    struct diag d;
+    diag_clear(&d);
+    if (!a.ol.kv)
+        return fail(diag_set(&d, CAV_ENOMEM, NULL, 0, NULL, "out of memory"), &d);
+    int status = parse_run_args("compare", argc, argv, &a, help_compare);
+    if (status >= 0)
+        goto out;
+    status = 0;
+    struct scenario *s = malloc(sizeof *s);
+    struct draw dr = { 0 };
+    struct csv_writer w = { 0 };
+    bool w_open = false;
+    char path[RUN_DIR_PATH_MAX + 64];
+    int rc = s ? CAV_OK : diag_set(&d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
+    if (rc == CAV_OK)
+        rc = load_with_overrides(s, argv[optind], &a.ol, &d);
+    if (rc == CAV_OK && (rc = draw_make(&dr, &s->p, s->p.seed)) != CAV_OK)
+        diag_set(&d, rc, NULL, 0, NULL, "cannot make the draw");
+    if (rc == CAV_OK)
+        rc = run_output_mkdirs(a.out_dir, &d);
+    if (rc == CAV_OK) {
+        snprintf(path, sizeof path, "%s/compare.csv", a.out_dir);
+        rc = csv_writer_open(&w, path, "w", &d);
+        w_open = rc == CAV_OK;
+        w.flush_each_row = true;
+        static const char *const header[] = { "plant", "case", "seed", "tts_veh_h",
+                                              "tts_min_veh_h", "delay_ratio", "messages",
+                                              "rmse", NULL };
+        if (w_open)
+            csv_header(&w, header);
+    }
+    const char *const plants[] = { "ctm", "sumo" };
+    for (int k = 0; rc == CAV_OK && k < 2; k++) {
+        const struct plant_factory *pf;
+        a.plant.name = plants[k];
+        bool sumo_seen = a.plant.sumo_option_seen;
+        a.plant.sumo_option_seen = k == 1 && sumo_seen; /* the options are SUMO's only */
+        rc = plant_choose(&a.plant, &pf, &d);
+        a.plant.sumo_option_seen = sumo_seen;
+        double tts_unc = 0.0;
+        for (int c = 0; rc == CAV_OK && c < CASE_COUNT; c++) {
+            if (c != CASE_NONE && !a.all_cases && c != (int)a.cc)
+                continue;
+            struct run_summary sum;
+            snprintf(path, sizeof path, "%s/%s/%s", a.out_dir, plants[k],
+                     control_case_name((enum control_case)c));
+            rc = run_to_dir(s, &dr, (enum control_case)c, pf, path, &tts_unc, &sum, &d);
+            if (rc != CAV_OK)
+                break;
+            if (c == CASE_NONE)
+                tts_unc = sum.res.tts_veh_h;
+            print_run(s, &sum, path);
+            csv_field_str(&w, sum.plant);
+            csv_field_str(&w, control_case_name(sum.c));
+            csv_field_int(&w, (long long)s->p.seed);
+            csv_field_num(&w, sum.res.tts_veh_h, 10);
+            csv_field_num(&w, sum.res.tts_min_veh_h, 10);
+            csv_field_num(&w, sum.delay_ratio, 10);
+            csv_field_int(&w, sum.res.messages);
+            csv_field_num(&w, sum.res.rmse, 10);
+            csv_row_end(&w);
+        }
+        plant_choice_release(&a.plant);
+    }
+    if (w_open) {
+        struct diag d2;
+        int rc2 = csv_writer_close(&w, &d2);
+        if (rc == CAV_OK && rc2 != CAV_OK) {
+            rc = rc2;
+            d = d2;
+        }
+    }
+    if (rc != CAV_OK)
+        status = fail(rc, &d);
+    draw_release(&dr);
+    free(s);
+out:
+    override_free(&a.ol);
+    return status;
+}
+
+/* ---- calibrate ------------------------------------------------------------------------ */
+
+static void help_calibrate(FILE *f)
+{
+    fputs("usage: cavsim calibrate [SCENARIO] [SUMO options] --out FILE.csv\n"
+          "\n"
+          "Measures SUMO's macroscopic traffic on the network (free-flow speed and capacity,\n"
+          "queue discharge after a jam, jam density, wave speeds, the flow past an actuator\n"
+          "held at 30, 50 and 70 km/h, and a wave of the SUMO plant) and writes one row per\n"
+          "quantity beside the CTM value of SCENARIO (default scenarios/paper.ini):\n"
+          "  FILE.csv  quantity,value,unit,ctm,comment\n"
+          "It takes about a minute.  docs/SUMO.md discusses the figures.\n"
+          "\n" SUMO_HELP,
+          f);
+}
+
+static int cmd_calibrate(int argc, char **argv)
+{
+    static const struct option opts[] = {
+        { "out", required_argument, NULL, OPT_OUT }, { "help", no_argument, NULL, OPT_HELP },
+        SUMO_LONG_OPTIONS,                           { NULL, 0, NULL, 0 },
+    };
+    struct plant_choice pc;
+    plant_choice_init(&pc);
+    const char *out_path = NULL;
+    struct diag d;
+    diag_clear(&d);
+    int c, rc = CAV_OK;
+    optind = 1;
+    while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
+        if (sumo_option(c, &pc, &rc, &d)) {
+            if (rc != CAV_OK)
+                return fail(rc, &d);
+            continue;
+        }
+        switch (c) {
+        case OPT_OUT: out_path = optarg; break;
+        case OPT_HELP: help_calibrate(stdout); return 0;
+        default: return usage_error("calibrate", "%s", "bad option");
+        }
+    }
+    if (argc - optind > 1)
+        return usage_error("calibrate", "%s", "expected at most one SCENARIO file");
+    if (!out_path)
+        return usage_error("calibrate", "%s", "--out FILE.csv is required");
+    struct scenario *s = malloc(sizeof *s);
+    if (!s)
+        return fail(diag_set(&d, CAV_ENOMEM, NULL, 0, NULL, "out of memory"), &d);
+    rc = scenario_load(s, optind < argc ? argv[optind] : "scenarios/paper.ini", &d);
+    FILE *f = NULL;
+    if (rc == CAV_OK && !(f = fopen(out_path, "w")))
+        rc = diag_set(&d, CAV_EIO, out_path, 0, NULL, "cannot create: %s", strerror(errno));
+    struct sumo_calibration cal;
+    if (rc == CAV_OK)
+        rc = sumo_calibrate(&pc.sumo, &s->p, f, &cal, &d);
+    if (f && fclose(f) != 0 && rc == CAV_OK)
+        rc = diag_set(&d, CAV_EIO, out_path, 0, NULL, "write failed: %s", strerror(errno));
+    free(s);
+    if (rc != CAV_OK)
+        return fail(rc, &d);
+    printf("calibration written to %s (capacity %.0f veh/h, discharge %.0f veh/h, jam %.0f "
+           "veh/km, head %.1f km/h)\n",
+           out_path, cal.capacity_vehh, cal.discharge_vehh, cal.jam_density, cal.head_speed_kmh);
+    return 0;
 }
 
 /* ---- sweep ----------------------------------------------------------------------------- */
@@ -428,7 +699,7 @@ static int cmd_sweep(int argc, char **argv)
         { "out", required_argument, NULL, OPT_OUT },     { "runs", required_argument, NULL, OPT_RUNS },
         { "jobs", required_argument, NULL, OPT_JOBS },   { "shard", required_argument, NULL, OPT_SHARD },
         { "plant", required_argument, NULL, OPT_PLANT }, { "quiet", no_argument, NULL, OPT_QUIET },
-        { "help", no_argument, NULL, OPT_HELP },
+        { "help", no_argument, NULL, OPT_HELP },           SUMO_LONG_OPTIONS,
         /* testing only: write N jobs and half of the next, then die */
         { "stop-after-jobs", required_argument, NULL, OPT_STOP },
         { NULL, 0, NULL, 0 },
@@ -436,7 +707,8 @@ static int cmd_sweep(int argc, char **argv)
     struct override_list ol = { 0, calloc((size_t)argc + 1, sizeof(char *)) };
     struct sweep_options o;
     sweep_options_default(&o);
-    const char *plant_name = NULL;
+    struct plant_choice plant;
+    plant_choice_init(&plant);
     int c, rc = CAV_OK, status = 0;
     struct diag d;
     diag_clear(&d);
@@ -447,6 +719,13 @@ static int cmd_sweep(int argc, char **argv)
         if (common_option(c, &ol, &rc)) {
             if (rc != CAV_OK)
                 break;
+            continue;
+        }
+        if (sumo_option(c, &plant, &rc, &d)) {
+            if (rc != CAV_OK) {
+                status = fail(rc, &d);
+                goto out;
+            }
             continue;
         }
         switch (c) {
@@ -466,7 +745,7 @@ static int cmd_sweep(int argc, char **argv)
             }
             break;
         case OPT_STOP: o.stop_after_jobs = atoi(optarg); break;
-        case OPT_PLANT: plant_name = optarg; break;
+        case OPT_PLANT: plant.name = optarg; break;
         case OPT_QUIET: o.progress = false; break;
         case OPT_HELP: help_sweep(stdout); goto out;
         default: status = usage_error("sweep", "%s", "bad option"); goto out;
@@ -484,7 +763,7 @@ static int cmd_sweep(int argc, char **argv)
         status = usage_error("sweep", "%s", "--out FILE.csv is required");
         goto out;
     }
-    if ((rc = plant_choose(plant_name, &o.pf, &d)) != CAV_OK) {
+    if ((rc = plant_choose(&plant, &o.pf, &d)) != CAV_OK) {
         status = fail(rc, &d);
         goto out;
     }
@@ -509,6 +788,7 @@ static int cmd_sweep(int argc, char **argv)
     free(s);
     free(cmdline);
 out:
+    plant_choice_release(&plant);
     override_free(&ol);
     return status;
 }
@@ -566,13 +846,6 @@ static int cmd_merge(int argc, char **argv)
     return rc == CAV_OK ? 0 : fail(rc, &d);
 }
 
-/* Commands that need the SUMO plant; filled in when it is built. */
-static int cmd_needs_sumo(const char *name)
-{
-    fprintf(stderr, "cavsim: %s: requires the SUMO plant (not built)\n", name);
-    return EXIT_INPUT;
-}
-
 int main(int argc, char **argv)
 {
     if (argc < 2) {
@@ -593,9 +866,10 @@ int main(int argc, char **argv)
         return cmd_summarize(argc - 1, argv + 1);
     if (strcmp(cmd, "merge") == 0)
         return cmd_merge(argc - 1, argv + 1);
-    /* ---- SUMO commands go here (compare, calibrate) ---- */
-    if (strcmp(cmd, "compare") == 0 || strcmp(cmd, "calibrate") == 0)
-        return cmd_needs_sumo(cmd);
+    if (strcmp(cmd, "compare") == 0)
+        return cmd_compare(argc - 1, argv + 1);
+    if (strcmp(cmd, "calibrate") == 0)
+        return cmd_calibrate(argc - 1, argv + 1);
     fprintf(stderr, "cavsim: unknown command '%s' (see 'cavsim --help')\n", cmd);
     return EXIT_INPUT;
 }
