@@ -547,8 +547,13 @@ void shim_close(struct sumo_shim *h)
     if (!p)
         return;
     try {
+#ifdef SHIM_TRACI
+        /* also when dead: libtraci frees its connection only in close() */
+        S::Simulation::close();
+#else
         if (!p->dead)
             S::Simulation::close();
+#endif
     } catch (...) {
     }
 #ifdef SHIM_TRACI
