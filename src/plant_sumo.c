@@ -816,6 +816,7 @@ static int plant_sumo_open(void *ctx, const struct params *p, const struct draw 
 
     /* start or reload SUMO */
     struct run_args ra;
+    memset(&ra, 0, sizeof ra);
     if ((rc = build_args(s, dr, vtypes, &ra, d)) != CAV_OK) {
         sumo_destroy(ps);
         return rc;
