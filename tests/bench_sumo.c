@@ -6,7 +6,10 @@
  *   plain     SUMO stepping with the plant's insertions, no reading
  *   getters   + every T: vehicle ids of `main` and per-vehicle getters
  *   context   + every T: an edge context subscription on `main`
- * for libsumo and for libtraci.  Wall-clock seconds; the figures are noisy
+ * for libsumo and for libtraci; then the bridge: the same hour closed-loop
+ * under each of the five cases (observer, tracker, trigger, controller,
+ * speed and colour commands), against plain stepping, which is our
+ * overhead per step.  Wall-clock seconds; the figures are noisy
  * (x2 run to run on a busy machine), so each case is run twice and the
  * faster run is shown (traci + getters, ~30 s, once).
  */
@@ -14,6 +17,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "experiment.h"
 #include "plant_sumo.h"
 #include "sumo_shim.h"
 
@@ -48,6 +52,38 @@ static int one(enum sumo_backend b, bool skip, int method, const struct params *
     return CAV_OK;
 }
 
+/* The bridge: experiment_run of every case on the SUMO plant of backend b. */
+static int bridge(enum sumo_backend b, const struct params *p, const struct draw *dr,
+                  const char *net, double plain_s, int steps)
+{
+    struct sumo_options o;
+    sumo_options_default(&o);
+    o.backend = b;
+    snprintf(o.net_path, sizeof o.net_path, "%s", net);
+    struct plant_factory pf;
+    struct diag d;
+    diag_clear(&d);
+    int rc = plant_sumo_factory_init(&pf, &o, &d);
+    for (int c = 0; rc == CAV_OK && c < CASE_COUNT; c++) {
+        struct run_result res;
+        rc = experiment_run(p, dr, (enum control_case)c, &pf, NULL, &res, &d);
+        if (rc != CAV_OK)
+            break;
+        printf("%-8s %-10s %8.3f %+9.1f%% %10.3f %8.1f\n", b == SUMO_BACKEND_LIBSUMO ? "libsumo" : "traci",
+               control_case_name((enum control_case)c), res.wall_s,
+               100.0 * (res.wall_s - plain_s) / plain_s, 1000.0 * (res.wall_s - plain_s) / steps,
+               res.tts_veh_h);
+        fflush(stdout);
+    }
+    plant_sumo_factory_release(&pf);
+    if (rc != CAV_OK) {
+        char buf[1024];
+        diag_format(&d, buf, sizeof buf);
+        fprintf(stderr, "bench_sumo: %s\n", buf);
+    }
+    return rc;
+}
+
 int main(void)
 {
     const char *b = getenv("BUILD");
@@ -71,6 +107,7 @@ int main(void)
     const char *bn[] = {"libsumo", "traci"};
     const char *mn[] = {"plain", "getters", "context"};
     int rc = 0;
+    struct sumo_timing plain[2] = {{0}};
     for (int be = 0; be < 2 && rc == 0; be++) {
         struct sumo_timing base = {0};
         for (int m = 0; m < 3 && rc == 0; m++) {
@@ -79,7 +116,7 @@ int main(void)
             if (rc)
                 break;
             if (m == 0)
-                base = t;
+                base = plain[be] = t;
             printf("%-8s %-8s %8.3f %8.3f %10.3f %8.0f\n", bn[be], mn[m], t.open_s, t.run_s,
                    m == 0 ? 0.0 : 1000.0 * (t.run_s - base.run_s) / t.steps, t.veh_in);
             fflush(stdout);
@@ -87,6 +124,11 @@ int main(void)
     }
     printf("(per_T_ms: extra wall time per step of T for reading and binning; the plant uses "
            "getters with libsumo, context with traci)\n");
+    printf("\nbench_sumo: the bridge, closed loop, same hour; overhead against plain stepping\n");
+    printf("%-8s %-10s %8s %10s %10s %8s\n", "backend", "case", "run_s", "overhead", "per_T_ms",
+           "tts");
+    for (int be = 0; be < 2 && rc == 0; be++)
+        rc = bridge((enum sumo_backend)be, &p, &dr, net, plain[be].run_s, plain[be].steps);
     draw_release(&dr);
     return rc ? 1 : 0;
 }
