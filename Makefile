@@ -106,8 +106,8 @@ reproduce: deps
 	for c in none predefined adaptive full; do \
 	    $(BUILD)/cavsim run scenarios/paper.ini --seed $(FIG4_SEED) --case $$c \
 	        --out $(RESULTS)/fig4/$$c || exit 1; done
-	$(BUILD)/cavsim compare scenarios/paper.ini --seed $(FIG4_SEED) --out $(RESULTS)/compare
-	$(BUILD)/cavsim sweep scenarios/paper.ini --plant sumo --jobs $(JOBS) $(SUMO_SWEEP_ARGS) \
+	$(BUILD)/cavsim compare scenarios/sumo_fit.ini --seed $(FIG4_SEED) --out $(RESULTS)/compare
+	$(BUILD)/cavsim sweep scenarios/sumo_fit.ini --plant sumo --jobs $(JOBS) $(SUMO_SWEEP_ARGS) \
 	    --out $(RESULTS)/sweep_sumo.csv
 	$(BUILD)/cavsim summarize $(RESULTS)/sweep_sumo.csv | tee $(RESULTS)/summary_sumo.txt
 	@$(MAKE) --no-print-directory figures RESULTS=$(RESULTS)

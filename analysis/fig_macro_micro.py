@@ -71,8 +71,6 @@ def main(argv):
             ax = fig.add_subplot(gs[i, j])
             r = runs[(p, c)]
             im = cavcsv.density_image(ax, r.times_s, r.rho, r.cell_km, vmax, cmap="inferno")
-            if r.cavs is not None:
-                cavcsv.draw_trajectories(ax, r.cavs, r.step_s, lw=0.6)
             ax.set_xlim(0.0, t_max)
             ax.set_title(f"{p.upper()}: {c}, true density", fontsize=10)
             if i == 1:

@@ -74,6 +74,7 @@ void params_default(struct params *p)
     p->sigma_b = 25.0;
     p->u_min_kmh = 30.0;
     p->delta_km = 0.5;
+    p->wave_detect_rho = 80.0;
 
     p->q0_vehh = 3200.0;
     p->inflow_block_s = 360.0;
@@ -190,6 +191,11 @@ int params_check(struct params *p, struct diag *d)
     if (!(isfinite(p->u_min_kmh) && p->u_min_kmh > 0.0 && p->u_min_kmh <= p->v_kmh))
         return diag_set(d, CAV_EINVAL, NULL, 0, "u_min_kmh",
                         "u_min_kmh (%g) must be in (0, V = %g]", p->u_min_kmh, p->v_kmh);
+    if (!(isfinite(p->wave_detect_rho) && p->wave_detect_rho > p->sigma &&
+          p->wave_detect_rho <= p->p_jam))
+        return diag_set(d, CAV_EINVAL, NULL, 0, "wave_detect_rho",
+                        "wave_detect_rho (%g) must be in (sigma = %g, p_jam = %g]",
+                        p->wave_detect_rho, p->sigma, p->p_jam);
     if (!(isfinite(p->delta_km) && p->delta_km >= 0.0))
         return diag_set(d, CAV_EINVAL, NULL, 0, "delta_km",
                         "trigger distance delta_km (%g) must be >= 0", p->delta_km);

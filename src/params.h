@@ -53,6 +53,8 @@ struct params {
     double sigma_b;     /* density that a slow CAV does not pass, veh/km */
     double u_min_kmh;   /* lowest commanded actuator speed, km/h        */
     double delta_km;    /* trigger distance, km                         */
+    double wave_detect_rho; /* a congested run of rho_hat is tracked as a wave
+                               only when its densest cell reaches this, veh/km */
 
     /* demand and initial state */
     double q0_vehh;          /* mean inflow q0-bar, veh/h               */

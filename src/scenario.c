@@ -62,7 +62,8 @@ struct key_def {
     enum key_home home;
     size_t off;          /* offset of the value (of the array for lists) */
     size_t count_off;    /* lists: offset of the int element count       */
-    const char *def;     /* default, spelt as in a file                  */
+    const char *def;     /* grid keys: default, spelt as in a file; params
+                            keys: NULL, the default is params_default()'s */
     double min, max;     /* range of the value (of each element); strings: length */
     unsigned flags;
     const char *meaning; /* one line, with units                         */
@@ -74,68 +75,70 @@ struct key_def {
 #define INF INFINITY
 
 static const struct key_def key_table[] = {
-    {"scenario", "name", "name", KT_STRING, P_(name), "paper", 1, PARAMS_NAME_MAX - 1, 0,
+    {"scenario", "name", "name", KT_STRING, P_(name), NULL, 1, PARAMS_NAME_MAX - 1, 0,
      "scenario name, written to the outputs (letters, digits, _ . + -)"},
 
-    {"road", "road_km", "road_km", KT_DOUBLE, P_(road_km), "5", 0, INF, MIN_OPEN,
+    {"road", "road_km", "road_km", KT_DOUBLE, P_(road_km), NULL, 0, INF, MIN_OPEN,
      "l, length of the observed segment, km (paper)"},
-    {"road", "cell_km", "cell_km", KT_DOUBLE, P_(cell_km), "0.1", 0, INF, MIN_OPEN,
+    {"road", "cell_km", "cell_km", KT_DOUBLE, P_(cell_km), NULL, 0, INF, MIN_OPEN,
      "L, cell length, km; l/L whole, at most 1000 cells"},
-    {"road", "step_s", "step_s", KT_DOUBLE, P_(step_s), "3.6", 0, INF, MIN_OPEN,
+    {"road", "step_s", "step_s", KT_DOUBLE, P_(step_s), NULL, 0, INF, MIN_OPEN,
      "T, time step, s; CFL: T*V <= L"},
-    {"road", "duration_h", "duration_h", KT_DOUBLE, P_(duration_h), "1", 0, INF, MIN_OPEN,
+    {"road", "duration_h", "duration_h", KT_DOUBLE, P_(duration_h), NULL, 0, INF, MIN_OPEN,
      "t_sim, simulated time, h; a whole number of steps"},
 
-    {"fd", "v_kmh", "v_kmh", KT_DOUBLE, P_(v_kmh), "100", 0, INF, MIN_OPEN,
+    {"fd", "v_kmh", "v_kmh", KT_DOUBLE, P_(v_kmh), NULL, 0, INF, MIN_OPEN,
      "V, free-flow speed, km/h (Table II)"},
-    {"fd", "w_kmh", "w_kmh", KT_DOUBLE, P_(w_kmh), "50", 0, INF, MIN_OPEN,
+    {"fd", "w_kmh", "w_kmh", KT_DOUBLE, P_(w_kmh), NULL, 0, INF, MIN_OPEN,
      "W, congestion wave speed, km/h (Table II)"},
-    {"fd", "sigma", "sigma", KT_DOUBLE, P_(sigma), "40", 0, INF, MIN_OPEN,
+    {"fd", "sigma", "sigma", KT_DOUBLE, P_(sigma), NULL, 0, INF, MIN_OPEN,
      "critical density, veh/km both lanes (Table II); below p_jam"},
-    {"fd", "p_jam", "p_jam", KT_DOUBLE, P_(p_jam), "120", 0, INF, MIN_OPEN,
+    {"fd", "p_jam", "p_jam", KT_DOUBLE, P_(p_jam), NULL, 0, INF, MIN_OPEN,
      "P, jam density, veh/km; sigma(V+W)/W"},
-    {"fd", "alpha", "alpha", KT_DOUBLE, P_(alpha), "0.25", 0, 1, 0,
+    {"fd", "alpha", "alpha", KT_DOUBLE, P_(alpha), NULL, 0, 1, 0,
      "capacity-drop parameter (Table II)"},
 
-    {"control", "sigma_b", "sigma_b", KT_DOUBLE, P_(sigma_b), "25", 0, INF, 0,
+    {"control", "sigma_b", "sigma_b", KT_DOUBLE, P_(sigma_b), NULL, 0, INF, 0,
      "density passing a slow CAV, veh/km; below sigma"},
-    {"control", "u_min_kmh", "u_min_kmh", KT_DOUBLE, P_(u_min_kmh), "30", 0, INF, MIN_OPEN,
+    {"control", "u_min_kmh", "u_min_kmh", KT_DOUBLE, P_(u_min_kmh), NULL, 0, INF, MIN_OPEN,
      "lowest commanded actuator speed, km/h (Table II); at most V"},
-    {"control", "delta_km", "delta_km", KT_DOUBLE, P_(delta_km), "0.5", 0, INF, 0,
+    {"control", "delta_km", "delta_km", KT_DOUBLE, P_(delta_km), NULL, 0, INF, 0,
      "delta, trigger distance of the adaptive case, km"},
+    {"control", "wave_detect_rho", "wave_detect_rho", KT_DOUBLE, P_(wave_detect_rho), NULL, 0,
+     INF, MIN_OPEN, "tracker: a congested run is a wave when a cell of it reaches this, veh/km"},
 
-    {"demand", "q0_vehh", "q0_vehh", KT_DOUBLE, P_(q0_vehh), "3200", 0, INF, MIN_OPEN,
+    {"demand", "q0_vehh", "q0_vehh", KT_DOUBLE, P_(q0_vehh), NULL, 0, INF, MIN_OPEN,
      "mean inflow q0, veh/h (Table II); below V*sigma"},
-    {"demand", "inflow_block_s", "inflow_block_s", KT_DOUBLE, P_(inflow_block_s), "360", 0,
+    {"demand", "inflow_block_s", "inflow_block_s", KT_DOUBLE, P_(inflow_block_s), NULL, 0,
      INF, MIN_OPEN, "the inflow is constant over blocks of this length, s"},
-    {"demand", "inflow_spread", "inflow_spread", KT_DOUBLE, P_(inflow_spread), "0.1", 0, 1,
+    {"demand", "inflow_spread", "inflow_spread", KT_DOUBLE, P_(inflow_spread), NULL, 0, 1,
      MAX_OPEN, "s: block inflow q_in = q0*U[1-s, 1+s]"},
-    {"demand", "rho0_spread", "rho0_spread", KT_DOUBLE, P_(rho0_spread), "0.2", 0, 1,
+    {"demand", "rho0_spread", "rho0_spread", KT_DOUBLE, P_(rho0_spread), NULL, 0, 1,
      MAX_OPEN, "s: initial density rho_i(0) = q0/V*U[1-s, 1+s]"},
 
-    {"waves", "waves_min", "waves_min", KT_INT, P_(waves_min), "1", 0, PARAMS_MAX_WAVES, 0,
+    {"waves", "waves_min", "waves_min", KT_INT, P_(waves_min), NULL, 0, PARAMS_MAX_WAVES, 0,
      "fewest stop-and-go waves per run"},
-    {"waves", "waves_max", "waves_max", KT_INT, P_(waves_max), "3", 0, PARAMS_MAX_WAVES, 0,
+    {"waves", "waves_max", "waves_max", KT_INT, P_(waves_max), NULL, 0, PARAMS_MAX_WAVES, 0,
      "most stop-and-go waves per run; at least waves_min"},
-    {"waves", "wave_start_max_h", "wave_start_max_h", KT_DOUBLE, P_(wave_start_max_h), "0.8",
+    {"waves", "wave_start_max_h", "wave_start_max_h", KT_DOUBLE, P_(wave_start_max_h), NULL,
      0, INF, 0, "wave start t_k ~ U[0, this], h; at most duration_h"},
-    {"waves", "wave_rho_c_min", "wave_rho_c_min", KT_DOUBLE, P_(wave_rho_c_min), "100", 0,
+    {"waves", "wave_rho_c_min", "wave_rho_c_min", KT_DOUBLE, P_(wave_rho_c_min), NULL, 0,
      INF, MIN_OPEN, "jam density rho_c ~ U[min, max], veh/km; above sigma"},
-    {"waves", "wave_rho_c_max", "wave_rho_c_max", KT_DOUBLE, P_(wave_rho_c_max), "120", 0,
+    {"waves", "wave_rho_c_max", "wave_rho_c_max", KT_DOUBLE, P_(wave_rho_c_max), NULL, 0,
      INF, MIN_OPEN, "upper end of rho_c, veh/km; at most p_jam"},
-    {"waves", "wave_spill_min_s", "wave_spill_min_s", KT_DOUBLE, P_(wave_spill_min_s), "15",
+    {"waves", "wave_spill_min_s", "wave_spill_min_s", KT_DOUBLE, P_(wave_spill_min_s), NULL,
      0, INF, 0, "spill-back time tau_k ~ U[min, max], s"},
-    {"waves", "wave_spill_max_s", "wave_spill_max_s", KT_DOUBLE, P_(wave_spill_max_s), "60",
+    {"waves", "wave_spill_max_s", "wave_spill_max_s", KT_DOUBLE, P_(wave_spill_max_s), NULL,
      0, INF, 0, "upper end of tau_k, s; at least wave_spill_min_s"},
 
-    {"cavs", "gap_km", "gap_km", KT_DOUBLE, P_(gap_km), "0.5", 0, INF, MIN_OPEN,
+    {"cavs", "gap_km", "gap_km", KT_DOUBLE, P_(gap_km), NULL, 0, INF, MIN_OPEN,
      "G, mean spacing of CAVs in free flow, km (single run)"},
-    {"cavs", "p_probe", "p_probe", KT_DOUBLE, P_(p_probe), "0.1", 0, 1, 0,
+    {"cavs", "p_probe", "p_probe", KT_DOUBLE, P_(p_probe), NULL, 0, 1, 0,
      "p_p, probability a CAV is a probe (single run)"},
-    {"cavs", "p_actuator", "p_actuator", KT_DOUBLE, P_(p_actuator), "0.3", 0, 1, 0,
+    {"cavs", "p_actuator", "p_actuator", KT_DOUBLE, P_(p_actuator), NULL, 0, 1, 0,
      "p_a, probability a CAV is an actuator; p_p + p_a <= 1"},
 
-    {"run", "seed", "seed", KT_U64, P_(seed), "1", 0, 0, 0,
+    {"run", "seed", "seed", KT_U64, P_(seed), NULL, 0, 0, 0,
      "base seed of the random draw (run i uses a seed derived from it)"},
 
     {"sweep", "gap_km", "sweep.gap_km", KT_DLIST, G_(gap_km, n_gap), "0.5,1,1.5,2.5", 0, INF,
@@ -465,7 +468,10 @@ static void format_value(const struct key_def *k, const struct scenario *s, char
 static void scenario_defaults(struct scenario *s)
 {
     memset(s, 0, sizeof *s);
+    params_default(&s->p);
     for (int i = 0; i < N_KEYS; i++) {
+        if (key_table[i].home == IN_PARAMS)
+            continue;
         struct where w = {"(defaults)", 0};
         int rc = set_value(&key_table[i], s, key_table[i].def, w, NULL);
         assert(rc == CAV_OK); /* the table's defaults are valid */
@@ -766,16 +772,23 @@ void scenario_print_keys(FILE *f)
     fprintf(f, "Scenario keys (a missing key takes the default):\n\n");
     fprintf(f, "%-10s %-17s %-34s %-14s %s\n", "section", "key", "default", "range",
             "meaning");
+    struct scenario *defaults = malloc(sizeof *defaults);
+    if (!defaults)
+        return; /* defensive: help text only */
+    scenario_defaults(defaults);
     for (int i = 0; i < N_KEYS; i++) {
         const struct key_def *k = &key_table[i];
-        char sec[32], r[64];
+        char sec[32], r[64], v[256];
         snprintf(sec, sizeof sec, "[%s]", k->section);
         range_text(k, r, sizeof r);
-        fprintf(f, "%-10s %-17s %-34s %-14s %s\n", sec, k->key, k->def, r, k->meaning);
+        format_value(k, defaults, v, sizeof v);
+        fprintf(f, "%-10s %-17s %-34s %-14s %s\n", sec, k->key, v, r, k->meaning);
     }
+    free(defaults);
     fprintf(f,
             "\nAlso: sigma < p_jam; l/L and t_sim/T whole numbers; T*V <= L (CFL);\n"
             "sigma_b < sigma; u_min_kmh <= v_kmh; q0_vehh < v_kmh*sigma;\n"
+            "sigma < wave_detect_rho <= p_jam;\n"
             "waves_min <= waves_max; wave_start_max_h <= duration_h;\n"
             "sigma < wave_rho_c_min <= wave_rho_c_max <= p_jam;\n"
             "wave_spill_min_s <= wave_spill_max_s; p_probe + p_actuator <= 1.\n"

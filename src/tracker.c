@@ -51,6 +51,11 @@ void tracker_update(struct tracker *tr, const struct params *p, const double *rh
         for (int i = a; i <= last; i++)
             sum += rho_hat[i];
         w.rho_c = sum / (last - a + 1);
+        double peak = 0.0;
+        for (int i = a; i <= head; i++)
+            peak = fmax(peak, rho_hat[i]);
+        if (peak < p->wave_detect_rho)
+            continue; /* congestion, but no jam in it */
         w.rho_d = params_rho_discharge(p, w.rho_c);
         w.lambda_kmh = params_lambda_d(p);
         w.tail_cell = a;

@@ -2,7 +2,9 @@
  * tracker.h - stop-and-go waves as the estimator sees them, found on the
  * reconstructed density rho_hat.
  *
- * Every congested run of cells (rho_hat > sigma) is a wave with a tail
+ * Every congested run of cells (rho_hat > sigma) whose densest cell reaches
+ * wave_detect_rho is a wave (a run that does not is congestion but no jam:
+ * an actuator's queue, or the counting noise of microscopic densities), with a tail
  * (its upstream-most cell), a head z (its downstream end), a jam density
  * rho_c (mean over the run), a discharge density rho_d and head speed
  * lambda_d (params_rho_discharge, params_lambda_d).  A wave keeps its id

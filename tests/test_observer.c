@@ -210,8 +210,8 @@ static void learns_wave_only_when_probe_reaches_it(void **state)
 
     bool sensing[1];
     bool cells[50];
-    int first_true = -1, detected = -1;
-    for (int step = 0; step < p.n_steps && detected < 0; step++) {
+    int first_true = -1, detected = -1, tracked = -1;
+    for (int step = 0; step < p.n_steps && tracked < 0; step++) {
         observe(&pl, &v);
         assert_int_equal(v.n_cells, 50);
         for (int i = 0; i < v.n_cells; i++)
@@ -222,35 +222,42 @@ static void learns_wave_only_when_probe_reaches_it(void **state)
         trigger_base(CASE_PREDEFINED, v.cavs, v.n_cavs, sensing);
         memset(cells, 0, sizeof cells);
         trigger_cells(&p, v.cavs, v.n_cavs, sensing, cells);
-        bool reached = false;
+        bool reached = false, jam = false;
         for (int i = 0; i < v.n_cells; i++) {
             if (!cells[i])
                 continue;
             observer_measure(&o, i, v.rho[i]);
             reached = reached || v.rho[i] > p.sigma;
+            jam = jam || v.rho[i] >= p.wave_detect_rho;
         }
         double max_hat = 0.0;
         for (int i = 0; i < v.n_cells; i++)
             max_hat = fmax(max_hat, o.est.rho[i]);
         tracker_update(&tr, &p, o.est.rho, o.measured, NULL, 0);
 
-        if (reached) {
+        if (reached && detected < 0) {
             detected = step;
             if (!(max_hat > p.sigma))
                 fail_msg("step %d: a measured cell is congested but max rho_hat = %g", step,
                          max_hat);
-            assert_true(tr.n >= 1);
-            break;
         }
-        if (!(max_hat <= p.sigma))
-            fail_msg("step %d: rho_hat shows congestion (%g) before any probe reached it",
-                     step, max_hat);
-        assert_int_equal(tr.n, 0);
-
+        if (detected < 0) {
+            if (!(max_hat <= p.sigma))
+                fail_msg("step %d: rho_hat shows congestion (%g) before any probe reached it",
+                         step, max_hat);
+            assert_int_equal(tr.n, 0);
+        }
+        if (jam) { /* the probe measures the jam itself: now it is a wave */
+            assert_true(tr.n >= 1);
+            tracked = step;
+        }
         advance(&pl);
         observer_predict(&o, &p, &tr, NULL, 0);
         tracker_predict(&tr, &p);
     }
+    /* the jam (rho_c = 110 >= wave_detect_rho) is within two cells of the
+     * shock, and the probe gains a cell on it every step */
+    assert_true(tracked >= detected && tracked <= detected + 2);
     assert_int_equal(first_true, 11);
     if (detected < 0)
         fail_msg("the probe never reached the wave");

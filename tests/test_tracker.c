@@ -264,6 +264,30 @@ static void run_at_bottleneck_ignored(void **state)
     assert_int_equal(tr.w[0].head_cell, 25);
 }
 
+/* Congestion without a jam: a run above sigma whose densest cell stays
+ * below wave_detect_rho (80) is not a wave; one cell at 80 makes it one. */
+static void run_without_jam_ignored(void **state)
+{
+    (void)state;
+    struct params p;
+    struct tracker tr;
+    double rho[N_CELLS];
+    bool measured[N_CELLS];
+    setup_params(&p);
+    tracker_init(&tr);
+    set_all(measured, true);
+    for (int i = 0; i < N_CELLS; i++)
+        rho[i] = 30.0;
+    for (int i = 10; i < 16; i++)
+        rho[i] = 79.0; /* a long queue at rho_b-like density */
+    tracker_update(&tr, &p, rho, measured, NULL, 0);
+    assert_int_equal(tr.n, 0);
+    rho[12] = p.wave_detect_rho;
+    tracker_update(&tr, &p, rho, measured, NULL, 0);
+    assert_int_equal(tr.n, 1);
+    assert_int_equal(tr.w[0].tail_cell, 10);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -274,6 +298,7 @@ int main(void)
         cmocka_unit_test(identity_kept_when_run_moves_one_cell),
         cmocka_unit_test(jump_gives_new_id),
         cmocka_unit_test(run_at_bottleneck_ignored),
+        cmocka_unit_test(run_without_jam_ignored),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
