@@ -52,36 +52,57 @@ static int one(enum sumo_backend b, bool skip, int method, const struct params *
     return CAV_OK;
 }
 
-/* The bridge: experiment_run of every case on the SUMO plant of backend b. */
+/*
+ * The bridge: plain stepping and experiment_run of every case on the SUMO
+ * plant of backend b, interleaved for `rounds` rounds (the machine's speed
+ * drifts), the fastest of each shown.
+ */
 static int bridge(enum sumo_backend b, const struct params *p, const struct draw *dr,
-                  const char *net, double plain_s, int steps)
+                  const char *net, int rounds)
 {
-    struct sumo_options o;
-    sumo_options_default(&o);
-    o.backend = b;
-    snprintf(o.net_path, sizeof o.net_path, "%s", net);
-    struct plant_factory pf;
-    struct diag d;
-    diag_clear(&d);
-    int rc = plant_sumo_factory_init(&pf, &o, &d);
-    for (int c = 0; rc == CAV_OK && c < CASE_COUNT; c++) {
-        struct run_result res;
-        rc = experiment_run(p, dr, (enum control_case)c, &pf, NULL, &res, &d);
+    double best[CASE_COUNT + 1];
+    struct run_result res[CASE_COUNT];
+    struct sumo_timing plain = { 0 };
+    int rc = CAV_OK;
+    for (int r = 0; r < rounds && rc == CAV_OK; r++) {
+        rc = one(b, true, 0, p, dr, net, &plain);
         if (rc != CAV_OK)
             break;
-        printf("%-8s %-10s %8.3f %+9.1f%% %10.3f %8.1f\n", b == SUMO_BACKEND_LIBSUMO ? "libsumo" : "traci",
-               control_case_name((enum control_case)c), res.wall_s,
-               100.0 * (res.wall_s - plain_s) / plain_s, 1000.0 * (res.wall_s - plain_s) / steps,
-               res.tts_veh_h);
-        fflush(stdout);
+        if (r == 0 || plain.run_s < best[CASE_COUNT])
+            best[CASE_COUNT] = plain.run_s;
+        struct sumo_options o;
+        sumo_options_default(&o);
+        o.backend = b;
+        snprintf(o.net_path, sizeof o.net_path, "%s", net);
+        struct plant_factory pf;
+        struct diag d;
+        diag_clear(&d);
+        rc = plant_sumo_factory_init(&pf, &o, &d);
+        for (int c = 0; rc == CAV_OK && c < CASE_COUNT; c++) {
+            struct run_result x;
+            rc = experiment_run(p, dr, (enum control_case)c, &pf, NULL, &x, &d);
+            if (rc == CAV_OK && (r == 0 || x.wall_s < best[c])) {
+                best[c] = x.wall_s;
+                res[c] = x;
+            }
+        }
+        plant_sumo_factory_release(&pf);
+        if (rc != CAV_OK) {
+            char buf[1024];
+            diag_format(&d, buf, sizeof buf);
+            fprintf(stderr, "bench_sumo: %s\n", buf);
+        }
     }
-    plant_sumo_factory_release(&pf);
-    if (rc != CAV_OK) {
-        char buf[1024];
-        diag_format(&d, buf, sizeof buf);
-        fprintf(stderr, "bench_sumo: %s\n", buf);
-    }
-    return rc;
+    if (rc != CAV_OK)
+        return rc;
+    const char *bn = b == SUMO_BACKEND_LIBSUMO ? "libsumo" : "traci";
+    printf("%-8s %-10s %8.3f %10s %10s %8s\n", bn, "plain", best[CASE_COUNT], "", "", "");
+    for (int c = 0; c < CASE_COUNT; c++)
+        printf("%-8s %-10s %8.3f %+9.1f%% %10.3f %8.1f\n", bn, control_case_name((enum control_case)c),
+               best[c], 100.0 * (best[c] - best[CASE_COUNT]) / best[CASE_COUNT],
+               1000.0 * (best[c] - best[CASE_COUNT]) / p->n_steps, res[c].tts_veh_h);
+    fflush(stdout);
+    return CAV_OK;
 }
 
 int main(void)
@@ -107,7 +128,8 @@ int main(void)
     const char *bn[] = {"libsumo", "traci"};
     const char *mn[] = {"plain", "getters", "context"};
     int rc = 0;
-    struct sumo_timing plain[2] = {{0}};
+    struct sumo_timing warm;
+    rc = one(SUMO_BACKEND_LIBSUMO, true, 0, &p, &dr, net, &warm); /* load the libraries */
     for (int be = 0; be < 2 && rc == 0; be++) {
         struct sumo_timing base = {0};
         for (int m = 0; m < 3 && rc == 0; m++) {
@@ -116,7 +138,7 @@ int main(void)
             if (rc)
                 break;
             if (m == 0)
-                base = plain[be] = t;
+                base = t;
             printf("%-8s %-8s %8.3f %8.3f %10.3f %8.0f\n", bn[be], mn[m], t.open_s, t.run_s,
                    m == 0 ? 0.0 : 1000.0 * (t.run_s - base.run_s) / t.steps, t.veh_in);
             fflush(stdout);
@@ -124,11 +146,12 @@ int main(void)
     }
     printf("(per_T_ms: extra wall time per step of T for reading and binning; the plant uses "
            "getters with libsumo, context with traci)\n");
-    printf("\nbench_sumo: the bridge, closed loop, same hour; overhead against plain stepping\n");
+    printf("\nbench_sumo: the bridge, closed loop, same hour; overhead against plain stepping\n"
+           "(fastest of 3 interleaved rounds for libsumo, 1 for traci)\n");
     printf("%-8s %-10s %8s %10s %10s %8s\n", "backend", "case", "run_s", "overhead", "per_T_ms",
            "tts");
     for (int be = 0; be < 2 && rc == 0; be++)
-        rc = bridge((enum sumo_backend)be, &p, &dr, net, plain[be].run_s, plain[be].steps);
+        rc = bridge((enum sumo_backend)be, &p, &dr, net, be == 0 ? 3 : 1);
     draw_release(&dr);
     return rc ? 1 : 0;
 }
