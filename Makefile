@@ -54,6 +54,7 @@ SHIM_LIBS =
 -include analysis/analysis.mk
 
 .PHONY: all test bench clean reproduce deps
+.SECONDARY:
 all: $(BUILD)/cavsim $(NET_FILES)
 
 $(BUILD)/obj/%.o: src/%.c

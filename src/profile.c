@@ -18,6 +18,7 @@ int profile_wave(const struct params *p, double z_km, int tail_cell, double rho_
         ref[count++] = rho_c;
     ref[count++] = rho_d + (rho_c - rho_d) * frac;
     ref[count++] = rho_d;
+    ref[count++] = rho_d; /* see profile.h */
     *first = tail_cell;
     return count;
 }

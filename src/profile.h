@@ -11,12 +11,18 @@
 #include "params.h"
 
 /* Room a profile needs in ref[]. */
-#define PROFILE_MAX (PARAMS_MAX_CELLS + 3)
+#define PROFILE_MAX (PARAMS_MAX_CELLS + 4)
 
 /*
  * Wave k with head at z_km (at t+1) and tail cell tail_cell: rho_c from the
  * tail to the cell before the head cell, the partly jammed head cell
- * rho_d + (rho_c - rho_d) (z - i_h L) / L, and rho_d in the cell after.
+ * rho_d + (rho_c - rho_d) (z - i_h L) / L, and rho_d in the two cells after.
+ * The paper's profile ends one cell after the head.  We hold rho_d one cell
+ * further.  When the head moves into the next cell upstream, the cell it
+ * left may still hold more than rho_d.  With the paper's profile that
+ * remainder leaves at V, so the head discharges more than V rho_d and the
+ * wave melts away.  Only when lambda_d T / L is a simple fraction (1/3 with
+ * the paper's numbers) does the remainder happen to be zero.
  * Fills ref, sets *first; returns the count of cells.
  */
 int profile_wave(const struct params *p, double z_km, int tail_cell, double rho_c,
