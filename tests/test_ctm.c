@@ -69,8 +69,9 @@ static void conserves_vehicles_and_bounds(void **state)
         assert_int_equal(plant_ctm_open(NULL, &p, &dr, &pl, NULL), CAV_OK);
         const struct plant_ctm *pc = pl.impl;
         struct plant_view v;
-        double road0 = ctm_vehicles(&pc->road, &p), queue0 = 0.0;
+        double road0 = ctm_vehicles(&pc->road, &p), queue0 = 0.0, arrived = 0.0;
         for (int step = 0; step < p.n_steps; step++) {
+            arrived += draw_inflow(&dr, step * p.step_s) * p.step_s / 3600.0;
             assert_int_equal(pl.ops->observe(pl.impl, &v, NULL), CAV_OK);
             command_all(&pl, &v, step % 200 < 100 ? p.u_min_kmh : p.v_kmh);
             assert_int_equal(pl.ops->advance(pl.impl, NULL), CAV_OK);
@@ -79,6 +80,7 @@ static void conserves_vehicles_and_bounds(void **state)
             assert_true(fabs((pc->road.entered - pc->road.left) - (road - road0)) < 1e-9 * scale);
             assert_true(fabs((pc->road.demand - pc->road.entered) - (pc->road.queue - queue0)) <
                         1e-9 * scale);
+            assert_true(fabs(pc->road.demand - arrived) < 1e-9 * scale); /* the draw's q_in */
             for (int i = 0; i < p.n_cells; i++) {
                 assert_false(isnan(pc->road.rho[i]));
                 assert_true(pc->road.rho[i] >= -1e-12 && pc->road.rho[i] <= p.p_jam + 1e-9);
@@ -93,57 +95,69 @@ static void conserves_vehicles_and_bounds(void **state)
 
 /* An isolated wave: its jam's downstream end (the last cell above the jam
  * threshold) stays within one cell of z = l + lambda_d (t - t_enter), and
- * the traffic it discharges, two cells ahead of the head, is at rho_d, i.e.
- * flows at V rho_d. */
+ * the traffic it has discharged -- every cell from two ahead of the head
+ * for 1 km downstream -- is at rho_d, i.e. flows at V rho_d.  Also for
+ * parameters where lambda_d T / L is not a simple fraction (sigma = 39.2,
+ * alpha = 0.24), where a head that over-discharges would show. */
 static void wave_head_moves_at_lambda_and_discharges_rho_d(void **state)
 {
     (void)state;
-    struct params p;
-    params_default(&p);
-    struct draw dr;
-    const double q = 3000.0, rho_c = 110.0, t0 = 60.0, tau = 60.0;
-    quiet_draw(&dr, &p, q, rho_c, t0, tau);
-    double lambda = params_lambda_d(&p), rho_d = params_rho_discharge(&p, rho_c);
-    double threshold = waves_jam_threshold(&p, rho_c);
-    struct plant pl;
-    assert_int_equal(plant_ctm_open(NULL, &p, &dr, &pl, NULL), CAV_OK);
-    const struct plant_ctm *pc = pl.impl;
-    int checked = 0;
-    for (int step = 0; step < p.n_steps; step++) {
-        assert_int_equal(pl.ops->advance(pl.impl, NULL), CAV_OK);
-        double t = (step + 1) * p.step_s;
-        double z = p.road_km + lambda * (t - (t0 + tau)) / 3600.0;
-        if (pc->waves.w[0].phase != WAVE_INSIDE || z < 1.0 || z > p.road_km - 0.5)
-            continue;
-        int head = -1;
-        for (int i = p.n_cells - 1; i >= 0 && head < 0; i--)
-            if (pc->road.rho[i] > threshold)
-                head = i;
-        assert_true(abs(head - (int)floor(z / p.cell_km)) <= 1);
-        int ahead = head + 2;
-        assert_true(fabs(pc->road.rho[ahead] - rho_d) < 0.02 * rho_d);
-        assert_true(fabs(pc->road.flow[ahead + 1] - p.v_kmh * rho_d) < 0.02 * p.v_kmh * rho_d);
-        checked++;
+    const double sigmas[] = { 40.0, 39.2, 40.0 }, alphas[] = { 0.25, 0.25, 0.24 };
+    for (int c = 0; c < 3; c++) {
+        struct params p;
+        params_default(&p);
+        p.sigma = sigmas[c];
+        p.alpha = alphas[c];
+        struct draw dr;
+        const double q = 3000.0, rho_c = 110.0, t0 = 60.0, tau = 60.0;
+        quiet_draw(&dr, &p, q, rho_c, t0, tau);
+        double lambda = params_lambda_d(&p), rho_d = params_rho_discharge(&p, rho_c);
+        double threshold = waves_jam_threshold(&p, rho_c);
+        struct plant pl;
+        assert_int_equal(plant_ctm_open(NULL, &p, &dr, &pl, NULL), CAV_OK);
+        const struct plant_ctm *pc = pl.impl;
+        int checked = 0;
+        for (int step = 0; step < p.n_steps; step++) {
+            assert_int_equal(pl.ops->advance(pl.impl, NULL), CAV_OK);
+            double t = (step + 1) * p.step_s;
+            double z = p.road_km + lambda * (t - (t0 + tau)) / 3600.0;
+            if (pc->waves.w[0].phase != WAVE_INSIDE || z < 1.0 || z > p.road_km - 1.5)
+                continue;
+            int head = -1;
+            for (int i = p.n_cells - 1; i >= 0 && head < 0; i--)
+                if (pc->road.rho[i] > threshold)
+                    head = i;
+            assert_true(abs(head - (int)floor(z / p.cell_km)) <= 1);
+            for (int i = head + 2; i <= head + 12; i++) {
+                if (!(fabs(pc->road.rho[i] - rho_d) < 0.02 * rho_d))
+                    fail_msg("sigma %g alpha %g t %g: cell %d (head %d) at %g, rho_d %g",
+                             p.sigma, p.alpha, t, i, head, pc->road.rho[i], rho_d);
+                assert_true(fabs(pc->road.flow[i + 1] - p.v_kmh * rho_d) <
+                            0.02 * p.v_kmh * rho_d);
+            }
+            checked++;
+        }
+        assert_true(checked > 50);
+        pl.ops->destroy(pl.impl);
+        draw_release(&dr);
     }
-    assert_true(checked > 50);
-    pl.ops->destroy(pl.impl);
-    draw_release(&dr);
 }
 
 /* A wave fed below its discharge flow shrinks.  While spilling back for
  * tau its jam grows from x = l at the shock speed s = (q - q_c) / (q/V - rho_c),
  * q_c = W (P - rho_c); from then on the tail keeps moving at s and the head
  * at lambda_d, so the jam of length -s tau is gone after -s tau / (s - lambda_d).
- * Allowed error: the time one cell of relative motion takes, plus 2 steps. */
+ * Allowed error: the time one cell of relative motion takes, plus 2 steps;
+ * tau = 300 s makes the life (300 s and 138 s) several times that. */
 static void wave_fed_below_discharge_dissipates_on_time(void **state)
 {
     (void)state;
-    const double inflows[] = { 1000.0, 1500.0 };
+    const double inflows[] = { 2000.0, 1500.0 };
     for (int c = 0; c < 2; c++) {
         struct params p;
         params_default(&p);
         struct draw dr;
-        const double q = inflows[c], rho_c = 110.0, t0 = 36.0, tau = 120.0;
+        const double q = inflows[c], rho_c = 110.0, t0 = 36.0, tau = 300.0;
         quiet_draw(&dr, &p, q, rho_c, t0, tau);
         double lambda = params_lambda_d(&p);
         double q_c = p.w_kmh * (p.p_jam - rho_c);
@@ -157,6 +171,7 @@ static void wave_fed_below_discharge_dissipates_on_time(void **state)
             assert_int_equal(pl.ops->advance(pl.impl, NULL), CAV_OK);
         assert_int_equal(pc->waves.w[0].phase, WAVE_GONE);
         assert_true(pc->waves.w[0].dissipated);
+        assert_true(expect_s - (t0 + tau) > 4.0 * tol_s); /* the test can tell */
         assert_true(fabs(pc->waves.w[0].end_s - expect_s) <= tol_s);
         pl.ops->destroy(pl.impl);
         draw_release(&dr);

@@ -20,6 +20,7 @@
 #include <string.h>
 
 #include "draw.h"
+#include "experiment.h"
 #include "observer.h"
 #include "params.h"
 #include "plant.h"
@@ -271,12 +272,37 @@ static void learns_wave_only_when_probe_reaches_it(void **state)
     draw_release(&dr);
 }
 
+/* The full-information case through the whole loop (trigger, observer,
+ * controller, plant): every cell is measured at every step, so the
+ * reconstruction error over the run is exactly zero -- while it is not for
+ * the cases that only see CAV neighbourhoods. */
+static void full_case_run_has_zero_error(void **state)
+{
+    (void)state;
+    struct params p;
+    struct draw dr;
+    params_default(&p);
+    checked(&p);
+    assert_int_equal(draw_make(&dr, &p, 30), CAV_OK);
+    struct run_result full, pre;
+    struct diag d;
+    assert_int_equal(experiment_run(&p, &dr, CASE_FULL, &plant_ctm_factory, NULL, &full, &d),
+                     CAV_OK);
+    assert_int_equal(experiment_run(&p, &dr, CASE_PREDEFINED, &plant_ctm_factory, NULL, &pre, &d),
+                     CAV_OK);
+    assert_true(full.rmse == 0.0);
+    assert_true(pre.rmse > 0.1);
+    assert_int_equal(full.messages, (long long)p.n_cells * p.n_steps);
+    draw_release(&dr);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(every_cell_measured_equals_truth),
         cmocka_unit_test(no_wave_exact_inflow_tracks_truth),
         cmocka_unit_test(learns_wave_only_when_probe_reaches_it),
+        cmocka_unit_test(full_case_run_has_zero_error),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
