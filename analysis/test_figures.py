@@ -71,7 +71,7 @@ def make_run(d, case):
     damp = {"none": 1.0, "predefined": 0.7, "adaptive": 0.4, "all": 0.3, "full": 0.2}[case]
     dens = ["t_s,cell,rho_veh_per_km"]
     est = ["t_s,cell,rho_hat"]
-    waves = ["t_s,wave,tail_cell,head_cell,head_km,rho_c"]
+    waves = ["t_s,wave,tail_cell,head_cell,head_km,rho_c,source"]
     for t in times:
         age_h = (t - t0_s) / 3600
         head = road + lam * age_h
@@ -82,7 +82,7 @@ def make_run(d, case):
             dens.append(f"{t:.1f},{i},{rho:.3f}")
             est.append(f"{t:.1f},{i},{(rho if jam and x[i] > tail + 0.1 else 32.0):.3f}")
         if age_h >= 0 and head > 0.2:
-            waves.append(f"{t:.1f},0,{int(tail / CELL_KM)},{int(head / CELL_KM)},{head:.3f},110")
+            waves.append(f"{t:.1f},0,{int(tail / CELL_KM)},{int(head / CELL_KM)},{head:.3f},110,plant")
     cavs = ["t_s,id,type,y_km,v_kmh,u_kmh,sensing"]
     kinds = [("probe", 0.0), ("inactive", 0.03), ("actuator", 0.05), ("inactive", 0.08),
              ("probe", 0.12)]

@@ -73,8 +73,9 @@ check "unknown key names file:line" grep -q "bad.ini:3:" "$T/bad.err"
 check "unknown case exits 2" [ $? -eq 2 ]
 "$CAVSIM" run "$S" > /dev/null 2>&1
 check "missing --out exits 2" [ $? -eq 2 ]
-"$CAVSIM" run "$S" --plant sumo --out "$T/x" > /dev/null 2>&1
-check "--plant sumo (not built) exits 2" [ $? -eq 2 ]
+"$CAVSIM" run "$S" --plant sumo --out "$T/x" > /dev/null 2> "$T/sumo.err"
+check "--plant sumo on a 2 km scenario (the network is 5 km) exits 2" [ $? -eq 2 ]
+check "... naming road_km" grep -q "road_km" "$T/sumo.err"
 
 # ---- sweep: an uninterrupted reference ----
 "$CAVSIM" sweep "$S" --jobs 2 --quiet --out "$T/full.csv"

@@ -261,8 +261,8 @@ static void test_bottleneck_traci(void **state)
 
 /* ---- a wave from downstream moves upstream at lambda_d ------------------- */
 
-/* Downstream end (km) of the congested block holding the most upstream
- * congested cell of the road's jam; -1 if no cell is congested. */
+/* Downstream end (km) of the road's downstream-most congested cell (the
+ * jam's head); -1 if no cell is congested. */
 static double head_km(const struct plant_view *v, const struct params *p, double thr)
 {
     int i = v->n_cells - 1;

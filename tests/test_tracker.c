@@ -235,7 +235,7 @@ static void jump_gives_new_id(void **state)
 }
 
 /* A run whose head cell is a controlled actuator's cell, or the cell just
- * behind it, is the actuator's queue and not a wave. */
+ * upstream of it, is the actuator's queue and not a wave. */
 static void run_at_bottleneck_ignored(void **state)
 {
     (void)state;
