@@ -186,6 +186,22 @@ def select_sweep_rows(path, t, plant, pa):
     return sel, plant, pa
 
 
+def sweep_arguments(ap):
+    """Add the arguments every sweep figure takes: SWEEP, OUT, --plant, --pa."""
+    ap.add_argument("sweep")
+    ap.add_argument("out")
+    ap.add_argument("--plant", choices=PLANTS)
+    ap.add_argument("--pa", type=float, help="p_a to show (default 0.3 if present)")
+
+
+def read_sweep_selection(a):
+    """The rows of sweep file a.sweep for one plant and one p_a (see
+    select_sweep_rows), as a table, with that plant and p_a."""
+    t = read_sweep(a.sweep)
+    sel, plant, pa = select_sweep_rows(a.sweep, t, a.plant, a.pa)
+    return {k: v[sel] for k, v in t.items()}, plant, pa
+
+
 def read_compare(path):
     t = read_table(path, COMPARE_COLS)
     check_values(path, t, "plant", PLANTS)

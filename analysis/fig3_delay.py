@@ -31,15 +31,10 @@ PAPER_LOWEST_PP_ONLY = ("predefined", "adaptive")
 
 def main(argv):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("sweep")
-    ap.add_argument("out")
-    ap.add_argument("--plant", choices=cavcsv.PLANTS)
-    ap.add_argument("--pa", type=float, help="p_a to show (default 0.3 if present)")
+    cavcsv.sweep_arguments(ap)
     a = ap.parse_args(argv)
 
-    t = cavcsv.read_sweep(a.sweep)
-    sel, plant, pa = cavcsv.select_sweep_rows(a.sweep, t, a.plant, a.pa)
-    t = {k: v[sel] for k, v in t.items()}
+    t, plant, pa = cavcsv.read_sweep_selection(a)
     med = cavcsv.medians([t["G_km"], t["p_p"], t["case"]], t["delay_ratio"])
     runs = len(np.unique(t["run"]))
     gs = np.unique(t["G_km"])

@@ -28,17 +28,12 @@ G_MARKERS = ("o", "s", "^", "D", "v", "P", "X", "*")
 
 def main(argv):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("sweep")
-    ap.add_argument("out")
+    cavcsv.sweep_arguments(ap)
     ap.add_argument("--pp", type=float, help="p_p to show (default the lowest)")
     ap.add_argument("--all-pp", action="store_true", help="also the other p_p, smaller")
-    ap.add_argument("--plant", choices=cavcsv.PLANTS)
-    ap.add_argument("--pa", type=float, help="p_a to show (default 0.3 if present)")
     a = ap.parse_args(argv)
 
-    t = cavcsv.read_sweep(a.sweep)
-    sel, plant, pa = cavcsv.select_sweep_rows(a.sweep, t, a.plant, a.pa)
-    t = {k: v[sel] for k, v in t.items()}
+    t, plant, pa = cavcsv.read_sweep_selection(a)
     pps = np.unique(t["p_p"])
     pp = float(pps[0]) if a.pp is None else a.pp
     if not np.any(np.isclose(pps, pp)):
