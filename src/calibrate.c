@@ -17,9 +17,9 @@
 
 #include "sumo_shim.h"
 
-#define CAL_READ_S 1.2      /* reads every 1.2 s (a multiple of 0.1-0.6 s steps) */
+#define CAL_READ_S 1.2 /* reads every 1.2 s (a multiple of 0.1-0.6 s steps) */
 #define CAL_MAX_VEH 8000
-#define CAL_SLOW_MS 2.0     /* a vehicle slower than this is "in the jam" */
+#define CAL_SLOW_MS 2.0 /* a vehicle slower than this is "in the jam" */
 
 struct cal {
     const struct sumo_options *opt;
@@ -27,17 +27,17 @@ struct cal {
     struct sumo_shim *h;
     char vtypes[SUMO_PATH_MAX];
     struct diag *d;
-    double *prev_pos;       /* [CAL_MAX_VEH] position on main at the last read, -1 if not on main */
+    double *prev_pos; /* [CAL_MAX_VEH] position on main at the last read, -1 if not on main */
     double *cur_pos;
     struct sumo_shim_vehicles v; /* the last read */
     int next_id;
-    double t;               /* SUMO time */
+    double t; /* SUMO time */
 };
 
 static int cal_fail(struct cal *c, const char *what)
 {
-    return diag_set(c->d, CAV_EPLANT, NULL, 0, NULL, "calibration: SUMO (%s) %s: %s",
-                    c->ops->name, what, c->h ? c->ops->last_error(c->h) : "not running");
+    return diag_set(c->d, CAV_EPLANT, NULL, 0, NULL, "calibration: SUMO (%s) %s: %s", c->ops->name,
+                    what, c->h ? c->ops->last_error(c->h) : "not running");
 }
 
 /* Start SUMO or reload it for a fresh experiment. */
@@ -46,11 +46,26 @@ static int cal_load(struct cal *c, int seed)
     char step[32], seeds[32];
     snprintf(step, sizeof step, "%g", c->opt->step_length_s);
     snprintf(seeds, sizeof seeds, "%d", seed);
-    const char *argv[] = {"-n", c->opt->net_path, "-a", c->vtypes, "--step-length", step,
-                          "--seed", seeds, "--no-step-log", "--duration-log.disable",
-                          "--no-warnings", "--time-to-teleport", "-1",
-                          "--extrapolate-departpos", "--xml-validation", "never",
-                          "--xml-validation.net", "never", "--collision.action", "warn"};
+    const char *argv[] = {"-n",
+                          c->opt->net_path,
+                          "-a",
+                          c->vtypes,
+                          "--step-length",
+                          step,
+                          "--seed",
+                          seeds,
+                          "--no-step-log",
+                          "--duration-log.disable",
+                          "--no-warnings",
+                          "--time-to-teleport",
+                          "-1",
+                          "--extrapolate-departpos",
+                          "--xml-validation",
+                          "never",
+                          "--xml-validation.net",
+                          "never",
+                          "--collision.action",
+                          "warn"};
     int argc = (int)(sizeof argv / sizeof argv[0]);
     if (c->h) {
         if (c->ops->load(c->h, argv, argc) != SHIM_OK)
@@ -86,8 +101,7 @@ static int cal_demand(struct cal *c, const char *route, double q, double t0, dou
         snprintf(id, sizeof id, "h%d", c->next_id++);
         snprintf(dep, sizeof dep, "%.3f", t);
         if (c->ops->add_vehicle(c->h, id, route, "human", dep, "best", "base",
-                                c->opt->depart_speed) !=
-            SHIM_OK)
+                                c->opt->depart_speed) != SHIM_OK)
             return cal_fail(c, "adding a vehicle");
     }
     return CAV_OK;
@@ -441,7 +455,8 @@ int sumo_calibrate(const struct sumo_options *opt, const struct params *p, FILE 
     }
     if (rc == CAV_OK) {
         row(report_csv, "discharge", res.discharge_vehh, "veh/h", ctm_qd,
-            "flow at 4.9 km, 1-5 min after a 4-min standing jam is released (ctm: q_d at rho_c = P)");
+            "flow at 4.9 km, 1-5 min after a 4-min standing jam is released (ctm: q_d at rho_c = "
+            "P)");
         row(report_csv, "capacity_drop", 1.0 - res.discharge_vehh / res.capacity_vehh, "1",
             1.0 - ctm_qd / params_capacity(p), "1 - discharge / capacity");
         row(report_csv, "jam_density", res.jam_density, "veh/km", p->p_jam,

@@ -30,17 +30,17 @@
 /* The measured figures, also returned to the caller (NaN where an
  * experiment could not tell). */
 struct sumo_calibration {
-    double v_free_kmh;       /* mean speed in free flow                     */
-    double capacity_vehh;    /* best sustained 5-min flow, both lanes        */
-    double discharge_vehh;   /* flow out of a standing jam                   */
-    double jam_density;      /* veh/km, both lanes, inside the standing jam  */
-    double head_speed_kmh;   /* speed of the jam's downstream end (< 0: upstream) */
-    double tail_speed_kmh;   /* speed of its upstream end under the demand   */
+    double v_free_kmh;         /* mean speed in free flow                     */
+    double capacity_vehh;      /* best sustained 5-min flow, both lanes        */
+    double discharge_vehh;     /* flow out of a standing jam                   */
+    double jam_density;        /* veh/km, both lanes, inside the standing jam  */
+    double head_speed_kmh;     /* speed of the jam's downstream end (< 0: upstream) */
+    double tail_speed_kmh;     /* speed of its upstream end under the demand   */
     double bottleneck_vehh[3]; /* flow downstream of an actuator at u_kmh[] */
-    double u_kmh[3];         /* 30, 50, 70                                 */
-    double wave_reach_km;    /* how far upstream of x = l the plant wave's jam got */
-    double wave_speed_kmh;   /* its head speed                               */
-    double wave_life_s;      /* how long it lasted                           */
+    double u_kmh[3];           /* 30, 50, 70                                 */
+    double wave_reach_km;      /* how far upstream of x = l the plant wave's jam got */
+    double wave_speed_kmh;     /* its head speed                               */
+    double wave_life_s;        /* how long it lasted                           */
 };
 
 /*

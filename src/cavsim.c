@@ -63,8 +63,8 @@ static int usage_error(const char *cmd, const char *fmt, const char *arg)
  * so one SUMO runs per worker process.
  */
 struct plant_choice {
-    const char *name;            /* "ctm" (default) or "sumo"            */
-    bool sumo_option_seen;       /* a --sumo-* or --gui option was given */
+    const char *name;      /* "ctm" (default) or "sumo"            */
+    bool sumo_option_seen; /* a --sumo-* or --gui option was given */
     struct sumo_options sumo;
     struct plant_factory sumo_factory;
     bool sumo_factory_made;
@@ -107,34 +107,36 @@ static void plant_choice_release(struct plant_choice *pc)
 /* The SUMO options every plant-using command takes (sumo_options_set keys). */
 #define SUMO_OPTION_BASE 512
 static const char *const sumo_option_names[] = {
-    "sumo-backend", "sumo-net", "sumo-vtypes", "sumo-binary", "sumo-connect", "gui",
-    "sumo-step", "sumo-depart-speed", "sumo-args", "sumo-gate-speed",
+    "sumo-backend", "sumo-net",  "sumo-vtypes",       "sumo-binary", "sumo-connect",
+    "gui",          "sumo-step", "sumo-depart-speed", "sumo-args",   "sumo-gate-speed",
 };
 #define N_SUMO_OPTIONS ((int)(sizeof sumo_option_names / sizeof sumo_option_names[0]))
 
-#define SUMO_LONG_OPTIONS                                                                  \
-    { "sumo-backend", required_argument, NULL, SUMO_OPTION_BASE + 0 },                      \
-        { "sumo-net", required_argument, NULL, SUMO_OPTION_BASE + 1 },                      \
-        { "sumo-vtypes", required_argument, NULL, SUMO_OPTION_BASE + 2 },                   \
-        { "sumo-binary", required_argument, NULL, SUMO_OPTION_BASE + 3 },                   \
-        { "sumo-connect", required_argument, NULL, SUMO_OPTION_BASE + 4 },                  \
-        { "gui", no_argument, NULL, SUMO_OPTION_BASE + 5 },                                 \
-        { "sumo-step", required_argument, NULL, SUMO_OPTION_BASE + 6 },                     \
-        { "sumo-depart-speed", required_argument, NULL, SUMO_OPTION_BASE + 7 },             \
-        { "sumo-args", required_argument, NULL, SUMO_OPTION_BASE + 8 },                     \
-        { "sumo-gate-speed", required_argument, NULL, SUMO_OPTION_BASE + 9 }
+#define SUMO_LONG_OPTIONS                                                                          \
+    {"sumo-backend", required_argument, NULL, SUMO_OPTION_BASE + 0},                               \
+        {"sumo-net", required_argument, NULL, SUMO_OPTION_BASE + 1},                               \
+        {"sumo-vtypes", required_argument, NULL, SUMO_OPTION_BASE + 2},                            \
+        {"sumo-binary", required_argument, NULL, SUMO_OPTION_BASE + 3},                            \
+        {"sumo-connect", required_argument, NULL, SUMO_OPTION_BASE + 4},                           \
+        {"gui", no_argument, NULL, SUMO_OPTION_BASE + 5},                                          \
+        {"sumo-step", required_argument, NULL, SUMO_OPTION_BASE + 6},                              \
+        {"sumo-depart-speed", required_argument, NULL, SUMO_OPTION_BASE + 7},                      \
+        {"sumo-args", required_argument, NULL, SUMO_OPTION_BASE + 8},                              \
+    {                                                                                              \
+        "sumo-gate-speed", required_argument, NULL, SUMO_OPTION_BASE + 9                           \
+    }
 
-#define SUMO_HELP                                                                          \
-    "SUMO plant options (any of them implies --plant sumo; docs/SUMO.md):\n"                \
-    "  --sumo-backend B     libsumo (default: SUMO inside this process) or traci\n"        \
-    "  --sumo-connect H:P   traci: connect to a running sumo/sumo-gui (--remote-port P)\n" \
-    "  --gui                traci: start sumo-gui instead of sumo, to watch the run\n"     \
-    "  --sumo-net FILE      network (default build/sumo/freeway.net.xml)\n"                \
-    "  --sumo-vtypes FILE   vehicle types (default vtypes.add.xml beside the network)\n"   \
-    "  --sumo-binary PATH   traci: the sumo program to start\n"                            \
-    "  --sumo-step S        SUMO step length, s (T must be a multiple of it)\n"            \
-    "  --sumo-depart-speed  departSpeed of arrivals (max, avg, desired)\n"                 \
-    "  --sumo-args '...'    further SUMO options\n"                                        \
+#define SUMO_HELP                                                                                  \
+    "SUMO plant options (any of them implies --plant sumo; docs/SUMO.md):\n"                       \
+    "  --sumo-backend B     libsumo (default: SUMO inside this process) or traci\n"                \
+    "  --sumo-connect H:P   traci: connect to a running sumo/sumo-gui (--remote-port P)\n"         \
+    "  --gui                traci: start sumo-gui instead of sumo, to watch the run\n"             \
+    "  --sumo-net FILE      network (default build/sumo/freeway.net.xml)\n"                        \
+    "  --sumo-vtypes FILE   vehicle types (default vtypes.add.xml beside the network)\n"           \
+    "  --sumo-binary PATH   traci: the sumo program to start\n"                                    \
+    "  --sumo-step S        SUMO step length, s (T must be a multiple of it)\n"                    \
+    "  --sumo-depart-speed  departSpeed of arrivals (max, avg, desired)\n"                         \
+    "  --sumo-args '...'    further SUMO options\n"                                                \
     "  --sumo-gate-speed V  m/s of the closed gate during a wave (0: passes W(P-rho_c))\n"
 
 /* true if c was a SUMO option (then *rc says whether it was valid). */
@@ -296,8 +298,24 @@ static void help_merge(FILE *f)
 
 /* ---- run --------------------------------------------------------------------------- */
 
-enum { OPT_SEED = 256, OPT_G, OPT_PP, OPT_PA, OPT_CASE, OPT_SET, OPT_OUT, OPT_PLANT, OPT_HELP,
-       OPT_KEYS, OPT_RUNS, OPT_JOBS, OPT_SHARD, OPT_QUIET, OPT_STOP, OPT_CSV };
+enum {
+    OPT_SEED = 256,
+    OPT_G,
+    OPT_PP,
+    OPT_PA,
+    OPT_CASE,
+    OPT_SET,
+    OPT_OUT,
+    OPT_PLANT,
+    OPT_HELP,
+    OPT_KEYS,
+    OPT_RUNS,
+    OPT_JOBS,
+    OPT_SHARD,
+    OPT_QUIET,
+    OPT_STOP,
+    OPT_CSV
+};
 
 /* An override collected from the command line, applied after loading. */
 struct override_list {
@@ -326,8 +344,8 @@ static void override_free(struct override_list *ol)
     free(ol->kv);
 }
 
-static int load_with_overrides(struct scenario *s, const char *path,
-                               const struct override_list *ol, struct diag *d)
+static int load_with_overrides(struct scenario *s, const char *path, const struct override_list *ol,
+                               struct diag *d)
 {
     int rc = scenario_load(s, path, d);
     for (int i = 0; rc == CAV_OK && i < ol->n; i++)
@@ -369,7 +387,7 @@ static int run_to_dir(const struct scenario *s, const struct draw *dr, enum cont
         free(rd);
         return rc;
     }
-    struct run_result res, unc = { 0 };
+    struct run_result res, unc = {0};
     rc = experiment_run(&s->p, dr, cc, pf, &rd->out, &res, d);
     struct diag d2;
     diag_clear(&d2);
@@ -388,9 +406,15 @@ static int run_to_dir(const struct scenario *s, const struct draw *dr, enum cont
     if (rc != CAV_OK)
         return rc;
     *sum = (struct run_summary){
-        .scenario = s->p.name, .plant = pf->name, .c = cc, .seed = s->p.seed,
-        .gap_km = s->p.gap_km, .p_probe = s->p.p_probe, .p_actuator = s->p.p_actuator,
-        .overrides = s->overrides, .res = res,
+        .scenario = s->p.name,
+        .plant = pf->name,
+        .c = cc,
+        .seed = s->p.seed,
+        .gap_km = s->p.gap_km,
+        .p_probe = s->p.p_probe,
+        .p_actuator = s->p.p_actuator,
+        .overrides = s->overrides,
+        .res = res,
         .tts_unc_veh_h = cc == CASE_NONE ? res.tts_veh_h : *tts_unc,
     };
     sum->delay_ratio = cc == CASE_NONE ? 1.0
@@ -414,7 +438,7 @@ struct run_args {
     struct override_list ol;
     const char *out_dir;
     enum control_case cc;
-    bool all_cases;           /* compare: --case all (the default) */
+    bool all_cases; /* compare: --case all (the default) */
     struct plant_choice plant;
 };
 
@@ -422,12 +446,18 @@ static int parse_run_args(const char *cmd, int argc, char **argv, struct run_arg
                           void (*help)(FILE *))
 {
     static const struct option opts[] = {
-        { "seed", required_argument, NULL, OPT_SEED }, { "G", required_argument, NULL, OPT_G },
-        { "pp", required_argument, NULL, OPT_PP },     { "pa", required_argument, NULL, OPT_PA },
-        { "case", required_argument, NULL, OPT_CASE }, { "set", required_argument, NULL, OPT_SET },
-        { "out", required_argument, NULL, OPT_OUT },   { "plant", required_argument, NULL, OPT_PLANT },
-        { "keys", no_argument, NULL, OPT_KEYS },       { "help", no_argument, NULL, OPT_HELP },
-        SUMO_LONG_OPTIONS,                             { NULL, 0, NULL, 0 },
+        {"seed", required_argument, NULL, OPT_SEED},
+        {"G", required_argument, NULL, OPT_G},
+        {"pp", required_argument, NULL, OPT_PP},
+        {"pa", required_argument, NULL, OPT_PA},
+        {"case", required_argument, NULL, OPT_CASE},
+        {"set", required_argument, NULL, OPT_SET},
+        {"out", required_argument, NULL, OPT_OUT},
+        {"plant", required_argument, NULL, OPT_PLANT},
+        {"keys", no_argument, NULL, OPT_KEYS},
+        {"help", no_argument, NULL, OPT_HELP},
+        SUMO_LONG_OPTIONS,
+        {NULL, 0, NULL, 0},
     };
     int c, rc = CAV_OK;
     struct diag d;
@@ -469,8 +499,8 @@ static int parse_run_args(const char *cmd, int argc, char **argv, struct run_arg
 
 static int cmd_run(int argc, char **argv)
 {
-    struct run_args a = { { 0, calloc((size_t)argc + 1, sizeof(char *)) }, NULL, CASE_NONE,
-                          false, { 0 } };
+    struct run_args a = {
+        {0, calloc((size_t)argc + 1, sizeof(char *))}, NULL, CASE_NONE, false, {0}};
     plant_choice_init(&a.plant);
     struct diag d;
     diag_clear(&d);
@@ -482,7 +512,7 @@ static int cmd_run(int argc, char **argv)
     status = 0;
     const struct plant_factory *pf;
     struct scenario *s = malloc(sizeof *s);
-    struct draw dr = { 0 };
+    struct draw dr = {0};
     struct run_summary sum;
     int rc = s ? CAV_OK : diag_set(&d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
     if (rc == CAV_OK)
@@ -527,8 +557,7 @@ static void help_compare(FILE *f)
 
 static int cmd_compare(int argc, char **argv)
 {
-    struct run_args a = { { 0, calloc((size_t)argc + 1, sizeof(char *)) }, NULL, CASE_NONE,
-                          true, { 0 } };
+    struct run_args a = {{0, calloc((size_t)argc + 1, sizeof(char *))}, NULL, CASE_NONE, true, {0}};
     plant_choice_init(&a.plant);
     struct diag d;
     diag_clear(&d);
@@ -539,8 +568,8 @@ static int cmd_compare(int argc, char **argv)
         goto out;
     status = 0;
     struct scenario *s = malloc(sizeof *s);
-    struct draw dr = { 0 };
-    struct csv_writer w = { 0 };
+    struct draw dr = {0};
+    struct csv_writer w = {0};
     bool w_open = false;
     char path[RUN_DIR_PATH_MAX + 64];
     int rc = s ? CAV_OK : diag_set(&d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
@@ -555,13 +584,13 @@ static int cmd_compare(int argc, char **argv)
         rc = csv_writer_open(&w, path, "w", &d);
         w_open = rc == CAV_OK;
         w.flush_each_row = true;
-        static const char *const header[] = { "plant", "case", "seed", "tts_veh_h",
-                                              "tts_min_veh_h", "delay_ratio", "messages",
-                                              "rmse", NULL };
+        static const char *const header[] = {"plant",     "case",          "seed",
+                                             "tts_veh_h", "tts_min_veh_h", "delay_ratio",
+                                             "messages",  "rmse",          NULL};
         if (w_open)
             csv_header(&w, header);
     }
-    const char *const plants[] = { "ctm", "sumo" };
+    const char *const plants[] = {"ctm", "sumo"};
     for (int k = 0; rc == CAV_OK && k < 2; k++) {
         const struct plant_factory *pf;
         a.plant.name = plants[k];
@@ -630,8 +659,10 @@ static void help_calibrate(FILE *f)
 static int cmd_calibrate(int argc, char **argv)
 {
     static const struct option opts[] = {
-        { "out", required_argument, NULL, OPT_OUT }, { "help", no_argument, NULL, OPT_HELP },
-        SUMO_LONG_OPTIONS,                           { NULL, 0, NULL, 0 },
+        {"out", required_argument, NULL, OPT_OUT},
+        {"help", no_argument, NULL, OPT_HELP},
+        SUMO_LONG_OPTIONS,
+        {NULL, 0, NULL, 0},
     };
     struct plant_choice pc;
     plant_choice_init(&pc);
@@ -695,16 +726,21 @@ static int parse_positive(const char *cmd, const char *opt, const char *text, in
 static int cmd_sweep(int argc, char **argv)
 {
     static const struct option opts[] = {
-        { "seed", required_argument, NULL, OPT_SEED },   { "set", required_argument, NULL, OPT_SET },
-        { "out", required_argument, NULL, OPT_OUT },     { "runs", required_argument, NULL, OPT_RUNS },
-        { "jobs", required_argument, NULL, OPT_JOBS },   { "shard", required_argument, NULL, OPT_SHARD },
-        { "plant", required_argument, NULL, OPT_PLANT }, { "quiet", no_argument, NULL, OPT_QUIET },
-        { "help", no_argument, NULL, OPT_HELP },           SUMO_LONG_OPTIONS,
+        {"seed", required_argument, NULL, OPT_SEED},
+        {"set", required_argument, NULL, OPT_SET},
+        {"out", required_argument, NULL, OPT_OUT},
+        {"runs", required_argument, NULL, OPT_RUNS},
+        {"jobs", required_argument, NULL, OPT_JOBS},
+        {"shard", required_argument, NULL, OPT_SHARD},
+        {"plant", required_argument, NULL, OPT_PLANT},
+        {"quiet", no_argument, NULL, OPT_QUIET},
+        {"help", no_argument, NULL, OPT_HELP},
+        SUMO_LONG_OPTIONS,
         /* testing only: write N jobs and half of the next, then die */
-        { "stop-after-jobs", required_argument, NULL, OPT_STOP },
-        { NULL, 0, NULL, 0 },
+        {"stop-after-jobs", required_argument, NULL, OPT_STOP},
+        {NULL, 0, NULL, 0},
     };
-    struct override_list ol = { 0, calloc((size_t)argc + 1, sizeof(char *)) };
+    struct override_list ol = {0, calloc((size_t)argc + 1, sizeof(char *))};
     struct sweep_options o;
     sweep_options_default(&o);
     struct plant_choice plant;
@@ -777,7 +813,7 @@ static int cmd_sweep(int argc, char **argv)
     }
     join_argv(cmdline, 8192, argc, argv);
     o.command_line = cmdline;
-    struct sweep_report rep = { 0 };
+    struct sweep_report rep = {0};
     if ((rc = load_with_overrides(s, argv[optind], &ol, &d)) == CAV_OK)
         rc = sweep_run(s, &o, &rep, &d);
     if (rc != CAV_OK)
@@ -798,9 +834,9 @@ out:
 static int cmd_summarize(int argc, char **argv)
 {
     static const struct option opts[] = {
-        { "csv", no_argument, NULL, OPT_CSV },
-        { "help", no_argument, NULL, OPT_HELP },
-        { NULL, 0, NULL, 0 },
+        {"csv", no_argument, NULL, OPT_CSV},
+        {"help", no_argument, NULL, OPT_HELP},
+        {NULL, 0, NULL, 0},
     };
     bool csv = false;
     int c;
@@ -823,8 +859,8 @@ static int cmd_summarize(int argc, char **argv)
 static int cmd_merge(int argc, char **argv)
 {
     static const struct option opts[] = {
-        { "help", no_argument, NULL, OPT_HELP },
-        { NULL, 0, NULL, 0 },
+        {"help", no_argument, NULL, OPT_HELP},
+        {NULL, 0, NULL, 0},
     };
     int c;
     optind = 1;
@@ -841,8 +877,8 @@ static int cmd_merge(int argc, char **argv)
     join_argv(cmdline, sizeof cmdline, argc, argv);
     struct diag d;
     diag_clear(&d);
-    int rc = sweep_merge(argv[optind], (const char *const *)argv + optind + 1,
-                         argc - optind - 1, cmdline, &d);
+    int rc = sweep_merge(argv[optind], (const char *const *)argv + optind + 1, argc - optind - 1,
+                         cmdline, &d);
     return rc == CAV_OK ? 0 : fail(rc, &d);
 }
 

@@ -28,11 +28,11 @@ int controller_compute(const struct params *p, const struct plant_cav *cavs, int
                        int *focus_wave)
 {
     int controlled = 0;
-    bool handing_over = false;   /* an actuator downstream saturated */
-    struct control_focus handed = { 0 };
+    bool handing_over = false; /* an actuator downstream saturated */
+    struct control_focus handed = {0};
     int handed_id = -1;
-    bool have_lead = false;      /* a controlled actuator downstream */
-    struct control_focus lead = { 0 };
+    bool have_lead = false; /* a controlled actuator downstream */
+    struct control_focus lead = {0};
     int lead_id = -1;
 
     for (int k = 0; k < n; k++) {
@@ -42,7 +42,7 @@ int controller_compute(const struct params *p, const struct plant_cav *cavs, int
         if (cavs[k].type != CAV_ACTUATOR)
             continue;
         int cell = ctm_cell_of(p, cavs[k].y_km);
-        struct control_focus f = { 0 };
+        struct control_focus f = {0};
         int f_id = -1;
         bool have = false;
         if (handing_over && handed.head_cell > cell) {
@@ -52,8 +52,7 @@ int controller_compute(const struct params *p, const struct plant_cav *cavs, int
             for (int w = 0; w < tr->n; w++) {
                 const struct tracked_wave *tw = &tr->w[w];
                 if (tw->head_cell > cell && (!have || tw->head_cell < f.head_cell)) {
-                    f = (struct control_focus){ tw->z_km, tw->head_cell, tw->rho_d,
-                                                tw->lambda_kmh };
+                    f = (struct control_focus){tw->z_km, tw->head_cell, tw->rho_d, tw->lambda_kmh};
                     f_id = tw->id;
                     have = true;
                 }
@@ -80,7 +79,7 @@ int controller_compute(const struct params *p, const struct plant_cav *cavs, int
         if (u < p->v_kmh) {
             controlled++;
             have_lead = true;
-            lead = (struct control_focus){ cavs[k].y_km, cell, params_rho_bottleneck(p, u), u };
+            lead = (struct control_focus){cavs[k].y_km, cell, params_rho_bottleneck(p, u), u};
             lead_id = -2 - k;
         }
     }

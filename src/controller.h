@@ -19,10 +19,10 @@
 
 /* The target of one actuator. */
 struct control_focus {
-    double z_km;        /* head of the wave                   */
+    double z_km; /* head of the wave                   */
     int head_cell;
-    double rho_d;       /* its discharge density, veh/km      */
-    double lambda_kmh;  /* its head speed, km/h               */
+    double rho_d;      /* its discharge density, veh/km      */
+    double lambda_kmh; /* its head speed, km/h               */
 };
 
 /*

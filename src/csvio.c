@@ -29,15 +29,13 @@
 
 /* Open path with mode "w" or "a" into w; the writer owns the stream.
  * Returns CAV_OK or CAV_EIO (d names path). */
-int csv_writer_open(struct csv_writer *w, const char *path, const char *mode,
-                    struct diag *d)
+int csv_writer_open(struct csv_writer *w, const char *path, const char *mode, struct diag *d)
 {
     memset(w, 0, sizeof *w);
     w->path = path;
     w->f = fopen(path, mode);
     if (!w->f)
-        return diag_set(d, CAV_EIO, path, 0, NULL, "cannot open for writing: %s",
-                        strerror(errno));
+        return diag_set(d, CAV_EIO, path, 0, NULL, "cannot open for writing: %s", strerror(errno));
     w->owns_file = true;
     return CAV_OK;
 }
@@ -193,13 +191,13 @@ struct read_ctx {
     struct csv_table *t;
     const char *path;
     bool allow_partial_tail;
-    long line;        /* physical line the parser has reached            */
-    long row_line;    /* line the current row started on                 */
-    int prev_term;    /* terminator of the previous row (CR, LF, -1)      */
-    char **row;       /* fields of the current row                        */
+    long line;     /* physical line the parser has reached            */
+    long row_line; /* line the current row started on                 */
+    int prev_term; /* terminator of the previous row (CR, LF, -1)      */
+    char **row;    /* fields of the current row                        */
     int n_row, cap_row;
-    long cap_rows;    /* allocated rows of t->cell / t->line              */
-    int rc;           /* first error                                      */
+    long cap_rows; /* allocated rows of t->cell / t->line              */
+    int rc;        /* first error                                      */
     struct diag err;
 };
 
@@ -268,8 +266,7 @@ static void row_store(struct read_ctx *c)
         if (line)
             t->line = line;
         if (!cell || !line) {
-            c->rc = diag_set(&c->err, CAV_ENOMEM, c->path, c->row_line, NULL,
-                             "out of memory");
+            c->rc = diag_set(&c->err, CAV_ENOMEM, c->path, c->row_line, NULL, "out of memory");
             row_discard(c);
             return;
         }
@@ -336,8 +333,7 @@ static char *slurp(FILE *f, size_t *len, bool *nomem)
  * header; d->line is the row's first line), CAV_ENOMEM.  On error t is
  * empty (nothing to free, though csv_table_free is harmless).
  */
-int csv_read_table(struct csv_table *t, const char *path, bool allow_partial_tail,
-                   struct diag *d)
+int csv_read_table(struct csv_table *t, const char *path, bool allow_partial_tail, struct diag *d)
 {
     memset(t, 0, sizeof *t);
     FILE *f = fopen(path, "rb");
@@ -380,8 +376,8 @@ int csv_read_table(struct csv_table *t, const char *path, bool allow_partial_tai
             rc = diag_set(d, CAV_EPARSE, path, line, NULL, "malformed quoting: %s",
                           csv_strerror(csv_error(&p)));
     } else if (csv_fini(&p, read_field, read_row_end, &c) != 0 && c.rc == CAV_OK) {
-        rc = diag_set(d, CAV_EPARSE, path, c.line, NULL,
-                      "unterminated quoted field at end of file");
+        rc =
+            diag_set(d, CAV_EPARSE, path, c.line, NULL, "unterminated quoted field at end of file");
     }
     csv_free(&p);
     if (rc == CAV_OK && c.rc != CAV_OK) {
@@ -425,8 +421,8 @@ int csv_table_column(const struct csv_table *t, const char *name)
 
 /* Cell (row, col) as a double (the whole cell must be a number; an empty
  * cell is an error).  path names the file in the diagnostic. */
-int csv_table_number(const struct csv_table *t, long row, int col, const char *path,
-                     double *out, struct diag *d)
+int csv_table_number(const struct csv_table *t, long row, int col, const char *path, double *out,
+                     struct diag *d)
 {
     if (row < 0 || row >= t->n_rows || col < 0 || col >= t->n_cols)
         return diag_set(d, CAV_EINVAL, path, 0, NULL, "no cell (%ld, %d)", row,
@@ -438,8 +434,8 @@ int csv_table_number(const struct csv_table *t, long row, int col, const char *p
     errno = 0;
     double v = strtod(s, &end);
     if (end == s || *end != '\0')
-        return diag_set(d, CAV_EPARSE, path, t->line[row], t->header[col],
-                        "not a number: '%.100s'", s);
+        return diag_set(d, CAV_EPARSE, path, t->line[row], t->header[col], "not a number: '%.100s'",
+                        s);
     *out = v;
     return CAV_OK;
 }

@@ -20,16 +20,15 @@
 
 struct csv_writer {
     FILE *f;
-    const char *path;  /* for diagnostics */
-    int n_fields;      /* fields written in the current row */
+    const char *path; /* for diagnostics */
+    int n_fields;     /* fields written in the current row */
     bool flush_each_row;
-    bool failed;       /* a write failed; csv_writer_close reports it */
-    bool owns_file;    /* opened by csv_writer_open, so closed by close */
+    bool failed;    /* a write failed; csv_writer_close reports it */
+    bool owns_file; /* opened by csv_writer_open, so closed by close */
 };
 
 /* Open path for writing ("w") or appending ("a").  Returns CAV_OK/CAV_EIO. */
-int csv_writer_open(struct csv_writer *w, const char *path, const char *mode,
-                    struct diag *d);
+int csv_writer_open(struct csv_writer *w, const char *path, const char *mode, struct diag *d);
 /* Wrap an already-open stream (not closed by csv_writer_close). */
 void csv_writer_wrap(struct csv_writer *w, FILE *f, const char *name);
 void csv_field_str(struct csv_writer *w, const char *s);
@@ -46,10 +45,10 @@ int csv_writer_close(struct csv_writer *w, struct diag *d);
 
 struct csv_table {
     int n_cols;
-    char **header;   /* [n_cols]                                   */
-    long n_rows;     /* data rows, header excluded                 */
-    char **cell;     /* [n_rows * n_cols], row-major               */
-    long *line;      /* [n_rows] 1-based file line of each row     */
+    char **header; /* [n_cols]                                   */
+    long n_rows;   /* data rows, header excluded                 */
+    char **cell;   /* [n_rows * n_cols], row-major               */
+    long *line;    /* [n_rows] 1-based file line of each row     */
 };
 
 /*
@@ -59,8 +58,7 @@ struct csv_table {
  * Returns CAV_OK, CAV_EIO, CAV_EPARSE (with line), CAV_ENOMEM.
  * The caller frees with csv_table_free().
  */
-int csv_read_table(struct csv_table *t, const char *path, bool allow_partial_tail,
-                   struct diag *d);
+int csv_read_table(struct csv_table *t, const char *path, bool allow_partial_tail, struct diag *d);
 void csv_table_free(struct csv_table *t);
 /* Column index of name, or -1. */
 int csv_table_column(const struct csv_table *t, const char *name);
@@ -69,7 +67,7 @@ static inline const char *csv_table_get(const struct csv_table *t, long row, int
     return t->cell[row * t->n_cols + col];
 }
 /* Parse cell (row, col) as a double; CAV_EPARSE naming file, line and column. */
-int csv_table_number(const struct csv_table *t, long row, int col, const char *path,
-                     double *out, struct diag *d);
+int csv_table_number(const struct csv_table *t, long row, int col, const char *path, double *out,
+                     struct diag *d);
 
 #endif

@@ -61,8 +61,8 @@ void ctm_reset_speeds(struct ctm_state *s, const struct params *p)
         s->u_free[i] = p->v_kmh;
 }
 
-void ctm_impose_profile(struct ctm_state *s, const struct params *p, int first,
-                        int count, const double *ref)
+void ctm_impose_profile(struct ctm_state *s, const struct params *p, int first, int count,
+                        const double *ref)
 {
     const double V = p->v_kmh;
     double u_next = V; /* U_{i+1} of the recursion; V above the head (eq. Uhead) */

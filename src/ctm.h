@@ -18,15 +18,15 @@
 #include "params.h"
 
 struct ctm_state {
-    int n;            /* cells                                          */
-    double *rho;      /* [n]   density, veh/km                          */
-    double *u_free;   /* [n]   U_i(t), free-flow speed this step, km/h   */
-    double *flow;     /* [n+1] flows of the last step, veh/h            */
-    double *speed;    /* [n]   v_i = q_i / rho_i of the last step, km/h  */
-    double queue;     /* n_0, vehicles waiting upstream                 */
-    double entered;   /* cumulative vehicles into cell 0                */
-    double left;      /* cumulative vehicles out of the last cell       */
-    double demand;    /* cumulative vehicles arrived upstream           */
+    int n;          /* cells                                          */
+    double *rho;    /* [n]   density, veh/km                          */
+    double *u_free; /* [n]   U_i(t), free-flow speed this step, km/h   */
+    double *flow;   /* [n+1] flows of the last step, veh/h            */
+    double *speed;  /* [n]   v_i = q_i / rho_i of the last step, km/h  */
+    double queue;   /* n_0, vehicles waiting upstream                 */
+    double entered; /* cumulative vehicles into cell 0                */
+    double left;    /* cumulative vehicles out of the last cell       */
+    double demand;  /* cumulative vehicles arrived upstream           */
 };
 
 /* Allocate for p->n_cells cells, all zero.  CAV_OK or CAV_ENOMEM;
@@ -50,8 +50,8 @@ void ctm_reset_speeds(struct ctm_state *s, const struct params *p);
  * Cells outside the road are skipped (a target beyond the last cell is
  * ignored; U_{-1}, the entry, is not limited).
  */
-void ctm_impose_profile(struct ctm_state *s, const struct params *p, int first,
-                        int count, const double *ref);
+void ctm_impose_profile(struct ctm_state *s, const struct params *p, int first, int count,
+                        const double *ref);
 
 /*
  * Advance one step T: demand_vehh is q_in(t) arriving at the queue,

@@ -27,8 +27,8 @@ void diag_clear(struct diag *d)
         memset(d, 0, sizeof *d);
 }
 
-int diag_set(struct diag *d, int code, const char *file, long line,
-             const char *field, const char *fmt, ...)
+int diag_set(struct diag *d, int code, const char *file, long line, const char *field,
+             const char *fmt, ...)
 {
     if (!d)
         return code;

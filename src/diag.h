@@ -13,11 +13,11 @@
 
 enum cav_error {
     CAV_OK = 0,
-    CAV_EINVAL = -1,  /* a parameter or input value is out of range       */
-    CAV_EPARSE = -2,  /* malformed scenario, CSV or command line          */
-    CAV_EIO = -3,     /* a file could not be opened, read or written      */
-    CAV_ENOMEM = -4,  /* allocation failed                                */
-    CAV_EPLANT = -5,  /* the plant (SUMO) failed to start or died mid-run */
+    CAV_EINVAL = -1,   /* a parameter or input value is out of range       */
+    CAV_EPARSE = -2,   /* malformed scenario, CSV or command line          */
+    CAV_EIO = -3,      /* a file could not be opened, read or written      */
+    CAV_ENOMEM = -4,   /* allocation failed                                */
+    CAV_EPLANT = -5,   /* the plant (SUMO) failed to start or died mid-run */
     CAV_ECONFLICT = -6 /* resume into a file made from another scenario   */
 };
 
@@ -31,9 +31,8 @@ struct diag {
 const char *cav_strerror(int code);
 
 /* Fill d (if not NULL) and return code.  fmt is printf-style for reason. */
-int diag_set(struct diag *d, int code, const char *file, long line,
-             const char *field, const char *fmt, ...)
-    __attribute__((format(printf, 6, 7)));
+int diag_set(struct diag *d, int code, const char *file, long line, const char *field,
+             const char *fmt, ...) __attribute__((format(printf, 6, 7)));
 
 /* Clear d (if not NULL). */
 void diag_clear(struct diag *d);

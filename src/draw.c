@@ -81,7 +81,7 @@ static int draw_cavs(struct draw *dr, const struct params *p, gsl_rng *gaps, gsl
     bool on_road = true;
     for (;;) {
         double e = gsl_ran_exponential(gaps, 1.0);
-        struct draw_cav c = { 0 };
+        struct draw_cav c = {0};
         if (on_road) {
             y -= e * p->gap_km;
             if (y < 0.0) {
@@ -133,10 +133,11 @@ int draw_make(struct draw *dr, const struct params *p, uint64_t seed)
 
     double rho_free = p->q0_vehh / p->v_kmh;
     for (int i = 0; i < dr->n_cells; i++)
-        dr->rho0[i] = rho_free * uniform_in(r[STREAM_RHO0], 1.0 - p->rho0_spread, 1.0 + p->rho0_spread);
+        dr->rho0[i] =
+            rho_free * uniform_in(r[STREAM_RHO0], 1.0 - p->rho0_spread, 1.0 + p->rho0_spread);
     for (int b = 0; b < dr->n_blocks; b++)
         dr->inflow_vehh[b] = p->q0_vehh * uniform_in(r[STREAM_INFLOW], 1.0 - p->inflow_spread,
-                                                      1.0 + p->inflow_spread);
+                                                     1.0 + p->inflow_spread);
     gsl_rng *rw = r[STREAM_WAVES];
     dr->n_waves = p->waves_min +
                   (int)gsl_rng_uniform_int(rw, (unsigned long)(p->waves_max - p->waves_min + 1));

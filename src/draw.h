@@ -24,28 +24,28 @@ enum cav_type { CAV_INACTIVE = 0, CAV_PROBE = 1, CAV_ACTUATOR = 2 };
 const char *cav_type_name(enum cav_type t);
 
 struct draw_wave {
-    double start_s;  /* t_k: the jam starts to spill back into the segment */
-    double spill_s;  /* tau_k: spill-back time before the head enters      */
-    double rho_c;    /* jam density, veh/km                               */
+    double start_s; /* t_k: the jam starts to spill back into the segment */
+    double spill_s; /* tau_k: spill-back time before the head enters      */
+    double rho_c;   /* jam density, veh/km                               */
 };
 
 struct draw_cav {
-    double time_s;   /* arrival time at x = 0 in free flow (< 0: on the road at t = 0) */
-    double y0_km;    /* position at t = 0 for CAVs already on the road; 0 otherwise    */
+    double time_s; /* arrival time at x = 0 in free flow (< 0: on the road at t = 0) */
+    double y0_km;  /* position at t = 0 for CAVs already on the road; 0 otherwise    */
     enum cav_type type;
 };
 
 struct draw {
-    uint64_t seed;         /* the seed this draw was made from             */
+    uint64_t seed; /* the seed this draw was made from             */
     int n_cells;
-    double *rho0;          /* [n_cells] initial density, veh/km            */
+    double *rho0; /* [n_cells] initial density, veh/km            */
     int n_blocks;
-    double *inflow_vehh;   /* [n_blocks] demand q_in per block, veh/h      */
-    double block_s;        /* length of an inflow block, s                 */
+    double *inflow_vehh; /* [n_blocks] demand q_in per block, veh/h      */
+    double block_s;      /* length of an inflow block, s                 */
     int n_waves;
     struct draw_wave wave[PARAMS_MAX_WAVES]; /* sorted by start_s          */
-    int n_cavs;            /* initial CAVs first (downstream first), then arrivals in time order */
-    struct draw_cav *cav;  /* [n_cavs]; the CAV id is its index            */
+    int n_cavs;           /* initial CAVs first (downstream first), then arrivals in time order */
+    struct draw_cav *cav; /* [n_cavs]; the CAV id is its index            */
 };
 
 /*

@@ -24,13 +24,13 @@
 
 /* Scratch arrays of one run, allocated once. */
 struct loop_work {
-    bool *sensing;    /* [max CAVs] */
-    bool *cells;      /* [n_cells]  */
-    double *u_kmh;    /* [max CAVs] */
-    int *ids;         /* [max CAVs] */
-    int *bottleneck_cell;                /* [max CAVs] */
+    bool *sensing;                         /* [max CAVs] */
+    bool *cells;                           /* [n_cells]  */
+    double *u_kmh;                         /* [max CAVs] */
+    int *ids;                              /* [max CAVs] */
+    int *bottleneck_cell;                  /* [max CAVs] */
     struct observer_bottleneck *commanded; /* [max CAVs] */
-    double *last_u;   /* [draw CAVs] speed commanded at the last step, by id */
+    double *last_u;                        /* [draw CAVs] speed commanded at the last step, by id */
 };
 
 static void work_free(struct loop_work *w)
@@ -95,8 +95,8 @@ static void write_cavs(struct csv_writer *w, double t_s, const struct plant_view
     }
 }
 
-static void write_wave(struct csv_writer *w, double t_s, int id, int tail, int head,
-                       double z_km, double rho_c, const char *source)
+static void write_wave(struct csv_writer *w, double t_s, int id, int tail, int head, double z_km,
+                       double rho_c, const char *source)
 {
     csv_field_num(w, t_s, 10);
     csv_field_int(w, id);
@@ -157,11 +157,11 @@ int experiment_run(const struct params *p, const struct draw *dr, enum control_c
     struct timespec t0, t1;
     clock_gettime(CLOCK_MONOTONIC, &t0);
     memset(res, 0, sizeof *res);
-    struct plant plant = { 0 };
+    struct plant plant = {0};
     struct observer o;
     struct tracker tr;
-    struct loop_work w = { 0 };
-    struct plant_view v = { 0 };
+    struct loop_work w = {0};
+    struct plant_view v = {0};
     int rc = pf->open(pf->ctx, p, dr, &plant, d);
     if (rc != CAV_OK)
         return rc;
@@ -197,7 +197,7 @@ int experiment_run(const struct params *p, const struct draw *dr, enum control_c
             for (int k = 0; k < v.n_cavs; k++) {
                 w.last_u[w.ids[k]] = w.u_kmh[k];
                 if (w.u_kmh[k] < p->v_kmh)
-                    w.commanded[n_bn++] = (struct observer_bottleneck){ v.cavs[k].y_km, w.u_kmh[k] };
+                    w.commanded[n_bn++] = (struct observer_bottleneck){v.cavs[k].y_km, w.u_kmh[k]};
             }
         } else {
             tracker_update(&tr, p, o.est.rho, o.measured, NULL, 0);
@@ -218,7 +218,7 @@ int experiment_run(const struct params *p, const struct draw *dr, enum control_c
         if (out && out->waves)
             write_waves(out->waves, t_s, &v, &tr);
 
-        struct plant_command cmd = { v.n_cavs, w.ids, w.u_kmh, w.sensing };
+        struct plant_command cmd = {v.n_cavs, w.ids, w.u_kmh, w.sensing};
         if ((rc = plant.ops->command(plant.impl, &cmd, d)) != CAV_OK)
             goto out;
         if ((rc = plant.ops->advance(plant.impl, d)) != CAV_OK)

@@ -22,8 +22,8 @@
 /* Opens a plant on (p, dr); the caller destroys it. */
 struct plant_factory {
     const char *name; /* "ctm" or "sumo", written to the plant column */
-    int (*open)(void *ctx, const struct params *p, const struct draw *dr,
-                struct plant *out, struct diag *d);
+    int (*open)(void *ctx, const struct params *p, const struct draw *dr, struct plant *out,
+                struct diag *d);
     void *ctx;
 };
 
@@ -32,21 +32,21 @@ extern const struct plant_factory plant_ctm_factory;
 
 /* Per-step CSV outputs; any may be NULL. */
 struct run_outputs {
-    struct csv_writer *density;   /* t_s,cell,rho_veh_per_km           */
-    struct csv_writer *estimate;  /* t_s,cell,rho_hat                  */
-    struct csv_writer *cavs;      /* t_s,id,type,y_km,v_kmh,u_kmh,sensing */
-    struct csv_writer *waves;     /* t_s,wave,tail_cell,head_cell,head_km,rho_c,source
-                                     (source: plant = ground truth, tracker = estimated) */
+    struct csv_writer *density;  /* t_s,cell,rho_veh_per_km           */
+    struct csv_writer *estimate; /* t_s,cell,rho_hat                  */
+    struct csv_writer *cavs;     /* t_s,id,type,y_km,v_kmh,u_kmh,sensing */
+    struct csv_writer *waves;    /* t_s,wave,tail_cell,head_cell,head_km,rho_c,source
+                                    (source: plant = ground truth, tracker = estimated) */
 };
 
 struct run_result {
-    double tts_veh_h;      /* total time spent on segment + queue     */
-    double tts_min_veh_h;  /* q0/V * l * t_sim                        */
-    double veh_in, veh_out;/* vehicles that entered / left the segment */
-    double queue_end_veh;  /* n_0 at the end                          */
-    long long messages;    /* sensing reports: sensing CAVs x steps (full: cells x steps) */
-    double rmse;           /* RMSE of rho_hat against rho over all cells and steps, veh/km */
-    double wall_s;         /* wall-clock time of the run              */
+    double tts_veh_h;       /* total time spent on segment + queue     */
+    double tts_min_veh_h;   /* q0/V * l * t_sim                        */
+    double veh_in, veh_out; /* vehicles that entered / left the segment */
+    double queue_end_veh;   /* n_0 at the end                          */
+    long long messages;     /* sensing reports: sensing CAVs x steps (full: cells x steps) */
+    double rmse;            /* RMSE of rho_hat against rho over all cells and steps, veh/km */
+    double wall_s;          /* wall-clock time of the run              */
 };
 
 /*

@@ -38,7 +38,7 @@ static void fleet_relist(struct fleet *f, int first_new, int end_new)
         f->on[n++].id = j;
     for (int k = 0; k < n; k++) {
         int j = f->on[k].id;
-        struct plant_cav c = { j, f->cav[j].type, f->y_km[j], f->v_kmh[j] };
+        struct plant_cav c = {j, f->cav[j].type, f->y_km[j], f->v_kmh[j]};
         int m = k;
         while (m > 0 && f->on[m - 1].y_km < c.y_km) {
             f->on[m] = f->on[m - 1];
@@ -124,7 +124,7 @@ void fleet_impose(struct fleet *f, const struct params *p, struct ctm_state *s, 
 void fleet_move(struct fleet *f, const struct params *p, const struct ctm_state *s)
 {
     const double T_h = p->step_s / 3600.0;
-    double lead_actuator_y = INFINITY; /* position of the actuator ahead, after moving */
+    double lead_actuator_y = INFINITY;  /* position of the actuator ahead, after moving */
     for (int k = 0; k < f->n_on; k++) { /* downstream first */
         int j = f->on[k].id;
         int cell = ctm_cell_of(p, f->y_km[j]);

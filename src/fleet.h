@@ -23,17 +23,17 @@
 enum fleet_where { FLEET_WAITING = 0, FLEET_ON_ROAD, FLEET_LEFT };
 
 struct fleet {
-    int n;                   /* CAVs in the draw                        */
+    int n; /* CAVs in the draw                        */
     const struct draw_cav *cav;
-    double *y_km;            /* [n] position                            */
-    double *v_kmh;           /* [n] speed over the last step            */
-    double *u_kmh;           /* [n] commanded speed (V: not controlled) */
-    bool *bottleneck;        /* [n] its bottleneck profile is imposed   */
-    double *entry_count;     /* [n] vehicles ahead of it at arrival     */
-    unsigned char *where;    /* [n] enum fleet_where                    */
-    int next_arrival;        /* first CAV not yet on the road           */
-    int n_on;                /* CAVs on the road                        */
-    struct plant_cav *on;    /* [n] on-road CAVs, downstream first      */
+    double *y_km;         /* [n] position                            */
+    double *v_kmh;        /* [n] speed over the last step            */
+    double *u_kmh;        /* [n] commanded speed (V: not controlled) */
+    bool *bottleneck;     /* [n] its bottleneck profile is imposed   */
+    double *entry_count;  /* [n] vehicles ahead of it at arrival     */
+    unsigned char *where; /* [n] enum fleet_where                    */
+    int next_arrival;     /* first CAV not yet on the road           */
+    int n_on;             /* CAVs on the road                        */
+    struct plant_cav *on; /* [n] on-road CAVs, downstream first      */
 };
 
 /* Allocate and place the initial CAVs.  CAV_OK or CAV_ENOMEM. */

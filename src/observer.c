@@ -55,8 +55,8 @@ void observer_predict(struct observer *o, const struct params *p, const struct t
     ctm_reset_speeds(&o->est, p);
     for (int k = 0; k < tr->n; k++) {
         const struct tracked_wave *w = &tr->w[k];
-        count = profile_wave(p, w->z_km + step_km, w->tail_cell, w->rho_c, w->rho_d, o->ref,
-                             &first);
+        count =
+            profile_wave(p, w->z_km + step_km, w->tail_cell, w->rho_c, w->rho_d, o->ref, &first);
         ctm_impose_profile(&o->est, p, first, count, o->ref);
     }
     for (int k = 0; k < n_bottlenecks; k++) {

@@ -26,15 +26,15 @@
 
 /* A commanded actuator as the observer models it. */
 struct observer_bottleneck {
-    double y_km;   /* reported position at t  */
-    double u_kmh;  /* commanded speed (< V)   */
+    double y_km;  /* reported position at t  */
+    double u_kmh; /* commanded speed (< V)   */
 };
 
 struct observer {
-    struct ctm_state est;  /* est.rho is rho_hat                  */
-    bool *measured;        /* [n] measured at this step           */
-    double *ref;           /* [PROFILE_MAX] scratch               */
-    double inflow_vehh;    /* the inflow it assumes               */
+    struct ctm_state est; /* est.rho is rho_hat                  */
+    bool *measured;       /* [n] measured at this step           */
+    double *ref;          /* [PROFILE_MAX] scratch               */
+    double inflow_vehh;   /* the inflow it assumes               */
 };
 
 /* CAV_OK or CAV_ENOMEM; release with observer_release(). */

@@ -104,8 +104,8 @@ static int need_positive(struct diag *d, const char *key, double v, const char *
     return diag_set(d, CAV_EINVAL, NULL, 0, key, "%s (%g) must be positive", what, v);
 }
 
-static int need_in(struct diag *d, const char *key, double v, double lo, bool lo_open,
-                   double hi, bool hi_open)
+static int need_in(struct diag *d, const char *key, double v, double lo, bool lo_open, double hi,
+                   bool hi_open)
 {
     bool ok = isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
     if (ok)
@@ -135,10 +135,10 @@ static bool near_integer(double x, double *n)
 int params_check(struct params *p, struct diag *d)
 {
     int rc;
-#define TRY(expr)                                                                          \
-    do {                                                                                   \
-        if ((rc = (expr)) != CAV_OK)                                                       \
-            return rc;                                                                     \
+#define TRY(expr)                                                                                  \
+    do {                                                                                           \
+        if ((rc = (expr)) != CAV_OK)                                                               \
+            return rc;                                                                             \
     } while (0)
 
     if (p->name[0] == '\0' || memchr(p->name, '\0', sizeof p->name) == NULL)
@@ -168,21 +168,20 @@ int params_check(struct params *p, struct diag *d)
                         "(l/L = %.12g)",
                         p->road_km, p->cell_km, p->road_km / p->cell_km);
     if (cells < 1.0 || cells > PARAMS_MAX_CELLS)
-        return diag_set(d, CAV_EINVAL, NULL, 0, "cell_km",
-                        "l/L = %g cells, must be 1 to %d", cells, PARAMS_MAX_CELLS);
+        return diag_set(d, CAV_EINVAL, NULL, 0, "cell_km", "l/L = %g cells, must be 1 to %d", cells,
+                        PARAMS_MAX_CELLS);
     double travel_km = p->step_s * p->v_kmh / 3600.0;
     if (travel_km > p->cell_km * (1.0 + PARAMS_INT_TOL))
         return diag_set(d, CAV_EINVAL, NULL, 0, "step_s",
-                        "T*V = %g km exceeds cell length L = %g km (CFL)", travel_km,
-                        p->cell_km);
+                        "T*V = %g km exceeds cell length L = %g km (CFL)", travel_km, p->cell_km);
     if (!near_integer(p->duration_h * 3600.0 / p->step_s, &steps))
         return diag_set(d, CAV_EINVAL, NULL, 0, "duration_h",
                         "duration %g h is not a whole number of steps of T = %g s "
                         "(%.12g steps)",
                         p->duration_h, p->step_s, p->duration_h * 3600.0 / p->step_s);
     if (steps < 1.0 || steps > PARAMS_MAX_STEPS)
-        return diag_set(d, CAV_EINVAL, NULL, 0, "duration_h",
-                        "%g time steps, must be 1 to %g", steps, PARAMS_MAX_STEPS);
+        return diag_set(d, CAV_EINVAL, NULL, 0, "duration_h", "%g time steps, must be 1 to %g",
+                        steps, PARAMS_MAX_STEPS);
 
     /* moving bottleneck and control */
     if (!(isfinite(p->sigma_b) && p->sigma_b >= 0.0 && p->sigma_b < p->sigma))
@@ -212,8 +211,8 @@ int params_check(struct params *p, struct diag *d)
 
     /* waves */
     if (p->waves_min < 0 || p->waves_min > PARAMS_MAX_WAVES)
-        return diag_set(d, CAV_EINVAL, NULL, 0, "waves_min",
-                        "waves_min (%d) must be in [0, %d]", p->waves_min, PARAMS_MAX_WAVES);
+        return diag_set(d, CAV_EINVAL, NULL, 0, "waves_min", "waves_min (%d) must be in [0, %d]",
+                        p->waves_min, PARAMS_MAX_WAVES);
     if (p->waves_max < p->waves_min || p->waves_max > PARAMS_MAX_WAVES)
         return diag_set(d, CAV_EINVAL, NULL, 0, "waves_max",
                         "waves_max (%d) must be in [waves_min = %d, %d]", p->waves_max,
@@ -247,8 +246,8 @@ int params_check(struct params *p, struct diag *d)
     TRY(need_in(d, "p_actuator", p->p_actuator, 0.0, false, 1.0, false));
     if (p->p_probe + p->p_actuator > 1.0 + PARAMS_INT_TOL)
         return diag_set(d, CAV_EINVAL, NULL, 0, "p_probe",
-                        "p_probe + p_actuator = %g + %g = %g exceeds 1", p->p_probe,
-                        p->p_actuator, p->p_probe + p->p_actuator);
+                        "p_probe + p_actuator = %g + %g = %g exceeds 1", p->p_probe, p->p_actuator,
+                        p->p_probe + p->p_actuator);
 #undef TRY
 
     p->n_cells = (int)cells;
@@ -266,8 +265,7 @@ double params_capacity(const struct params *p)
  * rho_d = (W/V)(P - (1 - alpha) sigma - alpha rho_c), veh/km. */
 double params_rho_discharge(const struct params *p, double rho_c)
 {
-    return p->w_kmh / p->v_kmh *
-           (p->p_jam - (1.0 - p->alpha) * p->sigma - p->alpha * rho_c);
+    return p->w_kmh / p->v_kmh * (p->p_jam - (1.0 - p->alpha) * p->sigma - p->alpha * rho_c);
 }
 
 /* Speed of a wave's head, lambda_d = -V(1 - alpha)sigma / (P - (1 - alpha)sigma),

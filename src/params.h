@@ -37,48 +37,48 @@ struct params {
     char name[PARAMS_NAME_MAX]; /* scenario name, for output            */
 
     /* road and discretisation */
-    double road_km;     /* l, length of the observed segment, km       */
-    double cell_km;     /* L, cell length, km                           */
-    double step_s;      /* T, time step, s                              */
-    double duration_h;  /* t_sim, simulated time, h                     */
+    double road_km;    /* l, length of the observed segment, km       */
+    double cell_km;    /* L, cell length, km                           */
+    double step_s;     /* T, time step, s                              */
+    double duration_h; /* t_sim, simulated time, h                     */
 
     /* fundamental diagram (triangular, with capacity drop) */
-    double v_kmh;       /* V, free-flow speed, km/h                     */
-    double w_kmh;       /* W, congestion wave speed, km/h               */
-    double sigma;       /* critical density, veh/km                     */
-    double p_jam;       /* P, jam density, veh/km                       */
-    double alpha;       /* capacity-drop parameter, [0, 1]              */
+    double v_kmh; /* V, free-flow speed, km/h                     */
+    double w_kmh; /* W, congestion wave speed, km/h               */
+    double sigma; /* critical density, veh/km                     */
+    double p_jam; /* P, jam density, veh/km                       */
+    double alpha; /* capacity-drop parameter, [0, 1]              */
 
     /* moving bottleneck and control */
-    double sigma_b;     /* density that a slow CAV does not pass, veh/km */
-    double u_min_kmh;   /* lowest commanded actuator speed, km/h        */
-    double delta_km;    /* trigger distance, km                         */
+    double sigma_b;         /* density that a slow CAV does not pass, veh/km */
+    double u_min_kmh;       /* lowest commanded actuator speed, km/h        */
+    double delta_km;        /* trigger distance, km                         */
     double wave_detect_rho; /* a congested run of rho_hat is tracked as a wave
                                only when its densest cell reaches this, veh/km */
 
     /* demand and initial state */
-    double q0_vehh;          /* mean inflow q0-bar, veh/h               */
-    double inflow_block_s;   /* inflow is piecewise constant over this   */
-    double inflow_spread;    /* q_in = q0 * U[1 - s, 1 + s]             */
-    double rho0_spread;      /* rho_i(0) = q0/V * U[1 - s, 1 + s]       */
+    double q0_vehh;        /* mean inflow q0-bar, veh/h               */
+    double inflow_block_s; /* inflow is piecewise constant over this   */
+    double inflow_spread;  /* q_in = q0 * U[1 - s, 1 + s]             */
+    double rho0_spread;    /* rho_i(0) = q0/V * U[1 - s, 1 + s]       */
 
     /* stop-and-go waves entering from downstream */
-    int waves_min, waves_max;        /* number of waves per run, inclusive */
-    double wave_start_max_h;         /* t_k ~ U[0, this]                 */
-    double wave_rho_c_min, wave_rho_c_max; /* rho_c^k ~ U[min, max]       */
+    int waves_min, waves_max;                  /* number of waves per run, inclusive */
+    double wave_start_max_h;                   /* t_k ~ U[0, this]                 */
+    double wave_rho_c_min, wave_rho_c_max;     /* rho_c^k ~ U[min, max]       */
     double wave_spill_min_s, wave_spill_max_s; /* tau_k ~ U[min, max]     */
 
     /* connected automated vehicles */
-    double gap_km;      /* G, mean spacing between CAVs in free flow    */
-    double p_probe;     /* p_p                                          */
-    double p_actuator;  /* p_a                                          */
+    double gap_km;     /* G, mean spacing between CAVs in free flow    */
+    double p_probe;    /* p_p                                          */
+    double p_actuator; /* p_a                                          */
 
     /* run */
-    uint64_t seed;      /* base seed of the random draw                 */
+    uint64_t seed; /* base seed of the random draw                 */
 
     /* derived by params_check(): */
-    int n_cells;        /* N = l / L                                    */
-    int n_steps;        /* t_sim / T                                    */
+    int n_cells; /* N = l / L                                    */
+    int n_steps; /* t_sim / T                                    */
 };
 
 /* Fill p with the paper's values (Table II and MODEL_NOTES defaults). */
@@ -92,10 +92,10 @@ void params_default(struct params *p);
 int params_check(struct params *p, struct diag *d);
 
 /* Derived quantities of the fundamental diagram. */
-double params_capacity(const struct params *p);     /* V*sigma, veh/h   */
-double params_rho_discharge(const struct params *p, double rho_c); /* rho_d */
-double params_lambda_d(const struct params *p);     /* head speed, km/h (<0) */
+double params_capacity(const struct params *p);                     /* V*sigma, veh/h   */
+double params_rho_discharge(const struct params *p, double rho_c);  /* rho_d */
+double params_lambda_d(const struct params *p);                     /* head speed, km/h (<0) */
 double params_rho_bottleneck(const struct params *p, double u_kmh); /* rho_b */
-double params_tts_min(const struct params *p);      /* q0/V * l * t_sim */
+double params_tts_min(const struct params *p);                      /* q0/V * l * t_sim */
 
 #endif

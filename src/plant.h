@@ -26,20 +26,20 @@
 
 /* One CAV on the observed segment. */
 struct plant_cav {
-    int id;             /* index into the run's draw (draw.cav[id])       */
+    int id; /* index into the run's draw (draw.cav[id])       */
     enum cav_type type;
-    double y_km;        /* position from the upstream end, [0, l)         */
-    double v_kmh;       /* its current speed                              */
+    double y_km;  /* position from the upstream end, [0, l)         */
+    double v_kmh; /* its current speed                              */
 };
 
 /* A stop-and-go wave as the plant knows it (ground truth, for output and
  * tests only: the estimator never reads it). */
 struct plant_wave {
-    int id;             /* index of the wave in the draw                  */
-    int tail_cell;      /* upstream-most congested cell                   */
-    int head_cell;      /* cell holding the head z (n_cells while spilling back) */
-    double head_km;     /* z, downstream end of the jam                   */
-    double rho_c;       /* jam density, veh/km                            */
+    int id;         /* index of the wave in the draw                  */
+    int tail_cell;  /* upstream-most congested cell                   */
+    int head_cell;  /* cell holding the head z (n_cells while spilling back) */
+    double head_km; /* z, downstream end of the jam                   */
+    double rho_c;   /* jam density, veh/km                            */
 };
 
 /*
@@ -48,18 +48,18 @@ struct plant_wave {
  * (y decreasing).
  */
 struct plant_view {
-    int step;               /* t = step * T                                */
+    int step; /* t = step * T                                */
     int n_cells;
-    const double *rho;      /* [n_cells] true density per cell, veh/km     */
+    const double *rho; /* [n_cells] true density per cell, veh/km     */
     int n_cavs;
     const struct plant_cav *cavs;
-    int n_waves;            /* waves inside or spilling into the segment   */
+    int n_waves;                    /* waves inside or spilling into the segment   */
     const struct plant_wave *waves; /* may be NULL when n_waves == 0 (SUMO) */
-    double queue_veh;       /* n_0: vehicles waiting to enter              */
-    double entered_veh;     /* cumulative vehicles that entered the segment */
-    double left_veh;        /* cumulative vehicles that left it downstream */
-    double demand_veh;      /* cumulative vehicles that arrived upstream   */
-    double tts_veh_h;       /* sum over steps so far of T*(n_0 + vehicles on segment) */
+    double queue_veh;               /* n_0: vehicles waiting to enter              */
+    double entered_veh;             /* cumulative vehicles that entered the segment */
+    double left_veh;                /* cumulative vehicles that left it downstream */
+    double demand_veh;              /* cumulative vehicles that arrived upstream   */
+    double tts_veh_h;               /* sum over steps so far of T*(n_0 + vehicles on segment) */
 };
 
 /*
@@ -71,11 +71,11 @@ struct plant_command {
     int n;
     const int *id;
     const double *u_kmh;
-    const bool *sensing;    /* shown in SUMO-GUI as a colour change        */
+    const bool *sensing; /* shown in SUMO-GUI as a colour change        */
 };
 
 struct plant_ops {
-    const char *name;       /* "ctm" or "sumo"                             */
+    const char *name; /* "ctm" or "sumo"                             */
     int (*observe)(void *impl, struct plant_view *view, struct diag *d);
     int (*command)(void *impl, const struct plant_command *cmd, struct diag *d);
     int (*advance)(void *impl, struct diag *d);

@@ -13,13 +13,13 @@
 #include "waves.h"
 
 struct plant_ctm {
-    const struct params *p;  /* borrowed, outlives the plant */
-    const struct draw *dr;   /* borrowed                     */
+    const struct params *p; /* borrowed, outlives the plant */
+    const struct draw *dr;  /* borrowed                     */
     struct ctm_state road;
     struct wave_set waves;
     struct fleet fleet;
     struct plant_wave wave_view[PARAMS_MAX_WAVES];
-    double *ref;             /* [PROFILE_MAX] scratch        */
+    double *ref; /* [PROFILE_MAX] scratch        */
     int step;
     double tts_veh_h;
 };

@@ -29,7 +29,7 @@
 
 #include "sumo_shim.h"
 
-#define NET_SPEED_MS 27.78   /* speed limit of every edge in sumo_net/freeway.edg.xml */
+#define NET_SPEED_MS 27.78 /* speed limit of every edge in sumo_net/freeway.edg.xml */
 #define MAIN_EDGE "main"
 #define GATE_EDGE "gate"
 #define EXIT_EDGE "exit"
@@ -58,14 +58,12 @@ static int copy_opt(char *dst, size_t size, const char *key, const char *value, 
     if (!value)
         return diag_set(d, CAV_EINVAL, NULL, 0, key, "needs a value");
     if (strlen(value) >= size)
-        return diag_set(d, CAV_EINVAL, NULL, 0, key, "value longer than %zu characters",
-                        size - 1);
+        return diag_set(d, CAV_EINVAL, NULL, 0, key, "value longer than %zu characters", size - 1);
     memcpy(dst, value, strlen(value) + 1);
     return CAV_OK;
 }
 
-int sumo_options_set(struct sumo_options *o, const char *key, const char *value,
-                     struct diag *d)
+int sumo_options_set(struct sumo_options *o, const char *key, const char *value, struct diag *d)
 {
     if (strcmp(key, "sumo-backend") == 0) {
         if (value && strcmp(value, "libsumo") == 0)
@@ -149,38 +147,38 @@ static void session_drop(struct sumo_session *s)
 /* ---- the plant ---------------------------------------------------------- */
 
 struct gate_event {
-    double t_s;     /* plant time, s */
+    double t_s; /* plant time, s */
 };
 
 struct plant_sumo {
     struct sumo_session *s;
     const struct params *p;
     const struct draw *dr;
-    double dt;          /* SUMO step, s                               */
-    double t0;          /* SUMO time of plant time 0                  */
+    double dt; /* SUMO step, s                               */
+    double t0; /* SUMO time of plant time 0                  */
     int step;
     double cell_m;
-    double *rho;        /* [n_cells] veh/km                           */
+    double *rho;            /* [n_cells] veh/km                           */
     struct plant_cav *cavs; /* [dr->n_cavs] on main now, downstream first */
     int n_cavs_on;
     /* vehicle slots: [0, n_init) initial humans, [n_init, n_init + n_h)
      * arriving humans, then the draw's CAVs */
     int n_init, n_h;
-    double *h_time;     /* [n_h] arrival times of the humans, s        */
-    int next_h, next_c; /* next arrival not yet handed to SUMO         */
+    double *h_time;       /* [n_h] arrival times of the humans, s        */
+    int next_h, next_c;   /* next arrival not yet handed to SUMO         */
     unsigned char *state; /* [slots] 0 not yet on main, 1 on main, 2 left */
-    int *stamp;         /* [slots] read that last saw it on main       */
-    int *on, n_on;      /* [slots] slots on main at the last read      */
-    int *on_next;       /* scratch                                     */
+    int *stamp;           /* [slots] read that last saw it on main       */
+    int *on, n_on;        /* [slots] slots on main at the last read      */
+    int *on_next;         /* scratch                                     */
     int read_no;
     /* per CAV (draw index) */
-    double *cav_u;      /* commanded speed, km/h; < 0: released        */
-    int *cav_color;     /* colour code last set, -1: the type's own    */
+    double *cav_u;  /* commanded speed, km/h; < 0: released        */
+    int *cav_color; /* colour code last set, -1: the type's own    */
     /* waves */
     double gate_speed[PARAMS_MAX_WAVES]; /* m/s while wave k spills back */
     struct gate_event ev[2 * PARAMS_MAX_WAVES];
     int n_ev, next_ev;
-    double gate_now;    /* current gate speed limit, m/s               */
+    double gate_now; /* current gate speed limit, m/s               */
     /* counters */
     int added;
     double demand, entered, left, tts;
@@ -197,8 +195,8 @@ static int plant_fail(struct plant_sumo *ps, struct diag *d, const char *what)
 {
     struct sumo_session *s = ps->s;
     const char *msg = s->h ? s->ops->last_error(s->h) : "no SUMO";
-    int rc = diag_set(d, CAV_EPLANT, NULL, 0, NULL, "SUMO (%s) %s failed: %s", s->ops->name,
-                      what, msg && *msg ? msg : "unknown error");
+    int rc = diag_set(d, CAV_EPLANT, NULL, 0, NULL, "SUMO (%s) %s failed: %s", s->ops->name, what,
+                      msg && *msg ? msg : "unknown error");
     /* a dead SUMO is dropped; the next open starts a new one */
     session_drop(s);
     return rc;
@@ -380,8 +378,7 @@ static int read_main(struct plant_sumo *ps, struct diag *d)
             continue; /* not ours (a vehicle added by someone else): counted, not tracked */
         if (ps->state[slot] == 0) {
             ps->state[slot] = 1;
-            bool initial = slot < ps->n_init ||
-                           (v.kind[k] == 'c' && ps->dr->cav[num].time_s < 0.0);
+            bool initial = slot < ps->n_init || (v.kind[k] == 'c' && ps->dr->cav[num].time_s < 0.0);
             if (!initial)
                 ps->entered += 1.0;
         }
@@ -428,8 +425,7 @@ static int add_arrivals(struct plant_sumo *ps, double t_from, double t_to, struc
         if (c->time_s >= 0.0) { /* initial CAVs were placed at t = 0 */
             snprintf(dep, sizeof dep, "%.3f", ps->t0 + c->time_s);
             if (s->ops->add_vehicle(s->h, cav_sumo_id(ps, ps->next_c), ROUTE_ID,
-                                    cav_type_id(c->type), dep, "best", "base",
-                                    dspeed) != SHIM_OK)
+                                    cav_type_id(c->type), dep, "best", "base", dspeed) != SHIM_OK)
                 return plant_fail(ps, d, "adding a CAV");
             ps->added++;
         }
@@ -464,7 +460,7 @@ static double demand_by(const struct plant_sumo *ps, double t)
  * not collide), humans the rest.  Lanes alternate along the road. */
 struct place {
     double x_m;
-    int cav;   /* draw index, or -1 for a human */
+    int cav; /* draw index, or -1 for a human */
 };
 
 static int place_cmp(const void *a, const void *b)
@@ -735,11 +731,28 @@ static int build_args(const struct sumo_session *s, const struct draw *dr, const
     int n = 0;
     snprintf(a->step, sizeof a->step, "%g", s->opt.step_length_s);
     snprintf(a->seed, sizeof a->seed, "%d", (int)(dr->seed % 2147483647ULL));
-    const char *fixed[] = {"-n", s->opt.net_path, "-a", vtypes, "--step-length", a->step,
-                           "--seed", a->seed, "--begin", "0", "--no-step-log",
-                           "--duration-log.disable", "--no-warnings", "--time-to-teleport",
-                           "-1", "--extrapolate-departpos", "--xml-validation", "never",
-                           "--xml-validation.net", "never", "--collision.action", "warn"};
+    const char *fixed[] = {"-n",
+                           s->opt.net_path,
+                           "-a",
+                           vtypes,
+                           "--step-length",
+                           a->step,
+                           "--seed",
+                           a->seed,
+                           "--begin",
+                           "0",
+                           "--no-step-log",
+                           "--duration-log.disable",
+                           "--no-warnings",
+                           "--time-to-teleport",
+                           "-1",
+                           "--extrapolate-departpos",
+                           "--xml-validation",
+                           "never",
+                           "--xml-validation.net",
+                           "never",
+                           "--collision.action",
+                           "warn"};
     for (size_t k = 0; k < sizeof fixed / sizeof fixed[0]; k++)
         a->argv[n++] = fixed[k];
     if (s->opt.gui) {
@@ -749,8 +762,7 @@ static int build_args(const struct sumo_session *s, const struct draw *dr, const
     memcpy(a->extra, s->opt.extra_args, sizeof a->extra);
     a->extra[sizeof a->extra - 1] = '\0';
     char *save = NULL;
-    for (char *tok = strtok_r(a->extra, " \t", &save); tok;
-         tok = strtok_r(NULL, " \t", &save)) {
+    for (char *tok = strtok_r(a->extra, " \t", &save); tok; tok = strtok_r(NULL, " \t", &save)) {
         if (n >= MAX_ARGS + 30)
             return diag_set(d, CAV_EINVAL, NULL, 0, "sumo-args", "too many SUMO options");
         a->argv[n++] = tok;
@@ -834,16 +846,14 @@ static int plant_sumo_open(void *ctx, const struct params *p, const struct draw 
         if (s->ops->open(&s->h, &st, err, sizeof err) != SHIM_OK) {
             s->h = NULL;
             sumo_destroy(ps);
-            return diag_set(d, CAV_EPLANT, s->opt.net_path, 0, NULL,
-                            "SUMO (%s) did not start: %s", s->ops->name, err);
+            return diag_set(d, CAV_EPLANT, s->opt.net_path, 0, NULL, "SUMO (%s) did not start: %s",
+                            s->ops->name, err);
         }
     }
 
-    if (s->ops->set_read_method(s->h, (enum sumo_shim_read_method)s->opt.read_method) !=
-        SHIM_OK) {
+    if (s->ops->set_read_method(s->h, (enum sumo_shim_read_method)s->opt.read_method) != SHIM_OK) {
         sumo_destroy(ps);
-        return diag_set(d, CAV_EINVAL, NULL, 0, NULL, "unknown read method %d",
-                        s->opt.read_method);
+        return diag_set(d, CAV_EINVAL, NULL, 0, NULL, "unknown read method %d", s->opt.read_method);
     }
     /* the network must be ours: main as long as the segment */
     double main_m = 0.0;

@@ -73,8 +73,7 @@ void sumo_options_default(struct sumo_options *o);
  * (m/s, 0 = from rho_c).  Returns
  * CAV_OK, or CAV_EINVAL with d->field = key.
  */
-int sumo_options_set(struct sumo_options *o, const char *key, const char *value,
-                     struct diag *d);
+int sumo_options_set(struct sumo_options *o, const char *key, const char *value, struct diag *d);
 
 /*
  * A factory whose open() replays (p, dr) in SUMO.  The factory owns one
@@ -89,11 +88,11 @@ void plant_sumo_factory_release(struct plant_factory *pf);
 
 /* Wall-clock figures of one plant-only run (no estimation or control). */
 struct sumo_timing {
-    double open_s;     /* start/load SUMO and place the initial vehicles   */
-    double run_s;      /* all steps: insertion, SUMO stepping, reading, binning */
-    int steps;         /* plant steps of T                                 */
-    double veh_in;     /* vehicles that entered main                        */
-    double tts_veh_h;  /* the plant's TTS                                   */
+    double open_s;    /* start/load SUMO and place the initial vehicles   */
+    double run_s;     /* all steps: insertion, SUMO stepping, reading, binning */
+    int steps;        /* plant steps of T                                 */
+    double veh_in;    /* vehicles that entered main                        */
+    double tts_veh_h; /* the plant's TTS                                   */
 };
 
 /*
@@ -110,12 +109,12 @@ int plant_sumo_time_run(const struct plant_factory *pf, const struct params *p,
  * time of an open SUMO plant (impl of a plant from this factory).
  */
 struct plant_sumo_counts {
-    int added;        /* vehicles given to SUMO so far (initial + arrivals) */
-    int on_main;      /* on `main` (from the last read)                    */
-    int on_rest;      /* on gate + exit                                    */
-    int arrived;      /* left the network                                   */
-    int pending;      /* due but not inserted yet (Simulation.getPendingVehicles) */
-    int not_due;      /* added with a depart time still in the future       */
+    int added;   /* vehicles given to SUMO so far (initial + arrivals) */
+    int on_main; /* on `main` (from the last read)                    */
+    int on_rest; /* on gate + exit                                    */
+    int arrived; /* left the network                                   */
+    int pending; /* due but not inserted yet (Simulation.getPendingVehicles) */
+    int not_due; /* added with a depart time still in the future       */
 };
 int plant_sumo_counts(void *impl, struct plant_sumo_counts *c, struct diag *d);
 

@@ -6,8 +6,8 @@
 
 #include <math.h>
 
-int profile_wave(const struct params *p, double z_km, int tail_cell, double rho_c,
-                 double rho_d, double *ref, int *first)
+int profile_wave(const struct params *p, double z_km, int tail_cell, double rho_c, double rho_d,
+                 double *ref, int *first)
 {
     int head = (int)floor(z_km / p->cell_km);
     double frac = z_km / p->cell_km - head;
@@ -23,8 +23,7 @@ int profile_wave(const struct params *p, double z_km, int tail_cell, double rho_
     return count;
 }
 
-int profile_bottleneck(const struct params *p, double y_km, double u_kmh, double *ref,
-                       int *first)
+int profile_bottleneck(const struct params *p, double y_km, double u_kmh, double *ref, int *first)
 {
     int cell = (int)floor(y_km / p->cell_km);
     double frac = y_km / p->cell_km - cell;

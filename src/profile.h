@@ -25,8 +25,8 @@
  * the paper's numbers) does the remainder happen to be zero.
  * Fills ref, sets *first; returns the count of cells.
  */
-int profile_wave(const struct params *p, double z_km, int tail_cell, double rho_c,
-                 double rho_d, double *ref, int *first);
+int profile_wave(const struct params *p, double z_km, int tail_cell, double rho_c, double rho_d,
+                 double *ref, int *first);
 
 /*
  * Moving bottleneck of an actuator at y_km (at t+1) driving at u_kmh:
@@ -36,7 +36,6 @@ int profile_wave(const struct params *p, double z_km, int tail_cell, double rho_
  * density it passes is sigma - sigma_b, which is the same at the paper's
  * values sigma = 40, sigma_b = 20; see docs/MODEL.md.)
  */
-int profile_bottleneck(const struct params *p, double y_km, double u_kmh, double *ref,
-                       int *first);
+int profile_bottleneck(const struct params *p, double y_km, double u_kmh, double *ref, int *first);
 
 #endif

@@ -11,16 +11,15 @@
 #include <sys/stat.h>
 #include <sys/types.h>
 
-static const char *const table_name[4] = { "density.csv", "estimate.csv", "cavs.csv",
-                                           "waves.csv" };
-static const char *const density_cols[] = { "t_s", "cell", "rho_veh_per_km", NULL };
-static const char *const estimate_cols[] = { "t_s", "cell", "rho_hat", NULL };
-static const char *const cavs_cols[] = { "t_s",   "id",    "type",    "y_km",
-                                         "v_kmh", "u_kmh", "sensing", NULL };
-static const char *const waves_cols[] = { "t_s",     "wave", "tail_cell", "head_cell",
-                                          "head_km", "rho_c", "source",   NULL };
-static const char *const *const table_cols[4] = { density_cols, estimate_cols, cavs_cols,
-                                                  waves_cols };
+static const char *const table_name[4] = {"density.csv", "estimate.csv", "cavs.csv", "waves.csv"};
+static const char *const density_cols[] = {"t_s", "cell", "rho_veh_per_km", NULL};
+static const char *const estimate_cols[] = {"t_s", "cell", "rho_hat", NULL};
+static const char *const cavs_cols[] = {"t_s",   "id",    "type",    "y_km",
+                                        "v_kmh", "u_kmh", "sensing", NULL};
+static const char *const waves_cols[] = {"t_s",     "wave",  "tail_cell", "head_cell",
+                                         "head_km", "rho_c", "source",    NULL};
+static const char *const *const table_cols[4] = {density_cols, estimate_cols, cavs_cols,
+                                                 waves_cols};
 
 void run_output_format_num(double v, char *buf, size_t size)
 {
@@ -116,8 +115,7 @@ int run_output_write_params(const char *dir, const struct scenario *s, struct di
         return rc;
     FILE *f = fopen(path, "w");
     if (!f)
-        return diag_set(d, CAV_EIO, path, 0, NULL, "cannot open for writing: %s",
-                        strerror(errno));
+        return diag_set(d, CAV_EIO, path, 0, NULL, "cannot open for writing: %s", strerror(errno));
     rc = scenario_write(s, f);
     if (fclose(f) != 0)
         rc = CAV_EIO;
@@ -129,11 +127,10 @@ int run_output_write_params(const char *dir, const struct scenario *s, struct di
 int run_output_write_summary(const char *dir, const struct run_summary *s, struct diag *d)
 {
     static const char *const cols[] = {
-        "scenario",      "plant",       "case",     "seed",     "G_km",   "p_p",
-        "p_a",           "overrides",   "tts_veh_h", "tts_min_veh_h", "tts_unc_veh_h",
-        "delay_ratio",   "messages",    "rmse",     "veh_in",   "veh_out",
-        "queue_end_veh", "wall_s",      NULL
-    };
+        "scenario",      "plant",         "case",      "seed",      "G_km",
+        "p_p",           "p_a",           "overrides", "tts_veh_h", "tts_min_veh_h",
+        "tts_unc_veh_h", "delay_ratio",   "messages",  "rmse",      "veh_in",
+        "veh_out",       "queue_end_veh", "wall_s",    NULL};
     char path[RUN_DIR_PATH_MAX], num[64];
     int rc = join(path, sizeof path, dir, "summary.csv", d);
     if (rc != CAV_OK)

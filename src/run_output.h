@@ -28,8 +28,8 @@ struct run_dir {
     char dir[RUN_DIR_PATH_MAX];
     char path[4][RUN_DIR_PATH_MAX]; /* density, estimate, cavs, waves */
     struct csv_writer w[4];
-    int n_open;                     /* writers opened so far          */
-    struct run_outputs out;         /* points at w[]                  */
+    int n_open;             /* writers opened so far          */
+    struct run_outputs out; /* points at w[]                  */
 };
 
 /* mkdir -p dir; returns CAV_OK or CAV_EIO naming the component that failed. */
@@ -51,15 +51,15 @@ int run_output_write_params(const char *dir, const struct scenario *s, struct di
 
 /* The one row of summary.csv. */
 struct run_summary {
-    const char *scenario;      /* scenario name                            */
-    const char *plant;         /* plant_factory name                       */
+    const char *scenario; /* scenario name                            */
+    const char *plant;    /* plant_factory name                       */
     enum control_case c;
-    uint64_t seed;             /* seed of the draw                         */
+    uint64_t seed; /* seed of the draw                         */
     double gap_km, p_probe, p_actuator;
-    const char *overrides;     /* "key=value;..." or ""                    */
-    struct run_result res;     /* the run of case c                        */
-    double tts_unc_veh_h;      /* TTS of case none on the same draw        */
-    double delay_ratio;        /* against that none run; 1 for none        */
+    const char *overrides; /* "key=value;..." or ""                    */
+    struct run_result res; /* the run of case c                        */
+    double tts_unc_veh_h;  /* TTS of case none on the same draw        */
+    double delay_ratio;    /* against that none run; 1 for none        */
 };
 
 /* Write dir/summary.csv (header + one row).  CAV_OK or CAV_EIO. */

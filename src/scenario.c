@@ -57,21 +57,21 @@ enum key_home { IN_PARAMS, IN_GRID };
 struct key_def {
     const char *section;
     const char *key;
-    const char *id;      /* unique name in overrides and diagnostics */
+    const char *id; /* unique name in overrides and diagnostics */
     enum key_type type;
     enum key_home home;
-    size_t off;          /* offset of the value (of the array for lists) */
-    size_t count_off;    /* lists: offset of the int element count       */
-    const char *def;     /* grid keys: default, spelt as in a file; params
-                            keys: NULL, the default is params_default()'s */
-    double min, max;     /* range of the value (of each element); strings: length */
+    size_t off;       /* offset of the value (of the array for lists) */
+    size_t count_off; /* lists: offset of the int element count       */
+    const char *def;  /* grid keys: default, spelt as in a file; params
+                         keys: NULL, the default is params_default()'s */
+    double min, max;  /* range of the value (of each element); strings: length */
     unsigned flags;
     const char *meaning; /* one line, with units                         */
 };
 
 #define P_(field) IN_PARAMS, offsetof(struct params, field), 0
-#define G_(field, count) IN_GRID, offsetof(struct sweep_grid, field), \
-                         offsetof(struct sweep_grid, count)
+#define G_(field, count)                                                                           \
+    IN_GRID, offsetof(struct sweep_grid, field), offsetof(struct sweep_grid, count)
 #define INF INFINITY
 
 static const struct key_def key_table[] = {
@@ -104,32 +104,32 @@ static const struct key_def key_table[] = {
      "lowest commanded actuator speed, km/h (Table II); at most V"},
     {"control", "delta_km", "delta_km", KT_DOUBLE, P_(delta_km), NULL, 0, INF, 0,
      "delta, trigger distance of the adaptive case, km"},
-    {"control", "wave_detect_rho", "wave_detect_rho", KT_DOUBLE, P_(wave_detect_rho), NULL, 0,
-     INF, MIN_OPEN, "tracker: a congested run is a wave when a cell of it reaches this, veh/km"},
+    {"control", "wave_detect_rho", "wave_detect_rho", KT_DOUBLE, P_(wave_detect_rho), NULL, 0, INF,
+     MIN_OPEN, "tracker: a congested run is a wave when a cell of it reaches this, veh/km"},
 
     {"demand", "q0_vehh", "q0_vehh", KT_DOUBLE, P_(q0_vehh), NULL, 0, INF, MIN_OPEN,
      "mean inflow q0, veh/h (Table II); below V*sigma"},
-    {"demand", "inflow_block_s", "inflow_block_s", KT_DOUBLE, P_(inflow_block_s), NULL, 0,
-     INF, MIN_OPEN, "the inflow is constant over blocks of this length, s"},
-    {"demand", "inflow_spread", "inflow_spread", KT_DOUBLE, P_(inflow_spread), NULL, 0, 1,
-     MAX_OPEN, "s: block inflow q_in = q0*U[1-s, 1+s]"},
-    {"demand", "rho0_spread", "rho0_spread", KT_DOUBLE, P_(rho0_spread), NULL, 0, 1,
-     MAX_OPEN, "s: initial density rho_i(0) = q0/V*U[1-s, 1+s]"},
+    {"demand", "inflow_block_s", "inflow_block_s", KT_DOUBLE, P_(inflow_block_s), NULL, 0, INF,
+     MIN_OPEN, "the inflow is constant over blocks of this length, s"},
+    {"demand", "inflow_spread", "inflow_spread", KT_DOUBLE, P_(inflow_spread), NULL, 0, 1, MAX_OPEN,
+     "s: block inflow q_in = q0*U[1-s, 1+s]"},
+    {"demand", "rho0_spread", "rho0_spread", KT_DOUBLE, P_(rho0_spread), NULL, 0, 1, MAX_OPEN,
+     "s: initial density rho_i(0) = q0/V*U[1-s, 1+s]"},
 
     {"waves", "waves_min", "waves_min", KT_INT, P_(waves_min), NULL, 0, PARAMS_MAX_WAVES, 0,
      "fewest stop-and-go waves per run"},
     {"waves", "waves_max", "waves_max", KT_INT, P_(waves_max), NULL, 0, PARAMS_MAX_WAVES, 0,
      "most stop-and-go waves per run; at least waves_min"},
-    {"waves", "wave_start_max_h", "wave_start_max_h", KT_DOUBLE, P_(wave_start_max_h), NULL,
-     0, INF, 0, "wave start t_k ~ U[0, this], h; at most duration_h"},
-    {"waves", "wave_rho_c_min", "wave_rho_c_min", KT_DOUBLE, P_(wave_rho_c_min), NULL, 0,
-     INF, MIN_OPEN, "jam density rho_c ~ U[min, max], veh/km; above sigma"},
-    {"waves", "wave_rho_c_max", "wave_rho_c_max", KT_DOUBLE, P_(wave_rho_c_max), NULL, 0,
-     INF, MIN_OPEN, "upper end of rho_c, veh/km; at most p_jam"},
-    {"waves", "wave_spill_min_s", "wave_spill_min_s", KT_DOUBLE, P_(wave_spill_min_s), NULL,
-     0, INF, 0, "spill-back time tau_k ~ U[min, max], s"},
-    {"waves", "wave_spill_max_s", "wave_spill_max_s", KT_DOUBLE, P_(wave_spill_max_s), NULL,
-     0, INF, 0, "upper end of tau_k, s; at least wave_spill_min_s"},
+    {"waves", "wave_start_max_h", "wave_start_max_h", KT_DOUBLE, P_(wave_start_max_h), NULL, 0, INF,
+     0, "wave start t_k ~ U[0, this], h; at most duration_h"},
+    {"waves", "wave_rho_c_min", "wave_rho_c_min", KT_DOUBLE, P_(wave_rho_c_min), NULL, 0, INF,
+     MIN_OPEN, "jam density rho_c ~ U[min, max], veh/km; above sigma"},
+    {"waves", "wave_rho_c_max", "wave_rho_c_max", KT_DOUBLE, P_(wave_rho_c_max), NULL, 0, INF,
+     MIN_OPEN, "upper end of rho_c, veh/km; at most p_jam"},
+    {"waves", "wave_spill_min_s", "wave_spill_min_s", KT_DOUBLE, P_(wave_spill_min_s), NULL, 0, INF,
+     0, "spill-back time tau_k ~ U[min, max], s"},
+    {"waves", "wave_spill_max_s", "wave_spill_max_s", KT_DOUBLE, P_(wave_spill_max_s), NULL, 0, INF,
+     0, "upper end of tau_k, s; at least wave_spill_min_s"},
 
     {"cavs", "gap_km", "gap_km", KT_DOUBLE, P_(gap_km), NULL, 0, INF, MIN_OPEN,
      "G, mean spacing of CAVs in free flow, km (single run)"},
@@ -143,15 +143,14 @@ static const struct key_def key_table[] = {
 
     {"sweep", "gap_km", "sweep.gap_km", KT_DLIST, G_(gap_km, n_gap), "0.5,1,1.5,2.5", 0, INF,
      MIN_OPEN, "list of G to sweep, km"},
-    {"sweep", "p_probe", "sweep.p_probe", KT_DLIST, G_(p_probe, n_probe), "0.1,0.3,0.5,0.7",
-     0, 1, 0, "list of p_p to sweep"},
-    {"sweep", "p_actuator", "sweep.p_actuator", KT_DLIST, G_(p_actuator, n_actuator), "0.3",
-     0, 1, 0, "list of p_a to sweep; max p_p + max p_a <= 1"},
-    {"sweep", "cases", "cases", KT_CASES, G_(cases, n_cases),
-     "none,predefined,adaptive,all,full", 0, 0, 0,
-     "cases to run for every draw; must include none (run first)"},
-    {"sweep", "runs", "runs", KT_INT, IN_GRID, offsetof(struct sweep_grid, runs), 0, "100",
-     1, 1000000, 0, "random draws per (G, p_p, p_a) combination"},
+    {"sweep", "p_probe", "sweep.p_probe", KT_DLIST, G_(p_probe, n_probe), "0.1,0.3,0.5,0.7", 0, 1,
+     0, "list of p_p to sweep"},
+    {"sweep", "p_actuator", "sweep.p_actuator", KT_DLIST, G_(p_actuator, n_actuator), "0.3", 0, 1,
+     0, "list of p_a to sweep; max p_p + max p_a <= 1"},
+    {"sweep", "cases", "cases", KT_CASES, G_(cases, n_cases), "none,predefined,adaptive,all,full",
+     0, 0, 0, "cases to run for every draw; must include none (run first)"},
+    {"sweep", "runs", "runs", KT_INT, IN_GRID, offsetof(struct sweep_grid, runs), 0, "100", 1,
+     1000000, 0, "random draws per (G, p_p, p_a) combination"},
 };
 
 #define N_KEYS ((int)(sizeof key_table / sizeof key_table[0]))
@@ -295,8 +294,8 @@ static int split_list(const char *text, char *buf, size_t size, char **items, in
  * CAV_EPARSE (missing value, not a number) or CAV_EINVAL (out of range),
  * with d naming w and k->id.  On error s is unchanged.
  */
-static int set_value(const struct key_def *k, struct scenario *s, const char *text,
-                     struct where w, struct diag *d)
+static int set_value(const struct key_def *k, struct scenario *s, const char *text, struct where w,
+                     struct diag *d)
 {
     if (text[0] == '\0')
         return diag_set(d, CAV_EPARSE, w.file, w.line, k->id, "missing value");
@@ -314,13 +313,12 @@ static int set_value(const struct key_def *k, struct scenario *s, const char *te
         errno = 0;
         long long v = strtoll(text, &end, 10);
         if (end == text || *end != '\0')
-            return diag_set(d, CAV_EPARSE, w.file, w.line, k->id, "not an integer: '%s'",
-                            text);
+            return diag_set(d, CAV_EPARSE, w.file, w.line, k->id, "not an integer: '%s'", text);
         if (errno == ERANGE || v < INT_MIN || v > INT_MAX || !in_range(k, (double)v)) {
             char r[64];
             range_text(k, r, sizeof r);
-            return diag_set(d, CAV_EINVAL, w.file, w.line, k->id, "%s (%s) must be in %s",
-                            k->id, text, r);
+            return diag_set(d, CAV_EINVAL, w.file, w.line, k->id, "%s (%s) must be in %s", k->id,
+                            text, r);
         }
         *(int *)key_ptr(k, s) = (int)v;
         return CAV_OK;
@@ -333,11 +331,11 @@ static int set_value(const struct key_def *k, struct scenario *s, const char *te
         errno = 0;
         unsigned long long v = strtoull(t, &end, 10);
         if (*t == '-' || *t == '+' || end == t || *end != '\0')
-            return diag_set(d, CAV_EPARSE, w.file, w.line, k->id,
-                            "not an unsigned integer: '%s'", text);
+            return diag_set(d, CAV_EPARSE, w.file, w.line, k->id, "not an unsigned integer: '%s'",
+                            text);
         if (errno == ERANGE)
-            return diag_set(d, CAV_EINVAL, w.file, w.line, k->id,
-                            "%s (%s) must be below 2^64", k->id, text);
+            return diag_set(d, CAV_EINVAL, w.file, w.line, k->id, "%s (%s) must be below 2^64",
+                            k->id, text);
         *(uint64_t *)key_ptr(k, s) = (uint64_t)v;
         return CAV_OK;
     }
@@ -345,8 +343,7 @@ static int set_value(const struct key_def *k, struct scenario *s, const char *te
         size_t n = strlen(text);
         if ((double)n < k->min || (double)n > k->max)
             return diag_set(d, CAV_EINVAL, w.file, w.line, k->id,
-                            "%s must be %g to %g characters, not %zu", k->id, k->min, k->max,
-                            n);
+                            "%s must be %g to %g characters, not %zu", k->id, k->min, k->max, n);
         for (size_t i = 0; i < n; i++)
             if (!name_char_ok(text[i]))
                 return diag_set(d, CAV_EINVAL, w.file, w.line, k->id,
@@ -364,11 +361,11 @@ static int set_value(const struct key_def *k, struct scenario *s, const char *te
         int max = k->type == KT_DLIST ? SWEEP_MAX_VALUES : CASE_COUNT;
         int n = split_list(text, buf, sizeof buf, items, max);
         if (n == -1)
-            return diag_set(d, CAV_EPARSE, w.file, w.line, k->id,
-                            "missing value in list '%s'", text);
+            return diag_set(d, CAV_EPARSE, w.file, w.line, k->id, "missing value in list '%s'",
+                            text);
         if (n == -2)
-            return diag_set(d, CAV_EINVAL, w.file, w.line, k->id,
-                            "more than %d values in list", max);
+            return diag_set(d, CAV_EINVAL, w.file, w.line, k->id, "more than %d values in list",
+                            max);
         if (k->type == KT_DLIST) {
             double v[SWEEP_MAX_VALUES] = {0};
             for (int i = 0; i < n; i++) {
@@ -389,12 +386,12 @@ static int set_value(const struct key_def *k, struct scenario *s, const char *te
         for (int i = 0; i < n; i++) {
             int ci = control_case_parse(items[i]);
             if (ci < 0)
-                return diag_set(d, CAV_EPARSE, w.file, w.line, k->id,
-                                "unknown case '%s'", items[i]);
+                return diag_set(d, CAV_EPARSE, w.file, w.line, k->id, "unknown case '%s'",
+                                items[i]);
             for (int j = 0; j < i; j++)
                 if ((int)c[j] == ci)
-                    return diag_set(d, CAV_EINVAL, w.file, w.line, k->id,
-                                    "case '%s' listed twice", items[i]);
+                    return diag_set(d, CAV_EINVAL, w.file, w.line, k->id, "case '%s' listed twice",
+                                    items[i]);
             c[i] = (enum control_case)ci;
             if (ci == CASE_NONE)
                 at_none = i;
@@ -426,24 +423,15 @@ static void format_double(double v, char *buf, size_t size)
 }
 
 /* k's value in s as it is written in a file. */
-static void format_value(const struct key_def *k, const struct scenario *s, char *buf,
-                         size_t size)
+static void format_value(const struct key_def *k, const struct scenario *s, char *buf, size_t size)
 {
     const void *ptr = key_cptr(k, s);
     buf[0] = '\0';
     switch (k->type) {
-    case KT_DOUBLE:
-        format_double(*(const double *)ptr, buf, size);
-        break;
-    case KT_INT:
-        snprintf(buf, size, "%d", *(const int *)ptr);
-        break;
-    case KT_U64:
-        snprintf(buf, size, "%llu", (unsigned long long)*(const uint64_t *)ptr);
-        break;
-    case KT_STRING:
-        snprintf(buf, size, "%s", (const char *)ptr);
-        break;
+    case KT_DOUBLE: format_double(*(const double *)ptr, buf, size); break;
+    case KT_INT: snprintf(buf, size, "%d", *(const int *)ptr); break;
+    case KT_U64: snprintf(buf, size, "%llu", (unsigned long long)*(const uint64_t *)ptr); break;
+    case KT_STRING: snprintf(buf, size, "%s", (const char *)ptr); break;
     case KT_DLIST:
     case KT_CASES: {
         size_t n = 0;
@@ -484,8 +472,7 @@ static void scenario_defaults(struct scenario *s)
  * relation.  lines[] (may be NULL) gives the line each key was set on, for
  * the diagnostic; file is where the values came from.
  */
-static int scenario_check(struct scenario *s, const char *file, const long *lines,
-                          struct diag *d)
+static int scenario_check(struct scenario *s, const char *file, const long *lines, struct diag *d)
 {
     struct diag pd;
     diag_clear(&pd);
@@ -565,8 +552,7 @@ static int load_handler(void *user, const char *section, const char *name, const
             c->rc = diag_set(&c->err, CAV_EPARSE, c->path, c->line, name,
                              "unknown key %s (it belongs in [%s])", where, home);
         else
-            c->rc = diag_set(&c->err, CAV_EPARSE, c->path, c->line, name, "unknown key %s",
-                             where);
+            c->rc = diag_set(&c->err, CAV_EPARSE, c->path, c->line, name, "unknown key %s", where);
         return 0;
     }
     if (c->lines[i] != 0) {
@@ -631,8 +617,7 @@ int scenario_override(struct scenario *s, const char *key_value, struct diag *d)
     const char *file = "--set";
     const char *eq = strchr(key_value, '=');
     if (!eq)
-        return diag_set(d, CAV_EPARSE, file, 0, NULL, "expected key=value, got '%s'",
-                        key_value);
+        return diag_set(d, CAV_EPARSE, file, 0, NULL, "expected key=value, got '%s'", key_value);
 
     char key[128], value[1024];
     const char *kb = key_value, *ke = eq;
@@ -675,8 +660,8 @@ int scenario_override(struct scenario *s, const char *key_value, struct diag *d)
     if (rc != CAV_OK)
         return rc;
     size_t used = strlen(tmp.overrides);
-    int n = snprintf(tmp.overrides + used, sizeof tmp.overrides - used, "%s%s=%s",
-                     used ? ";" : "", key, value);
+    int n = snprintf(tmp.overrides + used, sizeof tmp.overrides - used, "%s%s=%s", used ? ";" : "",
+                     key, value);
     if (n < 0 || (size_t)n >= sizeof tmp.overrides - used)
         return diag_set(d, CAV_EINVAL, file, 0, key, "too many overrides (over %d characters)",
                         SCENARIO_OVERRIDES_MAX - 1);
@@ -770,8 +755,7 @@ unsigned long long scenario_fingerprint(const struct scenario *s)
 void scenario_print_keys(FILE *f)
 {
     fprintf(f, "Scenario keys (a missing key takes the default):\n\n");
-    fprintf(f, "%-10s %-17s %-34s %-14s %s\n", "section", "key", "default", "range",
-            "meaning");
+    fprintf(f, "%-10s %-17s %-34s %-14s %s\n", "section", "key", "default", "range", "meaning");
     struct scenario *defaults = malloc(sizeof *defaults);
     if (!defaults)
         return; /* defensive: help text only */
@@ -785,13 +769,12 @@ void scenario_print_keys(FILE *f)
         fprintf(f, "%-10s %-17s %-34s %-14s %s\n", sec, k->key, v, r, k->meaning);
     }
     free(defaults);
-    fprintf(f,
-            "\nAlso: sigma < p_jam; l/L and t_sim/T whole numbers; T*V <= L (CFL);\n"
-            "sigma_b < sigma; u_min_kmh <= v_kmh; q0_vehh < v_kmh*sigma;\n"
-            "sigma < wave_detect_rho <= p_jam;\n"
-            "waves_min <= waves_max; wave_start_max_h <= duration_h;\n"
-            "sigma < wave_rho_c_min <= wave_rho_c_max <= p_jam;\n"
-            "wave_spill_min_s <= wave_spill_max_s; p_probe + p_actuator <= 1.\n"
-            "Lists are comma separated.  --set key=value overrides a key; a bare\n"
-            "gap_km/p_probe/p_actuator is the [cavs] value, sweep.gap_km etc. the list.\n");
+    fprintf(f, "\nAlso: sigma < p_jam; l/L and t_sim/T whole numbers; T*V <= L (CFL);\n"
+               "sigma_b < sigma; u_min_kmh <= v_kmh; q0_vehh < v_kmh*sigma;\n"
+               "sigma < wave_detect_rho <= p_jam;\n"
+               "waves_min <= waves_max; wave_start_max_h <= duration_h;\n"
+               "sigma < wave_rho_c_min <= wave_rho_c_max <= p_jam;\n"
+               "wave_spill_min_s <= wave_spill_max_s; p_probe + p_actuator <= 1.\n"
+               "Lists are comma separated.  --set key=value overrides a key; a bare\n"
+               "gap_km/p_probe/p_actuator is the [cavs] value, sweep.gap_km etc. the list.\n");
 }

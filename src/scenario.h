@@ -37,8 +37,8 @@ struct sweep_grid {
 };
 
 struct scenario {
-    char path[256];                 /* file it was read from          */
-    struct params p;                /* checked (params_check passed)  */
+    char path[256];  /* file it was read from          */
+    struct params p; /* checked (params_check passed)  */
     struct sweep_grid grid;
     /* "key=value;key=value" of every override applied, in order, for
      * summary.csv; "" if none. */

@@ -17,11 +17,11 @@
 struct group {
     char plant[64];
     double gap_km, p_probe, p_actuator;
-    int c;                 /* enum control_case */
-    long n_rows;           /* runs */
-    long n_ratio;          /* non-NaN ratios */
-    double *ratio;         /* [n_rows] */
-    double *messages;      /* [n_rows] */
+    int c;            /* enum control_case */
+    long n_rows;      /* runs */
+    long n_ratio;     /* non-NaN ratios */
+    double *ratio;    /* [n_rows] */
+    double *messages; /* [n_rows] */
     double med_ratio, med_messages;
 };
 
@@ -45,8 +45,7 @@ static bool near(double a, double b)
     return fabs(a - b) < 1e-9;
 }
 
-double summarize_paper_reduction(double gap_km, double p_probe, double p_actuator,
-                                 int control_case)
+double summarize_paper_reduction(double gap_km, double p_probe, double p_actuator, int control_case)
 {
     if (!near(gap_km, 0.5) || !near(p_actuator, 0.3))
         return NAN;
@@ -81,8 +80,8 @@ static void print_csv(FILE *out, const struct group *g, long n)
 {
     fputs(SUMMARIZE_CSV_HEADER "\n", out);
     for (long i = 0; i < n; i++) {
-        double paper = summarize_paper_reduction(g[i].gap_km, g[i].p_probe,
-                                                 g[i].p_actuator, g[i].c);
+        double paper =
+            summarize_paper_reduction(g[i].gap_km, g[i].p_probe, g[i].p_actuator, g[i].c);
         fprintf(out, "%s,", g[i].plant);
         print_num(out, g[i].gap_km);
         fputc(',', out);
@@ -112,11 +111,12 @@ static void print_table(FILE *out, const struct group *g, long n)
     long i = 0;
     while (i < n) {
         long b = i;
-        while (i < n && strcmp(g[i].plant, g[b].plant) == 0 &&
-               g[i].p_actuator == g[b].p_actuator)
+        while (i < n && strcmp(g[i].plant, g[b].plant) == 0 && g[i].p_actuator == g[b].p_actuator)
             i++;
-        fprintf(out, "plant %s, p_a = %g: median delay ratio (reduction %%) [median messages "
-                     "per run]\n", g[b].plant, g[b].p_actuator);
+        fprintf(out,
+                "plant %s, p_a = %g: median delay ratio (reduction %%) [median messages "
+                "per run]\n",
+                g[b].plant, g[b].p_actuator);
         fprintf(out, "%6s %5s %5s", "G_km", "p_p", "runs");
         for (int c = 0; c < CASE_COUNT; c++)
             if (has_case[c])
@@ -147,8 +147,8 @@ static void print_table(FILE *out, const struct group *g, long n)
                 else if (x)
                     snprintf(cell, sizeof cell, "n/a [%.0f]", x->med_messages);
                 fprintf(out, " | %-27s", cell);
-                double pr = summarize_paper_reduction(g[r].gap_km, g[r].p_probe,
-                                                      g[r].p_actuator, c);
+                double pr =
+                    summarize_paper_reduction(g[r].gap_km, g[r].p_probe, g[r].p_actuator, c);
                 if (!isnan(pr) && used < sizeof paper)
                     used += (size_t)snprintf(paper + used, sizeof paper - used, "%s%s ~%.0f%%",
                                              used ? ", " : "",
@@ -171,8 +171,7 @@ int summarize_file(const char *path, bool csv, FILE *out, struct diag *d)
     struct group *g = NULL;
     long n = 0;
     enum { C_PLANT, C_G, C_PP, C_PA, C_CASE, C_RATIO, C_MSG, N_COL };
-    const char *names[N_COL] = { "plant", "G_km", "p_p", "p_a", "case", "delay_ratio",
-                                 "messages" };
+    const char *names[N_COL] = {"plant", "G_km", "p_p", "p_a", "case", "delay_ratio", "messages"};
     int col[N_COL];
     for (int k = 0; k < N_COL; k++)
         if ((col[k] = csv_table_column(&t, names[k])) < 0) {
@@ -220,8 +219,7 @@ int summarize_file(const char *path, bool csv, FILE *out, struct diag *d)
         long k;
         for (k = 0; k < n; k++)
             if (strcmp(g[k].plant, key.plant) == 0 && g[k].gap_km == key.gap_km &&
-                g[k].p_probe == key.p_probe && g[k].p_actuator == key.p_actuator &&
-                g[k].c == key.c)
+                g[k].p_probe == key.p_probe && g[k].p_actuator == key.p_actuator && g[k].c == key.c)
                 break;
         if (k == n)
             g[n++] = key;

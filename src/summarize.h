@@ -17,8 +17,8 @@
 #include "diag.h"
 
 /* The columns of `summarize --csv`. */
-#define SUMMARIZE_CSV_HEADER                                                             \
-    "plant,G_km,p_p,p_a,case,runs,median_delay_ratio,reduction_pct,median_messages,"      \
+#define SUMMARIZE_CSV_HEADER                                                                       \
+    "plant,G_km,p_p,p_a,case,runs,median_delay_ratio,reduction_pct,median_messages,"               \
     "paper_reduction_pct"
 
 /*

@@ -66,13 +66,14 @@
 
 extern char **environ;
 
-namespace {
+namespace
+{
 
 namespace S = SHIM_NS;
 
 struct Impl {
     unsigned tag = SHIM_TAG;
-    bool dead = false;            /* SUMO is gone or unusable            */
+    bool dead = false; /* SUMO is gone or unusable            */
     std::string err;
     enum sumo_shim_read_method method = SHIM_READ_DEFAULT;
     std::set<std::string> subscribed; /* edges with a context subscription */
@@ -216,19 +217,20 @@ int fail_current(Impl *p, const char *what_call)
 }
 
 /* Every call on a live handle goes through this. */
-#define SHIM_BEGIN(h, call)                                                  \
-    Impl *p = impl_of(h);                                                    \
-    if (!p)                                                                  \
-        return SHIM_EINVAL;                                                  \
-    if (p->dead)                                                             \
-        return SHIM_ECONN;                                                   \
-    const char *shim_call_ = (call);                                         \
+#define SHIM_BEGIN(h, call)                                                                        \
+    Impl *p = impl_of(h);                                                                          \
+    if (!p)                                                                                        \
+        return SHIM_EINVAL;                                                                        \
+    if (p->dead)                                                                                   \
+        return SHIM_ECONN;                                                                         \
+    const char *shim_call_ = (call);                                                               \
     try {
-#define SHIM_END                                                             \
-    }                                                                        \
-    catch (...) {                                                            \
-        return fail_current(p, shim_call_);                                  \
-    }                                                                        \
+#define SHIM_END                                                                                   \
+    }                                                                                              \
+    catch (...)                                                                                    \
+    {                                                                                              \
+        return fail_current(p, shim_call_);                                                        \
+    }                                                                                              \
     return SHIM_OK;
 
 #ifndef SHIM_TRACI
@@ -312,8 +314,8 @@ int port_listening(int port)
                 continue;
             unsigned lport = 0, st = 0;
             char rem[64];
-            if (std::sscanf(c + 1, "%x %63s %x", &lport, rem, &st) == 3 &&
-                (int)lport == port && st == 0x0A) {
+            if (std::sscanf(c + 1, "%x %63s %x", &lport, rem, &st) == 3 && (int)lport == port &&
+                st == 0x0A) {
                 std::fclose(f);
                 return 1;
             }
@@ -452,8 +454,7 @@ enum sumo_shim_read_method effective_method(const Impl *p)
 
 /* ---- the entry points ---------------------------------------------------- */
 
-int shim_open(struct sumo_shim **out, const struct sumo_shim_start *st, char *err,
-              size_t err_size)
+int shim_open(struct sumo_shim **out, const struct sumo_shim_start *st, char *err, size_t err_size)
 {
     if (err && err_size)
         err[0] = '\0';
@@ -606,17 +607,16 @@ int shim_time(struct sumo_shim *h, double *t_s)
     SHIM_END
 }
 
-int shim_add_route(struct sumo_shim *h, const char *route_id, const char *const *edges,
-                   int n_edges)
+int shim_add_route(struct sumo_shim *h, const char *route_id, const char *const *edges, int n_edges)
 {
     SHIM_BEGIN(h, "Route.add")
     S::Route::add(route_id, to_vector(edges, n_edges));
     SHIM_END
 }
 
-int shim_add_vehicle(struct sumo_shim *h, const char *id, const char *route_id,
-                     const char *type_id, const char *depart, const char *depart_lane,
-                     const char *depart_pos, const char *depart_speed)
+int shim_add_vehicle(struct sumo_shim *h, const char *id, const char *route_id, const char *type_id,
+                     const char *depart, const char *depart_lane, const char *depart_pos,
+                     const char *depart_speed)
 {
     SHIM_BEGIN(h, "Vehicle.add")
     S::Vehicle::add(id, route_id, type_id, depart, depart_lane, depart_pos, depart_speed);
@@ -701,8 +701,7 @@ int shim_read_edge(struct sumo_shim *h, const char *edge, struct sumo_shim_vehic
                 dynamic_cast<const libsumo::TraCIDouble *>(lp->second.get());
             const libsumo::TraCIDouble *sd =
                 dynamic_cast<const libsumo::TraCIDouble *>(sp->second.get());
-            const libsumo::TraCIInt *ld =
-                dynamic_cast<const libsumo::TraCIInt *>(li->second.get());
+            const libsumo::TraCIInt *ld = dynamic_cast<const libsumo::TraCIInt *>(li->second.get());
             if (!pd || !sd || !ld)
                 continue;
             push_vehicle(p, kv.first, pd->value, sd->value, ld->value);

@@ -37,11 +37,11 @@ extern "C" {
 
 enum sumo_shim_error {
     SHIM_OK = 0,
-    SHIM_ESUMO = -1,   /* SUMO refused a request (TraCIException)          */
-    SHIM_ECONN = -2,   /* SUMO could not start, or died / closed the link  */
-    SHIM_ENOMEM = -3,  /* allocation failed                                */
-    SHIM_EINVAL = -4,  /* bad argument, or the handle is unusable          */
-    SHIM_EBUSY = -5    /* a handle of this backend is already open         */
+    SHIM_ESUMO = -1,  /* SUMO refused a request (TraCIException)          */
+    SHIM_ECONN = -2,  /* SUMO could not start, or died / closed the link  */
+    SHIM_ENOMEM = -3, /* allocation failed                                */
+    SHIM_EINVAL = -4, /* bad argument, or the handle is unusable          */
+    SHIM_EBUSY = -5   /* a handle of this backend is already open         */
 };
 
 enum sumo_shim_read_method {
@@ -52,9 +52,10 @@ enum sumo_shim_read_method {
 
 /* How to get a SUMO.  All strings are copied by open(). */
 struct sumo_shim_start {
-    const char *binary;  /* traci: program to start ("sumo", "sumo-gui", a path); NULL = "sumo" */
-    const char *host;    /* traci: connect to a running SUMO at host:port instead of starting one; NULL = start */
-    int port;            /* traci: port of that SUMO; ignored when starting (a free port is picked) */
+    const char *binary; /* traci: program to start ("sumo", "sumo-gui", a path); NULL = "sumo" */
+    const char *host; /* traci: connect to a running SUMO at host:port instead of starting one; NULL
+                         = start */
+    int port;         /* traci: port of that SUMO; ignored when starting (a free port is picked) */
     const char *const *args; /* SUMO options, without the program name and without --remote-port */
     int n_args;
 };
@@ -63,17 +64,17 @@ struct sumo_shim_start {
  * valid until the next read_edge() or close(). */
 struct sumo_shim_vehicles {
     int n;
-    const char *kind;     /* [n] first character of the vehicle id           */
-    const long *num;      /* [n] decimal number that ends the id, -1 if none */
-    const double *pos_m;  /* [n] front position along the edge, m            */
+    const char *kind;       /* [n] first character of the vehicle id           */
+    const long *num;        /* [n] decimal number that ends the id, -1 if none */
+    const double *pos_m;    /* [n] front position along the edge, m            */
     const double *speed_ms; /* [n] speed, m/s                                */
-    const int *lane;      /* [n] lane index, 0 = right                       */
+    const int *lane;        /* [n] lane index, 0 = right                       */
 };
 
 struct sumo_shim_counts {
-    int running;       /* vehicles in the network                          */
-    int pending;       /* vehicles whose depart time has come but that are not inserted yet */
-    int min_expected;  /* running + loaded but not yet inserted (SUMO's getMinExpectedNumber) */
+    int running;      /* vehicles in the network                          */
+    int pending;      /* vehicles whose depart time has come but that are not inserted yet */
+    int min_expected; /* running + loaded but not yet inserted (SUMO's getMinExpectedNumber) */
 };
 
 struct sumo_vtype_info {

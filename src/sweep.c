@@ -123,8 +123,8 @@ struct sweep_meta {
     char command[META_TEXT_MAX];
 };
 
-static void meta_make(struct sweep_meta *m, const struct scenario *s, const char *plant,
-                      int runs, int shard_k, int shard_m, const char *command)
+static void meta_make(struct sweep_meta *m, const struct scenario *s, const char *plant, int runs,
+                      int shard_k, int shard_m, const char *command)
 {
     memset(m, 0, sizeof *m);
     snprintf(m->format, sizeof m->format, "%s", META_FORMAT);
@@ -147,12 +147,14 @@ struct meta_field {
     bool must_agree; /* a resume or merge refuses a difference */
 };
 
-#define MF(name, agree) { #name, offsetof(struct sweep_meta, name), \
-                          sizeof(((struct sweep_meta *)0)->name), agree }
+#define MF(name, agree)                                                                            \
+    {                                                                                              \
+#name, offsetof(struct sweep_meta, name), sizeof(((struct sweep_meta *)0)->name), agree    \
+    }
 static const struct meta_field meta_fields[] = {
-    MF(format, true),   MF(fingerprint, true), MF(seed, true),  MF(plant, true),
-    MF(gap_km, true),   MF(p_probe, true),     MF(p_actuator, true), MF(cases, true),
-    MF(shard, true),    MF(runs, false),       MF(scenario, false), MF(command, false),
+    MF(format, true), MF(fingerprint, true), MF(seed, true),       MF(plant, true),
+    MF(gap_km, true), MF(p_probe, true),     MF(p_actuator, true), MF(cases, true),
+    MF(shard, true),  MF(runs, false),       MF(scenario, false),  MF(command, false),
 };
 #define N_META_FIELDS ((int)(sizeof meta_fields / sizeof meta_fields[0]))
 
@@ -173,8 +175,7 @@ static int meta_write(struct sweep_meta *m, const char *path, struct diag *d)
     snprintf(tmp, sizeof tmp, "%s.tmp", path);
     FILE *f = fopen(tmp, "w");
     if (!f)
-        return diag_set(d, CAV_EIO, tmp, 0, NULL, "cannot open for writing: %s",
-                        strerror(errno));
+        return diag_set(d, CAV_EIO, tmp, 0, NULL, "cannot open for writing: %s", strerror(errno));
     fprintf(f, "# cavsim sweep sidecar: what made the CSV beside it (key=value)\n");
     for (int i = 0; i < N_META_FIELDS; i++) {
         /* keep the file line-based: no line break inside a value */
@@ -189,8 +190,7 @@ static int meta_write(struct sweep_meta *m, const char *path, struct diag *d)
         return diag_set(d, CAV_EIO, tmp, 0, NULL, "write failed");
     }
     if (rename(tmp, path) != 0)
-        return diag_set(d, CAV_EIO, path, 0, NULL, "cannot rename %s: %s", tmp,
-                        strerror(errno));
+        return diag_set(d, CAV_EIO, path, 0, NULL, "cannot rename %s: %s", tmp, strerror(errno));
     return CAV_OK;
 }
 
@@ -332,7 +332,7 @@ static int scan_existing(const char *path, const struct job_space *js, const cha
     int rc = csv_read_table(&t, path, true, d);
     if (rc != CAV_OK)
         return rc;
-    const char *names[] = { "plant", "G_km", "p_p", "p_a", "run", "case" };
+    const char *names[] = {"plant", "G_km", "p_p", "p_a", "run", "case"};
     int col[6];
     for (int k = 0; k < 6; k++)
         if ((col[k] = csv_table_column(&t, names[k])) < 0) {
@@ -427,8 +427,8 @@ static double now_s(void)
 
 struct msg_head {
     int32_t job;
-    int32_t code;  /* CAV_OK, or the error of the job */
-    uint32_t len;  /* bytes that follow               */
+    int32_t code; /* CAV_OK, or the error of the job */
+    uint32_t len; /* bytes that follow               */
 };
 
 static void put_num_text(struct csv_writer *w, double v)
@@ -493,7 +493,7 @@ static int worker_job(const struct scenario *s, const struct job_space *js,
 
 static int send_msg(int fd, int32_t job, int32_t code, const char *data, size_t len)
 {
-    struct msg_head h = { job, code, (uint32_t)len };
+    struct msg_head h = {job, code, (uint32_t)len};
     if (write_all(fd, &h, sizeof h) != 0)
         return -1;
     return len ? write_all(fd, data, len) : 0;
@@ -549,9 +549,9 @@ static void on_stop_signal(int sig)
 
 struct worker {
     pid_t pid;
-    int job_fd;     /* parent writes job numbers; -1 once closed */
-    int result_fd;  /* parent reads results; -1 once at EOF      */
-    int queued;     /* jobs sent and not yet answered            */
+    int job_fd;    /* parent writes job numbers; -1 once closed */
+    int result_fd; /* parent reads results; -1 once at EOF      */
+    int queued;    /* jobs sent and not yet answered            */
 };
 
 struct progress {
@@ -670,13 +670,12 @@ int sweep_parse_shard(const char *text, int *k, int *m, struct diag *d)
     *m = (int)b;
     return CAV_OK;
 bad:
-    return diag_set(d, CAV_EPARSE, "--shard", 0, NULL,
-                    "expected K/M with 1 <= K <= M, got '%s'", text);
+    return diag_set(d, CAV_EPARSE, "--shard", 0, NULL, "expected K/M with 1 <= K <= M, got '%s'",
+                    text);
 }
 
 /* Make sure FILE and FILE.meta exist and agree with m; cut a torn tail. */
-static int prepare_file(const char *path, struct sweep_meta *m, bool *existed,
-                        struct diag *d)
+static int prepare_file(const char *path, struct sweep_meta *m, bool *existed, struct diag *d)
 {
     char mpath[RUN_DIR_PATH_MAX + 8];
     meta_path(mpath, sizeof mpath, path);
@@ -731,15 +730,14 @@ static int prepare_file(const char *path, struct sweep_meta *m, bool *existed,
     return meta_write(m, mpath, d);
 }
 
-int sweep_run(const struct scenario *s, const struct sweep_options *o,
-              struct sweep_report *report, struct diag *d)
+int sweep_run(const struct scenario *s, const struct sweep_options *o, struct sweep_report *report,
+              struct diag *d)
 {
     memset(report, 0, sizeof *report);
     const struct plant_factory *pf = o->pf ? o->pf : &plant_ctm_factory;
     int runs = o->runs > 0 ? o->runs : s->grid.runs;
     if (s->grid.n_cases < 1 || s->grid.cases[0] != CASE_NONE)
-        return diag_set(d, CAV_EINVAL, s->path, 0, "cases",
-                        "the sweep needs case none, first");
+        return diag_set(d, CAV_EINVAL, s->path, 0, "cases", "the sweep needs case none, first");
     if (s->grid.n_cases > 31)
         return diag_set(d, CAV_EINVAL, s->path, 0, "cases", "too many cases");
     struct job_space js;
@@ -784,9 +782,8 @@ int sweep_run(const struct scenario *s, const struct sweep_options *o,
         fprintf(stderr,
                 "sweep: %ld jobs x %d cases (shard %d/%d), %ld already in %s, %ld to run on "
                 "%d worker%s\n",
-                report->jobs_total, s->grid.n_cases, o->shard_k, o->shard_m,
-                report->jobs_skipped, o->out_path, n_todo, n_workers,
-                n_workers == 1 ? "" : "s");
+                report->jobs_total, s->grid.n_cases, o->shard_k, o->shard_m, report->jobs_skipped,
+                o->out_path, n_todo, n_workers, n_workers == 1 ? "" : "s");
     if (n_todo == 0) {
         rc = CAV_OK;
         goto out;
@@ -866,7 +863,7 @@ int sweep_run(const struct scenario *s, const struct sweep_options *o,
         if (next >= n_todo)
             close_fd(&ws[i].job_fd);
 
-    struct progress pg = { o->progress, isatty(STDERR_FILENO) != 0, now_s(), 0, 0, n_todo };
+    struct progress pg = {o->progress, isatty(STDERR_FILENO) != 0, now_s(), 0, 0, n_todo};
     pg.last = pg.t0;
     struct pollfd *pfd = calloc((size_t)n_workers, sizeof *pfd);
     if (!pfd) {
@@ -902,12 +899,12 @@ int sweep_run(const struct scenario *s, const struct sweep_options *o,
                 if (stop_signal || (r == 1 && ws[i].queued == 0 && ws[i].job_fd < 0))
                     continue; /* interrupted, or a worker that finished its share */
                 if (WIFSIGNALED(st))
-                    rc = diag_set(d, CAV_EPLANT, NULL, 0, NULL,
-                                  "sweep worker %d died of signal %d", i + 1, WTERMSIG(st));
+                    rc = diag_set(d, CAV_EPLANT, NULL, 0, NULL, "sweep worker %d died of signal %d",
+                                  i + 1, WTERMSIG(st));
                 else
                     rc = diag_set(d, CAV_EPLANT, NULL, 0, NULL,
-                                  "sweep worker %d exited (status %d) with jobs pending",
-                                  i + 1, WIFEXITED(st) ? WEXITSTATUS(st) : -1);
+                                  "sweep worker %d exited (status %d) with jobs pending", i + 1,
+                                  WIFEXITED(st) ? WEXITSTATUS(st) : -1);
                 break;
             }
             char *payload = malloc((size_t)h.len + 1);
@@ -917,8 +914,8 @@ int sweep_run(const struct scenario *s, const struct sweep_options *o,
             }
             if (h.len && read_all(ws[i].result_fd, payload, h.len) != 0) {
                 free(payload);
-                rc = diag_set(d, CAV_EPLANT, NULL, 0, NULL, "sweep worker %d: short message",
-                              i + 1);
+                rc =
+                    diag_set(d, CAV_EPLANT, NULL, 0, NULL, "sweep worker %d: short message", i + 1);
                 break;
             }
             payload[h.len] = '\0';
@@ -931,8 +928,8 @@ int sweep_run(const struct scenario *s, const struct sweep_options *o,
             }
             bool torn = o->stop_after_jobs >= 0 && report->jobs_done >= o->stop_after_jobs;
             if (append_job(out_fd, payload, h.len, have[h.job], s->grid.n_cases, torn) != 0) {
-                rc = diag_set(d, CAV_EIO, o->out_path, 0, NULL, "write failed: %s",
-                              strerror(errno));
+                rc =
+                    diag_set(d, CAV_EIO, o->out_path, 0, NULL, "write failed: %s", strerror(errno));
                 free(payload);
                 break;
             }
@@ -1032,7 +1029,7 @@ int sweep_merge(const char *out, const char *const *in, int n_in, const char *co
         struct csv_table t;
         if ((rc = csv_read_table(&t, in[i], true, d)) != CAV_OK)
             break;
-        const int kc[5] = { 1, 2, 3, 4, 6 }; /* G_km,p_p,p_a,run,case */
+        const int kc[5] = {1, 2, 3, 4, 6}; /* G_km,p_p,p_a,run,case */
         for (long r = 0; r < t.n_rows && rc == CAV_OK; r++) {
             char key[512];
             size_t used = 0;

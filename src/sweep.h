@@ -32,27 +32,27 @@
 #include "scenario.h"
 
 /* The columns of a sweep file, in order. */
-#define SWEEP_HEADER                                                                       \
-    "plant,G_km,p_p,p_a,run,seed,case,tts_veh_h,tts_min_veh_h,delay_ratio,messages,rmse,"   \
+#define SWEEP_HEADER                                                                               \
+    "plant,G_km,p_p,p_a,run,seed,case,tts_veh_h,tts_min_veh_h,delay_ratio,messages,rmse,"          \
     "veh_in,veh_out,queue_end_veh,wall_s"
 
 struct sweep_options {
-    const char *out_path;        /* FILE.csv; FILE.csv.meta beside it          */
-    int runs;                    /* > 0: replaces grid.runs                    */
-    int jobs;                    /* workers; <= 0: the online CPUs             */
-    int shard_k, shard_m;        /* 1-based K of M; 1/1 is the whole sweep     */
+    const char *out_path;           /* FILE.csv; FILE.csv.meta beside it          */
+    int runs;                       /* > 0: replaces grid.runs                    */
+    int jobs;                       /* workers; <= 0: the online CPUs             */
+    int shard_k, shard_m;           /* 1-based K of M; 1/1 is the whole sweep     */
     const struct plant_factory *pf; /* opened inside the workers only          */
-    const char *command_line;    /* written to the meta file                   */
-    bool progress;               /* progress lines on stderr                   */
-    int stop_after_jobs;         /* testing: >= 0 writes this many jobs, then half
-                                    of the next one, and _exit()s (a simulated kill) */
+    const char *command_line;       /* written to the meta file                   */
+    bool progress;                  /* progress lines on stderr                   */
+    int stop_after_jobs;            /* testing: >= 0 writes this many jobs, then half
+                                       of the next one, and _exit()s (a simulated kill) */
 };
 
 struct sweep_report {
-    long jobs_total;     /* jobs of this shard                           */
-    long jobs_skipped;   /* already complete in FILE                      */
-    long jobs_done;      /* run and written by this call                  */
-    int signal;          /* SIGINT/SIGTERM that stopped the sweep, or 0   */
+    long jobs_total;   /* jobs of this shard                           */
+    long jobs_skipped; /* already complete in FILE                      */
+    long jobs_done;    /* run and written by this call                  */
+    int signal;        /* SIGINT/SIGTERM that stopped the sweep, or 0   */
 };
 
 /* Fill o with the defaults: all CPUs, shard 1/1, progress on, no stop. */
@@ -70,8 +70,8 @@ int sweep_parse_shard(const char *text, int *k, int *m, struct diag *d);
  * every whole job, report->signal is set and CAV_EIO is returned.  Rows
  * already written stay written in every case.
  */
-int sweep_run(const struct scenario *s, const struct sweep_options *o,
-              struct sweep_report *report, struct diag *d);
+int sweep_run(const struct scenario *s, const struct sweep_options *o, struct sweep_report *report,
+              struct diag *d);
 
 /*
  * Merge sweep files (e.g. the shards of one sweep) into out, which must not

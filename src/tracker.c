@@ -12,8 +12,7 @@ void tracker_init(struct tracker *tr)
 }
 
 /* Head position inside cell b from its density: the jammed fraction. */
-static double head_in_cell(const struct params *p, int b, double rho_b, double rho_c,
-                           double rho_d)
+static double head_in_cell(const struct params *p, int b, double rho_b, double rho_c, double rho_d)
 {
     double frac = rho_c > rho_d ? (rho_b - rho_d) / (rho_c - rho_d) : 1.0;
     frac = fmin(1.0, fmax(0.0, frac));
@@ -33,7 +32,7 @@ void tracker_update(struct tracker *tr, const struct params *p, const double *rh
 {
     const int n = p->n_cells;
     struct tracked_wave found[TRACKER_MAX];
-    bool taken[TRACKER_MAX] = { false };
+    bool taken[TRACKER_MAX] = {false};
     int n_found = 0;
     for (int b = n - 1; b >= 0 && n_found < TRACKER_MAX; b--) {
         if (rho_hat[b] <= p->sigma)
@@ -45,7 +44,7 @@ void tracker_update(struct tracker *tr, const struct params *p, const double *rh
         b = a; /* the loop continues below this run */
         if (ends_at_bottleneck(head, bottleneck_cell, n_bottlenecks))
             continue;
-        struct tracked_wave w = { 0 };
+        struct tracked_wave w = {0};
         double sum = 0.0;
         int last = head > a ? head - 1 : head;
         for (int i = a; i <= last; i++)

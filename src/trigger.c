@@ -40,8 +40,8 @@ int trigger_adaptive(const struct params *p, const struct plant_cav *cavs, int n
     return added;
 }
 
-void trigger_cells(const struct params *p, const struct plant_cav *cavs, int n,
-                   const bool *sensing, bool *cells)
+void trigger_cells(const struct params *p, const struct plant_cav *cavs, int n, const bool *sensing,
+                   bool *cells)
 {
     for (int k = 0; k < n; k++) {
         if (!sensing[k])

@@ -30,7 +30,7 @@ int trigger_adaptive(const struct params *p, const struct plant_cav *cavs, int n
                      const double *rho_hat, bool *sensing);
 
 /* Cells |i - i_y| <= 1 of every sensing CAV: mark cells[i] (size n_cells). */
-void trigger_cells(const struct params *p, const struct plant_cav *cavs, int n,
-                   const bool *sensing, bool *cells);
+void trigger_cells(const struct params *p, const struct plant_cav *cavs, int n, const bool *sensing,
+                   bool *cells);
 
 #endif

@@ -38,8 +38,8 @@ int waves_find_tail(const double *rho, int n, double threshold, int head_cell)
     return i;
 }
 
-double waves_begin_step(struct wave_set *ws, const struct params *p,
-                        const struct ctm_state *s, double t_s)
+double waves_begin_step(struct wave_set *ws, const struct params *p, const struct ctm_state *s,
+                        double t_s)
 {
     double supply = p->v_kmh * p->sigma;
     for (int k = 0; k < ws->n; k++) {
@@ -67,8 +67,8 @@ void waves_impose(const struct wave_set *ws, const struct params *p, struct ctm_
         if (w->phase != WAVE_INSIDE)
             continue;
         int first;
-        int count = profile_wave(p, w->z_km + step_km, w->tail_cell, w->rho_c, w->rho_d, ref,
-                                 &first);
+        int count =
+            profile_wave(p, w->z_km + step_km, w->tail_cell, w->rho_c, w->rho_d, ref, &first);
         ctm_impose_profile(s, p, first, count, ref);
     }
 }

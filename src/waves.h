@@ -27,12 +27,12 @@ enum wave_phase { WAVE_PENDING, WAVE_SPILLING, WAVE_INSIDE, WAVE_GONE };
 
 struct wave_truth {
     enum wave_phase phase;
-    double start_s, enter_s;  /* t_k and t_k + tau_k                     */
-    double rho_c, rho_d;      /* jam and discharge densities, veh/km     */
-    double z_km;              /* head position (l while spilling)        */
+    double start_s, enter_s; /* t_k and t_k + tau_k                     */
+    double rho_c, rho_d;     /* jam and discharge densities, veh/km     */
+    double z_km;             /* head position (l while spilling)        */
     int tail_cell, head_cell;
-    double end_s;             /* when it became gone, or -1              */
-    bool dissipated;          /* gone by dissipation (not by leaving)    */
+    double end_s;    /* when it became gone, or -1              */
+    bool dissipated; /* gone by dissipation (not by leaving)    */
 };
 
 struct wave_set {
@@ -43,8 +43,8 @@ struct wave_set {
 void waves_init(struct wave_set *ws, const struct params *p, const struct draw *dr);
 
 /* Start phases due at time t_s; returns the supply beyond x = l, veh/h. */
-double waves_begin_step(struct wave_set *ws, const struct params *p,
-                        const struct ctm_state *s, double t_s);
+double waves_begin_step(struct wave_set *ws, const struct params *p, const struct ctm_state *s,
+                        double t_s);
 
 /* Impose the profiles of the waves inside (targets for t + T). */
 void waves_impose(const struct wave_set *ws, const struct params *p, struct ctm_state *s,

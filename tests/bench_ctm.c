@@ -63,8 +63,8 @@ int main(void)
            p.n_steps, p.duration_h, reps);
     printf("bench_ctm:   %.0f ns per simulated hour (%.3f ms), %.2f ns per cell update "
            "[TTS %.3f veh h]\n",
-           per_hour_ns / p.duration_h, per_hour_ns / p.duration_h * 1e-6,
-           per_hour_ns / updates, sink / reps);
+           per_hour_ns / p.duration_h, per_hour_ns / p.duration_h * 1e-6, per_hour_ns / updates,
+           sink / reps);
 
     /* one closed-loop run per case, no output */
     const int case_reps = 20;
@@ -72,16 +72,15 @@ int main(void)
         struct run_result res;
         double t0 = now_s();
         for (int r = 0; r < case_reps; r++)
-            if (experiment_run(&p, &dr, (enum control_case)c, &plant_ctm_factory, NULL, &res,
-                               &d) != CAV_OK) {
+            if (experiment_run(&p, &dr, (enum control_case)c, &plant_ctm_factory, NULL, &res, &d) !=
+                CAV_OK) {
                 fprintf(stderr, "bench_ctm: run failed: %s\n", d.reason);
                 return 1;
             }
         double per = (now_s() - t0) / case_reps;
         printf("bench_ctm:   closed loop, case %-10s %.3f ms per one-hour run "
                "(TTS %.2f veh h, %lld messages)\n",
-               control_case_name((enum control_case)c), 1e3 * per, res.tts_veh_h,
-               res.messages);
+               control_case_name((enum control_case)c), 1e3 * per, res.tts_veh_h, res.messages);
     }
     draw_release(&dr);
     return 0;

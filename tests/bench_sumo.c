@@ -62,7 +62,7 @@ static int bridge(enum sumo_backend b, const struct params *p, const struct draw
 {
     double best[CASE_COUNT + 1];
     struct run_result res[CASE_COUNT];
-    struct sumo_timing plain = { 0 };
+    struct sumo_timing plain = {0};
     int rc = CAV_OK;
     for (int r = 0; r < rounds && rc == CAV_OK; r++) {
         rc = one(b, true, 0, p, dr, net, &plain);
@@ -98,8 +98,9 @@ static int bridge(enum sumo_backend b, const struct params *p, const struct draw
     const char *bn = b == SUMO_BACKEND_LIBSUMO ? "libsumo" : "traci";
     printf("%-8s %-10s %8.3f %10s %10s %8s\n", bn, "plain", best[CASE_COUNT], "", "", "");
     for (int c = 0; c < CASE_COUNT; c++)
-        printf("%-8s %-10s %8.3f %+9.1f%% %10.3f %8.1f\n", bn, control_case_name((enum control_case)c),
-               best[c], 100.0 * (best[c] - best[CASE_COUNT]) / best[CASE_COUNT],
+        printf("%-8s %-10s %8.3f %+9.1f%% %10.3f %8.1f\n", bn,
+               control_case_name((enum control_case)c), best[c],
+               100.0 * (best[c] - best[CASE_COUNT]) / best[CASE_COUNT],
                1000.0 * (best[c] - best[CASE_COUNT]) / p->n_steps, res[c].tts_veh_h);
     fflush(stdout);
     return CAV_OK;

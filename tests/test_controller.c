@@ -34,11 +34,11 @@
 
 #define N_CELLS 50
 
-#define assert_double_equal(a, b, eps)                                                     \
-    do {                                                                                   \
-        double a_ = (a), b_ = (b);                                                         \
-        if (!(fabs(a_ - b_) <= (eps)))                                                     \
-            fail_msg("%s = %.17g != %.17g", #a, a_, b_);                                   \
+#define assert_double_equal(a, b, eps)                                                             \
+    do {                                                                                           \
+        double a_ = (a), b_ = (b);                                                                 \
+        if (!(fabs(a_ - b_) <= (eps)))                                                             \
+            fail_msg("%s = %.17g != %.17g", #a, a_, b_);                                           \
     } while (0)
 
 static void setup_params(struct params *p)
@@ -77,7 +77,7 @@ static void speed_law_by_hand(void **state)
     double lambda = params_lambda_d(&p);
     assert_double_equal(rho_d, 31.25, 1e-12);
     assert_double_equal(lambda, -100.0 / 3.0, 1e-12);
-    struct control_focus f = { 3.0, 30, rho_d, lambda };
+    struct control_focus f = {3.0, 30, rho_d, lambda};
     double u = controller_speed(&p, &f, 45.0);
     assert_double_equal(u, 350.0 / 9.0, 1e-12);
     assert_true(u >= p.u_min_kmh && u <= p.v_kmh);
@@ -103,7 +103,7 @@ static void speed_law_by_hand(void **state)
 static void mean_density(void **state)
 {
     (void)state;
-    const double rho[] = { 10.0, 20.0, 30.0, 40.0, 50.0 };
+    const double rho[] = {10.0, 20.0, 30.0, 40.0, 50.0};
     assert_double_equal(controller_mean_density(rho, 1, 3), 30.0, 1e-12);
     assert_double_equal(controller_mean_density(rho, 4, 4), 50.0, 1e-12);
     assert_double_equal(controller_mean_density(rho, 0, 4), 30.0, 1e-12);
@@ -111,7 +111,7 @@ static void mean_density(void **state)
 
 static struct plant_cav cav_in(int id, int cell, enum cav_type type)
 {
-    struct plant_cav c = { id, type, (cell + 0.5) * 0.1, 100.0 };
+    struct plant_cav c = {id, type, (cell + 0.5) * 0.1, 100.0};
     return c;
 }
 
@@ -167,7 +167,7 @@ static void downstream_controls_upstream_follows_its_queue(void **state)
     for (int i = 20; i <= 30; i++)
         rho[i] = 45.0;
     struct plant_cav cavs[N_CAVS] = {
-        cav_in(0, 35, CAV_ACTUATOR), cav_in(1, 25, CAV_PROBE), cav_in(2, 20, CAV_ACTUATOR),
+        cav_in(0, 35, CAV_ACTUATOR), cav_in(1, 25, CAV_PROBE),    cav_in(2, 20, CAV_ACTUATOR),
         cav_in(3, 17, CAV_INACTIVE), cav_in(4, 14, CAV_ACTUATOR),
     };
     double u[N_CAVS];
@@ -224,7 +224,7 @@ static void saturated_actuator_hands_wave_upstream(void **state)
     for (int i = 25; i <= 30; i++)
         rho[i] = 100.0;
     struct plant_cav cavs[N_CAVS] = {
-        cav_in(0, 35, CAV_ACTUATOR), cav_in(1, 25, CAV_PROBE), cav_in(2, 20, CAV_ACTUATOR),
+        cav_in(0, 35, CAV_ACTUATOR), cav_in(1, 25, CAV_PROBE),   cav_in(2, 20, CAV_ACTUATOR),
         cav_in(3, 17, CAV_INACTIVE), cav_in(4, 5, CAV_ACTUATOR),
     };
     double u[N_CAVS];
@@ -234,9 +234,8 @@ static void saturated_actuator_hands_wave_upstream(void **state)
     double rho_d = params_rho_discharge(&p, 110.0), lambda = params_lambda_d(&p);
     assert_true(um(&p, rho_d, lambda, 750.0 / 11.0) < p.u_min_kmh);
     double u_b = um(&p, rho_d, lambda, 600.0 / 13.0);
-    assert_double_equal(u_b,
-                        (1625.0 - 100.0 / 3.0 * (600.0 / 13.0 - 31.25)) / (600.0 / 13.0 - 15.0),
-                        1e-12);
+    assert_double_equal(
+        u_b, (1625.0 - 100.0 / 3.0 * (600.0 / 13.0 - 31.25)) / (600.0 / 13.0 - 15.0), 1e-12);
     assert_true(u_b >= p.u_min_kmh && u_b <= p.v_kmh);
 
     assert_int_equal(controlled, 2);
@@ -264,7 +263,9 @@ static void no_wave_everyone_at_v(void **state)
     for (int i = 0; i < N_CELLS; i++)
         rho[i] = 100.0;
     struct plant_cav cavs[3] = {
-        cav_in(0, 40, CAV_ACTUATOR), cav_in(1, 30, CAV_PROBE), cav_in(2, 10, CAV_ACTUATOR),
+        cav_in(0, 40, CAV_ACTUATOR),
+        cav_in(1, 30, CAV_PROBE),
+        cav_in(2, 10, CAV_ACTUATOR),
     };
     double u[3];
     int focus[3];

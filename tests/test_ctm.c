@@ -34,7 +34,7 @@ static void quiet_draw(struct draw *dr, struct params *p, double q, double rho_c
     assert_int_equal(draw_make(dr, p, 1), CAV_OK);
     dr->n_cavs = 0;
     dr->n_waves = rho_c > 0.0;
-    dr->wave[0] = (struct draw_wave){ t0, tau, rho_c };
+    dr->wave[0] = (struct draw_wave){t0, tau, rho_c};
 }
 
 static void command_all(struct plant *pl, const struct plant_view *v, double u)
@@ -48,7 +48,7 @@ static void command_all(struct plant *pl, const struct plant_view *v, double u)
         uu[k] = v->cavs[k].type == CAV_ACTUATOR ? u : 1e9;
         sensing[k] = true;
     }
-    struct plant_command cmd = { n, id, uu, sensing };
+    struct plant_command cmd = {n, id, uu, sensing};
     assert_int_equal(pl->ops->command(pl->impl, &cmd, NULL), CAV_OK);
 }
 
@@ -102,7 +102,7 @@ static void conserves_vehicles_and_bounds(void **state)
 static void wave_head_moves_at_lambda_and_discharges_rho_d(void **state)
 {
     (void)state;
-    const double sigmas[] = { 40.0, 39.2, 40.0 }, alphas[] = { 0.25, 0.25, 0.24 };
+    const double sigmas[] = {40.0, 39.2, 40.0}, alphas[] = {0.25, 0.25, 0.24};
     for (int c = 0; c < 3; c++) {
         struct params p;
         params_default(&p);
@@ -130,10 +130,9 @@ static void wave_head_moves_at_lambda_and_discharges_rho_d(void **state)
             assert_true(abs(head - (int)floor(z / p.cell_km)) <= 1);
             for (int i = head + 2; i <= head + 12; i++) {
                 if (!(fabs(pc->road.rho[i] - rho_d) < 0.02 * rho_d))
-                    fail_msg("sigma %g alpha %g t %g: cell %d (head %d) at %g, rho_d %g",
-                             p.sigma, p.alpha, t, i, head, pc->road.rho[i], rho_d);
-                assert_true(fabs(pc->road.flow[i + 1] - p.v_kmh * rho_d) <
-                            0.02 * p.v_kmh * rho_d);
+                    fail_msg("sigma %g alpha %g t %g: cell %d (head %d) at %g, rho_d %g", p.sigma,
+                             p.alpha, t, i, head, pc->road.rho[i], rho_d);
+                assert_true(fabs(pc->road.flow[i + 1] - p.v_kmh * rho_d) < 0.02 * p.v_kmh * rho_d);
             }
             checked++;
         }
@@ -152,7 +151,7 @@ static void wave_head_moves_at_lambda_and_discharges_rho_d(void **state)
 static void wave_fed_below_discharge_dissipates_on_time(void **state)
 {
     (void)state;
-    const double inflows[] = { 2000.0, 1500.0 };
+    const double inflows[] = {2000.0, 1500.0};
     for (int c = 0; c < 2; c++) {
         struct params p;
         params_default(&p);
@@ -183,19 +182,19 @@ static void wave_fed_below_discharge_dissipates_on_time(void **state)
 static void actuator_at_u_is_a_moving_bottleneck(void **state)
 {
     (void)state;
-    const double speeds[] = { 40.0, 60.0 };
+    const double speeds[] = {40.0, 60.0};
     for (int c = 0; c < 2; c++) {
         struct params p;
         params_default(&p);
         struct draw dr;
         quiet_draw(&dr, &p, 3200.0, 0.0, 0.0, 0.0);
         dr.n_cavs = 1;
-        dr.cav[0] = (struct draw_cav){ -1.0, 0.5, CAV_ACTUATOR };
+        dr.cav[0] = (struct draw_cav){-1.0, 0.5, CAV_ACTUATOR};
         const double u = speeds[c];
         struct plant pl;
         assert_int_equal(plant_ctm_open(NULL, &p, &dr, &pl, NULL), CAV_OK);
         const struct plant_ctm *pc = pl.impl;
-        struct plant_view v = { .n_cavs = 1 };
+        struct plant_view v = {.n_cavs = 1};
         int checked = 0;
         for (int step = 0; v.n_cavs == 1 && step < 200; step++) {
             assert_int_equal(pl.ops->observe(pl.impl, &v, NULL), CAV_OK);
@@ -205,7 +204,7 @@ static void actuator_at_u_is_a_moving_bottleneck(void **state)
             assert_int_equal(pl.ops->advance(pl.impl, NULL), CAV_OK);
             assert_true(fabs(pc->fleet.y_km[0] - (y + u * p.step_s / 3600.0)) < 1e-9);
             if (pc->fleet.y_km[0] > p.road_km - 0.4)
-                break; /* cell + 3 must stay on the road */
+                break;     /* cell + 3 must stay on the road */
             if (step < 40) /* let the queue and the region ahead form */
                 continue;
             int cell = ctm_cell_of(&p, pc->fleet.y_km[0]);

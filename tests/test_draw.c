@@ -28,7 +28,7 @@ static void long_params(struct params *p, double gap_km, double p_probe)
 static void arrivals_have_mean_spacing_G(void **state)
 {
     (void)state;
-    const double gaps[] = { 0.5, 1.0, 2.5 };
+    const double gaps[] = {0.5, 1.0, 2.5};
     for (int g = 0; g < 3; g++) {
         struct params p;
         long_params(&p, gaps[g], 0.1);
@@ -83,7 +83,7 @@ static void type_shares_match_probabilities(void **state)
     long_params(&p, 0.5, 0.3);
     struct draw dr;
     assert_int_equal(draw_make(&dr, &p, 7), CAV_OK);
-    int count[3] = { 0 };
+    int count[3] = {0};
     for (int j = 0; j < dr.n_cavs; j++)
         count[dr.cav[j].type]++;
     double n = dr.n_cavs;
@@ -167,7 +167,8 @@ static void inflow_density_and_waves_in_range(void **state)
         assert_true(dr.n_waves >= p.waves_min && dr.n_waves <= p.waves_max);
         for (int k = 0; k < dr.n_waves; k++) {
             assert_true(k == 0 || dr.wave[k - 1].start_s <= dr.wave[k].start_s);
-            assert_true(dr.wave[k].rho_c >= p.wave_rho_c_min && dr.wave[k].rho_c <= p.wave_rho_c_max);
+            assert_true(dr.wave[k].rho_c >= p.wave_rho_c_min &&
+                        dr.wave[k].rho_c <= p.wave_rho_c_max);
         }
         draw_release(&dr);
     }

@@ -195,10 +195,10 @@ static void learns_wave_only_when_probe_reaches_it(void **state)
     checked(&p);
     assert_int_equal(draw_make(&dr, &p, 3), CAV_OK);
     dr.n_waves = 1;
-    dr.wave[0] = (struct draw_wave){ 35.0, 1000.0, 110.0 };
+    dr.wave[0] = (struct draw_wave){35.0, 1000.0, 110.0};
     const double y0 = 1.05;
     dr.n_cavs = 1; /* the draw's array holds at least 64 */
-    dr.cav[0] = (struct draw_cav){ -1.0, y0, CAV_PROBE };
+    dr.cav[0] = (struct draw_cav){-1.0, y0, CAV_PROBE};
     open_plant(&p, &dr, &pl);
     assert_int_equal(observer_init(&o, &p), CAV_OK);
     tracker_init(&tr);
@@ -244,8 +244,8 @@ static void learns_wave_only_when_probe_reaches_it(void **state)
         }
         if (detected < 0) {
             if (!(max_hat <= p.sigma))
-                fail_msg("step %d: rho_hat shows congestion (%g) before any probe reached it",
-                         step, max_hat);
+                fail_msg("step %d: rho_hat shows congestion (%g) before any probe reached it", step,
+                         max_hat);
             assert_int_equal(tr.n, 0);
         }
         if (jam) { /* the probe measures the jam itself: now it is a wave */

@@ -295,13 +295,38 @@ static void print_keys_lists_every_key(void **state)
     size_t n = fread(buf, 1, sizeof buf - 1, f);
     buf[n] = '\0';
     fclose(f);
-    const char *keys[] = {"name", "road_km", "cell_km", "step_s", "duration_h", "v_kmh",
-                          "w_kmh", "sigma", "p_jam", "alpha", "sigma_b", "u_min_kmh",
-                          "delta_km", "q0_vehh", "inflow_block_s", "inflow_spread",
-                          "rho0_spread", "waves_min", "waves_max", "wave_start_max_h",
-                          "wave_rho_c_min", "wave_rho_c_max", "wave_spill_min_s",
-                          "wave_spill_max_s", "gap_km", "p_probe", "p_actuator", "seed",
-                          "cases", "runs", "[sweep]", NULL};
+    const char *keys[] = {"name",
+                          "road_km",
+                          "cell_km",
+                          "step_s",
+                          "duration_h",
+                          "v_kmh",
+                          "w_kmh",
+                          "sigma",
+                          "p_jam",
+                          "alpha",
+                          "sigma_b",
+                          "u_min_kmh",
+                          "delta_km",
+                          "q0_vehh",
+                          "inflow_block_s",
+                          "inflow_spread",
+                          "rho0_spread",
+                          "waves_min",
+                          "waves_max",
+                          "wave_start_max_h",
+                          "wave_rho_c_min",
+                          "wave_rho_c_max",
+                          "wave_spill_min_s",
+                          "wave_spill_max_s",
+                          "gap_km",
+                          "p_probe",
+                          "p_actuator",
+                          "seed",
+                          "cases",
+                          "runs",
+                          "[sweep]",
+                          NULL};
     for (int i = 0; keys[i]; i++)
         if (!strstr(buf, keys[i]))
             fail_msg("key %s missing from scenario_print_keys", keys[i]);

@@ -313,8 +313,8 @@ static void wave(enum sumo_backend b)
     assert_true(fabs(h1 - pred1) < 0.4);
     assert_true(fabs(h2 - pred2) < 0.6);
     double speed = (h2 - h1) / (t2 - t1) * 3600.0;
-    print_message("  head at %.1f km (kinematics %.2f), %.1f km (%.2f): %.1f km/h\n", h1, pred1,
-                  h2, pred2, speed);
+    print_message("  head at %.1f km (kinematics %.2f), %.1f km (%.2f): %.1f km/h\n", h1, pred1, h2,
+                  pred2, speed);
     assert_true(speed < 0.0 && fabs(speed - lam) < 0.3 * fabs(lam));
     pl.ops->destroy(pl.impl);
     plant_sumo_factory_release(&pf);
@@ -472,16 +472,11 @@ int main(void)
         return 1;
     }
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_bad_net_libsumo),
-        cmocka_unit_test(test_bad_net_traci),
-        cmocka_unit_test(test_conservation_libsumo),
-        cmocka_unit_test(test_conservation_traci),
-        cmocka_unit_test(test_bottleneck_libsumo),
-        cmocka_unit_test(test_bottleneck_traci),
-        cmocka_unit_test(test_wave_libsumo),
-        cmocka_unit_test(test_wave_traci),
-        cmocka_unit_test(test_traci_killed),
-        cmocka_unit_test(test_reload_repeats),
+        cmocka_unit_test(test_bad_net_libsumo),      cmocka_unit_test(test_bad_net_traci),
+        cmocka_unit_test(test_conservation_libsumo), cmocka_unit_test(test_conservation_traci),
+        cmocka_unit_test(test_bottleneck_libsumo),   cmocka_unit_test(test_bottleneck_traci),
+        cmocka_unit_test(test_wave_libsumo),         cmocka_unit_test(test_wave_traci),
+        cmocka_unit_test(test_traci_killed),         cmocka_unit_test(test_reload_repeats),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -28,11 +28,11 @@
 
 #define N_CELLS 50
 
-#define assert_double_equal(a, b, eps)                                                     \
-    do {                                                                                   \
-        double a_ = (a), b_ = (b);                                                         \
-        if (!(fabs(a_ - b_) <= (eps)))                                                     \
-            fail_msg("%s = %.17g != %.17g", #a, a_, b_);                                   \
+#define assert_double_equal(a, b, eps)                                                             \
+    do {                                                                                           \
+        double a_ = (a), b_ = (b);                                                                 \
+        if (!(fabs(a_ - b_) <= (eps)))                                                             \
+            fail_msg("%s = %.17g != %.17g", #a, a_, b_);                                           \
     } while (0)
 
 static const double Z0 = (25.0 + 11.0 / 27.0) * 0.1; /* head of the basic run, km */
@@ -49,7 +49,7 @@ static void setup_params(struct params *p)
 /* The basic run, with its tail at cell `tail` (20 for the run above). */
 static void run_at(double *rho, int tail)
 {
-    static const double jam[5] = { 90.0, 100.0, 110.0, 100.0, 100.0 };
+    static const double jam[5] = {90.0, 100.0, 110.0, 100.0, 100.0};
     for (int i = 0; i < N_CELLS; i++)
         rho[i] = 30.0;
     for (int j = 0; j < 5; j++)
@@ -247,17 +247,17 @@ static void run_at_bottleneck_ignored(void **state)
     run_at(rho, 20); /* head cell 25 */
     set_all(measured, true);
 
-    const int at_head[] = { 25 };
+    const int at_head[] = {25};
     tracker_init(&tr);
     tracker_update(&tr, &p, rho, measured, at_head, 1);
     assert_int_equal(tr.n, 0);
 
-    const int just_ahead[] = { 40, 26 };
+    const int just_ahead[] = {40, 26};
     tracker_init(&tr);
     tracker_update(&tr, &p, rho, measured, just_ahead, 2);
     assert_int_equal(tr.n, 0);
 
-    const int elsewhere[] = { 27, 22 }; /* neither the head cell nor the one after it */
+    const int elsewhere[] = {27, 22}; /* neither the head cell nor the one after it */
     tracker_init(&tr);
     tracker_update(&tr, &p, rho, measured, elsewhere, 2);
     assert_int_equal(tr.n, 1);

@@ -42,7 +42,7 @@ static void setup_rho(double *rho)
 
 static struct plant_cav cav_in(int id, int cell, enum cav_type type)
 {
-    struct plant_cav c = { id, type, (cell + 0.5) * 0.1, 100.0 };
+    struct plant_cav c = {id, type, (cell + 0.5) * 0.1, 100.0};
     return c;
 }
 
@@ -53,7 +53,7 @@ static struct plant_cav cav_in(int id, int cell, enum cav_type type)
  * empty and does not overlap the adaptive decisions.
  */
 enum { N_CAVS = 9 };
-static const int cav_cell[N_CAVS] = { 23, 22, 20, 19, 15, 14, 13, 5, 3 };
+static const int cav_cell[N_CAVS] = {23, 22, 20, 19, 15, 14, 13, 5, 3};
 static const enum cav_type cav_kind[N_CAVS] = {
     CAV_INACTIVE, CAV_INACTIVE, CAV_INACTIVE, CAV_INACTIVE, CAV_INACTIVE,
     CAV_INACTIVE, CAV_INACTIVE, CAV_PROBE,    CAV_ACTUATOR,
@@ -80,7 +80,7 @@ static void base_sets_per_case(void **state)
 
     /* predefined, adaptive and full (the road is measured by other means;
      * the connected CAVs still report): exactly the probes and actuators */
-    enum control_case y0_cases[] = { CASE_PREDEFINED, CASE_ADAPTIVE, CASE_FULL };
+    enum control_case y0_cases[] = {CASE_PREDEFINED, CASE_ADAPTIVE, CASE_FULL};
     for (size_t c = 0; c < sizeof y0_cases / sizeof y0_cases[0]; c++) {
         memset(sensing, 1, sizeof sensing);
         trigger_base(y0_cases[c], cavs, N_CAVS, sensing);
@@ -89,7 +89,7 @@ static void base_sets_per_case(void **state)
     }
 
     /* all: every CAV */
-    enum control_case all_cases[] = { CASE_ALL };
+    enum control_case all_cases[] = {CASE_ALL};
     for (size_t c = 0; c < sizeof all_cases / sizeof all_cases[0]; c++) {
         memset(sensing, 0, sizeof sensing);
         trigger_base(all_cases[c], cavs, N_CAVS, sensing);
@@ -122,7 +122,7 @@ static void adaptive_switches_on_the_right_cavs(void **state)
     int added = trigger_adaptive(&p, cavs, N_CAVS, rho, sensing);
     assert_int_equal(added, 4);
     /*                          23     22    20    19    15    14     13     5     3 */
-    const bool expect[N_CAVS] = { false, true, true, true, true, false, false, true, true };
+    const bool expect[N_CAVS] = {false, true, true, true, true, false, false, true, true};
     for (int k = 0; k < N_CAVS; k++)
         assert_int_equal(sensing[k], expect[k]);
 
@@ -164,7 +164,7 @@ static void adaptive_zero_reach(void **state)
     setup_cavs(cavs);
     trigger_base(CASE_ADAPTIVE, cavs, N_CAVS, sensing);
     assert_int_equal(trigger_adaptive(&p, cavs, N_CAVS, rho, sensing), 2);
-    const bool expect[N_CAVS] = { false, true, true, false, false, false, false, true, true };
+    const bool expect[N_CAVS] = {false, true, true, false, false, false, false, true, true};
     for (int k = 0; k < N_CAVS; k++)
         assert_int_equal(sensing[k], expect[k]);
 }
@@ -208,7 +208,7 @@ static void cells_marked_and_clipped(void **state)
         cav_in(2, 20, CAV_ACTUATOR), /* marks 19, 20, 21                 */
         cav_in(3, 0, CAV_PROBE),     /* marks 0, 1 (-1 is off the road)  */
     };
-    const bool sensing[] = { true, false, true, true };
+    const bool sensing[] = {true, false, true, true};
     bool cells[N_CELLS];
     memset(cells, 0, sizeof cells);
     trigger_cells(&p, cavs, 4, sensing, cells);
