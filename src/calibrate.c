@@ -46,26 +46,9 @@ static int cal_load(struct cal *c, int seed)
     char step[32], seeds[32];
     snprintf(step, sizeof step, "%g", c->opt->step_length_s);
     snprintf(seeds, sizeof seeds, "%d", seed);
-    const char *argv[] = {"-n",
-                          c->opt->net_path,
-                          "-a",
-                          c->vtypes,
-                          "--step-length",
-                          step,
-                          "--seed",
-                          seeds,
-                          "--no-step-log",
-                          "--duration-log.disable",
-                          "--no-warnings",
-                          "--time-to-teleport",
-                          "-1",
-                          "--extrapolate-departpos",
-                          "--xml-validation",
-                          "never",
-                          "--xml-validation.net",
-                          "never",
-                          "--collision.action",
-                          "warn"};
+    const char *argv[] = {
+        "-n",  c->opt->net_path,      "-a", c->vtypes, "--step-length", step, "--seed",
+        seeds, PLANT_SUMO_COMMON_ARGS};
     int argc = (int)(sizeof argv / sizeof argv[0]);
     if (c->h) {
         if (c->ops->load(c->h, argv, argc) != SHIM_OK)

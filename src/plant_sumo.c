@@ -731,28 +731,9 @@ static int build_args(const struct sumo_session *s, const struct draw *dr, const
     int n = 0;
     snprintf(a->step, sizeof a->step, "%g", s->opt.step_length_s);
     snprintf(a->seed, sizeof a->seed, "%d", (int)(dr->seed % 2147483647ULL));
-    const char *fixed[] = {"-n",
-                           s->opt.net_path,
-                           "-a",
-                           vtypes,
-                           "--step-length",
-                           a->step,
-                           "--seed",
-                           a->seed,
-                           "--begin",
-                           "0",
-                           "--no-step-log",
-                           "--duration-log.disable",
-                           "--no-warnings",
-                           "--time-to-teleport",
-                           "-1",
-                           "--extrapolate-departpos",
-                           "--xml-validation",
-                           "never",
-                           "--xml-validation.net",
-                           "never",
-                           "--collision.action",
-                           "warn"};
+    const char *fixed[] = {
+        "-n",     s->opt.net_path, "-a",      vtypes, "--step-length",       a->step,
+        "--seed", a->seed,         "--begin", "0",    PLANT_SUMO_COMMON_ARGS};
     for (size_t k = 0; k < sizeof fixed / sizeof fixed[0]; k++)
         a->argv[n++] = fixed[k];
     if (s->opt.gui) {

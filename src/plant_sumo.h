@@ -37,6 +37,14 @@
 #include "params.h"
 #include "plant.h"
 
+/* The options of every SUMO that cavsim starts (runs and calibration):
+ * a quiet console, no teleporting of jammed vehicles, insertion that keeps
+ * up with high flows, no XML validation, collisions only warned. */
+#define PLANT_SUMO_COMMON_ARGS                                                                     \
+    "--no-step-log", "--duration-log.disable", "--no-warnings", "--time-to-teleport", "-1",        \
+        "--extrapolate-departpos", "--xml-validation", "never", "--xml-validation.net", "never",   \
+        "--collision.action", "warn"
+
 #define SUMO_PATH_MAX 512
 #define SUMO_ARGS_MAX 1024
 
