@@ -15,6 +15,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "csvio.h"
 #include "sumo_shim.h"
 
 #define CAL_READ_S 1.2 /* reads every 1.2 s (a multiple of 0.1-0.6 s steps) */
@@ -140,12 +141,20 @@ static double slope(const double *x, const double *y, int n)
     return sxx > 0 ? sxy / sxx : NAN;
 }
 
+/* One row of the report through libcsv (NaN as an empty field), flushed. */
 static void row(FILE *f, const char *q, double v, const char *unit, double ctm, const char *note)
 {
     if (!f)
         return;
-    fprintf(f, "%s,%.6g,%s,%.6g,\"%s\"\n", q, v, unit, ctm, note);
-    fflush(f);
+    struct csv_writer w;
+    csv_writer_wrap(&w, f, "calibration report");
+    w.flush_each_row = true;
+    csv_field_str(&w, q);
+    csv_field_num(&w, v, 6);
+    csv_field_str(&w, unit);
+    csv_field_num(&w, ctm, 6);
+    csv_field_str(&w, note);
+    csv_row_end(&w);
 }
 
 /* 1: free-flow speed (light demand) and the best 5-min flow at 2.5 km
@@ -425,8 +434,11 @@ int sumo_calibrate(const struct sumo_options *opt, const struct params *p, FILE 
         return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
     }
     if (report_csv) {
-        fprintf(report_csv, "quantity,value,unit,ctm,comment\n");
-        fflush(report_csv);
+        static const char *const header[] = {"quantity", "value", "unit", "ctm", "comment", NULL};
+        struct csv_writer w;
+        csv_writer_wrap(&w, report_csv, "calibration report");
+        w.flush_each_row = true;
+        csv_header(&w, header);
     }
     double ctm_qd = p->v_kmh * params_rho_discharge(p, p->p_jam); /* a standing jam */
     int rc = exp_capacity(&c, &res);
