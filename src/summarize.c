@@ -12,7 +12,6 @@
 
 #include "csvio.h"
 #include "params.h"
-#include "run_output.h"
 
 struct group {
     char plant[64];
@@ -67,37 +66,26 @@ static double median(double *v, long n)
     return gsl_stats_median_from_sorted_data(v, 1, (size_t)n);
 }
 
-static void print_num(FILE *out, double v)
-{
-    char buf[64];
-    if (isnan(v))
-        return;
-    run_output_format_num(v, buf, sizeof buf);
-    fputs(buf, out);
-}
-
 static void print_csv(FILE *out, const struct group *g, long n)
 {
+    struct csv_writer w;
+    csv_writer_wrap(&w, out, "stdout");
     fputs(SUMMARIZE_CSV_HEADER "\n", out);
     for (long i = 0; i < n; i++) {
-        double paper =
-            summarize_paper_reduction(g[i].gap_km, g[i].p_probe, g[i].p_actuator, g[i].c);
-        fprintf(out, "%s,", g[i].plant);
-        print_num(out, g[i].gap_km);
-        fputc(',', out);
-        print_num(out, g[i].p_probe);
-        fputc(',', out);
-        print_num(out, g[i].p_actuator);
-        fprintf(out, ",%s,%ld,", control_case_name((enum control_case)g[i].c), g[i].n_rows);
-        if (!isnan(g[i].med_ratio))
-            fprintf(out, "%.6g,%.4g", g[i].med_ratio, 100.0 * (1.0 - g[i].med_ratio));
-        else
-            fputc(',', out);
-        fputc(',', out);
-        print_num(out, g[i].med_messages);
-        fputc(',', out);
-        print_num(out, paper);
-        fputc('\n', out);
+        double ratio = g[i].med_ratio;
+        csv_field_str(&w, g[i].plant);
+        csv_field_num(&w, g[i].gap_km, 15);
+        csv_field_num(&w, g[i].p_probe, 15);
+        csv_field_num(&w, g[i].p_actuator, 15);
+        csv_field_str(&w, control_case_name((enum control_case)g[i].c));
+        csv_field_int(&w, g[i].n_rows);
+        csv_field_num(&w, ratio, 6);
+        csv_field_num(&w, 100.0 * (1.0 - ratio), 4); /* NaN stays empty */
+        csv_field_num(&w, g[i].med_messages, 15);
+        csv_field_num(&w, summarize_paper_reduction(g[i].gap_km, g[i].p_probe, g[i].p_actuator,
+                                                    g[i].c),
+                      15);
+        csv_row_end(&w);
     }
 }
 
