@@ -153,10 +153,17 @@ class Checker:
             self.bad(f"{path}: blank (one colour)")
         elif len(colours) < 50:
             self.bad(f"{path}: nearly blank ({len(colours)} colours)")
+        # the data, not only axes and labels: the middle of the picture (where
+        # the panels' contents are) is mostly not background white
+        mid = img[h // 4: 3 * h // 4, w // 8: 7 * w // 8, :3]
+        drawn = np.mean(np.any(mid < 0.97, axis=2))
+        if drawn < 0.03:  # empty axes of a 4-panel figure: 2 %
+            self.bad(f"{path}: the plotting area is empty ({100 * drawn:.1f} % drawn)")
         size = os.path.getsize(path)
         if size > 1_500_000:
             self.bad(f"{path}: {size} bytes, too large")
-        print(f"ok   {os.path.basename(path)} {w}x{h} {len(colours)} colours {size} B")
+        print(f"ok   {os.path.basename(path)} {w}x{h} {len(colours)} colours "
+              f"{100 * drawn:.1f} % drawn {size} B")
 
     def bad_input(self, args, path):
         p = self.run(args, expect_rc=2)
