@@ -120,9 +120,9 @@ keys "$T/cut0.csv" > "$T/keys.cut0"
 check "a kill inside the first job is resumed too" cmp -s "$T/keys.cut0" "$T/keys.expected"
 
 # ---- sweep: a real kill (SIGKILL) and an interrupt (SIGTERM) ----
-# 100 one-hour paper runs x 5 cases in one combination: long enough to be
-# caught mid-way; if a fast machine finishes first, the checks still hold.
-P="scenarios/paper.ini --set sweep.gap_km=0.5 --set sweep.p_probe=0.1 --runs 100 --quiet"
+# 1000 one-hour paper runs x 5 cases in one combination (about 4 s on two
+# cores), killed after the first few jobs: it is always caught mid-way.
+P="scenarios/paper.ini --set sweep.gap_km=0.5 --set sweep.p_probe=0.1 --runs 1000 --quiet"
 for sig in KILL TERM; do
     f="$T/sig$sig.csv"
     # shellcheck disable=SC2086
@@ -135,19 +135,31 @@ for sig in KILL TERM; do
     kill -s $sig $pid 2> /dev/null
     wait $pid
     st=$?
-    if [ $sig = TERM ] && [ $st -ne 0 ]; then
+    if [ $sig = TERM ]; then
         check "SIGTERM exits 143" [ $st -eq 143 ]
         check "SIGTERM leaves no torn line" \
             sh -c "[ \"\$(tail -c 1 '$f' | od -An -c | tr -d ' ')\" = '\\n' ]"
+    else
+        check "SIGKILL: the process died of it" [ $st -eq 137 ]
     fi
     n_before=$(($(wc -l < "$f") - 1))
+    check "SIG$sig caught the sweep mid-way ($n_before of 5000 rows)" \
+        [ "$n_before" -ge 25 -a "$n_before" -lt 5000 ]
+    # the whole lines written before the signal must survive the resume
+    if [ "$(tail -c 1 "$f" | od -An -c | tr -d ' ')" = '\n' ]; then
+        cp "$f" "$f.kept"
+    else
+        head -n -1 "$f" > "$f.kept"
+    fi
     # shellcheck disable=SC2086
     "$CAVSIM" sweep $P --jobs 2 --out "$f" 2> /dev/null
     check "resume after SIG$sig ($n_before rows before) exits 0" [ $? -eq 0 ]
     n_keys=$(keys "$f" | uniq | wc -l)
     n_rows=$(($(wc -l < "$f") - 1))
-    check "after SIG$sig: 500 distinct keys" [ "$n_keys" -eq 500 ]
-    check "after SIG$sig: 500 rows, none doubled" [ "$n_rows" -eq 500 ]
+    check "after SIG$sig: 5000 distinct keys" [ "$n_keys" -eq 5000 ]
+    check "after SIG$sig: 5000 rows, none doubled" [ "$n_rows" -eq 5000 ]
+    check "after SIG$sig: the rows written before are kept byte for byte" \
+        cmp -s -n "$(wc -c < "$f.kept")" "$f.kept" "$f"
 done
 
 # ---- sweep: refusals ----
