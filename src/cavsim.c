@@ -76,13 +76,11 @@ static void plant_choice_init(struct plant_choice *pc)
     sumo_options_default(&pc->sumo);
 }
 
-static int plant_choose(struct plant_choice *pc, const struct plant_factory **pf, struct diag *d)
+/* Open the factory of plant `name` ("ctm" or "sumo", the latter with pc's options). */
+static int plant_open(struct plant_choice *pc, const char *name, const struct plant_factory **pf,
+                      struct diag *d)
 {
-    const char *name = pc->name ? pc->name : pc->sumo_option_seen ? "sumo" : "ctm";
     if (strcmp(name, "ctm") == 0) {
-        if (pc->sumo_option_seen)
-            return diag_set(d, CAV_EINVAL, "--plant", 0, NULL,
-                            "SUMO options given with --plant ctm");
         *pf = &plant_ctm_factory;
         return CAV_OK;
     }
@@ -95,6 +93,15 @@ static int plant_choose(struct plant_choice *pc, const struct plant_factory **pf
         return CAV_OK;
     }
     return diag_set(d, CAV_EINVAL, "--plant", 0, NULL, "unknown plant '%s' (ctm or sumo)", name);
+}
+
+/* The plant the command line asks for: --plant, else sumo if a SUMO option was given. */
+static int plant_choose(struct plant_choice *pc, const struct plant_factory **pf, struct diag *d)
+{
+    const char *name = pc->name ? pc->name : pc->sumo_option_seen ? "sumo" : "ctm";
+    if (strcmp(name, "ctm") == 0 && pc->sumo_option_seen)
+        return diag_set(d, CAV_EINVAL, "--plant", 0, NULL, "SUMO options given with --plant ctm");
+    return plant_open(pc, name, pf, d);
 }
 
 static void plant_choice_release(struct plant_choice *pc)
@@ -497,6 +504,22 @@ static int parse_run_args(const char *cmd, int argc, char **argv, struct run_arg
     return -1;
 }
 
+/* Load the scenario of a run-like command with its overrides, and its draw.
+ * *s is allocated (the caller frees it, also on error); dr is released by
+ * draw_release either way. */
+static int load_scenario_and_draw(const char *path, const struct override_list *ol,
+                                  struct scenario **s, struct draw *dr, struct diag *d)
+{
+    memset(dr, 0, sizeof *dr);
+    *s = malloc(sizeof **s);
+    if (!*s)
+        return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
+    int rc = load_with_overrides(*s, path, ol, d);
+    if (rc == CAV_OK && (rc = draw_make(dr, &(*s)->p, (*s)->p.seed)) != CAV_OK)
+        diag_set(d, rc, NULL, 0, NULL, "cannot make the draw");
+    return rc;
+}
+
 static int cmd_run(int argc, char **argv)
 {
     struct run_args a = {
@@ -511,16 +534,12 @@ static int cmd_run(int argc, char **argv)
         goto out;
     status = 0;
     const struct plant_factory *pf;
-    struct scenario *s = malloc(sizeof *s);
-    struct draw dr = {0};
+    struct scenario *s;
+    struct draw dr;
     struct run_summary sum;
-    int rc = s ? CAV_OK : diag_set(&d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
-    if (rc == CAV_OK)
-        rc = load_with_overrides(s, argv[optind], &a.ol, &d);
+    int rc = load_scenario_and_draw(argv[optind], &a.ol, &s, &dr, &d);
     if (rc == CAV_OK)
         rc = plant_choose(&a.plant, &pf, &d);
-    if (rc == CAV_OK && (rc = draw_make(&dr, &s->p, s->p.seed)) != CAV_OK)
-        diag_set(&d, rc, NULL, 0, NULL, "cannot make the draw");
     if (rc == CAV_OK)
         rc = run_to_dir(s, &dr, a.cc, pf, a.out_dir, NULL, &sum, &d);
     if (rc == CAV_OK)
@@ -567,16 +586,12 @@ static int cmd_compare(int argc, char **argv)
     if (status >= 0)
         goto out;
     status = 0;
-    struct scenario *s = malloc(sizeof *s);
-    struct draw dr = {0};
+    struct scenario *s;
+    struct draw dr;
     struct csv_writer w = {0};
     bool w_open = false;
     char path[RUN_DIR_PATH_MAX + 64];
-    int rc = s ? CAV_OK : diag_set(&d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
-    if (rc == CAV_OK)
-        rc = load_with_overrides(s, argv[optind], &a.ol, &d);
-    if (rc == CAV_OK && (rc = draw_make(&dr, &s->p, s->p.seed)) != CAV_OK)
-        diag_set(&d, rc, NULL, 0, NULL, "cannot make the draw");
+    int rc = load_scenario_and_draw(argv[optind], &a.ol, &s, &dr, &d);
     if (rc == CAV_OK)
         rc = run_output_mkdirs(a.out_dir, &d);
     if (rc == CAV_OK) {
@@ -593,11 +608,7 @@ static int cmd_compare(int argc, char **argv)
     const char *const plants[] = {"ctm", "sumo"};
     for (int k = 0; rc == CAV_OK && k < 2; k++) {
         const struct plant_factory *pf;
-        a.plant.name = plants[k];
-        bool sumo_seen = a.plant.sumo_option_seen;
-        a.plant.sumo_option_seen = k == 1 && sumo_seen; /* the options are SUMO's only */
-        rc = plant_choose(&a.plant, &pf, &d);
-        a.plant.sumo_option_seen = sumo_seen;
+        rc = plant_open(&a.plant, plants[k], &pf, &d);
         double tts_unc = 0.0;
         for (int c = 0; rc == CAV_OK && c < CASE_COUNT; c++) {
             if (c != CASE_NONE && !a.all_cases && c != (int)a.cc)

@@ -5,16 +5,7 @@
 # Expected counts come from the grid of short.ini (G 0.5,1 x p_p 0.1,0.5 x
 # p_a 0.3, 3 runs, 5 cases: 12 jobs, 60 rows), not from a run.
 cd "$(dirname "$0")/.." || exit 1
-CAVSIM=${CAVSIM:-build/cavsim}
-T=$(mktemp -d "${TMPDIR:-/tmp}/cavsim-cli.XXXXXX") || exit 1
-trap 'rm -rf "$T"' EXIT
-fails=0
-ok() { echo "ok   - $1"; }
-bad() { echo "FAIL - $1"; fails=$((fails + 1)); }
-check() { # check NAME COMMAND...: pass if the command succeeds
-    name=$1; shift
-    if "$@"; then ok "$name"; else bad "$name"; fi
-}
+. tests/lib.sh cli
 S=scenarios/short.ini
 
 # ---- the expected key set of the sweep of short.ini ----
@@ -232,5 +223,4 @@ check "summarize --csv: paper's full at G 0.5" grep -q '^ctm,0.5,0.1,0.3,full,3,
 check "a malformed sweep file exits 2" [ $? -eq 2 ]
 check "... naming file:line: column" grep -q "mal.csv:4: delay_ratio" "$T/mal.err"
 
-[ $fails -eq 0 ] || { echo "$fails CLI check(s) failed"; exit 1; }
-echo "all CLI checks passed"
+finish CLI
