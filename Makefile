@@ -116,4 +116,4 @@ reproduce: deps
 clean:
 	rm -rf build build-san
 
--include $(LIB_OBJS:.o=.d) $(BUILD)/obj/cavsim.d
+-include $(LIB_OBJS:.o=.d) $(BUILD)/obj/cavsim.d $(TEST_BINS:=.d) $(BENCH_BINS:=.d)

@@ -15,11 +15,13 @@ double controller_speed(const struct params *p, const struct control_focus *f, d
            (rho_bar - passed);
 }
 
-double controller_mean_density(const double *rho_hat, int first, int last)
+double controller_mean_density(const struct params *p, const double *rho_hat, int first, int last)
 {
     double sum = 0.0;
     for (int i = first; i <= last; i++)
         sum += rho_hat[i];
+    if (p->rho_bar_as_printed && last > first)
+        return sum / (last - first);
     return sum / (last - first + 1);
 }
 
@@ -64,7 +66,7 @@ int controller_compute(const struct params *p, const struct plant_cav *cavs, int
         if (!have)
             continue;
         int last = f.head_cell < p->n_cells ? f.head_cell : p->n_cells - 1;
-        double u = controller_speed(p, &f, controller_mean_density(rho_hat, cell, last));
+        double u = controller_speed(p, &f, controller_mean_density(p, rho_hat, cell, last));
         if (!(u >= p->u_min_kmh)) { /* also catches rho_bar <= sigma - sigma_b */
             u = p->u_min_kmh;
             handing_over = true;

@@ -31,8 +31,13 @@ struct control_focus {
  */
 double controller_speed(const struct params *p, const struct control_focus *f, double rho_bar);
 
-/* Mean of rho_hat over cells first..last (inclusive). */
-double controller_mean_density(const double *rho_hat, int first, int last);
+/*
+ * rho_bar of eq. (um): the mean of rho_hat over cells first..last
+ * (inclusive); with p->rho_bar_as_printed, their sum over last - first as
+ * the paper prints it (docs/MODEL.md section 7).
+ */
+double controller_mean_density(const struct params *p, const double *rho_hat, int first,
+                               int last);
 
 /*
  * Speeds for every CAV of cavs[0..n-1] (downstream first): V for all

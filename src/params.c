@@ -71,7 +71,7 @@ void params_default(struct params *p)
     p->p_jam = 120.0;
     p->alpha = 0.25;
 
-    p->sigma_b = 25.0;
+    p->sigma_b = 21.0;
     p->u_min_kmh = 30.0;
     p->delta_km = 0.5;
     p->wave_detect_rho = 80.0;

@@ -55,6 +55,8 @@ struct params {
     double delta_km;        /* trigger distance, km                         */
     double wave_detect_rho; /* a congested run of rho_hat is tracked as a wave
                                only when its densest cell reaches this, veh/km */
+    int rho_bar_as_printed; /* 1: eq. (um)'s rho_bar divides the sum over i_y..i_h by
+                               i_h - i_y as the paper prints it; 0: the mean */
 
     /* demand and initial state */
     double q0_vehh;        /* mean inflow q0-bar, veh/h               */

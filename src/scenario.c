@@ -105,7 +105,9 @@ static const struct key_def key_table[] = {
     {"control", "delta_km", "delta_km", KT_DOUBLE, P_(delta_km), NULL, 0, INF, 0,
      "delta, trigger distance of the adaptive case, km"},
     {"control", "wave_detect_rho", "wave_detect_rho", KT_DOUBLE, P_(wave_detect_rho), NULL, 0, INF,
-     MIN_OPEN, "tracker: a congested run is a wave when a cell of it reaches this, veh/km"},
+     MIN_OPEN, "tracker: a congested run is a wave when its jam's density reaches this, veh/km"},
+    {"control", "rho_bar_as_printed", "rho_bar_as_printed", KT_INT, P_(rho_bar_as_printed), NULL, 0,
+     1, 0, "1: rho_bar of eq. (um) divided by i_h - i_y as printed (a typo); 0: the mean"},
 
     {"demand", "q0_vehh", "q0_vehh", KT_DOUBLE, P_(q0_vehh), NULL, 0, INF, MIN_OPEN,
      "mean inflow q0, veh/h (Table II); below V*sigma"},

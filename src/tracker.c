@@ -5,6 +5,9 @@
 
 #include <math.h>
 #include <string.h>
+#include <stdlib.h>
+
+#include "waves.h"
 
 void tracker_init(struct tracker *tr)
 {
@@ -19,12 +22,148 @@ static double head_in_cell(const struct params *p, int b, double rho_b, double r
     return (b + frac) * p->cell_km;
 }
 
-static bool ends_at_bottleneck(int b, const int *cells, int n)
+static bool is_bottleneck_cell(int i, const int *cells, int n)
 {
     for (int k = 0; k < n; k++)
-        if (b == cells[k] || b == cells[k] - 1)
+        if (i == cells[k])
             return true;
     return false;
+}
+
+/* A piece of congestion whose downstream end is an actuator's cell or the
+ * cell behind it is that actuator's queue. */
+static bool ends_at_bottleneck(int head, const int *cells, int n)
+{
+    return is_bottleneck_cell(head, cells, n) || is_bottleneck_cell(head + 1, cells, n);
+}
+
+/* The old wave, not yet taken, whose predicted head is on or next to the
+ * piece [a, head]; -1 if none. */
+static int match_old(const struct tracker *tr, const struct params *p, const bool *taken, int a,
+                     int head)
+{
+    for (int k = 0; k < tr->n; k++) {
+        int h = (int)floor(tr->w[k].z_km / p->cell_km);
+        if (!taken[k] && h >= a - 1 && h <= head + 1)
+            return k;
+    }
+    return -1;
+}
+
+/*
+ * The jam of a piece [a, b]: the downstream-most cell above `threshold`
+ * and the contiguous cells behind it above it too.  The head is in the
+ * cell after that dense cell (the piece may reach further downstream: the
+ * cells the head has just left still discharge above sigma), or in the
+ * dense cell itself when it ends the piece.  Sets *tail, *last (the
+ * downstream-most dense cell) and *head; false if no cell is dense.
+ */
+static bool find_jam(const double *rho_hat, int a, int b, double threshold, int *tail, int *last,
+                     int *head)
+{
+    int e = b;
+    while (e >= a && !(rho_hat[e] > threshold))
+        e--;
+    if (e < a)
+        return false;
+    int i = e;
+    while (i > a && rho_hat[i - 1] > threshold)
+        i--;
+    *tail = i;
+    *last = e;
+    *head = e < b ? e + 1 : e;
+    return true;
+}
+
+/* What the jam's core says of rho_c. */
+struct core_stats {
+    double mean;          /* mean of the core cells, measured or not, veh/km */
+    double max_measured;  /* densest measured core cell; -1 if none measured */
+    double mean_measured; /* mean of the measured core cells; -1 if none    */
+};
+
+/*
+ * The jam's core: its cells but the tail cell, where the shock is smeared
+ * (the whole jam when it is one cell).  The downstream-most dense cell is
+ * in: a partly filled head cell is below rho_c, and rho_c is a maximum.
+ */
+static struct core_stats core_density(const double *rho_hat, const bool *measured, int tail,
+                                      int last)
+{
+    int lo = tail < last ? tail + 1 : tail, hi = last;
+    struct core_stats c = {0.0, -1.0, -1.0};
+    double sum = 0.0, sum_m = 0.0;
+    int n_m = 0;
+    for (int i = lo; i <= hi; i++) {
+        sum += rho_hat[i];
+        if (measured[i]) {
+            sum_m += rho_hat[i];
+            c.max_measured = fmax(c.max_measured, rho_hat[i]);
+            n_m++;
+        }
+    }
+    c.mean = sum / (hi - lo + 1);
+    if (n_m > 0)
+        c.mean_measured = sum_m / n_m;
+    return c;
+}
+
+/* The piece of congestion [a, end] and what the tracker knows of it. */
+struct piece {
+    int a, end;
+    const double *rho_hat;
+    const bool *measured;
+};
+
+/*
+ * The wave in a piece, if any: the old wave `old` continued when its jam
+ * is still there with its head within a cell of the prediction, else a new
+ * wave when the piece is not an actuator's queue and reaches
+ * wave_detect_rho.  Fills *w (all but id and z) and *head; returns the
+ * old wave continued, -1 for a new wave, -2 for no wave.
+ */
+static int wave_in_piece(const struct params *p, const struct piece *pc,
+                         const struct tracked_wave *old_w, bool queue, struct tracked_wave *w,
+                         int *head)
+{
+    const double *rho_hat = pc->rho_hat;
+    int tail, last;
+    double rho_c_prior;
+    bool continued = false;
+    if (old_w) {
+        int h = (int)floor(old_w->z_km / p->cell_km);
+        continued = find_jam(rho_hat, pc->a, pc->end, waves_jam_threshold(p, old_w->rho_c), &tail,
+                             &last, head) &&
+                    *head >= h - 1 && *head <= h + 1;
+    }
+    if (continued) {
+        rho_c_prior = old_w->rho_c;
+    } else {
+        double peak = 0.0;
+        for (int i = pc->a; i <= pc->end; i++)
+            peak = fmax(peak, rho_hat[i]);
+        if (queue || peak < p->wave_detect_rho)
+            return -2; /* an actuator's queue, or congestion with no jam in it */
+        if (!find_jam(rho_hat, pc->a, pc->end, waves_jam_threshold(p, peak), &tail, &last, head))
+            return -2;
+        rho_c_prior = -1.0;
+    }
+    struct core_stats c = core_density(rho_hat, pc->measured, tail, last);
+    if (continued) {
+        /* the wave's cells drain from upstream but never overfill: its rho_c is the
+           densest it has shown; with no core cell measured it keeps its own */
+        w->rho_c = fmax(rho_c_prior, c.max_measured);
+    } else {
+        double typical = c.mean_measured >= 0.0 ? c.mean_measured : c.mean;
+        if (typical < p->wave_detect_rho)
+            return -2; /* the jam is too thin to be one: a queue with a dense spot */
+        w->rho_c = c.max_measured >= 0.0 ? c.max_measured : c.mean;
+    }
+    w->rho_c = fmin(w->rho_c, p->p_jam);
+    w->rho_d = params_rho_discharge(p, w->rho_c);
+    w->lambda_kmh = params_lambda_d(p);
+    w->tail_cell = tail;
+    return continued ? 0 : -1;
 }
 
 void tracker_update(struct tracker *tr, const struct params *p, const double *rho_hat,
@@ -37,41 +176,28 @@ void tracker_update(struct tracker *tr, const struct params *p, const double *rh
     for (int b = n - 1; b >= 0 && n_found < TRACKER_MAX; b--) {
         if (rho_hat[b] <= p->sigma)
             continue;
-        int a = b;
-        while (a > 0 && rho_hat[a - 1] > p->sigma)
-            a--;
-        int head = b;
-        b = a; /* the loop continues below this run */
-        if (ends_at_bottleneck(head, bottleneck_cell, n_bottlenecks))
-            continue;
+        /* a piece of congestion: cells above sigma, cut at an actuator */
+        struct piece pc = {b, b, rho_hat, measured};
+        while (pc.a > 0 && rho_hat[pc.a - 1] > p->sigma &&
+               !is_bottleneck_cell(pc.a, bottleneck_cell, n_bottlenecks))
+            pc.a--;
+        b = pc.a; /* the scan continues below this piece, or below its jam */
+        int old = match_old(tr, p, taken, pc.a, pc.end);
         struct tracked_wave w = {0};
-        double sum = 0.0;
-        int last = head > a ? head - 1 : head;
-        for (int i = a; i <= last; i++)
-            sum += rho_hat[i];
-        w.rho_c = sum / (last - a + 1);
-        double peak = 0.0;
-        for (int i = a; i <= head; i++)
-            peak = fmax(peak, rho_hat[i]);
-        if (peak < p->wave_detect_rho)
-            continue; /* congestion, but no jam in it */
-        w.rho_d = params_rho_discharge(p, w.rho_c);
-        w.lambda_kmh = params_lambda_d(p);
-        w.tail_cell = a;
+        int head;
+        int kind = wave_in_piece(p, &pc, old >= 0 ? &tr->w[old] : NULL,
+                                 ends_at_bottleneck(pc.end, bottleneck_cell, n_bottlenecks), &w,
+                                 &head);
+        if (kind == -2)
+            continue;
+        b = w.tail_cell; /* what lies behind the jam may be another wave */
         double z_data = head_in_cell(p, head, rho_hat[head], w.rho_c, w.rho_d);
         w.head_measured = measured[head] && (head + 1 >= n || measured[head + 1]);
-        /* identity: the old wave whose predicted head is on or next to this run */
-        w.id = -1;
-        for (int k = 0; k < tr->n; k++) {
-            int h = (int)floor(tr->w[k].z_km / p->cell_km);
-            if (!taken[k] && h >= a - 1 && h <= head + 1) {
-                taken[k] = true;
-                w.id = tr->w[k].id;
-                w.z_km = w.head_measured ? z_data : fmax(tr->w[k].z_km, z_data);
-                break;
-            }
-        }
-        if (w.id < 0) {
+        if (kind == 0) {
+            taken[old] = true;
+            w.id = tr->w[old].id;
+            w.z_km = w.head_measured ? z_data : fmax(tr->w[old].z_km, z_data);
+        } else {
             w.id = tr->next_id++;
             w.z_km = z_data;
         }

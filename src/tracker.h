@@ -2,18 +2,31 @@
  * tracker.h - stop-and-go waves as the estimator sees them, found on the
  * reconstructed density rho_hat.
  *
- * Every congested run of cells (rho_hat > sigma) whose densest cell reaches
- * wave_detect_rho is a wave (a run that does not is congestion but no jam:
- * an actuator's queue, or the counting noise of microscopic densities), with a tail
- * (its upstream-most cell), a head z (its downstream end), a jam density
- * rho_c (mean over the run), a discharge density rho_d and head speed
- * lambda_d (params_rho_discharge, params_lambda_d).  A wave keeps its id
- * from step to step when its predicted head falls on or next to the run.
- * The head is placed from the data while a sensing CAV measures it (the
+ * A wave k of the paper *has* a jam density rho_c^k; its discharge density
+ * rho_d and head speed lambda_d follow from it (params_rho_discharge,
+ * params_lambda_d).  The tracker keeps that per wave:
+ *   - congestion is a piece of cells with rho_hat > sigma, cut at every
+ *     actuator that acts as a bottleneck: what lies behind it is its queue
+ *     (a piece ending at its cell or the cell behind is never a new wave);
+ *   - the jam of a piece is its downstream-most cell above the jam
+ *     threshold (sigma + rho_c) / 2 and the contiguous cells behind it
+ *     above it too (waves_jam_threshold, the plant's own rule); the head
+ *     is in the cell after it;
+ *   - a known wave continues while a piece near its predicted head has a
+ *     jam by its own rho_c whose head is within a cell of the prediction,
+ *     measured or not; it keeps its id;
+ *   - a new wave needs a jam (threshold from the piece's densest cell)
+ *     whose core averages at least wave_detect_rho: a queue with a dense
+ *     spot is not one;
+ *   - rho_c comes from the jam's core (its cells but the tail cell, where
+ *     the shock is smeared, and the head cell), measured cells only: a
+ *     wave's cells drain from upstream but never overfill, so rho_c is the
+ *     densest measured core cell, and a known wave keeps the densest value
+ *     it has shown.  With no core cell measured it keeps its rho_c.
+ * The head z is placed from the data while a sensing CAV measures it (the
  * head cell and the cell after it are measured), and otherwise moves at
- * lambda_d; it never lags behind congestion that has been measured.  Runs
- * that end at a controlled actuator are its own queue (a bottleneck, which
- * the controller handles), not waves.
+ * lambda_d; it never lags behind congestion that has been measured.
+ * docs/MODEL.md section 5 gives the reasons.
  */
 #ifndef CAVSIM_TRACKER_H
 #define CAVSIM_TRACKER_H
@@ -44,8 +57,9 @@ void tracker_init(struct tracker *tr);
 
 /*
  * Re-find the waves on rho_hat(t).  measured[i] says cell i was measured
- * this step.  bottleneck_cell[0..n_bottlenecks-1] are the cells of
- * controlled actuators.
+ * this step.  bottleneck_cell[0..n_bottlenecks-1] are the cells of the
+ * actuators that act as bottlenecks (commanded below V and moving at their
+ * command, not held by slower traffic).
  */
 void tracker_update(struct tracker *tr, const struct params *p, const double *rho_hat,
                     const bool *measured, const int *bottleneck_cell, int n_bottlenecks);

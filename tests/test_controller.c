@@ -103,10 +103,17 @@ static void speed_law_by_hand(void **state)
 static void mean_density(void **state)
 {
     (void)state;
+    struct params p;
+    setup_params(&p);
     const double rho[] = {10.0, 20.0, 30.0, 40.0, 50.0};
-    assert_double_equal(controller_mean_density(rho, 1, 3), 30.0, 1e-12);
-    assert_double_equal(controller_mean_density(rho, 4, 4), 50.0, 1e-12);
-    assert_double_equal(controller_mean_density(rho, 0, 4), 30.0, 1e-12);
+    assert_double_equal(controller_mean_density(&p, rho, 1, 3), 30.0, 1e-12);
+    assert_double_equal(controller_mean_density(&p, rho, 4, 4), 50.0, 1e-12);
+    assert_double_equal(controller_mean_density(&p, rho, 0, 4), 30.0, 1e-12);
+    /* as printed: the sum of i_h - i_y + 1 cells over i_h - i_y */
+    p.rho_bar_as_printed = 1;
+    assert_double_equal(controller_mean_density(&p, rho, 1, 3), 90.0 / 2.0, 1e-12);
+    assert_double_equal(controller_mean_density(&p, rho, 0, 4), 150.0 / 4.0, 1e-12);
+    assert_double_equal(controller_mean_density(&p, rho, 4, 4), 50.0, 1e-12); /* one cell: no 0/0 */
 }
 
 static struct plant_cav cav_in(int id, int cell, enum cav_type type)

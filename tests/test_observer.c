@@ -7,7 +7,10 @@
  *   2. no wave, exact inflow, no sensing: rho_hat follows the truth with
  *      no data at all, since both stay at q0 / V (derived below);
  *   3. a wave is unknown to the observer until a sensing CAV's measured
- *      cells reach it, which happens when kinematics says it should.
+ *      cells reach it, which happens when kinematics says it should;
+ *   4. a wave measured once keeps its rho_c and its jam while unmeasured,
+ *      for as long as the plant's jam lives;
+ *   5. through the whole loop, one wave keeps one tracker id (two at most).
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -17,8 +20,11 @@
 
 #include <math.h>
 #include <stdbool.h>
+#include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
+#include "csvio.h"
 #include "draw.h"
 #include "experiment.h"
 #include "observer.h"
@@ -296,6 +302,147 @@ static void full_case_run_has_zero_error(void **state)
     draw_release(&dr);
 }
 
+/*
+ * 4. One wave (rho_c = 110, spilling back from 35 s for 60 s), exact
+ *    inflow, no CAVs.  At step 60 every cell is measured once; never again.
+ *    From then on the observer runs the plant's own model (the same CTM,
+ *    inflow and wave profile), so while the plant's jam lives -- its head
+ *    crosses the 5 km at |lambda_d| = 100/3 km/h, 150 steps -- the tracker
+ *    keeps the wave under its id, rho_c within 1 veh/km of 110 and the
+ *    estimated jam above wave_detect_rho.
+ */
+static void unmeasured_wave_keeps_rho_c_and_jam(void **state)
+{
+    (void)state;
+    struct params p;
+    struct draw dr;
+    struct plant pl;
+    struct observer o;
+    struct tracker tr;
+    struct plant_view v;
+    params_default(&p);
+    p.waves_min = p.waves_max = 1;
+    p.inflow_spread = 0.0;
+    p.rho0_spread = 0.0;
+    checked(&p);
+    assert_int_equal(draw_make(&dr, &p, 3), CAV_OK);
+    dr.n_waves = 1;
+    dr.wave[0] = (struct draw_wave){35.0, 60.0, 110.0};
+    dr.n_cavs = 0;
+    open_plant(&p, &dr, &pl);
+    assert_int_equal(observer_init(&o, &p), CAV_OK);
+    tracker_init(&tr);
+
+    const int measure_step = 60;
+    int id = -1, unmeasured_steps = 0;
+    for (int step = 0; step < p.n_steps; step++) {
+        observe(&pl, &v);
+        observer_begin(&o);
+        if (step == measure_step)
+            for (int i = 0; i < v.n_cells; i++)
+                observer_measure(&o, i, v.rho[i]);
+        tracker_update(&tr, &p, o.est.rho, o.measured, NULL, 0);
+        if (step == measure_step) {
+            assert_int_equal(v.n_waves, 1);
+            assert_int_equal(tr.n, 1);
+            id = tr.w[0].id;
+        } else if (step > measure_step && v.n_waves == 1 && v.waves[0].head_cell > v.waves[0].tail_cell) {
+            if (tr.n != 1 || tr.w[0].id != id)
+                fail_msg("step %d: the plant's jam lives but the tracker has %d wave(s)", step,
+                         tr.n);
+            if (!(fabs(tr.w[0].rho_c - 110.0) <= 1.0))
+                fail_msg("step %d: rho_c = %g, measured 110", step, tr.w[0].rho_c);
+            double peak = 0.0;
+            for (int i = 0; i < v.n_cells; i++)
+                peak = fmax(peak, o.est.rho[i]);
+            if (!(peak >= p.wave_detect_rho))
+                fail_msg("step %d: the estimated jam thinned to %g", step, peak);
+            unmeasured_steps++;
+        }
+        advance(&pl);
+        observer_predict(&o, &p, &tr, NULL, 0);
+        tracker_predict(&tr, &p);
+    }
+    /* the head crosses the road in 5 / (100/3) h = 150 steps */
+    assert_true(unmeasured_steps >= 100);
+
+    observer_release(&o);
+    pl.ops->destroy(pl.impl);
+    draw_release(&dr);
+}
+
+/* Distinct tracker ids in a waves.csv. */
+static int tracker_ids(const char *path)
+{
+    struct csv_table t;
+    struct diag d;
+    assert_int_equal(csv_read_table(&t, path, false, &d), CAV_OK);
+    int c_id = csv_table_column(&t, "wave"), c_src = csv_table_column(&t, "source");
+    assert_true(c_id >= 0 && c_src >= 0);
+    int seen[TRACKER_MAX * 4], n = 0;
+    for (long r = 0; r < t.n_rows; r++) {
+        if (strcmp(csv_table_get(&t, r, c_src), "tracker") != 0)
+            continue;
+        int id = atoi(csv_table_get(&t, r, c_id));
+        bool known = false;
+        for (int k = 0; k < n; k++)
+            known = known || seen[k] == id;
+        if (!known && n < TRACKER_MAX * 4)
+            seen[n++] = id;
+    }
+    csv_table_free(&t);
+    return n;
+}
+
+/*
+ * 5. The paper's scenario with one wave per run, predefined sensing
+ *    (G = 0.5 km, p_p = 0.1), on the first ten draws of seed 1 and on the
+ *    five draws of the tracker issue: over the whole run the wave is found
+ *    under one id, two at most (a wave dissolved by control may leave a
+ *    second, short-lived jam in the queues behind).  Nearly every draw's
+ *    wave is found at all (one entering late may meet no sensing CAV).
+ */
+static void one_wave_one_tracker_id(void **state)
+{
+    (void)state;
+    struct params p;
+    params_default(&p);
+    p.waves_min = p.waves_max = 1;
+    checked(&p);
+    const uint64_t issue_seeds[] = {7642741104477870149u, 8222913165774693344u,
+                                    6500931253569136579u, 1899178537430733627u,
+                                    7090537174904960428u};
+    char path[] = "/tmp/cavsim-waves-XXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    close(fd);
+    int found = 0;
+    for (int r = 0; r < 15; r++) {
+        uint64_t seed = r < 10 ? draw_run_seed(1, r) : issue_seeds[r - 10];
+        struct draw dr;
+        assert_int_equal(draw_make(&dr, &p, seed), CAV_OK);
+        struct csv_writer w;
+        struct diag d;
+        assert_int_equal(csv_writer_open(&w, path, "w", &d), CAV_OK);
+        static const char *const cols[] = {"t_s",  "wave",  "tail_cell", "head_cell",
+                                           "head_km", "rho_c", "source",    NULL};
+        csv_header(&w, cols);
+        struct run_outputs out = {NULL, NULL, NULL, &w};
+        struct run_result res;
+        assert_int_equal(
+            experiment_run(&p, &dr, CASE_PREDEFINED, &plant_ctm_factory, &out, &res, &d), CAV_OK);
+        assert_int_equal(csv_writer_close(&w, &d), CAV_OK);
+        int n = tracker_ids(path);
+        if (n > 2)
+            fail_msg("seed %llu: %d tracker ids for one wave", (unsigned long long)seed, n);
+        found += n > 0;
+        draw_release(&dr);
+    }
+    unlink(path);
+    /* a wave entering late may meet no sensing CAV before the hour ends */
+    assert_true(found >= 12);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -303,6 +450,8 @@ int main(void)
         cmocka_unit_test(no_wave_exact_inflow_tracks_truth),
         cmocka_unit_test(learns_wave_only_when_probe_reaches_it),
         cmocka_unit_test(full_case_run_has_zero_error),
+        cmocka_unit_test(unmeasured_wave_keeps_rho_c_and_jam),
+        cmocka_unit_test(one_wave_one_tracker_id),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

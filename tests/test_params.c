@@ -48,8 +48,8 @@ static void derived_quantities(void **state)
     assert_double_equal(params_rho_discharge(&p, 110.0), 31.25, EPS);
     /* -V (1-a) sigma / (P - (1-a) sigma) = -100 * 30 / 90 */
     assert_double_equal(params_lambda_d(&p), -100.0 * 30.0 / 90.0, EPS);
-    /* (W P - (V - u)(sigma - sigma_b)) / (u + W) = (6000 - 70*15) / 80 at sigma_b = 25 */
-    assert_double_equal(params_rho_bottleneck(&p, 30.0), 61.875, EPS);
+    /* (W P - (V - u)(sigma - sigma_b)) / (u + W) = (6000 - 70*19) / 80 at sigma_b = 21 */
+    assert_double_equal(params_rho_bottleneck(&p, 30.0), 58.375, EPS);
     p.sigma_b = 20.0; /* and (6000 - 70*20) / 80 at MODEL_NOTES' 20 */
     assert_double_equal(params_rho_bottleneck(&p, 30.0), 57.5, EPS);
     /* at u = V the bottleneck is gone: W P / (V + W) = sigma */

@@ -9,6 +9,43 @@
 #    here with sort and awk from the sweep's own rows).
 cd "$(dirname "$0")/.." || exit 1
 . tests/lib.sh sumo-cli
+
+# ---- SUMO killed mid-run ----
+"$CAVSIM" run scenarios/paper.ini --plant sumo --sumo-backend traci --case predefined \
+    --out "$T/k" > "$T/k.out" 2> "$T/k.err" &
+pid=$!
+i=0
+while [ $i -lt 600 ]; do # until 20 000 rows (400 steps) are on disk, 60 s at most
+    n=0
+    [ -f "$T/k/density.csv" ] && n=$(wc -l < "$T/k/density.csv")
+    [ "$n" -gt 20000 ] && break
+    sleep 0.1; i=$((i + 1))
+done
+sumo_pid=$(pgrep -P "$pid" sumo | head -n 1)
+check "a sumo child runs under cavsim" [ -n "$sumo_pid" ]
+[ -n "$sumo_pid" ] && kill -9 "$sumo_pid"
+wait "$pid"; rc=$?
+check "killed SUMO: exit 1" [ "$rc" -eq 1 ]
+check "killed SUMO: one line on stderr" [ "$(wc -l < "$T/k.err")" -eq 1 ]
+check "killed SUMO: the message names SUMO" grep -q "SUMO" "$T/k.err"
+rows=$(wc -l < "$T/k/density.csv")
+check "killed SUMO: rows written before stay ($rows lines)" [ "$rows" -gt 20000 ]
+check "killed SUMO: whole rows, 3 fields each" \
+    awk -F, 'NF != 3 { exit 1 }' "$T/k/density.csv"
+check "killed SUMO: whole steps of 50 cells" [ $(((rows - 1) % 50)) -eq 0 ]
+check "killed SUMO: the file ends with a newline" [ "$(tail -c 1 "$T/k/density.csv" | od -An -c | tr -d ' ')" = '\n' ]
+
+# ---- bad scenarios: exit 2, file:line: key ----
+expect2() { # expect2 NAME PATTERN FILE [ARGS]
+    name=$1; pat=$2; shift 2
+    "$CAVSIM" run "$@" --out "$T/x" > /dev/null 2> "$T/err"
+    rc=$?
+    if [ $rc -eq 2 ] && [ "$(wc -l < "$T/err")" -eq 1 ] && grep -q -- "$pat" "$T/err"; then
+        ok "$name"
+    else
+        bad "$name (exit $rc: $(cat "$T/err"))"
+    fi
+}
 printf '[fd]\nsigma = 40\nsigmaa = 3\n' > "$T/unknown.ini"
 printf '[fd]\nsigma = forty\n' > "$T/nan.ini"
 printf '[fd\nsigma = 40\n' > "$T/syntax.ini"

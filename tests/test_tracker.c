@@ -3,9 +3,11 @@
  * worked out by hand on params_default() (50 cells of 0.1 km, T = 3.6 s).
  *
  * The basic run: rho_hat = 30 everywhere except cells 20..24 =
- * {90, 100, 110, 100, 100} and cell 25 = 60, all above sigma = 40.  So the
- * run is cells 20..25: tail 20, head cell 25, and
- *   rho_c = mean(20..24) = 500 / 5 = 100,
+ * {90, 100, 100, 100, 100} and cell 25 = 60, all above sigma = 40.  Its
+ * densest cell is 100, so the jam threshold of a new wave is
+ * (sigma + 100) / 2 = 70: the jam is cells 20..24 (tail 20), the head is in
+ * cell 25 (not dense), the core is 21..24 (all but the tail cell), and
+ *   rho_c = 100 (the core's mean, and its densest cell when measured),
  *   rho_d = (W/V)(P - (1 - alpha) sigma - alpha rho_c) = 0.5 (120 - 30 - 25) = 32.5,
  *   lambda_d = -V (1 - alpha) sigma / (P - (1 - alpha) sigma) = -100/3 km/h.
  * The head cell holds rho_c over its jammed fraction f and rho_d over the
@@ -49,7 +51,7 @@ static void setup_params(struct params *p)
 /* The basic run, with its tail at cell `tail` (20 for the run above). */
 static void run_at(double *rho, int tail)
 {
-    static const double jam[5] = {90.0, 100.0, 110.0, 100.0, 100.0};
+    static const double jam[5] = {90.0, 100.0, 100.0, 100.0, 100.0};
     for (int i = 0; i < N_CELLS; i++)
         rho[i] = 30.0;
     for (int j = 0; j < 5; j++)
@@ -265,7 +267,10 @@ static void run_at_bottleneck_ignored(void **state)
 }
 
 /* Congestion without a jam: a run above sigma whose densest cell stays
- * below wave_detect_rho (80) is not a wave; one cell at 80 makes it one. */
+ * below wave_detect_rho (80) is not a wave.  Nor is a queue at 79 with
+ * one spot at 80: its threshold (40 + 80) / 2 = 60 takes cells 10..15,
+ * and the core 11..15 (all but the tail cell) averages
+ * (80 + 4 * 79) / 5 = 79.2 < 80.  A core averaging 80 is a jam. */
 static void run_without_jam_ignored(void **state)
 {
     (void)state;
@@ -284,8 +289,181 @@ static void run_without_jam_ignored(void **state)
     assert_int_equal(tr.n, 0);
     rho[12] = p.wave_detect_rho;
     tracker_update(&tr, &p, rho, measured, NULL, 0);
+    assert_int_equal(tr.n, 0);
+    for (int i = 11; i < 16; i++)
+        rho[i] = p.wave_detect_rho;
+    tracker_update(&tr, &p, rho, measured, NULL, 0);
     assert_int_equal(tr.n, 1);
     assert_int_equal(tr.w[0].tail_cell, 10);
+    assert_double_equal(tr.w[0].rho_c, p.wave_detect_rho, 1e-12);
+}
+
+/*
+ * rho_c belongs to the wave.  Measured once at 100 (the basic run), the
+ * wave then drains to 90 in every jam cell:
+ *   - unmeasured, it keeps 100;
+ *   - measured at 90, it keeps 100 (its cells drain, rho_c does not);
+ *   - measured with a core cell at 108, rho_c = 108 and
+ *     rho_d = 0.5 (120 - 30 - 0.25 108) = 31.5.
+ * Its jam threshold stays (40 + 100) / 2 = 70, so at 75 (below
+ * wave_detect_rho) it is still there, with its id; at 65 it is gone.
+ */
+static void rho_c_kept_by_the_wave(void **state)
+{
+    (void)state;
+    struct params p;
+    struct tracker tr;
+    double rho[N_CELLS];
+    bool measured[N_CELLS];
+    setup_params(&p);
+    tracker_init(&tr);
+    run_at(rho, 20);
+    set_all(measured, true);
+    tracker_update(&tr, &p, rho, measured, NULL, 0);
+    assert_int_equal(tr.n, 1);
+    assert_double_equal(tr.w[0].rho_c, 100.0, 1e-12);
+
+    for (int i = 20; i < 25; i++)
+        rho[i] = 90.0;
+    set_all(measured, false);
+    tracker_predict(&tr, &p);
+    tracker_update(&tr, &p, rho, measured, NULL, 0);
+    assert_int_equal(tr.n, 1);
+    assert_int_equal(tr.w[0].id, 0);
+    assert_double_equal(tr.w[0].rho_c, 100.0, 1e-12);
+
+    set_all(measured, true);
+    tracker_predict(&tr, &p);
+    tracker_update(&tr, &p, rho, measured, NULL, 0);
+    assert_double_equal(tr.w[0].rho_c, 100.0, 1e-12);
+
+    rho[22] = 108.0;
+    tracker_predict(&tr, &p);
+    tracker_update(&tr, &p, rho, measured, NULL, 0);
+    assert_int_equal(tr.w[0].id, 0);
+    assert_double_equal(tr.w[0].rho_c, 108.0, 1e-12);
+    assert_double_equal(tr.w[0].rho_d, 31.5, 1e-12);
+
+    /* a fresh wave at 100, then thinned to 75 and to 65, unmeasured */
+    tracker_init(&tr);
+    run_at(rho, 20);
+    tracker_update(&tr, &p, rho, measured, NULL, 0);
+    set_all(measured, false);
+    for (int i = 20; i < 25; i++)
+        rho[i] = 75.0;
+    tracker_predict(&tr, &p);
+    tracker_update(&tr, &p, rho, measured, NULL, 0);
+    assert_int_equal(tr.n, 1);
+    assert_int_equal(tr.w[0].id, 0);
+    assert_int_equal(tr.w[0].tail_cell, 20);
+    for (int i = 20; i < 25; i++)
+        rho[i] = 65.0;
+    tracker_predict(&tr, &p);
+    tracker_update(&tr, &p, rho, measured, NULL, 0);
+    assert_int_equal(tr.n, 0);
+}
+
+/*
+ * A new wave's rho_c is its densest measured core cell; unmeasured, the
+ * core's mean.  Core 21..24 = {100, 104, 96, 100}: only cell 23 (96)
+ * measured gives 96, cells 22 and 23 give 104, none gives 400 / 4 = 100.
+ */
+static void rho_c_from_measured_core(void **state)
+{
+    (void)state;
+    struct params p;
+    struct tracker tr;
+    double rho[N_CELLS];
+    bool measured[N_CELLS];
+    setup_params(&p);
+    run_at(rho, 20);
+    rho[22] = 104.0;
+    rho[23] = 96.0;
+    set_all(measured, false);
+    measured[23] = true;
+    tracker_init(&tr);
+    tracker_update(&tr, &p, rho, measured, NULL, 0);
+    assert_double_equal(tr.w[0].rho_c, 96.0, 1e-12);
+    measured[22] = true;
+    tracker_init(&tr);
+    tracker_update(&tr, &p, rho, measured, NULL, 0);
+    assert_double_equal(tr.w[0].rho_c, 104.0, 1e-12);
+    set_all(measured, false);
+    tracker_init(&tr);
+    tracker_update(&tr, &p, rho, measured, NULL, 0);
+    assert_double_equal(tr.w[0].rho_c, 100.0, 1e-12);
+}
+
+/*
+ * A jam with an actuator's queue touching its tail: cells 10..15 hold the
+ * queue, cell 16 is the actuator's (80, half queue, half jam), cells
+ * 17..24 the jam at 110, cell 25 the head (60).  The jam's threshold is
+ * (40 + 110) / 2 = 75, so its tail is cell 16, one cell from the true 17,
+ * and its core 17..24 gives rho_c = 110 exactly.  With the queue at 57
+ * (rho_b of the CTM) the threshold alone separates the two; with a dense
+ * queue at 85 (SUMO's, behind a slow actuator) only the cut at the
+ * actuator does, and the queue behind it is no wave.
+ */
+static void queue_touching_tail_kept_apart(void **state)
+{
+    (void)state;
+    struct params p;
+    struct tracker tr;
+    double rho[N_CELLS];
+    bool measured[N_CELLS];
+    setup_params(&p);
+    set_all(measured, true);
+    const int actuator[] = {16};
+    const double queue_rho[] = {57.0, 85.0};
+    for (int q = 0; q < 2; q++) {
+        for (int i = 0; i < N_CELLS; i++)
+            rho[i] = 30.0;
+        for (int i = 10; i <= 15; i++)
+            rho[i] = queue_rho[q];
+        rho[16] = 80.0;
+        for (int i = 17; i <= 24; i++)
+            rho[i] = 110.0;
+        rho[25] = 60.0;
+        for (int cut = q; cut < 2; cut++) { /* the dense queue needs the cut */
+            tracker_init(&tr);
+            tracker_update(&tr, &p, rho, measured, actuator, cut);
+            assert_int_equal(tr.n, 1);
+            assert_int_equal(tr.w[0].tail_cell, 16);
+            assert_int_equal(tr.w[0].head_cell, 25);
+            assert_double_equal(tr.w[0].rho_c, 110.0, 1e-12);
+        }
+    }
+    /* without the cut the dense queue is taken for jam: the tail at 10 */
+    tracker_init(&tr);
+    tracker_update(&tr, &p, rho, measured, NULL, 0);
+    assert_int_equal(tr.w[0].tail_cell, 10);
+}
+
+/*
+ * A known wave whose jam reappears more than a cell from its predicted
+ * head is not that wave: the basic run predicted in cell 25, then a jam
+ * with its head in cell 23 on the same piece (cells 20..25 above sigma)
+ * gets a new id.
+ */
+static void jam_far_from_prediction_is_new(void **state)
+{
+    (void)state;
+    struct params p;
+    struct tracker tr;
+    double rho[N_CELLS];
+    bool measured[N_CELLS];
+    setup_params(&p);
+    tracker_init(&tr);
+    run_at(rho, 20);
+    set_all(measured, true);
+    tracker_update(&tr, &p, rho, measured, NULL, 0);
+    tracker_predict(&tr, &p); /* head in cell 25 still */
+    rho[23] = rho[24] = rho[25] = 45.0;
+    rho[22] = 100.0;
+    tracker_update(&tr, &p, rho, measured, NULL, 0);
+    assert_int_equal(tr.n, 1);
+    assert_int_equal(tr.w[0].id, 1);
+    assert_int_equal(tr.w[0].head_cell, 23);
 }
 
 int main(void)
@@ -299,6 +477,10 @@ int main(void)
         cmocka_unit_test(jump_gives_new_id),
         cmocka_unit_test(run_at_bottleneck_ignored),
         cmocka_unit_test(run_without_jam_ignored),
+        cmocka_unit_test(rho_c_kept_by_the_wave),
+        cmocka_unit_test(rho_c_from_measured_core),
+        cmocka_unit_test(queue_touching_tail_kept_apart),
+        cmocka_unit_test(jam_far_from_prediction_is_new),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
