@@ -29,9 +29,14 @@ PLANTS = ("ctm", "sumo")
 CAV_TYPES = ("inactive", "probe", "actuator")
 
 # Column types: "f" number, "fn" number or empty (NaN), "i" integer, "s" text.
+# tts_free_veh_h and removable_ratio (TTS of the draw without its waves, and
+# (TTS - TTS_free)/(TTS_unc - TTS_free), empty when the waves cost < 1 veh h)
+# are newer than the other columns: they are in OPTIONAL_COLS, so a file of an
+# older cavsim without them still reads, with those columns all NaN.
 SWEEP_COLS = {
     "plant": "s", "G_km": "f", "p_p": "f", "p_a": "f", "run": "i", "seed": "i",
     "case": "s", "tts_veh_h": "f", "tts_min_veh_h": "f", "delay_ratio": "fn",
+    "tts_free_veh_h": "fn", "removable_ratio": "fn",
     "messages": "f", "rmse": "fn", "veh_in": "f", "veh_out": "f",
     "queue_end_veh": "f", "wall_s": "f",
 }
@@ -42,8 +47,16 @@ CAVS_COLS = {"t_s": "f", "id": "i", "type": "s", "y_km": "f", "v_kmh": "f",
 WAVES_COLS = {"t_s": "f", "wave": "i", "tail_cell": "i", "head_cell": "i",
               "head_km": "f", "rho_c": "f"}
 COMPARE_COLS = {"plant": "s", "case": "s", "seed": "i", "tts_veh_h": "f",
-                "tts_min_veh_h": "f", "delay_ratio": "fn", "messages": "f",
-                "rmse": "fn"}
+                "tts_min_veh_h": "f", "delay_ratio": "fn", "tts_free_veh_h": "fn",
+                "removable_ratio": "fn", "messages": "f", "rmse": "fn"}
+SUMMARY_COLS = {"scenario": "s", "plant": "s", "case": "s", "seed": "i", "G_km": "f",
+                "p_p": "f", "p_a": "f", "overrides": "s", "tts_veh_h": "f",
+                "tts_min_veh_h": "f", "tts_unc_veh_h": "f", "delay_ratio": "fn",
+                "tts_free_veh_h": "fn", "removable_ratio": "fn", "messages": "f",
+                "rmse": "fn", "veh_in": "f", "veh_out": "f", "queue_end_veh": "f",
+                "wall_s": "f"}
+# Columns a file may lack (it was written before they existed): read as NaN.
+OPTIONAL_COLS = frozenset({"tts_free_veh_h", "removable_ratio"})
 
 
 class InputError(Exception):
@@ -98,7 +111,9 @@ def read_table(path, columns, allow_empty=False, allow_partial_tail=False):
     """Read CSV path and return {column: numpy array} for the named columns.
 
     columns maps name -> kind ("f", "fn", "i", "s"); other columns are ignored.
-    Numbers come back as float64 (ints as int64), text as an object array.
+    A column of OPTIONAL_COLS (kind "fn") missing from the header comes back
+    all NaN.  Numbers come back as float64 (ints as int64), text as an object
+    array.
     allow_partial_tail drops a short last row that has no final newline (a sweep
     interrupted mid-write) with a note on stderr.  Raises InputError otherwise.
     """
@@ -114,6 +129,8 @@ def read_table(path, columns, allow_empty=False, allow_partial_tail=False):
         fail(path, "empty file (no header line)")
     header = [h.strip() for h in rows[0]]
     index = {}
+    absent = [n for n in columns if n not in header and n in OPTIONAL_COLS]
+    columns = {n: k for n, k in columns.items() if n not in absent}
     for name in columns:
         if name not in header:
             fail(path, f"missing column {name!r} (header: {','.join(header)})")
@@ -145,6 +162,8 @@ def read_table(path, columns, allow_empty=False, allow_partial_tail=False):
             out[name] = np.array(data[name], dtype=np.int64)
         else:
             out[name] = np.array(data[name], dtype=np.float64)
+    for name in absent:
+        out[name] = np.full(n, math.nan)
     return out
 
 
@@ -200,6 +219,14 @@ def read_sweep_selection(a):
     t = read_sweep(a.sweep)
     sel, plant, pa = select_sweep_rows(a.sweep, t, a.plant, a.pa)
     return {k: v[sel] for k, v in t.items()}, plant, pa
+
+
+def read_summary(path):
+    """The one row of a run directory's summary.csv, checked, as a table."""
+    t = read_table(path, SUMMARY_COLS)
+    check_values(path, t, "plant", PLANTS)
+    check_values(path, t, "case", CASES)
+    return t
 
 
 def read_compare(path):

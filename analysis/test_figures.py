@@ -25,7 +25,11 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 PY = sys.executable
 
 SWEEP_HEADER = ("plant,G_km,p_p,p_a,run,seed,case,tts_veh_h,tts_min_veh_h,delay_ratio,"
-                "messages,rmse,veh_in,veh_out,queue_end_veh,wall_s")
+                "tts_free_veh_h,removable_ratio,messages,rmse,veh_in,veh_out,queue_end_veh,"
+                "wall_s")
+# The sweep header of an older cavsim, without tts_free_veh_h,removable_ratio.
+OLD_SWEEP_HEADER = ("plant,G_km,p_p,p_a,run,seed,case,tts_veh_h,tts_min_veh_h,delay_ratio,"
+                    "messages,rmse,veh_in,veh_out,queue_end_veh,wall_s")
 # Expected pixel sizes (width, height) of each figure.
 SIZES = {
     "fig3_delay": (1600, 600),
@@ -57,8 +61,10 @@ def make_sweep(path, plant="ctm"):
                     else:
                         dr = f"{base[case] * (1 + 0.4 * g) * (1 - 0.3 * pp) + rng.normal(0, 0.02):.4f}"
                     m = msgs[case] * (1 + pp) / g
+                    # TTS 120.5, free 110, unc 120.5 (run 0: 110.5, waves too cheap)
+                    rr = "" if run == 0 else ("1" if case == "none" else f"{0.8 * float(dr):.4f}")
                     lines.append(f"{plant},{g},{pp},0.3,{run},{1000 + run},{case},120.5,100,{dr},"
-                                 f"{m:.0f},1.5,3000,2990,3,0.01")
+                                 f"110,{rr},{m:.0f},1.5,3000,2990,3,0.01")
     write(path, "\n".join(lines) + "\n")
 
 
@@ -106,18 +112,21 @@ def make_run(d, case):
           f"step_s = {STEP_S}\nduration_h = {DURATION_H}\n[fd]\nsigma = 40\np_jam = {P_JAM}\n")
     write(os.path.join(d, "summary.csv"),
           "scenario,plant,case,seed,G_km,p_p,p_a,overrides,tts_veh_h,tts_min_veh_h,"
-          "tts_unc_veh_h,delay_ratio,messages,rmse,veh_in,veh_out,queue_end_veh,wall_s\n"
-          f"synth,ctm,{case},1,0.5,0.1,0.3,,20,16,22,0.5,100,1.0,600,590,0,0.1\n")
+          "tts_unc_veh_h,delay_ratio,tts_free_veh_h,removable_ratio,messages,rmse,veh_in,"
+          "veh_out,queue_end_veh,wall_s\n"
+          f"synth,ctm,{case},1,0.5,0.1,0.3,,20,16,22,0.5,18,0.5,100,1.0,600,590,0,0.1\n")
 
 
 def make_compare(d):
-    lines = ["plant,case,seed,tts_veh_h,tts_min_veh_h,delay_ratio,messages,rmse"]
+    lines = ["plant,case,seed,tts_veh_h,tts_min_veh_h,delay_ratio,tts_free_veh_h,"
+             "removable_ratio,messages,rmse"]
     for plant in ("ctm", "sumo"):
         for case, dr in (("none", ""), ("predefined", "0.5"), ("adaptive", "0.4"),
                          ("full", "0.25")):
             if plant == "sumo":
                 dr = dr and f"{float(dr) * 1.2:.3f}"
-            lines.append(f"{plant},{case},7,20,16,{dr},100,1.2")
+            rr = "" if plant == "ctm" else (dr and f"{float(dr) * 0.7:.3f}")
+            lines.append(f"{plant},{case},7,20,16,{dr},18,{rr},100,1.2")
             make_run(os.path.join(d, plant, case), case)
     write(os.path.join(d, "compare.csv"), "\n".join(lines) + "\n")
 
@@ -176,6 +185,40 @@ class Checker:
             print(f"ok   bad input -> {lines[0]}")
 
 
+def old_format(path, out):
+    """Write the sweep file path as an older cavsim wrote it: without the
+    tts_free_veh_h and removable_ratio columns (fields 11 and 12)."""
+    with open(path) as f:
+        rows = [l.split(",") for l in f.read().splitlines()]
+    write(out, "\n".join(",".join(r[:10] + r[12:]) for r in rows) + "\n")
+
+
+def check_columns(c, sweep, old, runroot, cmp_dir):
+    """cavcsv reads the new columns of every format, and an old sweep file
+    without them (as NaN)."""
+    sys.path.insert(0, HERE)
+    import cavcsv
+    n_failures = len(c.failures)
+    t = cavcsv.read_sweep(sweep)
+    rr = t["removable_ratio"]
+    # synthetic: run 0 has no removable ratio (45 rows), the others have one
+    if np.sum(np.isnan(rr)) != 45 or not np.all(t["tts_free_veh_h"] == 110):
+        c.bad(f"{sweep}: removable_ratio/tts_free_veh_h not read as written")
+    if not np.all(rr[(t["case"] == "none") & (t["run"] > 0)] == 1):
+        c.bad(f"{sweep}: case none's removable ratio is not 1")
+    t = cavcsv.read_sweep(old)
+    if not np.all(np.isnan(t["removable_ratio"])) or len(t["removable_ratio"]) != 135:
+        c.bad(f"{old}: an old sweep file should read with removable_ratio all NaN")
+    s = cavcsv.read_summary(os.path.join(runroot, "adaptive", "summary.csv"))
+    if s["tts_free_veh_h"][0] != 18 or s["removable_ratio"][0] != 0.5:
+        c.bad("summary.csv: tts_free_veh_h/removable_ratio not read as written")
+    t = cavcsv.read_compare(os.path.join(cmp_dir, "compare.csv"))
+    if not np.all(np.isnan(t["removable_ratio"][t["plant"] == "ctm"])):
+        c.bad("compare.csv: an empty removable_ratio is not NaN")
+    if len(c.failures) == n_failures:
+        print("ok   new columns read (sweep, summary, compare) and an old sweep file")
+
+
 def script(name):
     return os.path.join(HERE, name + ".py")
 
@@ -196,6 +239,9 @@ def main():
         cmp_dir = os.path.join(tmp, "compare")
         make_compare(cmp_dir)
         figs = os.path.join(tmp, "figs")
+        old = os.path.join(tmp, "sweep_old.csv")
+        old_format(sweep, old)
+        check_columns(c, sweep, old, runroot, cmp_dir)
 
         # every script on good input
         for name, args in (
@@ -212,6 +258,9 @@ def main():
         out = os.path.join(figs, "fig4_window.png")
         c.run([script("fig4_spacetime"), runroot, out, "--window", "0.05", "0.15"])
         c.png(out, "fig4_spacetime")
+        out = os.path.join(figs, "fig3_delay_old.png")  # a sweep of an older cavsim
+        c.run([script("fig3_delay"), old, out])
+        c.png(out, "fig3_delay")
         out = os.path.join(figs, "fig_messages_all.png")
         c.run([script("fig_messages"), sweep, out, "--all-pp"])
         c.png(out, "fig_messages")

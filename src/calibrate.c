@@ -254,8 +254,9 @@ static int exp_discharge(struct cal *c, struct sumo_calibration *out)
     return CAV_OK;
 }
 
-/* 3: one actuator held at u in the right lane, demand above what passes it. */
-static int exp_bottleneck(struct cal *c, double u_kmh, double *q_down)
+/* 3: one actuator held at u in a lane (0 right, 1 left), demand above what
+ * passes it: *q_pass passing it in its frame, *q_down ahead of it. */
+static int exp_bottleneck(struct cal *c, double u_kmh, int lane, double *q_pass, double *q_down)
 {
     int rc;
     if ((rc = cal_load(c, 13)) != CAV_OK || (rc = cal_demand(c, "r_main", 4200, 0, 1500)))
@@ -263,7 +264,7 @@ static int exp_bottleneck(struct cal *c, double u_kmh, double *q_down)
     double t_ins = 240;
     char dep[32];
     snprintf(dep, sizeof dep, "%.1f", t_ins);
-    /* in the left lane: holding it moves it right, as in the plant */
+    /* in the left lane; holding it moves it to its lane, as in the plant */
     if (c->ops->add_vehicle(c->h, "cav0", "r_main", "cav_actuator", dep, "1", "base", "max") !=
         SHIM_OK)
         return cal_fail(c, "adding the actuator");
@@ -285,8 +286,8 @@ static int exp_bottleneck(struct cal *c, double u_kmh, double *q_down)
                 break; /* it left main */
             continue;
         }
-        if (c->ops->change_lane(c->h, "cav0", 0, 2 * CAL_READ_S) != SHIM_OK)
-            return cal_fail(c, "keeping the actuator right");
+        if (c->ops->change_lane(c->h, "cav0", lane, 2 * CAL_READ_S) != SHIM_OK)
+            return cal_fail(c, "keeping the actuator in its lane");
         if (!held) {
             if (c->ops->set_speed_mode(c->h, "cav0", 31) != SHIM_OK ||
                 c->ops->set_lane_change_mode(c->h, "cav0", 512) != SHIM_OK ||
@@ -310,12 +311,12 @@ static int exp_bottleneck(struct cal *c, double u_kmh, double *q_down)
         win_t += CAL_READ_S;
     }
     if (win_t <= 0 || ahead_n == 0) {
-        *q_down = NAN;
+        *q_pass = *q_down = NAN;
         return CAV_OK;
     }
-    double r = passed * 3600.0 / win_t; /* veh/h passing it, in its frame */
+    *q_pass = passed * 3600.0 / win_t; /* veh/h passing it, in its frame */
     double k_ahead = ahead_sum / ahead_n;
-    *q_down = r + u_kmh * k_ahead;
+    *q_down = *q_pass + u_kmh * k_ahead;
     return CAV_OK;
 }
 
@@ -463,21 +464,30 @@ int sumo_calibrate(const struct sumo_options *opt, const struct params *p, FILE 
             -q_up / (p->p_jam - q_up / p->v_kmh),
             "upstream end while the gate is closed, demand 4200 veh/h (ctm: capacity flow "
             "meets the jam)");
-        double u[3] = {30, 50, 70};
-        for (int k = 0; k < 3 && rc == CAV_OK; k++) {
-            res.u_kmh[k] = u[k];
-            rc = exp_bottleneck(&c, u[k], &res.bottleneck_vehh[k]);
-            if (rc == CAV_OK) {
-                char q[32], note[160];
-                snprintf(q, sizeof q, "bottleneck_u%.0f", u[k]);
+        static const double u[CAL_PASS_POINTS] = {10, 20, 30, 50, 70};
+        static const char *const lane_name[2] = {"right", "left"};
+        for (int lane = 0; lane < 2; lane++)
+            for (int k = 0; k < CAL_PASS_POINTS && rc == CAV_OK; k++) {
+                res.pass_u_kmh[k] = u[k];
+                rc = exp_bottleneck(&c, u[k], lane, &res.pass_vehh[lane][k],
+                                    &res.downstream_vehh[lane][k]);
+                if (rc != CAV_OK)
+                    break;
+                char q[48], note[200];
+                snprintf(q, sizeof q, "pass_%s_u%.0f", lane_name[lane], u[k]);
                 snprintf(note, sizeof note,
-                         "flow ahead of an actuator held at %.0f km/h in the right lane "
-                         "(passing rate + u x density ahead); ctm: V(sigma - sigma_b)",
-                         u[k]);
-                row(report_csv, q, res.bottleneck_vehh[k], "veh/h",
+                         "flow passing an actuator held at %.0f km/h in the %s lane, in its "
+                         "frame (the controller's q_pass); ctm: (V - u)(sigma - sigma_b)",
+                         u[k], lane_name[lane]);
+                row(report_csv, q, res.pass_vehh[lane][k], "veh/h", params_pass_flow(p, u[k]),
+                    note);
+                snprintf(q, sizeof q, "ahead_%s_u%.0f", lane_name[lane], u[k]);
+                snprintf(note, sizeof note,
+                         "flow ahead of it at a fixed point (passing + u x density ahead); "
+                         "ctm: V(sigma - sigma_b)");
+                row(report_csv, q, res.downstream_vehh[lane][k], "veh/h",
                     p->v_kmh * (p->sigma - p->sigma_b), note);
             }
-        }
     }
     if (c.h)
         c.ops->close(c.h);

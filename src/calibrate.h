@@ -10,8 +10,11 @@
  *                                  best 5-min flow at x = 2.5 km
  *   queue discharge, jam density,  a standing jam made by closing the gate
  *   head (wave) speed              for 4 min, then opened
- *   flow past a slowed actuator    one CAV held at 30, 50, 70 km/h in the
- *                                  right lane under saturated demand
+ *   flow past a slowed actuator    one CAV held at 10, 20, 30, 50, 70 km/h
+ *                                  in the right and in the left lane under
+ *                                  saturated demand: the passing flow in its
+ *                                  frame, the controller's q_pass(u)
+ *                                  (scenario keys pass_u_kmh, pass_vehh)
  *   a plant wave                   the SUMO plant with one draw wave: how far
  *                                  upstream the jam gets and how fast
  *
@@ -27,6 +30,8 @@
 #include "params.h"
 #include "plant_sumo.h"
 
+#define CAL_PASS_POINTS 5
+
 /* The measured figures, also returned to the caller (NaN where an
  * experiment could not tell). */
 struct sumo_calibration {
@@ -36,8 +41,10 @@ struct sumo_calibration {
     double jam_density;        /* veh/km, both lanes, inside the standing jam  */
     double head_speed_kmh;     /* speed of the jam's downstream end (< 0: upstream) */
     double tail_speed_kmh;     /* speed of its upstream end under the demand   */
-    double bottleneck_vehh[3]; /* flow downstream of an actuator at u_kmh[] */
-    double u_kmh[3];           /* 30, 50, 70                                 */
+    double pass_u_kmh[CAL_PASS_POINTS];           /* 10, 20, 30, 50, 70 km/h          */
+    double pass_vehh[2][CAL_PASS_POINTS];         /* passing an actuator held at u, in
+                                                     its frame; [lane]: 0 right, 1 left */
+    double downstream_vehh[2][CAL_PASS_POINTS];   /* flow ahead of it, at a fixed point */
     double wave_reach_km;      /* how far upstream of x = l the plant wave's jam got */
     double wave_speed_kmh;     /* its head speed                               */
     double wave_life_s;        /* how long it lasted                           */

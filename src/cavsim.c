@@ -178,7 +178,7 @@ static void help_main(FILE *f)
           "commands:\n"
           "  run SCENARIO --out DIR        one run of one case, every per-step table\n"
           "  sweep SCENARIO --out FILE     the [sweep] grid x runs x cases, resumable\n"
-          "  summarize FILE [--csv]        median delay ratios of a sweep file\n"
+          "  summarize FILE [--csv]        median delay and removable ratios of a sweep file\n"
           "  merge OUT IN1 IN2 ...         join the --shard files of one sweep\n"
           "  compare SCENARIO --out DIR    one draw on the CTM and on SUMO, every case\n"
           "  calibrate [SCENARIO] --out F  measure SUMO's traffic against the CTM\n"
@@ -197,7 +197,8 @@ static void help_run(FILE *f)
           "\n"
           "Simulates SCENARIO (an INI file, e.g. scenarios/paper.ini) once, with the draw of\n"
           "the scenario's seed, under one case; for a controlled case it also runs case none\n"
-          "on the same draw (no output) for the delay ratio.\n"
+          "on the same draw (no output) for the delay ratio, and for every case the same\n"
+          "draw with its waves removed (case none, no output) for the removable ratio.\n"
           "\n"
           "options (applied to the scenario in command-line order, checked like the file):\n"
           "  --seed N         seed=N: the seed of this run's draw (used as given)\n"
@@ -227,12 +228,16 @@ static void help_run(FILE *f)
           "                as applied), tts_veh_h (total time spent, segment + queue, veh h),\n"
           "                tts_min_veh_h (q0/V*l*t_sim), tts_unc_veh_h (TTS of case none, same\n"
           "                draw), delay_ratio ((tts-tts_min)/(tts_unc-tts_min); 1 for none),\n"
+          "                tts_free_veh_h (TTS of case none on the same draw without its waves:\n"
+          "                same inflow, humans and CAVs), removable_ratio ((tts-tts_free)/\n"
+          "                (tts_unc-tts_free): the share of the waves' cost left; 1 for none;\n"
+          "                empty when tts_unc-tts_free < 1 veh h, nothing to remove),\n"
           "                messages (sensing reports: sensing CAVs x steps; full: cells x steps),\n"
           "                rmse (of rho_hat against rho, veh/km), veh_in, veh_out (vehicles\n"
           "                that entered / left the segment), queue_end_veh (upstream queue at\n"
           "                the end), wall_s (wall-clock time of the run)\n"
           "\n"
-          "stdout: one line with TTS, delay ratio and messages.\n",
+          "stdout: one line with TTS, delay ratio, removable ratio and messages.\n",
           f);
 }
 
@@ -244,7 +249,8 @@ static void help_sweep(FILE *f)
           "Runs the scenario's [sweep] grid: every G (sweep.gap_km) x p_p (sweep.p_probe) x\n"
           "p_a (sweep.p_actuator) x run r = 0..R-1 is a job with one traffic draw, seed\n"
           "draw_run_seed(seed, r) (the same traffic for run r in every combination and case),\n"
-          "on which every listed case runs (none first).\n"
+          "on which every listed case runs (none first), and once more case none on the draw\n"
+          "without its waves (no row of its own: its TTS is every row's tts_free_veh_h).\n"
           "\n"
           "options:\n"
           "  --out FILE       the CSV (required); FILE.meta beside it records the scenario\n"
@@ -266,9 +272,13 @@ static void help_sweep(FILE *f)
           "Progress (done/total jobs, rate, ETA) goes to stderr.\n"
           "\n"
           "columns: plant,G_km,p_p,p_a,run,seed,case,tts_veh_h,tts_min_veh_h,delay_ratio,\n"
-          "         messages,rmse,veh_in,veh_out,queue_end_veh,wall_s\n"
+          "         tts_free_veh_h,removable_ratio,messages,rmse,veh_in,veh_out,\n"
+          "         queue_end_veh,wall_s\n"
           "  run the draw's number, seed its seed; the rest as in 'cavsim run --help'\n"
-          "  (delay_ratio against the none run of the same job).\n",
+          "  (delay_ratio and removable_ratio against the none run of the same job;\n"
+          "  removable_ratio empty when the waves cost under 1 veh h).\n"
+          "A sweep file of an older format (without tts_free_veh_h, removable_ratio) is\n"
+          "not resumed or merged (exit 2); 'cavsim summarize' still reads it.\n",
           f);
 }
 
@@ -278,14 +288,18 @@ static void help_summarize(FILE *f)
           "\n"
           "Groups the rows of a sweep file by (plant, G, p_p, p_a, case) and prints the median\n"
           "delay ratio (empty ratios ignored), the reduction of the delay 100*(1 - median) in\n"
-          "%, and the median messages per run, as a table with a line per G x p_p and a\n"
-          "column per case.  Beside the G = 0.5 km lines (p_a = 0.3) it shows the paper's\n"
+          "%, the median removable ratio (empty ratios ignored: rows whose waves cost under\n"
+          "1 veh h) and the median messages per run, as a table with a line per G x p_p and\n"
+          "a column per case.  Beside the G = 0.5 km lines (p_a = 0.3) it shows the paper's\n"
           "headline reductions: full ~80 %, all ~72 %; predefined ~60 % and adaptive ~65 %\n"
-          "at the paper's lowest p_p (0.1).\n"
+          "at the paper's lowest p_p (0.1).  A file without removable_ratio (an older sweep)\n"
+          "is still summarized: its removable medians are empty (--csv), or a note stands\n"
+          "in place of their table.\n"
           "\n"
           "  --csv   machine-readable: plant,G_km,p_p,p_a,case,runs,median_delay_ratio,\n"
           "          reduction_pct,median_messages,paper_reduction_pct (empty where the\n"
-          "          paper gives no number)\n"
+          "          paper gives no number),median_removable_ratio,removable_runs (rows\n"
+          "          with a removable ratio)\n"
           "\n"
           "A malformed file is reported as file:line: column: reason, exit 2.\n",
           f);
@@ -377,13 +391,59 @@ static bool common_option(int c, struct override_list *ol, int *rc)
 }
 
 /*
+ * What a run is measured against, on one draw and one plant: the TTS of
+ * case none (tts_unc) and of the draw without its waves (tts_free), veh*h.
+ * NaN: not run yet.
+ */
+struct baselines {
+    double tts_unc_veh_h;
+    double tts_free_veh_h;
+};
+
+/* TTS of case none on dr with its waves removed, veh*h, into *tts. */
+static int free_tts(const struct params *p, const struct draw *dr, const struct plant_factory *pf,
+                    double *tts, struct diag *d)
+{
+    struct draw free_dr; /* shares dr's arrays: not released */
+    draw_without_waves(dr, &free_dr);
+    struct run_result res;
+    int rc = experiment_run(p, &free_dr, CASE_NONE, pf, NULL, &res, d);
+    *tts = res.tts_veh_h;
+    return rc;
+}
+
+/*
+ * Fill what is still NaN in *b for the draw dr on pf (no output), given
+ * res, the run of case cc on it: case none gives tts_unc itself.  Each
+ * baseline is run at most once per *b, so a command sharing b over its
+ * cases runs each once.
+ */
+static int baselines_fill(const struct scenario *s, const struct draw *dr, enum control_case cc,
+                          const struct plant_factory *pf, const struct run_result *res,
+                          struct baselines *b, struct diag *d)
+{
+    int rc = CAV_OK;
+    if (cc == CASE_NONE) {
+        b->tts_unc_veh_h = res->tts_veh_h;
+    } else if (isnan(b->tts_unc_veh_h)) {
+        struct run_result unc;
+        rc = experiment_run(&s->p, dr, CASE_NONE, pf, NULL, &unc, d);
+        b->tts_unc_veh_h = unc.tts_veh_h;
+    }
+    if (rc == CAV_OK && isnan(b->tts_free_veh_h))
+        rc = free_tts(&s->p, dr, pf, &b->tts_free_veh_h, d);
+    return rc;
+}
+
+/*
  * Run case cc of s on the draw dr and plant pf into dir: every per-step
- * table, params.ini and summary.csv.  tts_unc: the TTS of case none on the
- * same draw and plant, or NULL to run it here (without output).  Fills
- * *sum; the caller prints.  Rows already written stay written on error.
+ * table, params.ini and summary.csv.  b: the baselines of dr on pf, NaN
+ * where not yet known; they are run here (without output) and kept in *b
+ * for the next case.  Fills *sum; the caller prints.  Rows already written
+ * stay written on error.
  */
 static int run_to_dir(const struct scenario *s, const struct draw *dr, enum control_case cc,
-                      const struct plant_factory *pf, const char *dir, const double *tts_unc,
+                      const struct plant_factory *pf, const char *dir, struct baselines *b,
                       struct run_summary *sum, struct diag *d)
 {
     struct run_dir *rd = malloc(sizeof *rd);
@@ -394,7 +454,7 @@ static int run_to_dir(const struct scenario *s, const struct draw *dr, enum cont
         free(rd);
         return rc;
     }
-    struct run_result res, unc = {0};
+    struct run_result res;
     rc = experiment_run(&s->p, dr, cc, pf, &rd->out, &res, d);
     struct diag d2;
     diag_clear(&d2);
@@ -404,10 +464,8 @@ static int run_to_dir(const struct scenario *s, const struct draw *dr, enum cont
         rc = rc2;
         *d = d2;
     }
-    if (rc == CAV_OK && cc != CASE_NONE && !tts_unc) {
-        rc = experiment_run(&s->p, dr, CASE_NONE, pf, NULL, &unc, d);
-        tts_unc = &unc.tts_veh_h;
-    }
+    if (rc == CAV_OK)
+        rc = baselines_fill(s, dr, cc, pf, &res, b, d);
     if (rc == CAV_OK)
         rc = run_output_write_params(dir, s, d);
     if (rc != CAV_OK)
@@ -422,21 +480,28 @@ static int run_to_dir(const struct scenario *s, const struct draw *dr, enum cont
         .p_actuator = s->p.p_actuator,
         .overrides = s->overrides,
         .res = res,
-        .tts_unc_veh_h = cc == CASE_NONE ? res.tts_veh_h : *tts_unc,
+        .tts_unc_veh_h = b->tts_unc_veh_h,
+        .tts_free_veh_h = b->tts_free_veh_h,
     };
     sum->delay_ratio = cc == CASE_NONE ? 1.0
                                        : experiment_delay_ratio(res.tts_veh_h, sum->tts_unc_veh_h,
                                                                 res.tts_min_veh_h);
+    /* case none: tts == tts_unc, so exactly 1 where defined */
+    sum->removable_ratio =
+        experiment_removable_ratio(res.tts_veh_h, sum->tts_unc_veh_h, sum->tts_free_veh_h);
     return run_output_write_summary(dir, sum, d);
 }
 
 static void print_run(const struct scenario *s, const struct run_summary *sum, const char *dir)
 {
-    printf("%s %s case=%s seed=%llu: tts %.3f veh*h (min %.3f, uncontrolled %.3f), "
-           "delay ratio %.4f, messages %lld -> %s\n",
+    char removable[32] = "n/a";
+    if (!isnan(sum->removable_ratio))
+        snprintf(removable, sizeof removable, "%.4f", sum->removable_ratio);
+    printf("%s %s case=%s seed=%llu: tts %.3f veh*h (min %.3f, uncontrolled %.3f, no waves "
+           "%.3f), delay ratio %.4f, removable ratio %s, messages %lld -> %s\n",
            s->p.name, sum->plant, control_case_name(sum->c), (unsigned long long)s->p.seed,
-           sum->res.tts_veh_h, sum->res.tts_min_veh_h, sum->tts_unc_veh_h, sum->delay_ratio,
-           sum->res.messages, dir);
+           sum->res.tts_veh_h, sum->res.tts_min_veh_h, sum->tts_unc_veh_h, sum->tts_free_veh_h,
+           sum->delay_ratio, removable, sum->res.messages, dir);
     fflush(stdout);
 }
 
@@ -540,8 +605,9 @@ static int cmd_run(int argc, char **argv)
     int rc = load_scenario_and_draw(argv[optind], &a.ol, &s, &dr, &d);
     if (rc == CAV_OK)
         rc = plant_choose(&a.plant, &pf, &d);
+    struct baselines base = {NAN, NAN};
     if (rc == CAV_OK)
-        rc = run_to_dir(s, &dr, a.cc, pf, a.out_dir, NULL, &sum, &d);
+        rc = run_to_dir(s, &dr, a.cc, pf, a.out_dir, &base, &sum, &d);
     if (rc == CAV_OK)
         print_run(s, &sum, a.out_dir);
     else
@@ -565,9 +631,11 @@ static void help_compare(FILE *f)
           "case none and case C (default: all five cases), and writes\n"
           "  DIR/ctm/<case>/, DIR/sumo/<case>/  run directories as 'cavsim run' writes them\n"
           "                                     (both density fields, estimates, CAVs, ...)\n"
-          "  DIR/compare.csv  plant,case,seed,tts_veh_h,tts_min_veh_h,delay_ratio,messages,\n"
-          "                   rmse: one row per plant and case (delay ratio against case\n"
-          "                   none of the same plant; rmse of the reconstruction)\n"
+          "  DIR/compare.csv  plant,case,seed,tts_veh_h,tts_min_veh_h,delay_ratio,\n"
+          "                   tts_free_veh_h,removable_ratio,messages,rmse: one row per\n"
+          "                   plant and case (delay and removable ratio against case none\n"
+          "                   of the same plant; tts_free the plant's TTS of the draw\n"
+          "                   without waves, run once per plant; rmse of the reconstruction)\n"
           "\n"
           "Options --seed --G --pp --pa --set --case as for 'cavsim run'.\n"
           "\n" SUMO_HELP,
@@ -599,9 +667,19 @@ static int cmd_compare(int argc, char **argv)
         rc = csv_writer_open(&w, path, "w", &d);
         w_open = rc == CAV_OK;
         w.flush_each_row = true;
-        static const char *const header[] = {"plant",     "case",          "seed",
-                                             "tts_veh_h", "tts_min_veh_h", "delay_ratio",
-                                             "messages",  "rmse",          NULL};
+        static const char *const header[] = {
+            "plant",
+            "case",
+            "seed",
+            "tts_veh_h",
+            "tts_min_veh_h",
+            "delay_ratio",
+            "tts_free_veh_h",
+            "removable_ratio",
+            "messages",
+            "rmse",
+            NULL,
+        };
         if (w_open)
             csv_header(&w, header);
     }
@@ -609,18 +687,16 @@ static int cmd_compare(int argc, char **argv)
     for (int k = 0; rc == CAV_OK && k < 2; k++) {
         const struct plant_factory *pf;
         rc = plant_open(&a.plant, plants[k], &pf, &d);
-        double tts_unc = 0.0;
+        struct baselines base = {NAN, NAN}; /* run once per plant */
         for (int c = 0; rc == CAV_OK && c < CASE_COUNT; c++) {
             if (c != CASE_NONE && !a.all_cases && c != (int)a.cc)
                 continue;
             struct run_summary sum;
             snprintf(path, sizeof path, "%s/%s/%s", a.out_dir, plants[k],
                      control_case_name((enum control_case)c));
-            rc = run_to_dir(s, &dr, (enum control_case)c, pf, path, &tts_unc, &sum, &d);
+            rc = run_to_dir(s, &dr, (enum control_case)c, pf, path, &base, &sum, &d);
             if (rc != CAV_OK)
                 break;
-            if (c == CASE_NONE)
-                tts_unc = sum.res.tts_veh_h;
             print_run(s, &sum, path);
             csv_field_str(&w, sum.plant);
             csv_field_str(&w, control_case_name(sum.c));
@@ -628,6 +704,8 @@ static int cmd_compare(int argc, char **argv)
             csv_field_num(&w, sum.res.tts_veh_h, 10);
             csv_field_num(&w, sum.res.tts_min_veh_h, 10);
             csv_field_num(&w, sum.delay_ratio, 10);
+            csv_field_num(&w, sum.tts_free_veh_h, 10);
+            csv_field_num(&w, sum.removable_ratio, 10);
             csv_field_int(&w, sum.res.messages);
             csv_field_num(&w, sum.res.rmse, 10);
             csv_row_end(&w);
@@ -658,13 +736,30 @@ static void help_calibrate(FILE *f)
     fputs("usage: cavsim calibrate [SCENARIO] [SUMO options] --out FILE.csv\n"
           "\n"
           "Measures SUMO's macroscopic traffic on the network (free-flow speed and capacity,\n"
-          "queue discharge after a jam, jam density, wave speeds, the flow past an actuator\n"
-          "held at 30, 50 and 70 km/h, and a wave of the SUMO plant) and writes one row per\n"
-          "quantity beside the CTM value of SCENARIO (default scenarios/paper.ini):\n"
+          "queue discharge after a jam, jam density, wave speeds, the flow passing an\n"
+          "actuator held at 10, 20, 30, 50 and 70 km/h in either lane, and a wave of the\n"
+          "SUMO plant) and writes one row per quantity beside the CTM value of SCENARIO\n"
+          "(default scenarios/paper.ini):\n"
           "  FILE.csv  quantity,value,unit,ctm,comment\n"
-          "It takes about a minute.  docs/SUMO.md discusses the figures.\n"
+          "It prints the passing-flow table as scenario lines (pass_u_kmh, pass_vehh) for\n"
+          "each lane (actuator_lane).  It takes about a minute.  docs/SUMO.md discusses the\n"
+          "figures.\n"
           "\n" SUMO_HELP,
           f);
+}
+
+/* The measured q_pass(u) as the scenario lines that use it, per lane. */
+static void print_pass_table(const struct sumo_calibration *cal)
+{
+    for (int lane = 0; lane < 2; lane++) {
+        printf("; actuator_lane = %d (%s):\npass_u_kmh =", lane, lane ? "left" : "right");
+        for (int k = 0; k < CAL_PASS_POINTS; k++)
+            printf("%s %.0f", k ? "," : "", cal->pass_u_kmh[k]);
+        printf("\npass_vehh =");
+        for (int k = 0; k < CAL_PASS_POINTS; k++)
+            printf("%s %.0f", k ? "," : "", cal->pass_vehh[lane][k]);
+        printf("\n");
+    }
 }
 
 static int cmd_calibrate(int argc, char **argv)
@@ -716,6 +811,7 @@ static int cmd_calibrate(int argc, char **argv)
     printf("calibration written to %s (capacity %.0f veh/h, discharge %.0f veh/h, jam %.0f "
            "veh/km, head %.1f km/h)\n",
            out_path, cal.capacity_vehh, cal.discharge_vehh, cal.jam_density, cal.head_speed_kmh);
+    print_pass_table(&cal);
     return 0;
 }
 

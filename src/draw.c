@@ -165,6 +165,13 @@ void draw_release(struct draw *dr)
     memset(dr, 0, sizeof *dr);
 }
 
+void draw_without_waves(const struct draw *dr, struct draw *out)
+{
+    *out = *dr;
+    out->n_waves = 0;
+    memset(out->wave, 0, sizeof out->wave);
+}
+
 double draw_inflow(const struct draw *dr, double t_s)
 {
     int b = (int)floor(t_s / dr->block_s);

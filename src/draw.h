@@ -55,6 +55,14 @@ struct draw {
 int draw_make(struct draw *dr, const struct params *p, uint64_t seed);
 void draw_release(struct draw *dr);
 
+/*
+ * The draw dr with its waves removed: the same initial densities, inflow
+ * and CAVs (humans and CAVs alike), n_waves = 0.  *out is a shallow copy:
+ * it shares dr's arrays (rho0, inflow_vehh, cav), so it lives no longer
+ * than dr and must never be given to draw_release(); release dr only.
+ */
+void draw_without_waves(const struct draw *dr, struct draw *out);
+
 /* Demand q_in at time t_s (s), veh/h. */
 double draw_inflow(const struct draw *dr, double t_s);
 

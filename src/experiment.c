@@ -28,9 +28,11 @@ struct loop_work {
     bool *cells;                           /* [n_cells]  */
     double *u_kmh;                         /* [max CAVs] */
     int *ids;                              /* [max CAVs] */
+    int *focus;                            /* [max CAVs] each actuator's focus wave */
     int *bottleneck_cell;                  /* [max CAVs] */
     struct observer_bottleneck *commanded; /* [max CAVs] */
     double *last_u;                        /* [draw CAVs] speed commanded at the last step, by id */
+    struct controller_memory *mem;         /* [draw CAVs] the controller's guards, by id */
 };
 
 static void work_free(struct loop_work *w)
@@ -39,9 +41,11 @@ static void work_free(struct loop_work *w)
     free(w->cells);
     free(w->u_kmh);
     free(w->ids);
+    free(w->focus);
     free(w->bottleneck_cell);
     free(w->commanded);
     free(w->last_u);
+    free(w->mem);
 }
 
 static int work_alloc(struct loop_work *w, int n_cavs, int n_cells)
@@ -51,11 +55,13 @@ static int work_alloc(struct loop_work *w, int n_cavs, int n_cells)
     w->cells = calloc((size_t)n_cells, sizeof *w->cells);
     w->u_kmh = calloc(m, sizeof *w->u_kmh);
     w->ids = calloc(m, sizeof *w->ids);
+    w->focus = calloc(m, sizeof *w->focus);
     w->bottleneck_cell = calloc(m, sizeof *w->bottleneck_cell);
     w->commanded = calloc(m, sizeof *w->commanded);
     w->last_u = calloc(m, sizeof *w->last_u);
+    w->mem = calloc(m, sizeof *w->mem);
     if (!w->sensing || !w->cells || !w->u_kmh || !w->ids || !w->bottleneck_cell || !w->commanded ||
-        !w->last_u) {
+        !w->last_u || !w->mem || !w->focus) {
         work_free(w);
         return CAV_ENOMEM;
     }
@@ -130,6 +136,12 @@ static bool acts_as_bottleneck(const struct params *p, double u_kmh, double v_km
     return u_kmh < p->v_kmh && v_kmh >= u_kmh - 1.0;
 }
 
+/* The speed a sensing CAV reports for cell i (NaN if the plant gives none). */
+static double cell_speed(const struct plant_view *v, int i)
+{
+    return v->speed ? v->speed[i] : NAN;
+}
+
 /* Steps 2-3: fill the sensing flags and feed the measured cells to o. */
 static int sense(enum control_case c, const struct params *p, const struct plant_view *v,
                  struct observer *o, struct loop_work *w)
@@ -140,7 +152,7 @@ static int sense(enum control_case c, const struct params *p, const struct plant
     observer_begin(o);
     if (c == CASE_FULL) {
         for (int i = 0; i < n; i++)
-            observer_measure(o, i, v->rho[i]);
+            observer_measure(o, i, v->rho[i], cell_speed(v, i));
     }
     trigger_base(c, v->cavs, v->n_cavs, w->sensing);
     memset(w->cells, 0, (size_t)n * sizeof *w->cells);
@@ -148,14 +160,14 @@ static int sense(enum control_case c, const struct params *p, const struct plant
     if (c == CASE_ADAPTIVE) {
         for (int i = 0; i < n; i++)
             if (w->cells[i])
-                observer_measure(o, i, v->rho[i]);
+                observer_measure(o, i, v->rho[i], cell_speed(v, i));
         if (trigger_adaptive(p, v->cavs, v->n_cavs, o->est.rho, w->sensing) > 0)
             trigger_cells(p, v->cavs, v->n_cavs, w->sensing, w->cells);
     }
     int reports = 0;
     for (int i = 0; i < n; i++)
         if (w->cells[i])
-            observer_measure(o, i, v->rho[i]);
+            observer_measure(o, i, v->rho[i], cell_speed(v, i));
     for (int k = 0; k < v->n_cavs; k++)
         reports += w->sensing[k];
     return c == CASE_FULL ? n : reports;
@@ -187,6 +199,7 @@ int experiment_run(const struct params *p, const struct draw *dr, enum control_c
     tracker_init(&tr);
     for (int j = 0; j < dr->n_cavs; j++)
         w.last_u[j] = p->v_kmh;
+    controller_memory_init(w.mem, dr->n_cavs);
     const bool control = c != CASE_NONE;
     double sq_err = 0.0;
 
@@ -202,8 +215,11 @@ int experiment_run(const struct params *p, const struct draw *dr, enum control_c
                 w.bottleneck_cell[n_bn++] = ctm_cell_of(p, v.cavs[k].y_km);
         }
         if (control) {
-            tracker_update(&tr, p, o.est.rho, o.measured, w.bottleneck_cell, n_bn);
-            controller_compute(p, v.cavs, v.n_cavs, o.est.rho, &tr, w.u_kmh, NULL);
+            tracker_update(&tr, p, o.est.rho, o.measured, o.speed, w.bottleneck_cell, n_bn);
+            struct controller_input in = {v.cavs,   v.n_cavs, o.est.rho, o.measured,
+                                          &tr,      step * p->step_s, w.mem};
+            controller_compute(p, &in, w.u_kmh, w.focus);
+            controller_remember(p, &in, w.u_kmh, w.focus, w.mem);
             n_bn = 0;
             for (int k = 0; k < v.n_cavs; k++) {
                 w.last_u[w.ids[k]] = w.u_kmh[k];
@@ -211,7 +227,7 @@ int experiment_run(const struct params *p, const struct draw *dr, enum control_c
                     w.commanded[n_bn++] = (struct observer_bottleneck){v.cavs[k].y_km, w.u_kmh[k]};
             }
         } else {
-            tracker_update(&tr, p, o.est.rho, o.measured, NULL, 0);
+            tracker_update(&tr, p, o.est.rho, o.measured, o.speed, NULL, 0);
             for (int k = 0; k < v.n_cavs; k++)
                 w.u_kmh[k] = p->v_kmh;
         }
@@ -253,4 +269,12 @@ out_observer:
     clock_gettime(CLOCK_MONOTONIC, &t1);
     res->wall_s = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
     return rc;
+}
+
+double experiment_removable_ratio(double tts, double tts_unc, double tts_free)
+{
+    double denom = tts_unc - tts_free;
+    if (!(denom >= EXPERIMENT_REMOVABLE_MIN_VEH_H)) /* also NaN inputs */
+        return NAN;
+    return (tts - tts_free) / denom;
 }

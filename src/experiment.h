@@ -61,4 +61,22 @@ int experiment_run(const struct params *p, const struct draw *dr, enum control_c
 /* (tts - tts_min) / (tts_unc - tts_min); NaN if the denominator is 0. */
 double experiment_delay_ratio(double tts, double tts_unc, double tts_min);
 
+/*
+ * The least delay the waves of a draw must cost, TTS_unc - TTS_free in
+ * veh*h, for its removable ratio to be defined.  Below it the ratio is of
+ * two near-zero numbers, and so noise (one vehicle held a few minutes is
+ * 0.1 veh*h): the row has nothing to remove, and its ratio is NaN.
+ */
+#define EXPERIMENT_REMOVABLE_MIN_VEH_H 1.0
+
+/*
+ * The share of the waves' cost that a run leaves:
+ * (tts - tts_free) / (tts_unc - tts_free), all in veh*h, with tts_unc the
+ * TTS of case none and tts_free that of the same draw without its waves
+ * (draw_without_waves).  0: every wave's cost removed; 1: none removed
+ * (case none is exactly 1).  NaN if tts_unc - tts_free is below
+ * EXPERIMENT_REMOVABLE_MIN_VEH_H (or any input is NaN).
+ */
+double experiment_removable_ratio(double tts, double tts_unc, double tts_free);
+
 #endif

@@ -3,6 +3,7 @@
  */
 #include "observer.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -14,12 +15,14 @@ int observer_init(struct observer *o, const struct params *p)
     if (ctm_init(&o->est, p) != CAV_OK)
         return CAV_ENOMEM;
     o->measured = calloc((size_t)p->n_cells, sizeof *o->measured);
+    o->speed = malloc((size_t)p->n_cells * sizeof *o->speed);
     o->ref = malloc(PROFILE_MAX * sizeof *o->ref);
-    if (!o->measured || !o->ref) {
+    if (!o->measured || !o->speed || !o->ref) {
         observer_release(o);
         return CAV_ENOMEM;
     }
     o->inflow_vehh = p->q0_vehh;
+    observer_begin(o);
     for (int i = 0; i < p->n_cells; i++)
         o->est.rho[i] = p->q0_vehh / p->v_kmh;
     return CAV_OK;
@@ -29,6 +32,7 @@ void observer_release(struct observer *o)
 {
     ctm_release(&o->est);
     free(o->measured);
+    free(o->speed);
     free(o->ref);
     memset(o, 0, sizeof *o);
 }
@@ -36,13 +40,16 @@ void observer_release(struct observer *o)
 void observer_begin(struct observer *o)
 {
     memset(o->measured, 0, (size_t)o->est.n * sizeof *o->measured);
+    for (int i = 0; i < o->est.n; i++)
+        o->speed[i] = NAN;
 }
 
-void observer_measure(struct observer *o, int cell, double rho)
+void observer_measure(struct observer *o, int cell, double rho, double speed_kmh)
 {
     if (cell < 0 || cell >= o->est.n)
         return;
     o->est.rho[cell] = rho;
+    o->speed[cell] = speed_kmh;
     o->measured[cell] = true;
 }
 

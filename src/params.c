@@ -125,6 +125,31 @@ static bool near_integer(double x, double *n)
     return true;
 }
 
+/* The measured passing-flow table: as many flows as speeds, speeds strictly
+ * increasing in (0, V], flows finite, >= 0 and not increasing with u (a
+ * slower actuator is passed by more, never fewer, vehicles). */
+static int check_pass_table(const struct params *p, struct diag *d)
+{
+    if (p->n_pass < 0 || p->n_pass > PARAMS_MAX_PASS)
+        return diag_set(d, CAV_EINVAL, NULL, 0, "pass_u_kmh", "at most %d points", PARAMS_MAX_PASS);
+    if (p->n_pass_flows != p->n_pass)
+        return diag_set(d, CAV_EINVAL, NULL, 0, "pass_vehh",
+                        "pass_vehh has %d values for the %d speeds of pass_u_kmh",
+                        p->n_pass_flows, p->n_pass);
+    for (int k = 0; k < p->n_pass; k++) {
+        double u = p->pass_u_kmh[k], q = p->pass_vehh[k];
+        if (!(isfinite(u) && u > 0.0 && u <= p->v_kmh) || (k > 0 && !(u > p->pass_u_kmh[k - 1])))
+            return diag_set(d, CAV_EINVAL, NULL, 0, "pass_u_kmh",
+                            "pass_u_kmh must increase strictly within (0, V = %g] (point %d: %g)",
+                            p->v_kmh, k + 1, u);
+        if (!(isfinite(q) && q >= 0.0) || (k > 0 && q > p->pass_vehh[k - 1]))
+            return diag_set(d, CAV_EINVAL, NULL, 0, "pass_vehh",
+                            "pass_vehh must be >= 0 and not increase with u (point %d: %g)", k + 1,
+                            q);
+    }
+    return CAV_OK;
+}
+
 /*
  * Check every range and relation; on success fill n_cells and n_steps and
  * return CAV_OK.  On failure return CAV_EINVAL with d->field the scenario
@@ -195,6 +220,29 @@ int params_check(struct params *p, struct diag *d)
         return diag_set(d, CAV_EINVAL, NULL, 0, "wave_detect_rho",
                         "wave_detect_rho (%g) must be in (sigma = %g, p_jam = %g]",
                         p->wave_detect_rho, p->sigma, p->p_jam);
+    if (!(isfinite(p->jam_speed_kmh) && p->jam_speed_kmh >= 0.0 &&
+          p->jam_speed_kmh <= p->v_kmh))
+        return diag_set(d, CAV_EINVAL, NULL, 0, "jam_speed_kmh",
+                        "jam_speed_kmh (%g) must be in [0, V = %g] (0: off)", p->jam_speed_kmh,
+                        p->v_kmh);
+    TRY(check_pass_table(p, d));
+    if (p->actuator_lane < 0 || p->actuator_lane > 1)
+        return diag_set(d, CAV_EINVAL, NULL, 0, "actuator_lane",
+                        "actuator_lane (%d) must be 0 (right) or 1 (left)", p->actuator_lane);
+    if (!(isfinite(p->guard_entry_km) && p->guard_entry_km >= 0.0 &&
+          p->guard_entry_km <= p->road_km))
+        return diag_set(d, CAV_EINVAL, NULL, 0, "guard_entry_km",
+                        "guard_entry_km (%g) must be in [0, road_km = %g]", p->guard_entry_km,
+                        p->road_km);
+    if (!(isfinite(p->release_timeout_s) && p->release_timeout_s >= 0.0))
+        return diag_set(d, CAV_EINVAL, NULL, 0, "release_timeout_s",
+                        "release_timeout_s (%g) must be >= 0 (0: off)", p->release_timeout_s);
+    if (p->release_free_steps < 0)
+        return diag_set(d, CAV_EINVAL, NULL, 0, "release_free_steps",
+                        "release_free_steps (%d) must be >= 0 (0: off)", p->release_free_steps);
+    if (p->release_at_tail < 0 || p->release_at_tail > 1)
+        return diag_set(d, CAV_EINVAL, NULL, 0, "release_at_tail", "release_at_tail (%d) must be 0 or 1",
+                        p->release_at_tail);
     if (!(isfinite(p->delta_km) && p->delta_km >= 0.0))
         return diag_set(d, CAV_EINVAL, NULL, 0, "delta_km",
                         "trigger distance delta_km (%g) must be >= 0", p->delta_km);
@@ -282,6 +330,21 @@ double params_rho_bottleneck(const struct params *p, double u_kmh)
 {
     return (p->w_kmh * p->p_jam - (p->v_kmh - u_kmh) * (p->sigma - p->sigma_b)) /
            (u_kmh + p->w_kmh);
+}
+
+double params_pass_flow(const struct params *p, double u_kmh)
+{
+    const int n = p->n_pass;
+    if (n == 0)
+        return (p->v_kmh - u_kmh) * (p->sigma - p->sigma_b);
+    if (u_kmh <= p->pass_u_kmh[0])
+        return p->pass_vehh[0];
+    for (int k = 1; k < n; k++)
+        if (u_kmh <= p->pass_u_kmh[k]) {
+            double f = (u_kmh - p->pass_u_kmh[k - 1]) / (p->pass_u_kmh[k] - p->pass_u_kmh[k - 1]);
+            return p->pass_vehh[k - 1] + f * (p->pass_vehh[k] - p->pass_vehh[k - 1]);
+        }
+    return p->pass_vehh[n - 1];
 }
 
 /* Lower bound of TTS, q0/V * l * t_sim, veh*h: the free-flow density times

@@ -18,6 +18,7 @@
 #define PARAMS_MAX_CELLS 1000
 #define PARAMS_MAX_WAVES 16
 #define PARAMS_NAME_MAX 64
+#define PARAMS_MAX_PASS 16
 
 /* The five cases of the paper's Table I. */
 enum control_case {
@@ -57,6 +58,25 @@ struct params {
                                only when its densest cell reaches this, veh/km */
     int rho_bar_as_printed; /* 1: eq. (um)'s rho_bar divides the sum over i_y..i_h by
                                i_h - i_y as the paper prints it; 0: the mean */
+    double jam_speed_kmh;   /* a congested cell whose measured mean speed is at least
+                               this is a moving queue, not a jam; 0: off, km/h */
+
+    /* the controller's model of a slowed actuator, measured on the plant
+       (cavsim calibrate); n_pass = 0: the CTM's (V - u)(sigma - sigma_b) */
+    int n_pass;                         /* points of pass_u_kmh                 */
+    double pass_u_kmh[PARAMS_MAX_PASS]; /* actuator speeds u, increasing, km/h    */
+    int n_pass_flows;                   /* points of pass_vehh (= n_pass)       */
+    double pass_vehh[PARAMS_MAX_PASS];  /* flow passing it, in its frame, veh/h */
+    int actuator_lane;                  /* lane a commanded actuator holds (SUMO):
+                                           0 right, 1 left                       */
+
+    /* guards (docs/MODEL.md section 7); 0 turns each off */
+    double guard_entry_km;    /* no actuator is commanded closer than this to x = 0, km */
+    double release_timeout_s; /* an actuator commanded this long is released, s          */
+    int release_free_steps;   /* ... or once no measured cell ahead of it (up to its
+                                 wave's head) was congested for this many steps         */
+    int release_at_tail;         /* 1: an actuator that cannot dissolve its wave is not
+                                 driven into it: released before it meets the tail       */
 
     /* demand and initial state */
     double q0_vehh;        /* mean inflow q0-bar, veh/h               */
@@ -98,6 +118,10 @@ double params_capacity(const struct params *p);                     /* V*sigma, 
 double params_rho_discharge(const struct params *p, double rho_c);  /* rho_d */
 double params_lambda_d(const struct params *p);                     /* head speed, km/h (<0) */
 double params_rho_bottleneck(const struct params *p, double u_kmh); /* rho_b */
+/* Flow passing an actuator held at u, in its frame, veh/h: the scenario's
+ * measured table (linear between its points, flat beyond them) or the
+ * CTM's (V - u)(sigma - sigma_b). */
+double params_pass_flow(const struct params *p, double u_kmh);
 double params_tts_min(const struct params *p);                      /* q0/V * l * t_sim */
 
 #endif

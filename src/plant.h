@@ -51,6 +51,9 @@ struct plant_view {
     int step; /* t = step * T                                */
     int n_cells;
     const double *rho; /* [n_cells] true density per cell, veh/km     */
+    const double *speed; /* [n_cells] mean speed of the vehicles in each cell,
+                            km/h (NaN: the cell is empty); what a sensing CAV
+                            reports beside the density                    */
     int n_cavs;
     const struct plant_cav *cavs;
     int n_waves;                    /* waves inside or spilling into the segment   */

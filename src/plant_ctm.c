@@ -16,6 +16,7 @@ static int ctm_observe(void *impl, struct plant_view *v, struct diag *d)
     v->step = pc->step;
     v->n_cells = pc->road.n;
     v->rho = pc->road.rho;
+    v->speed = pc->road.speed; /* v_i = q_i / rho_i of the step that led here */
     v->n_cavs = pc->fleet.n_on;
     v->cavs = pc->fleet.on;
     v->n_waves = waves_list(&pc->waves, pc->wave_view);

@@ -159,6 +159,7 @@ struct plant_sumo {
     int step;
     double cell_m;
     double *rho;            /* [n_cells] veh/km                           */
+    double *speed;          /* [n_cells] mean speed of its vehicles, km/h (NaN: empty) */
     struct plant_cav *cavs; /* [dr->n_cavs] on main now, downstream first */
     int n_cavs_on;
     /* vehicle slots: [0, n_init) initial humans, [n_init, n_init + n_h)
@@ -339,7 +340,7 @@ static int read_main(struct plant_sumo *ps, struct diag *d)
     const struct params *p = ps->p;
     int n_cells = p->n_cells;
     for (int i = 0; i < n_cells; i++)
-        ps->rho[i] = 0.0;
+        ps->rho[i] = ps->speed[i] = 0.0;
     if (s->opt.skip_read)
         return CAV_OK;
     struct sumo_shim_vehicles v;
@@ -355,6 +356,7 @@ static int read_main(struct plant_sumo *ps, struct diag *d)
         if (cell >= n_cells)
             cell = n_cells - 1;
         ps->rho[cell] += 1.0;
+        ps->speed[cell] += v.speed_ms[k] * 3.6;
         long num = v.num[k];
         int slot = -1;
         switch (v.kind[k]) {
@@ -398,8 +400,10 @@ static int read_main(struct plant_sumo *ps, struct diag *d)
     ps->n_on = n_next;
     ps->n_main = v.n;
     double inv_l = 1.0 / p->cell_km;
-    for (int i = 0; i < n_cells; i++)
+    for (int i = 0; i < n_cells; i++) {
+        ps->speed[i] = ps->rho[i] > 0.0 ? ps->speed[i] / ps->rho[i] : NAN;
         ps->rho[i] *= inv_l;
+    }
     qsort(ps->cavs, (size_t)ps->n_cavs_on, sizeof *ps->cavs, cav_by_y_desc);
     return CAV_OK;
 }
@@ -584,6 +588,7 @@ static int sumo_observe(void *impl, struct plant_view *v, struct diag *d)
     v->step = ps->step;
     v->n_cells = ps->p->n_cells;
     v->rho = ps->rho;
+    v->speed = ps->speed;
     v->n_cavs = ps->n_cavs_on;
     v->cavs = ps->cavs;
     v->n_waves = 0; /* SUMO knows no waves, only vehicles */
@@ -616,10 +621,11 @@ static int sumo_command(void *impl, const struct plant_command *cmd, struct diag
                     s->ops->set_lane_change_mode(s->h, vid, LC_MODE_KEEP) != SHIM_OK)
                     return plant_fail(ps, d, "taking control of an actuator");
             }
-            /* to the right lane and stay there for this step: humans pass on
-             * the left (SUMO does not overtake on the right) */
-            if (s->ops->change_lane(s->h, vid, 0, ps->p->step_s + ps->dt) != SHIM_OK)
-                return plant_fail(ps, d, "keeping an actuator in the right lane");
+            /* to its lane (params: right or left) and stay there for this step;
+             * humans pass on the other lane */
+            if (s->ops->change_lane(s->h, vid, ps->p->actuator_lane, ps->p->step_s + ps->dt) !=
+                SHIM_OK)
+                return plant_fail(ps, d, "keeping an actuator in its lane");
             if (fabs(ps->cav_u[id] - u) > 1e-9) {
                 if (s->ops->set_speed(s->h, vid, fmax(0.0, u) / 3.6) != SHIM_OK)
                     return plant_fail(ps, d, "setting an actuator's speed");
@@ -702,6 +708,7 @@ static void sumo_destroy(void *impl)
     if (ps->s)
         ps->s->busy = false;
     free(ps->rho);
+    free(ps->speed);
     free(ps->cavs);
     free(ps->h_time);
     free(ps->state);
@@ -794,10 +801,11 @@ static int plant_sumo_open(void *ctx, const struct params *p, const struct draw 
     ps->gate_now = NET_SPEED_MS;
     int rc = CAV_OK;
     ps->rho = calloc((size_t)p->n_cells, sizeof *ps->rho);
+    ps->speed = calloc((size_t)p->n_cells, sizeof *ps->speed);
     ps->cavs = calloc((size_t)dr->n_cavs + 1, sizeof *ps->cavs);
     ps->cav_u = malloc(((size_t)dr->n_cavs + 1) * sizeof *ps->cav_u);
     ps->cav_color = malloc(((size_t)dr->n_cavs + 1) * sizeof *ps->cav_color);
-    if (!ps->rho || !ps->cavs || !ps->cav_u || !ps->cav_color || draw_humans(ps) != CAV_OK) {
+    if (!ps->rho || !ps->speed || !ps->cavs || !ps->cav_u || !ps->cav_color || draw_humans(ps) != CAV_OK) {
         sumo_destroy(ps);
         return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory opening the SUMO plant");
     }

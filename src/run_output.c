@@ -127,10 +127,28 @@ int run_output_write_params(const char *dir, const struct scenario *s, struct di
 int run_output_write_summary(const char *dir, const struct run_summary *s, struct diag *d)
 {
     static const char *const cols[] = {
-        "scenario",      "plant",         "case",      "seed",      "G_km",
-        "p_p",           "p_a",           "overrides", "tts_veh_h", "tts_min_veh_h",
-        "tts_unc_veh_h", "delay_ratio",   "messages",  "rmse",      "veh_in",
-        "veh_out",       "queue_end_veh", "wall_s",    NULL};
+        "scenario",
+        "plant",
+        "case",
+        "seed",
+        "G_km",
+        "p_p",
+        "p_a",
+        "overrides",
+        "tts_veh_h",
+        "tts_min_veh_h",
+        "tts_unc_veh_h",
+        "delay_ratio",
+        "tts_free_veh_h",
+        "removable_ratio",
+        "messages",
+        "rmse",
+        "veh_in",
+        "veh_out",
+        "queue_end_veh",
+        "wall_s",
+        NULL,
+    };
     char path[RUN_DIR_PATH_MAX], num[64];
     int rc = join(path, sizeof path, dir, "summary.csv", d);
     if (rc != CAV_OK)
@@ -155,6 +173,8 @@ int run_output_write_summary(const char *dir, const struct run_summary *s, struc
     csv_field_num(&w, s->res.tts_min_veh_h, 10);
     csv_field_num(&w, s->tts_unc_veh_h, 10);
     csv_field_num(&w, s->delay_ratio, 10);
+    csv_field_num(&w, s->tts_free_veh_h, 10);
+    csv_field_num(&w, s->removable_ratio, 10);
     csv_field_int(&w, s->res.messages);
     csv_field_num(&w, s->res.rmse, 10);
     csv_field_num(&w, s->res.veh_in, 10);

@@ -56,13 +56,16 @@ struct run_summary {
     enum control_case c;
     uint64_t seed; /* seed of the draw                         */
     double gap_km, p_probe, p_actuator;
-    const char *overrides; /* "key=value;..." or ""                    */
-    struct run_result res; /* the run of case c                        */
-    double tts_unc_veh_h;  /* TTS of case none on the same draw        */
-    double delay_ratio;    /* against that none run; 1 for none        */
+    const char *overrides;  /* "key=value;..." or ""                    */
+    struct run_result res;  /* the run of case c                        */
+    double tts_unc_veh_h;   /* TTS of case none on the same draw        */
+    double delay_ratio;     /* against that none run; 1 for none        */
+    double tts_free_veh_h;  /* TTS of case none on the draw without waves */
+    double removable_ratio; /* experiment_removable_ratio; NaN: no cost to remove */
 };
 
-/* Write dir/summary.csv (header + one row).  CAV_OK or CAV_EIO. */
+/* Write dir/summary.csv (header + one row; a NaN is an empty field).
+ * CAV_OK or CAV_EIO. */
 int run_output_write_summary(const char *dir, const struct run_summary *s, struct diag *d);
 
 /* Shortest %g text (15 or 17 digits) that reads back as v exactly. */

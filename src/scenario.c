@@ -70,6 +70,7 @@ struct key_def {
 };
 
 #define P_(field) IN_PARAMS, offsetof(struct params, field), 0
+#define PL_(field, count) IN_PARAMS, offsetof(struct params, field), offsetof(struct params, count)
 #define G_(field, count)                                                                           \
     IN_GRID, offsetof(struct sweep_grid, field), offsetof(struct sweep_grid, count)
 #define INF INFINITY
@@ -108,6 +109,22 @@ static const struct key_def key_table[] = {
      MIN_OPEN, "tracker: a congested run is a wave when its jam's density reaches this, veh/km"},
     {"control", "rho_bar_as_printed", "rho_bar_as_printed", KT_INT, P_(rho_bar_as_printed), NULL, 0,
      1, 0, "1: rho_bar of eq. (um) divided by i_h - i_y as printed (a typo); 0: the mean"},
+    {"control", "jam_speed_kmh", "jam_speed_kmh", KT_DOUBLE, P_(jam_speed_kmh), NULL, 0, INF, 0,
+     "tracker: congestion whose measured speed reaches this is a queue, not a jam, km/h; 0 off"},
+    {"control", "pass_u_kmh", "pass_u_kmh", KT_DLIST, PL_(pass_u_kmh, n_pass), NULL, 0, INF,
+     MIN_OPEN, "speeds of the measured passing-flow table, increasing, km/h; empty: CTM law"},
+    {"control", "pass_vehh", "pass_vehh", KT_DLIST, PL_(pass_vehh, n_pass_flows), NULL, 0, INF, 0,
+     "flow passing an actuator at each pass_u_kmh, in its frame, veh/h (cavsim calibrate)"},
+    {"control", "actuator_lane", "actuator_lane", KT_INT, P_(actuator_lane), NULL, 0, 1, 0,
+     "lane a commanded actuator holds on SUMO: 0 right, 1 left"},
+    {"control", "guard_entry_km", "guard_entry_km", KT_DOUBLE, P_(guard_entry_km), NULL, 0, INF, 0,
+     "guard: no actuator is commanded within this of x = 0 (insertion), km; 0 off"},
+    {"control", "release_timeout_s", "release_timeout_s", KT_DOUBLE, P_(release_timeout_s), NULL,
+     0, INF, 0, "guard: an actuator commanded this long is released, s; 0 off"},
+    {"control", "release_free_steps", "release_free_steps", KT_INT, P_(release_free_steps), NULL,
+     0, 1000000, 0, "guard: released once the road ahead was measured free this many steps; 0 off"},
+    {"control", "release_at_tail", "release_at_tail", KT_INT, P_(release_at_tail), NULL, 0, 1, 0,
+     "guard: 1 releases an actuator that cannot dissolve its wave before it meets the tail"},
 
     {"demand", "q0_vehh", "q0_vehh", KT_DOUBLE, P_(q0_vehh), NULL, 0, INF, MIN_OPEN,
      "mean inflow q0, veh/h (Table II); below V*sigma"},
@@ -173,12 +190,14 @@ static const void *key_cptr(const struct key_def *k, const struct scenario *s)
 
 static int *key_count(const struct key_def *k, struct scenario *s)
 {
-    return (int *)(void *)((char *)&s->grid + k->count_off);
+    char *base = k->home == IN_PARAMS ? (char *)&s->p : (char *)&s->grid;
+    return (int *)(void *)(base + k->count_off);
 }
 
 static int key_ccount(const struct key_def *k, const struct scenario *s)
 {
-    return *(const int *)(const void *)((const char *)&s->grid + k->count_off);
+    const char *base = k->home == IN_PARAMS ? (const char *)&s->p : (const char *)&s->grid;
+    return *(const int *)(const void *)(base + k->count_off);
 }
 
 static int key_find(const char *section, const char *key)
@@ -360,7 +379,9 @@ static int set_value(const struct key_def *k, struct scenario *s, const char *te
         char *items[SWEEP_MAX_VALUES + 1];
         if (strlen(text) >= sizeof buf)
             return diag_set(d, CAV_EINVAL, w.file, w.line, k->id, "list too long");
-        int max = k->type == KT_DLIST ? SWEEP_MAX_VALUES : CASE_COUNT;
+        int max = k->type == KT_CASES     ? CASE_COUNT
+                  : k->home == IN_PARAMS ? PARAMS_MAX_PASS
+                                         : SWEEP_MAX_VALUES;
         int n = split_list(text, buf, sizeof buf, items, max);
         if (n == -1)
             return diag_set(d, CAV_EPARSE, w.file, w.line, k->id, "missing value in list '%s'",
@@ -374,7 +395,7 @@ static int set_value(const struct key_def *k, struct scenario *s, const char *te
                 int rc = parse_double_checked(k, items[i], &v[i], w, d);
                 if (rc != CAV_OK)
                     return rc;
-                for (int j = 0; j < i; j++)
+                for (int j = 0; j < i && k->home == IN_GRID; j++) /* a grid lists points */
                     if (v[j] == v[i])
                         return diag_set(d, CAV_EINVAL, w.file, w.line, k->id,
                                         "value %g listed twice", v[i]);
@@ -699,6 +720,12 @@ static void scenario_emit(const struct scenario *s, emit_fn emit, void *ctx)
         }
         snprintf(line, sizeof line, "; %s\n", k->meaning);
         emit(ctx, NULL, true, line);
+        if (k->type == KT_DLIST && key_ccount(k, s) == 0) {
+            /* an empty list is the key's absence: a comment, so the file reloads */
+            snprintf(line, sizeof line, "; %s = (empty)\n", k->key);
+            emit(ctx, NULL, true, line);
+            continue;
+        }
         format_value(k, s, value, sizeof value);
         snprintf(line, sizeof line, "%s = %s\n", k->key, value);
         emit(ctx, k, false, line);

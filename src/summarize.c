@@ -11,17 +11,28 @@
 #include <string.h>
 
 #include "csvio.h"
+#include "experiment.h"
 #include "params.h"
 
 struct group {
     char plant[64];
     double gap_km, p_probe, p_actuator;
-    int c;            /* enum control_case */
-    long n_rows;      /* runs */
-    long n_ratio;     /* non-NaN ratios */
-    double *ratio;    /* [n_rows] */
-    double *messages; /* [n_rows] */
-    double med_ratio, med_messages;
+    int c;             /* enum control_case */
+    long n_rows;       /* runs */
+    long n_ratio;      /* non-NaN delay ratios */
+    long n_removable;  /* non-NaN removable ratios */
+    double *ratio;     /* [n_rows] */
+    double *removable; /* [n_rows] */
+    double *messages;  /* [n_rows] */
+    double med_ratio, med_removable, med_messages;
+};
+
+/* The values of one row of the sweep file. */
+struct row {
+    struct group key; /* plant, G, p_p, p_a, case */
+    double ratio;     /* NaN if empty */
+    double removable; /* NaN if empty or no such column */
+    double messages;
 };
 
 static int group_cmp(const void *a, const void *b)
@@ -82,15 +93,98 @@ static void print_csv(FILE *out, const struct group *g, long n)
         csv_field_num(&w, ratio, 6);
         csv_field_num(&w, 100.0 * (1.0 - ratio), 4); /* NaN stays empty */
         csv_field_num(&w, g[i].med_messages, 15);
-        csv_field_num(&w, summarize_paper_reduction(g[i].gap_km, g[i].p_probe, g[i].p_actuator,
-                                                    g[i].c),
-                      15);
+        csv_field_num(
+            &w, summarize_paper_reduction(g[i].gap_km, g[i].p_probe, g[i].p_actuator, g[i].c), 15);
+        csv_field_num(&w, g[i].med_removable, 6); /* NaN (none defined) stays empty */
+        csv_field_int(&w, g[i].n_removable);
         csv_row_end(&w);
     }
 }
 
-/* One block per (plant, p_a): a line per (G, p_p), a column per case. */
-static void print_table(FILE *out, const struct group *g, long n)
+/* The two tables of summarize: delay ratios, then removable ratios. */
+enum table_kind { TABLE_DELAY, TABLE_REMOVABLE };
+
+/* Text of the cell of group x (NULL: no such group) in a table of kind. */
+static void format_cell(char *cell, size_t size, const struct group *x, enum table_kind kind)
+{
+    if (!x)
+        snprintf(cell, size, "-");
+    else if (kind == TABLE_REMOVABLE && !isnan(x->med_removable))
+        snprintf(cell, size, "%.3f [%ld]", x->med_removable, x->n_removable);
+    else if (kind == TABLE_REMOVABLE)
+        snprintf(cell, size, "- [0]");
+    else if (!isnan(x->med_ratio))
+        snprintf(cell, size, "%.3f (%3.0f%%) [%.0f]", x->med_ratio, 100.0 * (1.0 - x->med_ratio),
+                 x->med_messages);
+    else
+        snprintf(cell, size, "n/a [%.0f]", x->med_messages);
+}
+
+/* The paper's reductions for the groups of line [r, e), as text. */
+static void format_paper(char *paper, size_t size, const struct group *g, long r,
+                         const bool *has_case)
+{
+    size_t used = 0;
+    paper[0] = '\0';
+    for (int c = 0; c < CASE_COUNT; c++) {
+        double pr = summarize_paper_reduction(g[r].gap_km, g[r].p_probe, g[r].p_actuator, c);
+        if (has_case[c] && !isnan(pr) && used < size)
+            used += (size_t)snprintf(paper + used, size - used, "%s%s ~%.0f%%", used ? ", " : "",
+                                     control_case_name((enum control_case)c), pr);
+    }
+}
+
+/* The block of groups [b, i) (one plant and p_a): a line per (G, p_p), a
+ * column per case present in the file. */
+static void print_block(FILE *out, const struct group *g, long b, long i, const bool *has_case,
+                        enum table_kind kind)
+{
+    if (kind == TABLE_DELAY)
+        fprintf(out,
+                "plant %s, p_a = %g: median delay ratio (reduction %%) [median messages per run]\n",
+                g[b].plant, g[b].p_actuator);
+    else
+        fprintf(out,
+                "plant %s, p_a = %g: median removable ratio, the share of the waves' cost left "
+                "[runs whose waves cost >= %g veh h]\n",
+                g[b].plant, g[b].p_actuator, EXPERIMENT_REMOVABLE_MIN_VEH_H);
+    int width = kind == TABLE_DELAY ? 27 : 16;
+    fprintf(out, "%6s %5s %5s", "G_km", "p_p", "runs");
+    for (int c = 0; c < CASE_COUNT; c++)
+        if (has_case[c])
+            fprintf(out, " | %-*s", width, control_case_name((enum control_case)c));
+    fputs(kind == TABLE_DELAY ? " | paper's reduction\n" : "\n", out);
+    for (long r = b, e; r < i; r = e) {
+        long runs = 0;
+        for (e = r; e < i && g[e].gap_km == g[r].gap_km && g[e].p_probe == g[r].p_probe; e++)
+            if (g[e].n_rows > runs)
+                runs = g[e].n_rows;
+        fprintf(out, "%6g %5g %5ld", g[r].gap_km, g[r].p_probe, runs);
+        for (int c = 0; c < CASE_COUNT; c++) {
+            if (!has_case[c])
+                continue;
+            const struct group *x = NULL;
+            for (long k = r; k < e; k++)
+                if (g[k].c == c)
+                    x = &g[k];
+            char cell[64];
+            format_cell(cell, sizeof cell, x, kind);
+            fprintf(out, " | %-*s", width, cell);
+        }
+        if (kind == TABLE_DELAY) {
+            char paper[128];
+            format_paper(paper, sizeof paper, g, r, has_case);
+            fprintf(out, " | %s", paper);
+        }
+        fputc('\n', out);
+    }
+}
+
+/*
+ * Per (plant, p_a): the block of delay ratios, then that of removable
+ * ratios (or, for a file without removable_ratio, one line saying so).
+ */
+static void print_table(FILE *out, const struct group *g, long n, bool has_removable)
 {
     bool has_case[CASE_COUNT];
     memset(has_case, 0, sizeof has_case);
@@ -101,53 +195,97 @@ static void print_table(FILE *out, const struct group *g, long n)
         long b = i;
         while (i < n && strcmp(g[i].plant, g[b].plant) == 0 && g[i].p_actuator == g[b].p_actuator)
             i++;
-        fprintf(out,
-                "plant %s, p_a = %g: median delay ratio (reduction %%) [median messages "
-                "per run]\n",
-                g[b].plant, g[b].p_actuator);
-        fprintf(out, "%6s %5s %5s", "G_km", "p_p", "runs");
-        for (int c = 0; c < CASE_COUNT; c++)
-            if (has_case[c])
-                fprintf(out, " | %-27s", control_case_name((enum control_case)c));
-        fprintf(out, " | paper's reduction\n");
-        long r = b;
-        while (r < i) {
-            long e = r, runs = 0;
-            while (e < i && g[e].gap_km == g[r].gap_km && g[e].p_probe == g[r].p_probe) {
-                if (g[e].n_rows > runs)
-                    runs = g[e].n_rows;
-                e++;
-            }
-            fprintf(out, "%6g %5g %5ld", g[r].gap_km, g[r].p_probe, runs);
-            char paper[128] = "";
-            size_t used = 0;
-            for (int c = 0; c < CASE_COUNT; c++) {
-                if (!has_case[c])
-                    continue;
-                const struct group *x = NULL;
-                for (long k = r; k < e; k++)
-                    if (g[k].c == c)
-                        x = &g[k];
-                char cell[64] = "-";
-                if (x && !isnan(x->med_ratio))
-                    snprintf(cell, sizeof cell, "%.3f (%3.0f%%) [%.0f]", x->med_ratio,
-                             100.0 * (1.0 - x->med_ratio), x->med_messages);
-                else if (x)
-                    snprintf(cell, sizeof cell, "n/a [%.0f]", x->med_messages);
-                fprintf(out, " | %-27s", cell);
-                double pr =
-                    summarize_paper_reduction(g[r].gap_km, g[r].p_probe, g[r].p_actuator, c);
-                if (!isnan(pr) && used < sizeof paper)
-                    used += (size_t)snprintf(paper + used, sizeof paper - used, "%s%s ~%.0f%%",
-                                             used ? ", " : "",
-                                             control_case_name((enum control_case)c), pr);
-            }
-            fprintf(out, " | %s\n", paper);
-            r = e;
-        }
+        print_block(out, g, b, i, has_case, TABLE_DELAY);
+        fputc('\n', out);
+        if (has_removable)
+            print_block(out, g, b, i, has_case, TABLE_REMOVABLE);
+        else
+            fprintf(out,
+                    "(no removable_ratio column: a sweep file of an older cavsim; no removable "
+                    "ratios)\n");
         if (i < n)
             fputc('\n', out);
     }
+}
+
+/* Cell (r, col) as a number, NaN if empty or col < 0 (no such column). */
+static int number_or_nan(const struct csv_table *t, long r, int col, const char *path, double *out,
+                         struct diag *d)
+{
+    *out = NAN;
+    if (col < 0 || !csv_table_get(t, r, col)[0])
+        return CAV_OK;
+    return csv_table_number(t, r, col, path, out, d);
+}
+
+enum { C_PLANT, C_G, C_PP, C_PA, C_CASE, C_RATIO, C_MSG, C_REMOVABLE, N_COL };
+static const char *const col_names[N_COL] = {"plant", "G_km",        "p_p",      "p_a",
+                                             "case",  "delay_ratio", "messages", "removable_ratio"};
+
+/* Read row r of t (columns col[], col[C_REMOVABLE] may be -1) into *row. */
+static int row_read(const struct csv_table *t, long r, const int *col, const char *path,
+                    struct row *row, struct diag *d)
+{
+    memset(row, 0, sizeof *row);
+    struct group *key = &row->key;
+    const char *plant = csv_table_get(t, r, col[C_PLANT]);
+    if (!plant[0] || strlen(plant) >= sizeof key->plant)
+        return diag_set(d, CAV_EPARSE, path, t->line[r], "plant", "empty or too long");
+    snprintf(key->plant, sizeof key->plant, "%s", plant);
+    int rc;
+    if ((rc = csv_table_number(t, r, col[C_G], path, &key->gap_km, d)) != CAV_OK ||
+        (rc = csv_table_number(t, r, col[C_PP], path, &key->p_probe, d)) != CAV_OK ||
+        (rc = csv_table_number(t, r, col[C_PA], path, &key->p_actuator, d)) != CAV_OK ||
+        (rc = csv_table_number(t, r, col[C_MSG], path, &row->messages, d)) != CAV_OK ||
+        (rc = number_or_nan(t, r, col[C_RATIO], path, &row->ratio, d)) != CAV_OK ||
+        (rc = number_or_nan(t, r, col[C_REMOVABLE], path, &row->removable, d)) != CAV_OK)
+        return rc;
+    key->c = control_case_parse(csv_table_get(t, r, col[C_CASE]));
+    if (key->c < 0)
+        return diag_set(d, CAV_EPARSE, path, t->line[r], "case", "unknown case '%s'",
+                        csv_table_get(t, r, col[C_CASE]));
+    return CAV_OK;
+}
+
+/* Index of the group of key in g[0..*n), added at *n if new. */
+static long group_of(struct group *g, long *n, const struct group *key)
+{
+    for (long k = 0; k < *n; k++)
+        if (strcmp(g[k].plant, key->plant) == 0 && g[k].gap_km == key->gap_km &&
+            g[k].p_probe == key->p_probe && g[k].p_actuator == key->p_actuator && g[k].c == key->c)
+            return k;
+    g[*n] = *key;
+    return (*n)++;
+}
+
+/* Give every group of g[0..n) its value arrays, fill them from the rows
+ * and take the medians (NaN values left out).  CAV_OK or CAV_ENOMEM. */
+static int group_medians(struct group *g, long n, const struct row *rows, const long *row_group,
+                         long n_rows)
+{
+    for (long k = 0; k < n; k++) {
+        size_t size = (size_t)g[k].n_rows * sizeof(double);
+        g[k].ratio = malloc(size);
+        g[k].removable = malloc(size);
+        g[k].messages = malloc(size);
+        if (!g[k].ratio || !g[k].removable || !g[k].messages)
+            return CAV_ENOMEM;
+        g[k].n_rows = 0;
+    }
+    for (long r = 0; r < n_rows; r++) {
+        struct group *x = &g[row_group[r]];
+        x->messages[x->n_rows++] = rows[r].messages;
+        if (!isnan(rows[r].ratio))
+            x->ratio[x->n_ratio++] = rows[r].ratio;
+        if (!isnan(rows[r].removable))
+            x->removable[x->n_removable++] = rows[r].removable;
+    }
+    for (long k = 0; k < n; k++) {
+        g[k].med_ratio = median(g[k].ratio, g[k].n_ratio);
+        g[k].med_removable = median(g[k].removable, g[k].n_removable);
+        g[k].med_messages = median(g[k].messages, g[k].n_rows);
+    }
+    return CAV_OK;
 }
 
 int summarize_file(const char *path, bool csv, FILE *out, struct diag *d)
@@ -156,83 +294,30 @@ int summarize_file(const char *path, bool csv, FILE *out, struct diag *d)
     int rc = csv_read_table(&t, path, true, d);
     if (rc != CAV_OK)
         return rc;
-    struct group *g = NULL;
-    long n = 0;
-    enum { C_PLANT, C_G, C_PP, C_PA, C_CASE, C_RATIO, C_MSG, N_COL };
-    const char *names[N_COL] = {"plant", "G_km", "p_p", "p_a", "case", "delay_ratio", "messages"};
     int col[N_COL];
     for (int k = 0; k < N_COL; k++)
-        if ((col[k] = csv_table_column(&t, names[k])) < 0) {
-            rc = diag_set(d, CAV_EPARSE, path, 1, names[k], "column missing from the header");
-            goto out;
+        if ((col[k] = csv_table_column(&t, col_names[k])) < 0 && k != C_REMOVABLE) {
+            csv_table_free(&t);
+            return diag_set(d, CAV_EPARSE, path, 1, col_names[k], "column missing from the header");
         }
-    g = calloc((size_t)(t.n_rows > 0 ? t.n_rows : 1), sizeof *g);
-    if (!g) {
+    size_t m = (size_t)(t.n_rows > 0 ? t.n_rows : 1);
+    struct group *g = calloc(m, sizeof *g);
+    struct row *rows = calloc(m, sizeof *rows);
+    long *row_group = calloc(m, sizeof *row_group);
+    long n = 0;
+    if (!g || !rows || !row_group) {
         rc = diag_set(d, CAV_ENOMEM, path, 0, NULL, "out of memory");
         goto out;
     }
-    /* pass 1: the groups and their sizes */
-    int *row_group = calloc((size_t)(t.n_rows > 0 ? t.n_rows : 1), sizeof *row_group);
-    double *ratio = calloc((size_t)(t.n_rows > 0 ? t.n_rows : 1), sizeof *ratio);
-    double *msg = calloc((size_t)(t.n_rows > 0 ? t.n_rows : 1), sizeof *msg);
-    if (!row_group || !ratio || !msg) {
+    for (long r = 0; r < t.n_rows; r++) {
+        if ((rc = row_read(&t, r, col, path, &rows[r], d)) != CAV_OK)
+            goto out;
+        row_group[r] = group_of(g, &n, &rows[r].key);
+        g[row_group[r]].n_rows++;
+    }
+    if (group_medians(g, n, rows, row_group, t.n_rows) != CAV_OK) {
         rc = diag_set(d, CAV_ENOMEM, path, 0, NULL, "out of memory");
-        goto out_rows;
-    }
-    for (long r = 0; r < t.n_rows; r++) {
-        struct group key;
-        memset(&key, 0, sizeof key);
-        const char *plant = csv_table_get(&t, r, col[C_PLANT]);
-        if (!plant[0] || strlen(plant) >= sizeof key.plant) {
-            rc = diag_set(d, CAV_EPARSE, path, t.line[r], "plant", "empty or too long");
-            goto out_rows;
-        }
-        snprintf(key.plant, sizeof key.plant, "%s", plant);
-        if ((rc = csv_table_number(&t, r, col[C_G], path, &key.gap_km, d)) != CAV_OK ||
-            (rc = csv_table_number(&t, r, col[C_PP], path, &key.p_probe, d)) != CAV_OK ||
-            (rc = csv_table_number(&t, r, col[C_PA], path, &key.p_actuator, d)) != CAV_OK ||
-            (rc = csv_table_number(&t, r, col[C_MSG], path, &msg[r], d)) != CAV_OK)
-            goto out_rows;
-        const char *rt = csv_table_get(&t, r, col[C_RATIO]);
-        if (!rt[0])
-            ratio[r] = NAN;
-        else if ((rc = csv_table_number(&t, r, col[C_RATIO], path, &ratio[r], d)) != CAV_OK)
-            goto out_rows;
-        key.c = control_case_parse(csv_table_get(&t, r, col[C_CASE]));
-        if (key.c < 0) {
-            rc = diag_set(d, CAV_EPARSE, path, t.line[r], "case", "unknown case '%s'",
-                          csv_table_get(&t, r, col[C_CASE]));
-            goto out_rows;
-        }
-        long k;
-        for (k = 0; k < n; k++)
-            if (strcmp(g[k].plant, key.plant) == 0 && g[k].gap_km == key.gap_km &&
-                g[k].p_probe == key.p_probe && g[k].p_actuator == key.p_actuator && g[k].c == key.c)
-                break;
-        if (k == n)
-            g[n++] = key;
-        g[k].n_rows++;
-        row_group[r] = (int)k;
-    }
-    /* pass 2: the values of each group, then the medians */
-    for (long k = 0; k < n; k++) {
-        g[k].ratio = malloc((size_t)g[k].n_rows * sizeof(double));
-        g[k].messages = malloc((size_t)g[k].n_rows * sizeof(double));
-        if (!g[k].ratio || !g[k].messages) {
-            rc = diag_set(d, CAV_ENOMEM, path, 0, NULL, "out of memory");
-            goto out_rows;
-        }
-        g[k].n_rows = 0;
-    }
-    for (long r = 0; r < t.n_rows; r++) {
-        struct group *x = &g[row_group[r]];
-        x->messages[x->n_rows++] = msg[r];
-        if (!isnan(ratio[r]))
-            x->ratio[x->n_ratio++] = ratio[r];
-    }
-    for (long k = 0; k < n; k++) {
-        g[k].med_ratio = median(g[k].ratio, g[k].n_ratio);
-        g[k].med_messages = median(g[k].messages, g[k].n_rows);
+        goto out;
     }
     qsort(g, (size_t)n, sizeof *g, group_cmp);
     if (csv)
@@ -240,19 +325,18 @@ int summarize_file(const char *path, bool csv, FILE *out, struct diag *d)
     else if (n == 0)
         fprintf(out, "%s: no rows\n", path);
     else
-        print_table(out, g, n);
+        print_table(out, g, n, col[C_REMOVABLE] >= 0);
     if (fflush(out) != 0 || ferror(out))
         rc = diag_set(d, CAV_EIO, "(stdout)", 0, NULL, "write failed");
-out_rows:
-    free(row_group);
-    free(ratio);
-    free(msg);
-    for (long k = 0; k < n; k++) {
+out:
+    for (long k = 0; g && k < n; k++) {
         free(g[k].ratio);
+        free(g[k].removable);
         free(g[k].messages);
     }
-out:
     free(g);
+    free(rows);
+    free(row_group);
     csv_table_free(&t);
     return rc;
 }

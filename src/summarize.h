@@ -3,7 +3,9 @@
  *
  * Rows are grouped by (plant, G, p_p, p_a, case).  Per group: the number of
  * runs, the median delay ratio (empty/NaN ratios ignored), the reduction of
- * the delay in % (100 (1 - median)) and the median messages per run.  The
+ * the delay in % (100 (1 - median)), the median messages per run, and the
+ * median removable ratio over the rows that have one (removable_runs of
+ * them; a file without the column, from an older cavsim, has none).  The
  * paper's headline reductions are put beside the G = 0.5 km groups (p_a =
  * 0.3): full ~80 %, all ~72 % at every p_p; predefined ~60 % and adaptive
  * ~65 % at the paper's lowest p_p, 0.1.
@@ -19,7 +21,7 @@
 /* The columns of `summarize --csv`. */
 #define SUMMARIZE_CSV_HEADER                                                                       \
     "plant,G_km,p_p,p_a,case,runs,median_delay_ratio,reduction_pct,median_messages,"               \
-    "paper_reduction_pct"
+    "paper_reduction_pct,median_removable_ratio,removable_runs"
 
 /*
  * Read the sweep file at path and print the summary to out: an aligned

@@ -291,24 +291,47 @@ out:
     return rc;
 }
 
-/* Does path start with exactly the sweep header line?  *empty if it has no
- * bytes at all.  CAV_OK or CAV_EIO. */
-static int header_check(const char *path, bool *matches, bool *empty, struct diag *d)
+/* The header of sweep files before tts_free_veh_h and removable_ratio. */
+#define SWEEP_HEADER_V1                                                                            \
+    "plant,G_km,p_p,p_a,run,seed,case,tts_veh_h,tts_min_veh_h,delay_ratio,messages,rmse,"          \
+    "veh_in,veh_out,queue_end_veh,wall_s"
+
+enum header_kind {
+    HEADER_EMPTY,   /* no bytes at all                         */
+    HEADER_CURRENT, /* exactly SWEEP_HEADER                    */
+    HEADER_OLD,     /* SWEEP_HEADER_V1: a sweep of an older cavsim */
+    HEADER_FOREIGN, /* anything else                           */
+};
+
+/* Which header path starts with, into *kind.  CAV_OK or CAV_EIO. */
+static int header_check(const char *path, enum header_kind *kind, struct diag *d)
 {
     FILE *f = fopen(path, "r");
     if (!f)
         return diag_set(d, CAV_EIO, path, 0, NULL, "cannot open: %s", strerror(errno));
     char line[1024];
-    *empty = false;
-    *matches = false;
-    if (!fgets(line, sizeof line, f)) {
-        *empty = true;
-    } else {
+    *kind = HEADER_EMPTY;
+    if (fgets(line, sizeof line, f)) {
         line[strcspn(line, "\r\n")] = '\0';
-        *matches = strcmp(line, SWEEP_HEADER) == 0;
+        *kind = strcmp(line, SWEEP_HEADER) == 0      ? HEADER_CURRENT
+                : strcmp(line, SWEEP_HEADER_V1) == 0 ? HEADER_OLD
+                                                     : HEADER_FOREIGN;
     }
     fclose(f);
     return CAV_OK;
+}
+
+/* CAV_ECONFLICT naming path for a header of kind HEADER_OLD or
+ * HEADER_FOREIGN; `doing` says what is refused ("resuming into it"). */
+static int header_refuse(const char *path, enum header_kind kind, const char *doing, struct diag *d)
+{
+    if (kind == HEADER_OLD)
+        return diag_set(d, CAV_ECONFLICT, path, 1, NULL,
+                        "a sweep file of an older format (no tts_free_veh_h, removable_ratio "
+                        "columns): not %s",
+                        doing);
+    return diag_set(d, CAV_ECONFLICT, path, 1, NULL,
+                    "header is not that of a cavsim sweep file: not %s", doing);
 }
 
 static int case_slot(const struct sweep_grid *g, const char *name)
@@ -438,7 +461,54 @@ static void put_num_text(struct csv_writer *w, double v)
     csv_field_str(w, num);
 }
 
-/* Run job idx and write its rows (one per grid case) to w. */
+/* One row of a job: case c's result res on the draw of run `run` with
+ * parameters p, against that draw's none run (tts_unc) and its run without
+ * waves (tts_free). */
+static void put_row(struct csv_writer *w, const char *plant, const struct params *p, int run,
+                    enum control_case c, const struct run_result *res, double tts_unc,
+                    double tts_free)
+{
+    double ratio =
+        c == CASE_NONE ? 1.0 : experiment_delay_ratio(res->tts_veh_h, tts_unc, res->tts_min_veh_h);
+    /* case none: tts == tts_unc, so exactly 1 where defined */
+    double removable = experiment_removable_ratio(res->tts_veh_h, tts_unc, tts_free);
+    char seed[32];
+    snprintf(seed, sizeof seed, "%llu", (unsigned long long)p->seed);
+    csv_field_str(w, plant);
+    put_num_text(w, p->gap_km);
+    put_num_text(w, p->p_probe);
+    put_num_text(w, p->p_actuator);
+    csv_field_int(w, run);
+    csv_field_str(w, seed);
+    csv_field_str(w, control_case_name(c));
+    csv_field_num(w, res->tts_veh_h, 10);
+    csv_field_num(w, res->tts_min_veh_h, 10);
+    csv_field_num(w, ratio, 10);
+    csv_field_num(w, tts_free, 10);
+    csv_field_num(w, removable, 10); /* NaN: an empty field */
+    csv_field_int(w, res->messages);
+    csv_field_num(w, res->rmse, 10);
+    csv_field_num(w, res->veh_in, 10);
+    csv_field_num(w, res->veh_out, 10);
+    csv_field_num(w, res->queue_end_veh, 10);
+    csv_field_fixed(w, res->wall_s, 6);
+    csv_row_end(w);
+}
+
+/* TTS of case none on dr with its waves removed, veh*h, into *tts. */
+static int free_tts(const struct params *p, const struct draw *dr, const struct plant_factory *pf,
+                    double *tts, struct diag *d)
+{
+    struct draw free_dr; /* shares dr's arrays: not released */
+    draw_without_waves(dr, &free_dr);
+    struct run_result res;
+    int rc = experiment_run(p, &free_dr, CASE_NONE, pf, NULL, &res, d);
+    *tts = res.tts_veh_h;
+    return rc;
+}
+
+/* Run job idx and write its rows (one per grid case) to w.  The draw
+ * without waves runs first (case none, no row of its own). */
 static int worker_job(const struct scenario *s, const struct job_space *js,
                       const struct plant_factory *pf, long idx, struct csv_writer *w,
                       struct diag *d)
@@ -455,37 +525,15 @@ static int worker_job(const struct scenario *s, const struct job_space *js,
     if (rc != CAV_OK)
         return diag_set(d, rc, NULL, 0, NULL, "cannot make the draw of run %d: %s", j.run,
                         cav_strerror(rc));
-    double tts_unc = NAN;
-    for (int k = 0; k < g->n_cases; k++) {
+    double tts_unc = NAN, tts_free = NAN;
+    rc = free_tts(&p, &dr, pf, &tts_free, d);
+    for (int k = 0; rc == CAV_OK && k < g->n_cases; k++) {
         struct run_result res;
         if ((rc = experiment_run(&p, &dr, g->cases[k], pf, NULL, &res, d)) != CAV_OK)
             break;
-        double ratio;
-        if (g->cases[k] == CASE_NONE) {
+        if (g->cases[k] == CASE_NONE)
             tts_unc = res.tts_veh_h;
-            ratio = 1.0;
-        } else {
-            ratio = experiment_delay_ratio(res.tts_veh_h, tts_unc, res.tts_min_veh_h);
-        }
-        char seed[32];
-        snprintf(seed, sizeof seed, "%llu", (unsigned long long)p.seed);
-        csv_field_str(w, pf->name);
-        put_num_text(w, p.gap_km);
-        put_num_text(w, p.p_probe);
-        put_num_text(w, p.p_actuator);
-        csv_field_int(w, j.run);
-        csv_field_str(w, seed);
-        csv_field_str(w, control_case_name(g->cases[k]));
-        csv_field_num(w, res.tts_veh_h, 10);
-        csv_field_num(w, res.tts_min_veh_h, 10);
-        csv_field_num(w, ratio, 10);
-        csv_field_int(w, res.messages);
-        csv_field_num(w, res.rmse, 10);
-        csv_field_num(w, res.veh_in, 10);
-        csv_field_num(w, res.veh_out, 10);
-        csv_field_num(w, res.queue_end_veh, 10);
-        csv_field_fixed(w, res.wall_s, 6);
-        csv_row_end(w);
+        put_row(w, pf->name, &p, j.run, g->cases[k], &res, tts_unc, tts_free);
     }
     draw_release(&dr);
     return rc;
@@ -709,10 +757,10 @@ static int prepare_file(const char *path, struct sweep_meta *m, bool *existed, s
         return rc;
     if (cut > 0)
         fprintf(stderr, "cavsim: %s: dropped a torn last line (%ld bytes)\n", path, cut);
-    bool ok, empty;
-    if ((rc = header_check(path, &ok, &empty, d)) != CAV_OK)
+    enum header_kind kind;
+    if ((rc = header_check(path, &kind, d)) != CAV_OK)
         return rc;
-    if (empty) { /* the header itself was torn */
+    if (kind == HEADER_EMPTY) { /* the header itself was torn */
         int fd = open(path, O_WRONLY | O_APPEND);
         const char *h = SWEEP_HEADER "\n";
         if (fd < 0 || write_all(fd, h, strlen(h)) != 0) {
@@ -722,9 +770,8 @@ static int prepare_file(const char *path, struct sweep_meta *m, bool *existed, s
         }
         if (close(fd) != 0)
             return diag_set(d, CAV_EIO, path, 0, NULL, "write failed");
-    } else if (!ok) {
-        return diag_set(d, CAV_ECONFLICT, path, 1, NULL,
-                        "header is not that of a cavsim sweep file: not resuming into it");
+    } else if (kind != HEADER_CURRENT) {
+        return header_refuse(path, kind, "resuming into it (sweep into a new --out)", d);
     }
     /* keep what made the file, with this call's run count and command */
     return meta_write(m, mpath, d);
@@ -1019,11 +1066,11 @@ int sweep_merge(const char *out, const char *const *in, int n_in, const char *co
     }
     fputs(SWEEP_HEADER "\n", f);
     for (int i = 0; i < n_in && rc == CAV_OK; i++) {
-        bool ok, empty;
-        if ((rc = header_check(in[i], &ok, &empty, d)) != CAV_OK)
+        enum header_kind kind;
+        if ((rc = header_check(in[i], &kind, d)) != CAV_OK)
             break;
-        if (!ok) {
-            rc = diag_set(d, CAV_ECONFLICT, in[i], 1, NULL, "not a cavsim sweep file header");
+        if (kind != HEADER_CURRENT) {
+            rc = header_refuse(in[i], kind, "merging it", d);
             break;
         }
         struct csv_table t;

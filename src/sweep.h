@@ -6,9 +6,12 @@
  * parameters with gap_km = G, p_probe = p_p, p_actuator = p_a and seed
  * draw_run_seed(base seed, run), and every case of the grid runs on it
  * (none first; each case's delay ratio is against the none run of the same
- * job).  Jobs are numbered run-major: job = run * n_combos + combo, combo
- * = (i_G * n_pp + i_pp) * n_pa + i_pa, so adding runs keeps the numbers of
- * the jobs already done.  --shard K/M takes the jobs with job % M == K - 1.
+ * job).  The draw also runs once with its waves removed (case none, no row
+ * of its own): its TTS is every row's tts_free_veh_h, against which the
+ * removable ratio is taken (experiment_removable_ratio).  Jobs are numbered
+ * run-major: job = run * n_combos + combo, combo = (i_G * n_pp + i_pp) *
+ * n_pa + i_pa, so adding runs keeps the numbers of the jobs already done.
+ * --shard K/M takes the jobs with job % M == K - 1.
  *
  * Processes: the parent forks the workers before any plant exists (one SUMO
  * per process), hands out job numbers through a pipe per worker, and is the
@@ -33,8 +36,8 @@
 
 /* The columns of a sweep file, in order. */
 #define SWEEP_HEADER                                                                               \
-    "plant,G_km,p_p,p_a,run,seed,case,tts_veh_h,tts_min_veh_h,delay_ratio,messages,rmse,"          \
-    "veh_in,veh_out,queue_end_veh,wall_s"
+    "plant,G_km,p_p,p_a,run,seed,case,tts_veh_h,tts_min_veh_h,delay_ratio,tts_free_veh_h,"         \
+    "removable_ratio,messages,rmse,veh_in,veh_out,queue_end_veh,wall_s"
 
 struct sweep_options {
     const char *out_path;           /* FILE.csv; FILE.csv.meta beside it          */
@@ -64,7 +67,8 @@ int sweep_parse_shard(const char *text, int *k, int *m, struct diag *d);
 /*
  * Run (or resume) the sweep of s (checked) into o->out_path.  Returns
  * CAV_OK; CAV_ECONFLICT (FILE from another scenario/seed/plant/grid/shard,
- * no sidecar, or a foreign header); CAV_EPARSE (FILE unreadable as a sweep
+ * no sidecar, a foreign header, or the header of an older format without
+ * tts_free_veh_h and removable_ratio); CAV_EPARSE (FILE unreadable as a sweep
  * file); CAV_EIO; CAV_ENOMEM; or a worker's error (e.g. CAV_EPLANT) with
  * its diagnostic.  On SIGINT/SIGTERM the workers are killed, FILE keeps
  * every whole job, report->signal is set and CAV_EIO is returned.  Rows

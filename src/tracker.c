@@ -50,28 +50,48 @@ static int match_old(const struct tracker *tr, const struct params *p, const boo
     return -1;
 }
 
+/* A piece of congestion [a, end] and the data the tracker reads on it. */
+struct piece {
+    int a, end;
+    const double *rho_hat;
+    const bool *measured;
+    const double *speed; /* measured speeds (NaN: none), or NULL */
+};
+
 /*
- * The jam of a piece [a, b]: the downstream-most cell above `threshold`
- * and the contiguous cells behind it above it too.  The head is in the
- * cell after that dense cell (the piece may reach further downstream: the
- * cells the head has just left still discharge above sigma), or in the
- * dense cell itself when it ends the piece.  Sets *tail, *last (the
- * downstream-most dense cell) and *head; false if no cell is dense.
+ * Cell i belongs to a jam of this threshold: denser than it, and not
+ * measured moving at jam_speed_kmh or more (a queue behind a slow
+ * actuator moves near its speed, a jam's vehicles stand or crawl).
  */
-static bool find_jam(const double *rho_hat, int a, int b, double threshold, int *tail, int *last,
-                     int *head)
+static bool jam_cell(const struct params *p, const struct piece *pc, int i, double threshold)
 {
-    int e = b;
-    while (e >= a && !(rho_hat[e] > threshold))
+    if (!(pc->rho_hat[i] > threshold))
+        return false;
+    return !(p->jam_speed_kmh > 0.0 && pc->speed && pc->speed[i] >= p->jam_speed_kmh);
+}
+
+/*
+ * The jam of a piece: its downstream-most jam cell and the contiguous jam
+ * cells behind it.  The head is in the cell after that dense cell (the
+ * piece may reach further downstream: the cells the head has just left
+ * still discharge above sigma), or in the dense cell itself when it ends
+ * the piece.  Sets *tail, *last (the downstream-most jam cell) and *head;
+ * false if there is no jam cell.
+ */
+static bool find_jam(const struct params *p, const struct piece *pc, double threshold, int *tail,
+                     int *last, int *head)
+{
+    int e = pc->end;
+    while (e >= pc->a && !jam_cell(p, pc, e, threshold))
         e--;
-    if (e < a)
+    if (e < pc->a)
         return false;
     int i = e;
-    while (i > a && rho_hat[i - 1] > threshold)
+    while (i > pc->a && jam_cell(p, pc, i - 1, threshold))
         i--;
     *tail = i;
     *last = e;
-    *head = e < b ? e + 1 : e;
+    *head = e < pc->end ? e + 1 : e;
     return true;
 }
 
@@ -87,18 +107,18 @@ struct core_stats {
  * (the whole jam when it is one cell).  The downstream-most dense cell is
  * in: a partly filled head cell is below rho_c, and rho_c is a maximum.
  */
-static struct core_stats core_density(const double *rho_hat, const bool *measured, int tail,
-                                      int last)
+static struct core_stats core_density(const struct piece *pc, int tail, int last)
 {
     int lo = tail < last ? tail + 1 : tail, hi = last;
     struct core_stats c = {0.0, -1.0, -1.0};
     double sum = 0.0, sum_m = 0.0;
     int n_m = 0;
     for (int i = lo; i <= hi; i++) {
-        sum += rho_hat[i];
-        if (measured[i]) {
-            sum_m += rho_hat[i];
-            c.max_measured = fmax(c.max_measured, rho_hat[i]);
+        double rho = pc->rho_hat[i];
+        sum += rho;
+        if (pc->measured[i]) {
+            sum_m += rho;
+            c.max_measured = fmax(c.max_measured, rho);
             n_m++;
         }
     }
@@ -108,21 +128,15 @@ static struct core_stats core_density(const double *rho_hat, const bool *measure
     return c;
 }
 
-/* The piece of congestion [a, end] and what the tracker knows of it. */
-struct piece {
-    int a, end;
-    const double *rho_hat;
-    const bool *measured;
-};
+enum piece_kind { PIECE_NO_WAVE, PIECE_NEW_WAVE, PIECE_CONTINUES };
 
 /*
- * The wave in a piece, if any: the old wave `old` continued when its jam
+ * The wave in a piece, if any: the old wave old_w continued when its jam
  * is still there with its head within a cell of the prediction, else a new
- * wave when the piece is not an actuator's queue and reaches
- * wave_detect_rho.  Fills *w (all but id and z) and *head; returns the
- * old wave continued, -1 for a new wave, -2 for no wave.
+ * wave when the piece is not an actuator's queue and its jam reaches
+ * wave_detect_rho.  Fills *w (all but id and z) and *head.
  */
-static int wave_in_piece(const struct params *p, const struct piece *pc,
+static enum piece_kind wave_in_piece(const struct params *p, const struct piece *pc,
                          const struct tracked_wave *old_w, bool queue, struct tracked_wave *w,
                          int *head)
 {
@@ -132,8 +146,7 @@ static int wave_in_piece(const struct params *p, const struct piece *pc,
     bool continued = false;
     if (old_w) {
         int h = (int)floor(old_w->z_km / p->cell_km);
-        continued = find_jam(rho_hat, pc->a, pc->end, waves_jam_threshold(p, old_w->rho_c), &tail,
-                             &last, head) &&
+        continued = find_jam(p, pc, waves_jam_threshold(p, old_w->rho_c), &tail, &last, head) &&
                     *head >= h - 1 && *head <= h + 1;
     }
     if (continued) {
@@ -143,12 +156,12 @@ static int wave_in_piece(const struct params *p, const struct piece *pc,
         for (int i = pc->a; i <= pc->end; i++)
             peak = fmax(peak, rho_hat[i]);
         if (queue || peak < p->wave_detect_rho)
-            return -2; /* an actuator's queue, or congestion with no jam in it */
-        if (!find_jam(rho_hat, pc->a, pc->end, waves_jam_threshold(p, peak), &tail, &last, head))
-            return -2;
+            return PIECE_NO_WAVE; /* an actuator's queue, or congestion with no jam */
+        if (!find_jam(p, pc, waves_jam_threshold(p, peak), &tail, &last, head))
+            return PIECE_NO_WAVE;
         rho_c_prior = -1.0;
     }
-    struct core_stats c = core_density(rho_hat, pc->measured, tail, last);
+    struct core_stats c = core_density(pc, tail, last);
     if (continued) {
         /* the wave's cells drain from upstream but never overfill: its rho_c is the
            densest it has shown; with no core cell measured it keeps its own */
@@ -156,18 +169,19 @@ static int wave_in_piece(const struct params *p, const struct piece *pc,
     } else {
         double typical = c.mean_measured >= 0.0 ? c.mean_measured : c.mean;
         if (typical < p->wave_detect_rho)
-            return -2; /* the jam is too thin to be one: a queue with a dense spot */
+            return PIECE_NO_WAVE; /* too thin to be a jam: a queue with a dense spot */
         w->rho_c = c.max_measured >= 0.0 ? c.max_measured : c.mean;
     }
     w->rho_c = fmin(w->rho_c, p->p_jam);
     w->rho_d = params_rho_discharge(p, w->rho_c);
     w->lambda_kmh = params_lambda_d(p);
     w->tail_cell = tail;
-    return continued ? 0 : -1;
+    return continued ? PIECE_CONTINUES : PIECE_NEW_WAVE;
 }
 
 void tracker_update(struct tracker *tr, const struct params *p, const double *rho_hat,
-                    const bool *measured, const int *bottleneck_cell, int n_bottlenecks)
+                    const bool *measured, const double *speed, const int *bottleneck_cell,
+                    int n_bottlenecks)
 {
     const int n = p->n_cells;
     struct tracked_wave found[TRACKER_MAX];
@@ -177,7 +191,7 @@ void tracker_update(struct tracker *tr, const struct params *p, const double *rh
         if (rho_hat[b] <= p->sigma)
             continue;
         /* a piece of congestion: cells above sigma, cut at an actuator */
-        struct piece pc = {b, b, rho_hat, measured};
+        struct piece pc = {b, b, rho_hat, measured, speed};
         while (pc.a > 0 && rho_hat[pc.a - 1] > p->sigma &&
                !is_bottleneck_cell(pc.a, bottleneck_cell, n_bottlenecks))
             pc.a--;
@@ -185,15 +199,15 @@ void tracker_update(struct tracker *tr, const struct params *p, const double *rh
         int old = match_old(tr, p, taken, pc.a, pc.end);
         struct tracked_wave w = {0};
         int head;
-        int kind = wave_in_piece(p, &pc, old >= 0 ? &tr->w[old] : NULL,
-                                 ends_at_bottleneck(pc.end, bottleneck_cell, n_bottlenecks), &w,
-                                 &head);
-        if (kind == -2)
+        enum piece_kind kind = wave_in_piece(
+            p, &pc, old >= 0 ? &tr->w[old] : NULL,
+            ends_at_bottleneck(pc.end, bottleneck_cell, n_bottlenecks), &w, &head);
+        if (kind == PIECE_NO_WAVE)
             continue;
         b = w.tail_cell; /* what lies behind the jam may be another wave */
         double z_data = head_in_cell(p, head, rho_hat[head], w.rho_c, w.rho_d);
         w.head_measured = measured[head] && (head + 1 >= n || measured[head + 1]);
-        if (kind == 0) {
+        if (kind == PIECE_CONTINUES) {
             taken[old] = true;
             w.id = tr->w[old].id;
             w.z_km = w.head_measured ? z_data : fmax(tr->w[old].z_km, z_data);

@@ -11,7 +11,9 @@
  *   - the jam of a piece is its downstream-most cell above the jam
  *     threshold (sigma + rho_c) / 2 and the contiguous cells behind it
  *     above it too (waves_jam_threshold, the plant's own rule); the head
- *     is in the cell after it;
+ *     is in the cell after it.  With jam_speed_kmh > 0, a cell whose
+ *     measured speed reaches it is a moving queue, never jam, whatever its
+ *     density;
  *   - a known wave continues while a piece near its predicted head has a
  *     jam by its own rho_c whose head is within a cell of the prediction,
  *     measured or not; it keeps its id;
@@ -57,12 +59,14 @@ void tracker_init(struct tracker *tr);
 
 /*
  * Re-find the waves on rho_hat(t).  measured[i] says cell i was measured
- * this step.  bottleneck_cell[0..n_bottlenecks-1] are the cells of the
+ * this step, speed[i] (optional) the mean speed reported there, km/h (NaN:
+ * none).  bottleneck_cell[0..n_bottlenecks-1] are the cells of the
  * actuators that act as bottlenecks (commanded below V and moving at their
  * command, not held by slower traffic).
  */
 void tracker_update(struct tracker *tr, const struct params *p, const double *rho_hat,
-                    const bool *measured, const int *bottleneck_cell, int n_bottlenecks);
+                    const bool *measured, const double *speed, const int *bottleneck_cell,
+                    int n_bottlenecks);
 
 /* Move every head by lambda_d T (the prediction to t + T). */
 void tracker_predict(struct tracker *tr, const struct params *p);

@@ -1,7 +1,8 @@
 #!/bin/sh
 # test_cli.sh - the command line: run outputs and their determinism, input
 # errors and exit status, and the sweep's resume, refusal, shards, merge and
-# summary.  Uses $CAVSIM (build/cavsim) and scenarios/short.ini for speed.
+# summary (delay and removable ratios, also of an old-format file).  Uses
+# $CAVSIM (build/cavsim) and scenarios/short.ini for speed.
 # Expected counts come from the grid of short.ini (G 0.5,1 x p_p 0.1,0.5 x
 # p_a 0.3, 3 runs, 5 cases: 12 jobs, 60 rows), not from a run.
 cd "$(dirname "$0")/.." || exit 1
@@ -38,6 +39,13 @@ check "summary.csv has one row" [ "$(wc -l < "$T/a/summary.csv")" -eq 2 ]
 check "summary names case and seed" grep -q '^short,ctm,adaptive,3,' "$T/a/summary.csv"
 check "summary lists the override" grep -q ',seed=3,' "$T/a/summary.csv"
 check "stdout reports the delay ratio" grep -q 'delay ratio' "$T/a.out"
+check "stdout reports the removable ratio" grep -q 'removable ratio' "$T/a.out"
+check "summary.csv has tts_free_veh_h,removable_ratio after delay_ratio" \
+    grep -q '^scenario,.*,delay_ratio,tts_free_veh_h,removable_ratio,messages,' "$T/a/summary.csv"
+"$CAVSIM" run "$S" --seed 3 --out "$T/n" > /dev/null 2>&1
+check "run of case none: the same tts_free, removable ratio 1 or empty" awk -F, -v f="$T/a/summary.csv" '
+    BEGIN { getline < f; getline < f; split($0, a, ","); free = a[13] }
+    NR == 2 { exit !($13 == free && ($14 == 1 || ($14 == "" && $11 - $13 < 1))) }' "$T/n/summary.csv"
 
 "$CAVSIM" run "$S" --seed 3 --case adaptive --out "$T/b" > /dev/null 2>&1
 same=1
@@ -74,9 +82,34 @@ check "sweep exits 0" [ $? -eq 0 ]
 keys "$T/full.csv" > "$T/keys.full"
 check "full sweep has exactly the expected keys, each once" cmp -s "$T/keys.full" "$T/keys.expected"
 check "full sweep header" [ "$(head -1 "$T/full.csv")" = \
-    "plant,G_km,p_p,p_a,run,seed,case,tts_veh_h,tts_min_veh_h,delay_ratio,messages,rmse,veh_in,veh_out,queue_end_veh,wall_s" ]
+    "plant,G_km,p_p,p_a,run,seed,case,tts_veh_h,tts_min_veh_h,delay_ratio,tts_free_veh_h,removable_ratio,messages,rmse,veh_in,veh_out,queue_end_veh,wall_s" ]
 check "case none has delay ratio 1" \
     sh -c "[ \"\$(tail -n +2 '$T/full.csv' | awk -F, '\$7 == \"none\" && \$10 != 1' | wc -l)\" -eq 0 ]"
+# removable_ratio from the rows' own columns: $8 tts, $11 tts_free, $12 removable;
+# tts_unc is the tts of the job's none row (same G, p_p, p_a, run: $2-$5).
+# Defined (and 1 for none) when tts_unc - tts_free >= 1 veh h, else empty.
+removable_ok() { # removable_ok FILE CASE: exit 1 on a bad row; "defined empty" in $T/n.CASE
+    awk -F, -v c="$2" '
+        NR == FNR { if ($7 == "none") unc[$2 "," $3 "," $4 "," $5] = $8; next }
+        FNR > 1 && $7 == c {
+            u = unc[$2 "," $3 "," $4 "," $5]; cost = u - $11
+            if (cost < 1) { if ($12 != "") bad++; else empty++; next }
+            want = (c == "none") ? 1 : ($8 - $11) / cost
+            d = $12 - want; if ($12 == "" || d > 1e-8 || d < -1e-8) bad++; else defined++
+        }
+        END { print defined + 0, empty + 0; exit bad > 0 }' "$1" "$1" > "$T/n.$2"
+}
+for c in none full predefined; do
+    removable_ok "$T/full.csv" $c
+    rc=$?
+    check "case $c: removable_ratio = (tts - tts_free)/(tts_unc - tts_free) or empty ($(cat "$T/n.$c") defined, empty)" \
+        [ $rc -eq 0 ]
+done
+check "short.ini's sweep has both defined and empty removable ratios" \
+    sh -c "[ \"\$(awk -F, 'NR > 1 && \$12 == \"\"' '$T/full.csv' | wc -l)\" -gt 0 ] && \
+        [ \"\$(awk -F, 'NR > 1 && \$12 != \"\"' '$T/full.csv' | wc -l)\" -gt 0 ]"
+check "every row of a job has the same tts_free" \
+    sh -c "[ \"\$(tail -n +2 '$T/full.csv' | cut -d, -f2-5,11 | sort -u | wc -l)\" -eq 12 ]"
 cp "$T/full.csv" "$T/full.before"
 "$CAVSIM" sweep "$S" --jobs 2 --quiet --out "$T/full.csv"
 check "resuming a finished sweep exits 0" [ $? -eq 0 ]
@@ -170,6 +203,15 @@ printf 'a,b\n1,2\n' > "$T/foreign.csv"
 cp "$T/full.csv.meta" "$T/foreign.csv.meta"
 "$CAVSIM" sweep "$S" --quiet --out "$T/foreign.csv" > /dev/null 2>&1
 check "a foreign header is refused with 2" [ $? -eq 2 ]
+# a sweep file of the format before tts_free_veh_h,removable_ratio (columns 11, 12)
+cut -d, -f1-10,13- "$T/full.csv" > "$T/old.csv"
+cp "$T/full.csv.meta" "$T/old.csv.meta"
+cp "$T/old.csv" "$T/old.before"
+"$CAVSIM" sweep "$S" --quiet --out "$T/old.csv" > /dev/null 2> "$T/old.err"
+check "resuming into an old-format sweep file exits 2" [ $? -eq 2 ]
+check "... with one line naming the file and the older format" \
+    sh -c "[ \$(wc -l < '$T/old.err') -eq 1 ] && grep -q 'old.csv:1: .*older format' '$T/old.err'"
+check "... and leaves the file alone" cmp -s "$T/old.csv" "$T/old.before"
 
 # ---- sweep: more runs on resume ----
 cp "$T/full.csv" "$T/more.csv"
@@ -205,6 +247,11 @@ cp "$T/merged.csv" "$T/merged.before"
 check "a merged file resumes as complete" cmp -s "$T/merged.csv" "$T/merged.before"
 "$CAVSIM" merge "$T/merged2.csv" "$T/shard1.csv" "$T/shard1.csv" > /dev/null 2>&1
 check "merging a shard twice exits 2" [ $? -eq 2 ]
+"$CAVSIM" merge "$T/merged3.csv" "$T/old.csv" > /dev/null 2> "$T/mold.err"
+rc=$?
+check "merging an old-format file exits 2 with one line" \
+    sh -c "[ $rc -eq 2 ] && [ \$(wc -l < '$T/mold.err') -eq 1 ] && grep -q 'older format' '$T/mold.err'"
+check "... and writes no output" [ ! -e "$T/merged3.csv" ]
 
 # ---- summarize ----
 "$CAVSIM" summarize "$T/full.csv" > "$T/sum.txt"
@@ -217,10 +264,45 @@ check "summarize --csv: 3 runs per group" \
     sh -c "[ \"\$(tail -n +2 '$T/sum.csv' | cut -d, -f6 | sort -u)\" = 3 ]"
 check "summarize --csv: none's median ratio is 1" \
     sh -c "[ \"\$(grep ',none,' '$T/sum.csv' | cut -d, -f7 | sort -u)\" = 1 ]"
-check "summarize --csv: paper's full at G 0.5" grep -q '^ctm,0.5,0.1,0.3,full,3,.*,80$' "$T/sum.csv"
-{ head -3 "$T/full.csv"; echo "ctm,0.5,0.1,0.3,9,1,none,1,1,abc,1,1,1,1,1,1"; } > "$T/mal.csv"
+check "summarize --csv: paper's full at G 0.5" \
+    grep -q '^ctm,0.5,0.1,0.3,full,3,.*,80,[^,]*,[0-9]*$' "$T/sum.csv"
+check "summarize --csv header" [ "$(head -1 "$T/sum.csv")" = \
+    "plant,G_km,p_p,p_a,case,runs,median_delay_ratio,reduction_pct,median_messages,paper_reduction_pct,median_removable_ratio,removable_runs" ]
+median() { # the median of the numbers on stdin (empty lines ignored), or nothing
+    grep -v '^$' | sort -g | awk '{ v[NR] = $1 }
+        END { if (NR % 2) print v[(NR + 1) / 2]; else if (NR) print (v[NR / 2] + v[NR / 2 + 1]) / 2 }'
+}
+near() { # near A B: both empty, or numbers within 1e-6
+    awk -v a="$1" -v b="$2" 'BEGIN { d = a - b; exit !((a == "" && b == "") || (a != "" && b != "" && d < 1e-6 && d > -1e-6)) }'
+}
+for key in 0.5,0.1,none 0.5,0.1,full 1,0.5,adaptive 1,0.1,predefined; do
+    g=${key%%,*}; rest=${key#*,}; pp=${rest%%,*}; c=${rest#*,}
+    vals=$(awk -F, -v g=$g -v pp=$pp -v c=$c 'NR > 1 && $2 == g && $3 == pp && $7 == c { print $12 }' "$T/full.csv")
+    want=$(echo "$vals" | median)
+    n_want=$(echo "$vals" | grep -c -v '^$')
+    row=$(grep "^ctm,$g,$pp,0.3,$c," "$T/sum.csv")
+    got=$(echo "$row" | cut -d, -f11)
+    check "median removable ratio of G $g p_p $pp $c = middle of the $n_want defined ($want)" \
+        near "$want" "$got"
+    check "... removable_runs = $n_want" [ "$(echo "$row" | cut -d, -f12)" = "$n_want" ]
+done
+check "summarize table shows the removable block" grep -q "median removable ratio" "$T/sum.txt"
+"$CAVSIM" summarize --csv "$T/old.csv" > "$T/old.sum"
+check "an old-format sweep file still summarizes" [ $? -eq 0 ]
+check "... with the same delay-ratio columns" \
+    sh -c "[ \"\$(cut -d, -f1-10 '$T/old.sum')\" = \"\$(cut -d, -f1-10 '$T/sum.csv')\" ]"
+check "... and the removable medians empty, 0 runs" \
+    sh -c "[ \"\$(tail -n +2 '$T/old.sum' | cut -d, -f11,12 | sort -u)\" = ',0' ]"
+"$CAVSIM" summarize "$T/old.csv" > "$T/old.txt"
+check "... and as a table, saying the column is missing" grep -q "no removable_ratio column" "$T/old.txt"
+{ head -3 "$T/full.csv"; echo "ctm,0.5,0.1,0.3,9,1,none,1,1,abc,1,1,1,1,1,1,1,1"; } > "$T/mal.csv"
 "$CAVSIM" summarize "$T/mal.csv" > /dev/null 2> "$T/mal.err"
 check "a malformed sweep file exits 2" [ $? -eq 2 ]
 check "... naming file:line: column" grep -q "mal.csv:4: delay_ratio" "$T/mal.err"
+{ head -3 "$T/full.csv"; echo "ctm,0.5,0.1,0.3,9,1,none,1,1,1,1,x,1,1,1,1,1,1"; } > "$T/mal2.csv"
+"$CAVSIM" summarize "$T/mal2.csv" > /dev/null 2> "$T/mal2.err"
+rc=$?
+check "a non-numeric removable_ratio exits 2 naming file:line: column" \
+    sh -c "[ $rc -eq 2 ] && grep -q 'mal2.csv:4: removable_ratio' '$T/mal2.err'"
 
 finish CLI

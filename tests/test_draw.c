@@ -1,6 +1,8 @@
 /*
  * test_draw.c - the random draw: CAV arrival spacing and type shares match
- * their definitions, common random numbers across p_p, determinism.
+ * their definitions, common random numbers across p_p, determinism; the
+ * waves come from their own stream, so a draw without waves (removed, or
+ * drawn with waves_min = waves_max = 0) has the same traffic and CAVs.
  * Tolerances are 4 standard errors of the estimate, computed from the
  * sample size; the seeds are fixed, so the tests are not flaky.
  */
@@ -174,6 +176,70 @@ static void inflow_density_and_waves_in_range(void **state)
     }
 }
 
+/* Field by field (the structs have padding): a and b have the same
+ * initial densities, inflow and CAVs. */
+static void assert_same_traffic(const struct draw *a, const struct draw *b)
+{
+    assert_true(a->seed == b->seed);
+    assert_int_equal(a->n_cells, b->n_cells);
+    assert_memory_equal(a->rho0, b->rho0, (size_t)a->n_cells * sizeof *a->rho0);
+    assert_int_equal(a->n_blocks, b->n_blocks);
+    assert_true(a->block_s == b->block_s);
+    assert_memory_equal(a->inflow_vehh, b->inflow_vehh, (size_t)a->n_blocks * sizeof(double));
+    assert_int_equal(a->n_cavs, b->n_cavs);
+    for (int j = 0; j < a->n_cavs; j++) {
+        assert_true(a->cav[j].time_s == b->cav[j].time_s && a->cav[j].y0_km == b->cav[j].y0_km);
+        assert_int_equal(a->cav[j].type, b->cav[j].type);
+    }
+}
+
+static void without_waves_is_a_shallow_copy_with_no_wave(void **state)
+{
+    (void)state;
+    struct params p;
+    params_default(&p);
+    struct diag d;
+    assert_int_equal(params_check(&p, &d), CAV_OK);
+    struct draw dr, out;
+    assert_int_equal(draw_make(&dr, &p, 30), CAV_OK);
+    int n_waves = dr.n_waves;
+    double first_start = dr.wave[0].start_s;
+    assert_true(n_waves >= p.waves_min && n_waves > 0);
+    draw_without_waves(&dr, &out);
+    assert_int_equal(out.n_waves, 0);
+    /* shares the arrays (nothing allocated, nothing to release) */
+    assert_ptr_equal(out.rho0, dr.rho0);
+    assert_ptr_equal(out.inflow_vehh, dr.inflow_vehh);
+    assert_ptr_equal(out.cav, dr.cav);
+    assert_same_traffic(&dr, &out);
+    /* the original keeps its waves */
+    assert_int_equal(dr.n_waves, n_waves);
+    assert_true(dr.wave[0].start_s == first_start);
+    draw_release(&dr);
+}
+
+static void zero_waves_changes_nothing_else(void **state)
+{
+    (void)state;
+    struct params p, p0;
+    params_default(&p);
+    p0 = p;
+    p0.waves_min = p0.waves_max = 0;
+    struct diag d;
+    assert_int_equal(params_check(&p, &d), CAV_OK);
+    assert_int_equal(params_check(&p0, &d), CAV_OK);
+    for (uint64_t seed = 1; seed <= 20; seed++) {
+        struct draw a, b;
+        assert_int_equal(draw_make(&a, &p, seed), CAV_OK);
+        assert_int_equal(draw_make(&b, &p0, seed), CAV_OK);
+        assert_true(a.n_waves >= 1);
+        assert_int_equal(b.n_waves, 0);
+        assert_same_traffic(&a, &b);
+        draw_release(&a);
+        draw_release(&b);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -183,6 +249,8 @@ int main(void)
         cmocka_unit_test(raising_pp_only_turns_inactive_into_probes),
         cmocka_unit_test(same_seed_same_draw_other_seed_differs),
         cmocka_unit_test(inflow_density_and_waves_in_range),
+        cmocka_unit_test(without_waves_is_a_shallow_copy_with_no_wave),
+        cmocka_unit_test(zero_waves_changes_nothing_else),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

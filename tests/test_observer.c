@@ -82,7 +82,7 @@ static void every_cell_measured_equals_truth(void **state)
         assert_int_equal(v.n_cells, p.n_cells);
         observer_begin(&o);
         for (int i = 0; i < v.n_cells; i++)
-            observer_measure(&o, i, v.rho[i]);
+            observer_measure(&o, i, v.rho[i], NAN);
         for (int i = 0; i < v.n_cells; i++) {
             assert_true(o.measured[i]);
             if (o.est.rho[i] != v.rho[i])
@@ -92,7 +92,7 @@ static void every_cell_measured_equals_truth(void **state)
         }
         if (step == p.n_steps)
             break;
-        tracker_update(&tr, &p, o.est.rho, o.measured, NULL, 0);
+        tracker_update(&tr, &p, o.est.rho, o.measured, o.speed, NULL, 0);
         advance(&pl);
         observer_predict(&o, &p, &tr, NULL, 0);
         tracker_predict(&tr, &p);
@@ -153,7 +153,7 @@ static void no_wave_exact_inflow_tracks_truth(void **state)
             fail_msg("step %d: queue %.17g, expected 0", step, v.queue_veh);
         if (step == p.n_steps)
             break;
-        tracker_update(&tr, &p, o.est.rho, o.measured, NULL, 0);
+        tracker_update(&tr, &p, o.est.rho, o.measured, o.speed, NULL, 0);
         assert_int_equal(tr.n, 0);
         advance(&pl);
         observer_predict(&o, &p, &tr, NULL, 0);
@@ -233,14 +233,14 @@ static void learns_wave_only_when_probe_reaches_it(void **state)
         for (int i = 0; i < v.n_cells; i++) {
             if (!cells[i])
                 continue;
-            observer_measure(&o, i, v.rho[i]);
+            observer_measure(&o, i, v.rho[i], NAN);
             reached = reached || v.rho[i] > p.sigma;
             jam = jam || v.rho[i] >= p.wave_detect_rho;
         }
         double max_hat = 0.0;
         for (int i = 0; i < v.n_cells; i++)
             max_hat = fmax(max_hat, o.est.rho[i]);
-        tracker_update(&tr, &p, o.est.rho, o.measured, NULL, 0);
+        tracker_update(&tr, &p, o.est.rho, o.measured, o.speed, NULL, 0);
 
         if (reached && detected < 0) {
             detected = step;
@@ -340,8 +340,8 @@ static void unmeasured_wave_keeps_rho_c_and_jam(void **state)
         observer_begin(&o);
         if (step == measure_step)
             for (int i = 0; i < v.n_cells; i++)
-                observer_measure(&o, i, v.rho[i]);
-        tracker_update(&tr, &p, o.est.rho, o.measured, NULL, 0);
+                observer_measure(&o, i, v.rho[i], NAN);
+        tracker_update(&tr, &p, o.est.rho, o.measured, o.speed, NULL, 0);
         if (step == measure_step) {
             assert_int_equal(v.n_waves, 1);
             assert_int_equal(tr.n, 1);

@@ -5,8 +5,12 @@
 #    rows written before stay, whole;
 #  - bad scenarios of every kind exit 2 naming the file (and line) and key
 #    (a scenario file that cannot be opened is an I/O failure: exit 1);
-#  - summarize's median is the middle of the sorted delay ratios (computed
-#    here with sort and awk from the sweep's own rows).
+#  - summarize's median is the middle of the sorted delay ratios, and of the
+#    sorted removable ratios that are defined (computed here with sort and
+#    awk from the sweep's own rows);
+#  - compare on both plants: compare.csv's removable_ratio is 1 for case none
+#    and (tts - tts_free)/(tts_unc - tts_free) for full, from its own rows,
+#    with one tts_free per plant.
 cd "$(dirname "$0")/.." || exit 1
 . tests/lib.sh sumo-cli
 
@@ -75,6 +79,37 @@ for c in predefined adaptive all full; do
     got=$(awk -F, -v c=$c 'NR > 1 && $5 == c { print $7 }' "$T/m.sum")
     check "median of $c = 3rd of 5 sorted ratios ($want)" \
         awk -v a="$want" -v b="$got" 'BEGIN { d = a - b; exit !(a != "" && d < 1e-6 && d > -1e-6) }'
+    # removable_ratio ($12), empty ones left out: the middle one, or the mean of the two
+    vals=$(awk -F, -v c=$c 'NR > 1 && $7 == c && $12 != "" { print $12 }' "$T/m.csv" | sort -g)
+    n=$(echo "$vals" | grep -c .)
+    want=$(echo "$vals" | awk '{ v[NR] = $1 }
+        END { if (NR % 2) print v[(NR + 1) / 2]; else if (NR) print (v[NR / 2] + v[NR / 2 + 1]) / 2 }')
+    got=$(awk -F, -v c=$c 'NR > 1 && $5 == c { print $11 }' "$T/m.sum")
+    n_got=$(awk -F, -v c=$c 'NR > 1 && $5 == c { print $12 }' "$T/m.sum")
+    check "median removable ratio of $c = middle of its $n defined ($want)" \
+        awk -v a="$want" -v b="$got" 'BEGIN { d = a - b; exit !((a == "" && b == "") || (a != "" && b != "" && d < 1e-6 && d > -1e-6)) }'
+    check "... removable_runs = $n" [ "$n_got" = "$n" ]
 done
+
+# ---- compare: both plants, removable ratio from compare.csv's own rows ----
+"$CAVSIM" compare scenarios/sumo_fit.ini --seed 30 --case full --out "$T/cmp" > "$T/cmp.out" 2>&1
+check "compare --case full exits 0" [ $? -eq 0 ]
+check "compare.csv header" [ "$(head -1 "$T/cmp/compare.csv")" = \
+    "plant,case,seed,tts_veh_h,tts_min_veh_h,delay_ratio,tts_free_veh_h,removable_ratio,messages,rmse" ]
+check "compare.csv: none and full on both plants" [ "$(wc -l < "$T/cmp/compare.csv")" -eq 5 ]
+for plant in ctm sumo; do
+    check "compare $plant: one tts_free for both cases, removable none = 1, full from its row" \
+        awk -F, -v pl=$plant '
+            $1 == pl && $2 == "none" { unc = $4; free = $7; rn = $8 }
+            $1 == pl && $2 == "full" { tts = $4; free2 = $7; rf = $8 }
+            END {
+                if (free == "" || free != free2) exit 1
+                if (unc - free < 1) exit !(rn == "" && rf == "")
+                d = rf - (tts - free) / (unc - free)
+                exit !(rn == 1 && rf != "" && d < 1e-8 && d > -1e-8)
+            }' "$T/cmp/compare.csv"
+done
+check "compare: SUMO without waves is slower than TTS_min (dense micro traffic)" \
+    awk -F, '$1 == "sumo" && $2 == "none" { exit !($7 > $5) }' "$T/cmp/compare.csv"
 
 finish SUMO-CLI

@@ -76,7 +76,7 @@ static void finds_run(void **state)
     tracker_init(&tr);
     run_at(rho, 20);
     set_all(measured, false);
-    tracker_update(&tr, &p, rho, measured, NULL, 0);
+    tracker_update(&tr, &p, rho, measured, NULL, NULL, 0);
 
     assert_int_equal(tr.n, 1);
     const struct tracked_wave *w = &tr.w[0];
@@ -94,13 +94,13 @@ static void finds_run(void **state)
     set_all(measured, false);
     measured[25] = measured[26] = true;
     tracker_init(&tr);
-    tracker_update(&tr, &p, rho, measured, NULL, 0);
+    tracker_update(&tr, &p, rho, measured, NULL, NULL, 0);
     assert_int_equal(tr.n, 1);
     assert_true(tr.w[0].head_measured);
     /* only the head cell measured: not enough */
     measured[26] = false;
     tracker_init(&tr);
-    tracker_update(&tr, &p, rho, measured, NULL, 0);
+    tracker_update(&tr, &p, rho, measured, NULL, NULL, 0);
     assert_false(tr.w[0].head_measured);
 }
 
@@ -118,7 +118,7 @@ static void single_cell_run(void **state)
         rho[i] = 30.0;
     rho[33] = 80.0;
     set_all(measured, true);
-    tracker_update(&tr, &p, rho, measured, NULL, 0);
+    tracker_update(&tr, &p, rho, measured, NULL, NULL, 0);
     assert_int_equal(tr.n, 1);
     assert_int_equal(tr.w[0].tail_cell, 33);
     assert_double_equal(tr.w[0].rho_c, 80.0, 1e-12);
@@ -138,7 +138,7 @@ static void two_runs_downstream_first(void **state)
     run_at(rho, 20);
     rho[40] = rho[41] = rho[42] = 100.0;
     set_all(measured, true);
-    tracker_update(&tr, &p, rho, measured, NULL, 0);
+    tracker_update(&tr, &p, rho, measured, NULL, NULL, 0);
     assert_int_equal(tr.n, 2);
     assert_int_equal(tr.w[0].id, 0);
     assert_int_equal(tr.w[0].tail_cell, 40);
@@ -158,7 +158,7 @@ static void predict_moves_head_by_lambda_t(void **state)
     tracker_init(&tr);
     run_at(rho, 20);
     set_all(measured, true);
-    tracker_update(&tr, &p, rho, measured, NULL, 0);
+    tracker_update(&tr, &p, rho, measured, NULL, NULL, 0);
     assert_double_equal(params_lambda_d(&p) * p.step_s / 3600.0, STEP_KM, 1e-15);
 
     double z = tr.w[0].z_km;
@@ -194,13 +194,13 @@ static void identity_kept_when_run_moves_one_cell(void **state)
         tr.next_id = 5; /* ids are not just array positions */
         run_at(rho, 20);
         set_all(measured, true);
-        tracker_update(&tr, &p, rho, measured, NULL, 0);
+        tracker_update(&tr, &p, rho, measured, NULL, NULL, 0);
         assert_int_equal(tr.w[0].id, 5);
         tracker_predict(&tr, &p);
 
         run_at(rho, 19);
         set_all(measured, head_measured);
-        tracker_update(&tr, &p, rho, measured, NULL, 0);
+        tracker_update(&tr, &p, rho, measured, NULL, NULL, 0);
         assert_int_equal(tr.n, 1);
         assert_int_equal(tr.w[0].id, 5);
         assert_int_equal(tr.next_id, 6);
@@ -227,10 +227,10 @@ static void jump_gives_new_id(void **state)
     tracker_init(&tr);
     run_at(rho, 20);
     set_all(measured, true);
-    tracker_update(&tr, &p, rho, measured, NULL, 0);
+    tracker_update(&tr, &p, rho, measured, NULL, NULL, 0);
     tracker_predict(&tr, &p);
     run_at(rho, 10); /* cells 10..15; the predicted head is in cell 25 */
-    tracker_update(&tr, &p, rho, measured, NULL, 0);
+    tracker_update(&tr, &p, rho, measured, NULL, NULL, 0);
     assert_int_equal(tr.n, 1);
     assert_int_equal(tr.w[0].id, 1);
     assert_int_equal(tr.w[0].head_cell, 15);
@@ -251,17 +251,17 @@ static void run_at_bottleneck_ignored(void **state)
 
     const int at_head[] = {25};
     tracker_init(&tr);
-    tracker_update(&tr, &p, rho, measured, at_head, 1);
+    tracker_update(&tr, &p, rho, measured, NULL, at_head, 1);
     assert_int_equal(tr.n, 0);
 
     const int just_ahead[] = {40, 26};
     tracker_init(&tr);
-    tracker_update(&tr, &p, rho, measured, just_ahead, 2);
+    tracker_update(&tr, &p, rho, measured, NULL, just_ahead, 2);
     assert_int_equal(tr.n, 0);
 
     const int elsewhere[] = {27, 22}; /* neither the head cell nor the one after it */
     tracker_init(&tr);
-    tracker_update(&tr, &p, rho, measured, elsewhere, 2);
+    tracker_update(&tr, &p, rho, measured, NULL, elsewhere, 2);
     assert_int_equal(tr.n, 1);
     assert_int_equal(tr.w[0].head_cell, 25);
 }
@@ -285,14 +285,14 @@ static void run_without_jam_ignored(void **state)
         rho[i] = 30.0;
     for (int i = 10; i < 16; i++)
         rho[i] = 79.0; /* a long queue at rho_b-like density */
-    tracker_update(&tr, &p, rho, measured, NULL, 0);
+    tracker_update(&tr, &p, rho, measured, NULL, NULL, 0);
     assert_int_equal(tr.n, 0);
     rho[12] = p.wave_detect_rho;
-    tracker_update(&tr, &p, rho, measured, NULL, 0);
+    tracker_update(&tr, &p, rho, measured, NULL, NULL, 0);
     assert_int_equal(tr.n, 0);
     for (int i = 11; i < 16; i++)
         rho[i] = p.wave_detect_rho;
-    tracker_update(&tr, &p, rho, measured, NULL, 0);
+    tracker_update(&tr, &p, rho, measured, NULL, NULL, 0);
     assert_int_equal(tr.n, 1);
     assert_int_equal(tr.w[0].tail_cell, 10);
     assert_double_equal(tr.w[0].rho_c, p.wave_detect_rho, 1e-12);
@@ -319,7 +319,7 @@ static void rho_c_kept_by_the_wave(void **state)
     tracker_init(&tr);
     run_at(rho, 20);
     set_all(measured, true);
-    tracker_update(&tr, &p, rho, measured, NULL, 0);
+    tracker_update(&tr, &p, rho, measured, NULL, NULL, 0);
     assert_int_equal(tr.n, 1);
     assert_double_equal(tr.w[0].rho_c, 100.0, 1e-12);
 
@@ -327,19 +327,19 @@ static void rho_c_kept_by_the_wave(void **state)
         rho[i] = 90.0;
     set_all(measured, false);
     tracker_predict(&tr, &p);
-    tracker_update(&tr, &p, rho, measured, NULL, 0);
+    tracker_update(&tr, &p, rho, measured, NULL, NULL, 0);
     assert_int_equal(tr.n, 1);
     assert_int_equal(tr.w[0].id, 0);
     assert_double_equal(tr.w[0].rho_c, 100.0, 1e-12);
 
     set_all(measured, true);
     tracker_predict(&tr, &p);
-    tracker_update(&tr, &p, rho, measured, NULL, 0);
+    tracker_update(&tr, &p, rho, measured, NULL, NULL, 0);
     assert_double_equal(tr.w[0].rho_c, 100.0, 1e-12);
 
     rho[22] = 108.0;
     tracker_predict(&tr, &p);
-    tracker_update(&tr, &p, rho, measured, NULL, 0);
+    tracker_update(&tr, &p, rho, measured, NULL, NULL, 0);
     assert_int_equal(tr.w[0].id, 0);
     assert_double_equal(tr.w[0].rho_c, 108.0, 1e-12);
     assert_double_equal(tr.w[0].rho_d, 31.5, 1e-12);
@@ -347,19 +347,19 @@ static void rho_c_kept_by_the_wave(void **state)
     /* a fresh wave at 100, then thinned to 75 and to 65, unmeasured */
     tracker_init(&tr);
     run_at(rho, 20);
-    tracker_update(&tr, &p, rho, measured, NULL, 0);
+    tracker_update(&tr, &p, rho, measured, NULL, NULL, 0);
     set_all(measured, false);
     for (int i = 20; i < 25; i++)
         rho[i] = 75.0;
     tracker_predict(&tr, &p);
-    tracker_update(&tr, &p, rho, measured, NULL, 0);
+    tracker_update(&tr, &p, rho, measured, NULL, NULL, 0);
     assert_int_equal(tr.n, 1);
     assert_int_equal(tr.w[0].id, 0);
     assert_int_equal(tr.w[0].tail_cell, 20);
     for (int i = 20; i < 25; i++)
         rho[i] = 65.0;
     tracker_predict(&tr, &p);
-    tracker_update(&tr, &p, rho, measured, NULL, 0);
+    tracker_update(&tr, &p, rho, measured, NULL, NULL, 0);
     assert_int_equal(tr.n, 0);
 }
 
@@ -382,15 +382,15 @@ static void rho_c_from_measured_core(void **state)
     set_all(measured, false);
     measured[23] = true;
     tracker_init(&tr);
-    tracker_update(&tr, &p, rho, measured, NULL, 0);
+    tracker_update(&tr, &p, rho, measured, NULL, NULL, 0);
     assert_double_equal(tr.w[0].rho_c, 96.0, 1e-12);
     measured[22] = true;
     tracker_init(&tr);
-    tracker_update(&tr, &p, rho, measured, NULL, 0);
+    tracker_update(&tr, &p, rho, measured, NULL, NULL, 0);
     assert_double_equal(tr.w[0].rho_c, 104.0, 1e-12);
     set_all(measured, false);
     tracker_init(&tr);
-    tracker_update(&tr, &p, rho, measured, NULL, 0);
+    tracker_update(&tr, &p, rho, measured, NULL, NULL, 0);
     assert_double_equal(tr.w[0].rho_c, 100.0, 1e-12);
 }
 
@@ -426,7 +426,7 @@ static void queue_touching_tail_kept_apart(void **state)
         rho[25] = 60.0;
         for (int cut = q; cut < 2; cut++) { /* the dense queue needs the cut */
             tracker_init(&tr);
-            tracker_update(&tr, &p, rho, measured, actuator, cut);
+            tracker_update(&tr, &p, rho, measured, NULL, actuator, cut);
             assert_int_equal(tr.n, 1);
             assert_int_equal(tr.w[0].tail_cell, 16);
             assert_int_equal(tr.w[0].head_cell, 25);
@@ -435,7 +435,7 @@ static void queue_touching_tail_kept_apart(void **state)
     }
     /* without the cut the dense queue is taken for jam: the tail at 10 */
     tracker_init(&tr);
-    tracker_update(&tr, &p, rho, measured, NULL, 0);
+    tracker_update(&tr, &p, rho, measured, NULL, NULL, 0);
     assert_int_equal(tr.w[0].tail_cell, 10);
 }
 
@@ -456,11 +456,11 @@ static void jam_far_from_prediction_is_new(void **state)
     tracker_init(&tr);
     run_at(rho, 20);
     set_all(measured, true);
-    tracker_update(&tr, &p, rho, measured, NULL, 0);
+    tracker_update(&tr, &p, rho, measured, NULL, NULL, 0);
     tracker_predict(&tr, &p); /* head in cell 25 still */
     rho[23] = rho[24] = rho[25] = 45.0;
     rho[22] = 100.0;
-    tracker_update(&tr, &p, rho, measured, NULL, 0);
+    tracker_update(&tr, &p, rho, measured, NULL, NULL, 0);
     assert_int_equal(tr.n, 1);
     assert_int_equal(tr.w[0].id, 1);
     assert_int_equal(tr.w[0].head_cell, 23);
