@@ -369,8 +369,8 @@ static int load_with_overrides(struct scenario *s, const char *path, const struc
                                struct diag *d)
 {
     int rc = scenario_load(s, path, d);
-    for (int i = 0; rc == CAV_OK && i < ol->n; i++)
-        rc = scenario_override(s, ol->kv[i], d);
+    if (rc == CAV_OK)
+        rc = scenario_override_all(s, (const char *const *)ol->kv, ol->n, d);
     return rc;
 }
 

@@ -630,12 +630,13 @@ int scenario_load(struct scenario *s, const char *path, struct diag *d)
 }
 
 /*
- * Apply "key=value" to s and re-check everything (see scenario.h).  key is
- * a key's id (bare, or sweep.gap_km/sweep.p_probe/sweep.p_actuator) or
- * "section.key".  The override is appended to s->overrides.  Diagnostics
- * name "--set", line 0.
+ * Apply "key=value" to s without the consistency check.  key is a key's id
+ * (bare, or sweep.gap_km/sweep.p_probe/sweep.p_actuator) or "section.key".
+ * The override is appended to s->overrides; *key_index gets its key.
+ * Diagnostics name "--set", line 0.  On error s is unchanged.
  */
-int scenario_override(struct scenario *s, const char *key_value, struct diag *d)
+static int apply_override(struct scenario *s, const char *key_value, int *key_index,
+                          struct diag *d)
 {
     const char *file = "--set";
     const char *eq = strchr(key_value, '=');
@@ -679,9 +680,7 @@ int scenario_override(struct scenario *s, const char *key_value, struct diag *d)
     int rc = set_value(&key_table[i], &tmp, value, w, d);
     if (rc != CAV_OK)
         return rc;
-    rc = scenario_check(&tmp, file, NULL, d);
-    if (rc != CAV_OK)
-        return rc;
+    *key_index = i;
     size_t used = strlen(tmp.overrides);
     int n = snprintf(tmp.overrides + used, sizeof tmp.overrides - used, "%s%s=%s", used ? ";" : "",
                      key, value);
@@ -690,6 +689,46 @@ int scenario_override(struct scenario *s, const char *key_value, struct diag *d)
                         SCENARIO_OVERRIDES_MAX - 1);
     *s = tmp;
     return CAV_OK;
+}
+
+int scenario_override(struct scenario *s, const char *key_value, struct diag *d)
+{
+    return scenario_override_all(s, &key_value, 1, d);
+}
+
+int scenario_override_all(struct scenario *s, const char *const *key_values, int n,
+                          struct diag *d)
+{
+    struct scenario *tmp = malloc(sizeof *tmp);
+    if (!tmp)
+        return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
+    *tmp = *s;
+    bool overridden[N_KEYS] = {false};
+    int rc = CAV_OK;
+    for (int k = 0; k < n && rc == CAV_OK; k++) {
+        int i = -1;
+        rc = apply_override(tmp, key_values[k], &i, d);
+        if (rc == CAV_OK)
+            overridden[i] = true;
+    }
+    if (rc == CAV_OK) {
+        /* the whole set at once: the order of the overrides does not matter */
+        struct diag cd;
+        diag_clear(&cd);
+        rc = scenario_check(tmp, "--set", NULL, &cd);
+        if (rc != CAV_OK) {
+            int i = key_find_id(cd.field);
+            if (i >= 0 && !overridden[i] && s->path[0]) /* a value of the file itself */
+                rc = diag_set(d, rc, s->path, 0, cd.field, "%s (after the --set overrides)",
+                              cd.reason);
+            else
+                *d = cd;
+        }
+    }
+    if (rc == CAV_OK)
+        *s = *tmp;
+    free(tmp);
+    return rc;
 }
 
 /* ---- writing and fingerprint ------------------------------------------- */

@@ -59,6 +59,17 @@ int scenario_load(struct scenario *s, const char *path, struct diag *d);
  */
 int scenario_override(struct scenario *s, const char *key_value, struct diag *d);
 
+/*
+ * Apply n overrides in order, then check the whole parameter set once, so
+ * that their order does not matter (--set duration_h=0.2 --set
+ * wave_start_max_h=0.1 is fine either way).  A value that does not parse
+ * or is out of its own range is refused naming --set and its key; a
+ * failed consistency check names the key involved, and --set when an
+ * override set it, the scenario file otherwise.  On error s is unchanged.
+ */
+int scenario_override_all(struct scenario *s, const char *const *key_values, int n,
+                          struct diag *d);
+
 /* Write every resolved parameter as an INI file that scenario_load reads
  * back to the same values (for DIR/params.ini).  Returns CAV_OK/CAV_EIO. */
 int scenario_write(const struct scenario *s, FILE *f);

@@ -332,6 +332,49 @@ static void print_keys_lists_every_key(void **state)
             fail_msg("key %s missing from scenario_print_keys", keys[i]);
 }
 
+/*
+ * Overrides are applied together and checked once, so their order does
+ * not matter: from the defaults (duration 1 h, waves up to 0.8 h), a
+ * duration of 0.2 h needs wave_start_max_h <= 0.2 -- given in either order.
+ * Alone it is refused, naming the file's wave_start_max_h.
+ * The passing-flow table needs both of its lists.  A failed consistency
+ * check leaves s unchanged and names the key, with --set when an override
+ * set it.
+ */
+static void overrides_checked_together(void **state)
+{
+    (void)state;
+    struct scenario s, before;
+    struct diag d;
+    const char *fwd[] = {"duration_h=0.2", "wave_start_max_h=0.1"};
+    const char *rev[] = {"wave_start_max_h=0.1", "duration_h=0.2"};
+    assert_int_equal(load_text("", &s, &d), CAV_OK);
+    assert_int_equal(scenario_override_all(&s, fwd, 2, &d), CAV_OK);
+    assert_true(s.p.duration_h == 0.2 && s.p.wave_start_max_h == 0.1);
+    assert_int_equal(load_text("", &s, &d), CAV_OK);
+    assert_int_equal(scenario_override_all(&s, rev, 2, &d), CAV_OK);
+    assert_true(s.p.duration_h == 0.2 && s.p.wave_start_max_h == 0.1);
+    /* one at a time, the first of rev alone is fine, the first of fwd alone is not */
+    assert_int_equal(load_text("", &s, &d), CAV_OK);
+    before = s;
+    assert_int_equal(scenario_override_all(&s, fwd, 1, &d), CAV_EINVAL);
+    assert_string_equal(d.field, "wave_start_max_h"); /* the file's value, named with it */
+    assert_string_equal(d.file, s.path);
+    assert_memory_equal(&s, &before, sizeof s);
+    const char *bad[] = {"duration_h=0.2", "wave_start_max_h=0.5"};
+    assert_int_equal(scenario_override_all(&s, bad, 2, &d), CAV_EINVAL);
+    assert_string_equal(d.field, "wave_start_max_h");
+    assert_string_equal(d.file, "--set");
+
+    const char *table[] = {"pass_u_kmh=10,30", "pass_vehh=1500,1200"};
+    assert_int_equal(scenario_override_all(&s, table, 2, &d), CAV_OK);
+    assert_int_equal(s.p.n_pass, 2);
+    assert_true(s.p.pass_vehh[1] == 1200.0);
+    assert_int_equal(load_text("", &s, &d), CAV_OK);
+    assert_int_equal(scenario_override_all(&s, table, 1, &d), CAV_EINVAL);
+    assert_string_equal(d.field, "pass_vehh");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -340,6 +383,7 @@ int main(void)
         cmocka_unit_test(values_and_lines),
         cmocka_unit_test(bad_files),
         cmocka_unit_test(overrides),
+        cmocka_unit_test(overrides_checked_together),
         cmocka_unit_test(write_round_trips),
         cmocka_unit_test(fingerprint),
         cmocka_unit_test(print_keys_lists_every_key),
