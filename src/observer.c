@@ -40,8 +40,7 @@ void observer_release(struct observer *o)
 void observer_begin(struct observer *o)
 {
     memset(o->measured, 0, (size_t)o->est.n * sizeof *o->measured);
-    for (int i = 0; i < o->est.n; i++)
-        o->speed[i] = NAN;
+    memcpy(o->speed, o->est.speed, (size_t)o->est.n * sizeof *o->speed);
 }
 
 void observer_measure(struct observer *o, int cell, double rho, double speed_kmh)
@@ -49,7 +48,8 @@ void observer_measure(struct observer *o, int cell, double rho, double speed_kmh
     if (cell < 0 || cell >= o->est.n)
         return;
     o->est.rho[cell] = rho;
-    o->speed[cell] = speed_kmh;
+    if (!isnan(speed_kmh))
+        o->speed[cell] = speed_kmh;
     o->measured[cell] = true;
 }
 

@@ -33,8 +33,8 @@ struct observer_bottleneck {
 struct observer {
     struct ctm_state est; /* est.rho is rho_hat                  */
     bool *measured;       /* [n] measured at this step           */
-    double *speed;        /* [n] reported mean speed, km/h; NaN where not
-                             measured this step (or not reported)         */
+    double *speed;        /* [n] mean speed, km/h: the reported one where
+                             measured, else the prediction's v = q / rho   */
     double *ref;          /* [PROFILE_MAX] scratch               */
     double inflow_vehh;   /* the inflow it assumes               */
 };
@@ -45,8 +45,8 @@ void observer_release(struct observer *o);
 
 void observer_begin(struct observer *o);
 
-/* Take the measured density (veh/km) and mean speed (km/h, NaN if none)
- * of cell i; ignored outside the road. */
+/* Take the measured density (veh/km) and mean speed (km/h; NaN: none
+ * reported, the prediction's stays) of cell i; ignored outside the road. */
 void observer_measure(struct observer *o, int cell, double rho, double speed_kmh);
 
 /* Predict rho_hat(t + T) with the extended CTM. */

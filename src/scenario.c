@@ -318,6 +318,10 @@ static int split_list(const char *text, char *buf, size_t size, char **items, in
 static int set_value(const struct key_def *k, struct scenario *s, const char *text, struct where w,
                      struct diag *d)
 {
+    if (text[0] == '\0' && k->type == KT_DLIST && k->home == IN_PARAMS) {
+        *key_count(k, s) = 0; /* an empty table: the key's absence */
+        return CAV_OK;
+    }
     if (text[0] == '\0')
         return diag_set(d, CAV_EPARSE, w.file, w.line, k->id, "missing value");
 

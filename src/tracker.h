@@ -59,8 +59,8 @@ void tracker_init(struct tracker *tr);
 
 /*
  * Re-find the waves on rho_hat(t).  measured[i] says cell i was measured
- * this step, speed[i] (optional) the mean speed reported there, km/h (NaN:
- * none).  bottleneck_cell[0..n_bottlenecks-1] are the cells of the
+ * this step, speed[i] (optional) the mean speed there, km/h (measured, or
+ * estimated; NaN: unknown).  bottleneck_cell[0..n_bottlenecks-1] are the cells of the
  * actuators that act as bottlenecks (commanded below V and moving at their
  * command, not held by slower traffic).
  */

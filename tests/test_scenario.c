@@ -373,6 +373,12 @@ static void overrides_checked_together(void **state)
     assert_int_equal(load_text("", &s, &d), CAV_OK);
     assert_int_equal(scenario_override_all(&s, table, 1, &d), CAV_EINVAL);
     assert_string_equal(d.field, "pass_vehh");
+    /* an empty table is the key's absence: the paper's law again */
+    assert_int_equal(scenario_override_all(&s, table, 2, &d), CAV_OK);
+    const char *clear[] = {"pass_u_kmh=", "pass_vehh="};
+    assert_int_equal(scenario_override_all(&s, clear, 2, &d), CAV_OK);
+    assert_int_equal(s.p.n_pass, 0);
+    assert_int_equal(s.p.n_pass_flows, 0);
 }
 
 int main(void)
