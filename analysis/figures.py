@@ -5,7 +5,9 @@
 
 Runs nothing but the figure scripts: DIR/sweep_ctm.csv -> fig3_delay.png and
 fig_messages.png; DIR/fig4/ -> fig4_spacetime.png; DIR/compare/ ->
-fig_macro_micro.png; DIR/sweep_sumo.csv, if present, -> fig3_delay_sumo.png.
+fig_macro_micro.png; DIR/sweep_sumo.csv, if present, -> fig3_delay_sumo.png,
+and with DIR/sweep_ctm_fit.csv (the same scenario on the CTM) ->
+fig_macro_micro_sweeps.png.
 Figures go to --out (default DIR/figures).  Draws everything it can; then, if an
 input was missing or a script failed, says which on stderr and exits 1.
 """
@@ -35,6 +37,13 @@ def main():
         ("fig_macro_micro", os.path.join(res, "compare"), [], "fig_macro_micro.png", True),
         ("fig3_delay", sweep_sumo, ["--plant", "sumo"], "fig3_delay_sumo.png", False),
     ]
+    sweep_ctm_fit = os.path.join(res, "sweep_ctm_fit.csv")
+    if os.path.exists(sweep_sumo) and os.path.exists(sweep_ctm_fit):
+        jobs.append(("fig_macro_micro_sweeps", sweep_ctm_fit, ["--sumo", sweep_sumo],
+                     "fig_macro_micro_sweeps.png", False))
+    else:
+        print("figures: skipping fig_macro_micro_sweeps.png: needs sweep_sumo.csv and "
+              "sweep_ctm_fit.csv", file=sys.stderr)
     problems = []
     for script, src, extra, png, required in jobs:
         target = os.path.join(out, png)
