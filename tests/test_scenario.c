@@ -12,6 +12,7 @@
 
 #include <stdio.h>
 #include <stdlib.h>
+#include <stdbool.h>
 #include <string.h>
 #include <unistd.h>
 
@@ -295,41 +296,50 @@ static void print_keys_lists_every_key(void **state)
     size_t n = fread(buf, 1, sizeof buf - 1, f);
     buf[n] = '\0';
     fclose(f);
-    const char *keys[] = {"name",
-                          "road_km",
-                          "cell_km",
-                          "step_s",
-                          "duration_h",
-                          "v_kmh",
-                          "w_kmh",
-                          "sigma",
-                          "p_jam",
-                          "alpha",
-                          "sigma_b",
-                          "u_min_kmh",
-                          "delta_km",
-                          "q0_vehh",
-                          "inflow_block_s",
-                          "inflow_spread",
-                          "rho0_spread",
-                          "waves_min",
-                          "waves_max",
-                          "wave_start_max_h",
-                          "wave_rho_c_min",
-                          "wave_rho_c_max",
-                          "wave_spill_min_s",
-                          "wave_spill_max_s",
-                          "gap_km",
-                          "p_probe",
-                          "p_actuator",
-                          "seed",
-                          "cases",
-                          "runs",
-                          "[sweep]",
-                          NULL};
-    for (int i = 0; keys[i]; i++)
-        if (!strstr(buf, keys[i]))
-            fail_msg("key %s missing from scenario_print_keys", keys[i]);
+    /* every key a scenario may set, as "[section] key", and no other */
+    static const char *const keys[][2] = {
+        {"scenario", "name"},
+        {"road", "road_km"},         {"road", "cell_km"},
+        {"road", "step_s"},          {"road", "duration_h"},
+        {"fd", "v_kmh"},             {"fd", "w_kmh"},
+        {"fd", "sigma"},             {"fd", "p_jam"},
+        {"fd", "alpha"},             {"control", "sigma_b"},
+        {"control", "u_min_kmh"},    {"control", "delta_km"},
+        {"control", "wave_detect_rho"}, {"control", "rho_bar_as_printed"},
+        {"control", "jam_speed_kmh"}, {"control", "pass_u_kmh"},
+        {"control", "pass_vehh"},    {"control", "actuator_lane"},
+        {"control", "guard_entry_km"}, {"control", "release_timeout_s"},
+        {"control", "release_free_steps"}, {"control", "release_at_tail"},
+        {"demand", "q0_vehh"},       {"demand", "inflow_block_s"},
+        {"demand", "inflow_spread"}, {"demand", "rho0_spread"},
+        {"waves", "waves_min"},      {"waves", "waves_max"},
+        {"waves", "wave_start_max_h"}, {"waves", "wave_rho_c_min"},
+        {"waves", "wave_rho_c_max"}, {"waves", "wave_spill_min_s"},
+        {"waves", "wave_spill_max_s"}, {"cavs", "gap_km"},
+        {"cavs", "p_probe"},         {"cavs", "p_actuator"},
+        {"run", "seed"},             {"sweep", "gap_km"},
+        {"sweep", "p_probe"},        {"sweep", "p_actuator"},
+        {"sweep", "cases"},          {"sweep", "runs"},
+    };
+    const int n_keys = (int)(sizeof keys / sizeof keys[0]);
+    int rows = 0;
+    bool seen[sizeof keys / sizeof keys[0]] = {false};
+    for (const char *line = buf; *line; line = strchr(line, '\n') ? strchr(line, '\n') + 1 : "") {
+        char sec[32], key[64];
+        if (sscanf(line, "[%31[^]]] %63s", sec, key) != 2)
+            continue; /* the title and the column header */
+        rows++;
+        int i = 0;
+        while (i < n_keys && !(strcmp(keys[i][0], sec) == 0 && strcmp(keys[i][1], key) == 0))
+            i++;
+        if (i == n_keys)
+            fail_msg("scenario_print_keys lists [%s] %s, which is not a key", sec, key);
+        if (seen[i])
+            fail_msg("scenario_print_keys lists [%s] %s twice", sec, key);
+        seen[i] = true;
+    }
+    /* each listed key is known and listed once, so equal counts: all are listed */
+    assert_int_equal(rows, n_keys);
 }
 
 /*
