@@ -186,6 +186,9 @@ int experiment_run(const struct params *p, const struct draw *dr, enum control_c
     struct loop_work w = {0};
     struct plant_view v = {0};
     int rc = pf->open(pf->ctx, p, dr, &plant, d);
+    struct params on_plant = *p; /* what estimator and controller know of this plant */
+    params_for_plant(&on_plant, pf->name);
+    p = &on_plant;
     if (rc != CAV_OK)
         return rc;
     if (observer_init(&o, p) != CAV_OK) {

@@ -75,6 +75,7 @@ void params_default(struct params *p)
     p->u_min_kmh = 30.0;
     p->delta_km = 0.5;
     p->wave_detect_rho = 80.0;
+    snprintf(p->model_plant, sizeof p->model_plant, "%s", "any");
 
     p->q0_vehh = 3200.0;
     p->inflow_block_s = 360.0;
@@ -226,6 +227,10 @@ int params_check(struct params *p, struct diag *d)
                         "jam_speed_kmh (%g) must be in [0, V = %g] (0: off)", p->jam_speed_kmh,
                         p->v_kmh);
     TRY(check_pass_table(p, d));
+    if (strcmp(p->model_plant, "any") != 0 && strcmp(p->model_plant, "ctm") != 0 &&
+        strcmp(p->model_plant, "sumo") != 0)
+        return diag_set(d, CAV_EINVAL, NULL, 0, "model_plant",
+                        "model_plant '%s' must be any, ctm or sumo", p->model_plant);
     if (p->actuator_lane < 0 || p->actuator_lane > 1)
         return diag_set(d, CAV_EINVAL, NULL, 0, "actuator_lane",
                         "actuator_lane (%d) must be 0 (right) or 1 (left)", p->actuator_lane);
@@ -345,6 +350,14 @@ double params_pass_flow(const struct params *p, double u_kmh)
             return p->pass_vehh[k - 1] + f * (p->pass_vehh[k] - p->pass_vehh[k - 1]);
         }
     return p->pass_vehh[n - 1];
+}
+
+void params_for_plant(struct params *p, const char *plant)
+{
+    if (strcmp(p->model_plant, "any") == 0 || strcmp(p->model_plant, plant) == 0)
+        return;
+    p->n_pass = p->n_pass_flows = 0;
+    p->jam_speed_kmh = 0.0;
 }
 
 /* Lower bound of TTS, q0/V * l * t_sim, veh*h: the free-flow density times

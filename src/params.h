@@ -69,6 +69,11 @@ struct params {
     double pass_vehh[PARAMS_MAX_PASS];  /* flow passing it, in its frame, veh/h */
     int actuator_lane;                  /* lane a commanded actuator holds (SUMO):
                                            0 right, 1 left                       */
+    char model_plant[PARAMS_NAME_MAX];  /* the plant the passing-flow table and
+                                           jam_speed_kmh were measured on ("ctm",
+                                           "sumo"); on another plant the controller
+                                           uses the CTM's own law and densities only.
+                                           "any": on every plant               */
 
     /* guards (docs/MODEL.md section 7); 0 turns each off */
     double guard_entry_km;    /* no actuator is commanded closer than this to x = 0, km */
@@ -122,6 +127,9 @@ double params_rho_bottleneck(const struct params *p, double u_kmh); /* rho_b */
  * measured table (linear between its points, flat beyond them) or the
  * CTM's (V - u)(sigma - sigma_b). */
 double params_pass_flow(const struct params *p, double u_kmh);
+/* p as the estimator and controller use it on plant `plant` ("ctm",
+ * "sumo"): without the measured model when it was measured on another. */
+void params_for_plant(struct params *p, const char *plant);
 double params_tts_min(const struct params *p);                      /* q0/V * l * t_sim */
 
 #endif

@@ -117,6 +117,8 @@ static const struct key_def key_table[] = {
      "flow passing an actuator at each pass_u_kmh, in its frame, veh/h (cavsim calibrate)"},
     {"control", "actuator_lane", "actuator_lane", KT_INT, P_(actuator_lane), NULL, 0, 1, 0,
      "lane a commanded actuator holds on SUMO: 0 right, 1 left"},
+    {"control", "model_plant", "model_plant", KT_STRING, P_(model_plant), NULL, 1, 15, 0,
+     "plant the pass_* table and jam_speed_kmh apply to: any, ctm or sumo"},
     {"control", "guard_entry_km", "guard_entry_km", KT_DOUBLE, P_(guard_entry_km), NULL, 0, INF, 0,
      "guard: no actuator is commanded within this of x = 0 (insertion), km; 0 off"},
     {"control", "release_timeout_s", "release_timeout_s", KT_DOUBLE, P_(release_timeout_s), NULL,

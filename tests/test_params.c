@@ -10,6 +10,7 @@
 #include <cmocka.h>
 
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "params.h"
@@ -197,9 +198,45 @@ static void case_names(void **state)
     assert_string_equal(control_case_name(CASE_COUNT), "?");
 }
 
+/* The measured controller model applies on the plant it was measured on:
+ * model_plant = sumo keeps the table and the speed test on SUMO and drops
+ * both on the CTM; "any" keeps them everywhere. */
+static void model_applies_to_its_plant(void **state)
+{
+    (void)state;
+    struct params p, q;
+    struct diag d;
+    params_default(&p);
+    p.n_pass = p.n_pass_flows = 2;
+    p.pass_u_kmh[0] = 10.0, p.pass_u_kmh[1] = 30.0;
+    p.pass_vehh[0] = 1000.0, p.pass_vehh[1] = 600.0;
+    p.jam_speed_kmh = 8.0;
+    assert_int_equal(params_check(&p, &d), CAV_OK);
+    q = p;
+    params_for_plant(&q, "ctm"); /* "any" */
+    assert_int_equal(q.n_pass, 2);
+    snprintf(p.model_plant, sizeof p.model_plant, "%s", "sumo");
+    q = p;
+    params_for_plant(&q, "sumo");
+    assert_int_equal(q.n_pass, 2);
+    assert_true(q.jam_speed_kmh == 8.0);
+    q = p;
+    params_for_plant(&q, "ctm");
+    assert_int_equal(q.n_pass, 0);
+    assert_int_equal(q.n_pass_flows, 0);
+    assert_true(q.jam_speed_kmh == 0.0);
+    /* and the CTM's own law again: (V - u)(sigma - sigma_b) = 70 * 19 at u = 30 */
+    assert_double_equal(params_pass_flow(&q, 30.0), 1330.0, EPS);
+    assert_double_equal(params_pass_flow(&p, 30.0), 600.0, EPS);
+    snprintf(p.model_plant, sizeof p.model_plant, "%s", "vissim");
+    assert_int_equal(params_check(&p, &d), CAV_EINVAL);
+    assert_string_equal(d.field, "model_plant");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(model_applies_to_its_plant),
         cmocka_unit_test(defaults_check_and_derive),
         cmocka_unit_test(derived_quantities),
         cmocka_unit_test(bad_values_name_their_key),

@@ -308,6 +308,7 @@ static void print_keys_lists_every_key(void **state)
         {"control", "wave_detect_rho"}, {"control", "rho_bar_as_printed"},
         {"control", "jam_speed_kmh"}, {"control", "pass_u_kmh"},
         {"control", "pass_vehh"},    {"control", "actuator_lane"},
+        {"control", "model_plant"},
         {"control", "guard_entry_km"}, {"control", "release_timeout_s"},
         {"control", "release_free_steps"}, {"control", "release_at_tail"},
         {"demand", "q0_vehh"},       {"demand", "inflow_block_s"},
