@@ -57,6 +57,27 @@ SHIM_LIBS =
 .SECONDARY:
 all: $(BUILD)/cavsim $(NET_FILES)
 
+# Provenance: the version and the git commit, compiled into version.o
+# (cavsim --version, FILE.meta, summary.csv, params.ini).  The header is
+# rewritten only when its text changes, so a new commit (or a tree that
+# becomes dirty) rebuilds version.o and relinks, and nothing else.
+# GIT_OPTIONAL_LOCKS=0: reading the state never takes the index lock.
+VERSION    = 1.0
+GIT_COMMIT := $(shell c=$$(git -C $(CURDIR) rev-parse --short=12 HEAD 2>/dev/null) && \
+	{ [ -z "$$(GIT_OPTIONAL_LOCKS=0 git -C $(CURDIR) status --porcelain --untracked-files=no 2>/dev/null)" ] \
+	  && echo $$c || echo $$c-dirty; } || echo unknown)
+VERSION_H  = $(BUILD)/gen/cavsim_version.h
+
+.PHONY: FORCE
+$(VERSION_H): FORCE
+	@mkdir -p $(dir $@)
+	@printf '#define CAVSIM_VERSION "%s"\n#define CAVSIM_COMMIT "%s"\n' '$(VERSION)' '$(GIT_COMMIT)' > $@.tmp
+	@if cmp -s $@.tmp $@; then rm -f $@.tmp; else mv $@.tmp $@; fi
+
+$(BUILD)/obj/version.o: src/version.c $(VERSION_H)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -I$(BUILD)/gen -c $< -o $@
+
 $(BUILD)/obj/%.o: src/%.c
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -c $< -o $@
@@ -111,6 +132,8 @@ reproduce: deps
 	$(BUILD)/cavsim sweep scenarios/sumo_fit.ini --plant sumo --jobs $(JOBS) $(SUMO_SWEEP_ARGS) \
 	    --out $(RESULTS)/sweep_sumo.csv
 	$(BUILD)/cavsim summarize $(RESULTS)/sweep_sumo.csv | tee $(RESULTS)/summary_sumo.txt
+	$(BUILD)/cavsim sweep scenarios/sumo_fit.ini --plant ctm --jobs $(JOBS) $(SUMO_SWEEP_ARGS) \
+	    --out $(RESULTS)/sweep_ctm_fit.csv
 	@$(MAKE) --no-print-directory figures RESULTS=$(RESULTS)
 
 clean:

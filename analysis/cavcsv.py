@@ -54,9 +54,9 @@ SUMMARY_COLS = {"scenario": "s", "plant": "s", "case": "s", "seed": "i", "G_km":
                 "tts_min_veh_h": "f", "tts_unc_veh_h": "f", "delay_ratio": "fn",
                 "tts_free_veh_h": "fn", "removable_ratio": "fn", "messages": "f",
                 "rmse": "fn", "veh_in": "f", "veh_out": "f", "queue_end_veh": "f",
-                "wall_s": "f"}
+                "wall_s": "f", "cavsim_version": "s"}
 # Columns a file may lack (it was written before they existed): read as NaN.
-OPTIONAL_COLS = frozenset({"tts_free_veh_h", "removable_ratio"})
+OPTIONAL_COLS = frozenset({"tts_free_veh_h", "removable_ratio", "cavsim_version"})
 
 
 class InputError(Exception):
@@ -111,7 +111,7 @@ def read_table(path, columns, allow_empty=False, allow_partial_tail=False):
     """Read CSV path and return {column: numpy array} for the named columns.
 
     columns maps name -> kind ("f", "fn", "i", "s"); other columns are ignored.
-    A column of OPTIONAL_COLS (kind "fn") missing from the header comes back
+    A column of OPTIONAL_COLS (kind "fn", or "s") missing from the header comes back
     all NaN.  Numbers come back as float64 (ints as int64), text as an object
     array.
     allow_partial_tail drops a short last row that has no final newline (a sweep

@@ -36,6 +36,7 @@ SIZES = {
     "fig4_spacetime": (1800, 800),
     "fig_messages": (1200, 700),
     "fig_macro_micro": (1600, 700),
+    "fig_macro_micro_sweeps": (1600, 600),
 }
 
 N_CELLS, CELL_KM, STEP_S, DURATION_H, P_JAM = 20, 0.1, 3.6, 0.2, 120.0
@@ -113,8 +114,9 @@ def make_run(d, case):
     write(os.path.join(d, "summary.csv"),
           "scenario,plant,case,seed,G_km,p_p,p_a,overrides,tts_veh_h,tts_min_veh_h,"
           "tts_unc_veh_h,delay_ratio,tts_free_veh_h,removable_ratio,messages,rmse,veh_in,"
-          "veh_out,queue_end_veh,wall_s\n"
-          f"synth,ctm,{case},1,0.5,0.1,0.3,,20,16,22,0.5,18,0.5,100,1.0,600,590,0,0.1\n")
+          "veh_out,queue_end_veh,wall_s,cavsim_version\n"
+          f"synth,ctm,{case},1,0.5,0.1,0.3,,20,16,22,0.5,18,0.5,100,1.0,600,590,0,0.1,"
+          "1.0 0123456789ab\n")
 
 
 def make_compare(d):
@@ -212,6 +214,8 @@ def check_columns(c, sweep, old, runroot, cmp_dir):
     s = cavcsv.read_summary(os.path.join(runroot, "adaptive", "summary.csv"))
     if s["tts_free_veh_h"][0] != 18 or s["removable_ratio"][0] != 0.5:
         c.bad("summary.csv: tts_free_veh_h/removable_ratio not read as written")
+    if s["cavsim_version"][0] != "1.0 0123456789ab":
+        c.bad("summary.csv: cavsim_version not read as written")
     t = cavcsv.read_compare(os.path.join(cmp_dir, "compare.csv"))
     if not np.all(np.isnan(t["removable_ratio"][t["plant"] == "ctm"])):
         c.bad("compare.csv: an empty removable_ratio is not NaN")
@@ -261,6 +265,17 @@ def main():
         out = os.path.join(figs, "fig3_delay_old.png")  # a sweep of an older cavsim
         c.run([script("fig3_delay"), old, out])
         c.png(out, "fig3_delay")
+        sumo_sweep = os.path.join(tmp, "sweep_sumo.csv")
+        make_sweep(sumo_sweep, plant="sumo")
+        out = os.path.join(figs, "fig_macro_micro_sweeps.png")
+        c.run([script("fig_macro_micro_sweeps"), sweep, out, "--sumo", sumo_sweep])
+        c.png(out, "fig_macro_micro_sweeps")
+        # an older sweep has no removable ratio to draw: refused, naming it
+        c.bad_input([script("fig_macro_micro_sweeps"), sweep, os.path.join(tmp, "x.png"),
+                     "--sumo", old], old)
+        # the plants swapped: no sumo rows in the SUMO file
+        c.bad_input([script("fig_macro_micro_sweeps"), sweep, os.path.join(tmp, "x.png"),
+                     "--sumo", sweep], sweep)
         out = os.path.join(figs, "fig_messages_all.png")
         c.run([script("fig_messages"), sweep, out, "--all-pp"])
         c.png(out, "fig_messages")

@@ -26,6 +26,7 @@
 #include "scenario.h"
 #include "summarize.h"
 #include "sweep.h"
+#include "version.h"
 
 #define EXIT_INPUT 2
 #define EXIT_RUNTIME 1
@@ -68,6 +69,11 @@ struct plant_choice {
     struct sumo_options sumo;
     struct plant_factory sumo_factory;
     bool sumo_factory_made;
+    /* the SUMO options applied to sumo, in order (for params.ini); the
+     * strings belong to argv or to a run_record that outlives pc */
+    int n_opts;
+    const char *opt_key[RUN_RECORD_OPTS_MAX];
+    const char *opt_val[RUN_RECORD_OPTS_MAX];
 };
 
 static void plant_choice_init(struct plant_choice *pc)
@@ -152,8 +158,68 @@ static bool sumo_option(int c, struct plant_choice *pc, int *rc, struct diag *d)
     if (c < SUMO_OPTION_BASE || c >= SUMO_OPTION_BASE + N_SUMO_OPTIONS)
         return false;
     pc->sumo_option_seen = true;
-    *rc = sumo_options_set(&pc->sumo, sumo_option_names[c - SUMO_OPTION_BASE], optarg, d);
+    const char *key = sumo_option_names[c - SUMO_OPTION_BASE];
+    const char *value = optarg ? optarg : "1"; /* --gui */
+    if (pc->n_opts >= RUN_RECORD_OPTS_MAX) {
+        *rc = diag_set(d, CAV_EINVAL, NULL, 0, key, "more than %d SUMO options",
+                       RUN_RECORD_OPTS_MAX);
+        return true;
+    }
+    pc->opt_key[pc->n_opts] = key;
+    pc->opt_val[pc->n_opts++] = value;
+    *rc = sumo_options_set(&pc->sumo, key, value, d);
     return true;
+}
+
+/*
+ * Take what rec (the #@run lines of a params.ini) says of the plant into
+ * pc, under what the command line gave: the recorded plant unless --plant
+ * or a SUMO option was typed, and, when the plant is the recorded SUMO,
+ * the recorded SUMO options first and the typed ones over them.
+ */
+static int plant_choice_take_record(struct plant_choice *pc, const struct run_record *rec,
+                                    struct diag *d)
+{
+    if (!rec->plant[0])
+        return CAV_OK;
+    if (!pc->name && !pc->sumo_option_seen)
+        pc->name = rec->plant;
+    const char *name = pc->name ? pc->name : "sumo";
+    if (strcmp(name, "sumo") != 0 || strcmp(rec->plant, "sumo") != 0)
+        return CAV_OK;
+    if (pc->n_opts + rec->n_opts > RUN_RECORD_OPTS_MAX)
+        return diag_set(d, CAV_EINVAL, NULL, 0, NULL, "more than %d SUMO options",
+                        RUN_RECORD_OPTS_MAX);
+    memmove(pc->opt_key + rec->n_opts, pc->opt_key, (size_t)pc->n_opts * sizeof pc->opt_key[0]);
+    memmove(pc->opt_val + rec->n_opts, pc->opt_val, (size_t)pc->n_opts * sizeof pc->opt_val[0]);
+    for (int i = 0; i < rec->n_opts; i++) {
+        pc->opt_key[i] = rec->opt_key[i];
+        pc->opt_val[i] = rec->opt_val[i];
+    }
+    pc->n_opts += rec->n_opts;
+    sumo_options_default(&pc->sumo);
+    for (int i = 0; i < pc->n_opts; i++) {
+        int rc = sumo_options_set(&pc->sumo, pc->opt_key[i], pc->opt_val[i], d);
+        if (rc != CAV_OK)
+            return rc;
+    }
+    return CAV_OK;
+}
+
+/* The record of a run of case cc on plant pf_name with pc's SUMO options. */
+static void run_record_make(struct run_record *rec, enum control_case cc, const char *pf_name,
+                            const struct plant_choice *pc)
+{
+    memset(rec, 0, sizeof *rec);
+    snprintf(rec->case_name, sizeof rec->case_name, "%s", control_case_name(cc));
+    snprintf(rec->plant, sizeof rec->plant, "%s", pf_name);
+    if (strcmp(pf_name, "sumo") != 0)
+        return;
+    for (int i = 0; i < pc->n_opts; i++) {
+        snprintf(rec->opt_key[i], sizeof rec->opt_key[i], "%s", pc->opt_key[i]);
+        snprintf(rec->opt_val[i], sizeof rec->opt_val[i], "%s", pc->opt_val[i]);
+    }
+    rec->n_opts = pc->n_opts;
 }
 
 /* The whole command line, for the sweep's sidecar. */
@@ -182,6 +248,7 @@ static void help_main(FILE *f)
           "  merge OUT IN1 IN2 ...         join the --shard files of one sweep\n"
           "  compare SCENARIO --out DIR    one draw on the CTM and on SUMO, every case\n"
           "  calibrate [SCENARIO] --out F  measure SUMO's traffic against the CTM\n"
+          "  --version                     the version and git commit of this build\n"
           "\n"
           "'cavsim COMMAND --help' describes each command, its options and its output\n"
           "columns; 'cavsim run --keys' lists every scenario key.\n"
@@ -254,7 +321,8 @@ static void help_sweep(FILE *f)
           "\n"
           "options:\n"
           "  --out FILE       the CSV (required); FILE.meta beside it records the scenario\n"
-          "                   fingerprint, seed, plant, grid, shard and command line\n"
+          "                   fingerprint, seed, plant, grid, shard, command line and the\n"
+          "                   cavsim version and commit\n"
           "  --runs R         draws per combination (default: the scenario's runs)\n"
           "  --jobs N         worker processes (default: the online CPUs)\n"
           "  --shard K/M      only jobs with index % M == K-1 (1 <= K <= M), index =\n"
@@ -264,12 +332,16 @@ static void help_sweep(FILE *f)
           "  --seed N         the base seed (seed=N)\n"
           "  --plant P        ctm (default) or sumo: one headless SUMO per worker process\n"
           "  --quiet          no progress on stderr\n"
+          "  --fill-in        only complete FILE (e.g. after 'cavsim merge'): refuse, exit 2,\n"
+          "                   if FILE does not exist, rather than run the whole sweep\n"
           "\n" SUMO_HELP "\n"
           "Rows are appended one whole job at a time as jobs finish, so an interrupted sweep\n"
           "loses nothing; running the same command again resumes, adding only missing rows.\n"
           "Resuming into a file from another scenario, seed, plant, grid or shard, or a file\n"
           "without its FILE.meta, is refused (exit 2).  More --runs may be added on resume.\n"
-          "Progress (done/total jobs, rate, ETA) goes to stderr.\n"
+          "Progress (done/total jobs, rate, ETA) goes to stderr: one updating line on a\n"
+          "terminal; in a log a line only after jobs finished, at most every 30 s or\n"
+          "10 % of the jobs.  The rate is jobs/s, or s/job below one job a second.\n"
           "\n"
           "columns: plant,G_km,p_p,p_a,run,seed,case,tts_veh_h,tts_min_veh_h,delay_ratio,\n"
           "         tts_free_veh_h,removable_ratio,messages,rmse,veh_in,veh_out,\n"
@@ -312,8 +384,9 @@ static void help_merge(FILE *f)
           "Joins sweep files of one sweep (e.g. the slices of --shard K/M) into OUT.csv, which\n"
           "must not exist, and writes OUT.csv.meta.  Every input's sidecar must agree on the\n"
           "scenario fingerprint, seed, plant and grid; a row key (G, p_p, p_a, run, case) in\n"
-          "two inputs is refused (exit 2).  'cavsim sweep ... --out OUT.csv' then fills any\n"
-          "jobs the inputs lacked.  By hand: the header of one file and 'tail -n +2' of each.\n",
+          "two inputs is refused (exit 2).  'cavsim sweep ... --fill-in --out OUT.csv' then\n"
+          "fills any jobs the inputs lacked (and refuses if OUT.csv does not exist).  By hand:\n"
+          "the header of one file and 'tail -n +2' of each.\n",
           f);
 }
 
@@ -334,6 +407,7 @@ enum {
     OPT_JOBS,
     OPT_SHARD,
     OPT_QUIET,
+    OPT_FILL_IN,
     OPT_STOP,
     OPT_CSV
 };
@@ -443,8 +517,9 @@ static int baselines_fill(const struct scenario *s, const struct draw *dr, enum 
  * stay written on error.
  */
 static int run_to_dir(const struct scenario *s, const struct draw *dr, enum control_case cc,
-                      const struct plant_factory *pf, const char *dir, struct baselines *b,
-                      struct run_summary *sum, struct diag *d)
+                      const struct plant_factory *pf, const struct plant_choice *pc,
+                      const char *dir, struct baselines *b, struct run_summary *sum,
+                      struct diag *d)
 {
     struct run_dir *rd = malloc(sizeof *rd);
     if (!rd)
@@ -466,8 +541,14 @@ static int run_to_dir(const struct scenario *s, const struct draw *dr, enum cont
     }
     if (rc == CAV_OK)
         rc = baselines_fill(s, dr, cc, pf, &res, b, d);
-    if (rc == CAV_OK)
-        rc = run_output_write_params(dir, s, d);
+    if (rc == CAV_OK) {
+        struct run_record *rec = malloc(sizeof *rec);
+        if (!rec)
+            return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
+        run_record_make(rec, cc, pf->name, pc);
+        rc = run_output_write_params(dir, s, rec, d);
+        free(rec);
+    }
     if (rc != CAV_OK)
         return rc;
     *sum = (struct run_summary){
@@ -511,6 +592,7 @@ struct run_args {
     const char *out_dir;
     enum control_case cc;
     bool all_cases; /* compare: --case all (the default) */
+    bool case_seen; /* --case given                        */
     struct plant_choice plant;
 };
 
@@ -553,6 +635,7 @@ static int parse_run_args(const char *cmd, int argc, char **argv, struct run_arg
                 return usage_error(cmd, "--case: unknown case '%s'", optarg);
             a->cc = (enum control_case)k;
             a->all_cases = false;
+            a->case_seen = true;
             break;
         }
         case OPT_OUT: a->out_dir = optarg; break;
@@ -588,7 +671,7 @@ static int load_scenario_and_draw(const char *path, const struct override_list *
 static int cmd_run(int argc, char **argv)
 {
     struct run_args a = {
-        {0, calloc((size_t)argc + 1, sizeof(char *))}, NULL, CASE_NONE, false, {0}};
+        {0, calloc((size_t)argc + 1, sizeof(char *))}, NULL, CASE_NONE, false, false, {0}};
     plant_choice_init(&a.plant);
     struct diag d;
     diag_clear(&d);
@@ -599,15 +682,32 @@ static int cmd_run(int argc, char **argv)
         goto out;
     status = 0;
     const struct plant_factory *pf;
-    struct scenario *s;
+    struct scenario *s = NULL;
     struct draw dr;
+    memset(&dr, 0, sizeof dr);
     struct run_summary sum;
-    int rc = load_scenario_and_draw(argv[optind], &a.ol, &s, &dr, &d);
+    /* a params.ini says how its run was made: case, plant, SUMO options */
+    struct run_record *rec = calloc(1, sizeof *rec);
+    int rc = rec ? CAV_OK : diag_set(&d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
+    if (rc == CAV_OK)
+        rc = load_scenario_and_draw(argv[optind], &a.ol, &s, &dr, &d);
+    if (rc == CAV_OK)
+        rc = run_output_read_record(argv[optind], rec, &d);
+    if (rc == CAV_OK && !a.case_seen && rec->case_name[0]) {
+        int k = control_case_parse(rec->case_name);
+        if (k < 0)
+            rc = diag_set(&d, CAV_EPARSE, argv[optind], 0, "case", "unknown case '%s'",
+                          rec->case_name);
+        else
+            a.cc = (enum control_case)k;
+    }
+    if (rc == CAV_OK)
+        rc = plant_choice_take_record(&a.plant, rec, &d);
     if (rc == CAV_OK)
         rc = plant_choose(&a.plant, &pf, &d);
     struct baselines base = {NAN, NAN};
     if (rc == CAV_OK)
-        rc = run_to_dir(s, &dr, a.cc, pf, a.out_dir, &base, &sum, &d);
+        rc = run_to_dir(s, &dr, a.cc, pf, &a.plant, a.out_dir, &base, &sum, &d);
     if (rc == CAV_OK)
         print_run(s, &sum, a.out_dir);
     else
@@ -615,6 +715,7 @@ static int cmd_run(int argc, char **argv)
     draw_release(&dr);
     plant_choice_release(&a.plant);
     free(s);
+    free(rec);
 out:
     override_free(&a.ol);
     return status;
@@ -644,7 +745,8 @@ static void help_compare(FILE *f)
 
 static int cmd_compare(int argc, char **argv)
 {
-    struct run_args a = {{0, calloc((size_t)argc + 1, sizeof(char *))}, NULL, CASE_NONE, true, {0}};
+    struct run_args a = {
+        {0, calloc((size_t)argc + 1, sizeof(char *))}, NULL, CASE_NONE, true, false, {0}};
     plant_choice_init(&a.plant);
     struct diag d;
     diag_clear(&d);
@@ -694,7 +796,7 @@ static int cmd_compare(int argc, char **argv)
             struct run_summary sum;
             snprintf(path, sizeof path, "%s/%s/%s", a.out_dir, plants[k],
                      control_case_name((enum control_case)c));
-            rc = run_to_dir(s, &dr, (enum control_case)c, pf, path, &base, &sum, &d);
+            rc = run_to_dir(s, &dr, (enum control_case)c, pf, &a.plant, path, &base, &sum, &d);
             if (rc != CAV_OK)
                 break;
             print_run(s, &sum, path);
@@ -841,6 +943,7 @@ static int cmd_sweep(int argc, char **argv)
         {"shard", required_argument, NULL, OPT_SHARD},
         {"plant", required_argument, NULL, OPT_PLANT},
         {"quiet", no_argument, NULL, OPT_QUIET},
+        {"fill-in", no_argument, NULL, OPT_FILL_IN},
         {"help", no_argument, NULL, OPT_HELP},
         SUMO_LONG_OPTIONS,
         /* testing only: write N jobs and half of the next, then die */
@@ -890,6 +993,7 @@ static int cmd_sweep(int argc, char **argv)
         case OPT_STOP: o.stop_after_jobs = atoi(optarg); break;
         case OPT_PLANT: plant.name = optarg; break;
         case OPT_QUIET: o.progress = false; break;
+        case OPT_FILL_IN: o.fill_in = true; break;
         case OPT_HELP: help_sweep(stdout); goto out;
         default: status = usage_error("sweep", "%s", "bad option"); goto out;
         }
@@ -998,6 +1102,10 @@ int main(int argc, char **argv)
     const char *cmd = argv[1];
     if (strcmp(cmd, "--help") == 0 || strcmp(cmd, "-h") == 0 || strcmp(cmd, "help") == 0) {
         help_main(stdout);
+        return 0;
+    }
+    if (strcmp(cmd, "--version") == 0 || strcmp(cmd, "version") == 0) {
+        printf("cavsim %s (commit %s)\n", cavsim_version(), cavsim_commit());
         return 0;
     }
     /* subcommands see argv[0] = their name */

@@ -11,6 +11,8 @@
 #include <sys/stat.h>
 #include <sys/types.h>
 
+#include "version.h"
+
 static const char *const table_name[4] = {"density.csv", "estimate.csv", "cavs.csv", "waves.csv"};
 static const char *const density_cols[] = {"t_s", "cell", "rho_veh_per_km", NULL};
 static const char *const estimate_cols[] = {"t_s", "cell", "rho_hat", NULL};
@@ -107,7 +109,106 @@ int run_dir_close(struct run_dir *rd, struct diag *d)
     return rc;
 }
 
-int run_output_write_params(const char *dir, const struct scenario *s, struct diag *d)
+/* ---- the run record in params.ini ---- */
+
+#define RECORD_TAG "#@run "
+#define RECORD_MORE "#@run+ "
+#define RECORD_CHUNK 150 /* value characters per line: lines stay < 200 */
+
+/* One "#@run key = value" line, continued by "#@run+ " lines. */
+static void record_put(FILE *f, const char *key, const char *value)
+{
+    size_t n = strlen(value), pos = 0;
+    fprintf(f, RECORD_TAG "%s = %.*s\n", key, RECORD_CHUNK, value);
+    for (pos = n < RECORD_CHUNK ? n : RECORD_CHUNK; pos < n; pos += RECORD_CHUNK)
+        fprintf(f, RECORD_MORE "%.*s\n", RECORD_CHUNK, value + pos);
+}
+
+static void record_write(FILE *f, const struct run_record *rec)
+{
+    fprintf(f, "# written by cavsim %s (commit %s)\n", cavsim_version(), cavsim_commit());
+    fprintf(f, "# 'cavsim run THIS_FILE --out DIR' redoes the run: the #@run lines give its\n"
+               "# case, plant and SUMO options (options on the command line win)\n");
+    if (!rec)
+        return;
+    if (rec->case_name[0])
+        record_put(f, "case", rec->case_name);
+    if (rec->plant[0])
+        record_put(f, "plant", rec->plant);
+    for (int i = 0; i < rec->n_opts; i++)
+        record_put(f, rec->opt_key[i], rec->opt_val[i]);
+}
+
+/* Append text to the value `last` points at (a continuation line). */
+static int record_append(char *value, const char *text, const char *path, long ln,
+                         struct diag *d)
+{
+    size_t used = strlen(value), n = strlen(text);
+    if (used + n >= RUN_RECORD_VALUE_MAX)
+        return diag_set(d, CAV_EPARSE, path, ln, NULL, "#@run value too long");
+    memcpy(value + used, text, n + 1);
+    return CAV_OK;
+}
+
+/* Parse one "key = value" of a #@run line into rec; *last gets the value
+ * buffer a continuation line extends. */
+static int record_parse_line(char *text, struct run_record *rec, char **last, const char *path,
+                             long ln, struct diag *d)
+{
+    char *eq = strstr(text, " = ");
+    if (!eq)
+        return diag_set(d, CAV_EPARSE, path, ln, NULL, "expected '#@run key = value'");
+    *eq = '\0';
+    const char *key = text, *value = eq + 3;
+    char *dst;
+    size_t size;
+    if (strcmp(key, "case") == 0) {
+        dst = rec->case_name, size = sizeof rec->case_name;
+    } else if (strcmp(key, "plant") == 0) {
+        dst = rec->plant, size = sizeof rec->plant;
+    } else if (strncmp(key, "sumo-", 5) == 0 || strcmp(key, "gui") == 0) {
+        if (rec->n_opts >= RUN_RECORD_OPTS_MAX)
+            return diag_set(d, CAV_EPARSE, path, ln, key, "too many #@run options");
+        if (strlen(key) >= sizeof rec->opt_key[0])
+            return diag_set(d, CAV_EPARSE, path, ln, NULL, "#@run key too long");
+        snprintf(rec->opt_key[rec->n_opts], sizeof rec->opt_key[0], "%s", key);
+        dst = rec->opt_val[rec->n_opts++], size = RUN_RECORD_VALUE_MAX;
+    } else {
+        return diag_set(d, CAV_EPARSE, path, ln, key, "unknown #@run key");
+    }
+    if (strlen(value) >= size)
+        return diag_set(d, CAV_EPARSE, path, ln, key, "#@run value too long");
+    snprintf(dst, size, "%s", value);
+    *last = dst;
+    return CAV_OK;
+}
+
+int run_output_read_record(const char *path, struct run_record *rec, struct diag *d)
+{
+    memset(rec, 0, sizeof *rec);
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return diag_set(d, CAV_EIO, path, 0, NULL, "cannot open: %s", strerror(errno));
+    char line[1024], *last = NULL;
+    long ln = 0;
+    int rc = CAV_OK;
+    while (rc == CAV_OK && fgets(line, sizeof line, f)) {
+        ln++;
+        line[strcspn(line, "\r\n")] = '\0';
+        if (strncmp(line, RECORD_TAG, strlen(RECORD_TAG)) == 0)
+            rc = record_parse_line(line + strlen(RECORD_TAG), rec, &last, path, ln, d);
+        else if (strncmp(line, RECORD_MORE, strlen(RECORD_MORE)) == 0)
+            rc = last ? record_append(last, line + strlen(RECORD_MORE), path, ln, d)
+                      : diag_set(d, CAV_EPARSE, path, ln, NULL, "#@run+ without a #@run line");
+        else
+            last = NULL;
+    }
+    fclose(f);
+    return rc;
+}
+
+int run_output_write_params(const char *dir, const struct scenario *s,
+                            const struct run_record *rec, struct diag *d)
 {
     char path[RUN_DIR_PATH_MAX];
     int rc = join(path, sizeof path, dir, "params.ini", d);
@@ -116,6 +217,7 @@ int run_output_write_params(const char *dir, const struct scenario *s, struct di
     FILE *f = fopen(path, "w");
     if (!f)
         return diag_set(d, CAV_EIO, path, 0, NULL, "cannot open for writing: %s", strerror(errno));
+    record_write(f, rec);
     rc = scenario_write(s, f);
     if (fclose(f) != 0)
         rc = CAV_EIO;
@@ -147,6 +249,7 @@ int run_output_write_summary(const char *dir, const struct run_summary *s, struc
         "veh_out",
         "queue_end_veh",
         "wall_s",
+        "cavsim_version",
         NULL,
     };
     char path[RUN_DIR_PATH_MAX], num[64];
@@ -181,6 +284,7 @@ int run_output_write_summary(const char *dir, const struct run_summary *s, struc
     csv_field_num(&w, s->res.veh_out, 10);
     csv_field_num(&w, s->res.queue_end_veh, 10);
     csv_field_fixed(&w, s->res.wall_s, 6);
+    csv_field_str(&w, cavsim_version_string());
     csv_row_end(&w);
     return csv_writer_close(&w, d);
 }

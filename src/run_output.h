@@ -45,9 +45,41 @@ int run_dir_open(struct run_dir *rd, const char *dir, struct diag *d);
 /* Close every table; returns CAV_OK or the first write error (CAV_EIO). */
 int run_dir_close(struct run_dir *rd, struct diag *d);
 
-/* Write dir/params.ini: every resolved parameter of s (the seed included).
- * CAV_OK or CAV_EIO. */
-int run_output_write_params(const char *dir, const struct scenario *s, struct diag *d);
+/*
+ * How a run was made beyond its parameters, recorded in params.ini as
+ * comment lines that the scenario loader ignores:
+ *
+ *     #@run case = adaptive
+ *     #@run plant = sumo
+ *     #@run sumo-backend = traci        (each SUMO option, in the order applied)
+ *     #@run+ ...                        (a long value continues on the next line)
+ *
+ * so that `cavsim run DIR/params.ini --out X` redoes the run: the case,
+ * the plant and its options come from here unless the command line gives
+ * them.  Lines stay under 200 characters (the INI reader's limit).
+ */
+#define RUN_RECORD_OPTS_MAX 32
+#define RUN_RECORD_VALUE_MAX 4096
+struct run_record {
+    char case_name[32]; /* "" : not recorded                      */
+    char plant[16];     /* "ctm", "sumo", or "" : not recorded     */
+    int n_opts;         /* SUMO options (sumo_options_set keys)     */
+    char opt_key[RUN_RECORD_OPTS_MAX][32];
+    char opt_val[RUN_RECORD_OPTS_MAX][RUN_RECORD_VALUE_MAX];
+};
+
+/* Write dir/params.ini: the cavsim version, rec (may be NULL) and every
+ * resolved parameter of s (the seed included).  CAV_OK or CAV_EIO. */
+int run_output_write_params(const char *dir, const struct scenario *s,
+                            const struct run_record *rec, struct diag *d);
+
+/*
+ * Read the #@run lines of path (a params.ini; any other scenario file has
+ * none, and gives an empty record) into *rec.  CAV_OK, CAV_EIO (cannot
+ * open) or CAV_EPARSE (a malformed #@run line, an unknown key, too many
+ * options or too long a value), d naming file and line.
+ */
+int run_output_read_record(const char *path, struct run_record *rec, struct diag *d);
 
 /* The one row of summary.csv. */
 struct run_summary {

@@ -32,6 +32,7 @@
 #include "csvio.h"
 #include "draw.h"
 #include "run_output.h"
+#include "version.h"
 
 #define META_FORMAT "cavsim-sweep 1"
 #define META_TEXT_MAX 4096
@@ -121,6 +122,8 @@ struct sweep_meta {
     char shard[64];
     char scenario[META_TEXT_MAX];
     char command[META_TEXT_MAX];
+    char cavsim_version[64]; /* of the program that last wrote the file */
+    char cavsim_commit[64];
 };
 
 static void meta_make(struct sweep_meta *m, const struct scenario *s, const char *plant, int runs,
@@ -139,6 +142,8 @@ static void meta_make(struct sweep_meta *m, const struct scenario *s, const char
     snprintf(m->shard, sizeof m->shard, "%d/%d", shard_k, shard_m);
     snprintf(m->scenario, sizeof m->scenario, "%s", s->path);
     snprintf(m->command, sizeof m->command, "%s", command ? command : "");
+    snprintf(m->cavsim_version, sizeof m->cavsim_version, "%s", cavsim_version());
+    snprintf(m->cavsim_commit, sizeof m->cavsim_commit, "%s", cavsim_commit());
 }
 
 struct meta_field {
@@ -155,6 +160,7 @@ static const struct meta_field meta_fields[] = {
     MF(format, true), MF(fingerprint, true), MF(seed, true),       MF(plant, true),
     MF(gap_km, true), MF(p_probe, true),     MF(p_actuator, true), MF(cases, true),
     MF(shard, true),  MF(runs, false),       MF(scenario, false),  MF(command, false),
+    MF(cavsim_version, false), MF(cavsim_commit, false),
 };
 #define N_META_FIELDS ((int)(sizeof meta_fields / sizeof meta_fields[0]))
 
@@ -602,35 +608,78 @@ struct worker {
     int queued;    /* jobs sent and not yet answered            */
 };
 
+/*
+ * Progress on stderr.  On a terminal: one line, rewritten at most 4 times a
+ * second.  Otherwise (a log file, a Slurm task's output): a line only when
+ * a job finished since the last one, and then at most every
+ * PROGRESS_LOG_S seconds unless another PROGRESS_LOG_SHARE of the jobs
+ * finished; the final line always.  So a log gets at most about
+ * 1 / PROGRESS_LOG_SHARE lines plus one every PROGRESS_LOG_S seconds, and
+ * never more lines than finished jobs.
+ */
+#define PROGRESS_TTY_S 0.25
+#define PROGRESS_LOG_S 30.0
+#define PROGRESS_LOG_SHARE 0.1
+
 struct progress {
     bool on, tty;
-    double t0, last;
-    long done, total;
+    double t0, last;  /* start, time of the last line (s)     */
+    long done, total; /* jobs finished by this call, to run   */
+    long shown;       /* done at the last line, -1 before any */
 };
+
+/* The rate as it reads best: "12.3 jobs/s" from 1 job/s up, else
+ * "4.2 s/job" (slow SUMO jobs), "?" before the first job. */
+static void progress_rate(char *buf, size_t size, long done, double elapsed)
+{
+    if (done <= 0 || elapsed <= 0)
+        snprintf(buf, size, "? s/job");
+    else if ((double)done >= elapsed)
+        snprintf(buf, size, "%.1f jobs/s", (double)done / elapsed);
+    else
+        snprintf(buf, size, "%.1f s/job", elapsed / (double)done);
+}
+
+static void progress_duration(char *buf, size_t size, double s)
+{
+    if (s >= 3600)
+        snprintf(buf, size, "%dh%02dm", (int)(s / 3600), (int)fmod(s / 60, 60));
+    else if (s >= 60)
+        snprintf(buf, size, "%dm%02ds", (int)(s / 60), (int)fmod(s, 60));
+    else
+        snprintf(buf, size, "%.0fs", s);
+}
+
+/* Whether a line is due now (time t). */
+static bool progress_due(const struct progress *pg, double t, bool final)
+{
+    if (final)
+        return pg->tty || pg->done != pg->shown;
+    if (pg->tty)
+        return t - pg->last >= PROGRESS_TTY_S;
+    if (pg->done == pg->shown)
+        return false; /* nothing changed */
+    double step = PROGRESS_LOG_SHARE * (double)pg->total;
+    return t - pg->last >= PROGRESS_LOG_S || (double)(pg->done - pg->shown) >= step;
+}
 
 static void progress_show(struct progress *pg, bool final)
 {
     if (!pg->on)
         return;
     double t = now_s();
-    if (!final && t - pg->last < (pg->tty ? 0.25 : 1.0))
+    if (!progress_due(pg, t, final))
         return;
     pg->last = t;
+    pg->shown = pg->done;
     double el = t - pg->t0;
-    double rate = el > 0 ? (double)pg->done / el : 0.0;
-    char eta[32] = "?";
-    if (rate > 0) {
-        double left = (double)(pg->total - pg->done) / rate;
-        if (left >= 3600)
-            snprintf(eta, sizeof eta, "%dh%02dm", (int)(left / 3600), (int)fmod(left / 60, 60));
-        else if (left >= 60)
-            snprintf(eta, sizeof eta, "%dm%02ds", (int)(left / 60), (int)fmod(left, 60));
-        else
-            snprintf(eta, sizeof eta, "%.0fs", left);
-    }
-    fprintf(stderr, "%ssweep: %ld/%ld jobs, %.1f jobs/s, elapsed %.1fs, ETA %s%s",
-            pg->tty ? "\r" : "", pg->done, pg->total, rate, el, eta,
-            pg->tty ? (final ? "\n" : "  ") : "\n");
+    char rate[32], eta[32] = "?", elapsed[32];
+    progress_rate(rate, sizeof rate, pg->done, el);
+    progress_duration(elapsed, sizeof elapsed, el);
+    if (pg->done > 0)
+        progress_duration(eta, sizeof eta, el / (double)pg->done * (double)(pg->total - pg->done));
+    fprintf(stderr, "%ssweep: %ld/%ld jobs, %s, elapsed %s, ETA %s%s", pg->tty ? "\r" : "",
+            pg->done, pg->total, rate, elapsed, eta, pg->tty ? (final ? "\n" : "  ") : "\n");
     fflush(stderr);
 }
 
@@ -804,6 +853,14 @@ int sweep_run(const struct scenario *s, const struct sweep_options *o, struct sw
         goto out;
     }
     meta_make(m, s, pf->name, runs, o->shard_k, o->shard_m, o->command_line);
+    struct stat out_st;
+    if (o->fill_in && stat(o->out_path, &out_st) != 0) {
+        rc = diag_set(d, CAV_ECONFLICT, o->out_path, 0, "--fill-in",
+                      "%s: nothing to fill in (merge the shards into it first, or drop "
+                      "--fill-in to run the whole sweep)",
+                      strerror(errno));
+        goto out;
+    }
     bool existed;
     if ((rc = prepare_file(o->out_path, m, &existed, d)) != CAV_OK)
         goto out;
@@ -910,7 +967,7 @@ int sweep_run(const struct scenario *s, const struct sweep_options *o, struct sw
         if (next >= n_todo)
             close_fd(&ws[i].job_fd);
 
-    struct progress pg = {o->progress, isatty(STDERR_FILENO) != 0, now_s(), 0, 0, n_todo};
+    struct progress pg = {o->progress, isatty(STDERR_FILENO) != 0, now_s(), 0, 0, n_todo, 0};
     pg.last = pg.t0;
     struct pollfd *pfd = calloc((size_t)n_workers, sizeof *pfd);
     if (!pfd) {
@@ -1026,6 +1083,114 @@ out:
 
 /* ---- merge ------------------------------------------------------------------------ */
 
+/* One row of a merge input: its (G, p_p, p_a, run, case) key as text, and
+ * where it is.  Sorting these finds the keys in two inputs in O(n log n). */
+struct merge_key {
+    char *key;
+    int input; /* index into the inputs       */
+    long row;  /* row in that input's table   */
+};
+
+static int merge_key_cmp(const void *pa, const void *pb)
+{
+    const struct merge_key *a = pa, *b = pb;
+    int c = strcmp(a->key, b->key);
+    if (c)
+        return c;
+    if (a->input != b->input)
+        return a->input < b->input ? -1 : 1;
+    return a->row < b->row ? -1 : a->row > b->row;
+}
+
+/* Read every input's sidecar (the CSV itself must exist first: its name is
+ * the one the user typed) and check that they describe one sweep.  The
+ * first one's meta is left in *first. */
+static int merge_check_metas(const char *const *in, int n_in, struct sweep_meta *first,
+                             struct sweep_meta *m, struct diag *d)
+{
+    char mpath[RUN_DIR_PATH_MAX + 8], first_mpath[RUN_DIR_PATH_MAX + 8];
+    int err;
+    for (int i = 0; i < n_in; i++) {
+        struct stat st;
+        if (stat(in[i], &st) != 0)
+            return diag_set(d, CAV_ECONFLICT, in[i], 0, NULL, "cannot open: %s%s",
+                            strerror(errno),
+                            strchr(in[i], '{') || strstr(in[i], "...")
+                                ? " (list every input: the shell did not expand this name)"
+                                : "");
+        meta_path(mpath, sizeof mpath, in[i]);
+        struct sweep_meta *mm = i == 0 ? first : m;
+        if (meta_read(mm, mpath, &err, d) != CAV_OK)
+            return CAV_ECONFLICT;
+        snprintf(mm->shard, sizeof mm->shard, "%s", "1/1"); /* shards may differ */
+        if (i == 0)
+            snprintf(first_mpath, sizeof first_mpath, "%s", mpath);
+        else {
+            int rc = meta_compare(first, first_mpath, m, mpath, in[i], d);
+            if (rc != CAV_OK)
+                return rc;
+        }
+    }
+    return CAV_OK;
+}
+
+/* Read input i into t[i] and add its rows' keys to keys[*n]. */
+static int merge_read_input(const char *path, int i, struct csv_table *t, struct merge_key **keys,
+                            long *n, long *cap, struct diag *d)
+{
+    enum header_kind kind;
+    int rc = header_check(path, &kind, d);
+    if (rc != CAV_OK)
+        return rc;
+    if (kind != HEADER_CURRENT)
+        return header_refuse(path, kind, "merging it", d);
+    if ((rc = csv_read_table(t, path, true, d)) != CAV_OK)
+        return rc;
+    const int kc[5] = {1, 2, 3, 4, 6}; /* G_km,p_p,p_a,run,case */
+    for (long r = 0; r < t->n_rows; r++) {
+        char key[512];
+        size_t used = 0;
+        for (int k = 0; k < 5; k++)
+            used += (size_t)snprintf(key + used, sizeof key - used, "%s%s", k ? "," : "",
+                                     csv_table_get(t, r, kc[k]));
+        if (*n == *cap) {
+            long nc = *cap ? 2 * *cap : 1024;
+            struct merge_key *nk = realloc(*keys, (size_t)nc * sizeof *nk);
+            if (!nk)
+                return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
+            *keys = nk;
+            *cap = nc;
+        }
+        if (!((*keys)[*n].key = strdup(key)))
+            return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
+        (*keys)[*n].input = i;
+        (*keys)[*n].row = r;
+        (*n)++;
+    }
+    return CAV_OK;
+}
+
+/* Write the rows of every table, inputs in order, to out with a header. */
+static int merge_write(const char *out, const struct csv_table *t, int n_in, struct diag *d)
+{
+    FILE *f = fopen(out, "w");
+    if (!f)
+        return diag_set(d, CAV_EIO, out, 0, NULL, "cannot open for writing: %s", strerror(errno));
+    fputs(SWEEP_HEADER "\n", f);
+    struct csv_writer w;
+    csv_writer_wrap(&w, f, out);
+    for (int i = 0; i < n_in; i++)
+        for (long r = 0; r < t[i].n_rows; r++) {
+            for (int c = 0; c < t[i].n_cols; c++)
+                csv_field_str(&w, csv_table_get(&t[i], r, c));
+            csv_row_end(&w);
+        }
+    bool bad = w.failed || ferror(f) != 0;
+    if (fclose(f) != 0 || bad)
+        return diag_set(d, CAV_EIO, out, 0, NULL, "write failed");
+    return CAV_OK;
+}
+
 int sweep_merge(const char *out, const char *const *in, int n_in, const char *command_line,
                 struct diag *d)
 {
@@ -1035,99 +1200,56 @@ int sweep_merge(const char *out, const char *const *in, int n_in, const char *co
     if (stat(out, &st) == 0)
         return diag_set(d, CAV_ECONFLICT, out, 0, NULL, "exists: not overwriting it");
     struct sweep_meta *first = malloc(sizeof *first), *m = malloc(sizeof *m);
-    char mpath[RUN_DIR_PATH_MAX + 8];
-    char first_mpath[RUN_DIR_PATH_MAX + 8];
-    int rc = CAV_OK, err;
-    FILE *f = NULL;
-    /* keys seen: "G,p_p,p_a,run,case" strings, kept simple (n is small) */
-    char **keys = NULL;
+    struct csv_table *t = calloc((size_t)n_in, sizeof *t);
+    struct merge_key *keys = NULL;
     long n_keys = 0, cap_keys = 0;
-    if (!first || !m) {
+    bool wrote = false;
+    int rc;
+    if (!first || !m || !t) {
         rc = diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
         goto out;
     }
-    for (int i = 0; i < n_in; i++) {
-        meta_path(mpath, sizeof mpath, in[i]);
-        struct sweep_meta *mm = i == 0 ? first : m;
-        if ((rc = meta_read(mm, mpath, &err, d)) != CAV_OK) {
-            rc = CAV_ECONFLICT;
-            goto out;
-        }
-        snprintf(mm->shard, sizeof mm->shard, "%s", "1/1"); /* shards may differ */
-        if (i == 0)
-            snprintf(first_mpath, sizeof first_mpath, "%s", mpath);
-        else if ((rc = meta_compare(first, first_mpath, m, mpath, in[i], d)) != CAV_OK)
-            goto out;
-    }
-    f = fopen(out, "w");
-    if (!f) {
-        rc = diag_set(d, CAV_EIO, out, 0, NULL, "cannot open for writing: %s", strerror(errno));
+    if ((rc = merge_check_metas(in, n_in, first, m, d)) != CAV_OK)
+        goto out;
+    for (int i = 0; i < n_in && rc == CAV_OK; i++)
+        rc = merge_read_input(in[i], i, &t[i], &keys, &n_keys, &cap_keys, d);
+    if (rc != CAV_OK)
+        goto out;
+    qsort(keys, (size_t)n_keys, sizeof *keys, merge_key_cmp);
+    /* of the rows whose key came before, name the first in input order */
+    long dup = -1;
+    for (long q = 1; q < n_keys; q++)
+        if (strcmp(keys[q].key, keys[q - 1].key) == 0 &&
+            (dup < 0 || keys[q].input < keys[dup].input ||
+             (keys[q].input == keys[dup].input && keys[q].row < keys[dup].row)))
+            dup = q;
+    if (dup >= 0) {
+        const struct merge_key *k = &keys[dup];
+        rc = diag_set(d, CAV_ECONFLICT, in[k->input], t[k->input].line[k->row], NULL,
+                      keys[dup - 1].input == k->input ? "row (%s) appears twice"
+                                                      : "row (%s) is already in an earlier input",
+                      k->key);
         goto out;
     }
-    fputs(SWEEP_HEADER "\n", f);
-    for (int i = 0; i < n_in && rc == CAV_OK; i++) {
-        enum header_kind kind;
-        if ((rc = header_check(in[i], &kind, d)) != CAV_OK)
-            break;
-        if (kind != HEADER_CURRENT) {
-            rc = header_refuse(in[i], kind, "merging it", d);
-            break;
-        }
-        struct csv_table t;
-        if ((rc = csv_read_table(&t, in[i], true, d)) != CAV_OK)
-            break;
-        const int kc[5] = {1, 2, 3, 4, 6}; /* G_km,p_p,p_a,run,case */
-        for (long r = 0; r < t.n_rows && rc == CAV_OK; r++) {
-            char key[512];
-            size_t used = 0;
-            for (int k = 0; k < 5; k++)
-                used += (size_t)snprintf(key + used, sizeof key - used, "%s%s", k ? "," : "",
-                                         csv_table_get(&t, r, kc[k]));
-            for (long q = 0; q < n_keys; q++)
-                if (strcmp(keys[q], key) == 0) {
-                    rc = diag_set(d, CAV_ECONFLICT, in[i], t.line[r], NULL,
-                                  "row (%s) is already in an earlier input", key);
-                    break;
-                }
-            if (rc != CAV_OK)
-                break;
-            if (n_keys == cap_keys) {
-                long nc = cap_keys ? 2 * cap_keys : 1024;
-                char **nk = realloc(keys, (size_t)nc * sizeof *nk);
-                if (!nk) {
-                    rc = diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
-                    break;
-                }
-                keys = nk;
-                cap_keys = nc;
-            }
-            if (!(keys[n_keys] = strdup(key))) {
-                rc = diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
-                break;
-            }
-            n_keys++;
-            struct csv_writer w;
-            csv_writer_wrap(&w, f, out);
-            for (int c = 0; c < t.n_cols; c++)
-                csv_field_str(&w, csv_table_get(&t, r, c));
-            csv_row_end(&w);
-        }
-        csv_table_free(&t);
-    }
-    if (fclose(f) != 0 && rc == CAV_OK)
-        rc = diag_set(d, CAV_EIO, out, 0, NULL, "write failed");
-    f = NULL;
-    if (rc == CAV_OK) {
-        snprintf(first->command, sizeof first->command, "%s", command_line ? command_line : "");
-        meta_path(mpath, sizeof mpath, out);
-        rc = meta_write(first, mpath, d);
-    }
-    if (rc != CAV_OK)
-        remove(out);
+    wrote = true;
+    if ((rc = merge_write(out, t, n_in, d)) != CAV_OK)
+        goto out;
+    char mpath[RUN_DIR_PATH_MAX + 8];
+    snprintf(first->command, sizeof first->command, "%s", command_line ? command_line : "");
+    snprintf(first->cavsim_version, sizeof first->cavsim_version, "%s", cavsim_version());
+    snprintf(first->cavsim_commit, sizeof first->cavsim_commit, "%s", cavsim_commit());
+    meta_path(mpath, sizeof mpath, out);
+    rc = meta_write(first, mpath, d);
 out:
+    if (rc != CAV_OK && wrote)
+        remove(out);
     for (long q = 0; q < n_keys; q++)
-        free(keys[q]);
+        free(keys[q].key);
     free(keys);
+    if (t)
+        for (int i = 0; i < n_in; i++)
+            csv_table_free(&t[i]);
+    free(t);
     free(first);
     free(m);
     return rc;

@@ -47,6 +47,8 @@ struct sweep_options {
     const struct plant_factory *pf; /* opened inside the workers only          */
     const char *command_line;       /* written to the meta file                   */
     bool progress;                  /* progress lines on stderr                   */
+    bool fill_in;                   /* FILE must exist (a merged file to complete):
+                                       refuse to start a sweep from nothing       */
     int stop_after_jobs;            /* testing: >= 0 writes this many jobs, then half
                                        of the next one, and _exit()s (a simulated kill) */
 };
@@ -66,7 +68,7 @@ int sweep_parse_shard(const char *text, int *k, int *m, struct diag *d);
 
 /*
  * Run (or resume) the sweep of s (checked) into o->out_path.  Returns
- * CAV_OK; CAV_ECONFLICT (FILE from another scenario/seed/plant/grid/shard,
+ * CAV_OK; CAV_ECONFLICT (o->fill_in and FILE does not exist, FILE from another scenario/seed/plant/grid/shard,
  * no sidecar, a foreign header, or the header of an older format without
  * tts_free_veh_h and removable_ratio); CAV_EPARSE (FILE unreadable as a sweep
  * file); CAV_EIO; CAV_ENOMEM; or a worker's error (e.g. CAV_EPLANT) with
@@ -79,7 +81,8 @@ int sweep_run(const struct scenario *s, const struct sweep_options *o, struct sw
 
 /*
  * Merge sweep files (e.g. the shards of one sweep) into out, which must not
- * exist.  Every input's sidecar must agree on fingerprint, seed, plant and
+ * exist.  A missing input is named as given (not its sidecar).  Keys are
+ * sorted to find the ones in two inputs: O(n log n) in the rows.  Every input's sidecar must agree on fingerprint, seed, plant and
  * grid; a (G, p_p, p_a, run, case) key in two inputs is an error
  * (CAV_ECONFLICT).  Writes out and out.meta (shard 1/1), so that a sweep
  * resumed into out fills what the inputs lacked.
