@@ -474,18 +474,6 @@ struct baselines {
     double tts_free_veh_h;
 };
 
-/* TTS of case none on dr with its waves removed, veh*h, into *tts. */
-static int free_tts(const struct params *p, const struct draw *dr, const struct plant_factory *pf,
-                    double *tts, struct diag *d)
-{
-    struct draw free_dr; /* shares dr's arrays: not released */
-    draw_without_waves(dr, &free_dr);
-    struct run_result res;
-    int rc = experiment_run(p, &free_dr, CASE_NONE, pf, NULL, &res, d);
-    *tts = res.tts_veh_h;
-    return rc;
-}
-
 /*
  * Fill what is still NaN in *b for the draw dr on pf (no output), given
  * res, the run of case cc on it: case none gives tts_unc itself.  Each
@@ -505,7 +493,7 @@ static int baselines_fill(const struct scenario *s, const struct draw *dr, enum 
         b->tts_unc_veh_h = unc.tts_veh_h;
     }
     if (rc == CAV_OK && isnan(b->tts_free_veh_h))
-        rc = free_tts(&s->p, dr, pf, &b->tts_free_veh_h, d);
+        rc = experiment_free_tts(&s->p, dr, pf, &b->tts_free_veh_h, d);
     return rc;
 }
 

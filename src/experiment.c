@@ -281,3 +281,14 @@ double experiment_removable_ratio(double tts, double tts_unc, double tts_free)
         return NAN;
     return (tts - tts_free) / denom;
 }
+
+int experiment_free_tts(const struct params *p, const struct draw *dr,
+                        const struct plant_factory *pf, double *tts, struct diag *d)
+{
+    struct draw free_dr; /* shares dr's arrays: never released */
+    draw_without_waves(dr, &free_dr);
+    struct run_result res;
+    int rc = experiment_run(p, &free_dr, CASE_NONE, pf, NULL, &res, d);
+    *tts = res.tts_veh_h;
+    return rc;
+}

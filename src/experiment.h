@@ -79,4 +79,11 @@ double experiment_delay_ratio(double tts, double tts_unc, double tts_min);
  */
 double experiment_removable_ratio(double tts, double tts_unc, double tts_free);
 
+/*
+ * TTS_free: the TTS of case none on dr with its waves removed (the same
+ * inflow, humans and CAVs), veh*h, into *tts.  Returns experiment_run's code.
+ */
+int experiment_free_tts(const struct params *p, const struct draw *dr,
+                        const struct plant_factory *pf, double *tts, struct diag *d);
+
 #endif

@@ -501,18 +501,6 @@ static void put_row(struct csv_writer *w, const char *plant, const struct params
     csv_row_end(w);
 }
 
-/* TTS of case none on dr with its waves removed, veh*h, into *tts. */
-static int free_tts(const struct params *p, const struct draw *dr, const struct plant_factory *pf,
-                    double *tts, struct diag *d)
-{
-    struct draw free_dr; /* shares dr's arrays: not released */
-    draw_without_waves(dr, &free_dr);
-    struct run_result res;
-    int rc = experiment_run(p, &free_dr, CASE_NONE, pf, NULL, &res, d);
-    *tts = res.tts_veh_h;
-    return rc;
-}
-
 /* Run job idx and write its rows (one per grid case) to w.  The draw
  * without waves runs first (case none, no row of its own). */
 static int worker_job(const struct scenario *s, const struct job_space *js,
@@ -532,7 +520,7 @@ static int worker_job(const struct scenario *s, const struct job_space *js,
         return diag_set(d, rc, NULL, 0, NULL, "cannot make the draw of run %d: %s", j.run,
                         cav_strerror(rc));
     double tts_unc = NAN, tts_free = NAN;
-    rc = free_tts(&p, &dr, pf, &tts_free, d);
+    rc = experiment_free_tts(&p, &dr, pf, &tts_free, d);
     for (int k = 0; rc == CAV_OK && k < g->n_cases; k++) {
         struct run_result res;
         if ((rc = experiment_run(&p, &dr, g->cases[k], pf, NULL, &res, d)) != CAV_OK)
