@@ -620,7 +620,10 @@ static int parse_run_args(const char *cmd, int argc, char **argv, struct run_arg
         case OPT_CASE: {
             int k = control_case_parse(optarg);
             if (k < 0)
-                return usage_error(cmd, "--case: unknown case '%s'", optarg);
+                return usage_error(cmd,
+                                   "--case: unknown case '%s' (none, predefined, adaptive, all, "
+                                   "full)",
+                                   optarg);
             a->cc = (enum control_case)k;
             a->all_cases = false;
             a->case_seen = true;
@@ -630,7 +633,7 @@ static int parse_run_args(const char *cmd, int argc, char **argv, struct run_arg
         case OPT_PLANT: a->plant.name = optarg; break;
         case OPT_KEYS: scenario_print_keys(stdout); return 0;
         case OPT_HELP: help(stdout); return 0;
-        default: return usage_error(cmd, "%s", "bad option");
+        default: return usage_error(cmd, "bad option or missing value: %s", argv[optind - 1]);
         }
     }
     if (optind != argc - 1)
@@ -876,7 +879,7 @@ static int cmd_calibrate(int argc, char **argv)
         switch (c) {
         case OPT_OUT: out_path = optarg; break;
         case OPT_HELP: help_calibrate(stdout); return 0;
-        default: return usage_error("calibrate", "%s", "bad option");
+        default: return usage_error("calibrate", "bad option or missing value: %s", argv[optind - 1]);
         }
     }
     if (argc - optind > 1)
@@ -983,7 +986,7 @@ static int cmd_sweep(int argc, char **argv)
         case OPT_QUIET: o.progress = false; break;
         case OPT_FILL_IN: o.fill_in = true; break;
         case OPT_HELP: help_sweep(stdout); goto out;
-        default: status = usage_error("sweep", "%s", "bad option"); goto out;
+        default: status = usage_error("sweep", "bad option or missing value: %s", argv[optind - 1]); goto out;
         }
     }
     if (rc != CAV_OK) {
@@ -1044,7 +1047,7 @@ static int cmd_summarize(int argc, char **argv)
         switch (c) {
         case OPT_CSV: csv = true; break;
         case OPT_HELP: help_summarize(stdout); return 0;
-        default: return usage_error("summarize", "%s", "bad option");
+        default: return usage_error("summarize", "bad option or missing value: %s", argv[optind - 1]);
         }
     }
     if (optind != argc - 1)
@@ -1068,7 +1071,7 @@ static int cmd_merge(int argc, char **argv)
             help_merge(stdout);
             return 0;
         }
-        return usage_error("merge", "%s", "bad option");
+        return usage_error("merge", "bad option or missing value: %s", argv[optind - 1]);
     }
     if (argc - optind < 2)
         return usage_error("merge", "%s", "expected OUT.csv and at least one input");
@@ -1083,6 +1086,7 @@ static int cmd_merge(int argc, char **argv)
 
 int main(int argc, char **argv)
 {
+    opterr = 0; /* getopt's own message would be a second, unprefixed line */
     if (argc < 2) {
         help_main(stderr);
         return EXIT_INPUT;

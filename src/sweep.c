@@ -247,7 +247,7 @@ static int meta_compare(struct sweep_meta *a, const char *what_a, struct sweep_m
                             "refusing to mix sweeps: %s has %s=%s but %s has %s=%s%s", what_a,
                             meta_fields[i].key, va, what_b, meta_fields[i].key, vb,
                             strcmp(meta_fields[i].key, "fingerprint") == 0
-                                ? " (another scenario or --set); use another --out"
+                                ? " (another scenario or --set): write to another file"
                                 : "");
     }
     return CAV_OK;

@@ -68,8 +68,14 @@ printf '[scenario]\nname = bad\nbogus_key = 1\n' > "$T/bad.ini"
 "$CAVSIM" run "$T/bad.ini" --out "$T/x" > /dev/null 2> "$T/bad.err"
 check "unknown key exits 2" [ $? -eq 2 ]
 check "unknown key names file:line" grep -q "bad.ini:3:" "$T/bad.err"
-"$CAVSIM" run "$S" --case nonsense --out "$T/x" > /dev/null 2>&1
+"$CAVSIM" run "$S" --case nonsense --out "$T/x" > /dev/null 2> "$T/case.err"
 check "unknown case exits 2" [ $? -eq 2 ]
+check "... in one line listing the five cases" \
+    sh -c "[ \$(wc -l < '$T/case.err') -eq 1 ] && grep -q 'none, predefined, adaptive, all, full' '$T/case.err'"
+"$CAVSIM" run "$S" --bogus --out "$T/x" > /dev/null 2> "$T/opt.err"
+check "a bad option exits 2" [ $? -eq 2 ]
+check "... in one line, prefixed, naming it" \
+    sh -c "[ \$(wc -l < '$T/opt.err') -eq 1 ] && grep -q '^cavsim: run: .*--bogus' '$T/opt.err'"
 "$CAVSIM" run "$S" > /dev/null 2>&1
 check "missing --out exits 2" [ $? -eq 2 ]
 "$CAVSIM" run "$S" --plant sumo --out "$T/x" > /dev/null 2> "$T/sumo.err"
