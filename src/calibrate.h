@@ -35,19 +35,19 @@
 /* The measured figures, also returned to the caller (NaN where an
  * experiment could not tell). */
 struct sumo_calibration {
-    double v_free_kmh;         /* mean speed in free flow                     */
-    double capacity_vehh;      /* best sustained 5-min flow, both lanes        */
-    double discharge_vehh;     /* flow out of a standing jam                   */
-    double jam_density;        /* veh/km, both lanes, inside the standing jam  */
-    double head_speed_kmh;     /* speed of the jam's downstream end (< 0: upstream) */
-    double tail_speed_kmh;     /* speed of its upstream end under the demand   */
-    double pass_u_kmh[CAL_PASS_POINTS];           /* 10, 20, 30, 50, 70 km/h          */
-    double pass_vehh[2][CAL_PASS_POINTS];         /* passing an actuator held at u, in
-                                                     its frame; [lane]: 0 right, 1 left */
-    double downstream_vehh[2][CAL_PASS_POINTS];   /* flow ahead of it, at a fixed point */
-    double wave_reach_km;      /* how far upstream of x = l the plant wave's jam got */
-    double wave_speed_kmh;     /* its head speed                               */
-    double wave_life_s;        /* how long it lasted                           */
+    double v_free_kmh;                    /* mean speed in free flow                     */
+    double capacity_vehh;                 /* best sustained 5-min flow, both lanes        */
+    double discharge_vehh;                /* flow out of a standing jam                   */
+    double jam_density;                   /* veh/km, both lanes, inside the standing jam  */
+    double head_speed_kmh;                /* speed of the jam's downstream end (< 0: upstream) */
+    double tail_speed_kmh;                /* speed of its upstream end under the demand   */
+    double pass_u_kmh[CAL_PASS_POINTS];   /* 10, 20, 30, 50, 70 km/h          */
+    double pass_vehh[2][CAL_PASS_POINTS]; /* passing an actuator held at u, in
+                                             its frame; [lane]: 0 right, 1 left */
+    double downstream_vehh[2][CAL_PASS_POINTS]; /* flow ahead of it, at a fixed point */
+    double wave_reach_km;  /* how far upstream of x = l the plant wave's jam got */
+    double wave_speed_kmh; /* its head speed                               */
+    double wave_life_s;    /* how long it lasted                           */
 };
 
 /*

@@ -14,8 +14,8 @@
  * rho_bar times the rate at which the gap closes.  F(u) = 0 is eq. (um);
  * F(u) > 0: the actuator reaches the head before the vehicles are gone.
  */
-static double arrival_excess(const struct params *p, const struct control_focus *f,
-                             double rho_bar, double u)
+static double arrival_excess(const struct params *p, const struct control_focus *f, double rho_bar,
+                             double u)
 {
     return params_pass_flow(p, u) - (p->v_kmh - f->lambda_kmh) * f->rho_d +
            rho_bar * (u - f->lambda_kmh);
@@ -122,9 +122,9 @@ int controller_compute(const struct params *p, const struct controller_input *in
         bool released = in->mem && in->mem[cav->id].released_from == f_id;
         const struct tracked_wave *tw = f_id >= 0 ? wave_by_id(tr, f_id) : NULL;
         int last = f.head_cell < p->n_cells ? f.head_cell : p->n_cells - 1;
-        double u = released ? -INFINITY
-                            : controller_speed(p, &f, controller_mean_density(p, in->rho_hat,
-                                                                              cell, last));
+        double u =
+            released ? -INFINITY
+                     : controller_speed(p, &f, controller_mean_density(p, in->rho_hat, cell, last));
         if (!(u >= p->u_min_kmh)) { /* also catches rho_bar <= sigma - sigma_b */
             handing_over = true;
             handed = f;

@@ -51,10 +51,10 @@ struct control_focus {
 
 /* What the controller remembers of one CAV (indexed by draw id). */
 struct controller_memory {
-    int focus;               /* wave it is commanded for, CONTROLLER_NO_FOCUS if none */
-    double since_s;          /* time it has been commanded since (any wave), s        */
-    int free_steps;          /* consecutive steps no measurement ahead showed congestion */
-    int released_from;       /* wave a guard released it from, CONTROLLER_NO_FOCUS   */
+    int focus;         /* wave it is commanded for, CONTROLLER_NO_FOCUS if none */
+    double since_s;    /* time it has been commanded since (any wave), s        */
+    int free_steps;    /* consecutive steps no measurement ahead showed congestion */
+    int released_from; /* wave a guard released it from, CONTROLLER_NO_FOCUS   */
 };
 
 /* Every CAV uncommanded, nothing released. */
@@ -64,11 +64,11 @@ void controller_memory_init(struct controller_memory *mem, int n);
 struct controller_input {
     const struct plant_cav *cavs; /* [n], downstream first                   */
     int n;
-    const double *rho_hat;                /* [n_cells] the estimate                  */
-    const bool *measured;                 /* [n_cells] measured this step (guards)   */
-    const struct tracker *tr;             /* the tracked waves                       */
-    double t_s;                           /* time, s                                 */
-    const struct controller_memory *mem;  /* by draw id; NULL: no memory guards      */
+    const double *rho_hat;               /* [n_cells] the estimate                  */
+    const bool *measured;                /* [n_cells] measured this step (guards)   */
+    const struct tracker *tr;            /* the tracked waves                       */
+    double t_s;                          /* time, s                                 */
+    const struct controller_memory *mem; /* by draw id; NULL: no memory guards      */
 };
 
 /*
@@ -85,8 +85,7 @@ double controller_speed(const struct params *p, const struct control_focus *f, d
  * (inclusive); with p->rho_bar_as_printed, their sum over last - first as
  * the paper prints it (docs/MODEL.md section 7).
  */
-double controller_mean_density(const struct params *p, const double *rho_hat, int first,
-                               int last);
+double controller_mean_density(const struct params *p, const double *rho_hat, int first, int last);
 
 /*
  * Speeds for every CAV of in->cavs (downstream first): V for all but the

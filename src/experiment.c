@@ -219,8 +219,8 @@ int experiment_run(const struct params *p, const struct draw *dr, enum control_c
         }
         if (control) {
             tracker_update(&tr, p, o.est.rho, o.measured, o.speed, w.bottleneck_cell, n_bn);
-            struct controller_input in = {v.cavs,   v.n_cavs, o.est.rho, o.measured,
-                                          &tr,      step * p->step_s, w.mem};
+            struct controller_input in = {v.cavs, v.n_cavs,         o.est.rho, o.measured,
+                                          &tr,    step * p->step_s, w.mem};
             controller_compute(p, &in, w.u_kmh, w.focus);
             controller_remember(p, &in, w.u_kmh, w.focus, w.mem);
             n_bn = 0;

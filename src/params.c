@@ -135,8 +135,8 @@ static int check_pass_table(const struct params *p, struct diag *d)
         return diag_set(d, CAV_EINVAL, NULL, 0, "pass_u_kmh", "at most %d points", PARAMS_MAX_PASS);
     if (p->n_pass_flows != p->n_pass)
         return diag_set(d, CAV_EINVAL, NULL, 0, "pass_vehh",
-                        "pass_vehh has %d values for the %d speeds of pass_u_kmh",
-                        p->n_pass_flows, p->n_pass);
+                        "pass_vehh has %d values for the %d speeds of pass_u_kmh", p->n_pass_flows,
+                        p->n_pass);
     for (int k = 0; k < p->n_pass; k++) {
         double u = p->pass_u_kmh[k], q = p->pass_vehh[k];
         if (!(isfinite(u) && u > 0.0 && u <= p->v_kmh) || (k > 0 && !(u > p->pass_u_kmh[k - 1])))
@@ -221,8 +221,7 @@ int params_check(struct params *p, struct diag *d)
         return diag_set(d, CAV_EINVAL, NULL, 0, "wave_detect_rho",
                         "wave_detect_rho (%g) must be in (sigma = %g, p_jam = %g]",
                         p->wave_detect_rho, p->sigma, p->p_jam);
-    if (!(isfinite(p->jam_speed_kmh) && p->jam_speed_kmh >= 0.0 &&
-          p->jam_speed_kmh <= p->v_kmh))
+    if (!(isfinite(p->jam_speed_kmh) && p->jam_speed_kmh >= 0.0 && p->jam_speed_kmh <= p->v_kmh))
         return diag_set(d, CAV_EINVAL, NULL, 0, "jam_speed_kmh",
                         "jam_speed_kmh (%g) must be in [0, V = %g] (0: off)", p->jam_speed_kmh,
                         p->v_kmh);
@@ -246,8 +245,8 @@ int params_check(struct params *p, struct diag *d)
         return diag_set(d, CAV_EINVAL, NULL, 0, "release_free_steps",
                         "release_free_steps (%d) must be >= 0 (0: off)", p->release_free_steps);
     if (p->release_at_tail < 0 || p->release_at_tail > 1)
-        return diag_set(d, CAV_EINVAL, NULL, 0, "release_at_tail", "release_at_tail (%d) must be 0 or 1",
-                        p->release_at_tail);
+        return diag_set(d, CAV_EINVAL, NULL, 0, "release_at_tail",
+                        "release_at_tail (%d) must be 0 or 1", p->release_at_tail);
     if (!(isfinite(p->delta_km) && p->delta_km >= 0.0))
         return diag_set(d, CAV_EINVAL, NULL, 0, "delta_km",
                         "trigger distance delta_km (%g) must be >= 0", p->delta_km);

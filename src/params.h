@@ -80,8 +80,8 @@ struct params {
     double release_timeout_s; /* an actuator commanded this long is released, s          */
     int release_free_steps;   /* ... or once no measured cell ahead of it (up to its
                                  wave's head) was congested for this many steps         */
-    int release_at_tail;         /* 1: an actuator that cannot dissolve its wave is not
-                                 driven into it: released before it meets the tail       */
+    int release_at_tail;      /* 1: an actuator that cannot dissolve its wave is not
+                              driven into it: released before it meets the tail       */
 
     /* demand and initial state */
     double q0_vehh;        /* mean inflow q0-bar, veh/h               */
@@ -130,6 +130,6 @@ double params_pass_flow(const struct params *p, double u_kmh);
 /* p as the estimator and controller use it on plant `plant` ("ctm",
  * "sumo"): without the measured model when it was measured on another. */
 void params_for_plant(struct params *p, const char *plant);
-double params_tts_min(const struct params *p);                      /* q0/V * l * t_sim */
+double params_tts_min(const struct params *p); /* q0/V * l * t_sim */
 
 #endif

@@ -50,7 +50,7 @@ struct plant_wave {
 struct plant_view {
     int step; /* t = step * T                                */
     int n_cells;
-    const double *rho; /* [n_cells] true density per cell, veh/km     */
+    const double *rho;   /* [n_cells] true density per cell, veh/km     */
     const double *speed; /* [n_cells] mean speed of the vehicles in each cell,
                             km/h (NaN: the cell is empty); what a sensing CAV
                             reports beside the density                    */

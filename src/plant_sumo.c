@@ -805,7 +805,8 @@ static int plant_sumo_open(void *ctx, const struct params *p, const struct draw 
     ps->cavs = calloc((size_t)dr->n_cavs + 1, sizeof *ps->cavs);
     ps->cav_u = malloc(((size_t)dr->n_cavs + 1) * sizeof *ps->cav_u);
     ps->cav_color = malloc(((size_t)dr->n_cavs + 1) * sizeof *ps->cav_color);
-    if (!ps->rho || !ps->speed || !ps->cavs || !ps->cav_u || !ps->cav_color || draw_humans(ps) != CAV_OK) {
+    if (!ps->rho || !ps->speed || !ps->cavs || !ps->cav_u || !ps->cav_color ||
+        draw_humans(ps) != CAV_OK) {
         sumo_destroy(ps);
         return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory opening the SUMO plant");
     }

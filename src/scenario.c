@@ -121,10 +121,10 @@ static const struct key_def key_table[] = {
      "plant the pass_* table and jam_speed_kmh apply to: any, ctm or sumo"},
     {"control", "guard_entry_km", "guard_entry_km", KT_DOUBLE, P_(guard_entry_km), NULL, 0, INF, 0,
      "guard: no actuator is commanded within this of x = 0 (insertion), km; 0 off"},
-    {"control", "release_timeout_s", "release_timeout_s", KT_DOUBLE, P_(release_timeout_s), NULL,
-     0, INF, 0, "guard: an actuator commanded this long is released, s; 0 off"},
-    {"control", "release_free_steps", "release_free_steps", KT_INT, P_(release_free_steps), NULL,
-     0, 1000000, 0, "guard: released once the road ahead was measured free this many steps; 0 off"},
+    {"control", "release_timeout_s", "release_timeout_s", KT_DOUBLE, P_(release_timeout_s), NULL, 0,
+     INF, 0, "guard: an actuator commanded this long is released, s; 0 off"},
+    {"control", "release_free_steps", "release_free_steps", KT_INT, P_(release_free_steps), NULL, 0,
+     1000000, 0, "guard: released once the road ahead was measured free this many steps; 0 off"},
     {"control", "release_at_tail", "release_at_tail", KT_INT, P_(release_at_tail), NULL, 0, 1, 0,
      "guard: 1 releases an actuator that cannot dissolve its wave before it meets the tail"},
 
@@ -385,7 +385,7 @@ static int set_value(const struct key_def *k, struct scenario *s, const char *te
         char *items[SWEEP_MAX_VALUES + 1];
         if (strlen(text) >= sizeof buf)
             return diag_set(d, CAV_EINVAL, w.file, w.line, k->id, "list too long");
-        int max = k->type == KT_CASES     ? CASE_COUNT
+        int max = k->type == KT_CASES    ? CASE_COUNT
                   : k->home == IN_PARAMS ? PARAMS_MAX_PASS
                                          : SWEEP_MAX_VALUES;
         int n = split_list(text, buf, sizeof buf, items, max);
@@ -641,8 +641,7 @@ int scenario_load(struct scenario *s, const char *path, struct diag *d)
  * The override is appended to s->overrides; *key_index gets its key.
  * Diagnostics name "--set", line 0.  On error s is unchanged.
  */
-static int apply_override(struct scenario *s, const char *key_value, int *key_index,
-                          struct diag *d)
+static int apply_override(struct scenario *s, const char *key_value, int *key_index, struct diag *d)
 {
     const char *file = "--set";
     const char *eq = strchr(key_value, '=');
@@ -702,8 +701,7 @@ int scenario_override(struct scenario *s, const char *key_value, struct diag *d)
     return scenario_override_all(s, &key_value, 1, d);
 }
 
-int scenario_override_all(struct scenario *s, const char *const *key_values, int n,
-                          struct diag *d)
+int scenario_override_all(struct scenario *s, const char *const *key_values, int n, struct diag *d)
 {
     struct scenario *tmp = malloc(sizeof *tmp);
     if (!tmp)

@@ -5,7 +5,6 @@
 
 #include <math.h>
 #include <string.h>
-#include <stdlib.h>
 
 #include "waves.h"
 
@@ -137,8 +136,8 @@ enum piece_kind { PIECE_NO_WAVE, PIECE_NEW_WAVE, PIECE_CONTINUES };
  * wave_detect_rho.  Fills *w (all but id and z) and *head.
  */
 static enum piece_kind wave_in_piece(const struct params *p, const struct piece *pc,
-                         const struct tracked_wave *old_w, bool queue, struct tracked_wave *w,
-                         int *head)
+                                     const struct tracked_wave *old_w, bool queue,
+                                     struct tracked_wave *w, int *head)
 {
     const double *rho_hat = pc->rho_hat;
     int tail, last;
@@ -199,9 +198,9 @@ void tracker_update(struct tracker *tr, const struct params *p, const double *rh
         int old = match_old(tr, p, taken, pc.a, pc.end);
         struct tracked_wave w = {0};
         int head;
-        enum piece_kind kind = wave_in_piece(
-            p, &pc, old >= 0 ? &tr->w[old] : NULL,
-            ends_at_bottleneck(pc.end, bottleneck_cell, n_bottlenecks), &w, &head);
+        enum piece_kind kind =
+            wave_in_piece(p, &pc, old >= 0 ? &tr->w[old] : NULL,
+                          ends_at_bottleneck(pc.end, bottleneck_cell, n_bottlenecks), &w, &head);
         if (kind == PIECE_NO_WAVE)
             continue;
         b = w.tail_cell; /* what lies behind the jam may be another wave */

@@ -354,8 +354,8 @@ static void table_law_by_hand(void **state)
     const double lambda = -33.3, rho_d = 29.4, rho_bar = 48.0;
     struct control_focus f = {3.0, 30, rho_d, lambda};
     double slope = (201.0 - 712.0) / 20.0;
-    double want = ((100.0 - lambda) * rho_d - 712.0 + 30.0 * slope + rho_bar * lambda) /
-                  (slope + rho_bar);
+    double want =
+        ((100.0 - lambda) * rho_d - 712.0 + 30.0 * slope + rho_bar * lambda) / (slope + rho_bar);
     double u = controller_speed(&q, &f, rho_bar);
     assert_double_equal(u, want, 1e-9);
     assert_true(u > 30.0 && u < 50.0);

@@ -346,7 +346,8 @@ static void unmeasured_wave_keeps_rho_c_and_jam(void **state)
             assert_int_equal(v.n_waves, 1);
             assert_int_equal(tr.n, 1);
             id = tr.w[0].id;
-        } else if (step > measure_step && v.n_waves == 1 && v.waves[0].head_cell > v.waves[0].tail_cell) {
+        } else if (step > measure_step && v.n_waves == 1 &&
+                   v.waves[0].head_cell > v.waves[0].tail_cell) {
             if (tr.n != 1 || tr.w[0].id != id)
                 fail_msg("step %d: the plant's jam lives but the tracker has %d wave(s)", step,
                          tr.n);
@@ -424,7 +425,7 @@ static void one_wave_one_tracker_id(void **state)
         struct csv_writer w;
         struct diag d;
         assert_int_equal(csv_writer_open(&w, path, "w", &d), CAV_OK);
-        static const char *const cols[] = {"t_s",  "wave",  "tail_cell", "head_cell",
+        static const char *const cols[] = {"t_s",     "wave",  "tail_cell", "head_cell",
                                            "head_km", "rho_c", "source",    NULL};
         csv_header(&w, cols);
         struct run_outputs out = {NULL, NULL, NULL, &w};

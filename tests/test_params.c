@@ -236,12 +236,9 @@ static void model_applies_to_its_plant(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(model_applies_to_its_plant),
-        cmocka_unit_test(defaults_check_and_derive),
-        cmocka_unit_test(derived_quantities),
-        cmocka_unit_test(bad_values_name_their_key),
-        cmocka_unit_test(short_scenario_sizes),
-        cmocka_unit_test(case_names),
+        cmocka_unit_test(model_applies_to_its_plant), cmocka_unit_test(defaults_check_and_derive),
+        cmocka_unit_test(derived_quantities),         cmocka_unit_test(bad_values_name_their_key),
+        cmocka_unit_test(short_scenario_sizes),       cmocka_unit_test(case_names),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -84,9 +84,9 @@ static void load(struct scenario *s, struct sumo_options *o, double hours)
 /* What a run shows, step by step. */
 struct trace {
     int steps;
-    int jam_tail_min;          /* upstream-most jammed cell over the run (n_cells: none) */
-    int jam_steps;             /* steps with a jammed cell                       */
-    int jam_last_step;         /* last step with a jammed cell (-1: none)        */
+    int jam_tail_min;               /* upstream-most jammed cell over the run (n_cells: none) */
+    int jam_steps;                  /* steps with a jammed cell                       */
+    int jam_last_step;              /* last step with a jammed cell (-1: none)        */
     double first_check_u[MAX_CAVS]; /* controller_speed when the CAV first focused on a
                                        tracked wave (NAN: never)                  */
     int saturated[MAX_CAVS];        /* first step the check said it cannot (-1: never) */
@@ -154,8 +154,7 @@ static void run(const struct params *p, const struct sumo_options *o, const stru
         double u[MAX_CAVS];
         int focus[MAX_CAVS], ids[MAX_CAVS];
         bool sensing[MAX_CAVS];
-        struct controller_input in = {v.cavs, v.n_cavs, obs.est.rho, obs.measured,
-                                      &tr,    t_s,      mem};
+        struct controller_input in = {v.cavs, v.n_cavs, obs.est.rho, obs.measured, &tr, t_s, mem};
         controller_compute(p, &in, u, focus);
         struct observer_bottleneck cmd_b[MAX_CAVS];
         int n_cmd = 0;
