@@ -157,9 +157,9 @@ struct meta_field {
 #name, offsetof(struct sweep_meta, name), sizeof(((struct sweep_meta *)0)->name), agree    \
     }
 static const struct meta_field meta_fields[] = {
-    MF(format, true), MF(fingerprint, true), MF(seed, true),       MF(plant, true),
-    MF(gap_km, true), MF(p_probe, true),     MF(p_actuator, true), MF(cases, true),
-    MF(shard, true),  MF(runs, false),       MF(scenario, false),  MF(command, false),
+    MF(format, true),          MF(fingerprint, true),    MF(seed, true),       MF(plant, true),
+    MF(gap_km, true),          MF(p_probe, true),        MF(p_actuator, true), MF(cases, true),
+    MF(shard, true),           MF(runs, false),          MF(scenario, false),  MF(command, false),
     MF(cavsim_version, false), MF(cavsim_commit, false),
 };
 #define N_META_FIELDS ((int)(sizeof meta_fields / sizeof meta_fields[0]))
@@ -409,6 +409,52 @@ out:
 }
 
 /* ---- low-level I/O ------------------------------------------------------------ */
+
+/*
+ * Take the lock of the output path: an fcntl write lock on PATH.lock (kept
+ * on disk; it holds the pid of the last holder).  A second sweep or merge
+ * into the same file is refused, naming the holder, before any file is
+ * touched.  The lock goes with the process (or output_unlock); forked
+ * workers do not hold it.  *fd gets the lock's descriptor (-1 on error).
+ * Returns CAV_OK, CAV_ECONFLICT (held) or CAV_EIO.
+ */
+static int output_lock(const char *path, int *fd_out, struct diag *d)
+{
+    char lock[4096 + 8];
+    *fd_out = -1;
+    if (strlen(path) > 4096)
+        return diag_set(d, CAV_EIO, path, 0, NULL, "path too long");
+    snprintf(lock, sizeof lock, "%s.lock", path);
+    int fd = open(lock, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+    if (fd < 0)
+        return diag_set(d, CAV_EIO, lock, 0, NULL, "cannot create the lock: %s", strerror(errno));
+    struct flock fl = {.l_type = F_WRLCK, .l_whence = SEEK_SET};
+    if (fcntl(fd, F_SETLK, &fl) != 0) {
+        int err = errno;
+        struct flock who = {.l_type = F_WRLCK, .l_whence = SEEK_SET};
+        long holder = fcntl(fd, F_GETLK, &who) == 0 && who.l_type != F_UNLCK ? (long)who.l_pid : 0;
+        close(fd);
+        if (err == EAGAIN || err == EACCES)
+            return diag_set(d, CAV_ECONFLICT, path, 0, NULL,
+                            "in use by another cavsim (pid %ld): a sweep or merge into it is "
+                            "running",
+                            holder);
+        return diag_set(d, CAV_EIO, lock, 0, NULL, "cannot lock: %s", strerror(err));
+    }
+    char pid[32];
+    int n = snprintf(pid, sizeof pid, "%ld\n", (long)getpid());
+    if (ftruncate(fd, 0) != 0 || write(fd, pid, (size_t)n) != n) {
+        /* the pid is a courtesy: the lock itself holds */
+    }
+    *fd_out = fd;
+    return CAV_OK;
+}
+
+static void output_unlock(int fd)
+{
+    if (fd >= 0)
+        close(fd);
+}
 
 static int write_all(int fd, const void *buf, size_t len)
 {
@@ -833,7 +879,7 @@ int sweep_run(const struct scenario *s, const struct sweep_options *o, struct sw
     unsigned *have = calloc((size_t)js.n_jobs, sizeof *have);
     int32_t *todo = malloc((size_t)js.n_jobs * sizeof *todo);
     struct worker *ws = NULL;
-    int n_workers = 0, out_fd = -1, rc;
+    int n_workers = 0, out_fd = -1, lock_fd = -1, rc;
     struct sigaction old_int, old_term, old_pipe;
     bool handlers = false;
     if (!m || !have || !todo) {
@@ -849,6 +895,8 @@ int sweep_run(const struct scenario *s, const struct sweep_options *o, struct sw
                       strerror(errno));
         goto out;
     }
+    if ((rc = output_lock(o->out_path, &lock_fd, d)) != CAV_OK)
+        goto out;
     bool existed;
     if ((rc = prepare_file(o->out_path, m, &existed, d)) != CAV_OK)
         goto out;
@@ -1058,6 +1106,7 @@ out:
     }
     if (out_fd >= 0 && close(out_fd) != 0 && rc == CAV_OK)
         rc = diag_set(d, CAV_EIO, o->out_path, 0, NULL, "write failed: %s", strerror(errno));
+    output_unlock(lock_fd);
     if (handlers) {
         sigaction(SIGINT, &old_int, NULL);
         sigaction(SIGTERM, &old_term, NULL);
@@ -1101,8 +1150,7 @@ static int merge_check_metas(const char *const *in, int n_in, struct sweep_meta 
     for (int i = 0; i < n_in; i++) {
         struct stat st;
         if (stat(in[i], &st) != 0)
-            return diag_set(d, CAV_ECONFLICT, in[i], 0, NULL, "cannot open: %s%s",
-                            strerror(errno),
+            return diag_set(d, CAV_ECONFLICT, in[i], 0, NULL, "cannot open: %s%s", strerror(errno),
                             strchr(in[i], '{') || strstr(in[i], "...")
                                 ? " (list every input: the shell did not expand this name)"
                                 : "");
@@ -1187,12 +1235,15 @@ int sweep_merge(const char *out, const char *const *in, int n_in, const char *co
     struct stat st;
     if (stat(out, &st) == 0)
         return diag_set(d, CAV_ECONFLICT, out, 0, NULL, "exists: not overwriting it");
+    int lock_fd;
+    int rc = output_lock(out, &lock_fd, d);
+    if (rc != CAV_OK)
+        return rc;
     struct sweep_meta *first = malloc(sizeof *first), *m = malloc(sizeof *m);
     struct csv_table *t = calloc((size_t)n_in, sizeof *t);
     struct merge_key *keys = NULL;
     long n_keys = 0, cap_keys = 0;
     bool wrote = false;
-    int rc;
     if (!first || !m || !t) {
         rc = diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
         goto out;
@@ -1240,5 +1291,6 @@ out:
     free(t);
     free(first);
     free(m);
+    output_unlock(lock_fd);
     return rc;
 }

@@ -311,4 +311,18 @@ rc=$?
 check "a non-numeric removable_ratio exits 2 naming file:line: column" \
     sh -c "[ $rc -eq 2 ] && grep -q 'mal2.csv:4: removable_ratio' '$T/mal2.err'"
 
+# ---- a second sweep into a file being written is refused, nothing doubled ----
+"$CAVSIM" sweep "$S" --runs 100 --jobs 1 --quiet --out "$T/lk.csv" > /dev/null 2>&1 &
+first=$!
+i=0
+while [ ! -s "$T/lk.csv.lock" ] && [ $i -lt 100 ]; do sleep 0.05; i=$((i + 1)); done
+"$CAVSIM" sweep "$S" --runs 100 --jobs 1 --quiet --out "$T/lk.csv" > /dev/null 2> "$T/lk.err"
+rc=$?
+wait $first
+check "a concurrent sweep into the same file exits 2" [ $rc -eq 2 ]
+check "... naming the first sweep's pid ($first)" grep -q "in use by another cavsim (pid $first)" "$T/lk.err"
+# 4 combinations x 100 runs x 5 cases, each key once
+check "... and the first sweep's file has every row once" \
+    sh -c "[ \$(tail -n +2 '$T/lk.csv' | cut -d, -f2,3,4,5,7 | sort -u | wc -l) -eq 2000 ] && [ \$(wc -l < '$T/lk.csv') -eq 2001 ]"
+
 finish CLI
