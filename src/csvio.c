@@ -436,6 +436,9 @@ int csv_table_number(const struct csv_table *t, long row, int col, const char *p
     if (end == s || *end != '\0')
         return diag_set(d, CAV_EPARSE, path, t->line[row], t->header[col], "not a number: '%.100s'",
                         s);
+    if (!isfinite(v)) /* nan, inf or 1e400: no writer of ours puts them in a CSV */
+        return diag_set(d, CAV_EPARSE, path, t->line[row], t->header[col],
+                        "not a finite number: '%.100s'", s);
     *out = v;
     return CAV_OK;
 }

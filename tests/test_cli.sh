@@ -311,6 +311,22 @@ rc=$?
 check "a non-numeric removable_ratio exits 2 naming file:line: column" \
     sh -c "[ $rc -eq 2 ] && grep -q 'mal2.csv:4: removable_ratio' '$T/mal2.err'"
 
+# ---- non-finite numbers are refused by every reader (summarize looped on a NaN key) ----
+"$CAVSIM" sweep "$S" --runs 3 --quiet --out "$T/nf.csv" > /dev/null 2>&1
+for v in nan inf -inf 1e400; do
+    sed "2s/^ctm,0.5,/ctm,$v,/" "$T/nf.csv" > "$T/nf_$v.csv"
+    timeout 20 "$CAVSIM" summarize "$T/nf_$v.csv" > /dev/null 2> "$T/nf.err"
+    rc=$?
+    check "summarize with a $v key exits 2 at once" [ $rc -eq 2 ]
+    check "... one line naming file:2: G_km" \
+        sh -c "[ \$(wc -l < '$T/nf.err') -eq 1 ] && grep -q 'nf_$v.csv:2: G_km: not a finite number' '$T/nf.err'"
+done
+cp "$T/nf.csv.meta" "$T/nf_nan.csv.meta"
+cp "$T/nf_nan.csv" "$T/nf_nan.before"
+"$CAVSIM" sweep "$S" --runs 3 --quiet --out "$T/nf_nan.csv" > /dev/null 2>&1
+check "resuming into a file with a NaN key exits 2" [ $? -eq 2 ]
+check "... and leaves it byte-identical" cmp -s "$T/nf_nan.csv" "$T/nf_nan.before"
+
 # ---- a second sweep into a file being written is refused, nothing doubled ----
 "$CAVSIM" sweep "$S" --runs 100 --jobs 1 --quiet --out "$T/lk.csv" > /dev/null 2>&1 &
 first=$!

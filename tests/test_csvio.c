@@ -111,6 +111,10 @@ static void write_then_read(void **state)
     assert_string_equal(d.field, "x");
     assert_string_equal(d.reason, "empty value");
     diag_clear(&d);
+    assert_int_equal(csv_table_number(&t, 3, 1, path, &v, &d), CAV_EPARSE); /* "inf" */
+    assert_int_equal(d.line, 6);
+    assert_string_equal(d.reason, "not a finite number: 'inf'");
+    diag_clear(&d);
     assert_int_equal(csv_table_number(&t, 0, 0, path, &v, &d), CAV_EPARSE);
     assert_int_equal(d.line, 2);
     assert_string_equal(d.field, "name");
