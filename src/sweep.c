@@ -318,10 +318,13 @@ static int header_check(const char *path, enum header_kind *kind, struct diag *d
     char line[1024];
     *kind = HEADER_EMPTY;
     if (fgets(line, sizeof line, f)) {
+        bool torn = !strchr(line, '\n');
         line[strcspn(line, "\r\n")] = '\0';
         *kind = strcmp(line, SWEEP_HEADER) == 0      ? HEADER_CURRENT
                 : strcmp(line, SWEEP_HEADER_V1) == 0 ? HEADER_OLD
                                                      : HEADER_FOREIGN;
+        if (torn && strncmp(line, SWEEP_HEADER, strlen(line)) == 0)
+            *kind = HEADER_EMPTY; /* the header itself was torn: nothing written yet */
     }
     fclose(f);
     return CAV_OK;
@@ -806,7 +809,8 @@ bad:
 }
 
 /* Make sure FILE and FILE.meta exist and agree with m; cut a torn tail. */
-static int prepare_file(const char *path, struct sweep_meta *m, bool *existed, struct diag *d)
+static int prepare_file(const char *path, struct sweep_meta *m, bool *existed,
+                        enum header_kind *kind, struct diag *d)
 {
     char mpath[RUN_DIR_PATH_MAX + 8];
     meta_path(mpath, sizeof mpath, path);
@@ -825,6 +829,7 @@ static int prepare_file(const char *path, struct sweep_meta *m, bool *existed, s
             rc = CAV_EIO;
         return rc == CAV_OK ? CAV_OK : diag_set(d, CAV_EIO, path, 0, NULL, "write failed");
     }
+    /* an existing file: checked here, changed only by finish_existing() */
     struct sweep_meta old;
     int err = 0;
     int rc = meta_read(&old, mpath, &err, d);
@@ -835,15 +840,32 @@ static int prepare_file(const char *path, struct sweep_meta *m, bool *existed, s
         return rc == CAV_EPARSE ? CAV_ECONFLICT : rc;
     if ((rc = meta_compare(&old, mpath, m, "this sweep", path, d)) != CAV_OK)
         return rc;
+    if ((rc = header_check(path, kind, d)) != CAV_OK)
+        return rc;
+    if (*kind != HEADER_CURRENT && *kind != HEADER_EMPTY)
+        return header_refuse(path, *kind, "resuming into it (sweep into a new --out)", d);
+    return CAV_OK;
+}
+
+/*
+ * An existing file that passed every check (prepare_file, scan_existing):
+ * cut a torn last line, write the header again if it was torn itself, and
+ * record this call in the sidecar.
+ */
+static int finish_existing(const char *path, struct sweep_meta *m, struct diag *d)
+{
+    char mpath[RUN_DIR_PATH_MAX + 8];
+    meta_path(mpath, sizeof mpath, path);
     long cut;
-    if ((rc = cut_torn_tail(path, &cut, d)) != CAV_OK)
+    int rc = cut_torn_tail(path, &cut, d);
+    if (rc != CAV_OK)
         return rc;
     if (cut > 0)
         fprintf(stderr, "cavsim: %s: dropped a torn last line (%ld bytes)\n", path, cut);
     enum header_kind kind;
     if ((rc = header_check(path, &kind, d)) != CAV_OK)
         return rc;
-    if (kind == HEADER_EMPTY) { /* the header itself was torn */
+    if (kind == HEADER_EMPTY) {
         int fd = open(path, O_WRONLY | O_APPEND);
         const char *h = SWEEP_HEADER "\n";
         if (fd < 0 || write_all(fd, h, strlen(h)) != 0) {
@@ -853,8 +875,6 @@ static int prepare_file(const char *path, struct sweep_meta *m, bool *existed, s
         }
         if (close(fd) != 0)
             return diag_set(d, CAV_EIO, path, 0, NULL, "write failed");
-    } else if (kind != HEADER_CURRENT) {
-        return header_refuse(path, kind, "resuming into it (sweep into a new --out)", d);
     }
     /* keep what made the file, with this call's run count and command */
     return meta_write(m, mpath, d);
@@ -898,9 +918,13 @@ int sweep_run(const struct scenario *s, const struct sweep_options *o, struct sw
     if ((rc = output_lock(o->out_path, &lock_fd, d)) != CAV_OK)
         goto out;
     bool existed;
-    if ((rc = prepare_file(o->out_path, m, &existed, d)) != CAV_OK)
+    enum header_kind kind = HEADER_CURRENT;
+    if ((rc = prepare_file(o->out_path, m, &existed, &kind, d)) != CAV_OK)
         goto out;
-    if (existed && (rc = scan_existing(o->out_path, &js, pf->name, have, d)) != CAV_OK)
+    if (existed && kind == HEADER_CURRENT &&
+        (rc = scan_existing(o->out_path, &js, pf->name, have, d)) != CAV_OK)
+        goto out;
+    if (existed && (rc = finish_existing(o->out_path, m, d)) != CAV_OK)
         goto out;
 
     const unsigned all = (1u << s->grid.n_cases) - 1u;

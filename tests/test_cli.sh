@@ -327,6 +327,18 @@ cp "$T/nf_nan.csv" "$T/nf_nan.before"
 check "resuming into a file with a NaN key exits 2" [ $? -eq 2 ]
 check "... and leaves it byte-identical" cmp -s "$T/nf_nan.csv" "$T/nf_nan.before"
 
+# ---- a refused resume changes nothing, not even a torn last line ----
+cp "$T/nf.csv" "$T/rt.csv"
+cp "$T/nf.csv.meta" "$T/rt.csv.meta"
+sed -n 2p "$T/nf.csv" >> "$T/rt.csv"            # a row seen twice: refused
+printf 'ctm,0.5,0.1,0.3,2,99,fu' >> "$T/rt.csv"  # and a torn last line
+cp "$T/rt.csv" "$T/rt.before"
+cp "$T/rt.csv.meta" "$T/rt.meta.before"
+"$CAVSIM" sweep "$S" --runs 3 --quiet --out "$T/rt.csv" > /dev/null 2>&1
+check "a resume into a file with a doubled row exits 2" [ $? -eq 2 ]
+check "... and leaves the file (torn line included) and its sidecar byte-identical" \
+    sh -c "cmp -s '$T/rt.csv' '$T/rt.before' && cmp -s '$T/rt.csv.meta' '$T/rt.meta.before'"
+
 # ---- a second sweep into a file being written is refused, nothing doubled ----
 "$CAVSIM" sweep "$S" --runs 100 --jobs 1 --quiet --out "$T/lk.csv" > /dev/null 2>&1 &
 first=$!
