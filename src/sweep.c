@@ -255,7 +255,7 @@ static int meta_compare(struct sweep_meta *a, const char *what_a, struct sweep_m
 
 /* ---- reading an existing sweep file ----------------------------------------- */
 
-/* Cut a torn last line (no final '\n') off path.  *cut gets the bytes
+/* Cut a torn last line (no final '\n' or '\r') off path.  *cut gets the bytes
  * removed.  A file whose only line is torn is emptied.  CAV_OK/CAV_EIO. */
 static int cut_torn_tail(const char *path, long *cut, struct diag *d)
 {
@@ -276,8 +276,8 @@ static int cut_torn_tail(const char *path, long *cut, struct diag *d)
             rc = diag_set(d, CAV_EIO, path, 0, NULL, "read error");
             goto out;
         }
-        size_t i = len;
-        while (i > 0 && buf[i - 1] != '\n')
+        size_t i = len; /* a line ends at LF, CRLF or a lone CR */
+        while (i > 0 && buf[i - 1] != '\n' && buf[i - 1] != '\r')
             i--;
         if (i > 0) {
             keep = from + (off_t)i;
@@ -318,7 +318,7 @@ static int header_check(const char *path, enum header_kind *kind, struct diag *d
     char line[1024];
     *kind = HEADER_EMPTY;
     if (fgets(line, sizeof line, f)) {
-        bool torn = !strchr(line, '\n');
+        bool torn = !strpbrk(line, "\r\n") && feof(f); /* no line end before EOF */
         line[strcspn(line, "\r\n")] = '\0';
         *kind = strcmp(line, SWEEP_HEADER) == 0      ? HEADER_CURRENT
                 : strcmp(line, SWEEP_HEADER_V1) == 0 ? HEADER_OLD

@@ -339,6 +339,18 @@ check "a resume into a file with a doubled row exits 2" [ $? -eq 2 ]
 check "... and leaves the file (torn line included) and its sidecar byte-identical" \
     sh -c "cmp -s '$T/rt.csv' '$T/rt.before' && cmp -s '$T/rt.csv.meta' '$T/rt.meta.before'"
 
+# ---- CR-only line endings: a resume keeps every row and doubles none ----
+tr '\n' '\r' < "$T/nf.csv" > "$T/cr.csv"
+cp "$T/nf.csv.meta" "$T/cr.csv.meta"
+cp "$T/cr.csv" "$T/cr.before"
+"$CAVSIM" sweep "$S" --runs 3 --quiet --out "$T/cr.csv" > /dev/null 2>&1
+check "resuming a complete CR-only file exits 0" [ $? -eq 0 ]
+check "... and leaves it byte-identical (no row dropped or recomputed)" cmp -s "$T/cr.csv" "$T/cr.before"
+"$CAVSIM" sweep "$S" --runs 4 --quiet --out "$T/cr.csv" > /dev/null 2>&1
+# 4 combinations x 4 runs x 5 cases, each key once
+check "... and one more run adds only its rows (80 keys, none twice)" \
+    sh -c "[ \$(tr '\\r' '\\n' < '$T/cr.csv' | tail -n +2 | grep -c .) -eq 80 ] && [ \$(tr '\\r' '\\n' < '$T/cr.csv' | tail -n +2 | cut -d, -f2,3,4,5,7 | sort -u | wc -l) -eq 80 ]"
+
 # ---- a second sweep into a file being written is refused, nothing doubled ----
 "$CAVSIM" sweep "$S" --runs 100 --jobs 1 --quiet --out "$T/lk.csv" > /dev/null 2>&1 &
 first=$!
