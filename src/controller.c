@@ -59,6 +59,11 @@ double controller_mean_density(const struct params *p, const double *rho_hat, in
     return sum / (last - first + 1);
 }
 
+bool controller_acts_as_bottleneck(const struct params *p, double u_kmh, double v_kmh)
+{
+    return u_kmh < p->v_kmh && v_kmh >= u_kmh - 1.0;
+}
+
 void controller_memory_init(struct controller_memory *mem, int n)
 {
     for (int j = 0; j < n; j++)

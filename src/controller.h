@@ -97,6 +97,15 @@ double controller_mean_density(const struct params *p, const double *rho_hat, in
 int controller_compute(const struct params *p, const struct controller_input *in, double *u_kmh,
                        int *focus_wave);
 
+/*
+ * An actuator commanded u_kmh < V at the last step that moves at its
+ * command (v_kmh) holds the traffic behind it back: its queue is not a wave
+ * (the cells handed to tracker_update).  One held to a lower speed by the
+ * traffic ahead (inside a jam) does not: the jam behind it is still the jam.
+ * The 1 km/h margin takes SUMO's speed noise.
+ */
+bool controller_acts_as_bottleneck(const struct params *p, double u_kmh, double v_kmh);
+
 /* After controller_compute: update mem (by draw id) for the next step. */
 void controller_remember(const struct params *p, const struct controller_input *in,
                          const double *u_kmh, const int *focus_wave, struct controller_memory *mem);

@@ -125,17 +125,6 @@ static void write_waves(struct csv_writer *w, double t_s, const struct plant_vie
                    tr->w[k].rho_c, "tracker");
 }
 
-/*
- * An actuator commanded u < V last step that moves at its command holds
- * the traffic behind it back: its queue is not a wave.  One held to a
- * lower speed by the traffic ahead (inside a jam) does not: the jam behind
- * it is still the jam.  The 1 km/h margin takes SUMO's speed noise.
- */
-static bool acts_as_bottleneck(const struct params *p, double u_kmh, double v_kmh)
-{
-    return u_kmh < p->v_kmh && v_kmh >= u_kmh - 1.0;
-}
-
 /* The speed a sensing CAV reports for cell i (NaN if the plant gives none). */
 static double cell_speed(const struct plant_view *v, int i)
 {
@@ -214,7 +203,7 @@ int experiment_run(const struct params *p, const struct draw *dr, enum control_c
         int n_bn = 0;
         for (int k = 0; k < v.n_cavs; k++) {
             w.ids[k] = v.cavs[k].id;
-            if (acts_as_bottleneck(p, w.last_u[w.ids[k]], v.cavs[k].v_kmh))
+            if (controller_acts_as_bottleneck(p, w.last_u[w.ids[k]], v.cavs[k].v_kmh))
                 w.bottleneck_cell[n_bn++] = ctm_cell_of(p, v.cavs[k].y_km);
         }
         if (control) {

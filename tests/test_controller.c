@@ -478,6 +478,20 @@ static void guards_timeout_and_free_road(void **state)
     }
 }
 
+/* Commanded at 30 km/h: moving at 30 (or 29.5, SUMO's noise) it holds
+ * traffic back; held to 20 by a jam ahead it does not; at V it is not
+ * commanded at all. */
+static void bottleneck_rule(void **state)
+{
+    (void)state;
+    struct params p;
+    setup_params(&p);
+    assert_true(controller_acts_as_bottleneck(&p, 30.0, 30.0));
+    assert_true(controller_acts_as_bottleneck(&p, 30.0, 29.5));
+    assert_false(controller_acts_as_bottleneck(&p, 30.0, 20.0));
+    assert_false(controller_acts_as_bottleneck(&p, p.v_kmh, p.v_kmh));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -490,6 +504,7 @@ int main(void)
         cmocka_unit_test(table_law_by_hand),
         cmocka_unit_test(guards_tail_and_entry),
         cmocka_unit_test(guards_timeout_and_free_road),
+        cmocka_unit_test(bottleneck_rule),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -148,7 +148,7 @@ static void run(const struct params *p, const struct sumo_options *o, const stru
                 observer_measure(&obs, i, v.rho[i], v.speed[i]);
         int bn[MAX_CAVS], n_bn = 0;
         for (int k = 0; k < v.n_cavs; k++)
-            if (last_u[v.cavs[k].id] < p->v_kmh)
+            if (controller_acts_as_bottleneck(p, last_u[v.cavs[k].id], v.cavs[k].v_kmh))
                 bn[n_bn++] = ctm_cell_of(p, v.cavs[k].y_km);
         tracker_update(&tr, p, obs.est.rho, obs.measured, obs.speed, bn, n_bn);
         double u[MAX_CAVS];
