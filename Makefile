@@ -18,8 +18,11 @@ BUILD   ?= build
 PYTHON  ?= /usr/bin/python3
 
 WARN     = -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
-CFLAGS  ?= -O2 -g
+CFLAGS  ?= -O3 -g
 CFLAGS  += -std=c11 -D_POSIX_C_SOURCE=200809L $(WARN) -MMD -MP -Isrc
+# No errno from libm and no trapping floating point (cavsim reads neither):
+# lets the compiler inline sqrt and vectorise the cell loops; no result changes.
+CFLAGS  += -fno-math-errno -fno-trapping-math
 CXXFLAGS ?= -O2 -g
 CXXFLAGS += -std=c++17 -Wall -Wextra -MMD -MP -Isrc
 LDLIBS   = -lcsv -linih -lgsl -lgslcblas -lm

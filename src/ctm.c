@@ -4,8 +4,10 @@
 #include "ctm.h"
 
 #include <math.h>
+#include <stdbool.h>
 #include <stdlib.h>
 #include <string.h>
+#include "numeric.h"
 
 int ctm_init(struct ctm_state *s, const struct params *p)
 {
@@ -50,7 +52,7 @@ void ctm_copy(struct ctm_state *dst, const struct ctm_state *src)
 
 double ctm_capacity(const struct params *p, double rho)
 {
-    double dropped = p->w_kmh * (p->p_jam - (1.0 - p->alpha) * p->sigma - p->alpha * rho);
+    double dropped = p->w_kmh * ((p->p_jam - (1.0 - p->alpha) * p->sigma) - p->alpha * rho);
     double cap = p->v_kmh * p->sigma;
     return dropped < cap ? dropped : cap;
 }
@@ -80,12 +82,24 @@ void ctm_impose_profile(struct ctm_state *s, const struct params *p, int first, 
             /* eq. (Ubody), with the target of the cell being filled (i+1):
              * what i must send so that i+1 holds ref after sending on. */
             double frac = (ref[j - first] - (V - u_next) / V * rho_next) / s->rho[i];
-            u = V * fmin(1.0, fmax(0.0, frac));
+            u = V * min_of(1.0, max_of(0.0, frac));
         }
         if (u < s->u_free[i])
             s->u_free[i] = u;
         u_next = u;
     }
+}
+
+/* What a cell can send: min(U_i rho_i, Q(rho_i)), Q as in ctm_capacity
+ * with its cell-independent terms computed once per step. */
+struct send_terms {
+    double w, drop_base, alpha, cap_free;
+};
+
+static inline double cell_send(const struct send_terms *st, double rho, double u_free)
+{
+    double capacity = min_of(st->w * (st->drop_base - st->alpha * rho), st->cap_free);
+    return min_of(u_free * rho, capacity);
 }
 
 void ctm_step(struct ctm_state *s, const struct params *p, double demand_vehh,
@@ -95,21 +109,32 @@ void ctm_step(struct ctm_state *s, const struct params *p, double demand_vehh,
     const double T_h = p->step_s / 3600.0;
     const double dt_dx = T_h / p->cell_km;
     const double W = p->w_kmh, P = p->p_jam;
+    /* ctm_capacity's terms that do not depend on the cell */
+    const double cap_free = p->v_kmh * p->sigma;
+    const double drop_base = P - (1.0 - p->alpha) * p->sigma;
     double *rho = s->rho, *f = s->flow;
 
     /* entry from the queue: demand + n_0/T, capacity, supply of cell 0 */
     double entry = demand_vehh + s->queue / T_h;
-    entry = fmin(entry, p->v_kmh * p->sigma);
-    entry = fmin(entry, W * (P - rho[0]));
-    f[0] = fmax(entry, 0.0);
+    entry = min_of(entry, cap_free);
+    entry = min_of(entry, W * (P - rho[0]));
+    f[0] = max_of(entry, 0.0);
+    /* Flows first (cell i's outflow needs rho[i] and rho[i+1] of time t),
+     * then speeds and densities: loops without branches, which the
+     * compiler vectorises. */
+    const struct send_terms st = {W, drop_base, p->alpha, cap_free};
+    const double *u_free = s->u_free;
+    for (int i = 0; i + 1 < n; i++)
+        f[i + 1] = max_of(min_of(cell_send(&st, rho[i], u_free[i]), W * (P - rho[i + 1])), 0.0);
+    f[n] = max_of(min_of(cell_send(&st, rho[n - 1], u_free[n - 1]), supply_out_vehh), 0.0);
+    double *speed = s->speed;
     for (int i = 0; i < n; i++) {
-        double send = fmin(s->u_free[i] * rho[i], ctm_capacity(p, rho[i]));
-        double receive = i + 1 < n ? W * (P - rho[i + 1]) : supply_out_vehh;
-        f[i + 1] = fmax(fmin(send, receive), 0.0);
-        s->speed[i] = rho[i] > 0.0 ? f[i + 1] / rho[i] : s->u_free[i];
+        double r = rho[i], u = u_free[i];
+        bool occupied = r > 0.0;
+        double v = f[i + 1] / (occupied ? r : 1.0);
+        speed[i] = occupied ? v : u;
+        rho[i] = r + dt_dx * (f[i] - f[i + 1]);
     }
-    for (int i = 0; i < n; i++)
-        rho[i] += dt_dx * (f[i] - f[i + 1]);
     s->queue += (demand_vehh - f[0]) * T_h;
     if (s->queue < 0.0) /* rounding only: entry <= demand + n_0/T */
         s->queue = 0.0;
@@ -124,14 +149,4 @@ double ctm_vehicles(const struct ctm_state *s, const struct params *p)
     for (int i = 0; i < s->n; i++)
         sum += s->rho[i];
     return sum * p->cell_km;
-}
-
-int ctm_cell_of(const struct params *p, double y_km)
-{
-    int i = (int)floor(y_km / p->cell_km);
-    if (i < 0)
-        return 0;
-    if (i >= p->n_cells)
-        return p->n_cells - 1;
-    return i;
 }

@@ -64,7 +64,16 @@ void ctm_step(struct ctm_state *s, const struct params *p, double demand_vehh,
 /* Vehicles on the road, sum rho_i L. */
 double ctm_vehicles(const struct ctm_state *s, const struct params *p);
 
-/* Cell holding position y (km), clamped to [0, n-1]. */
-int ctm_cell_of(const struct params *p, double y_km);
+/* Cell holding position y (km), clamped to [0, n-1].  Inline: every CAV
+ * asks it several times a step.  Truncation is floor for y >= 0. */
+static inline int ctm_cell_of(const struct params *p, double y_km)
+{
+    if (!(y_km > 0.0))
+        return 0;
+    double x = y_km / p->cell_km;
+    if (x >= p->n_cells)
+        return p->n_cells - 1;
+    return (int)x;
+}
 
 #endif

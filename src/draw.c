@@ -14,6 +14,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include "numeric.h"
 
 enum draw_stream { STREAM_RHO0, STREAM_INFLOW, STREAM_WAVES, STREAM_CAV_GAPS, STREAM_CAV_TYPES };
 
@@ -174,7 +175,7 @@ void draw_without_waves(const struct draw *dr, struct draw *out)
 
 double draw_inflow(const struct draw *dr, double t_s)
 {
-    int b = (int)floor(t_s / dr->block_s);
+    int b = floor_to_int(t_s / dr->block_s);
     if (b < 0)
         b = 0;
     if (b >= dr->n_blocks)

@@ -25,7 +25,6 @@
 /* Scratch arrays of one run, allocated once. */
 struct loop_work {
     bool *sensing;                         /* [max CAVs] */
-    bool *cells;                           /* [n_cells]  */
     double *u_kmh;                         /* [max CAVs] */
     int *ids;                              /* [max CAVs] */
     int *focus;                            /* [max CAVs] each actuator's focus wave */
@@ -38,7 +37,6 @@ struct loop_work {
 static void work_free(struct loop_work *w)
 {
     free(w->sensing);
-    free(w->cells);
     free(w->u_kmh);
     free(w->ids);
     free(w->focus);
@@ -48,11 +46,10 @@ static void work_free(struct loop_work *w)
     free(w->mem);
 }
 
-static int work_alloc(struct loop_work *w, int n_cavs, int n_cells)
+static int work_alloc(struct loop_work *w, int n_cavs)
 {
     size_t m = (size_t)(n_cavs > 0 ? n_cavs : 1);
     w->sensing = calloc(m, sizeof *w->sensing);
-    w->cells = calloc((size_t)n_cells, sizeof *w->cells);
     w->u_kmh = calloc(m, sizeof *w->u_kmh);
     w->ids = calloc(m, sizeof *w->ids);
     w->focus = calloc(m, sizeof *w->focus);
@@ -60,8 +57,8 @@ static int work_alloc(struct loop_work *w, int n_cavs, int n_cells)
     w->commanded = calloc(m, sizeof *w->commanded);
     w->last_u = calloc(m, sizeof *w->last_u);
     w->mem = calloc(m, sizeof *w->mem);
-    if (!w->sensing || !w->cells || !w->u_kmh || !w->ids || !w->bottleneck_cell || !w->commanded ||
-        !w->last_u || !w->mem || !w->focus) {
+    if (!w->sensing || !w->u_kmh || !w->ids || !w->bottleneck_cell || !w->commanded || !w->last_u ||
+        !w->mem || !w->focus) {
         work_free(w);
         return CAV_ENOMEM;
     }
@@ -125,41 +122,39 @@ static void write_waves(struct csv_writer *w, double t_s, const struct plant_vie
                    tr->w[k].rho_c, "tracker");
 }
 
-/* The speed a sensing CAV reports for cell i (NaN if the plant gives none). */
-static double cell_speed(const struct plant_view *v, int i)
+/* Each sensing CAV's cells go to o (a cell two CAVs cover twice). */
+static void report(const struct params *p, const struct plant_view *v, const bool *sensing,
+                   struct observer *o)
 {
-    return v->speed ? v->speed[i] : NAN;
+    for (int k = 0; k < v->n_cavs; k++) {
+        if (!sensing[k])
+            continue;
+        int first, last;
+        trigger_reported_cells(p, v->cavs[k].y_km, &first, &last);
+        for (int i = first; i <= last; i++)
+            observer_measure(o, i, v->rho[i], v->speed ? v->speed[i] : NAN);
+    }
 }
 
-/* Steps 2-3: fill the sensing flags and feed the measured cells to o. */
+/* Steps 2-3: fill the sensing flags and feed the measured cells to o;
+ * returns the messages sent. */
 static int sense(enum control_case c, const struct params *p, const struct plant_view *v,
                  struct observer *o, struct loop_work *w)
 {
-    const int n = v->n_cells;
-    if (n <= 0)
-        return 0; /* defensive: a plant always has cells */
     observer_begin(o);
-    if (c == CASE_FULL) {
-        for (int i = 0; i < n; i++)
-            observer_measure(o, i, v->rho[i], cell_speed(v, i));
-    }
     trigger_base(c, v->cavs, v->n_cavs, w->sensing);
-    memset(w->cells, 0, (size_t)n * sizeof *w->cells);
-    trigger_cells(p, v->cavs, v->n_cavs, w->sensing, w->cells);
-    if (c == CASE_ADAPTIVE) {
-        for (int i = 0; i < n; i++)
-            if (w->cells[i])
-                observer_measure(o, i, v->rho[i], cell_speed(v, i));
-        if (trigger_adaptive(p, v->cavs, v->n_cavs, o->est.rho, w->sensing) > 0)
-            trigger_cells(p, v->cavs, v->n_cavs, w->sensing, w->cells);
+    if (c == CASE_FULL) { /* every cell reports, whoever is there */
+        for (int i = 0; i < v->n_cells; i++)
+            observer_measure(o, i, v->rho[i], v->speed ? v->speed[i] : NAN);
+        return v->n_cells;
     }
+    report(p, v, w->sensing, o);
+    if (c == CASE_ADAPTIVE && trigger_adaptive(p, v->cavs, v->n_cavs, o->est.rho, w->sensing) > 0)
+        report(p, v, w->sensing, o);
     int reports = 0;
-    for (int i = 0; i < n; i++)
-        if (w->cells[i])
-            observer_measure(o, i, v->rho[i], cell_speed(v, i));
     for (int k = 0; k < v->n_cavs; k++)
         reports += w->sensing[k];
-    return c == CASE_FULL ? n : reports;
+    return reports;
 }
 
 int experiment_run(const struct params *p, const struct draw *dr, enum control_case c,
@@ -184,7 +179,7 @@ int experiment_run(const struct params *p, const struct draw *dr, enum control_c
         plant.ops->destroy(plant.impl);
         return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory for the observer");
     }
-    if (work_alloc(&w, dr->n_cavs, p->n_cells) != CAV_OK) {
+    if (work_alloc(&w, dr->n_cavs) != CAV_OK) {
         rc = diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory for the run");
         goto out_observer;
     }
@@ -223,10 +218,7 @@ int experiment_run(const struct params *p, const struct draw *dr, enum control_c
             for (int k = 0; k < v.n_cavs; k++)
                 w.u_kmh[k] = p->v_kmh;
         }
-        for (int i = 0; i < v.n_cells; i++) {
-            double e = o.est.rho[i] - v.rho[i];
-            sq_err += e * e;
-        }
+        sq_err = observer_add_squared_error(&o, v.rho, sq_err);
         double t_s = step * p->step_s;
         if (out && out->density)
             write_cells(out->density, t_s, v.rho, v.n_cells);
@@ -271,13 +263,33 @@ double experiment_removable_ratio(double tts, double tts_unc, double tts_free)
     return (tts - tts_free) / denom;
 }
 
+/* The plant alone, nobody commanded: TTS is all the no-control case
+ * yields when nothing else is wanted (no observer, tracker or outputs). */
+static int run_plant_only(const struct params *p, const struct draw *dr,
+                          const struct plant_factory *pf, double *tts, struct diag *d)
+{
+    struct plant plant = {0};
+    struct plant_view v = {0};
+    const struct plant_command nobody = {0, NULL, NULL, NULL};
+    int rc = pf->open(pf->ctx, p, dr, &plant, d);
+    if (rc != CAV_OK)
+        return rc;
+    for (int step = 0; step < p->n_steps && rc == CAV_OK; step++) {
+        if ((rc = plant.ops->observe(plant.impl, &v, d)) == CAV_OK &&
+            (rc = plant.ops->command(plant.impl, &nobody, d)) == CAV_OK)
+            rc = plant.ops->advance(plant.impl, d);
+    }
+    if (rc == CAV_OK && (rc = plant.ops->observe(plant.impl, &v, d)) == CAV_OK)
+        *tts = v.tts_veh_h;
+    plant.ops->destroy(plant.impl);
+    return rc;
+}
+
 int experiment_free_tts(const struct params *p, const struct draw *dr,
                         const struct plant_factory *pf, double *tts, struct diag *d)
 {
     struct draw free_dr; /* shares dr's arrays: never released */
     draw_without_waves(dr, &free_dr);
-    struct run_result res;
-    int rc = experiment_run(p, &free_dr, CASE_NONE, pf, NULL, &res, d);
-    *tts = res.tts_veh_h;
-    return rc;
+    *tts = 0.0;
+    return run_plant_only(p, &free_dr, pf, tts, d);
 }

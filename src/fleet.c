@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "profile.h"
+#include "numeric.h"
 
 /* Vehicles arrived upstream by time t_s: integral of the piecewise-constant q_in. */
 static double cumulative_demand(const struct draw *dr, double t_s)
@@ -18,7 +19,7 @@ static double cumulative_demand(const struct draw *dr, double t_s)
         double hi = b + 1 == dr->n_blocks ? INFINITY : lo + dr->block_s;
         if (t_s <= lo)
             break;
-        sum += dr->inflow_vehh[b] * (fmin(t_s, hi) - lo) / 3600.0;
+        sum += dr->inflow_vehh[b] * (min_of(t_s, hi) - lo) / 3600.0;
     }
     return sum;
 }
@@ -131,7 +132,7 @@ void fleet_move(struct fleet *f, const struct params *p, const struct ctm_state 
         double v = s->speed[cell];
         if (f->bottleneck[j] && cell + 1 < s->n)
             v = s->speed[cell + 1];
-        v = fmin(v, f->u_kmh[j]);
+        v = min_of(v, f->u_kmh[j]);
         double y = f->y_km[j] + v * T_h;
         if (f->cav[j].type == CAV_ACTUATOR) {
             if (y > lead_actuator_y)

@@ -75,3 +75,12 @@ void observer_predict(struct observer *o, const struct params *p, const struct t
     }
     ctm_step(&o->est, p, o->inflow_vehh, p->v_kmh * p->sigma);
 }
+
+double observer_add_squared_error(const struct observer *o, const double *truth, double acc)
+{
+    for (int i = 0; i < o->est.n; i++) {
+        double e = o->est.rho[i] - truth[i];
+        acc += e * e;
+    }
+    return acc;
+}

@@ -53,4 +53,8 @@ void observer_measure(struct observer *o, int cell, double rho, double speed_kmh
 void observer_predict(struct observer *o, const struct params *p, const struct tracker *tr,
                       const struct observer_bottleneck *b, int n_bottlenecks);
 
+/* acc plus the squared error of rho_hat against truth[n_cells], summed in
+ * cell order (the run's RMSE accumulates it step by step). */
+double observer_add_squared_error(const struct observer *o, const double *truth, double acc);
+
 #endif

@@ -5,11 +5,12 @@
 #include "profile.h"
 
 #include <math.h>
+#include "numeric.h"
 
 int profile_wave(const struct params *p, double z_km, int tail_cell, double rho_c, double rho_d,
                  double *ref, int *first)
 {
-    int head = (int)floor(z_km / p->cell_km);
+    int head = floor_to_int(z_km / p->cell_km);
     double frac = z_km / p->cell_km - head;
     if (tail_cell > head)
         tail_cell = head;
@@ -25,7 +26,7 @@ int profile_wave(const struct params *p, double z_km, int tail_cell, double rho_
 
 int profile_bottleneck(const struct params *p, double y_km, double u_kmh, double *ref, int *first)
 {
-    int cell = (int)floor(y_km / p->cell_km);
+    int cell = floor_to_int(y_km / p->cell_km);
     double frac = y_km / p->cell_km - cell;
     double rho_b = params_rho_bottleneck(p, u_kmh);
     double passed = p->sigma - p->sigma_b;

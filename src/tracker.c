@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "waves.h"
+#include "numeric.h"
 
 void tracker_init(struct tracker *tr)
 {
@@ -17,7 +18,7 @@ void tracker_init(struct tracker *tr)
 static double head_in_cell(const struct params *p, int b, double rho_b, double rho_c, double rho_d)
 {
     double frac = rho_c > rho_d ? (rho_b - rho_d) / (rho_c - rho_d) : 1.0;
-    frac = fmin(1.0, fmax(0.0, frac));
+    frac = min_of(1.0, max_of(0.0, frac));
     return (b + frac) * p->cell_km;
 }
 
@@ -42,7 +43,7 @@ static int match_old(const struct tracker *tr, const struct params *p, const boo
                      int head)
 {
     for (int k = 0; k < tr->n; k++) {
-        int h = (int)floor(tr->w[k].z_km / p->cell_km);
+        int h = floor_to_int(tr->w[k].z_km / p->cell_km);
         if (!taken[k] && h >= a - 1 && h <= head + 1)
             return k;
     }
@@ -117,7 +118,7 @@ static struct core_stats core_density(const struct piece *pc, int tail, int last
         sum += rho;
         if (pc->measured[i]) {
             sum_m += rho;
-            c.max_measured = fmax(c.max_measured, rho);
+            c.max_measured = max_of(c.max_measured, rho);
             n_m++;
         }
     }
@@ -144,7 +145,7 @@ static enum piece_kind wave_in_piece(const struct params *p, const struct piece 
     double rho_c_prior;
     bool continued = false;
     if (old_w) {
-        int h = (int)floor(old_w->z_km / p->cell_km);
+        int h = floor_to_int(old_w->z_km / p->cell_km);
         continued = find_jam(p, pc, waves_jam_threshold(p, old_w->rho_c), &tail, &last, head) &&
                     *head >= h - 1 && *head <= h + 1;
     }
@@ -153,7 +154,7 @@ static enum piece_kind wave_in_piece(const struct params *p, const struct piece 
     } else {
         double peak = 0.0;
         for (int i = pc->a; i <= pc->end; i++)
-            peak = fmax(peak, rho_hat[i]);
+            peak = max_of(peak, rho_hat[i]);
         if (queue || peak < p->wave_detect_rho)
             return PIECE_NO_WAVE; /* an actuator's queue, or congestion with no jam */
         if (!find_jam(p, pc, waves_jam_threshold(p, peak), &tail, &last, head))
@@ -164,14 +165,14 @@ static enum piece_kind wave_in_piece(const struct params *p, const struct piece 
     if (continued) {
         /* the wave's cells drain from upstream but never overfill: its rho_c is the
            densest it has shown; with no core cell measured it keeps its own */
-        w->rho_c = fmax(rho_c_prior, c.max_measured);
+        w->rho_c = max_of(rho_c_prior, c.max_measured);
     } else {
         double typical = c.mean_measured >= 0.0 ? c.mean_measured : c.mean;
         if (typical < p->wave_detect_rho)
             return PIECE_NO_WAVE; /* too thin to be a jam: a queue with a dense spot */
         w->rho_c = c.max_measured >= 0.0 ? c.max_measured : c.mean;
     }
-    w->rho_c = fmin(w->rho_c, p->p_jam);
+    w->rho_c = min_of(w->rho_c, p->p_jam);
     w->rho_d = params_rho_discharge(p, w->rho_c);
     w->lambda_kmh = params_lambda_d(p);
     w->tail_cell = tail;
@@ -209,12 +210,12 @@ void tracker_update(struct tracker *tr, const struct params *p, const double *rh
         if (kind == PIECE_CONTINUES) {
             taken[old] = true;
             w.id = tr->w[old].id;
-            w.z_km = w.head_measured ? z_data : fmax(tr->w[old].z_km, z_data);
+            w.z_km = w.head_measured ? z_data : max_of(tr->w[old].z_km, z_data);
         } else {
             w.id = tr->next_id++;
             w.z_km = z_data;
         }
-        w.head_cell = (int)floor(w.z_km / p->cell_km);
+        w.head_cell = floor_to_int(w.z_km / p->cell_km);
         found[n_found++] = w;
     }
     memcpy(tr->w, found, (size_t)n_found * sizeof found[0]);
@@ -225,6 +226,6 @@ void tracker_predict(struct tracker *tr, const struct params *p)
 {
     for (int k = 0; k < tr->n; k++) {
         tr->w[k].z_km += tr->w[k].lambda_kmh * p->step_s / 3600.0;
-        tr->w[k].head_cell = (int)floor(tr->w[k].z_km / p->cell_km);
+        tr->w[k].head_cell = floor_to_int(tr->w[k].z_km / p->cell_km);
     }
 }

@@ -6,6 +6,7 @@
 #include <math.h>
 
 #include "ctm.h"
+#include "numeric.h"
 
 void trigger_base(enum control_case c, const struct plant_cav *cavs, int n, bool *sensing)
 {
@@ -23,7 +24,7 @@ void trigger_base(enum control_case c, const struct plant_cav *cavs, int n, bool
 int trigger_adaptive(const struct params *p, const struct plant_cav *cavs, int n,
                      const double *rho_hat, bool *sensing)
 {
-    int reach = (int)floor(p->delta_km / p->cell_km + 1e-9);
+    int reach = floor_to_int(p->delta_km / p->cell_km + 1e-9);
     int added = 0;
     for (int k = 0; k < n; k++) {
         if (sensing[k])
@@ -40,15 +41,22 @@ int trigger_adaptive(const struct params *p, const struct plant_cav *cavs, int n
     return added;
 }
 
+void trigger_reported_cells(const struct params *p, double y_km, int *first, int *last)
+{
+    int cell = ctm_cell_of(p, y_km);
+    *first = cell > 0 ? cell - 1 : 0;
+    *last = cell + 1 < p->n_cells ? cell + 1 : p->n_cells - 1;
+}
+
 void trigger_cells(const struct params *p, const struct plant_cav *cavs, int n, const bool *sensing,
                    bool *cells)
 {
     for (int k = 0; k < n; k++) {
         if (!sensing[k])
             continue;
-        int cell = ctm_cell_of(p, cavs[k].y_km);
-        for (int i = cell - 1; i <= cell + 1; i++)
-            if (i >= 0 && i < p->n_cells)
-                cells[i] = true;
+        int first, last;
+        trigger_reported_cells(p, cavs[k].y_km, &first, &last);
+        for (int i = first; i <= last; i++)
+            cells[i] = true;
     }
 }

@@ -29,6 +29,10 @@ void trigger_base(enum control_case c, const struct plant_cav *cavs, int n, bool
 int trigger_adaptive(const struct params *p, const struct plant_cav *cavs, int n,
                      const double *rho_hat, bool *sensing);
 
+/* The cells a sensing CAV at y_km reports: |i - i_y| <= 1, inside the
+ * road; *first and *last inclusive. */
+void trigger_reported_cells(const struct params *p, double y_km, int *first, int *last);
+
 /* Cells |i - i_y| <= 1 of every sensing CAV: mark cells[i] (size n_cells). */
 void trigger_cells(const struct params *p, const struct plant_cav *cavs, int n, const bool *sensing,
                    bool *cells);

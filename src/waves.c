@@ -6,6 +6,7 @@
 #include <math.h>
 
 #include "profile.h"
+#include "numeric.h"
 
 void waves_init(struct wave_set *ws, const struct params *p, const struct draw *dr)
 {
@@ -51,7 +52,7 @@ double waves_begin_step(struct wave_set *ws, const struct params *p, const struc
             w->z_km = p->road_km;
         }
         if (w->phase == WAVE_SPILLING) {
-            supply = fmin(supply, p->w_kmh * (p->p_jam - w->rho_c));
+            supply = min_of(supply, p->w_kmh * (p->p_jam - w->rho_c));
             w->tail_cell = waves_find_tail(s->rho, s->n, waves_jam_threshold(p, w->rho_c), s->n);
         }
     }
@@ -82,7 +83,7 @@ void waves_end_step(struct wave_set *ws, const struct params *p, const struct ct
         if (w->phase != WAVE_INSIDE)
             continue;
         w->z_km += step_km;
-        w->head_cell = (int)floor(w->z_km / p->cell_km);
+        w->head_cell = floor_to_int(w->z_km / p->cell_km);
         if (w->z_km < 0.0) {
             w->phase = WAVE_GONE;
             w->end_s = t_next_s;
