@@ -49,16 +49,15 @@ BENCH_BINS = $(BENCH_SRCS:tests/%.c=$(BUILD)/tests/%)
 # The default goal comes first, before the fragments add their own rules.
 .DEFAULT_GOAL := all
 
-# Filled by src/sumo.mk: shim objects and the SUMO libraries they need.
-SHIM_OBJS =
-SHIM_LIBS =
+# Filled by src/sumo.mk: the SUMO shim modules the program loads.
+SUMO_MODULES =
 -include src/sumo.mk
 -include sumo_net/net.mk
 -include analysis/analysis.mk
 
 .PHONY: all test bench clean reproduce deps
 .SECONDARY:
-all: $(BUILD)/cavsim $(NET_FILES)
+all: $(BUILD)/cavsim $(SUMO_MODULES) $(NET_FILES)
 
 # Provenance: the version and the git commit, compiled into version.o
 # (cavsim --version, FILE.meta, summary.csv, params.ini).  The header is
@@ -85,25 +84,25 @@ $(BUILD)/obj/%.o: src/%.c
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -c $< -o $@
 
-$(BUILD)/libcavsim.a: $(LIB_OBJS) $(SHIM_OBJS)
+$(BUILD)/libcavsim.a: $(LIB_OBJS)
 	@rm -f $@
 	ar rcs $@ $^
 
 $(BUILD)/cavsim: $(BUILD)/obj/cavsim.o $(BUILD)/libcavsim.a
-	$(CXX) $(LDFLAGS) -o $@ $^ $(SHIM_LIBS) $(LDLIBS)
+	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
 $(BUILD)/tests/%.o: tests/%.c
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -Itests -c $< -o $@
 
 $(BUILD)/tests/%: $(BUILD)/tests/%.o $(BUILD)/libcavsim.a
-	$(CXX) $(LDFLAGS) -o $@ $^ $(SHIM_LIBS) $(LDLIBS) -lcmocka
+	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) -lcmocka
 
-test: $(BUILD)/cavsim $(TEST_BINS) $(NET_FILES)
+test: $(BUILD)/cavsim $(SUMO_MODULES) $(TEST_BINS) $(NET_FILES)
 	@CAVSIM=$(CURDIR)/$(BUILD)/cavsim BUILD=$(BUILD) PYTHON=$(PYTHON) \
 	    tests/run_tests.sh $(TEST_BINS)
 
-bench: $(BUILD)/cavsim $(BENCH_BINS) $(NET_FILES)
+bench: $(BUILD)/cavsim $(SUMO_MODULES) $(BENCH_BINS) $(NET_FILES)
 	@for b in $(BENCH_BINS); do $$b || exit 1; done
 	@CAVSIM=$(CURDIR)/$(BUILD)/cavsim tests/bench_cli.sh
 

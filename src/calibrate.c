@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include "csvio.h"
+#include "sumo_load.h"
 #include "sumo_shim.h"
 
 #define CAL_READ_S 1.2 /* reads every 1.2 s (a multiple of 0.1-0.6 s steps) */
@@ -413,7 +414,9 @@ int sumo_calibrate(const struct sumo_options *opt, const struct params *p, FILE 
     memset(&c, 0, sizeof c);
     c.opt = opt;
     c.d = d;
-    c.ops = opt->backend == SUMO_BACKEND_TRACI ? &sumo_shim_traci_ops : &sumo_shim_libsumo_ops;
+    int rc = sumo_load_shim(opt->backend, &c.ops, d);
+    if (rc != CAV_OK)
+        return rc;
     if (opt->vtypes_path[0]) {
         snprintf(c.vtypes, sizeof c.vtypes, "%s", opt->vtypes_path);
     } else {
@@ -442,7 +445,7 @@ int sumo_calibrate(const struct sumo_options *opt, const struct params *p, FILE 
         csv_header(&w, header);
     }
     double ctm_qd = p->v_kmh * params_rho_discharge(p, p->p_jam); /* a standing jam */
-    int rc = exp_capacity(&c, &res);
+    rc = exp_capacity(&c, &res);
     if (rc == CAV_OK) {
         row(report_csv, "v_free", res.v_free_kmh, "km/h", p->v_kmh, "mean speed, 1200 veh/h");
         row(report_csv, "capacity", res.capacity_vehh, "veh/h", params_capacity(p),

@@ -27,6 +27,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "sumo_load.h"
 #include "sumo_shim.h"
 
 #define NET_SPEED_MS 27.78 /* speed limit of every edge in sumo_net/freeway.edg.xml */
@@ -957,11 +958,15 @@ int plant_sumo_factory_init(struct plant_factory *pf, const struct sumo_options 
     if (opt->connect_host[0] && opt->backend != SUMO_BACKEND_TRACI)
         return diag_set(d, CAV_EINVAL, NULL, 0, "sumo-connect",
                         "connecting to a running SUMO needs the traci backend");
+    const struct sumo_shim_ops *ops;
+    int rc = sumo_load_shim(opt->backend, &ops, d);
+    if (rc != CAV_OK)
+        return rc;
     struct sumo_session *s = calloc(1, sizeof *s);
     if (!s)
         return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
     s->opt = *opt;
-    s->ops = opt->backend == SUMO_BACKEND_TRACI ? &sumo_shim_traci_ops : &sumo_shim_libsumo_ops;
+    s->ops = ops;
     pf->name = "sumo";
     pf->open = plant_sumo_open;
     pf->ctx = s;

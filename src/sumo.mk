@@ -1,20 +1,28 @@
 # src/sumo.mk - the SUMO shim, the only C++ in cavsim (included by the Makefile).
 #
 # src/sumo_shim.cpp is compiled twice: against libsumo (SUMO in this
-# process) and against libtraci (SUMO as a separate process over TCP).  The
-# two objects export different tables (sumo_shim_libsumo_ops,
-# sumo_shim_traci_ops) and link into one binary together with both
-# libraries; the backend is picked at run time (--sumo-backend).
+# process) and against libtraci (SUMO as a separate process over TCP).
+# Each build is a shared module, $(BUILD)/lib/cavsim-sumo-<backend>.so,
+# exporting one table (sumo_shim_libsumo_ops, sumo_shim_traci_ops); the
+# program loads the one --sumo-backend names when a SUMO plant opens
+# (src/sumo_load.c), so SUMO's ~220 libraries are loaded only then.
 
-SHIM_OBJS = $(BUILD)/obj/sumo_shim_libsumo.o $(BUILD)/obj/sumo_shim_traci.o
-SHIM_LIBS = -lsumocpp -ltracicpp
+SUMO_MODULES = $(BUILD)/lib/cavsim-sumo-libsumo.so $(BUILD)/lib/cavsim-sumo-traci.so
 
 $(BUILD)/obj/sumo_shim_libsumo.o: src/sumo_shim.cpp src/sumo_shim.h
 	@mkdir -p $(dir $@)
-	$(CXX) $(CXXFLAGS) -DSHIM_LIBSUMO -c $< -o $@
+	$(CXX) $(CXXFLAGS) -fPIC -DSHIM_LIBSUMO -c $< -o $@
 
 $(BUILD)/obj/sumo_shim_traci.o: src/sumo_shim.cpp src/sumo_shim.h
 	@mkdir -p $(dir $@)
-	$(CXX) $(CXXFLAGS) -DSHIM_TRACI -c $< -o $@
+	$(CXX) $(CXXFLAGS) -fPIC -DSHIM_TRACI -c $< -o $@
 
--include $(SHIM_OBJS:.o=.d)
+$(BUILD)/lib/cavsim-sumo-libsumo.so: $(BUILD)/obj/sumo_shim_libsumo.o
+	@mkdir -p $(dir $@)
+	$(CXX) $(LDFLAGS) -shared -o $@ $< -lsumocpp
+
+$(BUILD)/lib/cavsim-sumo-traci.so: $(BUILD)/obj/sumo_shim_traci.o
+	@mkdir -p $(dir $@)
+	$(CXX) $(LDFLAGS) -shared -o $@ $< -ltracicpp
+
+-include $(BUILD)/obj/sumo_shim_libsumo.d $(BUILD)/obj/sumo_shim_traci.d
