@@ -3,7 +3,7 @@
 #   make              build build/cavsim (and the SUMO network)
 #   make test         build and run every test
 #   make SAN=1 test   the same under AddressSanitizer + UBSan
-#   make bench        run the benchmarks and print figures
+#   make bench        run the benchmarks and print figures (~1 min; FULL=1: long)
 #   make reproduce    the main job (README)
 #   make figures      redraw the figures from existing CSVs
 #
@@ -102,9 +102,11 @@ test: $(BUILD)/cavsim $(SUMO_MODULES) $(TEST_BINS) $(NET_FILES)
 	@CAVSIM=$(CURDIR)/$(BUILD)/cavsim BUILD=$(BUILD) PYTHON=$(PYTHON) \
 	    tests/run_tests.sh $(TEST_BINS)
 
+# make bench: about a minute; make bench FULL=1: the long measurements
+# (whole paper sweep, SUMO hours, both read methods per backend).
 bench: $(BUILD)/cavsim $(SUMO_MODULES) $(BENCH_BINS) $(NET_FILES)
-	@for b in $(BENCH_BINS); do $$b || exit 1; done
-	@CAVSIM=$(CURDIR)/$(BUILD)/cavsim tests/bench_cli.sh
+	@for b in $(BENCH_BINS); do BENCH_FULL=$(FULL) BUILD=$(BUILD) $$b || exit 1; done
+	@BENCH_FULL=$(FULL) CAVSIM=$(CURDIR)/$(BUILD)/cavsim tests/bench_cli.sh
 
 # The main job (README): check/install the Debian packages, build, run the
 # paper's CTM sweep, print its summary, run the Fig. 4 and the CTM-vs-SUMO

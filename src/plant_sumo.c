@@ -176,6 +176,7 @@ struct plant_sumo {
     /* per CAV (draw index) */
     double *cav_u;  /* commanded speed, km/h; < 0: released        */
     int *cav_color; /* colour code last set, -1: the type's own    */
+    int *cav_lane;  /* lane index at the last read, -1: not on main */
     /* waves */
     double gate_speed[PARAMS_MAX_WAVES]; /* m/s while wave k spills back */
     struct gate_event ev[2 * PARAMS_MAX_WAVES];
@@ -373,6 +374,7 @@ static int read_main(struct plant_sumo *ps, struct diag *d)
                 if (c->y_km >= p->road_km)
                     c->y_km = nextafter(p->road_km, 0.0);
                 c->v_kmh = v.speed_ms[k] * 3.6;
+                ps->cav_lane[num] = v.lane[k];
             }
             break;
         default: break;
@@ -622,10 +624,12 @@ static int sumo_command(void *impl, const struct plant_command *cmd, struct diag
                     s->ops->set_lane_change_mode(s->h, vid, LC_MODE_KEEP) != SHIM_OK)
                     return plant_fail(ps, d, "taking control of an actuator");
             }
-            /* to its lane (params: right or left) and stay there for this step;
-             * humans pass on the other lane */
-            if (s->ops->change_lane(s->h, vid, ps->p->actuator_lane, ps->p->step_s + ps->dt) !=
-                SHIM_OK)
+            /* to its lane (params: right or left), asked again every T until
+             * it is there; then mode 512 (no own lane changes) keeps it
+             * there.  Humans pass on the other lane. */
+            if (ps->cav_lane[id] != ps->p->actuator_lane &&
+                s->ops->change_lane(s->h, vid, ps->p->actuator_lane, ps->p->step_s + ps->dt) !=
+                    SHIM_OK)
                 return plant_fail(ps, d, "keeping an actuator in its lane");
             if (fabs(ps->cav_u[id] - u) > 1e-9) {
                 if (s->ops->set_speed(s->h, vid, fmax(0.0, u) / 3.6) != SHIM_OK)
@@ -645,7 +649,10 @@ static int sumo_command(void *impl, const struct plant_command *cmd, struct diag
                                 : t == CAV_PROBE  ? COL_SENSE_PROBE
                                                   : COL_SENSE_INACTIVE)
                              : COL_TYPE;
-        if (col != ps->cav_color[id]) {
+        /* colours only for someone watching (sumo-gui): headless, each
+         * would be a round trip under traci for nothing */
+        bool watched = s->opt.gui || s->opt.connect_host[0];
+        if (watched && col != ps->cav_color[id]) {
             const int *rgb = col == COL_TYPE ? type_rgb[t] : colour_rgb[col];
             if (s->ops->set_color(s->h, vid, rgb[0], rgb[1], rgb[2], 255) != SHIM_OK)
                 return plant_fail(ps, d, "colouring a CAV");
@@ -718,6 +725,7 @@ static void sumo_destroy(void *impl)
     free(ps->on_next);
     free(ps->cav_u);
     free(ps->cav_color);
+    free(ps->cav_lane);
     free(ps);
 }
 
@@ -806,7 +814,8 @@ static int plant_sumo_open(void *ctx, const struct params *p, const struct draw 
     ps->cavs = calloc((size_t)dr->n_cavs + 1, sizeof *ps->cavs);
     ps->cav_u = malloc(((size_t)dr->n_cavs + 1) * sizeof *ps->cav_u);
     ps->cav_color = malloc(((size_t)dr->n_cavs + 1) * sizeof *ps->cav_color);
-    if (!ps->rho || !ps->speed || !ps->cavs || !ps->cav_u || !ps->cav_color ||
+    ps->cav_lane = malloc(((size_t)dr->n_cavs + 1) * sizeof *ps->cav_lane);
+    if (!ps->rho || !ps->speed || !ps->cavs || !ps->cav_u || !ps->cav_color || !ps->cav_lane ||
         draw_humans(ps) != CAV_OK) {
         sumo_destroy(ps);
         return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory opening the SUMO plant");
@@ -814,6 +823,7 @@ static int plant_sumo_open(void *ctx, const struct params *p, const struct draw 
     for (int k = 0; k < dr->n_cavs; k++) {
         ps->cav_u[k] = -1.0;
         ps->cav_color[k] = COL_TYPE;
+        ps->cav_lane[k] = -1;
     }
     s->busy = true;
 

@@ -1,8 +1,9 @@
 /*
  * bench_sumo.c - what reading SUMO every T costs, per backend and method.
  *
- * One simulated hour of the paper's scenario (5 km, two lanes, 3200 veh/h,
- * the draw of run 0) on the SUMO plant, no control:
+ * The paper's scenario (5 km, two lanes, 3200 veh/h, the draw of run 0) on
+ * the SUMO plant, no control, for 0.1 h (BENCH_FULL=1: one hour, and the
+ * method the plant does not use is timed too):
  *   plain     SUMO stepping with the plant's insertions, no reading
  *   getters   + every T: vehicle ids of `main` and per-vehicle getters
  *   context   + every T: an edge context subscription on `main`
@@ -11,8 +12,9 @@
  * speed and colour commands), against plain stepping, which is our
  * overhead per step.  Wall-clock seconds; the figures are noisy
  * (x2 run to run on a busy machine), so each case is run twice and the
- * faster run is shown (traci + getters, ~30 s, once).
+ * faster run is shown (traci + getters, ~30 s per hour, once).
  */
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -111,19 +113,27 @@ int main(void)
     const char *b = getenv("BUILD");
     char net[400];
     snprintf(net, sizeof net, "%s/sumo/freeway.net.xml", b && *b ? b : "build");
+    const char *full_env = getenv("BENCH_FULL");
+    const bool full = full_env && strcmp(full_env, "1") == 0;
     struct params p;
     params_default(&p);
+    if (!full) { /* 100 steps of T, a wave inside them */
+        p.duration_h = 0.1;
+        p.wave_start_max_h = 0.05;
+    }
     struct diag d;
-    if (params_check(&p, &d) != CAV_OK)
+    if (params_check(&p, &d) != CAV_OK) {
+        fprintf(stderr, "bench_sumo: params: %s\n", d.reason);
         return 1;
+    }
     struct draw dr;
     if (draw_make(&dr, &p, draw_run_seed(p.seed, 0)) != CAV_OK)
         return 1;
     struct sumo_options def;
     sumo_options_default(&def);
-    printf("bench_sumo: 1 h of the paper's road (%.0f veh/h, %d waves), SUMO step %.1f s, "
+    printf("bench_sumo: %.2g h of the paper's road (%.0f veh/h, %d waves), SUMO step %.1f s, "
            "read every T = %.1f s\n",
-           p.q0_vehh, dr.n_waves, def.step_length_s, p.step_s);
+           p.duration_h, p.q0_vehh, dr.n_waves, def.step_length_s, p.step_s);
     printf("%-8s %-8s %8s %8s %10s %8s\n", "backend", "reading", "open_s", "run_s", "per_T_ms",
            "veh_in");
     const char *bn[] = {"libsumo", "traci"};
@@ -134,6 +144,9 @@ int main(void)
     for (int be = 0; be < 2 && rc == 0; be++) {
         struct sumo_timing base = {0};
         for (int m = 0; m < 3 && rc == 0; m++) {
+            bool used = m == 0 || m == (be == 0 ? SHIM_READ_GETTERS : SHIM_READ_CONTEXT);
+            if (!full && !used)
+                continue;
             struct sumo_timing t;
             rc = one((enum sumo_backend)be, m == 0, m == 0 ? 0 : m, &p, &dr, net, &t);
             if (rc)
@@ -147,12 +160,13 @@ int main(void)
     }
     printf("(per_T_ms: extra wall time per step of T for reading and binning; the plant uses "
            "getters with libsumo, context with traci)\n");
-    printf("\nbench_sumo: the bridge, closed loop, same hour; overhead against plain stepping\n"
-           "(fastest of 3 interleaved rounds for libsumo, 1 for traci)\n");
+    printf("\nbench_sumo: the bridge, closed loop, same road and time; overhead against plain "
+           "stepping\n(fastest of %d interleaved rounds for libsumo, 1 for traci)\n",
+           full ? 3 : 2);
     printf("%-8s %-10s %8s %10s %10s %8s\n", "backend", "case", "run_s", "overhead", "per_T_ms",
            "tts");
     for (int be = 0; be < 2 && rc == 0; be++)
-        rc = bridge((enum sumo_backend)be, &p, &dr, net, be == 0 ? 3 : 1);
+        rc = bridge((enum sumo_backend)be, &p, &dr, net, be == 0 ? (full ? 3 : 2) : 1);
     draw_release(&dr);
     return rc ? 1 : 0;
 }
