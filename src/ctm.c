@@ -102,8 +102,8 @@ static inline double cell_send(const struct send_terms *st, double rho, double u
     return min_of(u_free * rho, capacity);
 }
 
-void ctm_step(struct ctm_state *s, const struct params *p, double demand_vehh,
-              double supply_out_vehh)
+VECTOR_CLONES void ctm_step(struct ctm_state *s, const struct params *p, double demand_vehh,
+                            double supply_out_vehh)
 {
     const int n = s->n;
     const double T_h = p->step_s / 3600.0;

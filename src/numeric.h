@@ -28,4 +28,17 @@ static inline int floor_to_int(double x)
     return i - (x < (double)i);
 }
 
+/*
+ * For the few loops the compiler vectorises: one build for AVX2 and one for
+ * the baseline x86-64, picked when the program loads (GCC and clang on
+ * x86-64; elsewhere nothing).  AVX2 without FMA: the same IEEE operations
+ * in the same order, so the same results, on twice the cells at a time.
+ * Not under AddressSanitizer (the clone resolver runs before it is set up).
+ */
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__)
+#define VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define VECTOR_CLONES
+#endif
+
 #endif
