@@ -419,9 +419,10 @@ int traci_spawn_and_connect(Impl *p, const struct sumo_shim_start *st)
 
 int do_subscribe(Impl *p, const std::string &edge)
 {
-    S::Edge::subscribeContext(edge, libsumo::CMD_GET_VEHICLE_VARIABLE, 1.0,
-                              {libsumo::VAR_LANEPOSITION, libsumo::VAR_SPEED,
-                               libsumo::VAR_LANE_INDEX, libsumo::VAR_ROAD_ID});
+    /* the lane ID ("<edge>_<index>") gives road and lane in one variable */
+    S::Edge::subscribeContext(
+        edge, libsumo::CMD_GET_VEHICLE_VARIABLE, 1.0,
+        {libsumo::VAR_LANEPOSITION, libsumo::VAR_SPEED, libsumo::VAR_LANE_ID});
     p->subscribed.insert(edge);
     return SHIM_OK;
 }
@@ -687,24 +688,31 @@ int shim_read_edge(struct sumo_shim *h, const char *edge, struct sumo_shim_vehic
         const libsumo::SubscriptionResults res = S::Edge::getContextSubscriptionResults(e);
         for (const auto &kv : res) {
             const libsumo::TraCIResults &r = kv.second;
-            auto road = r.find(libsumo::VAR_ROAD_ID);
+            auto lane = r.find(libsumo::VAR_LANE_ID);
             auto lp = r.find(libsumo::VAR_LANEPOSITION);
             auto sp = r.find(libsumo::VAR_SPEED);
-            auto li = r.find(libsumo::VAR_LANE_INDEX);
-            if (road == r.end() || lp == r.end() || sp == r.end() || li == r.end())
+            if (lane == r.end() || lp == r.end() || sp == r.end())
                 continue;
-            const libsumo::TraCIString *rs =
-                dynamic_cast<const libsumo::TraCIString *>(road->second.get());
-            if (!rs || rs->value != e)
-                continue; /* dist >= 1 also reports vehicles just past the edge */
+            const libsumo::TraCIString *ls =
+                dynamic_cast<const libsumo::TraCIString *>(lane->second.get());
             const libsumo::TraCIDouble *pd =
                 dynamic_cast<const libsumo::TraCIDouble *>(lp->second.get());
             const libsumo::TraCIDouble *sd =
                 dynamic_cast<const libsumo::TraCIDouble *>(sp->second.get());
-            const libsumo::TraCIInt *ld = dynamic_cast<const libsumo::TraCIInt *>(li->second.get());
-            if (!pd || !sd || !ld)
+            if (!ls || !pd || !sd)
                 continue;
-            push_vehicle(p, kv.first, pd->value, sd->value, ld->value);
+            /* range 1 m also reports vehicles just past the edge: keep
+             * "<edge>_<index>" only */
+            const std::string &lid = ls->value;
+            if (lid.size() <= e.size() + 1 || lid.compare(0, e.size(), e) != 0 ||
+                lid[e.size()] != '_')
+                continue;
+            const char *index = lid.c_str() + e.size() + 1;
+            char *end = nullptr;
+            long li = strtol(index, &end, 10);
+            if (end == index || *end != '\0')
+                continue; /* an internal lane or another edge's name */
+            push_vehicle(p, kv.first, pd->value, sd->value, (int)li);
         }
     } else {
         const std::vector<std::string> ids = S::Edge::getLastStepVehicleIDs(e);

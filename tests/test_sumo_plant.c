@@ -26,6 +26,7 @@
 #include <unistd.h>
 
 #include "plant_sumo.h"
+#include "sumo_shim.h"
 
 static char net_path[400], vtypes_path[400];
 
@@ -91,6 +92,66 @@ static double vehicles_on(const struct plant_view *v, const struct params *p)
     for (int i = 0; i < v->n_cells; i++)
         n += v->rho[i] * p->cell_km;
     return n;
+}
+
+/* ---- the two ways of reading see the same road ----------------------------- */
+
+/*
+ * One draw, run twice over TraCI: once read with the edge context
+ * subscription, once with vehicle ids + getters.  Reading does not change
+ * the simulation, so every view must be the same, cell by cell and CAV by
+ * CAV (positions and speeds to the bit: the same doubles cross the socket).
+ */
+static void run_views(int method, const struct params *p, const struct draw *dr, double *rho,
+                      double *cav_y, int *n_cavs)
+{
+    struct sumo_options o;
+    options(&o, SUMO_BACKEND_TRACI);
+    o.read_method = method;
+    struct plant_factory pf;
+    struct diag d;
+    assert_int_equal(plant_sumo_factory_init(&pf, &o, &d), CAV_OK);
+    struct plant pl;
+    if (pf.open(pf.ctx, p, dr, &pl, &d) != CAV_OK)
+        fail_msg("open: %s", d.reason);
+    struct plant_view v;
+    for (int k = 0; k < p->n_steps; k++) {
+        assert_int_equal(pl.ops->observe(pl.impl, &v, &d), CAV_OK);
+        memcpy(rho + (size_t)k * p->n_cells, v.rho, (size_t)p->n_cells * sizeof *rho);
+        n_cavs[k] = v.n_cavs;
+        for (int c = 0; c < v.n_cavs && c < 64; c++)
+            cav_y[k * 64 + c] = v.cavs[c].y_km;
+        assert_int_equal(pl.ops->advance(pl.impl, &d), CAV_OK);
+    }
+    pl.ops->destroy(pl.impl);
+    plant_sumo_factory_release(&pf);
+}
+
+static void test_read_methods_agree(void **state)
+{
+    (void)state;
+    struct params p;
+    short_params(&p, 0.05);
+    struct draw dr;
+    assert_int_equal(draw_make(&dr, &p, draw_run_seed(p.seed, 3)), CAV_OK);
+    size_t cells = (size_t)p.n_steps * p.n_cells, slots = (size_t)p.n_steps * 64;
+    double *rho_a = calloc(cells, sizeof *rho_a), *rho_b = calloc(cells, sizeof *rho_b);
+    double *y_a = calloc(slots, sizeof *y_a), *y_b = calloc(slots, sizeof *y_b);
+    int *n_a = calloc((size_t)p.n_steps, sizeof *n_a),
+        *n_b = calloc((size_t)p.n_steps, sizeof *n_b);
+    assert_true(rho_a && rho_b && y_a && y_b && n_a && n_b);
+    run_views(SHIM_READ_CONTEXT, &p, &dr, rho_a, y_a, n_a);
+    run_views(SHIM_READ_GETTERS, &p, &dr, rho_b, y_b, n_b);
+    double on_road = 0.0;
+    for (size_t k = 0; k < cells; k++) {
+        assert_true(rho_a[k] == rho_b[k]);
+        on_road += rho_a[k];
+    }
+    assert_true(on_road > 0.0); /* the road was not empty */
+    assert_memory_equal(n_a, n_b, (size_t)p.n_steps * sizeof *n_a);
+    assert_memory_equal(y_a, y_b, slots * sizeof *y_a);
+    free(rho_a), free(rho_b), free(y_a), free(y_b), free(n_a), free(n_b);
+    draw_release(&dr);
 }
 
 /* ---- conservation -------------------------------------------------------- */
@@ -477,6 +538,7 @@ int main(void)
         cmocka_unit_test(test_bottleneck_libsumo),   cmocka_unit_test(test_bottleneck_traci),
         cmocka_unit_test(test_wave_libsumo),         cmocka_unit_test(test_wave_traci),
         cmocka_unit_test(test_traci_killed),         cmocka_unit_test(test_reload_repeats),
+        cmocka_unit_test(test_read_methods_agree),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
