@@ -120,8 +120,9 @@ static void plant_choice_release(struct plant_choice *pc)
 /* The SUMO options every plant-using command takes (sumo_options_set keys). */
 #define SUMO_OPTION_BASE 512
 static const char *const sumo_option_names[] = {
-    "sumo-backend", "sumo-net",  "sumo-vtypes",       "sumo-binary", "sumo-connect",
-    "gui",          "sumo-step", "sumo-depart-speed", "sumo-args",   "sumo-gate-speed",
+    "sumo-backend", "sumo-net",    "sumo-vtypes",       "sumo-binary", "sumo-connect",
+    "gui",          "sumo-step",   "sumo-depart-speed", "sumo-args",   "sumo-gate-speed",
+    "sumo-output",  "screenshots",
 };
 #define N_SUMO_OPTIONS ((int)(sizeof sumo_option_names / sizeof sumo_option_names[0]))
 
@@ -135,8 +136,10 @@ static const char *const sumo_option_names[] = {
         {"sumo-step", required_argument, NULL, SUMO_OPTION_BASE + 6},                              \
         {"sumo-depart-speed", required_argument, NULL, SUMO_OPTION_BASE + 7},                      \
         {"sumo-args", required_argument, NULL, SUMO_OPTION_BASE + 8},                              \
+        {"sumo-gate-speed", required_argument, NULL, SUMO_OPTION_BASE + 9},                        \
+        {"sumo-output", required_argument, NULL, SUMO_OPTION_BASE + 10},                           \
     {                                                                                              \
-        "sumo-gate-speed", required_argument, NULL, SUMO_OPTION_BASE + 9                           \
+        "screenshots", required_argument, NULL, SUMO_OPTION_BASE + 11                              \
     }
 
 #define SUMO_HELP                                                                                  \
@@ -150,7 +153,16 @@ static const char *const sumo_option_names[] = {
     "  --sumo-step S        SUMO step length, s (T must be a multiple of it)\n"                    \
     "  --sumo-depart-speed  departSpeed of arrivals (max, avg, desired)\n"                         \
     "  --sumo-args '...'    further SUMO options\n"                                                \
-    "  --sumo-gate-speed V  m/s of the closed gate during a wave (0: passes W(P-rho_c))\n"
+    "  --sumo-gate-speed V  m/s of the closed gate during a wave (0: passes W(P-rho_c))\n"         \
+    "  --sumo-output LIST   SUMO's own files of every run, a list of fcd, tripinfo,\n"             \
+    "                       emissions, edgedata, summary (docs/SUMO.md): run and compare\n"        \
+    "                       DIR/sumo/<case>/ (and none/, nowaves/ of the reference runs),\n"       \
+    "                       sweep FILE.sumo/G<G>_pp<p_p>_pa<p_a>_run<r>/<case>/\n"                 \
+    "  --screenshots D[:S]  sumo-gui frames every S plant seconds (default 60) into\n"             \
+    "                       D/<case>/frame_<t_s>.png (implies --gui)\n"                            \
+    "The SUMO network follows road_km (built once with netconvert beside the default\n"            \
+    "network); with --sumo-net its segment 'main' must be road_km long.  SUMO runs\n"              \
+    "report fuel and CO2 on the segment (fuel_kg, co2_kg, fuel_ratio, co2_ratio).\n"
 
 /* true if c was a SUMO option (then *rc says whether it was valid). */
 static bool sumo_option(int c, struct plant_choice *pc, int *rc, struct diag *d)
@@ -161,8 +173,8 @@ static bool sumo_option(int c, struct plant_choice *pc, int *rc, struct diag *d)
     const char *key = sumo_option_names[c - SUMO_OPTION_BASE];
     const char *value = optarg ? optarg : "1"; /* --gui */
     if (pc->n_opts >= RUN_RECORD_OPTS_MAX) {
-        *rc = diag_set(d, CAV_EINVAL, NULL, 0, key, "more than %d SUMO options",
-                       RUN_RECORD_OPTS_MAX);
+        *rc =
+            diag_set(d, CAV_EINVAL, NULL, 0, key, "more than %d SUMO options", RUN_RECORD_OPTS_MAX);
         return true;
     }
     pc->opt_key[pc->n_opts] = key;
@@ -203,6 +215,16 @@ static int plant_choice_take_record(struct plant_choice *pc, const struct run_re
         if (rc != CAV_OK)
             return rc;
     }
+    return CAV_OK;
+}
+
+/* SUMO's own outputs of a run-like command go under DIR/sumo. */
+static int plant_choice_output_root(struct plant_choice *pc, const char *dir, struct diag *d)
+{
+    size_t size = sizeof pc->sumo.output_root;
+    int n = snprintf(pc->sumo.output_root, size, "%s/sumo", dir);
+    if (n < 0 || (size_t)n >= size)
+        return diag_set(d, CAV_EINVAL, dir, 0, "sumo-output", "path too long");
     return CAV_OK;
 }
 
@@ -277,7 +299,10 @@ static void help_run(FILE *f)
           "  --plant P        ctm (default) or sumo (microscopic traffic, docs/SUMO.md)\n"
           "  --out DIR        output directory, created if missing (required)\n"
           "  --keys           list every scenario key with default, range and meaning\n"
-          "\n" SUMO_HELP "\n"
+          "\n",
+          f);
+    fputs(SUMO_HELP, f);
+    fputs("\n"
           "files in DIR:\n"
           "  density.csv   t_s,cell,rho_veh_per_km: true density of every cell at every step\n"
           "                (t_s time s, cell 0-based from upstream, density veh/km both lanes)\n"
@@ -334,7 +359,10 @@ static void help_sweep(FILE *f)
           "  --quiet          no progress on stderr\n"
           "  --fill-in        only complete FILE (e.g. after 'cavsim merge'): refuse, exit 2,\n"
           "                   if FILE does not exist, rather than run the whole sweep\n"
-          "\n" SUMO_HELP "\n"
+          "\n",
+          f);
+    fputs(SUMO_HELP, f);
+    fputs("\n"
           "Rows are appended one whole job at a time as jobs finish, so an interrupted sweep\n"
           "loses nothing; running the same command again resumes, adding only missing rows.\n"
           "Resuming into a file from another scenario, seed, plant, grid or shard, or a file\n"
@@ -472,7 +500,12 @@ static bool common_option(int c, struct override_list *ol, int *rc)
 struct baselines {
     double tts_unc_veh_h;
     double tts_free_veh_h;
+    double fuel_unc_kg, co2_unc_kg; /* case none's fuel and CO2 (NaN on the CTM) */
 };
+#define BASELINES_UNKNOWN                                                                          \
+    {                                                                                              \
+        NAN, NAN, NAN, NAN                                                                         \
+    }
 
 /*
  * Fill what is still NaN in *b for the draw dr on pf (no output), given
@@ -487,13 +520,22 @@ static int baselines_fill(const struct scenario *s, const struct draw *dr, enum 
     int rc = CAV_OK;
     if (cc == CASE_NONE) {
         b->tts_unc_veh_h = res->tts_veh_h;
+        b->fuel_unc_kg = res->fuel_kg;
+        b->co2_unc_kg = res->co2_kg;
     } else if (isnan(b->tts_unc_veh_h)) {
         struct run_result unc;
-        rc = experiment_run(&s->p, dr, CASE_NONE, pf, NULL, &unc, d);
+        rc = plant_factory_label(pf, "none", d);
+        if (rc == CAV_OK)
+            rc = experiment_run(&s->p, dr, CASE_NONE, pf, NULL, &unc, d);
         b->tts_unc_veh_h = unc.tts_veh_h;
+        b->fuel_unc_kg = unc.fuel_kg;
+        b->co2_unc_kg = unc.co2_kg;
     }
-    if (rc == CAV_OK && isnan(b->tts_free_veh_h))
-        rc = experiment_free_tts(&s->p, dr, pf, &b->tts_free_veh_h, d);
+    if (rc == CAV_OK && isnan(b->tts_free_veh_h)) {
+        rc = plant_factory_label(pf, "nowaves", d);
+        if (rc == CAV_OK)
+            rc = experiment_free_tts(&s->p, dr, pf, &b->tts_free_veh_h, d);
+    }
     return rc;
 }
 
@@ -506,8 +548,7 @@ static int baselines_fill(const struct scenario *s, const struct draw *dr, enum 
  */
 static int run_to_dir(const struct scenario *s, const struct draw *dr, enum control_case cc,
                       const struct plant_factory *pf, const struct plant_choice *pc,
-                      const char *dir, struct baselines *b, struct run_summary *sum,
-                      struct diag *d)
+                      const char *dir, struct baselines *b, struct run_summary *sum, struct diag *d)
 {
     struct run_dir *rd = malloc(sizeof *rd);
     if (!rd)
@@ -518,7 +559,9 @@ static int run_to_dir(const struct scenario *s, const struct draw *dr, enum cont
         return rc;
     }
     struct run_result res;
-    rc = experiment_run(&s->p, dr, cc, pf, &rd->out, &res, d);
+    rc = plant_factory_label(pf, control_case_name(cc), d);
+    if (rc == CAV_OK)
+        rc = experiment_run(&s->p, dr, cc, pf, &rd->out, &res, d);
     struct diag d2;
     diag_clear(&d2);
     int rc2 = run_dir_close(rd, &d2);
@@ -558,6 +601,8 @@ static int run_to_dir(const struct scenario *s, const struct draw *dr, enum cont
     /* case none: tts == tts_unc, so exactly 1 where defined */
     sum->removable_ratio =
         experiment_removable_ratio(res.tts_veh_h, sum->tts_unc_veh_h, sum->tts_free_veh_h);
+    sum->fuel_ratio = experiment_plain_ratio(res.fuel_kg, b->fuel_unc_kg);
+    sum->co2_ratio = experiment_plain_ratio(res.co2_kg, b->co2_unc_kg);
     return run_output_write_summary(dir, sum, d);
 }
 
@@ -566,11 +611,15 @@ static void print_run(const struct scenario *s, const struct run_summary *sum, c
     char removable[32] = "n/a";
     if (!isnan(sum->removable_ratio))
         snprintf(removable, sizeof removable, "%.4f", sum->removable_ratio);
+    char fuel[96] = "";
+    if (!isnan(sum->res.fuel_kg))
+        snprintf(fuel, sizeof fuel, ", fuel %.1f kg (ratio %.4f), CO2 %.1f kg", sum->res.fuel_kg,
+                 sum->fuel_ratio, sum->res.co2_kg);
     printf("%s %s case=%s seed=%llu: tts %.3f veh*h (min %.3f, uncontrolled %.3f, no waves "
-           "%.3f), delay ratio %.4f, removable ratio %s, messages %lld -> %s\n",
+           "%.3f), delay ratio %.4f, removable ratio %s, messages %lld%s -> %s\n",
            s->p.name, sum->plant, control_case_name(sum->c), (unsigned long long)s->p.seed,
            sum->res.tts_veh_h, sum->res.tts_min_veh_h, sum->tts_unc_veh_h, sum->tts_free_veh_h,
-           sum->delay_ratio, removable, sum->res.messages, dir);
+           sum->delay_ratio, removable, sum->res.messages, fuel, dir);
     fflush(stdout);
 }
 
@@ -695,8 +744,10 @@ static int cmd_run(int argc, char **argv)
     if (rc == CAV_OK)
         rc = plant_choice_take_record(&a.plant, rec, &d);
     if (rc == CAV_OK)
+        rc = plant_choice_output_root(&a.plant, a.out_dir, &d);
+    if (rc == CAV_OK)
         rc = plant_choose(&a.plant, &pf, &d);
-    struct baselines base = {NAN, NAN};
+    struct baselines base = BASELINES_UNKNOWN;
     if (rc == CAV_OK)
         rc = run_to_dir(s, &dr, a.cc, pf, &a.plant, a.out_dir, &base, &sum, &d);
     if (rc == CAV_OK)
@@ -724,7 +775,8 @@ static void help_compare(FILE *f)
           "  DIR/ctm/<case>/, DIR/sumo/<case>/  run directories as 'cavsim run' writes them\n"
           "                                     (both density fields, estimates, CAVs, ...)\n"
           "  DIR/compare.csv  plant,case,seed,tts_veh_h,tts_min_veh_h,delay_ratio,\n"
-          "                   tts_free_veh_h,removable_ratio,messages,rmse: one row per\n"
+          "                   tts_free_veh_h,removable_ratio,messages,rmse,fuel_kg,co2_kg,\n"
+          "                   fuel_ratio,co2_ratio: one row per\n"
           "                   plant and case (delay and removable ratio against case none\n"
           "                   of the same plant; tts_free the plant's TTS of the draw\n"
           "                   without waves, run once per plant; rmse of the reconstruction)\n"
@@ -754,6 +806,8 @@ static int cmd_compare(int argc, char **argv)
     char path[RUN_DIR_PATH_MAX + 64];
     int rc = load_scenario_and_draw(argv[optind], &a.ol, &s, &dr, &d);
     if (rc == CAV_OK)
+        rc = plant_choice_output_root(&a.plant, a.out_dir, &d);
+    if (rc == CAV_OK)
         rc = run_output_mkdirs(a.out_dir, &d);
     if (rc == CAV_OK) {
         snprintf(path, sizeof path, "%s/compare.csv", a.out_dir);
@@ -771,6 +825,10 @@ static int cmd_compare(int argc, char **argv)
             "removable_ratio",
             "messages",
             "rmse",
+            "fuel_kg",
+            "co2_kg",
+            "fuel_ratio",
+            "co2_ratio",
             NULL,
         };
         if (w_open)
@@ -780,7 +838,7 @@ static int cmd_compare(int argc, char **argv)
     for (int k = 0; rc == CAV_OK && k < 2; k++) {
         const struct plant_factory *pf;
         rc = plant_open(&a.plant, plants[k], &pf, &d);
-        struct baselines base = {NAN, NAN}; /* run once per plant */
+        struct baselines base = BASELINES_UNKNOWN; /* run once per plant */
         for (int c = 0; rc == CAV_OK && c < CASE_COUNT; c++) {
             if (c != CASE_NONE && !a.all_cases && c != (int)a.cc)
                 continue;
@@ -801,6 +859,10 @@ static int cmd_compare(int argc, char **argv)
             csv_field_num(&w, sum.removable_ratio, 10);
             csv_field_int(&w, sum.res.messages);
             csv_field_num(&w, sum.res.rmse, 10);
+            csv_field_num(&w, sum.res.fuel_kg, 10);
+            csv_field_num(&w, sum.res.co2_kg, 10);
+            csv_field_num(&w, sum.fuel_ratio, 10);
+            csv_field_num(&w, sum.co2_ratio, 10);
             csv_row_end(&w);
         }
         plant_choice_release(&a.plant);
@@ -879,7 +941,8 @@ static int cmd_calibrate(int argc, char **argv)
         switch (c) {
         case OPT_OUT: out_path = optarg; break;
         case OPT_HELP: help_calibrate(stdout); return 0;
-        default: return usage_error("calibrate", "bad option or missing value: %s", argv[optind - 1]);
+        default:
+            return usage_error("calibrate", "bad option or missing value: %s", argv[optind - 1]);
         }
     }
     if (argc - optind > 1)
@@ -986,7 +1049,9 @@ static int cmd_sweep(int argc, char **argv)
         case OPT_QUIET: o.progress = false; break;
         case OPT_FILL_IN: o.fill_in = true; break;
         case OPT_HELP: help_sweep(stdout); goto out;
-        default: status = usage_error("sweep", "bad option or missing value: %s", argv[optind - 1]); goto out;
+        default:
+            status = usage_error("sweep", "bad option or missing value: %s", argv[optind - 1]);
+            goto out;
         }
     }
     if (rc != CAV_OK) {
@@ -999,6 +1064,15 @@ static int cmd_sweep(int argc, char **argv)
     }
     if (!o.out_path) {
         status = usage_error("sweep", "%s", "--out FILE.csv is required");
+        goto out;
+    }
+    /* SUMO's own outputs: FILE.sumo/ beside FILE.csv */
+    size_t stem = strlen(o.out_path);
+    if (stem > 4 && strcmp(o.out_path + stem - 4, ".csv") == 0)
+        stem -= 4;
+    if (snprintf(plant.sumo.output_root, sizeof plant.sumo.output_root, "%.*s.sumo", (int)stem,
+                 o.out_path) >= (int)sizeof plant.sumo.output_root) {
+        status = fail(diag_set(&d, CAV_EINVAL, o.out_path, 0, NULL, "path too long"), &d);
         goto out;
     }
     if ((rc = plant_choose(&plant, &o.pf, &d)) != CAV_OK) {
@@ -1047,7 +1121,8 @@ static int cmd_summarize(int argc, char **argv)
         switch (c) {
         case OPT_CSV: csv = true; break;
         case OPT_HELP: help_summarize(stdout); return 0;
-        default: return usage_error("summarize", "bad option or missing value: %s", argv[optind - 1]);
+        default:
+            return usage_error("summarize", "bad option or missing value: %s", argv[optind - 1]);
         }
     }
     if (optind != argc - 1)

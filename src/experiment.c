@@ -68,6 +68,11 @@ static int work_alloc(struct loop_work *w, int n_cavs, int n_cells)
     return CAV_OK;
 }
 
+double experiment_plain_ratio(double x, double x_unc)
+{
+    return x_unc > 0.0 ? x / x_unc : NAN; /* NaN inputs give NaN */
+}
+
 double experiment_delay_ratio(double tts, double tts_unc, double tts_min)
 {
     double denom = tts_unc - tts_min;
@@ -253,6 +258,8 @@ int experiment_run(const struct params *p, const struct draw *dr, enum control_c
     res->veh_out = v.left_veh;
     res->queue_end_veh = v.queue_veh;
     res->rmse = sqrt(sq_err / ((double)p->n_steps * p->n_cells));
+    res->fuel_kg = v.fuel_g / 1000.0;
+    res->co2_kg = v.co2_g / 1000.0;
 out:
     work_free(&w);
 out_observer:
@@ -261,6 +268,11 @@ out_observer:
     clock_gettime(CLOCK_MONOTONIC, &t1);
     res->wall_s = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
     return rc;
+}
+
+int plant_factory_label(const struct plant_factory *pf, const char *label, struct diag *d)
+{
+    return pf->label ? pf->label(pf->ctx, label, d) : CAV_OK;
 }
 
 double experiment_removable_ratio(double tts, double tts_unc, double tts_free)

@@ -25,7 +25,14 @@ struct plant_factory {
     int (*open)(void *ctx, const struct params *p, const struct draw *dr, struct plant *out,
                 struct diag *d);
     void *ctx;
+    /* Name the plant's own files of the runs opened next (SUMO: the
+     * directory <label>/ under its output and screenshot roots); NULL for
+     * a plant that writes none.  label is copied; CAV_OK or CAV_EINVAL. */
+    int (*label)(void *ctx, const char *label, struct diag *d);
 };
+
+/* Set pf's run label if it has one (see plant_factory.label). */
+int plant_factory_label(const struct plant_factory *pf, const char *label, struct diag *d);
 
 /* The CTM plant's factory (ctx unused). */
 extern const struct plant_factory plant_ctm_factory;
@@ -47,6 +54,8 @@ struct run_result {
     long long messages;     /* sensing reports: sensing CAVs x steps (full: cells x steps) */
     double rmse;            /* RMSE of rho_hat against rho over all cells and steps, veh/km */
     double wall_s;          /* wall-clock time of the run              */
+    double fuel_kg, co2_kg; /* fuel burnt and CO2 emitted on the segment
+                               (SUMO's emission model); NaN on the CTM */
 };
 
 /*
@@ -57,6 +66,10 @@ struct run_result {
 int experiment_run(const struct params *p, const struct draw *dr, enum control_case c,
                    const struct plant_factory *pf, const struct run_outputs *out,
                    struct run_result *res, struct diag *d);
+
+/* x / x_unc, e.g. fuel against case none of the same draw; NaN if either
+ * is NaN (a plant without emissions) or x_unc is not positive. */
+double experiment_plain_ratio(double x, double x_unc);
 
 /* (tts - tts_min) / (tts_unc - tts_min); NaN if the denominator is 0. */
 double experiment_delay_ratio(double tts, double tts_unc, double tts_min);

@@ -63,6 +63,8 @@ struct plant_view {
     double left_veh;                /* cumulative vehicles that left it downstream */
     double demand_veh;              /* cumulative vehicles that arrived upstream   */
     double tts_veh_h;               /* sum over steps so far of T*(n_0 + vehicles on segment) */
+    double fuel_g, co2_g;           /* fuel burnt and CO2 emitted on the segment so far, g
+                                       (a microscopic plant's emission model); NaN: none */
 };
 
 /*

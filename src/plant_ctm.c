@@ -4,6 +4,7 @@
  */
 #include "plant_ctm.h"
 
+#include <math.h>
 #include <stdlib.h>
 
 #include "experiment.h"
@@ -26,6 +27,7 @@ static int ctm_observe(void *impl, struct plant_view *v, struct diag *d)
     v->left_veh = pc->road.left;
     v->demand_veh = pc->road.demand;
     v->tts_veh_h = pc->tts_veh_h;
+    v->fuel_g = v->co2_g = NAN; /* the CTM has no emission model */
     return CAV_OK;
 }
 
@@ -92,4 +94,4 @@ int plant_ctm_open(void *ctx, const struct params *p, const struct draw *dr, str
     return CAV_OK;
 }
 
-const struct plant_factory plant_ctm_factory = {"ctm", plant_ctm_open, NULL};
+const struct plant_factory plant_ctm_factory = {"ctm", plant_ctm_open, NULL, NULL};

@@ -27,6 +27,8 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "run_output.h"
+#include "sumo_net.h"
 #include "sumo_shim.h"
 
 #define NET_SPEED_MS 27.78 /* speed limit of every edge in sumo_net/freeway.edg.xml */
@@ -51,6 +53,63 @@ void sumo_options_default(struct sumo_options *o)
     snprintf(o->depart_speed, sizeof o->depart_speed, "avg");
     o->gate_min_speed_ms = 0.5;
     o->gate_speed_ms = 0.01; /* closed: see docs/SUMO.md, "How waves are started" */
+    o->shots_every_s = SUMO_SHOTS_EVERY_S;
+}
+
+static const char *const output_name[] = {"fcd", "tripinfo", "emissions", "edgedata", "summary"};
+#define N_OUTPUTS ((int)(sizeof output_name / sizeof output_name[0]))
+
+/* "fcd,tripinfo" -> SUMO_OUT_* bits; "" or "none" -> 0. */
+static int parse_outputs(const char *value, unsigned *bits, struct diag *d)
+{
+    *bits = 0;
+    if (!value)
+        return diag_set(d, CAV_EINVAL, NULL, 0, "sumo-output", "needs a value");
+    if (strcmp(value, "none") == 0)
+        return CAV_OK;
+    const char *p = value;
+    while (*p) {
+        size_t n = strcspn(p, ",");
+        int k = 0;
+        while (k < N_OUTPUTS &&
+               !(strlen(output_name[k]) == n && strncmp(p, output_name[k], n) == 0))
+            k++;
+        if (k == N_OUTPUTS)
+            return diag_set(d, CAV_EINVAL, NULL, 0, "sumo-output",
+                            "unknown output '%.*s' (" SUMO_OUTPUT_NAMES ")", (int)n, p);
+        *bits |= 1u << k;
+        p += n;
+        if (*p == ',')
+            p++;
+    }
+    return CAV_OK;
+}
+
+/* "DIR" or "DIR:EVERY_S" (EVERY_S > 0, s). */
+static int parse_shots(struct sumo_options *o, const char *value, struct diag *d)
+{
+    if (!value || !value[0])
+        return diag_set(d, CAV_EINVAL, NULL, 0, "screenshots", "needs DIR[:EVERY_S]");
+    const char *colon = strrchr(value, ':');
+    size_t n = colon ? (size_t)(colon - value) : strlen(value);
+    double every = SUMO_SHOTS_EVERY_S;
+    if (colon) {
+        char *end = NULL;
+        errno = 0;
+        every = strtod(colon + 1, &end);
+        if (end == colon + 1 || *end || errno || !(every > 0.0 && every <= 86400.0))
+            return diag_set(d, CAV_EINVAL, NULL, 0, "screenshots",
+                            "'%s' is not DIR:EVERY_S with EVERY_S in (0, 86400] s", value);
+    }
+    if (n == 0 || n >= sizeof o->shots_root)
+        return diag_set(d, CAV_EINVAL, NULL, 0, "screenshots", "'%s': empty or too long a DIR",
+                        value);
+    memcpy(o->shots_root, value, n);
+    o->shots_root[n] = '\0';
+    o->shots_every_s = every;
+    o->gui = true;
+    o->backend = SUMO_BACKEND_TRACI;
+    return CAV_OK;
 }
 
 static int copy_opt(char *dst, size_t size, const char *key, const char *value, struct diag *d)
@@ -75,8 +134,14 @@ int sumo_options_set(struct sumo_options *o, const char *key, const char *value,
                             value ? value : "");
         return CAV_OK;
     }
-    if (strcmp(key, "sumo-net") == 0)
+    if (strcmp(key, "sumo-net") == 0) {
+        o->net_given = true;
         return copy_opt(o->net_path, sizeof o->net_path, key, value, d);
+    }
+    if (strcmp(key, "sumo-output") == 0)
+        return parse_outputs(value, &o->outputs, d);
+    if (strcmp(key, "screenshots") == 0)
+        return parse_shots(o, value, d);
     if (strcmp(key, "sumo-vtypes") == 0)
         return copy_opt(o->vtypes_path, sizeof o->vtypes_path, key, value, d);
     if (strcmp(key, "sumo-binary") == 0)
@@ -135,6 +200,8 @@ struct sumo_session {
     const struct sumo_shim_ops *ops;
     struct sumo_shim *h; /* NULL until the first open, and after SUMO died */
     bool busy;           /* a plant is open on it */
+    bool gui;            /* the SUMO at the other end shows a view (sumo-gui) */
+    char label[256];     /* names the runs' own files (plant_factory.label) */
 };
 
 static void session_drop(struct sumo_session *s)
@@ -185,6 +252,10 @@ struct plant_sumo {
     double demand, entered, left, tts;
     int n_main;
     char vid[32];
+    /* SUMO's own files and sumo-gui frames of this run */
+    char out_dir[SUMO_PATH_MAX];   /* "" : no --sumo-output */
+    char shots_dir[SUMO_PATH_MAX]; /* "" : no --screenshots */
+    double next_shot_s;            /* plant time of the next frame, s */
 };
 
 static int slots(const struct plant_sumo *ps)
@@ -201,6 +272,42 @@ static int plant_fail(struct plant_sumo *ps, struct diag *d, const char *what)
     /* a dead SUMO is dropped; the next open starts a new one */
     session_drop(s);
     return rc;
+}
+
+/* sumo-gui: find out whether the SUMO at the other end shows a view; if
+ * so, frame the second half of the segment and the gate, where the waves
+ * meet the actuators.  Frames need a view. */
+static int gui_prepare(struct plant_sumo *ps, struct diag *d)
+{
+    struct sumo_session *s = ps->s;
+    int yes = 0;
+    if (s->opt.backend == SUMO_BACKEND_TRACI && s->ops->gui_is_running(s->h, &yes) != SHIM_OK)
+        return plant_fail(ps, d, "asking for sumo-gui's view");
+    s->gui = yes != 0;
+    if (ps->shots_dir[0] && !s->gui)
+        return diag_set(d, CAV_EINVAL, NULL, 0, "screenshots",
+                        "the SUMO at the other end shows no view (screenshots need sumo-gui)");
+    double l_m = ps->p->road_km * 1000.0;
+    if (s->gui && !s->opt.connect_host[0] &&
+        s->ops->gui_set_boundary(s->h, 0.5 * l_m, -60.0, l_m + 150.0, 50.0) != SHIM_OK)
+        return plant_fail(ps, d, "framing the view");
+    ps->next_shot_s = 0.0;
+    return CAV_OK;
+}
+
+/* Ask sumo-gui for the frames due at plant time t (taken after SUMO's next step). */
+static int gui_frames(struct plant_sumo *ps, double t, struct diag *d)
+{
+    struct sumo_session *s = ps->s;
+    if (!ps->shots_dir[0] || t < ps->next_shot_s - 1e-9)
+        return CAV_OK;
+    char file[SUMO_PATH_MAX + 32];
+    snprintf(file, sizeof file, "%s/frame_%05.0f.png", ps->shots_dir, t);
+    if (s->ops->gui_screenshot(s->h, file, SUMO_GUI_WIDTH, SUMO_GUI_HEIGHT) != SHIM_OK)
+        return plant_fail(ps, d, "taking a screenshot");
+    while (ps->next_shot_s <= t + 1e-9)
+        ps->next_shot_s += s->opt.shots_every_s;
+    return CAV_OK;
 }
 
 static const char *cav_type_id(enum cav_type t)
@@ -598,6 +705,11 @@ static int sumo_observe(void *impl, struct plant_view *v, struct diag *d)
     v->left_veh = ps->left;
     v->demand_veh = ps->demand;
     v->tts_veh_h = ps->tts;
+    double fuel_mg = NAN, co2_mg = NAN;
+    if (ps->s->h && ps->s->ops->emissions(ps->s->h, &fuel_mg, &co2_mg) != SHIM_OK)
+        fuel_mg = co2_mg = NAN;
+    v->fuel_g = fuel_mg / 1000.0;
+    v->co2_g = co2_mg / 1000.0;
     return CAV_OK;
 }
 
@@ -674,6 +786,8 @@ static int sumo_advance(void *impl, struct diag *d)
         return diag_set(d, CAV_EPLANT, NULL, 0, NULL, "SUMO is gone");
     double t = ps->step * p->step_s, t_next = (ps->step + 1) * p->step_s;
     int rc = add_arrivals(ps, t, t_next, d);
+    if (rc == CAV_OK)
+        rc = gui_frames(ps, t, d);
     if (rc != CAV_OK)
         return rc;
     /* gate changes inside the step happen at their own SUMO step */
@@ -726,26 +840,113 @@ static const struct plant_ops plant_sumo_ops = {
 
 /* SUMO's options for one run; argv points into the struct and the options. */
 struct run_args {
-    char step[32], seed[32];
+    char step[32], seed[32], period[32];
+    char additional[2 * SUMO_PATH_MAX + 2];
+    char files[N_OUTPUTS + 2][SUMO_PATH_MAX + 32];
+    char gui_settings[SUMO_PATH_MAX + 32];
+    char window[32];
     char extra[SUMO_ARGS_MAX];
-    const char *argv[MAX_ARGS + 32];
+    const char *argv[MAX_ARGS + 64];
     int argc;
 };
 
-static int build_args(const struct sumo_session *s, const struct draw *dr, const char *vtypes,
-                      struct run_args *a, struct diag *d)
+/* dir/edgedata.add.xml: SUMO's meandata, traffic and emission totals per
+ * edge and minute (file names relative to it). */
+static int write_edgedata_def(const char *path, struct diag *d)
+{
+    FILE *f = fopen(path, "w");
+    if (!f)
+        return diag_set(d, CAV_EIO, path, 0, NULL, "cannot write: %s", strerror(errno));
+    fputs("<additional>\n"
+          "    <edgeData id=\"traffic\" file=\"edgedata.xml\" period=\"60\"/>\n"
+          "    <edgeData id=\"emissions\" type=\"emissions\" file=\"edgedata_emissions.xml\" "
+          "period=\"60\"/>\n"
+          "</additional>\n",
+          f);
+    if (fclose(f) != 0)
+        return diag_set(d, CAV_EIO, path, 0, NULL, "write failed");
+    return CAV_OK;
+}
+
+/* The options that write SUMO's own files (opt->outputs) into out_dir. */
+static int output_args(const struct sumo_session *s, const char *out_dir, double period_s,
+                       struct run_args *a, int *n, struct diag *d)
+{
+    unsigned bits = s->opt.outputs;
+    snprintf(a->period, sizeof a->period, "%g", period_s);
+    int f = 0;
+#define OUT_FILE(name)                                                                             \
+    (snprintf(a->files[f], sizeof a->files[f], "%s/%s", out_dir, name), a->files[f++])
+    if (bits & SUMO_OUT_FCD) {
+        a->argv[(*n)++] = "--fcd-output";
+        a->argv[(*n)++] = OUT_FILE("fcd.xml");
+        a->argv[(*n)++] = "--device.fcd.period";
+        a->argv[(*n)++] = a->period;
+    }
+    if (bits & SUMO_OUT_TRIPINFO) {
+        a->argv[(*n)++] = "--tripinfo-output";
+        a->argv[(*n)++] = OUT_FILE("tripinfo.xml");
+        a->argv[(*n)++] = "--tripinfo-output.write-unfinished";
+    }
+    if (bits & SUMO_OUT_EMISSIONS) {
+        a->argv[(*n)++] = "--emission-output";
+        a->argv[(*n)++] = OUT_FILE("emissions.xml");
+        a->argv[(*n)++] = "--device.emissions.period";
+        a->argv[(*n)++] = a->period;
+    }
+    if (bits & (SUMO_OUT_TRIPINFO | SUMO_OUT_EMISSIONS)) {
+        a->argv[(*n)++] = "--device.emissions.probability"; /* emissions in tripinfo too */
+        a->argv[(*n)++] = "1";
+    }
+    if (bits & SUMO_OUT_SUMMARY) {
+        a->argv[(*n)++] = "--summary-output";
+        a->argv[(*n)++] = OUT_FILE("summary.xml");
+    }
+    if (bits & SUMO_OUT_EDGEDATA) {
+        const char *def = OUT_FILE("edgedata.add.xml");
+        int rc = write_edgedata_def(def, d);
+        if (rc != CAV_OK)
+            return rc;
+        size_t len = strlen(a->additional);
+        snprintf(a->additional + len, sizeof a->additional - len, ",%s", def);
+    }
+#undef OUT_FILE
+    return CAV_OK;
+}
+
+static int build_args(const struct sumo_session *s, const struct params *p, const struct draw *dr,
+                      const char *net, const char *vtypes, const char *out_dir, struct run_args *a,
+                      struct diag *d)
 {
     int n = 0;
     snprintf(a->step, sizeof a->step, "%g", s->opt.step_length_s);
     snprintf(a->seed, sizeof a->seed, "%d", (int)(dr->seed % 2147483647ULL));
-    const char *fixed[] = {
-        "-n",     s->opt.net_path, "-a",      vtypes, "--step-length",       a->step,
-        "--seed", a->seed,         "--begin", "0",    PLANT_SUMO_COMMON_ARGS};
+    snprintf(a->additional, sizeof a->additional, "%s", vtypes);
+    const char *fixed[] = {"-n",      net, "--step-length",       a->step, "--seed", a->seed,
+                           "--begin", "0", PLANT_SUMO_COMMON_ARGS};
     for (size_t k = 0; k < sizeof fixed / sizeof fixed[0]; k++)
         a->argv[n++] = fixed[k];
-    if (s->opt.gui) {
+    a->argv[n++] = "-a";
+    a->argv[n++] = a->additional;
+    if (out_dir[0]) {
+        int rc = output_args(s, out_dir, p->step_s, a, &n, d);
+        if (rc != CAV_OK)
+            return rc;
+    }
+    if (s->opt.gui && !s->opt.connect_host[0]) {
         a->argv[n++] = "--start";
         a->argv[n++] = "--quit-on-end";
+        /* the view: colours, vehicles exaggerated (sumo_net/gui.view.xml) */
+        const char *slash = strrchr(net, '/');
+        int dir = slash ? (int)(slash - net + 1) : 0;
+        snprintf(a->gui_settings, sizeof a->gui_settings, "%.*s" SUMO_GUI_SETTINGS, dir, net);
+        if (access(a->gui_settings, R_OK) == 0) {
+            a->argv[n++] = "--gui-settings-file";
+            a->argv[n++] = a->gui_settings;
+        }
+        snprintf(a->window, sizeof a->window, "%d,%d", SUMO_GUI_WIDTH, SUMO_GUI_HEIGHT);
+        a->argv[n++] = "--window-size";
+        a->argv[n++] = a->window;
     }
     memcpy(a->extra, s->opt.extra_args, sizeof a->extra);
     a->extra[sizeof a->extra - 1] = '\0';
@@ -757,6 +958,19 @@ static int build_args(const struct sumo_session *s, const struct draw *dr, const
     }
     a->argc = n;
     return CAV_OK;
+}
+
+/* The directory root/label (made), into out; "" when root is "". */
+static int run_files_dir(const char *root, const char *label, char *out, size_t size,
+                         struct diag *d)
+{
+    out[0] = '\0';
+    if (!root[0])
+        return CAV_OK;
+    int n = snprintf(out, size, "%s/%s", root, label[0] ? label : "run");
+    if (n < 0 || (size_t)n >= size)
+        return diag_set(d, CAV_EIO, root, 0, NULL, "path too long");
+    return run_output_mkdirs(out, d);
 }
 
 static int plant_sumo_open(void *ctx, const struct params *p, const struct draw *dr,
@@ -772,7 +986,7 @@ static int plant_sumo_open(void *ctx, const struct params *p, const struct draw 
                         "T = %g s is not a multiple of the SUMO step %g s", p->step_s,
                         s->opt.step_length_s);
     /* files first: a clear CAV_EIO beats SUMO's message */
-    char vtypes[SUMO_PATH_MAX];
+    char vtypes[SUMO_PATH_MAX], net[SUMO_PATH_MAX];
     if (s->opt.vtypes_path[0]) {
         snprintf(vtypes, sizeof vtypes, "%s", s->opt.vtypes_path);
     } else {
@@ -788,6 +1002,19 @@ static int plant_sumo_open(void *ctx, const struct params *p, const struct draw 
     if (access(vtypes, R_OK) != 0)
         return diag_set(d, CAV_EIO, vtypes, 0, "sumo-vtypes",
                         "cannot read the SUMO vehicle types: %s", strerror(errno));
+    /* the network for this road length, built beside the default one */
+    int rc = CAV_OK;
+    if (s->opt.net_given)
+        snprintf(net, sizeof net, "%s", s->opt.net_path);
+    else if ((rc = sumo_net_for_road(s->opt.net_path, p->road_km, net, sizeof net, d)) != CAV_OK)
+        return rc;
+    char out_dir[SUMO_PATH_MAX], shots_dir[SUMO_PATH_MAX];
+    if (s->opt.outputs && !s->opt.output_root[0])
+        return diag_set(d, CAV_EINVAL, NULL, 0, "sumo-output", "no directory for SUMO's outputs");
+    if ((rc = run_files_dir(s->opt.outputs ? s->opt.output_root : "", s->label, out_dir,
+                            sizeof out_dir, d)) != CAV_OK ||
+        (rc = run_files_dir(s->opt.shots_root, s->label, shots_dir, sizeof shots_dir, d)) != CAV_OK)
+        return rc;
 
     struct plant_sumo *ps = calloc(1, sizeof *ps);
     if (!ps)
@@ -799,7 +1026,8 @@ static int plant_sumo_open(void *ctx, const struct params *p, const struct draw 
     ps->t0 = ps->dt;
     ps->cell_m = p->cell_km * 1000.0;
     ps->gate_now = NET_SPEED_MS;
-    int rc = CAV_OK;
+    snprintf(ps->out_dir, sizeof ps->out_dir, "%s", out_dir);
+    snprintf(ps->shots_dir, sizeof ps->shots_dir, "%s", shots_dir);
     ps->rho = calloc((size_t)p->n_cells, sizeof *ps->rho);
     ps->speed = calloc((size_t)p->n_cells, sizeof *ps->speed);
     ps->cavs = calloc((size_t)dr->n_cavs + 1, sizeof *ps->cavs);
@@ -819,7 +1047,7 @@ static int plant_sumo_open(void *ctx, const struct params *p, const struct draw 
     /* start or reload SUMO */
     struct run_args ra;
     memset(&ra, 0, sizeof ra);
-    if ((rc = build_args(s, dr, vtypes, &ra, d)) != CAV_OK) {
+    if ((rc = build_args(s, p, dr, net, vtypes, out_dir, &ra, d)) != CAV_OK) {
         sumo_destroy(ps);
         return rc;
     }
@@ -836,7 +1064,7 @@ static int plant_sumo_open(void *ctx, const struct params *p, const struct draw 
         if (s->ops->open(&s->h, &st, err, sizeof err) != SHIM_OK) {
             s->h = NULL;
             sumo_destroy(ps);
-            return diag_set(d, CAV_EPLANT, s->opt.net_path, 0, NULL, "SUMO (%s) did not start: %s",
+            return diag_set(d, CAV_EPLANT, net, 0, NULL, "SUMO (%s) did not start: %s",
                             s->ops->name, err);
         }
     }
@@ -854,9 +1082,9 @@ static int plant_sumo_open(void *ctx, const struct params *p, const struct draw 
     }
     if (fabs(main_m - p->road_km * 1000.0) > 0.5) {
         sumo_destroy(ps);
-        return diag_set(d, CAV_EINVAL, s->opt.net_path, 0, "road_km",
+        return diag_set(d, CAV_EINVAL, net, 0, "road_km",
                         "the SUMO network's segment 'main' is %.1f m long, the scenario's "
-                        "road %.1f m",
+                        "road %.1f m (leave out --sumo-net: the network follows road_km)",
                         main_m, p->road_km * 1000.0);
     }
     struct sumo_vtype_info vt;
@@ -894,6 +1122,16 @@ static int plant_sumo_open(void *ctx, const struct params *p, const struct draw 
         return rc;
     }
     if ((rc = read_main(ps, d)) != CAV_OK) {
+        sumo_destroy(ps);
+        return rc;
+    }
+    /* fuel and CO2 on main, from plant time 0 on */
+    if (s->ops->meter_edge(s->h, MAIN_EDGE) != SHIM_OK) {
+        rc = plant_fail(ps, d, "metering fuel and CO2 on main");
+        sumo_destroy(ps);
+        return rc;
+    }
+    if ((rc = gui_prepare(ps, d)) != CAV_OK) {
         sumo_destroy(ps);
         return rc;
     }
@@ -948,6 +1186,15 @@ int plant_sumo_counts(void *impl, struct plant_sumo_counts *c, struct diag *d)
 
 /* ---- the factory ---------------------------------------------------------- */
 
+static int plant_sumo_label(void *ctx, const char *label, struct diag *d)
+{
+    struct sumo_session *s = ctx;
+    if (strlen(label) >= sizeof s->label)
+        return diag_set(d, CAV_EINVAL, NULL, 0, NULL, "run label too long");
+    snprintf(s->label, sizeof s->label, "%s", label);
+    return CAV_OK;
+}
+
 int plant_sumo_factory_init(struct plant_factory *pf, const struct sumo_options *opt,
                             struct diag *d)
 {
@@ -965,6 +1212,7 @@ int plant_sumo_factory_init(struct plant_factory *pf, const struct sumo_options 
     pf->name = "sumo";
     pf->open = plant_sumo_open;
     pf->ctx = s;
+    pf->label = plant_sumo_label;
     return CAV_OK;
 }
 

@@ -50,6 +50,28 @@
 
 enum sumo_backend { SUMO_BACKEND_LIBSUMO = 0, SUMO_BACKEND_TRACI = 1 };
 
+/*
+ * SUMO's own outputs of a run (--sumo-output LIST), written into
+ * output_root/<run label>/ (docs/SUMO.md, "SUMO's own outputs"):
+ *   fcd        fcd.xml: every vehicle's position, speed, lane, every T
+ *   tripinfo   tripinfo.xml: one line per vehicle (depart, arrival, waiting
+ *              time, time loss) with its fuel and emissions; vehicles still
+ *              on the road at the end too
+ *   emissions  emissions.xml: every vehicle's fuel and emissions, every T
+ *   edgedata   edgedata.xml (traffic) and edgedata_emissions.xml (totals of
+ *              fuel and emissions) per edge and minute
+ *   summary    summary.xml: vehicles loaded, running, waiting, every step
+ */
+enum {
+    SUMO_OUT_FCD = 1u << 0,
+    SUMO_OUT_TRIPINFO = 1u << 1,
+    SUMO_OUT_EMISSIONS = 1u << 2,
+    SUMO_OUT_EDGEDATA = 1u << 3,
+    SUMO_OUT_SUMMARY = 1u << 4,
+};
+#define SUMO_OUTPUT_NAMES "fcd, tripinfo, emissions, edgedata, summary"
+#define SUMO_SHOTS_EVERY_S 60.0 /* default frame interval of --screenshots */
+
 struct sumo_options {
     enum sumo_backend backend;
     char net_path[SUMO_PATH_MAX];    /* default "build/sumo/freeway.net.xml" (from CWD) */
@@ -64,6 +86,13 @@ struct sumo_options {
     double gate_min_speed_ms;        /* lowest speed limit of the gate during a wave */
     double gate_speed_ms;            /* > 0: this gate speed for every wave instead of
                                         the one that passes W (P - rho_c) */
+    bool net_given;                  /* net_path from --sumo-net: used as it is; else the
+                                        network follows road_km (sumo_net.h) */
+    unsigned outputs;                /* SUMO's own files per run: SUMO_OUT_* bits */
+    char output_root[SUMO_PATH_MAX]; /* they go to output_root/<run label>/ */
+    char shots_root[SUMO_PATH_MAX];  /* --screenshots: sumo-gui frames into
+                                        shots_root/<run label>/, "" none */
+    double shots_every_s;            /* plant seconds between two frames */
     bool skip_read;                  /* benchmark only: step without reading or binning */
     int read_method;                 /* benchmark only: enum sumo_shim_read_method, 0 = the
                                         backend's cheapest */
@@ -78,8 +107,10 @@ void sumo_options_default(struct sumo_options *o);
  * (libsumo|traci), "sumo-net", "sumo-vtypes", "sumo-binary", "sumo-connect"
  * (HOST:PORT, implies traci), "gui" (value NULL, "1" or "0"; implies
  * traci), "sumo-step" (s), "sumo-depart-speed", "sumo-args", "sumo-gate-speed"
- * (m/s, 0 = from rho_c).  Returns
- * CAV_OK, or CAV_EINVAL with d->field = key.
+ * (m/s, 0 = from rho_c), "sumo-output" (a comma-separated list of
+ * SUMO_OUTPUT_NAMES; output_root is the caller's to set), "screenshots"
+ * (DIR[:EVERY_S], implies gui).  Returns CAV_OK, or CAV_EINVAL with
+ * d->field = key.
  */
 int sumo_options_set(struct sumo_options *o, const char *key, const char *value, struct diag *d);
 
@@ -93,6 +124,11 @@ int sumo_options_set(struct sumo_options *o, const char *key, const char *value,
 int plant_sumo_factory_init(struct plant_factory *pf, const struct sumo_options *opt,
                             struct diag *d);
 void plant_sumo_factory_release(struct plant_factory *pf);
+
+/* The view of sumo-gui (--gui): settings file beside the network. */
+#define SUMO_GUI_SETTINGS "gui.view.xml"
+#define SUMO_GUI_WIDTH 1600 /* window and screenshot size, pixels */
+#define SUMO_GUI_HEIGHT 400
 
 /* Wall-clock figures of one plant-only run (no estimation or control). */
 struct sumo_timing {

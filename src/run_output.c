@@ -140,8 +140,7 @@ static void record_write(FILE *f, const struct run_record *rec)
 }
 
 /* Append text to the value `last` points at (a continuation line). */
-static int record_append(char *value, const char *text, const char *path, long ln,
-                         struct diag *d)
+static int record_append(char *value, const char *text, const char *path, long ln, struct diag *d)
 {
     size_t used = strlen(value), n = strlen(text);
     if (used + n >= RUN_RECORD_VALUE_MAX)
@@ -166,7 +165,8 @@ static int record_parse_line(char *text, struct run_record *rec, char **last, co
         dst = rec->case_name, size = sizeof rec->case_name;
     } else if (strcmp(key, "plant") == 0) {
         dst = rec->plant, size = sizeof rec->plant;
-    } else if (strncmp(key, "sumo-", 5) == 0 || strcmp(key, "gui") == 0) {
+    } else if (strncmp(key, "sumo-", 5) == 0 || strcmp(key, "gui") == 0 ||
+               strcmp(key, "screenshots") == 0) {
         if (rec->n_opts >= RUN_RECORD_OPTS_MAX)
             return diag_set(d, CAV_EPARSE, path, ln, key, "too many #@run options");
         if (strlen(key) >= sizeof rec->opt_key[0])
@@ -207,8 +207,8 @@ int run_output_read_record(const char *path, struct run_record *rec, struct diag
     return rc;
 }
 
-int run_output_write_params(const char *dir, const struct scenario *s,
-                            const struct run_record *rec, struct diag *d)
+int run_output_write_params(const char *dir, const struct scenario *s, const struct run_record *rec,
+                            struct diag *d)
 {
     char path[RUN_DIR_PATH_MAX];
     int rc = join(path, sizeof path, dir, "params.ini", d);
@@ -248,6 +248,10 @@ int run_output_write_summary(const char *dir, const struct run_summary *s, struc
         "veh_in",
         "veh_out",
         "queue_end_veh",
+        "fuel_kg",
+        "co2_kg",
+        "fuel_ratio",
+        "co2_ratio",
         "wall_s",
         "cavsim_version",
         NULL,
@@ -283,6 +287,10 @@ int run_output_write_summary(const char *dir, const struct run_summary *s, struc
     csv_field_num(&w, s->res.veh_in, 10);
     csv_field_num(&w, s->res.veh_out, 10);
     csv_field_num(&w, s->res.queue_end_veh, 10);
+    csv_field_num(&w, s->res.fuel_kg, 10); /* NaN (CTM): empty */
+    csv_field_num(&w, s->res.co2_kg, 10);
+    csv_field_num(&w, s->fuel_ratio, 10);
+    csv_field_num(&w, s->co2_ratio, 10);
     csv_field_fixed(&w, s->res.wall_s, 6);
     csv_field_str(&w, cavsim_version_string());
     csv_row_end(&w);

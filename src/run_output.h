@@ -70,8 +70,8 @@ struct run_record {
 
 /* Write dir/params.ini: the cavsim version, rec (may be NULL) and every
  * resolved parameter of s (the seed included).  CAV_OK or CAV_EIO. */
-int run_output_write_params(const char *dir, const struct scenario *s,
-                            const struct run_record *rec, struct diag *d);
+int run_output_write_params(const char *dir, const struct scenario *s, const struct run_record *rec,
+                            struct diag *d);
 
 /*
  * Read the #@run lines of path (a params.ini; any other scenario file has
@@ -94,6 +94,8 @@ struct run_summary {
     double delay_ratio;     /* against that none run; 1 for none        */
     double tts_free_veh_h;  /* TTS of case none on the draw without waves */
     double removable_ratio; /* experiment_removable_ratio; NaN: no cost to remove */
+    double fuel_ratio;      /* fuel / that of case none on the same draw; NaN on the CTM */
+    double co2_ratio;       /* CO2 / that of case none on the same draw; NaN on the CTM */
 };
 
 /* Write dir/summary.csv (header + one row; a NaN is an empty field).

@@ -24,7 +24,10 @@ struct group {
     double *ratio;     /* [n_rows] */
     double *removable; /* [n_rows] */
     double *messages;  /* [n_rows] */
-    double med_ratio, med_removable, med_messages;
+    long n_fuel;       /* non-NaN fuel ratios (SUMO rows) */
+    double *fuel;      /* [n_rows] fuel ratios */
+    double *co2;       /* [n_rows] CO2 ratios */
+    double med_ratio, med_removable, med_messages, med_fuel, med_co2;
 };
 
 /* The values of one row of the sweep file. */
@@ -33,6 +36,7 @@ struct row {
     double ratio;     /* NaN if empty */
     double removable; /* NaN if empty or no such column */
     double messages;
+    double fuel, co2; /* fuel and CO2 ratios; NaN if empty or no such column */
 };
 
 static int group_cmp(const void *a, const void *b)
@@ -97,18 +101,23 @@ static void print_csv(FILE *out, const struct group *g, long n)
             &w, summarize_paper_reduction(g[i].gap_km, g[i].p_probe, g[i].p_actuator, g[i].c), 15);
         csv_field_num(&w, g[i].med_removable, 6); /* NaN (none defined) stays empty */
         csv_field_int(&w, g[i].n_removable);
+        csv_field_num(&w, g[i].med_fuel, 6); /* NaN (CTM) stays empty */
+        csv_field_num(&w, g[i].med_co2, 6);
         csv_row_end(&w);
     }
 }
 
-/* The two tables of summarize: delay ratios, then removable ratios. */
-enum table_kind { TABLE_DELAY, TABLE_REMOVABLE };
+/* The tables of summarize: delay ratios, removable ratios, and (SUMO)
+ * fuel and CO2 ratios. */
+enum table_kind { TABLE_DELAY, TABLE_REMOVABLE, TABLE_FUEL };
 
 /* Text of the cell of group x (NULL: no such group) in a table of kind. */
 static void format_cell(char *cell, size_t size, const struct group *x, enum table_kind kind)
 {
     if (!x)
         snprintf(cell, size, "-");
+    else if (kind == TABLE_FUEL)
+        snprintf(cell, size, "%.3f / %.3f", x->med_fuel, x->med_co2);
     else if (kind == TABLE_REMOVABLE && !isnan(x->med_removable))
         snprintf(cell, size, "%.3f [%ld]", x->med_removable, x->n_removable);
     else if (kind == TABLE_REMOVABLE)
@@ -143,11 +152,16 @@ static void print_block(FILE *out, const struct group *g, long b, long i, const 
         fprintf(out,
                 "plant %s, p_a = %g: median delay ratio (reduction %%) [median messages per run]\n",
                 g[b].plant, g[b].p_actuator);
-    else
+    else if (kind == TABLE_REMOVABLE)
         fprintf(out,
                 "plant %s, p_a = %g: median removable ratio, the share of the waves' cost left "
                 "[runs whose waves cost >= %g veh h]\n",
                 g[b].plant, g[b].p_actuator, EXPERIMENT_REMOVABLE_MIN_VEH_H);
+    else
+        fprintf(out,
+                "plant %s, p_a = %g: median fuel ratio / CO2 ratio, against case none of the "
+                "same draw\n",
+                g[b].plant, g[b].p_actuator);
     int width = kind == TABLE_DELAY ? 27 : 16;
     fprintf(out, "%6s %5s %5s", "G_km", "p_p", "runs");
     for (int c = 0; c < CASE_COUNT; c++)
@@ -203,6 +217,13 @@ static void print_table(FILE *out, const struct group *g, long n, bool has_remov
             fprintf(out,
                     "(no removable_ratio column: a sweep file of an older cavsim; no removable "
                     "ratios)\n");
+        bool has_fuel = false;
+        for (long k = b; k < i; k++)
+            has_fuel = has_fuel || g[k].n_fuel > 0;
+        if (has_fuel) {
+            fputc('\n', out);
+            print_block(out, g, b, i, has_case, TABLE_FUEL);
+        }
         if (i < n)
             fputc('\n', out);
     }
@@ -218,9 +239,15 @@ static int number_or_nan(const struct csv_table *t, long r, int col, const char 
     return csv_table_number(t, r, col, path, out, d);
 }
 
-enum { C_PLANT, C_G, C_PP, C_PA, C_CASE, C_RATIO, C_MSG, C_REMOVABLE, N_COL };
-static const char *const col_names[N_COL] = {"plant", "G_km",        "p_p",      "p_a",
-                                             "case",  "delay_ratio", "messages", "removable_ratio"};
+enum { C_PLANT, C_G, C_PP, C_PA, C_CASE, C_RATIO, C_MSG, C_REMOVABLE, C_FUEL, C_CO2, N_COL };
+static const char *const col_names[N_COL] = {
+    "plant",           "G_km",       "p_p",      "p_a", "case", "delay_ratio", "messages",
+    "removable_ratio", "fuel_ratio", "co2_ratio"};
+/* columns an older sweep file may lack (its values are NaN) */
+static bool col_optional(int k)
+{
+    return k == C_REMOVABLE || k == C_FUEL || k == C_CO2;
+}
 
 /* Read row r of t (columns col[], col[C_REMOVABLE] may be -1) into *row. */
 static int row_read(const struct csv_table *t, long r, const int *col, const char *path,
@@ -238,7 +265,9 @@ static int row_read(const struct csv_table *t, long r, const int *col, const cha
         (rc = csv_table_number(t, r, col[C_PA], path, &key->p_actuator, d)) != CAV_OK ||
         (rc = csv_table_number(t, r, col[C_MSG], path, &row->messages, d)) != CAV_OK ||
         (rc = number_or_nan(t, r, col[C_RATIO], path, &row->ratio, d)) != CAV_OK ||
-        (rc = number_or_nan(t, r, col[C_REMOVABLE], path, &row->removable, d)) != CAV_OK)
+        (rc = number_or_nan(t, r, col[C_REMOVABLE], path, &row->removable, d)) != CAV_OK ||
+        (rc = number_or_nan(t, r, col[C_FUEL], path, &row->fuel, d)) != CAV_OK ||
+        (rc = number_or_nan(t, r, col[C_CO2], path, &row->co2, d)) != CAV_OK)
         return rc;
     key->c = control_case_parse(csv_table_get(t, r, col[C_CASE]));
     if (key->c < 0)
@@ -268,7 +297,9 @@ static int group_medians(struct group *g, long n, const struct row *rows, const 
         g[k].ratio = malloc(size);
         g[k].removable = malloc(size);
         g[k].messages = malloc(size);
-        if (!g[k].ratio || !g[k].removable || !g[k].messages)
+        g[k].fuel = malloc(size);
+        g[k].co2 = malloc(size);
+        if (!g[k].ratio || !g[k].removable || !g[k].messages || !g[k].fuel || !g[k].co2)
             return CAV_ENOMEM;
         g[k].n_rows = 0;
     }
@@ -279,11 +310,17 @@ static int group_medians(struct group *g, long n, const struct row *rows, const 
             x->ratio[x->n_ratio++] = rows[r].ratio;
         if (!isnan(rows[r].removable))
             x->removable[x->n_removable++] = rows[r].removable;
+        if (!isnan(rows[r].fuel) && !isnan(rows[r].co2)) {
+            x->fuel[x->n_fuel] = rows[r].fuel;
+            x->co2[x->n_fuel++] = rows[r].co2;
+        }
     }
     for (long k = 0; k < n; k++) {
         g[k].med_ratio = median(g[k].ratio, g[k].n_ratio);
         g[k].med_removable = median(g[k].removable, g[k].n_removable);
         g[k].med_messages = median(g[k].messages, g[k].n_rows);
+        g[k].med_fuel = median(g[k].fuel, g[k].n_fuel);
+        g[k].med_co2 = median(g[k].co2, g[k].n_fuel);
     }
     return CAV_OK;
 }
@@ -296,7 +333,7 @@ int summarize_file(const char *path, bool csv, FILE *out, struct diag *d)
         return rc;
     int col[N_COL];
     for (int k = 0; k < N_COL; k++)
-        if ((col[k] = csv_table_column(&t, col_names[k])) < 0 && k != C_REMOVABLE) {
+        if ((col[k] = csv_table_column(&t, col_names[k])) < 0 && !col_optional(k)) {
             csv_table_free(&t);
             return diag_set(d, CAV_EPARSE, path, 1, col_names[k], "column missing from the header");
         }
@@ -333,6 +370,8 @@ out:
         free(g[k].ratio);
         free(g[k].removable);
         free(g[k].messages);
+        free(g[k].fuel);
+        free(g[k].co2);
     }
     free(g);
     free(rows);

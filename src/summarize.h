@@ -8,7 +8,8 @@
  * them; a file without the column, from an older cavsim, has none).  The
  * paper's headline reductions are put beside the G = 0.5 km groups (p_a =
  * 0.3): full ~80 %, all ~72 % at every p_p; predefined ~60 % and adaptive
- * ~65 % at the paper's lowest p_p, 0.1.
+ * ~65 % at the paper's lowest p_p, 0.1.  Rows with fuel and CO2 ratios
+ * (SUMO) give their medians too (empty for the CTM).
  */
 #ifndef CAVSIM_SUMMARIZE_H
 #define CAVSIM_SUMMARIZE_H
@@ -21,7 +22,8 @@
 /* The columns of `summarize --csv`. */
 #define SUMMARIZE_CSV_HEADER                                                                       \
     "plant,G_km,p_p,p_a,case,runs,median_delay_ratio,reduction_pct,median_messages,"               \
-    "paper_reduction_pct,median_removable_ratio,removable_runs"
+    "paper_reduction_pct,median_removable_ratio,removable_runs,median_fuel_ratio,"                 \
+    "median_co2_ratio"
 
 /*
  * Read the sweep file at path and print the summary to out: an aligned

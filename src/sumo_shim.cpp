@@ -77,6 +77,11 @@ struct Impl {
     std::string err;
     enum sumo_shim_read_method method = SHIM_READ_DEFAULT;
     std::set<std::string> subscribed; /* edges with a context subscription */
+    /* the edge whose fuel and CO2 every step adds up (meter_edge), "" none */
+    std::string metered;
+    double step_s = 0.0;                /* SUMO step length while metering, s */
+    double now = 0.0;                   /* SUMO time of the last metered step, s */
+    double fuel_mg = 0.0, co2_mg = 0.0; /* totals on the metered edge      */
     /* traci: the SUMO we started */
     pid_t pid = 0;
     std::string log_path;
@@ -426,6 +431,29 @@ int do_subscribe(Impl *p, const std::string &edge)
     return SHIM_OK;
 }
 
+/* Fuel and CO2 of the vehicles on the metered edge in the step just made,
+ * mg/s: libsumo asks, traci reads the variable subscription that came with
+ * the step (no round trip). */
+void meter_rates(Impl *p, double *fuel, double *co2)
+{
+#ifdef SHIM_TRACI
+    const libsumo::TraCIResults r = S::Edge::getSubscriptionResults(p->metered);
+    auto f = r.find(libsumo::VAR_FUELCONSUMPTION);
+    auto c = r.find(libsumo::VAR_CO2EMISSION);
+    const libsumo::TraCIDouble *fd =
+        f == r.end() ? nullptr : dynamic_cast<const libsumo::TraCIDouble *>(f->second.get());
+    const libsumo::TraCIDouble *cd =
+        c == r.end() ? nullptr : dynamic_cast<const libsumo::TraCIDouble *>(c->second.get());
+    if (!fd || !cd)
+        throw libsumo::TraCIException("no fuel/CO2 subscription results for edge " + p->metered);
+    *fuel = fd->value;
+    *co2 = cd->value;
+#else
+    *fuel = S::Edge::getFuelConsumption(p->metered);
+    *co2 = S::Edge::getCO2Emission(p->metered);
+#endif
+}
+
 void push_vehicle(Impl *p, const std::string &id, double pos, double v, int lane)
 {
     long num = -1;
@@ -533,6 +561,8 @@ int shim_load(struct sumo_shim *h, const char *const *args, int n_args)
     SHIM_BEGIN(h, "load")
     std::vector<std::string> a = to_vector(args, n_args);
     p->subscribed.clear();
+    p->metered.clear();
+    p->fuel_mg = p->co2_mg = 0.0;
 #ifdef SHIM_TRACI
     S::Simulation::load(a);
 #else
@@ -597,7 +627,91 @@ int shim_step(struct sumo_shim *h, double t_s)
 {
     SHIM_BEGIN(h, "step")
     S::Simulation::step(t_s);
+    if (!p->metered.empty()) {
+        /* the rates of the step reached stand for the whole interval */
+        double t_new = t_s > p->now + 0.5 * p->step_s ? t_s : p->now + p->step_s;
+        double fuel = 0.0, co2 = 0.0;
+        meter_rates(p, &fuel, &co2);
+        p->fuel_mg += fuel * (t_new - p->now);
+        p->co2_mg += co2 * (t_new - p->now);
+        p->now = t_new;
+    }
     SHIM_END
+}
+
+int shim_meter_edge(struct sumo_shim *h, const char *edge)
+{
+    SHIM_BEGIN(h, "meter_edge")
+    p->metered = edge;
+    p->fuel_mg = p->co2_mg = 0.0;
+    p->step_s = S::Simulation::getDeltaT();
+    p->now = S::Simulation::getTime();
+#ifdef SHIM_TRACI
+    S::Edge::subscribe(p->metered, {libsumo::VAR_FUELCONSUMPTION, libsumo::VAR_CO2EMISSION});
+#endif
+    SHIM_END
+}
+
+int shim_emissions(struct sumo_shim *h, double *fuel_mg, double *co2_mg)
+{
+    Impl *p = impl_of(h);
+    if (!p)
+        return SHIM_EINVAL;
+    *fuel_mg = p->fuel_mg;
+    *co2_mg = p->co2_mg;
+    return SHIM_OK;
+}
+
+int shim_gui_is_running(struct sumo_shim *h, int *yes)
+{
+    *yes = 0;
+#ifdef SHIM_TRACI
+    Impl *p = impl_of(h);
+    if (!p)
+        return SHIM_EINVAL;
+    if (p->dead)
+        return SHIM_ECONN;
+    try {
+        *yes = S::GUI::hasView("View #0") ? 1 : 0;
+    } catch (const libsumo::TraCIException &) {
+        *yes = 0; /* command-line sumo: "GUI is not running" */
+    } catch (...) {
+        return fail_current(p, "GUI.hasView");
+    }
+    return SHIM_OK;
+#else
+    return impl_of(h) ? SHIM_OK : SHIM_EINVAL;
+#endif
+}
+
+int shim_gui_screenshot(struct sumo_shim *h, const char *filename, int width, int height)
+{
+#ifdef SHIM_TRACI
+    SHIM_BEGIN(h, "GUI.screenshot")
+    S::GUI::screenshot("View #0", filename, width, height);
+    SHIM_END
+#else
+    (void)filename, (void)width, (void)height;
+    Impl *p = impl_of(h);
+    if (p)
+        p->err = "libsumo: no sumo-gui in process (screenshots need the traci backend)";
+    return SHIM_EINVAL;
+#endif
+}
+
+int shim_gui_set_boundary(struct sumo_shim *h, double xmin, double ymin, double xmax, double ymax)
+{
+#ifdef SHIM_TRACI
+    SHIM_BEGIN(h, "GUI.setBoundary")
+    S::GUI::setBoundary("View #0", xmin, ymin, xmax, ymax);
+    SHIM_END
+#else
+    (void)xmin, (void)ymin, (void)xmax, (void)ymax;
+    Impl *p = impl_of(h);
+    if (p)
+        p->err = "libsumo: no sumo-gui in process";
+    return SHIM_EINVAL;
+#endif
 }
 
 int shim_time(struct sumo_shim *h, double *t_s)
@@ -793,4 +907,9 @@ extern "C" const struct sumo_shim_ops SHIM_OPS_NAME = {
     shim_edge_vehicle_count,
     shim_vtype_info,
     shim_lane_length,
+    shim_meter_edge,
+    shim_emissions,
+    shim_gui_is_running,
+    shim_gui_screenshot,
+    shim_gui_set_boundary,
 };

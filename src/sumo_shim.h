@@ -126,6 +126,25 @@ struct sumo_shim_ops {
     int (*edge_vehicle_count)(struct sumo_shim *h, const char *edge, int *n);
     int (*vtype_info)(struct sumo_shim *h, const char *type_id, struct sumo_vtype_info *info);
     int (*lane_length)(struct sumo_shim *h, const char *lane_id, double *length_m);
+
+    /* Meter an edge: from now on every step() adds the fuel and CO2 rates
+     * of the vehicles on the edge at the step it reaches (SUMO's emission
+     * model, the class of their vehicle type; mg/s), times the time it
+     * advanced, to two totals, read with emissions() (mg) and reset here
+     * and by load().  Sampled once per call, not every SUMO step: SUMO's
+     * per-step getters double libsumo's run time, and sampling every T
+     * moves the total by 0.1 % (docs/SUMO.md). */
+    int (*meter_edge)(struct sumo_shim *h, const char *edge);
+    int (*emissions)(struct sumo_shim *h, double *fuel_mg, double *co2_mg);
+    /* sumo-gui (traci only): *yes = 1 if the SUMO at the other end shows a
+     * view (0 for the command-line sumo and for libsumo); a screenshot of
+     * the view, written by SUMO at the end of the next step (PNG, by the
+     * name's suffix; width/height -1: the window's); the view's boundary
+     * in network coordinates, m. */
+    int (*gui_is_running)(struct sumo_shim *h, int *yes);
+    int (*gui_screenshot)(struct sumo_shim *h, const char *filename, int width, int height);
+    int (*gui_set_boundary)(struct sumo_shim *h, double xmin, double ymin, double xmax,
+                            double ymax);
 };
 
 extern const struct sumo_shim_ops sumo_shim_libsumo_ops;

@@ -302,10 +302,15 @@ out:
     "plant,G_km,p_p,p_a,run,seed,case,tts_veh_h,tts_min_veh_h,delay_ratio,messages,rmse,"          \
     "veh_in,veh_out,queue_end_veh,wall_s"
 
+/* The header of sweep files before fuel_kg, co2_kg, fuel_ratio, co2_ratio. */
+#define SWEEP_HEADER_V2                                                                            \
+    "plant,G_km,p_p,p_a,run,seed,case,tts_veh_h,tts_min_veh_h,delay_ratio,tts_free_veh_h,"         \
+    "removable_ratio,messages,rmse,veh_in,veh_out,queue_end_veh,wall_s"
+
 enum header_kind {
     HEADER_EMPTY,   /* no bytes at all                         */
     HEADER_CURRENT, /* exactly SWEEP_HEADER                    */
-    HEADER_OLD,     /* SWEEP_HEADER_V1: a sweep of an older cavsim */
+    HEADER_OLD,     /* SWEEP_HEADER_V1 or _V2: a sweep of an older cavsim */
     HEADER_FOREIGN, /* anything else                           */
 };
 
@@ -322,6 +327,7 @@ static int header_check(const char *path, enum header_kind *kind, struct diag *d
         line[strcspn(line, "\r\n")] = '\0';
         *kind = strcmp(line, SWEEP_HEADER) == 0      ? HEADER_CURRENT
                 : strcmp(line, SWEEP_HEADER_V1) == 0 ? HEADER_OLD
+                : strcmp(line, SWEEP_HEADER_V2) == 0 ? HEADER_OLD
                                                      : HEADER_FOREIGN;
         if (torn && strncmp(line, SWEEP_HEADER, strlen(line)) == 0)
             *kind = HEADER_EMPTY; /* the header itself was torn: nothing written yet */
@@ -336,8 +342,8 @@ static int header_refuse(const char *path, enum header_kind kind, const char *do
 {
     if (kind == HEADER_OLD)
         return diag_set(d, CAV_ECONFLICT, path, 1, NULL,
-                        "a sweep file of an older format (no tts_free_veh_h, removable_ratio "
-                        "columns): not %s",
+                        "a sweep file of an older format (without the columns tts_free_veh_h, "
+                        "removable_ratio or fuel_kg, co2_kg, fuel_ratio, co2_ratio): not %s",
                         doing);
     return diag_set(d, CAV_ECONFLICT, path, 1, NULL,
                     "header is not that of a cavsim sweep file: not %s", doing);
@@ -517,12 +523,13 @@ static void put_num_text(struct csv_writer *w, double v)
 }
 
 /* One row of a job: case c's result res on the draw of run `run` with
- * parameters p, against that draw's none run (tts_unc) and its run without
+ * parameters p, against that draw's none run (unc) and its run without
  * waves (tts_free). */
 static void put_row(struct csv_writer *w, const char *plant, const struct params *p, int run,
-                    enum control_case c, const struct run_result *res, double tts_unc,
+                    enum control_case c, const struct run_result *res, const struct run_result *unc,
                     double tts_free)
 {
+    double tts_unc = unc->tts_veh_h;
     double ratio =
         c == CASE_NONE ? 1.0 : experiment_delay_ratio(res->tts_veh_h, tts_unc, res->tts_min_veh_h);
     /* case none: tts == tts_unc, so exactly 1 where defined */
@@ -546,8 +553,22 @@ static void put_row(struct csv_writer *w, const char *plant, const struct params
     csv_field_num(w, res->veh_in, 10);
     csv_field_num(w, res->veh_out, 10);
     csv_field_num(w, res->queue_end_veh, 10);
+    csv_field_num(w, res->fuel_kg, 10); /* NaN (CTM): empty */
+    csv_field_num(w, res->co2_kg, 10);
+    csv_field_num(w, experiment_plain_ratio(res->fuel_kg, unc->fuel_kg), 10);
+    csv_field_num(w, experiment_plain_ratio(res->co2_kg, unc->co2_kg), 10);
     csv_field_fixed(w, res->wall_s, 6);
     csv_row_end(w);
+}
+
+/* The label of a job's run of case `what` (plant_factory.label). */
+static int label_run(const struct plant_factory *pf, const struct params *p, int run,
+                     const char *what, struct diag *d)
+{
+    char label[160];
+    snprintf(label, sizeof label, "G%g_pp%g_pa%g_run%d/%s", p->gap_km, p->p_probe, p->p_actuator,
+             run, what);
+    return plant_factory_label(pf, label, d);
 }
 
 /* Run job idx and write its rows (one per grid case) to w.  The draw
@@ -568,15 +589,19 @@ static int worker_job(const struct scenario *s, const struct job_space *js,
     if (rc != CAV_OK)
         return diag_set(d, rc, NULL, 0, NULL, "cannot make the draw of run %d: %s", j.run,
                         cav_strerror(rc));
-    double tts_unc = NAN, tts_free = NAN;
-    rc = experiment_free_tts(&p, &dr, pf, &tts_free, d);
+    double tts_free = NAN;
+    struct run_result unc = {.tts_veh_h = NAN, .fuel_kg = NAN, .co2_kg = NAN};
+    rc = label_run(pf, &p, j.run, "nowaves", d);
+    if (rc == CAV_OK)
+        rc = experiment_free_tts(&p, &dr, pf, &tts_free, d);
     for (int k = 0; rc == CAV_OK && k < g->n_cases; k++) {
         struct run_result res;
-        if ((rc = experiment_run(&p, &dr, g->cases[k], pf, NULL, &res, d)) != CAV_OK)
+        if ((rc = label_run(pf, &p, j.run, control_case_name(g->cases[k]), d)) != CAV_OK ||
+            (rc = experiment_run(&p, &dr, g->cases[k], pf, NULL, &res, d)) != CAV_OK)
             break;
         if (g->cases[k] == CASE_NONE)
-            tts_unc = res.tts_veh_h;
-        put_row(w, pf->name, &p, j.run, g->cases[k], &res, tts_unc, tts_free);
+            unc = res;
+        put_row(w, pf->name, &p, j.run, g->cases[k], &res, &unc, tts_free);
     }
     draw_release(&dr);
     return rc;

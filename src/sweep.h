@@ -11,7 +11,10 @@
  * removable ratio is taken (experiment_removable_ratio).  Jobs are numbered
  * run-major: job = run * n_combos + combo, combo = (i_G * n_pp + i_pp) *
  * n_pa + i_pa, so adding runs keeps the numbers of the jobs already done.
- * --shard K/M takes the jobs with job % M == K - 1.
+ * --shard K/M takes the jobs with job % M == K - 1.  A plant that writes
+ * files of its own (plant_factory.label) gets the label
+ * G<G>_pp<p_p>_pa<p_a>_run<r>/<case> for each run (nowaves for the draw
+ * without waves), so no two runs share a file.
  *
  * Processes: the parent forks the workers before any plant exists (one SUMO
  * per process), hands out job numbers through a pipe per worker, and is the
@@ -37,7 +40,8 @@
 /* The columns of a sweep file, in order. */
 #define SWEEP_HEADER                                                                               \
     "plant,G_km,p_p,p_a,run,seed,case,tts_veh_h,tts_min_veh_h,delay_ratio,tts_free_veh_h,"         \
-    "removable_ratio,messages,rmse,veh_in,veh_out,queue_end_veh,wall_s"
+    "removable_ratio,messages,rmse,veh_in,veh_out,queue_end_veh,fuel_kg,co2_kg,fuel_ratio,"        \
+    "co2_ratio,wall_s"
 
 struct sweep_options {
     const char *out_path;           /* FILE.csv; FILE.csv.meta beside it          */
@@ -68,13 +72,12 @@ int sweep_parse_shard(const char *text, int *k, int *m, struct diag *d);
 
 /*
  * Run (or resume) the sweep of s (checked) into o->out_path.  Returns
- * CAV_OK; CAV_ECONFLICT (o->fill_in and FILE does not exist, FILE from another scenario/seed/plant/grid/shard,
- * no sidecar, a foreign header, or the header of an older format without
- * tts_free_veh_h and removable_ratio); CAV_EPARSE (FILE unreadable as a sweep
- * file); CAV_EIO; CAV_ENOMEM; or a worker's error (e.g. CAV_EPLANT) with
- * its diagnostic.  On SIGINT/SIGTERM the workers are killed, FILE keeps
- * every whole job, report->signal is set and CAV_EIO is returned.  Rows
- * already written stay written in every case.
+ * CAV_OK; CAV_ECONFLICT (o->fill_in and FILE does not exist, FILE from another
+ * scenario/seed/plant/grid/shard, no sidecar, a foreign header, or the header of an older format
+ * without tts_free_veh_h and removable_ratio); CAV_EPARSE (FILE unreadable as a sweep file);
+ * CAV_EIO; CAV_ENOMEM; or a worker's error (e.g. CAV_EPLANT) with its diagnostic.  On
+ * SIGINT/SIGTERM the workers are killed, FILE keeps every whole job, report->signal is set and
+ * CAV_EIO is returned.  Rows already written stay written in every case.
  */
 int sweep_run(const struct scenario *s, const struct sweep_options *o, struct sweep_report *report,
               struct diag *d);
@@ -82,8 +85,8 @@ int sweep_run(const struct scenario *s, const struct sweep_options *o, struct sw
 /*
  * Merge sweep files (e.g. the shards of one sweep) into out, which must not
  * exist.  A missing input is named as given (not its sidecar).  Keys are
- * sorted to find the ones in two inputs: O(n log n) in the rows.  Every input's sidecar must agree on fingerprint, seed, plant and
- * grid; a (G, p_p, p_a, run, case) key in two inputs is an error
+ * sorted to find the ones in two inputs: O(n log n) in the rows.  Every input's sidecar must agree
+ * on fingerprint, seed, plant and grid; a (G, p_p, p_a, run, case) key in two inputs is an error
  * (CAV_ECONFLICT).  Writes out and out.meta (shard 1/1), so that a sweep
  * resumed into out fills what the inputs lacked.
  */

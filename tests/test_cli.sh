@@ -78,8 +78,8 @@ check "... in one line, prefixed, naming it" \
     sh -c "[ \$(wc -l < '$T/opt.err') -eq 1 ] && grep -q '^cavsim: run: .*--bogus' '$T/opt.err'"
 "$CAVSIM" run "$S" > /dev/null 2>&1
 check "missing --out exits 2" [ $? -eq 2 ]
-"$CAVSIM" run "$S" --plant sumo --out "$T/x" > /dev/null 2> "$T/sumo.err"
-check "--plant sumo on a 2 km scenario (the network is 5 km) exits 2" [ $? -eq 2 ]
+"$CAVSIM" run "$S" --plant sumo --sumo-net build/sumo/freeway.net.xml --out "$T/x" > /dev/null 2> "$T/sumo.err"
+check "--plant sumo on a 2 km scenario with the 5 km --sumo-net exits 2" [ $? -eq 2 ]
 check "... naming road_km" grep -q "road_km" "$T/sumo.err"
 
 # ---- sweep: an uninterrupted reference ----
@@ -88,7 +88,7 @@ check "sweep exits 0" [ $? -eq 0 ]
 keys "$T/full.csv" > "$T/keys.full"
 check "full sweep has exactly the expected keys, each once" cmp -s "$T/keys.full" "$T/keys.expected"
 check "full sweep header" [ "$(head -1 "$T/full.csv")" = \
-    "plant,G_km,p_p,p_a,run,seed,case,tts_veh_h,tts_min_veh_h,delay_ratio,tts_free_veh_h,removable_ratio,messages,rmse,veh_in,veh_out,queue_end_veh,wall_s" ]
+    "plant,G_km,p_p,p_a,run,seed,case,tts_veh_h,tts_min_veh_h,delay_ratio,tts_free_veh_h,removable_ratio,messages,rmse,veh_in,veh_out,queue_end_veh,fuel_kg,co2_kg,fuel_ratio,co2_ratio,wall_s" ]
 check "case none has delay ratio 1" \
     sh -c "[ \"\$(tail -n +2 '$T/full.csv' | awk -F, '\$7 == \"none\" && \$10 != 1' | wc -l)\" -eq 0 ]"
 # removable_ratio from the rows' own columns: $8 tts, $11 tts_free, $12 removable;
@@ -210,7 +210,8 @@ cp "$T/full.csv.meta" "$T/foreign.csv.meta"
 "$CAVSIM" sweep "$S" --quiet --out "$T/foreign.csv" > /dev/null 2>&1
 check "a foreign header is refused with 2" [ $? -eq 2 ]
 # a sweep file of the format before tts_free_veh_h,removable_ratio (columns 11, 12)
-cut -d, -f1-10,13- "$T/full.csv" > "$T/old.csv"
+# and fuel_kg,co2_kg,fuel_ratio,co2_ratio (18-21)
+cut -d, -f1-10,13-17,22- "$T/full.csv" > "$T/old.csv"
 cp "$T/full.csv.meta" "$T/old.csv.meta"
 cp "$T/old.csv" "$T/old.before"
 "$CAVSIM" sweep "$S" --quiet --out "$T/old.csv" > /dev/null 2> "$T/old.err"
@@ -271,9 +272,9 @@ check "summarize --csv: 3 runs per group" \
 check "summarize --csv: none's median ratio is 1" \
     sh -c "[ \"\$(grep ',none,' '$T/sum.csv' | cut -d, -f7 | sort -u)\" = 1 ]"
 check "summarize --csv: paper's full at G 0.5" \
-    grep -q '^ctm,0.5,0.1,0.3,full,3,.*,80,[^,]*,[0-9]*$' "$T/sum.csv"
+    grep -q '^ctm,0.5,0.1,0.3,full,3,.*,80,[^,]*,[0-9]*,,$' "$T/sum.csv"
 check "summarize --csv header" [ "$(head -1 "$T/sum.csv")" = \
-    "plant,G_km,p_p,p_a,case,runs,median_delay_ratio,reduction_pct,median_messages,paper_reduction_pct,median_removable_ratio,removable_runs" ]
+    "plant,G_km,p_p,p_a,case,runs,median_delay_ratio,reduction_pct,median_messages,paper_reduction_pct,median_removable_ratio,removable_runs,median_fuel_ratio,median_co2_ratio" ]
 median() { # the median of the numbers on stdin (empty lines ignored), or nothing
     grep -v '^$' | sort -g | awk '{ v[NR] = $1 }
         END { if (NR % 2) print v[(NR + 1) / 2]; else if (NR) print (v[NR / 2] + v[NR / 2 + 1]) / 2 }'
@@ -301,11 +302,11 @@ check "... and the removable medians empty, 0 runs" \
     sh -c "[ \"\$(tail -n +2 '$T/old.sum' | cut -d, -f11,12 | sort -u)\" = ',0' ]"
 "$CAVSIM" summarize "$T/old.csv" > "$T/old.txt"
 check "... and as a table, saying the column is missing" grep -q "no removable_ratio column" "$T/old.txt"
-{ head -3 "$T/full.csv"; echo "ctm,0.5,0.1,0.3,9,1,none,1,1,abc,1,1,1,1,1,1,1,1"; } > "$T/mal.csv"
+{ head -3 "$T/full.csv"; echo "ctm,0.5,0.1,0.3,9,1,none,1,1,abc,1,1,1,1,1,1,1,,,,,1"; } > "$T/mal.csv"
 "$CAVSIM" summarize "$T/mal.csv" > /dev/null 2> "$T/mal.err"
 check "a malformed sweep file exits 2" [ $? -eq 2 ]
 check "... naming file:line: column" grep -q "mal.csv:4: delay_ratio" "$T/mal.err"
-{ head -3 "$T/full.csv"; echo "ctm,0.5,0.1,0.3,9,1,none,1,1,1,1,x,1,1,1,1,1,1"; } > "$T/mal2.csv"
+{ head -3 "$T/full.csv"; echo "ctm,0.5,0.1,0.3,9,1,none,1,1,1,1,x,1,1,1,1,1,,,,,1"; } > "$T/mal2.csv"
 "$CAVSIM" summarize "$T/mal2.csv" > /dev/null 2> "$T/mal2.err"
 rc=$?
 check "a non-numeric removable_ratio exits 2 naming file:line: column" \
