@@ -840,7 +840,7 @@ static const struct plant_ops plant_sumo_ops = {
 
 /* SUMO's options for one run; argv points into the struct and the options. */
 struct run_args {
-    char step[32], seed[32], period[32];
+    char step[32], seed[32], period[32], begin[32];
     char additional[2 * SUMO_PATH_MAX + 2];
     char files[N_OUTPUTS + 2][SUMO_PATH_MAX + 32];
     char gui_settings[SUMO_PATH_MAX + 32];
@@ -874,14 +874,17 @@ static int output_args(const struct sumo_session *s, const char *out_dir, double
 {
     unsigned bits = s->opt.outputs;
     snprintf(a->period, sizeof a->period, "%g", period_s);
+    snprintf(a->begin, sizeof a->begin, "%g", s->opt.step_length_s); /* plant time 0 */
     int f = 0;
 #define OUT_FILE(name)                                                                             \
     (snprintf(a->files[f], sizeof a->files[f], "%s/%s", out_dir, name), a->files[f++])
     if (bits & SUMO_OUT_FCD) {
         a->argv[(*n)++] = "--fcd-output";
         a->argv[(*n)++] = OUT_FILE("fcd.xml");
-        a->argv[(*n)++] = "--device.fcd.period";
+        a->argv[(*n)++] = "--device.fcd.period"; /* at the plant's steps */
         a->argv[(*n)++] = a->period;
+        a->argv[(*n)++] = "--device.fcd.begin";
+        a->argv[(*n)++] = a->begin;
     }
     if (bits & SUMO_OUT_TRIPINFO) {
         a->argv[(*n)++] = "--tripinfo-output";
@@ -893,6 +896,8 @@ static int output_args(const struct sumo_session *s, const char *out_dir, double
         a->argv[(*n)++] = OUT_FILE("emissions.xml");
         a->argv[(*n)++] = "--device.emissions.period";
         a->argv[(*n)++] = a->period;
+        a->argv[(*n)++] = "--device.emissions.begin";
+        a->argv[(*n)++] = a->begin;
     }
     if (bits & (SUMO_OUT_TRIPINFO | SUMO_OUT_EMISSIONS)) {
         a->argv[(*n)++] = "--device.emissions.probability"; /* emissions in tripinfo too */
@@ -1064,6 +1069,11 @@ static int plant_sumo_open(void *ctx, const struct params *p, const struct draw 
         if (s->ops->open(&s->h, &st, err, sizeof err) != SHIM_OK) {
             s->h = NULL;
             sumo_destroy(ps);
+            if (s->opt.connect_host[0])
+                return diag_set(d, CAV_EPLANT, NULL, 0, "sumo-connect",
+                                "cannot use the SUMO at %s:%d: %s (a sumo or sumo-gui started "
+                                "with --remote-port serves one cavsim command: start it again)",
+                                s->opt.connect_host, s->opt.connect_port, err);
             return diag_set(d, CAV_EPLANT, net, 0, NULL, "SUMO (%s) did not start: %s",
                             s->ops->name, err);
         }

@@ -128,7 +128,7 @@ void plant_sumo_factory_release(struct plant_factory *pf);
 /* The view of sumo-gui (--gui): settings file beside the network. */
 #define SUMO_GUI_SETTINGS "gui.view.xml"
 #define SUMO_GUI_WIDTH 1600 /* window and screenshot size, pixels */
-#define SUMO_GUI_HEIGHT 400
+#define SUMO_GUI_HEIGHT 200
 
 /* Wall-clock figures of one plant-only run (no estimation or control). */
 struct sumo_timing {

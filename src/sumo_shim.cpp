@@ -84,6 +84,7 @@ struct Impl {
     double fuel_mg = 0.0, co2_mg = 0.0; /* totals on the metered edge      */
     /* traci: the SUMO we started */
     pid_t pid = 0;
+    bool remote_gui = false; /* connected to a sumo-gui started by someone else */
     std::string log_path;
     /* read_edge buffers */
     std::vector<char> kind;
@@ -336,6 +337,17 @@ void sleep_ms(long ms)
     nanosleep(&ts, nullptr);
 }
 
+/* Whether the SUMO at the other end of the connection shows a view
+ * (sumo-gui); the command-line sumo refuses GUI commands. */
+bool remote_shows_view()
+{
+    try {
+        return S::GUI::hasView("View #0");
+    } catch (const libsumo::TraCIException &) {
+        return false;
+    }
+}
+
 /* Start SUMO as a child process listening on a free port; connect. */
 int traci_spawn_and_connect(Impl *p, const struct sumo_shim_start *st)
 {
@@ -513,6 +525,12 @@ int shim_open(struct sumo_shim **out, const struct sumo_shim_start *st, char *er
                 signal(SIGPIPE, SIG_IGN);
             S::Simulation::init(st->port, 3, st->host);
             std::vector<std::string> la = args;
+            if (remote_shows_view()) {
+                /* a sumo-gui someone started: a load replaces its options, and
+                 * without --start the loaded run would wait for play */
+                p->remote_gui = true;
+                la.push_back("--start");
+            }
             S::Simulation::load(la);
         } else {
             rc = traci_spawn_and_connect(p, st);
@@ -564,6 +582,8 @@ int shim_load(struct sumo_shim *h, const char *const *args, int n_args)
     p->metered.clear();
     p->fuel_mg = p->co2_mg = 0.0;
 #ifdef SHIM_TRACI
+    if (p->remote_gui)
+        a.push_back("--start");
     S::Simulation::load(a);
 #else
     StderrCapture cap(p->log_path);
@@ -672,9 +692,7 @@ int shim_gui_is_running(struct sumo_shim *h, int *yes)
     if (p->dead)
         return SHIM_ECONN;
     try {
-        *yes = S::GUI::hasView("View #0") ? 1 : 0;
-    } catch (const libsumo::TraCIException &) {
-        *yes = 0; /* command-line sumo: "GUI is not running" */
+        *yes = remote_shows_view() ? 1 : 0;
     } catch (...) {
         return fail_current(p, "GUI.hasView");
     }

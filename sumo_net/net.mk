@@ -1,10 +1,11 @@
 # sumo_net/net.mk - the SUMO network, generated from plain XML (included by
 # the Makefile).  Generated files live in $(BUILD)/sumo and are never
 # committed; the SUMO plant finds them at run time as
-# build/sumo/freeway.net.xml (+ vtypes.add.xml beside it), or wherever
-# --sumo-net points.
+# build/sumo/freeway.net.xml (+ vtypes.add.xml and the sumo-gui view
+# gui.view.xml beside it), or wherever --sumo-net points.  Networks for
+# other road lengths are built by cavsim itself beside it (src/sumo_net.c).
 
-NET_FILES = $(BUILD)/sumo/freeway.net.xml $(BUILD)/sumo/vtypes.add.xml
+NET_FILES = $(BUILD)/sumo/freeway.net.xml $(BUILD)/sumo/vtypes.add.xml $(BUILD)/sumo/gui.view.xml
 
 $(BUILD)/sumo/freeway.net.xml: sumo_net/freeway.nod.xml sumo_net/freeway.edg.xml
 	@mkdir -p $(dir $@)
@@ -13,5 +14,9 @@ $(BUILD)/sumo/freeway.net.xml: sumo_net/freeway.nod.xml sumo_net/freeway.edg.xml
 	    --no-turnarounds true -o $@
 
 $(BUILD)/sumo/vtypes.add.xml: sumo_net/vtypes.add.xml
+	@mkdir -p $(dir $@)
+	cp $< $@
+
+$(BUILD)/sumo/gui.view.xml: sumo_net/gui.view.xml
 	@mkdir -p $(dir $@)
 	cp $< $@

@@ -12,21 +12,25 @@
                                      drop ~26 %, alpha ~0.26) and jam heads that
                                      travel upstream at -33 km/h (lambda_d)
        speedDev = 0.05            -> desired speeds 100 km/h +- 5 %
+     Fuel and CO2 (cavsim's fuel_kg, co2_kg; SUMO's emission outputs) come
+     from SUMO's HBEFA3 model for a petrol passenger car, Euro 4
+     (HBEFA3/PC_G_EU4, SUMO's default class for passenger cars, stated
+     here so that it is plain); every type has the same class.
      Colours: human grey, inactive CAV black, probe green, actuator red; while
      a CAV senses or is controlled the plant recolours it (yellow: triggered
      inactive CAV, bright green: sensing probe, orange: sensing actuator,
      magenta: controlled actuator). -->
 <additional>
-    <vType id="human" vClass="passenger" color="128,128,128" carFollowModel="Krauss"
+    <vType id="human" vClass="passenger" emissionClass="HBEFA3/PC_G_EU4" color="128,128,128" carFollowModel="Krauss"
            length="5" minGap="11.67" tau="1.0" accel="2.6" decel="4.5" sigma="0.5"
            speedDev="0.05" startupDelay="1.5"/>
-    <vType id="cav_inactive" vClass="passenger" color="0,0,0" carFollowModel="Krauss"
+    <vType id="cav_inactive" vClass="passenger" emissionClass="HBEFA3/PC_G_EU4" color="0,0,0" carFollowModel="Krauss"
            length="5" minGap="11.67" tau="1.0" accel="2.6" decel="4.5" sigma="0.5"
            speedDev="0.05" startupDelay="0"/>
-    <vType id="cav_probe" vClass="passenger" color="0,160,0" carFollowModel="Krauss"
+    <vType id="cav_probe" vClass="passenger" emissionClass="HBEFA3/PC_G_EU4" color="0,160,0" carFollowModel="Krauss"
            length="5" minGap="11.67" tau="1.0" accel="2.6" decel="4.5" sigma="0.5"
            speedDev="0.05" startupDelay="0"/>
-    <vType id="cav_actuator" vClass="passenger" color="200,0,0" carFollowModel="Krauss"
+    <vType id="cav_actuator" vClass="passenger" emissionClass="HBEFA3/PC_G_EU4" color="200,0,0" carFollowModel="Krauss"
            length="5" minGap="11.67" tau="1.0" accel="2.6" decel="4.5" sigma="0.5"
            speedDev="0.05" startupDelay="0"/>
 </additional>
