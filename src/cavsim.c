@@ -327,7 +327,10 @@ static void help_run(FILE *f)
           "                messages (sensing reports: sensing CAVs x steps; full: cells x steps),\n"
           "                rmse (of rho_hat against rho, veh/km), veh_in, veh_out (vehicles\n"
           "                that entered / left the segment), queue_end_veh (upstream queue at\n"
-          "                the end), wall_s (wall-clock time of the run)\n"
+          "                the end), fuel_kg, co2_kg (fuel burnt and CO2 emitted on the\n"
+          "                segment, SUMO's emission model; empty on the CTM), fuel_ratio,\n"
+          "                co2_ratio (against case none, same draw), wall_s (wall-clock\n"
+          "                time of the run)\n"
           "\n"
           "stdout: one line with TTS, delay ratio, removable ratio and messages.\n",
           f);
@@ -373,7 +376,7 @@ static void help_sweep(FILE *f)
           "\n"
           "columns: plant,G_km,p_p,p_a,run,seed,case,tts_veh_h,tts_min_veh_h,delay_ratio,\n"
           "         tts_free_veh_h,removable_ratio,messages,rmse,veh_in,veh_out,\n"
-          "         queue_end_veh,wall_s\n"
+          "         queue_end_veh,fuel_kg,co2_kg,fuel_ratio,co2_ratio,wall_s\n"
           "  run the draw's number, seed its seed; the rest as in 'cavsim run --help'\n"
           "  (delay_ratio and removable_ratio against the none run of the same job;\n"
           "  removable_ratio empty when the waves cost under 1 veh h).\n"
