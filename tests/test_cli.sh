@@ -353,17 +353,18 @@ check "... and one more run adds only its rows (80 keys, none twice)" \
     sh -c "[ \$(tr '\\r' '\\n' < '$T/cr.csv' | tail -n +2 | grep -c .) -eq 80 ] && [ \$(tr '\\r' '\\n' < '$T/cr.csv' | tail -n +2 | cut -d, -f2,3,4,5,7 | sort -u | wc -l) -eq 80 ]"
 
 # ---- a second sweep into a file being written is refused, nothing doubled ----
-"$CAVSIM" sweep "$S" --runs 100 --jobs 1 --quiet --out "$T/lk.csv" > /dev/null 2>&1 &
+"$CAVSIM" sweep "$S" --runs 500 --jobs 1 --quiet --out "$T/lk.csv" > /dev/null 2>&1 &
 first=$!
 i=0
 while [ ! -s "$T/lk.csv.lock" ] && [ $i -lt 100 ]; do sleep 0.05; i=$((i + 1)); done
-"$CAVSIM" sweep "$S" --runs 100 --jobs 1 --quiet --out "$T/lk.csv" > /dev/null 2> "$T/lk.err"
+"$CAVSIM" sweep "$S" --runs 500 --jobs 1 --quiet --out "$T/lk.csv" > /dev/null 2> "$T/lk.err"
 rc=$?
 wait $first
 check "a concurrent sweep into the same file exits 2" [ $rc -eq 2 ]
 check "... naming the first sweep's pid ($first)" grep -q "in use by another cavsim (pid $first)" "$T/lk.err"
-# 4 combinations x 100 runs x 5 cases, each key once
+# 4 combinations x 500 runs x 5 cases, each key once (500 runs: the first sweep
+# must still run when the second starts, about 5 s here)
 check "... and the first sweep's file has every row once" \
-    sh -c "[ \$(tail -n +2 '$T/lk.csv' | cut -d, -f2,3,4,5,7 | sort -u | wc -l) -eq 2000 ] && [ \$(wc -l < '$T/lk.csv') -eq 2001 ]"
+    sh -c "[ \$(tail -n +2 '$T/lk.csv' | cut -d, -f2,3,4,5,7 | sort -u | wc -l) -eq 10000 ] && [ \$(wc -l < '$T/lk.csv') -eq 10001 ]"
 
 finish CLI

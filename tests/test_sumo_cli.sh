@@ -95,8 +95,12 @@ done
 "$CAVSIM" compare scenarios/sumo_fit.ini --seed 30 --case full --out "$T/cmp" > "$T/cmp.out" 2>&1
 check "compare --case full exits 0" [ $? -eq 0 ]
 check "compare.csv header" [ "$(head -1 "$T/cmp/compare.csv")" = \
-    "plant,case,seed,tts_veh_h,tts_min_veh_h,delay_ratio,tts_free_veh_h,removable_ratio,messages,rmse" ]
+    "plant,case,seed,tts_veh_h,tts_min_veh_h,delay_ratio,tts_free_veh_h,removable_ratio,messages,rmse,fuel_kg,co2_kg,fuel_ratio,co2_ratio" ]
 check "compare.csv: none and full on both plants" [ "$(wc -l < "$T/cmp/compare.csv")" -eq 5 ]
+check "compare.csv: fuel empty on the CTM, positive on SUMO with ratio 1 for none" \
+    awk -F, 'NR > 1 && $1 == "ctm" && ($11 != "" || $13 != "") { exit 1 }
+             NR > 1 && $1 == "sumo" && !($11 > 0 && $12 > $11) { exit 1 }
+             NR > 1 && $1 == "sumo" && $2 == "none" && $13 != 1 { exit 1 }' "$T/cmp/compare.csv"
 for plant in ctm sumo; do
     check "compare $plant: one tts_free for both cases, removable none = 1, full from its row" \
         awk -F, -v pl=$plant '
