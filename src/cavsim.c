@@ -52,8 +52,10 @@ static int fail(int rc, const struct diag *d)
 
 static int usage_error(const char *cmd, const char *fmt, const char *arg)
 {
+    char safe[512];
+    diag_escape(safe, sizeof safe, arg); /* a typed argument is echoed, escaped */
     fprintf(stderr, "cavsim: %s: ", cmd);
-    fprintf(stderr, fmt, arg);
+    fprintf(stderr, fmt, safe);
     fprintf(stderr, " (see 'cavsim %s --help')\n", cmd);
     return EXIT_INPUT;
 }
@@ -1084,9 +1086,9 @@ static int cmd_merge(int argc, char **argv)
     return rc == CAV_OK ? 0 : fail(rc, &d);
 }
 
-int main(int argc, char **argv)
+/* The subcommand of argv[1], or the help/version of cavsim itself. */
+static int dispatch(int argc, char **argv)
 {
-    opterr = 0; /* getopt's own message would be a second, unprefixed line */
     if (argc < 2) {
         help_main(stderr);
         return EXIT_INPUT;
@@ -1113,6 +1115,44 @@ int main(int argc, char **argv)
         return cmd_compare(argc - 1, argv + 1);
     if (strcmp(cmd, "calibrate") == 0)
         return cmd_calibrate(argc - 1, argv + 1);
-    fprintf(stderr, "cavsim: unknown command '%s' (see 'cavsim --help')\n", cmd);
+    char safe[256];
+    diag_escape(safe, sizeof safe, cmd);
+    fprintf(stderr, "cavsim: unknown command '%s' (see 'cavsim --help')\n", safe);
     return EXIT_INPUT;
+}
+
+/*
+ * Everything printed on stdout must have reached it: a full disk or a
+ * closed pipe behind stdout is a failure (exit 1, with the reason), not a
+ * silent loss.  Returns 0 or EXIT_RUNTIME.
+ */
+static int close_stdout(void)
+{
+    errno = 0;
+    bool failed = fflush(stdout) != 0;
+    int err = errno;
+    if (ferror(stdout))
+        failed = true;
+    if (fclose(stdout) != 0 && !failed) {
+        failed = true;
+        err = errno;
+    }
+    if (!failed)
+        return 0;
+    fprintf(stderr, "cavsim: stdout: write failed: %s\n",
+            err ? strerror(err) : "error on the stream");
+    return EXIT_RUNTIME;
+}
+
+int main(int argc, char **argv)
+{
+    opterr = 0; /* getopt's own message would be a second, unprefixed line */
+    /* a file-size limit (ulimit -f) is a write error to report, not death */
+    signal(SIGXFSZ, SIG_IGN);
+    int status = dispatch(argc, argv);
+    if (status != 0) { /* its one line is printed; nothing to add */
+        fclose(stdout);
+        return status;
+    }
+    return close_stdout();
 }

@@ -17,6 +17,7 @@
  * break is what an interrupted writer leaves; it is dropped when the caller
  * allows a partial tail and parsed like any other row otherwise.
  */
+#define _DEFAULT_SOURCE /* pread, ftruncate, dup */
 #include "csvio.h"
 
 #include <csv.h>
@@ -24,6 +25,10 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
+#include <unistd.h>
+
+#include "decimal.h"
 
 /* ---- writing ------------------------------------------------------------ */
 
@@ -48,6 +53,14 @@ void csv_writer_wrap(struct csv_writer *w, FILE *f, const char *name)
     w->path = name;
 }
 
+/* Remember a failed write and its errno (the first one is reported). */
+static void writer_failed(struct csv_writer *w)
+{
+    if (!w->failed)
+        w->err = errno;
+    w->failed = true;
+}
+
 /* Put the separator before a field; false if there is no stream. */
 static bool field_begin(struct csv_writer *w)
 {
@@ -56,7 +69,7 @@ static bool field_begin(struct csv_writer *w)
         return false;
     }
     if (w->n_fields > 0 && putc(',', w->f) == EOF)
-        w->failed = true;
+        writer_failed(w);
     w->n_fields++;
     return true;
 }
@@ -64,7 +77,7 @@ static bool field_begin(struct csv_writer *w)
 static void put_raw(struct csv_writer *w, const char *s)
 {
     if (fputs(s, w->f) == EOF)
-        w->failed = true;
+        writer_failed(w);
 }
 
 static bool needs_quotes(const char *s)
@@ -86,7 +99,7 @@ void csv_field_str(struct csv_writer *w, const char *s)
         return;
     if (needs_quotes(s)) {
         if (csv_fwrite(w->f, s, strlen(s)) != 0)
-            w->failed = true;
+            writer_failed(w);
     } else {
         put_raw(w, s);
     }
@@ -97,7 +110,7 @@ void csv_field_int(struct csv_writer *w, long long v)
     if (!field_begin(w))
         return;
     if (fprintf(w->f, "%lld", v) < 0)
-        w->failed = true;
+        writer_failed(w);
 }
 
 /* "-0", "-0.000" -> "0", "0.000": a zero has no sign in our files. */
@@ -154,10 +167,10 @@ void csv_row_end(struct csv_writer *w)
         return;
     }
     if (putc('\n', w->f) == EOF)
-        w->failed = true;
+        writer_failed(w);
     w->n_fields = 0;
     if (w->flush_each_row && fflush(w->f) != 0)
-        w->failed = true;
+        writer_failed(w);
 }
 
 void csv_header(struct csv_writer *w, const char *const *names)
@@ -167,19 +180,61 @@ void csv_header(struct csv_writer *w, const char *const *names)
     csv_row_end(w);
 }
 
-/* Flush, close if owned, and report any failed write: CAV_OK or CAV_EIO.
- * The writer is unusable afterwards. */
+/*
+ * A file whose writes failed (a full disk, a file-size limit) keeps only
+ * whole rows: it is cut after its last line break, which also drops a
+ * header that did not make it whole.  Best effort: the failure itself is
+ * reported either way.
+ */
+static void keep_whole_rows(int fd)
+{
+    off_t size = lseek(fd, 0, SEEK_END);
+    if (size <= 0)
+        return;
+    char buf[4096];
+    off_t keep = size;
+    while (keep > 0) {
+        off_t from = keep > (off_t)sizeof buf ? keep - (off_t)sizeof buf : 0;
+        size_t len = (size_t)(keep - from);
+        if (pread(fd, buf, len, from) != (ssize_t)len)
+            return;
+        size_t i = len;
+        while (i > 0 && buf[i - 1] != '\n')
+            i--;
+        if (i > 0) {
+            keep = from + (off_t)i;
+            break;
+        }
+        keep = from;
+    }
+    if (keep < size && ftruncate(fd, keep) != 0)
+        return; /* nothing more to try: the write error is reported */
+}
+
+/* Flush, close if owned, and report any failed write: CAV_OK or CAV_EIO
+ * with strerror of the first failure.  An owned file that failed is cut to
+ * its whole rows.  The writer is unusable afterwards. */
 int csv_writer_close(struct csv_writer *w, struct diag *d)
 {
     int rc = CAV_OK;
     if (w->f) {
         if (fflush(w->f) != 0 || ferror(w->f))
-            w->failed = true;
-        if (w->owns_file && fclose(w->f) != 0)
-            w->failed = true;
+            writer_failed(w);
+        if (w->owns_file && w->failed) {
+            /* what stdio still holds cannot be written: drop it, cut to whole rows */
+            int fd = dup(fileno(w->f));
+            fclose(w->f);
+            if (fd >= 0) {
+                keep_whole_rows(fd);
+                close(fd);
+            }
+        } else if (w->owns_file && fclose(w->f) != 0) {
+            writer_failed(w);
+        }
     }
     if (w->failed)
-        rc = diag_set(d, CAV_EIO, w->path, 0, NULL, "write failed");
+        rc = diag_set(d, CAV_EIO, w->path, 0, NULL, "write failed: %s",
+                      w->err ? strerror(w->err) : "error on the stream");
     w->f = NULL;
     w->owns_file = false;
     return rc;
@@ -191,15 +246,25 @@ struct read_ctx {
     struct csv_table *t;
     const char *path;
     bool allow_partial_tail;
-    long line;     /* physical line the parser has reached            */
-    long row_line; /* line the current row started on                 */
-    int prev_term; /* terminator of the previous row (CR, LF, -1)      */
-    char **row;    /* fields of the current row                        */
+    long line;       /* physical line the parser has reached            */
+    long row_line;   /* line the current row started on                 */
+    long field_line; /* line the last field started on                  */
+    int break_col;   /* first field of this row with a line break, or -1 */
+    long break_line; /* the line that field started on                  */
+    int prev_term;   /* terminator of the previous row (CR, LF, -1)      */
+    char **row;      /* fields of the current row                        */
     int n_row, cap_row;
     long cap_rows; /* allocated rows of t->cell / t->line              */
     int rc;        /* first error                                      */
     struct diag err;
 };
+
+/* The header's name of column col of the row being read, or NULL. */
+static const char *column_name(const struct read_ctx *c, int col)
+{
+    const struct csv_table *t = c->t;
+    return t->header && col >= 0 && col < t->n_cols ? t->header[col] : NULL;
+}
 
 static void row_discard(struct read_ctx *c)
 {
@@ -214,11 +279,20 @@ static void read_field(void *s, size_t len, void *data)
     const char *text = s ? s : "";
     if (c->n_row == 0)
         c->row_line = c->line;
-    for (size_t i = 0; i < len; i++)
-        if (text[i] == '\n')
+    c->field_line = c->line;
+    bool line_break = false;
+    for (size_t i = 0; i < len; i++) {
+        if (text[i] == '\n' || text[i] == '\r')
+            line_break = true;
+        if (text[i] == '\n' || (text[i] == '\r' && (i + 1 == len || text[i + 1] != '\n')))
             c->line++;
+    }
     if (c->rc != CAV_OK)
         return;
+    if (line_break && c->break_col < 0) {
+        c->break_col = c->n_row;
+        c->break_line = c->field_line;
+    }
     if (c->n_row == c->cap_row) {
         int cap = c->cap_row ? 2 * c->cap_row : 16;
         char **r = realloc(c->row, (size_t)cap * sizeof *r);
@@ -288,14 +362,24 @@ static void read_row_end(int term, void *data)
         c->line++;
     if (c->n_row == 0)
         return; /* blank line, or the LF of a CRLF */
+    if (c->rc == CAV_OK && term == -1 && c->allow_partial_tail && c->break_col >= 0) {
+        /* only a last line without a line end is torn: this "row" runs over
+         * line breaks to the end of the file, from an unbalanced quote */
+        c->rc = diag_set(&c->err, CAV_EPARSE, c->path, c->break_line, column_name(c, c->break_col),
+                         "unbalanced quote: a quoted field runs from here over %ld lines to the "
+                         "end of the file",
+                         c->line - c->break_line + 1);
+    }
     if (c->rc != CAV_OK || (term == -1 && c->allow_partial_tail)) {
-        row_discard(c);
+        row_discard(c); /* a torn last line: no line break after it */
         return;
     }
+    c->break_col = -1;
     row_store(c);
 }
 
-/* Read the whole of f into a malloc'd buffer; NULL on error. */
+/* Read the whole of f into a malloc'd buffer; NULL on error.  Reading stops
+ * at a chunk holding a NUL byte: not a text file (/dev/zero never ends). */
 static char *slurp(FILE *f, size_t *len, bool *nomem)
 {
     size_t cap = 65536, n = 0;
@@ -315,8 +399,9 @@ static char *slurp(FILE *f, size_t *len, bool *nomem)
             cap *= 2;
         }
         size_t got = fread(buf + n, 1, cap - n, f);
+        bool nul = memchr(buf + n, '\0', got) != NULL;
         n += got;
-        if (got == 0)
+        if (got == 0 || nul)
             break;
     }
     if (ferror(f)) {
@@ -327,11 +412,76 @@ static char *slurp(FILE *f, size_t *len, bool *nomem)
     return buf;
 }
 
+/* The 1-based line of byte offset `at` of data (LF, CRLF or a lone CR). */
+static long line_at(const char *data, size_t at)
+{
+    long line = 1;
+    for (size_t i = 0; i < at; i++)
+        if (data[i] == '\n' || (data[i] == '\r' && (i + 1 >= at || data[i + 1] != '\n')))
+            line++;
+    return line;
+}
+
+int csv_parse_buffer(struct csv_table *t, const char *name, const char *data, size_t len,
+                     bool allow_partial_tail, struct diag *d)
+{
+    memset(t, 0, sizeof *t);
+    const char *nul = memchr(data, '\0', len);
+    if (nul)
+        return diag_set(d, CAV_EPARSE, name, line_at(data, (size_t)(nul - data)), NULL,
+                        "a NUL byte: not a text file");
+
+    struct read_ctx c;
+    memset(&c, 0, sizeof c);
+    c.t = t;
+    c.path = name;
+    c.allow_partial_tail = allow_partial_tail;
+    c.line = 1;
+    c.prev_term = -1;
+    c.break_col = -1;
+
+    struct csv_parser p;
+    unsigned char opts = CSV_STRICT | CSV_APPEND_NULL | CSV_REPALL_NL;
+    if (!allow_partial_tail)
+        opts |= CSV_STRICT_FINI;
+    int rc = CAV_OK;
+    if (csv_init(&p, opts) != 0)
+        return diag_set(d, CAV_ENOMEM, name, 0, NULL, "out of memory");
+    size_t done = csv_parse(&p, data, len, read_field, read_row_end, &c);
+    if (done < len && c.rc == CAV_OK) {
+        long line = line_at(data, done);
+        if (csv_error(&p) == CSV_ENOMEM)
+            rc = diag_set(d, CAV_ENOMEM, name, line, NULL, "out of memory");
+        else
+            rc = diag_set(d, CAV_EPARSE, name, line, column_name(&c, c.n_row),
+                          "malformed quoting: %s", csv_strerror(csv_error(&p)));
+    } else if (c.rc == CAV_OK) {
+        int n_before = c.n_row;
+        if (csv_fini(&p, read_field, read_row_end, &c) != 0 && c.rc == CAV_OK)
+            rc = diag_set(d, CAV_EPARSE, name, c.line, column_name(&c, n_before),
+                          "unterminated quoted field at end of file");
+    }
+    csv_free(&p);
+    if (rc == CAV_OK && c.rc != CAV_OK) {
+        rc = c.rc;
+        if (d)
+            *d = c.err;
+    }
+    if (rc == CAV_OK && !t->header)
+        rc = diag_set(d, CAV_EPARSE, name, 1, NULL, "no header row");
+    row_discard(&c);
+    free(c.row);
+    if (rc != CAV_OK)
+        csv_table_free(t);
+    return rc;
+}
+
 /*
  * Read path into t (see csvio.h).  Blank lines are skipped.  Errors:
- * CAV_EIO (cannot open or read), CAV_EPARSE (bad quoting, ragged row, no
- * header; d->line is the row's first line), CAV_ENOMEM.  On error t is
- * empty (nothing to free, though csv_table_free is harmless).
+ * CAV_EIO (cannot open or read), CAV_EPARSE (a NUL byte, bad quoting, an
+ * unbalanced quote running to the end of the file, ragged row, no header;
+ * d->line is the row's or field's first line), CAV_ENOMEM.  On error t is empty (nothing
+ * to free, though csv_table_free is harmless).
  */
 int csv_read_table(struct csv_table *t, const char *path, bool allow_partial_tail, struct diag *d)
 {
@@ -342,56 +492,12 @@ int csv_read_table(struct csv_table *t, const char *path, bool allow_partial_tai
     size_t len = 0;
     bool nomem;
     char *data = slurp(f, &len, &nomem);
+    int err = errno;
     fclose(f);
     if (!data)
         return nomem ? diag_set(d, CAV_ENOMEM, path, 0, NULL, "out of memory")
-                     : diag_set(d, CAV_EIO, path, 0, NULL, "read error");
-
-    struct read_ctx c;
-    memset(&c, 0, sizeof c);
-    c.t = t;
-    c.path = path;
-    c.allow_partial_tail = allow_partial_tail;
-    c.line = 1;
-    c.prev_term = -1;
-
-    struct csv_parser p;
-    unsigned char opts = CSV_STRICT | CSV_APPEND_NULL | CSV_REPALL_NL;
-    if (!allow_partial_tail)
-        opts |= CSV_STRICT_FINI;
-    int rc = CAV_OK;
-    if (csv_init(&p, opts) != 0) {
-        rc = diag_set(d, CAV_ENOMEM, path, 0, NULL, "out of memory");
-        goto out_data;
-    }
-    size_t done = csv_parse(&p, data, len, read_field, read_row_end, &c);
-    if (done < len && c.rc == CAV_OK) {
-        long line = 1;
-        for (size_t i = 0; i < done; i++)
-            if (data[i] == '\n')
-                line++;
-        if (csv_error(&p) == CSV_ENOMEM)
-            rc = diag_set(d, CAV_ENOMEM, path, line, NULL, "out of memory");
-        else
-            rc = diag_set(d, CAV_EPARSE, path, line, NULL, "malformed quoting: %s",
-                          csv_strerror(csv_error(&p)));
-    } else if (csv_fini(&p, read_field, read_row_end, &c) != 0 && c.rc == CAV_OK) {
-        rc =
-            diag_set(d, CAV_EPARSE, path, c.line, NULL, "unterminated quoted field at end of file");
-    }
-    csv_free(&p);
-    if (rc == CAV_OK && c.rc != CAV_OK) {
-        rc = c.rc;
-        if (d)
-            *d = c.err;
-    }
-    if (rc == CAV_OK && !t->header)
-        rc = diag_set(d, CAV_EPARSE, path, 1, NULL, "no header row");
-    row_discard(&c);
-    free(c.row);
-    if (rc != CAV_OK)
-        csv_table_free(t);
-out_data:
+                     : diag_set(d, CAV_EIO, path, 0, NULL, "read error: %s", strerror(err));
+    int rc = csv_parse_buffer(t, path, data, len, allow_partial_tail, d);
     free(data);
     return rc;
 }
@@ -419,6 +525,14 @@ int csv_table_column(const struct csv_table *t, const char *name)
     return -1;
 }
 
+/* nan, inf, infinity with a sign or not, in any case: what strtod reads. */
+static bool is_non_finite_word(const char *s)
+{
+    if (*s == '+' || *s == '-')
+        s++;
+    return strcasecmp(s, "nan") == 0 || strcasecmp(s, "inf") == 0 || strcasecmp(s, "infinity") == 0;
+}
+
 /* Cell (row, col) as a double (the whole cell must be a number; an empty
  * cell is an error).  path names the file in the diagnostic. */
 int csv_table_number(const struct csv_table *t, long row, int col, const char *path, double *out,
@@ -430,15 +544,16 @@ int csv_table_number(const struct csv_table *t, long row, int col, const char *p
     const char *s = csv_table_get(t, row, col);
     if (s[0] == '\0')
         return diag_set(d, CAV_EPARSE, path, t->line[row], t->header[col], "empty value");
-    char *end;
-    errno = 0;
-    double v = strtod(s, &end);
-    if (end == s || *end != '\0')
-        return diag_set(d, CAV_EPARSE, path, t->line[row], t->header[col], "not a number: '%.100s'",
-                        s);
-    if (!isfinite(v)) /* nan, inf or 1e400: no writer of ours puts them in a CSV */
+    double v;
+    switch (decimal_parse(s, &v)) {
+    case DECIMAL_OK: *out = v; return CAV_OK;
+    case DECIMAL_NOT_FINITE: /* 1e400: no writer of ours puts one in a CSV */
         return diag_set(d, CAV_EPARSE, path, t->line[row], t->header[col],
                         "not a finite number: '%.100s'", s);
-    *out = v;
-    return CAV_OK;
+    default:
+        /* "nan", "inf" are words to decimal_parse: say what they are */
+        return diag_set(
+            d, CAV_EPARSE, path, t->line[row], t->header[col],
+            is_non_finite_word(s) ? "not a finite number: '%.100s'" : "not a number: '%.100s'", s);
+    }
 }

@@ -8,7 +8,12 @@
  *
  * Reading: csv_read_table() parses a whole file into a table of strings
  * with its header; csv_table_column() finds a column by name.  Malformed
- * input (ragged rows, bad quoting) is an error naming file and line.
+ * input is an error naming file, line and (where known) column: a NUL byte
+ * (not a text file), ragged rows, bad quoting, and a quoted field that runs
+ * over line breaks to the end of the file (a stray quote: only a last line
+ * without a line end is a torn line).  LF,
+ * CRLF and lone-CR line ends are all read.  Numbers are plain decimals
+ * (decimal.h) and finite.
  */
 #ifndef CAVSIM_CSVIO_H
 #define CAVSIM_CSVIO_H
@@ -24,6 +29,7 @@ struct csv_writer {
     int n_fields;     /* fields written in the current row */
     bool flush_each_row;
     bool failed;    /* a write failed; csv_writer_close reports it */
+    int err;        /* errno of the first failed write, 0 if unknown */
     bool owns_file; /* opened by csv_writer_open, so closed by close */
 };
 
@@ -40,7 +46,8 @@ void csv_field_fixed(struct csv_writer *w, double v, int decimals);
 void csv_row_end(struct csv_writer *w);
 /* Write a whole header row from a NULL-terminated list of names. */
 void csv_header(struct csv_writer *w, const char *const *names);
-/* Close (if opened by csv_writer_open); CAV_EIO if any write failed. */
+/* Close (if opened by csv_writer_open); CAV_EIO with strerror if any
+ * write failed, and then an owned file is cut to its whole rows. */
 int csv_writer_close(struct csv_writer *w, struct diag *d);
 
 struct csv_table {
@@ -59,6 +66,9 @@ struct csv_table {
  * The caller frees with csv_table_free().
  */
 int csv_read_table(struct csv_table *t, const char *path, bool allow_partial_tail, struct diag *d);
+/* The same on data[0..len) in memory; name is the file named in diagnostics. */
+int csv_parse_buffer(struct csv_table *t, const char *name, const char *data, size_t len,
+                     bool allow_partial_tail, struct diag *d);
 void csv_table_free(struct csv_table *t);
 /* Column index of name, or -1. */
 int csv_table_column(const struct csv_table *t, const char *name);

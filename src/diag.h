@@ -37,7 +37,11 @@ int diag_set(struct diag *d, int code, const char *file, long line, const char *
 /* Clear d (if not NULL). */
 void diag_clear(struct diag *d);
 
-/* "file:line: field: reason" with the absent parts left out. */
+/* "file:line: field: reason" with the absent parts left out; control
+ * characters of any part are written as \xNN (one line, no escapes). */
 void diag_format(const struct diag *d, char *buf, size_t size);
+
+/* src into buf with control characters as \xNN, as diag_format does. */
+void diag_escape(char *buf, size_t size, const char *src);
 
 #endif

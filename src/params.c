@@ -196,10 +196,14 @@ int params_check(struct params *p, struct diag *d)
     if (cells < 1.0 || cells > PARAMS_MAX_CELLS)
         return diag_set(d, CAV_EINVAL, NULL, 0, "cell_km", "l/L = %g cells, must be 1 to %d", cells,
                         PARAMS_MAX_CELLS);
-    double travel_km = p->step_s * p->v_kmh / 3600.0;
+    /* CFL: no characteristic of the FD crosses more than a cell in a step */
+    double speed = params_max_wave_speed(p);
+    double travel_km = p->step_s * speed / 3600.0;
     if (travel_km > p->cell_km * (1.0 + PARAMS_INT_TOL))
         return diag_set(d, CAV_EINVAL, NULL, 0, "step_s",
-                        "T*V = %g km exceeds cell length L = %g km (CFL)", travel_km, p->cell_km);
+                        "T*%s = %g s * %g km/h = %g km exceeds cell length L = %g km (CFL: "
+                        "T*V <= L and T*W <= L)",
+                        speed == p->v_kmh ? "V" : "W", p->step_s, speed, travel_km, p->cell_km);
     if (!near_integer(p->duration_h * 3600.0 / p->step_s, &steps))
         return diag_set(d, CAV_EINVAL, NULL, 0, "duration_h",
                         "duration %g h is not a whole number of steps of T = %g s "
@@ -305,6 +309,50 @@ int params_check(struct params *p, struct diag *d)
     p->n_cells = (int)cells;
     p->n_steps = (int)steps;
     return CAV_OK;
+}
+
+/* The fastest characteristic of the FD, km/h: the free branch moves at V,
+ * the congested branch at W (upstream) and the capacity-drop branch at
+ * alpha W <= W, so the CFL condition is T * max(V, W) <= L. */
+double params_max_wave_speed(const struct params *p)
+{
+    return fmax(p->v_kmh, p->w_kmh);
+}
+
+/*
+ * The keys a failed check of params_check() names in d->field depends on
+ * besides that key itself, comma-separated ("" if none): the keys that a
+ * diagnostic should point at too, since any of them may be the one set
+ * wrong.
+ */
+const char *params_check_related(const char *key)
+{
+    static const struct {
+        const char *key, *related;
+    } rel[] = {
+        {"sigma", "p_jam"},
+        {"cell_km", "road_km"},
+        {"step_s", "v_kmh,w_kmh,cell_km"},
+        {"duration_h", "step_s"},
+        {"sigma_b", "sigma"},
+        {"u_min_kmh", "v_kmh"},
+        {"wave_detect_rho", "sigma,p_jam"},
+        {"jam_speed_kmh", "v_kmh"},
+        {"pass_u_kmh", "v_kmh"},
+        {"pass_vehh", "pass_u_kmh"},
+        {"guard_entry_km", "road_km"},
+        {"q0_vehh", "v_kmh,sigma"},
+        {"waves_max", "waves_min"},
+        {"wave_start_max_h", "duration_h"},
+        {"wave_rho_c_min", "sigma,p_jam"},
+        {"wave_rho_c_max", "wave_rho_c_min,p_jam"},
+        {"wave_spill_max_s", "wave_spill_min_s"},
+        {"p_probe", "p_actuator"},
+    };
+    for (size_t i = 0; key && i < sizeof rel / sizeof rel[0]; i++)
+        if (strcmp(rel[i].key, key) == 0)
+            return rel[i].related;
+    return "";
 }
 
 /* Capacity V*sigma, veh/h (both lanes). */

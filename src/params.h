@@ -118,6 +118,14 @@ void params_default(struct params *p);
  */
 int params_check(struct params *p, struct diag *d);
 
+/* The keys a failed check on key also depends on, comma-separated, or "":
+ * e.g. "step_s" -> "v_kmh,w_kmh,cell_km" (the CFL condition). */
+const char *params_check_related(const char *key);
+
+/* The fastest characteristic speed of the FD, max(V, W), km/h: the CFL
+ * condition is T * params_max_wave_speed(p) <= L. */
+double params_max_wave_speed(const struct params *p);
+
 /* Derived quantities of the fundamental diagram. */
 double params_capacity(const struct params *p);                     /* V*sigma, veh/h   */
 double params_rho_discharge(const struct params *p, double rho_c);  /* rho_d */

@@ -72,6 +72,14 @@ int run_dir_open(struct run_dir *rd, const char *dir, struct diag *d)
     if (rc != CAV_OK)
         return rc;
     snprintf(rd->dir, sizeof rd->dir, "%s", dir);
+    /* summary.csv is written last, by a run that finished: one left from an
+     * earlier run would mark these new tables complete */
+    char summary[RUN_DIR_PATH_MAX];
+    if (join(summary, sizeof summary, dir, "summary.csv", d) != CAV_OK)
+        return CAV_EIO;
+    if (remove(summary) != 0 && errno != ENOENT)
+        return diag_set(d, CAV_EIO, summary, 0, NULL, "cannot remove the old summary: %s",
+                        strerror(errno));
     for (int k = 0; k < 4; k++) {
         if ((rc = join(rd->path[k], sizeof rd->path[k], dir, table_name[k], d)) != CAV_OK)
             goto fail;
@@ -80,7 +88,8 @@ int run_dir_open(struct run_dir *rd, const char *dir, struct diag *d)
         rd->n_open++;
         csv_header(&rd->w[k], table_cols[k]);
         if (rd->w[k].failed) {
-            rc = diag_set(d, CAV_EIO, rd->path[k], 0, NULL, "write failed");
+            rd->n_open--;
+            rc = csv_writer_close(&rd->w[k], d);
             goto fail;
         }
     }
@@ -140,8 +149,7 @@ static void record_write(FILE *f, const struct run_record *rec)
 }
 
 /* Append text to the value `last` points at (a continuation line). */
-static int record_append(char *value, const char *text, const char *path, long ln,
-                         struct diag *d)
+static int record_append(char *value, const char *text, const char *path, long ln, struct diag *d)
 {
     size_t used = strlen(value), n = strlen(text);
     if (used + n >= RUN_RECORD_VALUE_MAX)
@@ -207,8 +215,8 @@ int run_output_read_record(const char *path, struct run_record *rec, struct diag
     return rc;
 }
 
-int run_output_write_params(const char *dir, const struct scenario *s,
-                            const struct run_record *rec, struct diag *d)
+int run_output_write_params(const char *dir, const struct scenario *s, const struct run_record *rec,
+                            struct diag *d)
 {
     char path[RUN_DIR_PATH_MAX];
     int rc = join(path, sizeof path, dir, "params.ini", d);
@@ -217,12 +225,16 @@ int run_output_write_params(const char *dir, const struct scenario *s,
     FILE *f = fopen(path, "w");
     if (!f)
         return diag_set(d, CAV_EIO, path, 0, NULL, "cannot open for writing: %s", strerror(errno));
+    errno = 0;
     record_write(f, rec);
     rc = scenario_write(s, f);
-    if (fclose(f) != 0)
-        rc = CAV_EIO;
-    if (rc != CAV_OK)
-        return diag_set(d, CAV_EIO, path, 0, NULL, "write failed");
+    int err = rc != CAV_OK ? (errno ? errno : EIO) : 0;
+    if (fclose(f) != 0 && !err)
+        err = errno;
+    if (err) {
+        remove(path); /* a params.ini is whole or absent */
+        return diag_set(d, CAV_EIO, path, 0, NULL, "write failed: %s", strerror(err));
+    }
     return CAV_OK;
 }
 

@@ -5,6 +5,10 @@
  * run_dir_open() makes DIR (like mkdir -p), creates density.csv,
  * estimate.csv, cavs.csv and waves.csv with their headers and fills a
  * struct run_outputs whose writers experiment_run() streams rows into.
+ * A table whose writes fail (a full disk) is cut to its whole rows when
+ * closed, and the error names it with strerror.  summary.csv is written
+ * last, only by a run that finished (an old one is removed when the tables
+ * are created): a directory without it holds an incomplete run.
  * run_output_write_params() writes DIR/params.ini, from which the same run
  * can be redone exactly; run_output_write_summary() writes DIR/summary.csv.
  * Nothing here prints: errors come back as codes with a diag.
@@ -70,8 +74,8 @@ struct run_record {
 
 /* Write dir/params.ini: the cavsim version, rec (may be NULL) and every
  * resolved parameter of s (the seed included).  CAV_OK or CAV_EIO. */
-int run_output_write_params(const char *dir, const struct scenario *s,
-                            const struct run_record *rec, struct diag *d);
+int run_output_write_params(const char *dir, const struct scenario *s, const struct run_record *rec,
+                            struct diag *d);
 
 /*
  * Read the #@run lines of path (a params.ini; any other scenario file has

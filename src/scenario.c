@@ -39,6 +39,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "decimal.h"
+
 enum key_type {
     KT_DOUBLE, /* double                                        */
     KT_INT,    /* int                                           */
@@ -84,7 +86,7 @@ static const struct key_def key_table[] = {
     {"road", "cell_km", "cell_km", KT_DOUBLE, P_(cell_km), NULL, 0, INF, MIN_OPEN,
      "L, cell length, km; l/L whole, at most 1000 cells"},
     {"road", "step_s", "step_s", KT_DOUBLE, P_(step_s), NULL, 0, INF, MIN_OPEN,
-     "T, time step, s; CFL: T*V <= L"},
+     "T, time step, s; CFL: T*max(V, W) <= L"},
     {"road", "duration_h", "duration_h", KT_DOUBLE, P_(duration_h), NULL, 0, INF, MIN_OPEN,
      "t_sim, simulated time, h; a whole number of steps"},
 
@@ -175,6 +177,8 @@ static const struct key_def key_table[] = {
 };
 
 #define N_KEYS ((int)(sizeof key_table / sizeof key_table[0]))
+_Static_assert(sizeof key_table / sizeof key_table[0] <= SCENARIO_KEYS_MAX,
+               "struct scenario's set_at[] holds every key");
 
 /* ---- values ---------------------------------------------------------- */
 
@@ -252,15 +256,10 @@ struct where {
     long line;
 };
 
+/* A plain, finite decimal (decimal.h): no hexadecimal, inf or nan. */
 static int parse_double(const char *text, double *out)
 {
-    char *end;
-    errno = 0;
-    double v = strtod(text, &end);
-    if (end == text || *end != '\0' || !isfinite(v))
-        return -1;
-    *out = v;
-    return 0;
+    return decimal_parse(text, out) == DECIMAL_OK ? 0 : -1;
 }
 
 static int parse_double_checked(const struct key_def *k, const char *text, double *out,
@@ -496,21 +495,73 @@ static void scenario_defaults(struct scenario *s)
     }
 }
 
+/* Where key i of s was set, as a diagnostic says it: "x.ini:3", "--set",
+ * "default". */
+static void where_text(const struct scenario *s, int i, char *buf, size_t size)
+{
+    long at = s->set_at[i];
+    if (at == SCENARIO_SET_BY_OPTION)
+        snprintf(buf, size, "--set");
+    else if (at > 0)
+        snprintf(buf, size, "%s:%ld", s->path, at);
+    else
+        snprintf(buf, size, "default");
+}
+
+/*
+ * A failed consistency check on key `field` (also depending on the keys
+ * of the comma-separated list `related`): the diagnostic names field and
+ * where it and each related key were set, and points at the place of the
+ * last of them set (--set if an override set one, else the file's line).
+ */
+static int check_failed(const struct scenario *s, int rc, const char *field, const char *related,
+                        const char *reason, struct diag *d)
+{
+    int keys[8], n = 0;
+    int i = key_find_id(field);
+    if (i >= 0)
+        keys[n++] = i;
+    for (const char *p = related; *p && n < 8;) {
+        char name[64];
+        size_t len = strcspn(p, ",");
+        snprintf(name, sizeof name, "%.*s", (int)(len < sizeof name ? len : sizeof name - 1), p);
+        int j = key_find_id(name);
+        if (j >= 0)
+            keys[n++] = j;
+        p += len;
+        if (*p == ',')
+            p++;
+    }
+    char where[512] = "";
+    size_t used = 0;
+    long line = 0;
+    bool by_option = false;
+    for (int k = 0; k < n && used < sizeof where; k++) {
+        char w[300];
+        where_text(s, keys[k], w, sizeof w);
+        used += (size_t)snprintf(where + used, sizeof where - used, "%s%s: %s", k ? ", " : "",
+                                 key_table[keys[k]].id, w);
+        if (s->set_at[keys[k]] == SCENARIO_SET_BY_OPTION)
+            by_option = true;
+        else if (s->set_at[keys[k]] > line)
+            line = s->set_at[keys[k]];
+    }
+    const char *file = by_option ? "--set" : s->path;
+    return diag_set(d, rc, file, by_option ? 0 : line, field, "%s (set: %s)", reason, where);
+}
+
 /*
  * Consistency of the whole scenario: params_check() and the grid's own
- * relation.  lines[] (may be NULL) gives the line each key was set on, for
- * the diagnostic; file is where the values came from.
+ * relation.  A failure names the keys involved and where each was set
+ * (s->set_at).
  */
-static int scenario_check(struct scenario *s, const char *file, const long *lines, struct diag *d)
+static int scenario_check(struct scenario *s, struct diag *d)
 {
     struct diag pd;
     diag_clear(&pd);
     int rc = params_check(&s->p, &pd);
-    if (rc != CAV_OK) {
-        int i = key_find_id(pd.field);
-        long line = (lines && i >= 0) ? lines[i] : 0;
-        return diag_set(d, rc, file, line, pd.field, "%s", pd.reason);
-    }
+    if (rc != CAV_OK)
+        return check_failed(s, rc, pd.field, params_check_related(pd.field), pd.reason, d);
     const struct sweep_grid *g = &s->grid;
     double pp = 0, pa = 0;
     for (int i = 0; i < g->n_probe; i++)
@@ -518,9 +569,10 @@ static int scenario_check(struct scenario *s, const char *file, const long *line
     for (int i = 0; i < g->n_actuator; i++)
         pa = fmax(pa, g->p_actuator[i]);
     if (pp + pa > 1.0 + 1e-9) {
-        int i = key_find_id("sweep.p_probe");
-        return diag_set(d, CAV_EINVAL, file, lines ? lines[i] : 0, "sweep.p_probe",
-                        "largest p_probe + largest p_actuator = %g + %g exceeds 1", pp, pa);
+        char reason[128];
+        snprintf(reason, sizeof reason,
+                 "largest p_probe + largest p_actuator = %g + %g exceeds 1", pp, pa);
+        return check_failed(s, CAV_EINVAL, "sweep.p_probe", "sweep.p_actuator", reason, d);
     }
     return CAV_OK;
 }
@@ -531,28 +583,123 @@ struct load_ctx {
     struct scenario *s;
     const char *path;
     FILE *f;
-    long line;          /* line of the text last handed to inih */
-    long lines[N_KEYS]; /* line each key was set on, 0 = default */
-    int rc;             /* first error, CAV_OK if none */
+    long line;         /* line of the text last handed to inih */
+    bool continuation; /* that line is indented: inih continues the last key */
+    int last_key;      /* key of the last key line, -1 if none */
+    char list[4096];   /* a list key's text so far, over its continuation lines */
+    int rc;            /* first error, CAV_OK if none */
     struct diag err;
 };
 
-/* ini_reader: fgets that counts lines and refuses lines inih would split. */
+/* A section header line "[name]" must have nothing but a comment after it
+ * (inih ignores the rest).  line is the text, without its line end. */
+static bool section_line_ok(const char *line)
+{
+    while (*line == ' ' || *line == '\t')
+        line++;
+    if (*line != '[')
+        return true;
+    const char *close = strchr(line, ']');
+    if (!close)
+        return true; /* inih reports the missing ']' */
+    for (const char *p = close + 1; *p; p++) {
+        if (*p == ';' || *p == '#')
+            return true;
+        if (*p != ' ' && *p != '\t' && *p != '\r' && *p != '\n')
+            return false;
+    }
+    return true;
+}
+
+/*
+ * ini_reader: one line into str (at most num - 1 bytes with its '\n'),
+ * counting lines.  A NUL byte or another control character (all but tab
+ * and CR) is not text, a line that does not fit is too long, and a section
+ * header with text after it is refused: each an error naming the line.
+ */
 static char *load_reader(char *str, int num, void *stream)
 {
     struct load_ctx *c = stream;
     if (c->rc != CAV_OK)
         return NULL; /* stop at the first error */
-    if (!fgets(str, num, c->f))
-        return NULL;
-    c->line++;
-    size_t n = strlen(str);
-    if (n > 0 && str[n - 1] != '\n' && !feof(c->f)) {
-        c->rc = diag_set(&c->err, CAV_EPARSE, c->path, c->line, NULL,
-                         "line longer than %d characters", num - 2);
+    long line = c->line + 1;
+    int n = 0, ch = EOF;
+    while ((ch = getc(c->f)) != EOF) {
+        if (ch == '\n') {
+            str[n++] = '\n';
+            break;
+        }
+        if (ch == '\0' || (ch < 0x20 && ch != '\t' && ch != '\r') || ch == 0x7f) {
+            c->rc = diag_set(&c->err, CAV_EPARSE, c->path, line, NULL,
+                             ch == '\0' ? "a NUL byte: not a text file"
+                                        : "control character 0x%02x: not a text file",
+                             ch);
+            return NULL;
+        }
+        if (n >= num - 2) {
+            c->rc = diag_set(&c->err, CAV_EPARSE, c->path, line, NULL,
+                             "line longer than %d characters", num - 2);
+            return NULL;
+        }
+        str[n++] = (char)ch;
+    }
+    if (n == 0)
+        return NULL; /* end of file */
+    str[n] = '\0';
+    c->line = line;
+    c->continuation = str[0] == ' ' || str[0] == '\t';
+    if (!section_line_ok(str)) {
+        c->rc = diag_set(&c->err, CAV_EPARSE, c->path, line, NULL,
+                         "text after the section header");
         return NULL;
     }
     return str;
+}
+
+static bool is_list(const struct key_def *k)
+{
+    return k->type == KT_DLIST || k->type == KT_CASES;
+}
+
+/* "unknown key" naming where it was found and where it belongs, if anywhere. */
+static int unknown_key(struct load_ctx *c, const char *section, const char *name)
+{
+    bool section_known = false;
+    const char *home = NULL;
+    for (int j = 0; j < N_KEYS; j++) {
+        if (strcmp(key_table[j].section, section) == 0)
+            section_known = true;
+        if (strcmp(key_table[j].key, name) == 0 && !home)
+            home = key_table[j].section;
+    }
+    char where[96];
+    if (section[0] == '\0')
+        snprintf(where, sizeof where, "outside any section");
+    else if (!section_known)
+        snprintf(where, sizeof where, "in unknown section [%.60s]", section);
+    else
+        snprintf(where, sizeof where, "in [%.60s]", section);
+    if (home)
+        return diag_set(&c->err, CAV_EPARSE, c->path, c->line, name,
+                        "unknown key %s (it belongs in [%s])", where, home);
+    return diag_set(&c->err, CAV_EPARSE, c->path, c->line, name, "unknown key %s", where);
+}
+
+/* An indented line after key i: more values of a list, else an error. */
+static int continue_key(struct load_ctx *c, int i, const char *value)
+{
+    const struct key_def *k = &key_table[i];
+    if (!is_list(k) || c->last_key != i)
+        return diag_set(&c->err, CAV_EPARSE, c->path, c->line, k->id,
+                        "an indented line continues a list, and %s is not one (to set another "
+                        "key, do not indent it)",
+                        k->id);
+    size_t used = strlen(c->list);
+    if (used + 1 + strlen(value) >= sizeof c->list)
+        return diag_set(&c->err, CAV_EINVAL, c->path, c->line, k->id, "list too long");
+    snprintf(c->list + used, sizeof c->list - used, "%s%s", used ? "," : "", value);
+    struct where w = {c->path, c->line};
+    return set_value(k, c->s, c->list, w, &c->err);
 }
 
 static int load_handler(void *user, const char *section, const char *name, const char *value)
@@ -562,39 +709,65 @@ static int load_handler(void *user, const char *section, const char *name, const
         return 0;
     int i = key_find(section, name);
     if (i < 0) {
-        bool section_known = false;
-        const char *home = NULL;
-        for (int j = 0; j < N_KEYS; j++) {
-            if (strcmp(key_table[j].section, section) == 0)
-                section_known = true;
-            if (strcmp(key_table[j].key, name) == 0 && !home)
-                home = key_table[j].section;
-        }
-        char where[96];
-        if (section[0] == '\0')
-            snprintf(where, sizeof where, "outside any section");
-        else if (!section_known)
-            snprintf(where, sizeof where, "in unknown section [%.60s]", section);
-        else
-            snprintf(where, sizeof where, "in [%.60s]", section);
-        if (home)
-            c->rc = diag_set(&c->err, CAV_EPARSE, c->path, c->line, name,
-                             "unknown key %s (it belongs in [%s])", where, home);
-        else
-            c->rc = diag_set(&c->err, CAV_EPARSE, c->path, c->line, name, "unknown key %s", where);
+        c->rc = unknown_key(c, section, name);
         return 0;
     }
-    if (c->lines[i] != 0) {
+    if (c->continuation && c->s->set_at[i] != 0) {
+        c->rc = continue_key(c, i, value);
+        return c->rc == CAV_OK;
+    }
+    if (c->s->set_at[i] != 0) {
         c->rc = diag_set(&c->err, CAV_EPARSE, c->path, c->line, key_table[i].id,
-                         "repeated key (first set on line %ld)", c->lines[i]);
+                         "repeated key (first set on line %ld)", c->s->set_at[i]);
         return 0;
     }
     struct where w = {c->path, c->line};
     c->rc = set_value(&key_table[i], c->s, value, w, &c->err);
     if (c->rc != CAV_OK)
         return 0;
-    c->lines[i] = c->line;
+    c->s->set_at[i] = c->line;
+    c->last_key = i;
+    snprintf(c->list, sizeof c->list, "%s", value);
     return 1;
+}
+
+int scenario_load_stream(struct scenario *s, const char *path, FILE *f, struct diag *d)
+{
+    struct load_ctx *c = calloc(1, sizeof *c);
+    struct scenario *tmp = malloc(sizeof *tmp);
+    int rc = CAV_OK;
+    if (!c || !tmp) {
+        rc = diag_set(d, CAV_ENOMEM, path, 0, NULL, "out of memory");
+        goto out;
+    }
+    scenario_defaults(tmp);
+    snprintf(tmp->path, sizeof tmp->path, "%s", path);
+    c->s = tmp;
+    c->path = path;
+    c->f = f;
+    c->last_key = -1;
+    int ret = ini_parse_stream(load_reader, c, load_handler, c);
+    if (ferror(f)) {
+        rc = diag_set(d, CAV_EIO, path, 0, NULL, "read error");
+        goto out;
+    }
+    if (ret > 0 && (c->rc == CAV_OK || ret < c->err.line)) {
+        rc = diag_set(d, CAV_EPARSE, path, ret, NULL,
+                      "syntax error: expected [section] or key = value");
+        goto out;
+    }
+    if (c->rc != CAV_OK) {
+        rc = c->rc;
+        if (d)
+            *d = c->err;
+        goto out;
+    }
+    if ((rc = scenario_check(tmp, d)) == CAV_OK)
+        *s = *tmp;
+out:
+    free(c);
+    free(tmp);
+    return rc;
 }
 
 /*
@@ -603,36 +776,12 @@ static int load_handler(void *user, const char *section, const char *name, const
  */
 int scenario_load(struct scenario *s, const char *path, struct diag *d)
 {
-    static const struct load_ctx zero_ctx;
-    struct scenario tmp;
-    struct load_ctx c = zero_ctx;
-
-    scenario_defaults(&tmp);
-    snprintf(tmp.path, sizeof tmp.path, "%s", path);
-    c.s = &tmp;
-    c.path = path;
-    c.f = fopen(path, "r");
-    if (!c.f)
+    FILE *f = fopen(path, "r");
+    if (!f)
         return diag_set(d, CAV_EIO, path, 0, NULL, "cannot open: %s", strerror(errno));
-    int ret = ini_parse_stream(load_reader, &c, load_handler, &c);
-    bool read_error = ferror(c.f) != 0;
-    fclose(c.f);
-
-    if (read_error)
-        return diag_set(d, CAV_EIO, path, 0, NULL, "read error");
-    if (ret > 0 && (c.rc == CAV_OK || ret < c.err.line))
-        return diag_set(d, CAV_EPARSE, path, ret, NULL,
-                        "syntax error: expected [section] or key = value");
-    if (c.rc != CAV_OK) {
-        if (d)
-            *d = c.err;
-        return c.rc;
-    }
-    int rc = scenario_check(&tmp, path, c.lines, d);
-    if (rc != CAV_OK)
-        return rc;
-    *s = tmp;
-    return CAV_OK;
+    int rc = scenario_load_stream(s, path, f, d);
+    fclose(f);
+    return rc;
 }
 
 /*
@@ -686,6 +835,7 @@ static int apply_override(struct scenario *s, const char *key_value, int *key_in
     if (rc != CAV_OK)
         return rc;
     *key_index = i;
+    tmp.set_at[i] = SCENARIO_SET_BY_OPTION;
     size_t used = strlen(tmp.overrides);
     int n = snprintf(tmp.overrides + used, sizeof tmp.overrides - used, "%s%s=%s", used ? ";" : "",
                      key, value);
@@ -707,28 +857,14 @@ int scenario_override_all(struct scenario *s, const char *const *key_values, int
     if (!tmp)
         return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
     *tmp = *s;
-    bool overridden[N_KEYS] = {false};
     int rc = CAV_OK;
     for (int k = 0; k < n && rc == CAV_OK; k++) {
         int i = -1;
         rc = apply_override(tmp, key_values[k], &i, d);
-        if (rc == CAV_OK)
-            overridden[i] = true;
     }
-    if (rc == CAV_OK) {
-        /* the whole set at once: the order of the overrides does not matter */
-        struct diag cd;
-        diag_clear(&cd);
-        rc = scenario_check(tmp, "--set", NULL, &cd);
-        if (rc != CAV_OK) {
-            int i = key_find_id(cd.field);
-            if (i >= 0 && !overridden[i] && s->path[0]) /* a value of the file itself */
-                rc = diag_set(d, rc, s->path, 0, cd.field, "%s (after the --set overrides)",
-                              cd.reason);
-            else
-                *d = cd;
-        }
-    }
+    /* the whole set at once: the order of the overrides does not matter */
+    if (rc == CAV_OK)
+        rc = scenario_check(tmp, d);
     if (rc == CAV_OK)
         *s = *tmp;
     free(tmp);
@@ -780,13 +916,64 @@ struct write_ctx {
     bool failed;
 };
 
+/*
+ * Lines of a written file stay well under inih's limit (INI_MAX_LINE, 200
+ * bytes with the line end), so that the file always loads again: a longer
+ * comment goes on as more comment lines, and a longer list as indented
+ * continuation lines (inih's multi-line values), broken after a comma.
+ */
+#define WRITE_LINE_MAX 150
+
+static void write_text(struct write_ctx *w, const char *text, size_t len)
+{
+    if (fwrite(text, 1, len, w->f) != len || fputc('\n', w->f) == EOF)
+        w->failed = true;
+}
+
 static void write_emit(void *ctx, const struct key_def *k, bool is_comment, const char *line)
 {
     struct write_ctx *w = ctx;
-    (void)k;
-    (void)is_comment;
-    if (fputs(line, w->f) == EOF)
-        w->failed = true;
+    size_t len = strcspn(line, "\n");
+    if (len <= WRITE_LINE_MAX) {
+        if (fputs(line, w->f) == EOF)
+            w->failed = true;
+        return;
+    }
+    if (is_comment || !k || !is_list(k)) { /* a comment: "; " and the rest in pieces */
+        const char *p = line + (line[0] == ';' ? 1 : 0);
+        size_t left = len - (size_t)(p - line);
+        while (left > 0 && !w->failed) {
+            size_t n = left < WRITE_LINE_MAX - 4 ? left : WRITE_LINE_MAX - 4;
+            if (fputs(";", w->f) == EOF)
+                w->failed = true;
+            write_text(w, p, n);
+            p += n;
+            left -= n;
+        }
+        return;
+    }
+    /* "key = a,b,c" -> "key = a,b" and "    c": break after a comma */
+    const char *p = line, *end = line + len;
+    bool first = true;
+    while (p < end && !w->failed) {
+        size_t room = WRITE_LINE_MAX - (first ? 0 : 4);
+        const char *stop = end;
+        if ((size_t)(end - p) > room) {
+            stop = p + room;
+            while (stop > p && stop[-1] != ',')
+                stop--;
+            if (stop == p) /* defensive: no comma to break at (items are short) */
+                stop = p + room;
+        }
+        size_t n = (size_t)(stop - p);
+        if (n > 0 && p[n - 1] == ',' && stop < end)
+            n--; /* the comma is implied by the continuation */
+        if (!first && fputs("    ", w->f) == EOF)
+            w->failed = true;
+        write_text(w, p, n);
+        p = stop;
+        first = false;
+    }
 }
 
 /* Write s as a complete INI file (see scenario.h); numbers are written with
@@ -841,7 +1028,7 @@ void scenario_print_keys(FILE *f)
         fprintf(f, "%-10s %-17s %-34s %-14s %s\n", sec, k->key, v, r, k->meaning);
     }
     free(defaults);
-    fprintf(f, "\nAlso: sigma < p_jam; l/L and t_sim/T whole numbers; T*V <= L (CFL);\n"
+    fprintf(f, "\nAlso: sigma < p_jam; l/L and t_sim/T whole numbers; T*V <= L and T*W <= L (CFL);\n"
                "sigma_b < sigma; u_min_kmh <= v_kmh; q0_vehh < v_kmh*sigma;\n"
                "sigma < wave_detect_rho <= p_jam;\n"
                "waves_min <= waves_max; wave_start_max_h <= duration_h;\n"

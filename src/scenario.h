@@ -21,6 +21,8 @@
 
 #define SWEEP_MAX_VALUES 32
 #define SCENARIO_OVERRIDES_MAX 1024
+#define SCENARIO_KEYS_MAX 64
+#define SCENARIO_SET_BY_OPTION (-1L) /* set_at[] of a key an override set */
 
 /* The [sweep] grid: every combination of gap x p_probe x p_actuator, each
  * with `runs` random draws, each draw under every listed case. */
@@ -43,6 +45,9 @@ struct scenario {
     /* "key=value;key=value" of every override applied, in order, for
      * summary.csv; "" if none. */
     char overrides[SCENARIO_OVERRIDES_MAX];
+    /* where each key (in the order of scenario_print_keys) was set: its
+     * line in path, SCENARIO_SET_BY_OPTION, or 0 (the default) */
+    long set_at[SCENARIO_KEYS_MAX];
 };
 
 /*
@@ -51,6 +56,9 @@ struct scenario {
  * d filled.  A failed consistency check names the line of the key involved.
  */
 int scenario_load(struct scenario *s, const char *path, struct diag *d);
+
+/* The same on an open stream (not closed here); path names it. */
+int scenario_load_stream(struct scenario *s, const char *path, FILE *f, struct diag *d);
 
 /*
  * Apply one "key=value" override (key as in the file, without section, e.g.

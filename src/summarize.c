@@ -4,6 +4,7 @@
  */
 #include "summarize.h"
 
+#include <errno.h>
 #include <gsl/gsl_sort.h>
 #include <gsl/gsl_statistics_double.h>
 #include <math.h>
@@ -13,6 +14,8 @@
 #include "csvio.h"
 #include "experiment.h"
 #include "params.h"
+#include "sweep.h"
+#include "sweep_rows.h"
 
 struct group {
     char plant[64];
@@ -208,43 +211,18 @@ static void print_table(FILE *out, const struct group *g, long n, bool has_remov
     }
 }
 
-/* Cell (r, col) as a number, NaN if empty or col < 0 (no such column). */
-static int number_or_nan(const struct csv_table *t, long r, int col, const char *path, double *out,
-                         struct diag *d)
-{
-    *out = NAN;
-    if (col < 0 || !csv_table_get(t, r, col)[0])
-        return CAV_OK;
-    return csv_table_number(t, r, col, path, out, d);
-}
-
-enum { C_PLANT, C_G, C_PP, C_PA, C_CASE, C_RATIO, C_MSG, C_REMOVABLE, N_COL };
-static const char *const col_names[N_COL] = {"plant", "G_km",        "p_p",      "p_a",
-                                             "case",  "delay_ratio", "messages", "removable_ratio"};
-
-/* Read row r of t (columns col[], col[C_REMOVABLE] may be -1) into *row. */
-static int row_read(const struct csv_table *t, long r, const int *col, const char *path,
-                    struct row *row, struct diag *d)
+/* The values of row sr of the sweep file, for grouping. */
+static void row_of(const struct sweep_row *sr, struct row *row)
 {
     memset(row, 0, sizeof *row);
-    struct group *key = &row->key;
-    const char *plant = csv_table_get(t, r, col[C_PLANT]);
-    if (!plant[0] || strlen(plant) >= sizeof key->plant)
-        return diag_set(d, CAV_EPARSE, path, t->line[r], "plant", "empty or too long");
-    snprintf(key->plant, sizeof key->plant, "%s", plant);
-    int rc;
-    if ((rc = csv_table_number(t, r, col[C_G], path, &key->gap_km, d)) != CAV_OK ||
-        (rc = csv_table_number(t, r, col[C_PP], path, &key->p_probe, d)) != CAV_OK ||
-        (rc = csv_table_number(t, r, col[C_PA], path, &key->p_actuator, d)) != CAV_OK ||
-        (rc = csv_table_number(t, r, col[C_MSG], path, &row->messages, d)) != CAV_OK ||
-        (rc = number_or_nan(t, r, col[C_RATIO], path, &row->ratio, d)) != CAV_OK ||
-        (rc = number_or_nan(t, r, col[C_REMOVABLE], path, &row->removable, d)) != CAV_OK)
-        return rc;
-    key->c = control_case_parse(csv_table_get(t, r, col[C_CASE]));
-    if (key->c < 0)
-        return diag_set(d, CAV_EPARSE, path, t->line[r], "case", "unknown case '%s'",
-                        csv_table_get(t, r, col[C_CASE]));
-    return CAV_OK;
+    snprintf(row->key.plant, sizeof row->key.plant, "%s", sr->plant);
+    row->key.gap_km = sr->gap_km;
+    row->key.p_probe = sr->p_probe;
+    row->key.p_actuator = sr->p_actuator;
+    row->key.c = (int)sr->c;
+    row->ratio = sr->delay_ratio;
+    row->removable = sr->removable_ratio;
+    row->messages = sr->messages;
 }
 
 /* Index of the group of key in g[0..*n), added at *n if new. */
@@ -290,17 +268,22 @@ static int group_medians(struct group *g, long n, const struct row *rows, const 
 
 int summarize_file(const char *path, bool csv, FILE *out, struct diag *d)
 {
-    struct csv_table t;
-    int rc = csv_read_table(&t, path, true, d);
+    /* the rows resume and merge accept: on FILE.meta's grid when there is one */
+    struct sweep_grid *grid = malloc(sizeof *grid);
+    if (!grid)
+        return diag_set(d, CAV_ENOMEM, path, 0, NULL, "out of memory");
+    char plant[64];
+    bool has_meta = false;
+    int rc = sweep_file_expect(path, grid, plant, sizeof plant, &has_meta, d);
+    struct sweep_expect e = {has_meta ? grid : NULL, has_meta ? plant : NULL};
+    struct sweep_rows sr;
+    if (rc == CAV_OK)
+        rc = sweep_rows_read(&sr, path, &e, d);
+    free(grid);
     if (rc != CAV_OK)
         return rc;
-    int col[N_COL];
-    for (int k = 0; k < N_COL; k++)
-        if ((col[k] = csv_table_column(&t, col_names[k])) < 0 && k != C_REMOVABLE) {
-            csv_table_free(&t);
-            return diag_set(d, CAV_EPARSE, path, 1, col_names[k], "column missing from the header");
-        }
-    size_t m = (size_t)(t.n_rows > 0 ? t.n_rows : 1);
+    const long n_rows = sr.n;
+    size_t m = (size_t)(n_rows > 0 ? n_rows : 1);
     struct group *g = calloc(m, sizeof *g);
     struct row *rows = calloc(m, sizeof *rows);
     long *row_group = calloc(m, sizeof *row_group);
@@ -309,13 +292,12 @@ int summarize_file(const char *path, bool csv, FILE *out, struct diag *d)
         rc = diag_set(d, CAV_ENOMEM, path, 0, NULL, "out of memory");
         goto out;
     }
-    for (long r = 0; r < t.n_rows; r++) {
-        if ((rc = row_read(&t, r, col, path, &rows[r], d)) != CAV_OK)
-            goto out;
+    for (long r = 0; r < n_rows; r++) {
+        row_of(&sr.row[r], &rows[r]);
         row_group[r] = group_of(g, &n, &rows[r].key);
         g[row_group[r]].n_rows++;
     }
-    if (group_medians(g, n, rows, row_group, t.n_rows) != CAV_OK) {
+    if (group_medians(g, n, rows, row_group, n_rows) != CAV_OK) {
         rc = diag_set(d, CAV_ENOMEM, path, 0, NULL, "out of memory");
         goto out;
     }
@@ -325,9 +307,9 @@ int summarize_file(const char *path, bool csv, FILE *out, struct diag *d)
     else if (n == 0)
         fprintf(out, "%s: no rows\n", path);
     else
-        print_table(out, g, n, col[C_REMOVABLE] >= 0);
+        print_table(out, g, n, sr.has_removable);
     if (fflush(out) != 0 || ferror(out))
-        rc = diag_set(d, CAV_EIO, "(stdout)", 0, NULL, "write failed");
+        rc = diag_set(d, CAV_EIO, "stdout", 0, NULL, "write failed: %s", strerror(errno));
 out:
     for (long k = 0; g && k < n; k++) {
         free(g[k].ratio);
@@ -337,6 +319,6 @@ out:
     free(g);
     free(rows);
     free(row_group);
-    csv_table_free(&t);
+    sweep_rows_free(&sr);
     return rc;
 }

@@ -30,8 +30,10 @@
 #include <unistd.h>
 
 #include "csvio.h"
+#include "decimal.h"
 #include "draw.h"
 #include "run_output.h"
+#include "sweep_rows.h"
 #include "version.h"
 
 #define META_FORMAT "cavsim-sweep 1"
@@ -76,15 +78,6 @@ static long job_index(const struct job_space *js, struct job j)
     const struct sweep_grid *g = js->g;
     long combo = ((long)j.i_gap * g->n_probe + j.i_probe) * g->n_actuator + j.i_act;
     return (long)j.run * js->n_combos + combo;
-}
-
-/* Index of v in list (exact, or within rounding of a printed value), or -1. */
-static int list_find(const double *list, int n, double v)
-{
-    for (int i = 0; i < n; i++)
-        if (list[i] == v || fabs(list[i] - v) <= 1e-12 * fmax(1.0, fabs(v)))
-            return i;
-    return -1;
 }
 
 static void format_list(char *buf, size_t size, const double *v, int n)
@@ -169,6 +162,14 @@ static char *meta_value(struct sweep_meta *m, int i)
     return (char *)m + meta_fields[i].off;
 }
 
+static int meta_field_index(const char *key)
+{
+    for (int i = 0; i < N_META_FIELDS; i++)
+        if (strcmp(meta_fields[i].key, key) == 0)
+            return i;
+    return 0; /* defensive: the keys are this file's own */
+}
+
 static void meta_path(char *buf, size_t size, const char *csv_path)
 {
     snprintf(buf, size, "%s.meta", csv_path);
@@ -190,10 +191,13 @@ static int meta_write(struct sweep_meta *m, const char *path, struct diag *d)
                 *c = ' ';
         fprintf(f, "%s=%s\n", meta_fields[i].key, meta_value(m, i));
     }
-    bool bad = ferror(f) != 0;
-    if (fclose(f) != 0 || bad) {
+    errno = 0;
+    int err = fflush(f) != 0 || ferror(f) ? (errno ? errno : EIO) : 0;
+    if (fclose(f) != 0 && !err)
+        err = errno;
+    if (err) {
         remove(tmp);
-        return diag_set(d, CAV_EIO, tmp, 0, NULL, "write failed");
+        return diag_set(d, CAV_EIO, tmp, 0, NULL, "write failed: %s", strerror(err));
     }
     if (rename(tmp, path) != 0)
         return diag_set(d, CAV_EIO, path, 0, NULL, "cannot rename %s: %s", tmp, strerror(errno));
@@ -251,6 +255,117 @@ static int meta_compare(struct sweep_meta *a, const char *what_a, struct sweep_m
                                 : "");
     }
     return CAV_OK;
+}
+
+/* Parse the comma-separated decimals of text into list[0..*n). */
+static bool meta_list(const char *text, double *list, int *n)
+{
+    *n = 0;
+    const char *p = text;
+    while (*p) {
+        char item[64];
+        size_t len = strcspn(p, ",");
+        if (len == 0 || len >= sizeof item || *n >= SWEEP_MAX_VALUES)
+            return false;
+        memcpy(item, p, len);
+        item[len] = '\0';
+        if (decimal_parse(item, &list[*n]) != DECIMAL_OK)
+            return false;
+        (*n)++;
+        p += len;
+        if (*p == ',' && !*++p)
+            return false;
+    }
+    return *n > 0;
+}
+
+/* Parse the case names of text into g (none first, as the grid has them). */
+static bool meta_cases(const char *text, struct sweep_grid *g)
+{
+    g->n_cases = 0;
+    const char *p = text;
+    while (*p) {
+        char item[32];
+        size_t len = strcspn(p, ",");
+        if (len == 0 || len >= sizeof item || g->n_cases >= CASE_COUNT)
+            return false;
+        memcpy(item, p, len);
+        item[len] = '\0';
+        int c = control_case_parse(item);
+        for (int i = 0; i < g->n_cases; i++)
+            if ((int)g->cases[i] == c)
+                return false;
+        if (c < 0 || (g->n_cases == 0 && c != CASE_NONE))
+            return false;
+        g->cases[g->n_cases++] = (enum control_case)c;
+        p += len;
+        if (*p == ',' && !*++p)
+            return false;
+    }
+    return g->n_cases > 0;
+}
+
+/*
+ * Check that every field of a sidecar read from path makes sense (a
+ * fingerprint of 16 hex digits, a whole seed, a known plant, grid lists and
+ * cases, runs, a shard K/M) and give its grid in *g.  CAV_OK or
+ * CAV_ECONFLICT naming path and the field.
+ */
+static int meta_validate(const struct sweep_meta *m, const char *path, struct sweep_grid *g,
+                         struct diag *d)
+{
+    memset(g, 0, sizeof *g);
+    const char *bad = NULL;
+    int k, mm;
+    char *end;
+    if (strlen(m->fingerprint) != 16 || strspn(m->fingerprint, "0123456789abcdef") != 16)
+        bad = "fingerprint";
+    else if (!m->seed[0] || strspn(m->seed, "0123456789") != strlen(m->seed))
+        bad = "seed";
+    else if (strcmp(m->plant, "ctm") != 0 && strcmp(m->plant, "sumo") != 0)
+        bad = "plant";
+    else if (!meta_list(m->gap_km, g->gap_km, &g->n_gap))
+        bad = "gap_km";
+    else if (!meta_list(m->p_probe, g->p_probe, &g->n_probe))
+        bad = "p_probe";
+    else if (!meta_list(m->p_actuator, g->p_actuator, &g->n_actuator))
+        bad = "p_actuator";
+    else if (!meta_cases(m->cases, g))
+        bad = "cases";
+    else if ((g->runs = (int)strtol(m->runs, &end, 10)) < 1 || *end || end == m->runs)
+        bad = "runs";
+    else if (sweep_parse_shard(m->shard, &k, &mm, NULL) != CAV_OK)
+        bad = "shard";
+    if (bad)
+        return diag_set(d, CAV_ECONFLICT, path, 0, bad, "not a valid sweep sidecar value: '%.80s'",
+                        meta_value((struct sweep_meta *)m, meta_field_index(bad)));
+    return CAV_OK;
+}
+
+int sweep_file_expect(const char *csv_path, struct sweep_grid *g, char *plant, size_t plant_size,
+                      bool *has_meta, struct diag *d)
+{
+    char mpath[RUN_DIR_PATH_MAX + 8];
+    meta_path(mpath, sizeof mpath, csv_path);
+    *has_meta = false;
+    struct stat st;
+    if (stat(mpath, &st) != 0)
+        return CAV_OK;
+    struct sweep_meta *m = malloc(sizeof *m);
+    if (!m)
+        return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
+    int err = 0;
+    int rc = meta_read(m, mpath, &err, d);
+    if (rc == CAV_EPARSE)
+        rc = CAV_ECONFLICT;
+    if (rc == CAV_OK)
+        rc = meta_validate(m, mpath, g, d);
+    if (rc == CAV_OK) {
+        snprintf(plant, plant_size, "%s", m->plant);
+        *has_meta = true;
+    }
+    free(m);
+    return rc;
 }
 
 /* ---- reading an existing sweep file ----------------------------------------- */
@@ -343,71 +458,36 @@ static int header_refuse(const char *path, enum header_kind kind, const char *do
                     "header is not that of a cavsim sweep file: not %s", doing);
 }
 
-static int case_slot(const struct sweep_grid *g, const char *name)
-{
-    int c = control_case_parse(name);
-    for (int i = 0; i < g->n_cases; i++)
-        if ((int)g->cases[i] == c)
-            return i;
-    return -1;
-}
-
 /*
- * Mark in have[job] (bit per grid case slot) the rows present in path.
- * Rows outside the current grid or run count are left alone.  A row seen
+ * Mark in have[job] (bit per grid case slot) the rows present in path, read
+ * by the one sweep-file reader (sweep_rows.h) against this sweep's grid and
+ * plant.  Rows beyond the current run count are left alone.  A row seen
  * twice is an error: the file was not made by this program.
  */
 static int scan_existing(const char *path, const struct job_space *js, const char *plant,
                          unsigned *have, struct diag *d)
 {
-    struct csv_table t;
-    int rc = csv_read_table(&t, path, true, d);
+    struct sweep_rows sr;
+    struct sweep_expect e = {js->g, plant};
+    int rc = sweep_rows_read(&sr, path, &e, d);
     if (rc != CAV_OK)
-        return rc;
-    const char *names[] = {"plant", "G_km", "p_p", "p_a", "run", "case"};
-    int col[6];
-    for (int k = 0; k < 6; k++)
-        if ((col[k] = csv_table_column(&t, names[k])) < 0) {
-            rc = diag_set(d, CAV_ECONFLICT, path, 1, names[k], "column missing");
-            goto out;
-        }
-    for (long r = 0; r < t.n_rows; r++) {
-        double v[3], run;
-        for (int k = 0; k < 3; k++)
-            if ((rc = csv_table_number(&t, r, col[1 + k], path, &v[k], d)) != CAV_OK)
-                goto out;
-        if ((rc = csv_table_number(&t, r, col[4], path, &run, d)) != CAV_OK)
-            goto out;
-        if (strcmp(csv_table_get(&t, r, col[0]), plant) != 0) {
-            rc = diag_set(d, CAV_ECONFLICT, path, t.line[r], "plant",
-                          "row of plant '%s' in a sweep of plant '%s'",
-                          csv_table_get(&t, r, col[0]), plant);
-            goto out;
-        }
-        struct job j;
-        j.i_gap = list_find(js->g->gap_km, js->g->n_gap, v[0]);
-        j.i_probe = list_find(js->g->p_probe, js->g->n_probe, v[1]);
-        j.i_act = list_find(js->g->p_actuator, js->g->n_actuator, v[2]);
-        int slot = case_slot(js->g, csv_table_get(&t, r, col[5]));
-        if (run != floor(run) || run < 0) {
-            rc = diag_set(d, CAV_EPARSE, path, t.line[r], "run", "not a run number");
-            goto out;
-        }
-        if (j.i_gap < 0 || j.i_probe < 0 || j.i_act < 0 || slot < 0 || run >= js->runs)
+        return rc == CAV_EPARSE ? CAV_EPARSE : rc;
+    for (long r = 0; r < sr.n; r++) {
+        const struct sweep_row *row = &sr.row[r];
+        if (row->run >= js->runs)
             continue;
-        j.run = (int)run;
+        struct job j = {row->i_gap, row->i_probe, row->i_act, row->run};
         long idx = job_index(js, j);
-        if (have[idx] & (1u << slot)) {
-            rc = diag_set(d, CAV_ECONFLICT, path, t.line[r], NULL,
+        if (have[idx] & (1u << row->slot)) {
+            rc = diag_set(d, CAV_ECONFLICT, path, row->line, NULL,
                           "row (G %s, p_p %s, p_a %s, run %d, %s) appears twice",
-                          csv_table_get(&t, r, col[1]), csv_table_get(&t, r, col[2]),
-                          csv_table_get(&t, r, col[3]), j.run, csv_table_get(&t, r, col[5]));
-            goto out;
+                          csv_table_get(&sr.t, r, 1), csv_table_get(&sr.t, r, 2),
+                          csv_table_get(&sr.t, r, 3), row->run, control_case_name(row->c));
+            break;
         }
-        have[idx] |= 1u << slot;
+        have[idx] |= 1u << row->slot;
     }
-out:
-    csv_table_free(&t);
+    sweep_rows_free(&sr);
     return rc;
 }
 
@@ -754,6 +834,8 @@ static void stop_workers(struct worker *ws, int n, int sig)
 /*
  * Append the rows of job idx whose case slot is not yet in have (the whole
  * job, normally) to out_fd with one write().  rows holds one line per slot.
+ * If the write fails, the file is cut back to where it ended: it keeps
+ * whole jobs.  -1 with errno on failure.
  */
 static int append_job(int out_fd, const char *rows, size_t len, unsigned have, int n_slots,
                       bool torn)
@@ -776,7 +858,16 @@ static int append_job(int out_fd, const char *rows, size_t len, unsigned have, i
         if (n > 0 && buf[n - 1] == '\n')
             n--;
     }
+    /* a failed write (full disk, file-size limit) leaves no part of the job */
+    off_t before = lseek(out_fd, 0, SEEK_END);
     int rc = write_all(out_fd, buf, n);
+    if (rc != 0) {
+        int err = errno;
+        if (before >= 0 && ftruncate(out_fd, before) != 0) {
+            /* nothing more to try: a resume cuts the torn line */
+        }
+        errno = err;
+    }
     free(buf);
     return rc;
 }
@@ -824,10 +915,14 @@ static int prepare_file(const char *path, struct sweep_meta *m, bool *existed,
         if (fd < 0)
             return diag_set(d, CAV_EIO, path, 0, NULL, "cannot create: %s", strerror(errno));
         const char *h = SWEEP_HEADER "\n";
-        rc = write_all(fd, h, strlen(h)) == 0 ? CAV_OK : CAV_EIO;
-        if (close(fd) != 0)
-            rc = CAV_EIO;
-        return rc == CAV_OK ? CAV_OK : diag_set(d, CAV_EIO, path, 0, NULL, "write failed");
+        int err = write_all(fd, h, strlen(h)) == 0 ? 0 : errno;
+        if (err && ftruncate(fd, 0) != 0) {
+            /* a torn header alone is read as no header */
+        }
+        if (close(fd) != 0 && !err)
+            err = errno;
+        return err ? diag_set(d, CAV_EIO, path, 0, NULL, "write failed: %s", strerror(err))
+                   : CAV_OK;
     }
     /* an existing file: checked here, changed only by finish_existing() */
     struct sweep_meta old;
@@ -869,12 +964,13 @@ static int finish_existing(const char *path, struct sweep_meta *m, struct diag *
         int fd = open(path, O_WRONLY | O_APPEND);
         const char *h = SWEEP_HEADER "\n";
         if (fd < 0 || write_all(fd, h, strlen(h)) != 0) {
+            int err = errno;
             if (fd >= 0)
                 close(fd);
-            return diag_set(d, CAV_EIO, path, 0, NULL, "write failed");
+            return diag_set(d, CAV_EIO, path, 0, NULL, "write failed: %s", strerror(err));
         }
         if (close(fd) != 0)
-            return diag_set(d, CAV_EIO, path, 0, NULL, "write failed");
+            return diag_set(d, CAV_EIO, path, 0, NULL, "write failed: %s", strerror(errno));
     }
     /* keep what made the file, with this call's run count and command */
     return meta_write(m, mpath, d);
@@ -1144,59 +1240,84 @@ out:
 
 /* ---- merge ------------------------------------------------------------------------ */
 
-/* One row of a merge input: its (G, p_p, p_a, run, case) key as text, and
- * where it is.  Sorting these finds the keys in two inputs in O(n log n). */
+/* One row of a merge input: its (G, p_p, p_a, run, case) key as numbers
+ * (the job on the grid and the case slot), and where it is.  Sorting these
+ * finds the keys in two inputs in O(n log n). */
 struct merge_key {
-    char *key;
-    int input; /* index into the inputs       */
-    long row;  /* row in that input's table   */
+    long job;  /* job_index on the grid of the first sidecar */
+    int slot;  /* case slot                                  */
+    int input; /* index into the inputs                      */
+    long row;  /* row in that input                          */
 };
 
 static int merge_key_cmp(const void *pa, const void *pb)
 {
     const struct merge_key *a = pa, *b = pb;
-    int c = strcmp(a->key, b->key);
-    if (c)
-        return c;
+    if (a->job != b->job)
+        return a->job < b->job ? -1 : 1;
+    if (a->slot != b->slot)
+        return a->slot < b->slot ? -1 : 1;
     if (a->input != b->input)
         return a->input < b->input ? -1 : 1;
     return a->row < b->row ? -1 : a->row > b->row;
 }
 
+static bool merge_key_same(const struct merge_key *a, const struct merge_key *b)
+{
+    return a->job == b->job && a->slot == b->slot;
+}
+
 /* Read every input's sidecar (the CSV itself must exist first: its name is
- * the one the user typed) and check that they describe one sweep.  The
- * first one's meta is left in *first. */
+ * the one the user typed), check each one whole and that they describe
+ * one sweep.  The first one's meta is left in *first, its grid in *g, and
+ * the largest run count of them all in first->runs. */
 static int merge_check_metas(const char *const *in, int n_in, struct sweep_meta *first,
-                             struct sweep_meta *m, struct diag *d)
+                             struct sweep_meta *m, struct sweep_grid *g, struct diag *d)
 {
     char mpath[RUN_DIR_PATH_MAX + 8], first_mpath[RUN_DIR_PATH_MAX + 8];
-    int err;
-    for (int i = 0; i < n_in; i++) {
+    int err, max_runs = 0;
+    struct sweep_grid *gi = malloc(sizeof *gi);
+    if (!gi)
+        return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
+    int rc = CAV_OK;
+    for (int i = 0; i < n_in && rc == CAV_OK; i++) {
         struct stat st;
-        if (stat(in[i], &st) != 0)
-            return diag_set(d, CAV_ECONFLICT, in[i], 0, NULL, "cannot open: %s%s", strerror(errno),
-                            strchr(in[i], '{') || strstr(in[i], "...")
-                                ? " (list every input: the shell did not expand this name)"
-                                : "");
+        if (stat(in[i], &st) != 0) {
+            rc = diag_set(d, CAV_ECONFLICT, in[i], 0, NULL, "cannot open: %s%s", strerror(errno),
+                          strchr(in[i], '{') || strstr(in[i], "...")
+                              ? " (list every input: the shell did not expand this name)"
+                              : "");
+            break;
+        }
         meta_path(mpath, sizeof mpath, in[i]);
         struct sweep_meta *mm = i == 0 ? first : m;
-        if (meta_read(mm, mpath, &err, d) != CAV_OK)
-            return CAV_ECONFLICT;
+        if (meta_read(mm, mpath, &err, d) != CAV_OK) {
+            rc = CAV_ECONFLICT;
+            break;
+        }
+        if ((rc = meta_validate(mm, mpath, i == 0 ? g : gi, d)) != CAV_OK)
+            break;
+        int runs = i == 0 ? g->runs : gi->runs;
+        max_runs = runs > max_runs ? runs : max_runs;
         snprintf(mm->shard, sizeof mm->shard, "%s", "1/1"); /* shards may differ */
         if (i == 0)
             snprintf(first_mpath, sizeof first_mpath, "%s", mpath);
-        else {
-            int rc = meta_compare(first, first_mpath, m, mpath, in[i], d);
-            if (rc != CAV_OK)
-                return rc;
-        }
+        else
+            rc = meta_compare(first, first_mpath, m, mpath, in[i], d);
     }
-    return CAV_OK;
+    free(gi);
+    if (rc == CAV_OK) {
+        g->runs = max_runs;
+        snprintf(first->runs, sizeof first->runs, "%d", max_runs);
+    }
+    return rc;
 }
 
-/* Read input i into t[i] and add its rows' keys to keys[*n]. */
-static int merge_read_input(const char *path, int i, struct csv_table *t, struct merge_key **keys,
-                            long *n, long *cap, struct diag *d)
+/* Read input i into r[i] (on the grid g and plant) and add its rows' keys
+ * to keys[*n]. */
+static int merge_read_input(const char *path, int i, const struct job_space *js, const char *plant,
+                            struct sweep_rows *r, struct merge_key **keys, long *n, long *cap,
+                            struct diag *d)
 {
     enum header_kind kind;
     int rc = header_check(path, &kind, d);
@@ -1204,15 +1325,11 @@ static int merge_read_input(const char *path, int i, struct csv_table *t, struct
         return rc;
     if (kind != HEADER_CURRENT)
         return header_refuse(path, kind, "merging it", d);
-    if ((rc = csv_read_table(t, path, true, d)) != CAV_OK)
+    struct sweep_expect e = {js->g, plant};
+    if ((rc = sweep_rows_read(r, path, &e, d)) != CAV_OK)
         return rc;
-    const int kc[5] = {1, 2, 3, 4, 6}; /* G_km,p_p,p_a,run,case */
-    for (long r = 0; r < t->n_rows; r++) {
-        char key[512];
-        size_t used = 0;
-        for (int k = 0; k < 5; k++)
-            used += (size_t)snprintf(key + used, sizeof key - used, "%s%s", k ? "," : "",
-                                     csv_table_get(t, r, kc[k]));
+    for (long q = 0; q < r->n; q++) {
+        const struct sweep_row *row = &r->row[q];
         if (*n == *cap) {
             long nc = *cap ? 2 * *cap : 1024;
             struct merge_key *nk = realloc(*keys, (size_t)nc * sizeof *nk);
@@ -1221,17 +1338,15 @@ static int merge_read_input(const char *path, int i, struct csv_table *t, struct
             *keys = nk;
             *cap = nc;
         }
-        if (!((*keys)[*n].key = strdup(key)))
-            return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
-        (*keys)[*n].input = i;
-        (*keys)[*n].row = r;
+        struct job j = {row->i_gap, row->i_probe, row->i_act, row->run};
+        (*keys)[*n] = (struct merge_key){job_index(js, j), row->slot, i, q};
         (*n)++;
     }
     return CAV_OK;
 }
 
 /* Write the rows of every table, inputs in order, to out with a header. */
-static int merge_write(const char *out, const struct csv_table *t, int n_in, struct diag *d)
+static int merge_write(const char *out, const struct sweep_rows *r, int n_in, struct diag *d)
 {
     FILE *f = fopen(out, "w");
     if (!f)
@@ -1240,14 +1355,23 @@ static int merge_write(const char *out, const struct csv_table *t, int n_in, str
     struct csv_writer w;
     csv_writer_wrap(&w, f, out);
     for (int i = 0; i < n_in; i++)
-        for (long r = 0; r < t[i].n_rows; r++) {
-            for (int c = 0; c < t[i].n_cols; c++)
-                csv_field_str(&w, csv_table_get(&t[i], r, c));
+        for (long q = 0; q < r[i].t.n_rows; q++) {
+            for (int c = 0; c < r[i].t.n_cols; c++)
+                csv_field_str(&w, csv_table_get(&r[i].t, q, c));
             csv_row_end(&w);
         }
-    bool bad = w.failed || ferror(f) != 0;
-    if (fclose(f) != 0 || bad)
-        return diag_set(d, CAV_EIO, out, 0, NULL, "write failed");
+    if ((fflush(f) != 0 || ferror(f)) && !w.failed) {
+        w.failed = true;
+        w.err = errno;
+    }
+    int err = w.failed ? w.err : 0;
+    if (fclose(f) != 0 && !w.failed) {
+        w.failed = true;
+        err = errno;
+    }
+    if (w.failed)
+        return diag_set(d, CAV_EIO, out, 0, NULL, "write failed: %s",
+                        err ? strerror(err) : "error on the stream");
     return CAV_OK;
 }
 
@@ -1264,38 +1388,46 @@ int sweep_merge(const char *out, const char *const *in, int n_in, const char *co
     if (rc != CAV_OK)
         return rc;
     struct sweep_meta *first = malloc(sizeof *first), *m = malloc(sizeof *m);
-    struct csv_table *t = calloc((size_t)n_in, sizeof *t);
+    struct sweep_grid *g = malloc(sizeof *g);
+    struct sweep_rows *r = calloc((size_t)n_in, sizeof *r);
     struct merge_key *keys = NULL;
     long n_keys = 0, cap_keys = 0;
     bool wrote = false;
-    if (!first || !m || !t) {
+    if (!first || !m || !g || !r) {
         rc = diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
         goto out;
     }
-    if ((rc = merge_check_metas(in, n_in, first, m, d)) != CAV_OK)
+    if ((rc = merge_check_metas(in, n_in, first, m, g, d)) != CAV_OK)
         goto out;
+    struct job_space js;
+    job_space_init(&js, g, 1);
     for (int i = 0; i < n_in && rc == CAV_OK; i++)
-        rc = merge_read_input(in[i], i, &t[i], &keys, &n_keys, &cap_keys, d);
+        rc = merge_read_input(in[i], i, &js, first->plant, &r[i], &keys, &n_keys, &cap_keys, d);
     if (rc != CAV_OK)
         goto out;
     qsort(keys, (size_t)n_keys, sizeof *keys, merge_key_cmp);
     /* of the rows whose key came before, name the first in input order */
     long dup = -1;
     for (long q = 1; q < n_keys; q++)
-        if (strcmp(keys[q].key, keys[q - 1].key) == 0 &&
+        if (merge_key_same(&keys[q], &keys[q - 1]) &&
             (dup < 0 || keys[q].input < keys[dup].input ||
              (keys[q].input == keys[dup].input && keys[q].row < keys[dup].row)))
             dup = q;
     if (dup >= 0) {
         const struct merge_key *k = &keys[dup];
-        rc = diag_set(d, CAV_ECONFLICT, in[k->input], t[k->input].line[k->row], NULL,
-                      keys[dup - 1].input == k->input ? "row (%s) appears twice"
-                                                      : "row (%s) is already in an earlier input",
-                      k->key);
+        const struct csv_table *t = &r[k->input].t;
+        const struct sweep_row *row = &r[k->input].row[k->row];
+        rc = diag_set(d, CAV_ECONFLICT, in[k->input], row->line, NULL,
+                      keys[dup - 1].input == k->input
+                          ? "row (G %s, p_p %s, p_a %s, run %d, %s) appears twice"
+                          : "row (G %s, p_p %s, p_a %s, run %d, %s) is already in an earlier "
+                            "input",
+                      csv_table_get(t, k->row, 1), csv_table_get(t, k->row, 2),
+                      csv_table_get(t, k->row, 3), row->run, control_case_name(row->c));
         goto out;
     }
     wrote = true;
-    if ((rc = merge_write(out, t, n_in, d)) != CAV_OK)
+    if ((rc = merge_write(out, r, n_in, d)) != CAV_OK)
         goto out;
     char mpath[RUN_DIR_PATH_MAX + 8];
     snprintf(first->command, sizeof first->command, "%s", command_line ? command_line : "");
@@ -1306,13 +1438,12 @@ int sweep_merge(const char *out, const char *const *in, int n_in, const char *co
 out:
     if (rc != CAV_OK && wrote)
         remove(out);
-    for (long q = 0; q < n_keys; q++)
-        free(keys[q].key);
     free(keys);
-    if (t)
+    if (r)
         for (int i = 0; i < n_in; i++)
-            csv_table_free(&t[i]);
-    free(t);
+            sweep_rows_free(&r[i]);
+    free(r);
+    free(g);
     free(first);
     free(m);
     output_unlock(lock_fd);

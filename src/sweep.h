@@ -29,6 +29,7 @@
 #define CAVSIM_SWEEP_H
 
 #include <stdbool.h>
+#include <stddef.h>
 
 #include "diag.h"
 #include "experiment.h"
@@ -68,22 +69,33 @@ int sweep_parse_shard(const char *text, int *k, int *m, struct diag *d);
 
 /*
  * Run (or resume) the sweep of s (checked) into o->out_path.  Returns
- * CAV_OK; CAV_ECONFLICT (o->fill_in and FILE does not exist, FILE from another scenario/seed/plant/grid/shard,
- * no sidecar, a foreign header, or the header of an older format without
- * tts_free_veh_h and removable_ratio); CAV_EPARSE (FILE unreadable as a sweep
- * file); CAV_EIO; CAV_ENOMEM; or a worker's error (e.g. CAV_EPLANT) with
- * its diagnostic.  On SIGINT/SIGTERM the workers are killed, FILE keeps
- * every whole job, report->signal is set and CAV_EIO is returned.  Rows
- * already written stay written in every case.
+ * CAV_OK; CAV_ECONFLICT (o->fill_in and FILE does not exist, FILE from another
+ * scenario/seed/plant/grid/shard, no sidecar, a foreign header, or the header of an older format
+ * without tts_free_veh_h and removable_ratio); CAV_EPARSE (FILE unreadable as a sweep file);
+ * CAV_EIO; CAV_ENOMEM; or a worker's error (e.g. CAV_EPLANT) with its diagnostic.  On
+ * SIGINT/SIGTERM the workers are killed, FILE keeps every whole job, report->signal is set and
+ * CAV_EIO is returned.  Rows already written stay written in every case.
  */
 int sweep_run(const struct scenario *s, const struct sweep_options *o, struct sweep_report *report,
               struct diag *d);
 
 /*
+ * The grid and plant that FILE.meta beside csv_path records, for checking
+ * the rows of csv_path (sweep_rows.h).  No sidecar: *has_meta false and
+ * CAV_OK.  A sidecar that cannot be read or holds a value that makes no
+ * sense: CAV_ECONFLICT (or CAV_EIO) naming it and the field.
+ */
+int sweep_file_expect(const char *csv_path, struct sweep_grid *g, char *plant, size_t plant_size,
+                      bool *has_meta, struct diag *d);
+
+/*
  * Merge sweep files (e.g. the shards of one sweep) into out, which must not
- * exist.  A missing input is named as given (not its sidecar).  Keys are
- * sorted to find the ones in two inputs: O(n log n) in the rows.  Every input's sidecar must agree on fingerprint, seed, plant and
- * grid; a (G, p_p, p_a, run, case) key in two inputs is an error
+ * exist.  A missing input is named as given (not its sidecar).  Every
+ * input's sidecar must make sense and agree on fingerprint, seed, plant and
+ * grid; every row is read as a resume reads it (sweep_rows.h: on that grid
+ * and plant).  Keys are compared as numbers (their places on the grid, so
+ * 0.5 and 0.50 are one key) and sorted to find the ones in two inputs,
+ * O(n log n); a (G, p_p, p_a, run, case) key twice is an error
  * (CAV_ECONFLICT).  Writes out and out.meta (shard 1/1), so that a sweep
  * resumed into out fills what the inputs lacked.
  */

@@ -160,7 +160,8 @@ static void bad_files(void **state)
     expect_error("[scenario]\nname = a b\n", CAV_EINVAL, 2, "name");
     /* consistency, with the line of the named key */
     expect_error("[fd]\n\nsigma = 130\n", CAV_EINVAL, 3, "sigma");
-    expect_error("[fd]\np_jam = 30\n", CAV_EINVAL, 0, "sigma"); /* sigma is a default */
+    /* sigma is a default: the line is p_jam's, the one the file set */
+    expect_error("[fd]\np_jam = 30\n", CAV_EINVAL, 2, "sigma");
     expect_error("[road]\nstep_s = 4\n", CAV_EINVAL, 2, "step_s");
     expect_error("[cavs]\np_actuator = 0.5\np_probe = 0.6\n", CAV_EINVAL, 3, "p_probe");
     expect_error("[road]\ncell_km = 0.3\n", CAV_EINVAL, 2, "cell_km");
@@ -391,7 +392,8 @@ static void overrides_checked_together(void **state)
     before = s;
     assert_int_equal(scenario_override_all(&s, fwd, 1, &d), CAV_EINVAL);
     assert_string_equal(d.field, "wave_start_max_h"); /* the file's value, named with it */
-    assert_string_equal(d.file, s.path);
+    assert_string_equal(d.file, "--set");             /* and duration_h's origin */
+    assert_non_null(strstr(d.reason, "wave_start_max_h: default, duration_h: --set"));
     assert_memory_equal(&s, &before, sizeof s);
     const char *bad[] = {"duration_h=0.2", "wave_start_max_h=0.5"};
     assert_int_equal(scenario_override_all(&s, bad, 2, &d), CAV_EINVAL);
@@ -413,6 +415,182 @@ static void overrides_checked_together(void **state)
     assert_int_equal(s.p.n_pass_flows, 0);
 }
 
+
+/* The reason of loading text must contain want. */
+static void expect_reason(const char *text, int code, long line, const char *want)
+{
+    struct scenario s;
+    struct diag d;
+    int rc = load_text(text, &s, &d);
+    if (rc != code || d.line != line || !strstr(d.reason, want))
+        fail_msg("for\n%s\ngot rc %d line %ld (%s), want rc %d line %ld with '%s'", text, rc,
+                 d.line, d.reason, code, line, want);
+}
+
+/* Load n bytes (NULs allowed) as a scenario file. */
+static int load_bytes(const char *bytes, size_t n, struct scenario *s, struct diag *d)
+{
+    char path[512];
+    write_temp("", path, sizeof path);
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    assert_int_equal(fwrite(bytes, 1, n, f), n);
+    assert_int_equal(fclose(f), 0);
+    diag_clear(d);
+    int rc = scenario_load(s, path, d);
+    unlink(path);
+    return rc;
+}
+
+static void not_text_refused(void **state)
+{
+    (void)state;
+    struct scenario s;
+    struct diag d;
+    /* a NUL at the start of a line used to drop the line (sigma stayed 40) */
+    static const char nul_line[] = "[fd]\n\0sigma = 130\n";
+    assert_int_equal(load_bytes(nul_line, sizeof nul_line - 1, &s, &d), CAV_EPARSE);
+    assert_int_equal(d.line, 2);
+    assert_non_null(strstr(d.reason, "NUL"));
+    static const char nul_mid[] = "[fd]\nsigma = 3\0" "0\n";
+    assert_int_equal(load_bytes(nul_mid, sizeof nul_mid - 1, &s, &d), CAV_EPARSE);
+    assert_int_equal(d.line, 2);
+    assert_non_null(strstr(d.reason, "NUL"));
+    char zeros[4096] = {0}; /* a file of NULs used to be the paper's defaults */
+    assert_int_equal(load_bytes(zeros, sizeof zeros, &s, &d), CAV_EPARSE);
+    assert_int_equal(d.line, 1);
+    expect_reason("[fd]\nsigma = 4\0330\n", CAV_EPARSE, 2, "control character 0x1b");
+    expect_reason("; fine\n\n[fd]\nalpha = 0.2\x01\n", CAV_EPARSE, 4, "control character 0x01");
+    /* a line inih would split */
+    char longline[400];
+    snprintf(longline, sizeof longline, "[fd]\n;%0250d\nsigma = 35\n", 0);
+    expect_reason(longline, CAV_EPARSE, 2, "line longer than");
+    /* tab and CRLF are text */
+    assert_int_equal(load_text("[fd]\r\n\tsigma = 35\r\n", &s, &d), CAV_OK);
+    assert_true(s.p.sigma == 35.0);
+}
+
+static void hex_and_junk_refused(void **state)
+{
+    (void)state;
+    /* hexadecimal is refused for every numeric key, decimal and integer alike */
+    expect_error("[fd]\nsigma = 0x10\n", CAV_EPARSE, 2, "sigma");
+    expect_error("[waves]\nwaves_min = 0x1\n", CAV_EPARSE, 2, "waves_min");
+    expect_error("[sweep]\ngap_km = 0.5,0x1\n", CAV_EPARSE, 2, "sweep.gap_km");
+    expect_error("[fd]\nsigma = 1e400\n", CAV_EPARSE, 2, "sigma");
+    expect_error("[fd]\nsigma = nan\n", CAV_EPARSE, 2, "sigma");
+    expect_reason("[fd] junk\nsigma = 35\n", CAV_EPARSE, 1, "after the section header");
+    struct scenario s;
+    struct diag d;
+    assert_int_equal(load_text("[fd] ; a comment\nsigma = 35\n", &s, &d), CAV_OK);
+    assert_int_equal(load_text("[fd]   \nsigma = 35\n", &s, &d), CAV_OK);
+}
+
+static void cfl_covers_w(void **state)
+{
+    (void)state;
+    /* T = 3.6 s, L = 0.1 km: V = 100 km/h is exactly at the limit; W = 150
+     * km/h crosses 0.15 km a step (a wave would skip cells) */
+    expect_reason("[fd]\nw_kmh = 150\n", CAV_EINVAL, 2, "T*W");
+    expect_error("[fd]\nw_kmh = 150\n", CAV_EINVAL, 2, "step_s");
+    expect_reason("[fd]\nw_kmh = 100.5\n", CAV_EINVAL, 2, "w_kmh: /");
+    struct scenario s;
+    struct diag d;
+    assert_int_equal(load_text("[fd]\nw_kmh = 100\n", &s, &d), CAV_OK);
+    /* the step that suits W: T = 2.4 s, T*W = 0.1 km */
+    assert_int_equal(load_text("[road]\nstep_s = 2.4\nduration_h = 0.2\n[fd]\nw_kmh = 150\n", &s, &d),
+                     CAV_OK);
+}
+
+static void consistency_names_every_key(void **state)
+{
+    (void)state;
+    /* p_jam = 90 breaks wave_rho_c_min (a default): both named, with where */
+    expect_error("[fd]\np_jam = 90\n", CAV_EINVAL, 2, "wave_rho_c_min");
+    expect_reason("[fd]\np_jam = 90\n", CAV_EINVAL, 2, "wave_rho_c_min: default");
+    expect_reason("[fd]\np_jam = 90\n", CAV_EINVAL, 2, "p_jam: /");
+    expect_reason("[fd]\n\nsigma = 50\n[waves]\nwave_rho_c_min = 45\n", CAV_EINVAL, 5,
+                  "sigma: /");
+    struct scenario s;
+    struct diag d;
+    assert_int_equal(load_text("[fd]\nsigma = 35\n", &s, &d), CAV_OK);
+    const char *kv[] = {"p_jam=28"};
+    assert_int_equal(scenario_override_all(&s, kv, 1, &d), CAV_EINVAL);
+    assert_string_equal(d.file, "--set");
+    assert_string_equal(d.field, "sigma");
+    char want[600];
+    snprintf(want, sizeof want, "sigma: %s:2, p_jam: --set", s.path);
+    if (!strstr(d.reason, want))
+        fail_msg("'%s' lacks '%s'", d.reason, want);
+}
+
+static void lists_continue_on_indented_lines(void **state)
+{
+    (void)state;
+    struct scenario s;
+    struct diag d;
+    assert_int_equal(load_text("[sweep]\ngap_km = 0.5,1\n    1.5\n\t2.5,3\np_probe = 0.2\n", &s, &d),
+                     CAV_OK);
+    assert_int_equal(s.grid.n_gap, 5);
+    assert_true(s.grid.gap_km[2] == 1.5 && s.grid.gap_km[4] == 3.0);
+    assert_int_equal(s.grid.n_probe, 1);
+    /* an indented line after a key that is not a list */
+    expect_error("[fd]\nsigma = 35\n  40\n", CAV_EPARSE, 3, "sigma");
+    /* a continued list is checked whole: a value twice */
+    expect_error("[sweep]\ngap_km = 0.5,1\n  0.5\n", CAV_EINVAL, 3, "sweep.gap_km");
+}
+
+/* A params.ini of a scenario with many overrides and a long sweep list: its
+ * lines stay under inih's limit and it loads back to the same values. */
+static void long_overrides_round_trip(void **state)
+{
+    (void)state;
+    struct scenario s, back;
+    struct diag d;
+    assert_int_equal(load_text("", &s, &d), CAV_OK);
+    char list[1024];
+    size_t used = 0;
+    for (int i = 0; i < SWEEP_MAX_VALUES; i++) /* 32 values of 17 digits */
+        used += (size_t)snprintf(list + used, sizeof list - used, "%s%.17g", i ? "," : "",
+                                 0.1 + i * 0.01234567890123457);
+    char over[1100];
+    snprintf(over, sizeof over, "sweep.gap_km=%s", list);
+    const char *kv[] = {over,
+                        "sigma=39.123456789012345",
+                        "alpha=0.25123456789012345",
+                        "delta_km=0.51234567890123456",
+                        "q0_vehh=3100.1234567890123",
+                        "inflow_block_s=300.5",
+                        "rho0_spread=0.15",
+                        "wave_spill_min_s=10.25",
+                        "wave_spill_max_s=50.75",
+                        "sweep.p_probe=0.1,0.2,0.3,0.4,0.5,0.6",
+                        "cases=none,full,all,adaptive,predefined"};
+    int n = (int)(sizeof kv / sizeof kv[0]);
+    assert_int_equal(scenario_override_all(&s, kv, n, &d), CAV_OK);
+    assert_true(strlen(s.overrides) > 600); /* well over one line's 198 characters */
+    char path[512];
+    write_temp("", path, sizeof path);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    assert_int_equal(scenario_write(&s, f), CAV_OK);
+    assert_int_equal(fclose(f), 0);
+    f = fopen(path, "r");
+    assert_non_null(f);
+    char line[4096];
+    size_t longest = 0;
+    while (fgets(line, sizeof line, f))
+        longest = strlen(line) > longest ? strlen(line) : longest;
+    fclose(f);
+    unlink(path);
+    assert_true(longest < 199);
+    round_trip(&s, &back);
+    assert_int_equal(back.grid.n_gap, SWEEP_MAX_VALUES);
+    assert_memory_equal(&back.p, &s.p, sizeof s.p);
+    assert_memory_equal(&back.grid, &s.grid, sizeof s.grid);
+    assert_true(scenario_fingerprint(&back) == scenario_fingerprint(&s));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -425,6 +603,12 @@ int main(void)
         cmocka_unit_test(write_round_trips),
         cmocka_unit_test(fingerprint),
         cmocka_unit_test(print_keys_lists_every_key),
+        cmocka_unit_test(not_text_refused),
+        cmocka_unit_test(hex_and_junk_refused),
+        cmocka_unit_test(cfl_covers_w),
+        cmocka_unit_test(consistency_names_every_key),
+        cmocka_unit_test(lists_continue_on_indented_lines),
+        cmocka_unit_test(long_overrides_round_trip),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
