@@ -17,11 +17,12 @@
  * break is what an interrupted writer leaves; it is dropped when the caller
  * allows a partial tail and parsed like any other row otherwise.
  */
-#define _DEFAULT_SOURCE /* pread, ftruncate, dup */
+#define _DEFAULT_SOURCE /* pread, ftruncate */
 #include "csvio.h"
 
 #include <csv.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -222,8 +223,8 @@ int csv_writer_close(struct csv_writer *w, struct diag *d)
             writer_failed(w);
         if (w->owns_file && w->failed) {
             /* what stdio still holds cannot be written: drop it, cut to whole rows */
-            int fd = dup(fileno(w->f));
             fclose(w->f);
+            int fd = open(w->path, O_RDWR); /* the stream may be write-only */
             if (fd >= 0) {
                 keep_whole_rows(fd);
                 close(fd);

@@ -9,10 +9,13 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include <errno.h>
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include "csvio.h"
@@ -223,6 +226,127 @@ static void partial_tail(void **state)
     unlink(path);
 }
 
+/* A stray quote swallows every line after it: only a last line without a
+ * line end is a torn line, so this is an error naming the quote's line and
+ * column, whichever line end the file uses. */
+static void unbalanced_quote(void **state)
+{
+    (void)state;
+    char path[512];
+    struct diag d;
+    struct csv_table t;
+    temp_path(path, sizeof path);
+    const char *files[] = {"a,b\n1,2\n\"3,4\n5,6\n7,8\n", "a,b\r\n1,2\r\n\"3,4\r\n5,6\r\n7,8\r\n",
+                           "a,b\r1,2\r\"3,4\r5,6\r7,8\r", "a,b\n1,2\n3,\"4\n5,6\n"};
+    const char *col[] = {"a", "a", "a", "b"};
+    for (int i = 0; i < 4; i++) {
+        write_file(path, files[i]);
+        diag_clear(&d);
+        assert_int_equal(csv_read_table(&t, path, true, &d), CAV_EPARSE);
+        assert_int_equal(d.line, 3);
+        assert_string_equal(d.field, col[i]);
+        assert_non_null(strstr(d.reason, "unbalanced quote"));
+    }
+    /* a NUL byte: not a text file, with its line */
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    assert_int_equal(fwrite("a,b\n1,2\n3\0,4\n", 1, 13, f), 13);
+    assert_int_equal(fclose(f), 0);
+    assert_int_equal(csv_read_table(&t, path, true, &d), CAV_EPARSE);
+    assert_int_equal(d.line, 3);
+    assert_non_null(strstr(d.reason, "NUL"));
+    unlink(path);
+}
+
+/* Only plain finite decimals are numbers. */
+static void numbers_are_decimal(void **state)
+{
+    (void)state;
+    char path[512];
+    struct diag d;
+    struct csv_table t;
+    temp_path(path, sizeof path);
+    write_file(path, "x\n0x10\n1e400\n-inf\nnan\n1x\n1.5e-3\n.5\n-7.\n");
+    assert_int_equal(csv_read_table(&t, path, false, &d), CAV_OK);
+    const char *why[] = {"not a number", "not a finite", "not a finite", "not a finite",
+                         "not a number"};
+    assert_int_equal(t.n_rows, 8);
+    double v;
+    for (long r = 0; r < 5; r++) {
+        assert_int_equal(csv_table_number(&t, r, 0, path, &v, &d), CAV_EPARSE);
+        assert_non_null(strstr(d.reason, why[r]));
+        assert_int_equal(d.line, r + 2);
+    }
+    const double want[] = {1.5e-3, 0.5, -7.0};
+    for (long r = 5; r < 8; r++) {
+        assert_int_equal(csv_table_number(&t, r, 0, path, &v, &d), CAV_OK);
+        assert_true(v == want[r - 5]);
+    }
+    csv_table_free(&t);
+    unlink(path);
+}
+
+/* A full device: the failure is reported with its reason. */
+static void write_error_named(void **state)
+{
+    (void)state;
+    struct csv_writer w;
+    struct diag d;
+    assert_int_equal(csv_writer_open(&w, "/dev/full", "w", &d), CAV_OK);
+    static const char *const header[] = {"a", "b", NULL};
+    csv_header(&w, header);
+    diag_clear(&d);
+    assert_int_equal(csv_writer_close(&w, &d), CAV_EIO);
+    assert_string_equal(d.file, "/dev/full");
+    assert_non_null(strstr(d.reason, strerror(ENOSPC)));
+}
+
+/* A file-size limit in the middle of a row: the file keeps whole rows. */
+static void write_error_keeps_whole_rows(void **state)
+{
+    (void)state;
+    char path[512];
+    struct diag d;
+    temp_path(path, sizeof path);
+    struct rlimit old, lim;
+    assert_int_equal(getrlimit(RLIMIT_FSIZE, &old), 0);
+    void (*old_handler)(int) = signal(SIGXFSZ, SIG_IGN);
+    lim = old;
+    lim.rlim_cur = 10000; /* bytes; well inside the rows below */
+    assert_int_equal(setrlimit(RLIMIT_FSIZE, &lim), 0);
+    struct csv_writer w;
+    assert_int_equal(csv_writer_open(&w, path, "w", &d), CAV_OK);
+    static const char *const header[] = {"i", "x", NULL};
+    csv_header(&w, header);
+    for (int i = 0; i < 5000; i++) { /* "i,x\n" then rows of 9 to 12 bytes */
+        csv_field_int(&w, i);
+        csv_field_num(&w, i / 7.0, 6);
+        csv_row_end(&w);
+    }
+    int rc = csv_writer_close(&w, &d);
+    assert_int_equal(setrlimit(RLIMIT_FSIZE, &old), 0);
+    signal(SIGXFSZ, old_handler);
+    assert_int_equal(rc, CAV_EIO);
+    assert_non_null(strstr(d.reason, strerror(EFBIG)));
+    /* what is left: the header and rows 0..n-1, each whole, nothing torn */
+    struct csv_table t;
+    assert_int_equal(csv_read_table(&t, path, false, &d), CAV_OK);
+    assert_true(t.n_rows > 500 && t.n_rows < 5000);
+    for (long r = 0; r < t.n_rows; r++) {
+        double v;
+        assert_int_equal(csv_table_number(&t, r, 0, path, &v, &d), CAV_OK);
+        assert_true(v == (double)r);
+    }
+    csv_table_free(&t);
+    FILE *f = fopen(path, "rb");
+    assert_non_null(f);
+    assert_int_equal(fseek(f, -1, SEEK_END), 0);
+    assert_int_equal(fgetc(f), '\n');
+    assert_true(ftell(f) <= 10000);
+    fclose(f);
+    unlink(path);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -230,6 +354,10 @@ int main(void)
         cmocka_unit_test(wrap_and_append),
         cmocka_unit_test(ragged_rows),
         cmocka_unit_test(partial_tail),
+        cmocka_unit_test(unbalanced_quote),
+        cmocka_unit_test(numbers_are_decimal),
+        cmocka_unit_test(write_error_named),
+        cmocka_unit_test(write_error_keeps_whole_rows),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -498,7 +498,7 @@ static void cfl_covers_w(void **state)
     struct diag d;
     assert_int_equal(load_text("[fd]\nw_kmh = 100\n", &s, &d), CAV_OK);
     /* the step that suits W: T = 2.4 s, T*W = 0.1 km */
-    assert_int_equal(load_text("[road]\nstep_s = 2.4\nduration_h = 0.2\n[fd]\nw_kmh = 150\n", &s, &d),
+    assert_int_equal(load_text("[road]\nstep_s = 2.4\n[fd]\nw_kmh = 150\n", &s, &d),
                      CAV_OK);
 }
 
