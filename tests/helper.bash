@@ -11,5 +11,73 @@ CAVSIM=${CAVSIM:-$ROOT/build/cavsim}
 PYTHON=${PYTHON:-/usr/bin/python3}
 cd "$ROOT"
 
-# A scratch directory per test, removed by bats afterwards.
+# A scratch directory per test, removed by bats afterwards; F is the one
+# the tests of a file share (what setup_file makes for them).
 T=$BATS_TEST_TMPDIR
+F=${BATS_FILE_TMPDIR:-$T}
+
+# record NAME COMMAND...: run COMMAND (in setup_file, where a failing
+# command must not stop the rest), keeping its exit status, stdout and
+# stderr in $F/NAME.rc, $F/NAME.out, $F/NAME.err for the tests to check.
+# A command that is not found records 127, which no check expects.
+record() {
+    local name=$1 rc=0
+    shift
+    "$@" > "$F/$name.out" 2> "$F/$name.err" || rc=$?
+    echo "$rc" > "$F/$name.rc"
+}
+
+# assert_recorded_status NAME CODE: COMMAND of `record NAME` exited CODE
+# (its stderr is shown if not).
+assert_recorded_status() {
+    local got
+    got=$(cat "$F/$1.rc")
+    [ "$got" = "$2" ] || fail "$1: exit status $got, expected $2; stderr: $(head -c 600 "$F/$1.err")"
+}
+
+# assert_one_line FILE [REGEX]: FILE holds exactly one line (matching REGEX).
+assert_one_line() {
+    run wc -l < "$1"
+    assert_output 1
+    if [ $# -ge 2 ]; then
+        run cat "$1"
+        assert_output --regexp "$2"
+    fi
+}
+
+# assert_same A B: the two files are byte-identical.
+assert_same() {
+    cmp "$1" "$2" || fail "$1 and $2 differ"
+}
+
+# assert_lines_count FILE N: FILE has N lines.
+assert_lines_count() {
+    run wc -l < "$1"
+    assert_output "$2"
+}
+
+# last_byte FILE: the last byte of FILE as od prints it ('\n' for a newline).
+last_byte() {
+    tail -c 1 "$1" | od -An -c | tr -d ' '
+}
+
+# keys FILE: the (G,p_p,p_a,run,case) keys of a sweep file, sorted, with repeats.
+keys() {
+    tail -n +2 "$1" | cut -d, -f2,3,4,5,7 | sort
+}
+
+# nowall FILE: the rows of a sweep file without the last column (wall_s), sorted.
+nowall() {
+    tail -n +2 "$1" | sed 's/,[^,]*$//' | sort
+}
+
+# median: the median of the numbers on stdin (empty lines ignored), or nothing.
+median() {
+    grep -v '^$' | sort -g | awk '{ v[NR] = $1 }
+        END { if (NR % 2) print v[(NR + 1) / 2]; else if (NR) print (v[NR / 2] + v[NR / 2 + 1]) / 2 }'
+}
+
+# near A B: both empty, or numbers within 1e-6.
+near() {
+    awk -v a="$1" -v b="$2" 'BEGIN { d = a - b; exit !((a == "" && b == "") || (a != "" && b != "" && d < 1e-6 && d > -1e-6)) }'
+}
