@@ -3,6 +3,7 @@
 #   make              build build/cavsim (and the SUMO network)
 #   make test         build and run every test
 #   make SAN=1 test   the same under AddressSanitizer + UBSan
+#   make fuzz         libFuzzer targets, each run FUZZ_SECONDS (tests/fuzz/fuzz.mk)
 #   make bench        run the benchmarks and print figures
 #   make reproduce    the main job (README)
 #   make figures      redraw the figures from existing CSVs
@@ -52,6 +53,7 @@ SHIM_LIBS =
 -include src/sumo.mk
 -include sumo_net/net.mk
 -include analysis/analysis.mk
+-include tests/fuzz/fuzz.mk
 
 .PHONY: all test bench clean reproduce deps
 .SECONDARY:
@@ -96,9 +98,10 @@ $(BUILD)/tests/%.o: tests/%.c
 $(BUILD)/tests/%: $(BUILD)/tests/%.o $(BUILD)/libcavsim.a
 	$(CXX) $(LDFLAGS) -o $@ $^ $(SHIM_LIBS) $(LDLIBS) -lcmocka
 
-test: $(BUILD)/cavsim $(TEST_BINS) $(NET_FILES)
-	@CAVSIM=$(CURDIR)/$(BUILD)/cavsim BUILD=$(BUILD) PYTHON=$(PYTHON) \
-	    tests/run_tests.sh $(TEST_BINS)
+test: $(BUILD)/cavsim $(TEST_BINS) $(NET_FILES) $(REPLAY_BINS)
+	@fail=0; $(MAKE) --no-print-directory -s fuzz-replay || fail=1; \
+	CAVSIM=$(CURDIR)/$(BUILD)/cavsim BUILD=$(BUILD) PYTHON=$(PYTHON) \
+	    tests/run_tests.sh $(TEST_BINS) || fail=1; exit $$fail
 
 bench: $(BUILD)/cavsim $(BENCH_BINS) $(NET_FILES)
 	@for b in $(BENCH_BINS); do $$b || exit 1; done
@@ -137,6 +140,7 @@ reproduce: deps
 	@$(MAKE) --no-print-directory figures RESULTS=$(RESULTS)
 
 clean:
-	rm -rf build build-san
+	rm -rf build build-san build-fuzz
 
--include $(LIB_OBJS:.o=.d) $(BUILD)/obj/cavsim.d $(TEST_BINS:=.d) $(BENCH_BINS:=.d)
+-include $(LIB_OBJS:.o=.d) $(BUILD)/obj/cavsim.d $(TEST_BINS:=.d) $(BENCH_BINS:=.d) \
+    $(wildcard $(BUILD)/fuzz/*.d)

@@ -280,15 +280,28 @@ def main():
         c.run([script("fig_messages"), sweep, out, "--all-pp"])
         c.png(out, "fig_messages")
 
-        # the driver, on a results/ tree (no sweep_sumo.csv: skipped, not a failure)
+        # the driver, on a results/ tree with the SUMO sweeps: every figure
         res = os.path.join(tmp, "results")
         os.makedirs(res, exist_ok=True)
         shutil.copy(sweep, os.path.join(res, "sweep_ctm.csv"))
         shutil.copytree(runroot, os.path.join(res, "fig4"), dirs_exist_ok=True)
         shutil.copytree(cmp_dir, os.path.join(res, "compare"), dirs_exist_ok=True)
+        shutil.copy(sumo_sweep, os.path.join(res, "sweep_sumo.csv"))
+        shutil.copy(sweep, os.path.join(res, "sweep_ctm_fit.csv"))
         c.run([script("figures"), "--results", res])
-        for name in ("fig3_delay", "fig_messages", "fig4_spacetime", "fig_macro_micro"):
+        for name in ("fig3_delay", "fig_messages", "fig4_spacetime", "fig_macro_micro",
+                     "fig_macro_micro_sweeps"):
             c.png(os.path.join(res, "figures", name + ".png"), name)
+        c.png(os.path.join(res, "figures", "fig3_delay_sumo.png"), "fig3_delay")
+        # without the SUMO sweeps the driver skips their figures, and says so
+        os.remove(os.path.join(res, "sweep_sumo.csv"))
+        shutil.rmtree(os.path.join(res, "figures"))
+        p = c.run([script("figures"), "--results", res])
+        if os.path.exists(os.path.join(res, "figures", "fig3_delay_sumo.png")) or \
+                "skipping" not in p.stderr:
+            c.bad(f"figures.py without sweep_sumo.csv: expected a skip: {p.stderr!r}")
+        else:
+            print("ok   figures.py without sweep_sumo.csv skips the SUMO figures, saying so")
         # the driver with an input missing: draws the rest, fails naming it
         shutil.rmtree(os.path.join(res, "compare"))
         shutil.rmtree(os.path.join(res, "figures"))

@@ -281,6 +281,7 @@ static void read_field(void *s, size_t len, void *data)
     if (c->n_row == 0)
         c->row_line = c->line;
     c->field_line = c->line;
+    c->prev_term = -1; /* a CR, then this field, then an LF: two line ends, not a CRLF */
     bool line_break = false;
     for (size_t i = 0; i < len; i++) {
         if (text[i] == '\n' || text[i] == '\r')

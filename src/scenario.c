@@ -319,7 +319,11 @@ static int split_list(const char *text, char *buf, size_t size, char **items, in
 static int set_value(const struct key_def *k, struct scenario *s, const char *text, struct where w,
                      struct diag *d)
 {
+    /* a list's capacity: the values past its count are kept zero, so that
+     * equal scenarios are equal byte for byte (and params.ini reloads so) */
+    size_t cap = k->home == IN_PARAMS ? PARAMS_MAX_PASS : SWEEP_MAX_VALUES;
     if (text[0] == '\0' && k->type == KT_DLIST && k->home == IN_PARAMS) {
+        memset(key_ptr(k, s), 0, cap * sizeof(double));
         *key_count(k, s) = 0; /* an empty table: the key's absence */
         return CAV_OK;
     }
@@ -375,6 +379,7 @@ static int set_value(const struct key_def *k, struct scenario *s, const char *te
                 return diag_set(d, CAV_EINVAL, w.file, w.line, k->id,
                                 "%s '%s' has a character other than letters, digits, _ . + -",
                                 k->id, text);
+        memset(key_ptr(k, s), 0, PARAMS_NAME_MAX); /* no bytes of a longer old value */
         snprintf((char *)key_ptr(k, s), PARAMS_NAME_MAX, "%s", text);
         return CAV_OK;
     }
@@ -405,7 +410,7 @@ static int set_value(const struct key_def *k, struct scenario *s, const char *te
                         return diag_set(d, CAV_EINVAL, w.file, w.line, k->id,
                                         "value %g listed twice", v[i]);
             }
-            memcpy(key_ptr(k, s), v, (size_t)n * sizeof v[0]);
+            memcpy(key_ptr(k, s), v, cap * sizeof v[0]); /* v[n..cap) are 0 */
             *key_count(k, s) = n;
             return CAV_OK;
         }
@@ -429,6 +434,7 @@ static int set_value(const struct key_def *k, struct scenario *s, const char *te
                             "cases must include 'none' (the delay ratio needs it)");
         /* 'none' first, the others in the given order */
         enum control_case *dst = key_ptr(k, s);
+        memset(dst, 0, CASE_COUNT * sizeof *dst);
         dst[0] = CASE_NONE;
         for (int i = 0, j = 1; i < n; i++)
             if (i != at_none)
@@ -570,8 +576,8 @@ static int scenario_check(struct scenario *s, struct diag *d)
         pa = fmax(pa, g->p_actuator[i]);
     if (pp + pa > 1.0 + 1e-9) {
         char reason[128];
-        snprintf(reason, sizeof reason,
-                 "largest p_probe + largest p_actuator = %g + %g exceeds 1", pp, pa);
+        snprintf(reason, sizeof reason, "largest p_probe + largest p_actuator = %g + %g exceeds 1",
+                 pp, pa);
         return check_failed(s, CAV_EINVAL, "sweep.p_probe", "sweep.p_actuator", reason, d);
     }
     return CAV_OK;
@@ -649,8 +655,7 @@ static char *load_reader(char *str, int num, void *stream)
     c->line = line;
     c->continuation = str[0] == ' ' || str[0] == '\t';
     if (!section_line_ok(str)) {
-        c->rc = diag_set(&c->err, CAV_EPARSE, c->path, line, NULL,
-                         "text after the section header");
+        c->rc = diag_set(&c->err, CAV_EPARSE, c->path, line, NULL, "text after the section header");
         return NULL;
     }
     return str;
@@ -881,12 +886,17 @@ static void scenario_emit(const struct scenario *s, emit_fn emit, void *ctx)
 {
     char line[1200], value[1024];
     emit(ctx, NULL, true, "; cavsim scenario: every parameter, resolved\n");
+    /* comments of text from outside (a file name, --set values): escaped,
+     * so that no control character or line break gets into the file */
+    char text[1100];
     if (s->path[0]) {
-        snprintf(line, sizeof line, "; read from: %s\n", s->path);
+        diag_escape(text, sizeof text, s->path);
+        snprintf(line, sizeof line, "; read from: %s\n", text);
         emit(ctx, NULL, true, line);
     }
     if (s->overrides[0]) {
-        snprintf(line, sizeof line, "; overrides: %.1000s\n", s->overrides);
+        diag_escape(text, sizeof text, s->overrides);
+        snprintf(line, sizeof line, "; overrides: %s\n", text);
         emit(ctx, NULL, true, line);
     }
     const char *section = "";
@@ -1028,12 +1038,13 @@ void scenario_print_keys(FILE *f)
         fprintf(f, "%-10s %-17s %-34s %-14s %s\n", sec, k->key, v, r, k->meaning);
     }
     free(defaults);
-    fprintf(f, "\nAlso: sigma < p_jam; l/L and t_sim/T whole numbers; T*V <= L and T*W <= L (CFL);\n"
-               "sigma_b < sigma; u_min_kmh <= v_kmh; q0_vehh < v_kmh*sigma;\n"
-               "sigma < wave_detect_rho <= p_jam;\n"
-               "waves_min <= waves_max; wave_start_max_h <= duration_h;\n"
-               "sigma < wave_rho_c_min <= wave_rho_c_max <= p_jam;\n"
-               "wave_spill_min_s <= wave_spill_max_s; p_probe + p_actuator <= 1.\n"
-               "Lists are comma separated.  --set key=value overrides a key; a bare\n"
-               "gap_km/p_probe/p_actuator is the [cavs] value, sweep.gap_km etc. the list.\n");
+    fprintf(f,
+            "\nAlso: sigma < p_jam; l/L and t_sim/T whole numbers; T*V <= L and T*W <= L (CFL);\n"
+            "sigma_b < sigma; u_min_kmh <= v_kmh; q0_vehh < v_kmh*sigma;\n"
+            "sigma < wave_detect_rho <= p_jam;\n"
+            "waves_min <= waves_max; wave_start_max_h <= duration_h;\n"
+            "sigma < wave_rho_c_min <= wave_rho_c_max <= p_jam;\n"
+            "wave_spill_min_s <= wave_spill_max_s; p_probe + p_actuator <= 1.\n"
+            "Lists are comma separated.  --set key=value overrides a key; a bare\n"
+            "gap_km/p_probe/p_actuator is the [cavs] value, sweep.gap_km etc. the list.\n");
 }

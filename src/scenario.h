@@ -75,8 +75,7 @@ int scenario_override(struct scenario *s, const char *key_value, struct diag *d)
  * failed consistency check names the key involved, and --set when an
  * override set it, the scenario file otherwise.  On error s is unchanged.
  */
-int scenario_override_all(struct scenario *s, const char *const *key_values, int n,
-                          struct diag *d);
+int scenario_override_all(struct scenario *s, const char *const *key_values, int n, struct diag *d);
 
 /* Write every resolved parameter as an INI file that scenario_load reads
  * back to the same values (for DIR/params.ini).  Returns CAV_OK/CAV_EIO. */

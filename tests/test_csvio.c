@@ -177,6 +177,13 @@ static void ragged_rows(void **state)
     assert_int_equal(csv_read_table(&t, path, true, &d), CAV_EPARSE);
     assert_int_equal(d.line, 4);
 
+    /* a CR ends the header, an LF the next row: two line ends, not one CRLF
+     * (the fuzzer found the LF taken for the CR's pair) */
+    write_file(path, "a,b\r1,2\n3,4,5\n");
+    diag_clear(&d);
+    assert_int_equal(csv_read_table(&t, path, false, &d), CAV_EPARSE);
+    assert_int_equal(d.line, 3);
+
     /* bad quoting */
     write_file(path, "a,b\n1,2\n3,\"4\"x\n");
     diag_clear(&d);
@@ -350,14 +357,10 @@ static void write_error_keeps_whole_rows(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(write_then_read),
-        cmocka_unit_test(wrap_and_append),
-        cmocka_unit_test(ragged_rows),
-        cmocka_unit_test(partial_tail),
-        cmocka_unit_test(unbalanced_quote),
-        cmocka_unit_test(numbers_are_decimal),
-        cmocka_unit_test(write_error_named),
-        cmocka_unit_test(write_error_keeps_whole_rows),
+        cmocka_unit_test(write_then_read),   cmocka_unit_test(wrap_and_append),
+        cmocka_unit_test(ragged_rows),       cmocka_unit_test(partial_tail),
+        cmocka_unit_test(unbalanced_quote),  cmocka_unit_test(numbers_are_decimal),
+        cmocka_unit_test(write_error_named), cmocka_unit_test(write_error_keeps_whole_rows),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -400,6 +400,18 @@ static void overrides_checked_together(void **state)
     assert_string_equal(d.field, "wave_start_max_h");
     assert_string_equal(d.file, "--set");
 
+    /* a value replaced by a shorter one leaves no bytes of the old (the
+     * fuzzer found params.ini reloading to other bytes) */
+    assert_int_equal(load_text("", &s, &d), CAV_OK);
+    struct scenario fresh = s;
+    const char *longer[] = {"name=abcdefgh", "sweep.gap_km=1,2,3", "cases=none,full,all"};
+    const char *shorter[] = {"name=paper", "sweep.gap_km=0.5,1,1.5,2.5",
+                             "cases=none,predefined,adaptive,all,full"};
+    assert_int_equal(scenario_override_all(&s, longer, 3, &d), CAV_OK);
+    assert_int_equal(scenario_override_all(&s, shorter, 3, &d), CAV_OK);
+    assert_memory_equal(&s.p, &fresh.p, sizeof s.p);
+    assert_memory_equal(&s.grid, &fresh.grid, sizeof s.grid);
+
     const char *table[] = {"pass_u_kmh=10,30", "pass_vehh=1500,1200"};
     assert_int_equal(scenario_override_all(&s, table, 2, &d), CAV_OK);
     assert_int_equal(s.p.n_pass, 2);
@@ -413,8 +425,8 @@ static void overrides_checked_together(void **state)
     assert_int_equal(scenario_override_all(&s, clear, 2, &d), CAV_OK);
     assert_int_equal(s.p.n_pass, 0);
     assert_int_equal(s.p.n_pass_flows, 0);
+    assert_true(s.p.pass_u_kmh[0] == 0.0 && s.p.pass_vehh[1] == 0.0); /* cleared whole */
 }
-
 
 /* The reason of loading text must contain want. */
 static void expect_reason(const char *text, int code, long line, const char *want)
@@ -452,7 +464,8 @@ static void not_text_refused(void **state)
     assert_int_equal(load_bytes(nul_line, sizeof nul_line - 1, &s, &d), CAV_EPARSE);
     assert_int_equal(d.line, 2);
     assert_non_null(strstr(d.reason, "NUL"));
-    static const char nul_mid[] = "[fd]\nsigma = 3\0" "0\n";
+    static const char nul_mid[] = "[fd]\nsigma = 3\0"
+                                  "0\n";
     assert_int_equal(load_bytes(nul_mid, sizeof nul_mid - 1, &s, &d), CAV_EPARSE);
     assert_int_equal(d.line, 2);
     assert_non_null(strstr(d.reason, "NUL"));
@@ -498,8 +511,7 @@ static void cfl_covers_w(void **state)
     struct diag d;
     assert_int_equal(load_text("[fd]\nw_kmh = 100\n", &s, &d), CAV_OK);
     /* the step that suits W: T = 2.4 s, T*W = 0.1 km */
-    assert_int_equal(load_text("[road]\nstep_s = 2.4\n[fd]\nw_kmh = 150\n", &s, &d),
-                     CAV_OK);
+    assert_int_equal(load_text("[road]\nstep_s = 2.4\n[fd]\nw_kmh = 150\n", &s, &d), CAV_OK);
 }
 
 static void consistency_names_every_key(void **state)
@@ -509,8 +521,7 @@ static void consistency_names_every_key(void **state)
     expect_error("[fd]\np_jam = 90\n", CAV_EINVAL, 2, "wave_rho_c_min");
     expect_reason("[fd]\np_jam = 90\n", CAV_EINVAL, 2, "wave_rho_c_min: default");
     expect_reason("[fd]\np_jam = 90\n", CAV_EINVAL, 2, "p_jam: /");
-    expect_reason("[fd]\n\nsigma = 50\n[waves]\nwave_rho_c_min = 45\n", CAV_EINVAL, 5,
-                  "sigma: /");
+    expect_reason("[fd]\n\nsigma = 50\n[waves]\nwave_rho_c_min = 45\n", CAV_EINVAL, 5, "sigma: /");
     struct scenario s;
     struct diag d;
     assert_int_equal(load_text("[fd]\nsigma = 35\n", &s, &d), CAV_OK);
@@ -529,8 +540,8 @@ static void lists_continue_on_indented_lines(void **state)
     (void)state;
     struct scenario s;
     struct diag d;
-    assert_int_equal(load_text("[sweep]\ngap_km = 0.5,1\n    1.5\n\t2.5,3\np_probe = 0.2\n", &s, &d),
-                     CAV_OK);
+    assert_int_equal(
+        load_text("[sweep]\ngap_km = 0.5,1\n    1.5\n\t2.5,3\np_probe = 0.2\n", &s, &d), CAV_OK);
     assert_int_equal(s.grid.n_gap, 5);
     assert_true(s.grid.gap_km[2] == 1.5 && s.grid.gap_km[4] == 3.0);
     assert_int_equal(s.grid.n_probe, 1);
