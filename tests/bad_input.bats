@@ -38,27 +38,49 @@ assert_untouched() {
 
 # ---- non-finite numbers (summarize looped on a NaN key) ----
 
-nonfinite_summarize() { # nonfinite_summarize VALUE
+nonfinite_summarize() { # nonfinite_summarize VALUE: summarize of the reference with a VALUE key
     sed "2s/^ctm,0.5,/ctm,$1,/" "$F/s.csv" > "$T/nf_$1.csv"
     run timeout 20 "$CAVSIM" summarize "$T/nf_$1.csv"
-    assert_failure 2
-    assert_output "cavsim: $T/nf_$1.csv:2: G_km: not a finite number: '$1'"
 }
 
-@test "summarize with a nan key exits 2 at once, one line naming file:2: G_km" {
+@test "summarize with a nan key exits 2 at once" {
     nonfinite_summarize nan
+    assert_failure 2
 }
 
-@test "summarize with an inf key exits 2 at once, one line naming file:2: G_km" {
+@test "... one line naming file:2: G_km (nan)" {
+    nonfinite_summarize nan
+    assert_output "cavsim: $T/nf_nan.csv:2: G_km: not a finite number: 'nan'"
+}
+
+@test "summarize with an inf key exits 2 at once" {
     nonfinite_summarize inf
+    assert_failure 2
 }
 
-@test "summarize with a -inf key exits 2 at once, one line naming file:2: G_km" {
+@test "... one line naming file:2: G_km (inf)" {
+    nonfinite_summarize inf
+    assert_output "cavsim: $T/nf_inf.csv:2: G_km: not a finite number: 'inf'"
+}
+
+@test "summarize with a -inf key exits 2 at once" {
     nonfinite_summarize -inf
+    assert_failure 2
 }
 
-@test "summarize with a 1e400 key exits 2 at once, one line naming file:2: G_km" {
+@test "... one line naming file:2: G_km (-inf)" {
+    nonfinite_summarize -inf
+    assert_output "cavsim: $T/nf_-inf.csv:2: G_km: not a finite number: '-inf'"
+}
+
+@test "summarize with a 1e400 key exits 2 at once" {
     nonfinite_summarize 1e400
+    assert_failure 2
+}
+
+@test "... one line naming file:2: G_km (1e400)" {
+    nonfinite_summarize 1e400
+    assert_output "cavsim: $T/nf_1e400.csv:2: G_km: not a finite number: '1e400'"
 }
 
 @test "summarize --csv with a NaN p_p exits 2 (it gave a NaN group)" {
@@ -75,12 +97,20 @@ nonfinite_summarize() { # nonfinite_summarize VALUE
     assert_output --partial "n.csv:2: p_a: not a finite number"
 }
 
-@test "resuming into a file with a NaN key exits 2 and leaves it byte-identical" {
+resume_nan() { # a resume into the reference with a NaN key
     copy_sweep nf
     sed -i '2s/^ctm,0.5,/ctm,nan,/' "$T/nf.csv"
     snapshot nf
     run "$CAVSIM" sweep "$S" --runs 3 --quiet --out "$T/nf.csv"
+}
+
+@test "resuming into a file with a NaN key exits 2" {
+    resume_nan
     assert_failure 2
+}
+
+@test "... and leaves it byte-identical" {
+    resume_nan
     assert_untouched nf
 }
 
@@ -309,17 +339,35 @@ refused_by_all() {
 
 # ---- a second sweep into a file being written is refused, nothing doubled ----
 
-@test "a concurrent sweep into the same file exits 2, naming the first's pid; no row doubled" {
-    # 4 combinations x 1000 runs: several seconds, so the first is still running
+# A sweep of 4 combinations x 1000 runs (several seconds, so the first is
+# still running) and a second one into the same file once the first holds
+# the lock; the second's status and message in $T/second.{rc,err}.
+concurrent_sweeps() {
     "$CAVSIM" sweep "$S" --runs 1000 --jobs 1 --quiet --out "$T/lk.csv" > /dev/null 2>&1 &
     first=$!
-    i=0
+    local i=0 rc=0
     while [ ! -s "$T/lk.csv.lock" ] && [ $i -lt 200 ]; do sleep 0.05; i=$((i + 1)); done
-    run "$CAVSIM" sweep "$S" --runs 1000 --jobs 1 --quiet --out "$T/lk.csv"
+    "$CAVSIM" sweep "$S" --runs 1000 --jobs 1 --quiet --out "$T/lk.csv" > /dev/null \
+        2> "$T/second.err" || rc=$?
+    echo $rc > "$T/second.rc"
     kill -0 $first # the first was still running when the second was refused
     wait $first
-    assert_failure 2
+}
+
+@test "a concurrent sweep into the same file exits 2" {
+    concurrent_sweeps
+    run cat "$T/second.rc"
+    assert_output 2
+}
+
+@test "... naming the first sweep's pid" {
+    concurrent_sweeps
+    run cat "$T/second.err"
     assert_output "cavsim: $T/lk.csv: in use by another cavsim (pid $first): a sweep or merge into it is running"
+}
+
+@test "... and the first sweep's file has every row once" {
+    concurrent_sweeps
     # 4 combinations x 1000 runs x 5 cases, each key once
     run sh -c "tail -n +2 '$T/lk.csv' | cut -d, -f2,3,4,5,7 | sort -u | wc -l"
     assert_output 20000
