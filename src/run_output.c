@@ -72,6 +72,14 @@ int run_dir_open(struct run_dir *rd, const char *dir, struct diag *d)
     if (rc != CAV_OK)
         return rc;
     snprintf(rd->dir, sizeof rd->dir, "%s", dir);
+    /* summary.csv is written last, by a run that finished: one left from an
+     * earlier run would mark these new tables complete */
+    char summary[RUN_DIR_PATH_MAX];
+    if (join(summary, sizeof summary, dir, "summary.csv", d) != CAV_OK)
+        return CAV_EIO;
+    if (remove(summary) != 0 && errno != ENOENT)
+        return diag_set(d, CAV_EIO, summary, 0, NULL, "cannot remove the old summary: %s",
+                        strerror(errno));
     for (int k = 0; k < 4; k++) {
         if ((rc = join(rd->path[k], sizeof rd->path[k], dir, table_name[k], d)) != CAV_OK)
             goto fail;
@@ -80,7 +88,8 @@ int run_dir_open(struct run_dir *rd, const char *dir, struct diag *d)
         rd->n_open++;
         csv_header(&rd->w[k], table_cols[k]);
         if (rd->w[k].failed) {
-            rc = diag_set(d, CAV_EIO, rd->path[k], 0, NULL, "write failed");
+            rd->n_open--;
+            rc = csv_writer_close(&rd->w[k], d);
             goto fail;
         }
     }
@@ -217,12 +226,16 @@ int run_output_write_params(const char *dir, const struct scenario *s, const str
     FILE *f = fopen(path, "w");
     if (!f)
         return diag_set(d, CAV_EIO, path, 0, NULL, "cannot open for writing: %s", strerror(errno));
+    errno = 0;
     record_write(f, rec);
     rc = scenario_write(s, f);
-    if (fclose(f) != 0)
-        rc = CAV_EIO;
-    if (rc != CAV_OK)
-        return diag_set(d, CAV_EIO, path, 0, NULL, "write failed");
+    int err = rc != CAV_OK ? (errno ? errno : EIO) : 0;
+    if (fclose(f) != 0 && !err)
+        err = errno;
+    if (err) {
+        remove(path); /* a params.ini is whole or absent */
+        return diag_set(d, CAV_EIO, path, 0, NULL, "write failed: %s", strerror(err));
+    }
     return CAV_OK;
 }
 
