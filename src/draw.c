@@ -39,11 +39,16 @@ const char *cav_type_name(enum cav_type t)
     }
 }
 
+uint64_t draw_stream_seed(uint64_t seed, int stream)
+{
+    return splitmix64(seed ^ ((uint64_t)stream << 56));
+}
+
 static gsl_rng *stream_new(uint64_t seed, enum draw_stream s)
 {
     gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
     if (r)
-        gsl_rng_set(r, (unsigned long)splitmix64(seed ^ ((uint64_t)s << 56)));
+        gsl_rng_set(r, (unsigned long)draw_stream_seed(seed, (int)s));
     return r;
 }
 

@@ -66,6 +66,14 @@ void draw_without_waves(const struct draw *dr, struct draw *out);
 /* Demand q_in at time t_s (s), veh/h. */
 double draw_inflow(const struct draw *dr, double t_s);
 
+/*
+ * Seed of the generator stream `stream` of the draw made from seed: the
+ * draw's own streams are 0..15; modules with their own randomness on the
+ * same run (the sensing channel, the EnKF) take streams from 16 on, so the
+ * traffic is the same with and without them.
+ */
+uint64_t draw_stream_seed(uint64_t seed, int stream);
+
 /* Seed of run `run` of an experiment with base seed `base` (splitmix64). */
 uint64_t draw_run_seed(uint64_t base, int run);
 

@@ -19,6 +19,7 @@
 
 #include "controller.h"
 #include "observer.h"
+#include "sensing.h"
 #include "tracker.h"
 #include "trigger.h"
 
@@ -33,6 +34,7 @@ struct loop_work {
     struct observer_bottleneck *commanded; /* [max CAVs] */
     double *last_u;                        /* [draw CAVs] speed commanded at the last step, by id */
     struct controller_memory *mem;         /* [draw CAVs] the controller's guards, by id */
+    struct sensing *sn;                    /* a real channel or the EnKF; NULL: exact (sense) */
 };
 
 static void work_free(struct loop_work *w)
@@ -46,6 +48,7 @@ static void work_free(struct loop_work *w)
     free(w->commanded);
     free(w->last_u);
     free(w->mem);
+    sensing_free(w->sn);
 }
 
 static int work_alloc(struct loop_work *w, int n_cavs, int n_cells)
@@ -138,6 +141,8 @@ static int sense(enum control_case c, const struct params *p, const struct plant
     const int n = v->n_cells;
     if (n <= 0)
         return 0; /* defensive: a plant always has cells */
+    if (w->sn)
+        return sensing_step(w->sn, c, p, v, o, w->sensing);
     observer_begin(o);
     if (c == CASE_FULL) {
         for (int i = 0; i < n; i++)
@@ -188,6 +193,8 @@ int experiment_run(const struct params *p, const struct draw *dr, enum control_c
         rc = diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory for the run");
         goto out_observer;
     }
+    if ((rc = sensing_open(&w.sn, p, dr, pf->name, d)) != CAV_OK)
+        goto out;
     tracker_init(&tr);
     for (int j = 0; j < dr->n_cavs; j++)
         w.last_u[j] = p->v_kmh;
@@ -238,11 +245,12 @@ int experiment_run(const struct params *p, const struct draw *dr, enum control_c
             write_waves(out->waves, t_s, &v, &tr);
 
         struct plant_command cmd = {v.n_cavs, w.ids, w.u_kmh, w.sensing};
-        if ((rc = plant.ops->command(plant.impl, &cmd, d)) != CAV_OK)
+        if ((rc = plant.ops->command(plant.impl, sensing_command(w.sn, p, &cmd), d)) != CAV_OK)
             goto out;
         if ((rc = plant.ops->advance(plant.impl, d)) != CAV_OK)
             goto out;
         observer_predict(&o, p, &tr, w.commanded, n_bn);
+        sensing_predict(w.sn, &o, p, &tr, w.commanded, n_bn, step);
         tracker_predict(&tr, p);
     }
     if ((rc = plant.ops->observe(plant.impl, &v, d)) != CAV_OK)

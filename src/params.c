@@ -94,7 +94,31 @@ void params_default(struct params *p)
     p->p_probe = 0.1;
     p->p_actuator = 0.3;
 
+    p->ge_loss_bad = 1.0;
+    snprintf(p->observer, sizeof p->observer, "%s", "paper");
+    p->enkf_members = 32;
+    p->enkf_model_sd = 2.0;
+    p->enkf_obs_sd = 2.0;
+    p->enkf_loc_km = 0.3;
+
     p->seed = 1;
+}
+
+static const char *const observer_names[OBSERVER_COUNT] = {"paper", "enkf"};
+
+const char *observer_kind_name(enum observer_kind k)
+{
+    if ((int)k < 0 || k >= OBSERVER_COUNT)
+        return "?";
+    return observer_names[k];
+}
+
+int observer_kind_parse(const char *name)
+{
+    for (int k = 0; name && k < OBSERVER_COUNT; k++)
+        if (strcmp(name, observer_names[k]) == 0)
+            return k;
+    return -1;
 }
 
 /* Helpers for params_check: each returns CAV_OK or fills d. */
@@ -149,6 +173,57 @@ static int check_pass_table(const struct params *p, struct diag *d)
                             q);
     }
     return CAV_OK;
+}
+
+/* The sensing channel and the estimator (docs/MODEL.md sections 10, 11). */
+static int check_sensing(const struct params *p, struct diag *d)
+{
+    if (!(isfinite(p->noise) && p->noise >= 0.0))
+        return diag_set(d, CAV_EINVAL, NULL, 0, "noise", "noise (%g) must be >= 0", p->noise);
+    if (!(isfinite(p->noise_abs_vehkm) && p->noise_abs_vehkm >= 0.0))
+        return diag_set(d, CAV_EINVAL, NULL, 0, "noise_abs_vehkm",
+                        "noise_abs_vehkm (%g) must be >= 0", p->noise_abs_vehkm);
+    if (p->count_noise < 0 || p->count_noise > 1)
+        return diag_set(d, CAV_EINVAL, NULL, 0, "count_noise", "count_noise (%d) must be 0 or 1",
+                        p->count_noise);
+    int rc;
+    if ((rc = need_in(d, "p_loss", p->p_loss, 0.0, false, 1.0, false)) != CAV_OK ||
+        (rc = need_in(d, "ge_p_gb", p->ge_p_gb, 0.0, false, 1.0, false)) != CAV_OK ||
+        (rc = need_in(d, "ge_p_bg", p->ge_p_bg, 0.0, false, 1.0, false)) != CAV_OK ||
+        (rc = need_in(d, "ge_loss_bad", p->ge_loss_bad, 0.0, false, 1.0, false)) != CAV_OK)
+        return rc;
+    if (p->ge_p_gb > 0.0 && !(p->ge_p_bg > 0.0))
+        return diag_set(d, CAV_EINVAL, NULL, 0, "ge_p_bg",
+                        "ge_p_bg (%g) must be > 0 when ge_p_gb > 0 (else the channel stays bad)",
+                        p->ge_p_bg);
+    if (p->latency_steps < 0 || p->latency_steps > 1000)
+        return diag_set(d, CAV_EINVAL, NULL, 0, "latency_steps",
+                        "latency_steps (%d) must be in [0, 1000]", p->latency_steps);
+    if (p->commands_exact < 0 || p->commands_exact > 1)
+        return diag_set(d, CAV_EINVAL, NULL, 0, "commands_exact",
+                        "commands_exact (%d) must be 0 or 1", p->commands_exact);
+    if (!(isfinite(p->trigger_margin) && p->trigger_margin >= 0.0))
+        return diag_set(d, CAV_EINVAL, NULL, 0, "trigger_margin",
+                        "trigger_margin (%g) must be >= 0", p->trigger_margin);
+    if (p->trigger_steps < 0 || p->trigger_steps > 1000)
+        return diag_set(d, CAV_EINVAL, NULL, 0, "trigger_steps",
+                        "trigger_steps (%d) must be in [0, 1000]", p->trigger_steps);
+    if (observer_kind_parse(p->observer) < 0)
+        return diag_set(d, CAV_EINVAL, NULL, 0, "observer", "observer '%s' must be paper or enkf",
+                        p->observer);
+    if (p->enkf_members < 2 || p->enkf_members > 1000)
+        return diag_set(d, CAV_EINVAL, NULL, 0, "enkf_members",
+                        "enkf_members (%d) must be in [2, 1000]", p->enkf_members);
+    if (!(isfinite(p->enkf_model_sd) && p->enkf_model_sd >= 0.0))
+        return diag_set(d, CAV_EINVAL, NULL, 0, "enkf_model_sd", "enkf_model_sd (%g) must be >= 0",
+                        p->enkf_model_sd);
+    if (!(isfinite(p->enkf_obs_sd) && p->enkf_obs_sd >= 0.0))
+        return diag_set(d, CAV_EINVAL, NULL, 0, "enkf_obs_sd", "enkf_obs_sd (%g) must be >= 0",
+                        p->enkf_obs_sd);
+    if (!(isfinite(p->enkf_obs_rel) && p->enkf_obs_rel >= 0.0))
+        return diag_set(d, CAV_EINVAL, NULL, 0, "enkf_obs_rel", "enkf_obs_rel (%g) must be >= 0",
+                        p->enkf_obs_rel);
+    return need_positive(d, "enkf_loc_km", p->enkf_loc_km, "EnKF localisation half-width");
 }
 
 /*
@@ -300,6 +375,7 @@ int params_check(struct params *p, struct diag *d)
         return diag_set(d, CAV_EINVAL, NULL, 0, "p_probe",
                         "p_probe + p_actuator = %g + %g = %g exceeds 1", p->p_probe, p->p_actuator,
                         p->p_probe + p->p_actuator);
+    TRY(check_sensing(p, d));
 #undef TRY
 
     p->n_cells = (int)cells;

@@ -100,6 +100,28 @@ struct params {
     double p_probe;    /* p_p                                          */
     double p_actuator; /* p_a                                          */
 
+    /* the sensing channel between plant and estimator (src/channel.c,
+       docs/MODEL.md section 10); every key at 0: exact messages, at once */
+    double noise;           /* relative sd of the log-normal noise on a reported density */
+    double noise_abs_vehkm; /* sd of the additive Gaussian noise on it, veh/km       */
+    int count_noise;        /* 1: the CTM plant reports Poisson(rho L) / L (counts)   */
+    double p_loss;          /* probability that a message is lost (good state)        */
+    double ge_p_gb;         /* Gilbert-Elliott: P(good -> bad) per step; 0: no bursts */
+    double ge_p_bg;         /* P(bad -> good) per step: mean burst 1 / ge_p_bg steps  */
+    double ge_loss_bad;     /* probability that a message is lost in the bad state    */
+    int latency_steps;      /* k: a message measured at t arrives at t + k T          */
+    int commands_exact;     /* 1: speed commands bypass the channel (0: lost, late)   */
+    double trigger_margin;  /* robust trigger: rho_hat > sigma + this, veh/km         */
+    int trigger_steps;      /* ... for this many steps in a row (0, 1: the paper's)   */
+
+    /* the estimator (docs/MODEL.md section 11) */
+    char observer[PARAMS_NAME_MAX]; /* "paper" (Sec. IV-A) or "enkf"              */
+    int enkf_members;               /* ensemble size N                             */
+    double enkf_model_sd;           /* sd of the model error added per cell and step, veh/km */
+    double enkf_obs_sd;             /* sd of a reported density it assumes, veh/km  */
+    double enkf_obs_rel;            /* ... plus this share of the reported value   */
+    double enkf_loc_km;             /* localisation: Gaspari-Cohn half-width c, km  */
+
     /* run */
     uint64_t seed; /* base seed of the random draw                 */
 
@@ -131,5 +153,10 @@ double params_pass_flow(const struct params *p, double u_kmh);
  * "sumo"): without the measured model when it was measured on another. */
 void params_for_plant(struct params *p, const char *plant);
 double params_tts_min(const struct params *p); /* q0/V * l * t_sim */
+
+/* The estimators of the observer key. */
+enum observer_kind { OBSERVER_PAPER = 0, OBSERVER_ENKF, OBSERVER_COUNT };
+const char *observer_kind_name(enum observer_kind k); /* "paper", "enkf", "?" */
+int observer_kind_parse(const char *name);            /* the kind, or -1        */
 
 #endif

@@ -45,7 +45,8 @@ enum key_type {
     KT_U64,    /* uint64_t                                      */
     KT_STRING, /* char[PARAMS_NAME_MAX]                         */
     KT_DLIST,  /* double[SWEEP_MAX_VALUES] with an int count     */
-    KT_CASES   /* enum control_case[CASE_COUNT] with an int count */
+    KT_CASES,  /* enum control_case[CASE_COUNT] with an int count */
+    KT_OBSLIST /* int[OBSERVER_COUNT] (enum observer_kind) with an int count */
 };
 
 enum key_home { IN_PARAMS, IN_GRID };
@@ -53,6 +54,9 @@ enum key_home { IN_PARAMS, IN_GRID };
 /* flags */
 #define MIN_OPEN 1u /* the range excludes min */
 #define MAX_OPEN 2u /* the range excludes max */
+#define OMIT_DEFAULT                                                                               \
+    4u /* written (and fingerprinted) only when not at its default,                                \
+          so files of the time before the key stay byte-identical */
 
 struct key_def {
     const char *section;
@@ -159,6 +163,43 @@ static const struct key_def key_table[] = {
     {"cavs", "p_actuator", "p_actuator", KT_DOUBLE, P_(p_actuator), NULL, 0, 1, 0,
      "p_a, probability a CAV is an actuator; p_p + p_a <= 1"},
 
+    {"control", "trigger_margin", "trigger_margin", KT_DOUBLE, P_(trigger_margin), NULL, 0, INF,
+     OMIT_DEFAULT, "robust adaptive trigger: rho_hat > sigma + this, veh/km; 0: the paper's"},
+    {"control", "trigger_steps", "trigger_steps", KT_INT, P_(trigger_steps), NULL, 0, 1000,
+     OMIT_DEFAULT, "robust adaptive trigger: ... for this many steps in a row; 0, 1: at once"},
+
+    {"sensing", "noise", "noise", KT_DOUBLE, P_(noise), NULL, 0, INF, OMIT_DEFAULT,
+     "relative sd of log-normal noise on each reported density; 0: exact"},
+    {"sensing", "noise_abs_vehkm", "noise_abs_vehkm", KT_DOUBLE, P_(noise_abs_vehkm), NULL, 0, INF,
+     OMIT_DEFAULT, "sd of additive Gaussian noise on each reported density, veh/km"},
+    {"sensing", "count_noise", "count_noise", KT_INT, P_(count_noise), NULL, 0, 1, OMIT_DEFAULT,
+     "1: the CTM plant reports vehicle counts, Poisson(rho L)/L, as SUMO's binning"},
+    {"sensing", "p_loss", "p_loss", KT_DOUBLE, P_(p_loss), NULL, 0, 1, OMIT_DEFAULT,
+     "probability that a message (report or command) is lost; good state of ge_*"},
+    {"sensing", "ge_p_gb", "ge_p_gb", KT_DOUBLE, P_(ge_p_gb), NULL, 0, 1, OMIT_DEFAULT,
+     "Gilbert-Elliott: P(good -> bad) per step and sender; 0: no bursts"},
+    {"sensing", "ge_p_bg", "ge_p_bg", KT_DOUBLE, P_(ge_p_bg), NULL, 0, 1, OMIT_DEFAULT,
+     "Gilbert-Elliott: P(bad -> good) per step: mean burst 1/ge_p_bg steps"},
+    {"sensing", "ge_loss_bad", "ge_loss_bad", KT_DOUBLE, P_(ge_loss_bad), NULL, 0, 1, OMIT_DEFAULT,
+     "Gilbert-Elliott: probability that a message is lost in the bad state"},
+    {"sensing", "latency_steps", "latency_steps", KT_INT, P_(latency_steps), NULL, 0, 1000,
+     OMIT_DEFAULT, "k: a message measured at t arrives at t + k T (commands too)"},
+    {"sensing", "commands_exact", "commands_exact", KT_INT, P_(commands_exact), NULL, 0, 1,
+     OMIT_DEFAULT, "1: speed commands bypass the channel; 0: lost and late like reports"},
+
+    {"estimator", "observer", "observer", KT_STRING, P_(observer), NULL, 1, 15, OMIT_DEFAULT,
+     "paper (Sec. IV-A: measured cells replace the prediction) or enkf"},
+    {"estimator", "enkf_members", "enkf_members", KT_INT, P_(enkf_members), NULL, 2, 1000,
+     OMIT_DEFAULT, "EnKF: ensemble size N"},
+    {"estimator", "enkf_model_sd", "enkf_model_sd", KT_DOUBLE, P_(enkf_model_sd), NULL, 0, INF,
+     OMIT_DEFAULT, "EnKF: sd of the model error added per cell and step, veh/km"},
+    {"estimator", "enkf_obs_sd", "enkf_obs_sd", KT_DOUBLE, P_(enkf_obs_sd), NULL, 0, INF,
+     OMIT_DEFAULT, "EnKF: sd of a reported density it assumes, veh/km"},
+    {"estimator", "enkf_obs_rel", "enkf_obs_rel", KT_DOUBLE, P_(enkf_obs_rel), NULL, 0, INF,
+     OMIT_DEFAULT, "EnKF: plus this share of the reported density (sds add in quadrature)"},
+    {"estimator", "enkf_loc_km", "enkf_loc_km", KT_DOUBLE, P_(enkf_loc_km), NULL, 0, INF,
+     MIN_OPEN | OMIT_DEFAULT, "EnKF: Gaspari-Cohn localisation half-width c (zero beyond 2c), km"},
+
     {"run", "seed", "seed", KT_U64, P_(seed), NULL, 0, 0, 0,
      "base seed of the random draw (run i uses a seed derived from it)"},
 
@@ -172,6 +213,14 @@ static const struct key_def key_table[] = {
      0, 0, 0, "cases to run for every draw; must include none (run first)"},
     {"sweep", "runs", "runs", KT_INT, IN_GRID, offsetof(struct sweep_grid, runs), 0, "100", 1,
      1000000, 0, "random draws per (G, p_p, p_a) combination"},
+    {"sweep", "noise", "sweep.noise", KT_DLIST, G_(noise, n_noise), "", 0, INF, OMIT_DEFAULT,
+     "list of noise to sweep (adds the channel columns); empty: the single value"},
+    {"sweep", "p_loss", "sweep.p_loss", KT_DLIST, G_(p_loss, n_loss), "", 0, 1, OMIT_DEFAULT,
+     "list of p_loss to sweep (adds the channel columns)"},
+    {"sweep", "latency_steps", "sweep.latency_steps", KT_DLIST, G_(latency_steps, n_latency), "", 0,
+     1000, OMIT_DEFAULT, "list of latency_steps to sweep, whole numbers"},
+    {"sweep", "observer", "sweep.observer", KT_OBSLIST, G_(observer, n_observer), "", 0, 0,
+     OMIT_DEFAULT, "list of observers to sweep: paper, enkf"},
 };
 
 #define N_KEYS ((int)(sizeof key_table / sizeof key_table[0]))
@@ -202,6 +251,13 @@ static int key_ccount(const struct key_def *k, const struct scenario *s)
     return *(const int *)(const void *)(base + k->count_off);
 }
 
+/* The element count of a list key, 0 for a scalar. */
+static int key_ccount_if_list(const struct key_def *k, const struct scenario *s)
+{
+    bool list = k->type == KT_DLIST || k->type == KT_CASES || k->type == KT_OBSLIST;
+    return list ? key_ccount(k, s) : 0;
+}
+
 static int key_find(const char *section, const char *key)
 {
     for (int i = 0; i < N_KEYS; i++)
@@ -227,6 +283,8 @@ static void range_text(const struct key_def *k, char *buf, size_t size)
         snprintf(buf, size, "%g-%g chars", k->min, k->max);
     } else if (k->type == KT_CASES) {
         snprintf(buf, size, "case names");
+    } else if (k->type == KT_OBSLIST) {
+        snprintf(buf, size, "paper, enkf");
     } else if (isinf(k->max)) {
         snprintf(buf, size, "%s%s %.15g", k->type == KT_DLIST ? "each " : "",
                  (k->flags & MIN_OPEN) ? ">" : ">=", k->min);
@@ -320,8 +378,9 @@ static int split_list(const char *text, char *buf, size_t size, char **items, in
 static int set_value(const struct key_def *k, struct scenario *s, const char *text, struct where w,
                      struct diag *d)
 {
-    if (text[0] == '\0' && k->type == KT_DLIST && k->home == IN_PARAMS) {
-        *key_count(k, s) = 0; /* an empty table: the key's absence */
+    if (text[0] == '\0' && (k->type == KT_DLIST || k->type == KT_OBSLIST) &&
+        (k->home == IN_PARAMS || (k->flags & OMIT_DEFAULT))) {
+        *key_count(k, s) = 0; /* an empty table or channel list: the key's absence */
         return CAV_OK;
     }
     if (text[0] == '\0')
@@ -377,6 +436,31 @@ static int set_value(const struct key_def *k, struct scenario *s, const char *te
                                 "%s '%s' has a character other than letters, digits, _ . + -",
                                 k->id, text);
         snprintf((char *)key_ptr(k, s), PARAMS_NAME_MAX, "%s", text);
+        return CAV_OK;
+    }
+    case KT_OBSLIST: {
+        char buf[256];
+        char *items[OBSERVER_COUNT + 1];
+        int n = split_list(text, buf, sizeof buf, items, OBSERVER_COUNT);
+        if (n == -1)
+            return diag_set(d, CAV_EPARSE, w.file, w.line, k->id, "missing value in list '%s'",
+                            text);
+        int v[OBSERVER_COUNT];
+        for (int i = 0; i < n; i++) {
+            v[i] = observer_kind_parse(items[i]);
+            if (v[i] < 0)
+                return diag_set(d, CAV_EPARSE, w.file, w.line, k->id,
+                                "unknown observer '%s' (paper, enkf)", items[i]);
+            for (int j = 0; j < i; j++)
+                if (v[j] == v[i])
+                    return diag_set(d, CAV_EINVAL, w.file, w.line, k->id,
+                                    "observer '%s' listed twice", items[i]);
+        }
+        if (n == -2)
+            return diag_set(d, CAV_EINVAL, w.file, w.line, k->id, "more than %d observers",
+                            OBSERVER_COUNT);
+        memcpy(key_ptr(k, s), v, (size_t)n * sizeof v[0]);
+        *key_count(k, s) = n;
         return CAV_OK;
     }
     case KT_DLIST:
@@ -462,13 +546,17 @@ static void format_value(const struct key_def *k, const struct scenario *s, char
     case KT_U64: snprintf(buf, size, "%llu", (unsigned long long)*(const uint64_t *)ptr); break;
     case KT_STRING: snprintf(buf, size, "%s", (const char *)ptr); break;
     case KT_DLIST:
-    case KT_CASES: {
+    case KT_CASES:
+    case KT_OBSLIST: {
         size_t n = 0;
         int count = key_ccount(k, s);
         for (int i = 0; i < count && n < size; i++) {
             char item[32];
             if (k->type == KT_DLIST)
                 format_double(((const double *)ptr)[i], item, sizeof item);
+            else if (k->type == KT_OBSLIST)
+                snprintf(item, sizeof item, "%s",
+                         observer_kind_name((enum observer_kind)((const int *)ptr)[i]));
             else
                 snprintf(item, sizeof item, "%s",
                          control_case_name(((const enum control_case *)ptr)[i]));
@@ -517,6 +605,13 @@ static int scenario_check(struct scenario *s, const char *file, const long *line
         pp = fmax(pp, g->p_probe[i]);
     for (int i = 0; i < g->n_actuator; i++)
         pa = fmax(pa, g->p_actuator[i]);
+    for (int i = 0; i < g->n_latency; i++)
+        if (g->latency_steps[i] != floor(g->latency_steps[i])) {
+            int k = key_find_id("sweep.latency_steps");
+            return diag_set(d, CAV_EINVAL, file, lines ? lines[k] : 0, "sweep.latency_steps",
+                            "sweep.latency_steps (%g) must be a whole number of steps",
+                            g->latency_steps[i]);
+        }
     if (pp + pa > 1.0 + 1e-9) {
         int i = key_find_id("sweep.p_probe");
         return diag_set(d, CAV_EINVAL, file, lines ? lines[i] : 0, "sweep.p_probe",
@@ -741,9 +836,24 @@ int scenario_override_all(struct scenario *s, const char *const *key_values, int
  * section headers, is_comment true for comments. */
 typedef void (*emit_fn)(void *ctx, const struct key_def *k, bool is_comment, const char *line);
 
+/* Whether k is an OMIT_DEFAULT key at its default value in s. */
+static bool omitted(const struct key_def *k, const struct scenario *s,
+                    const struct scenario *defaults)
+{
+    if (!(k->flags & OMIT_DEFAULT) || !defaults)
+        return false;
+    char a[1024], b[1024];
+    format_value(k, s, a, sizeof a);
+    format_value(k, defaults, b, sizeof b);
+    return key_ccount_if_list(k, s) == key_ccount_if_list(k, defaults) && strcmp(a, b) == 0;
+}
+
 static void scenario_emit(const struct scenario *s, emit_fn emit, void *ctx)
 {
     char line[1200], value[1024];
+    struct scenario *defaults = malloc(sizeof *defaults);
+    if (defaults) /* defensive: without it every key is written */
+        scenario_defaults(defaults);
     emit(ctx, NULL, true, "; cavsim scenario: every parameter, resolved\n");
     if (s->path[0]) {
         snprintf(line, sizeof line, "; read from: %s\n", s->path);
@@ -756,6 +866,8 @@ static void scenario_emit(const struct scenario *s, emit_fn emit, void *ctx)
     const char *section = "";
     for (int i = 0; i < N_KEYS; i++) {
         const struct key_def *k = &key_table[i];
+        if (omitted(k, s, defaults))
+            continue; /* also its section's header, if no other key of it is written */
         if (strcmp(k->section, section) != 0) {
             section = k->section;
             snprintf(line, sizeof line, "\n[%s]\n", section);
@@ -773,6 +885,7 @@ static void scenario_emit(const struct scenario *s, emit_fn emit, void *ctx)
         snprintf(line, sizeof line, "%s = %s\n", k->key, value);
         emit(ctx, k, false, line);
     }
+    free(defaults);
 }
 
 struct write_ctx {

@@ -22,8 +22,9 @@
 #define SWEEP_MAX_VALUES 32
 #define SCENARIO_OVERRIDES_MAX 1024
 
-/* The [sweep] grid: every combination of gap x p_probe x p_actuator, each
- * with `runs` random draws, each draw under every listed case. */
+/* The [sweep] grid: every combination of gap x p_probe x p_actuator (x the
+ * channel lists noise x p_loss x latency_steps x observer, where given),
+ * each with `runs` random draws, each draw under every listed case. */
 struct sweep_grid {
     int n_gap;
     double gap_km[SWEEP_MAX_VALUES];
@@ -34,6 +35,16 @@ struct sweep_grid {
     int n_cases;
     enum control_case cases[CASE_COUNT]; /* CASE_NONE always first */
     int runs;                            /* draws per combination    */
+    /* the sensing channel and estimator (empty: the scenario's single
+       value, and no channel columns in the sweep rows) */
+    int n_noise;
+    double noise[SWEEP_MAX_VALUES];
+    int n_loss;
+    double p_loss[SWEEP_MAX_VALUES];
+    int n_latency;
+    double latency_steps[SWEEP_MAX_VALUES]; /* whole numbers */
+    int n_observer;
+    int observer[OBSERVER_COUNT]; /* enum observer_kind */
 };
 
 struct scenario {
@@ -67,8 +78,7 @@ int scenario_override(struct scenario *s, const char *key_value, struct diag *d)
  * failed consistency check names the key involved, and --set when an
  * override set it, the scenario file otherwise.  On error s is unchanged.
  */
-int scenario_override_all(struct scenario *s, const char *const *key_values, int n,
-                          struct diag *d);
+int scenario_override_all(struct scenario *s, const char *const *key_values, int n, struct diag *d);
 
 /* Write every resolved parameter as an INI file that scenario_load reads
  * back to the same values (for DIR/params.ini).  Returns CAV_OK/CAV_EIO. */

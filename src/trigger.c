@@ -40,6 +40,33 @@ int trigger_adaptive(const struct params *p, const struct plant_cav *cavs, int n
     return added;
 }
 
+void trigger_persistence_update(const struct params *p, const double *rho_hat, int *above)
+{
+    for (int i = 0; i < p->n_cells; i++)
+        above[i] = rho_hat[i] > p->sigma + p->trigger_margin ? above[i] + 1 : 0;
+}
+
+int trigger_adaptive_robust(const struct params *p, const struct plant_cav *cavs, int n,
+                            const int *above, bool *sensing)
+{
+    int reach = (int)floor(p->delta_km / p->cell_km + 1e-9);
+    int need = p->trigger_steps > 1 ? p->trigger_steps : 1;
+    int added = 0;
+    for (int k = 0; k < n; k++) {
+        if (sensing[k])
+            continue;
+        int cell = ctm_cell_of(p, cavs[k].y_km);
+        for (int i = cell; i <= cell + reach && i < p->n_cells; i++) {
+            if (above[i] >= need) {
+                sensing[k] = true;
+                added++;
+                break;
+            }
+        }
+    }
+    return added;
+}
+
 void trigger_cells(const struct params *p, const struct plant_cav *cavs, int n, const bool *sensing,
                    bool *cells)
 {

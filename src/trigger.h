@@ -9,6 +9,10 @@
  *   all         every CAV
  *   full        every cell is measured (by the infrastructure); the CAVs
  *               that report are those of Y_s^0, as in predefined
+ *
+ * The robust adaptive trigger (trigger_margin, trigger_steps) asks more of
+ * a congested cell: rho_hat > sigma + margin at each of the last n steps.
+ * With margin 0 and n <= 1 it is the paper's.
  */
 #ifndef CAVSIM_TRIGGER_H
 #define CAVSIM_TRIGGER_H
@@ -28,6 +32,19 @@ void trigger_base(enum control_case c, const struct plant_cav *cavs, int n, bool
  */
 int trigger_adaptive(const struct params *p, const struct plant_cav *cavs, int n,
                      const double *rho_hat, bool *sensing);
+
+/*
+ * The robust trigger's memory, once per step: above[i] (n_cells) counts
+ * the steps in a row up to this one with rho_hat_i > sigma + margin.
+ */
+void trigger_persistence_update(const struct params *p, const double *rho_hat, int *above);
+
+/*
+ * The robust adaptive addition: as trigger_adaptive, with a cell congested
+ * when above[i] >= max(1, trigger_steps).  Returns the CAVs switched on.
+ */
+int trigger_adaptive_robust(const struct params *p, const struct plant_cav *cavs, int n,
+                            const int *above, bool *sensing);
 
 /* Cells |i - i_y| <= 1 of every sensing CAV: mark cells[i] (size n_cells). */
 void trigger_cells(const struct params *p, const struct plant_cav *cavs, int n, const bool *sensing,
