@@ -87,12 +87,17 @@ void enkf_release(struct enkf *kf)
     memset(kf, 0, sizeof *kf);
 }
 
+static double clip(double v, double hi)
+{
+    return v < 0.0 ? 0.0 : v > hi ? hi : v;
+}
+
 /* Keep every member's density of cell i within [0, P]. */
 static void clip_column(struct enkf *kf, int i)
 {
     for (int m = 0; m < kf->n_members; m++) {
         double *v = gsl_matrix_ptr(kf->x, (size_t)m, (size_t)i);
-        *v = fmin(fmax(*v, 0.0), kf->p_jam);
+        *v = clip(*v, kf->p_jam);
     }
 }
 
@@ -134,14 +139,19 @@ void enkf_assimilate(struct enkf *kf, int cell, double y, int n_reports)
 
 void enkf_mean(const struct enkf *kf, double *rho, double *sd)
 {
-    const size_t N = (size_t)kf->n_members;
-    for (int i = 0; i < kf->n_cells; i++) {
+    const int N = kf->n_members, n = kf->n_cells;
+    for (int i = 0; i < n; i++)
+        rho[i] = 0.0;
+    for (int m = 0; m < N; m++) { /* row by row: the rows are contiguous */
+        const double *row = gsl_matrix_const_ptr(kf->x, (size_t)m, 0);
+        for (int i = 0; i < n; i++)
+            rho[i] += row[i];
+    }
+    for (int i = 0; i < n; i++)
+        rho[i] /= N;
+    for (int i = 0; sd && i < n; i++) {
         gsl_vector_const_view xi = gsl_matrix_const_column(kf->x, (size_t)i);
-        const double *v = xi.vector.data;
-        size_t stride = xi.vector.stride;
-        rho[i] = gsl_stats_mean(v, stride, N);
-        if (sd)
-            sd[i] = gsl_stats_sd_m(v, stride, N, rho[i]);
+        sd[i] = gsl_stats_sd_m(xi.vector.data, xi.vector.stride, (size_t)N, rho[i]);
     }
 }
 
@@ -165,8 +175,8 @@ void enkf_predict(struct enkf *kf, const struct params *p, const struct tracker 
         for (int i = 0; i < n; i++) {
             double v = o->est.rho[i];
             if (kf->model_sd > 0.0)
-                v += kf->model_sd * gsl_ran_ugaussian(kf->rng);
-            gsl_vector_set(&row.vector, (size_t)i, fmin(fmax(v, 0.0), kf->p_jam));
+                v += gsl_ran_gaussian_ziggurat(kf->rng, kf->model_sd);
+            gsl_vector_set(&row.vector, (size_t)i, clip(v, kf->p_jam));
         }
     }
 }

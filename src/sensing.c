@@ -134,7 +134,7 @@ int sensing_step(struct sensing *sn, enum control_case c, const struct params *p
 {
     channel_begin_step(&sn->ch, v->step);
     observer_begin(o);
-    if (sn->has_enkf) /* the estimate is the ensemble mean (also at t = 0) */
+    if (sn->has_enkf && v->step == 0) /* later steps: sensing_predict put it there */
         enkf_mean(&sn->kf, o->est.rho, NULL);
     const int n_cavs_sender = sn->ch.n_cavs;
     if (c == CASE_FULL)

@@ -40,9 +40,70 @@
 
 /* ---- the grid and its jobs --------------------------------------------- */
 
+/*
+ * The channel dimension (sweep.noise x sweep.p_loss x sweep.latency_steps x
+ * sweep.observer; an empty list is the scenario's one value): the
+ * innermost part of a combination, so a grid without it numbers its jobs
+ * as before.  A grid with any of these lists has the channel columns.
+ */
+static bool grid_has_channel(const struct sweep_grid *g)
+{
+    return g->n_noise > 0 || g->n_loss > 0 || g->n_latency > 0 || g->n_observer > 0;
+}
+
+static int dim_of(int n)
+{
+    return n > 0 ? n : 1;
+}
+
+struct channel_point {
+    int i_noise, i_loss, i_latency, i_observer;
+};
+
+static long channel_points(const struct sweep_grid *g)
+{
+    return (long)dim_of(g->n_noise) * dim_of(g->n_loss) * dim_of(g->n_latency) *
+           dim_of(g->n_observer);
+}
+
+static struct channel_point channel_point_of(const struct sweep_grid *g, int index)
+{
+    struct channel_point c;
+    c.i_observer = index % dim_of(g->n_observer);
+    index /= dim_of(g->n_observer);
+    c.i_latency = index % dim_of(g->n_latency);
+    index /= dim_of(g->n_latency);
+    c.i_loss = index % dim_of(g->n_loss);
+    c.i_noise = index / dim_of(g->n_loss);
+    return c;
+}
+
+static int channel_point_index(const struct sweep_grid *g, struct channel_point c)
+{
+    return ((c.i_noise * dim_of(g->n_loss) + c.i_loss) * dim_of(g->n_latency) + c.i_latency) *
+               dim_of(g->n_observer) +
+           c.i_observer;
+}
+
+/* p at channel point `index` of g. */
+static void channel_point_apply(const struct sweep_grid *g, int index, struct params *p)
+{
+    struct channel_point c = channel_point_of(g, index);
+    if (g->n_noise > 0)
+        p->noise = g->noise[c.i_noise];
+    if (g->n_loss > 0)
+        p->p_loss = g->p_loss[c.i_loss];
+    if (g->n_latency > 0)
+        p->latency_steps = (int)g->latency_steps[c.i_latency];
+    if (g->n_observer > 0)
+        snprintf(p->observer, sizeof p->observer, "%s",
+                 observer_kind_name((enum observer_kind)g->observer[c.i_observer]));
+}
+
 struct job_space {
     const struct sweep_grid *g;
     int runs;
+    long n_chan; /* channel points per (G, p_p, p_a) */
     long n_combos;
     long n_jobs;
 };
@@ -51,12 +112,13 @@ static void job_space_init(struct job_space *js, const struct sweep_grid *g, int
 {
     js->g = g;
     js->runs = runs;
-    js->n_combos = (long)g->n_gap * g->n_probe * g->n_actuator;
+    js->n_chan = channel_points(g);
+    js->n_combos = (long)g->n_gap * g->n_probe * g->n_actuator * js->n_chan;
     js->n_jobs = js->n_combos * runs;
 }
 
 struct job {
-    int i_gap, i_probe, i_act, run;
+    int i_gap, i_probe, i_act, i_chan, run;
 };
 
 static struct job job_of(const struct job_space *js, long index)
@@ -65,6 +127,8 @@ static struct job job_of(const struct job_space *js, long index)
     long combo = index % js->n_combos;
     struct job j;
     j.run = (int)(index / js->n_combos);
+    j.i_chan = (int)(combo % js->n_chan);
+    combo /= js->n_chan;
     j.i_act = (int)(combo % g->n_actuator);
     j.i_probe = (int)(combo / g->n_actuator % g->n_probe);
     j.i_gap = (int)(combo / ((long)g->n_actuator * g->n_probe));
@@ -75,6 +139,7 @@ static long job_index(const struct job_space *js, struct job j)
 {
     const struct sweep_grid *g = js->g;
     long combo = ((long)j.i_gap * g->n_probe + j.i_probe) * g->n_actuator + j.i_act;
+    combo = combo * js->n_chan + j.i_chan;
     return (long)j.run * js->n_combos + combo;
 }
 
@@ -305,6 +370,7 @@ out:
 enum header_kind {
     HEADER_EMPTY,   /* no bytes at all                         */
     HEADER_CURRENT, /* exactly SWEEP_HEADER                    */
+    HEADER_CHANNEL, /* SWEEP_HEADER,SWEEP_CHANNEL_COLUMNS       */
     HEADER_OLD,     /* SWEEP_HEADER_V1: a sweep of an older cavsim */
     HEADER_FOREIGN, /* anything else                           */
 };
@@ -320,10 +386,11 @@ static int header_check(const char *path, enum header_kind *kind, struct diag *d
     if (fgets(line, sizeof line, f)) {
         bool torn = !strpbrk(line, "\r\n") && feof(f); /* no line end before EOF */
         line[strcspn(line, "\r\n")] = '\0';
-        *kind = strcmp(line, SWEEP_HEADER) == 0      ? HEADER_CURRENT
-                : strcmp(line, SWEEP_HEADER_V1) == 0 ? HEADER_OLD
-                                                     : HEADER_FOREIGN;
-        if (torn && strncmp(line, SWEEP_HEADER, strlen(line)) == 0)
+        *kind = strcmp(line, SWEEP_HEADER) == 0                             ? HEADER_CURRENT
+                : strcmp(line, SWEEP_HEADER "," SWEEP_CHANNEL_COLUMNS) == 0 ? HEADER_CHANNEL
+                : strcmp(line, SWEEP_HEADER_V1) == 0                        ? HEADER_OLD
+                                                                            : HEADER_FOREIGN;
+        if (torn && strncmp(line, SWEEP_HEADER "," SWEEP_CHANNEL_COLUMNS, strlen(line)) == 0)
             *kind = HEADER_EMPTY; /* the header itself was torn: nothing written yet */
     }
     fclose(f);
@@ -341,6 +408,46 @@ static int header_refuse(const char *path, enum header_kind kind, const char *do
                         doing);
     return diag_set(d, CAV_ECONFLICT, path, 1, NULL,
                     "header is not that of a cavsim sweep file: not %s", doing);
+}
+
+/* The header line of a sweep of grid g, with its line break. */
+static const char *header_of(const struct sweep_grid *g)
+{
+    return grid_has_channel(g) ? SWEEP_HEADER "," SWEEP_CHANNEL_COLUMNS "\n" : SWEEP_HEADER "\n";
+}
+
+/*
+ * The channel point of row r (columns col[0..4) = noise, p_loss,
+ * latency_steps, observer) in g, into *index: -1 when the row's point is not
+ * in the grid.  A dimension without a list has its one point.
+ */
+static int row_channel_point(const struct csv_table *t, long r, const int *col,
+                             const struct sweep_grid *g, const char *path, int *index,
+                             struct diag *d)
+{
+    double v[3];
+    for (int k = 0; k < 3; k++) {
+        int rc = csv_table_number(t, r, col[k], path, &v[k], d);
+        if (rc != CAV_OK)
+            return rc;
+    }
+    struct channel_point c = {0, 0, 0, 0};
+    if (g->n_noise > 0)
+        c.i_noise = list_find(g->noise, g->n_noise, v[0]);
+    if (g->n_loss > 0)
+        c.i_loss = list_find(g->p_loss, g->n_loss, v[1]);
+    if (g->n_latency > 0)
+        c.i_latency = list_find(g->latency_steps, g->n_latency, v[2]);
+    int obs = observer_kind_parse(csv_table_get(t, r, col[3]));
+    if (obs < 0)
+        return diag_set(d, CAV_EPARSE, path, t->line[r], "observer", "unknown observer '%s'",
+                        csv_table_get(t, r, col[3]));
+    for (int i = 0; i < g->n_observer; i++)
+        if (g->observer[i] == obs)
+            c.i_observer = i, obs = -1;
+    bool missing = c.i_noise < 0 || c.i_loss < 0 || c.i_latency < 0 || (g->n_observer && obs >= 0);
+    *index = missing ? -1 : channel_point_index(g, c);
+    return CAV_OK;
 }
 
 static int case_slot(const struct sweep_grid *g, const char *name)
@@ -364,9 +471,11 @@ static int scan_existing(const char *path, const struct job_space *js, const cha
     int rc = csv_read_table(&t, path, true, d);
     if (rc != CAV_OK)
         return rc;
-    const char *names[] = {"plant", "G_km", "p_p", "p_a", "run", "case"};
-    int col[6];
-    for (int k = 0; k < 6; k++)
+    const char *names[] = {"plant", "G_km",  "p_p",    "p_a",           "run",
+                           "case",  "noise", "p_loss", "latency_steps", "observer"};
+    const int n_names = grid_has_channel(js->g) ? 10 : 6;
+    int col[10];
+    for (int k = 0; k < n_names; k++)
         if ((col[k] = csv_table_column(&t, names[k])) < 0) {
             rc = diag_set(d, CAV_ECONFLICT, path, 1, names[k], "column missing");
             goto out;
@@ -393,7 +502,12 @@ static int scan_existing(const char *path, const struct job_space *js, const cha
             rc = diag_set(d, CAV_EPARSE, path, t.line[r], "run", "not a run number");
             goto out;
         }
-        if (j.i_gap < 0 || j.i_probe < 0 || j.i_act < 0 || slot < 0 || run >= js->runs)
+        j.i_chan = 0;
+        if (n_names > 6 &&
+            (rc = row_channel_point(&t, r, col + 6, js->g, path, &j.i_chan, d)) != CAV_OK)
+            goto out;
+        if (j.i_gap < 0 || j.i_probe < 0 || j.i_act < 0 || j.i_chan < 0 || slot < 0 ||
+            run >= js->runs)
             continue;
         j.run = (int)run;
         long idx = job_index(js, j);
@@ -521,7 +635,7 @@ static void put_num_text(struct csv_writer *w, double v)
  * waves (tts_free). */
 static void put_row(struct csv_writer *w, const char *plant, const struct params *p, int run,
                     enum control_case c, const struct run_result *res, double tts_unc,
-                    double tts_free)
+                    double tts_free, bool channel)
 {
     double ratio =
         c == CASE_NONE ? 1.0 : experiment_delay_ratio(res->tts_veh_h, tts_unc, res->tts_min_veh_h);
@@ -547,6 +661,12 @@ static void put_row(struct csv_writer *w, const char *plant, const struct params
     csv_field_num(w, res->veh_out, 10);
     csv_field_num(w, res->queue_end_veh, 10);
     csv_field_fixed(w, res->wall_s, 6);
+    if (channel) { /* SWEEP_CHANNEL_COLUMNS */
+        put_num_text(w, p->noise);
+        put_num_text(w, p->p_loss);
+        csv_field_int(w, p->latency_steps);
+        csv_field_str(w, p->observer);
+    }
     csv_row_end(w);
 }
 
@@ -563,6 +683,7 @@ static int worker_job(const struct scenario *s, const struct job_space *js,
     p.p_probe = g->p_probe[j.i_probe];
     p.p_actuator = g->p_actuator[j.i_act];
     p.seed = draw_run_seed(s->p.seed, j.run);
+    channel_point_apply(g, j.i_chan, &p);
     struct draw dr;
     int rc = draw_make(&dr, &p, p.seed);
     if (rc != CAV_OK)
@@ -576,7 +697,7 @@ static int worker_job(const struct scenario *s, const struct job_space *js,
             break;
         if (g->cases[k] == CASE_NONE)
             tts_unc = res.tts_veh_h;
-        put_row(w, pf->name, &p, j.run, g->cases[k], &res, tts_unc, tts_free);
+        put_row(w, pf->name, &p, j.run, g->cases[k], &res, tts_unc, tts_free, grid_has_channel(g));
     }
     draw_release(&dr);
     return rc;
@@ -809,8 +930,8 @@ bad:
 }
 
 /* Make sure FILE and FILE.meta exist and agree with m; cut a torn tail. */
-static int prepare_file(const char *path, struct sweep_meta *m, bool *existed,
-                        enum header_kind *kind, struct diag *d)
+static int prepare_file(const char *path, const struct sweep_grid *g, struct sweep_meta *m,
+                        bool *existed, enum header_kind *kind, struct diag *d)
 {
     char mpath[RUN_DIR_PATH_MAX + 8];
     meta_path(mpath, sizeof mpath, path);
@@ -823,7 +944,7 @@ static int prepare_file(const char *path, struct sweep_meta *m, bool *existed,
         int fd = open(path, O_WRONLY | O_CREAT | O_EXCL, 0666);
         if (fd < 0)
             return diag_set(d, CAV_EIO, path, 0, NULL, "cannot create: %s", strerror(errno));
-        const char *h = SWEEP_HEADER "\n";
+        const char *h = header_of(g);
         rc = write_all(fd, h, strlen(h)) == 0 ? CAV_OK : CAV_EIO;
         if (close(fd) != 0)
             rc = CAV_EIO;
@@ -842,7 +963,8 @@ static int prepare_file(const char *path, struct sweep_meta *m, bool *existed,
         return rc;
     if ((rc = header_check(path, kind, d)) != CAV_OK)
         return rc;
-    if (*kind != HEADER_CURRENT && *kind != HEADER_EMPTY)
+    enum header_kind want = grid_has_channel(g) ? HEADER_CHANNEL : HEADER_CURRENT;
+    if (*kind != want && *kind != HEADER_EMPTY)
         return header_refuse(path, *kind, "resuming into it (sweep into a new --out)", d);
     return CAV_OK;
 }
@@ -852,7 +974,8 @@ static int prepare_file(const char *path, struct sweep_meta *m, bool *existed,
  * cut a torn last line, write the header again if it was torn itself, and
  * record this call in the sidecar.
  */
-static int finish_existing(const char *path, struct sweep_meta *m, struct diag *d)
+static int finish_existing(const char *path, const struct sweep_grid *g, struct sweep_meta *m,
+                           struct diag *d)
 {
     char mpath[RUN_DIR_PATH_MAX + 8];
     meta_path(mpath, sizeof mpath, path);
@@ -867,7 +990,7 @@ static int finish_existing(const char *path, struct sweep_meta *m, struct diag *
         return rc;
     if (kind == HEADER_EMPTY) {
         int fd = open(path, O_WRONLY | O_APPEND);
-        const char *h = SWEEP_HEADER "\n";
+        const char *h = header_of(g);
         if (fd < 0 || write_all(fd, h, strlen(h)) != 0) {
             if (fd >= 0)
                 close(fd);
@@ -919,12 +1042,12 @@ int sweep_run(const struct scenario *s, const struct sweep_options *o, struct sw
         goto out;
     bool existed;
     enum header_kind kind = HEADER_CURRENT;
-    if ((rc = prepare_file(o->out_path, m, &existed, &kind, d)) != CAV_OK)
+    if ((rc = prepare_file(o->out_path, &s->grid, m, &existed, &kind, d)) != CAV_OK)
         goto out;
-    if (existed && kind == HEADER_CURRENT &&
+    if (existed && kind != HEADER_EMPTY &&
         (rc = scan_existing(o->out_path, &js, pf->name, have, d)) != CAV_OK)
         goto out;
-    if (existed && (rc = finish_existing(o->out_path, m, d)) != CAV_OK)
+    if (existed && (rc = finish_existing(o->out_path, &s->grid, m, d)) != CAV_OK)
         goto out;
 
     const unsigned all = (1u << s->grid.n_cases) - 1u;
@@ -1196,21 +1319,26 @@ static int merge_check_metas(const char *const *in, int n_in, struct sweep_meta 
 
 /* Read input i into t[i] and add its rows' keys to keys[*n]. */
 static int merge_read_input(const char *path, int i, struct csv_table *t, struct merge_key **keys,
-                            long *n, long *cap, struct diag *d)
+                            long *n, long *cap, enum header_kind *kind, struct diag *d)
 {
-    enum header_kind kind;
-    int rc = header_check(path, &kind, d);
+    enum header_kind first = *kind;
+    int rc = header_check(path, kind, d);
     if (rc != CAV_OK)
         return rc;
-    if (kind != HEADER_CURRENT)
-        return header_refuse(path, kind, "merging it", d);
+    if (*kind != HEADER_CURRENT && *kind != HEADER_CHANNEL)
+        return header_refuse(path, *kind, "merging it", d);
+    if (i > 0 && *kind != first) /* defensive: the sidecars' fingerprints agreed */
+        return diag_set(d, CAV_ECONFLICT, path, 1, NULL,
+                        "channel columns in one input and not in another: not merging it");
     if ((rc = csv_read_table(t, path, true, d)) != CAV_OK)
         return rc;
-    const int kc[5] = {1, 2, 3, 4, 6}; /* G_km,p_p,p_a,run,case */
+    /* G_km,p_p,p_a,run,case and the channel columns (after wall_s, column 17) */
+    const int kc[9] = {1, 2, 3, 4, 6, 18, 19, 20, 21};
+    const int n_kc = *kind == HEADER_CHANNEL ? 9 : 5;
     for (long r = 0; r < t->n_rows; r++) {
         char key[512];
         size_t used = 0;
-        for (int k = 0; k < 5; k++)
+        for (int k = 0; k < n_kc; k++)
             used += (size_t)snprintf(key + used, sizeof key - used, "%s%s", k ? "," : "",
                                      csv_table_get(t, r, kc[k]));
         if (*n == *cap) {
@@ -1231,12 +1359,14 @@ static int merge_read_input(const char *path, int i, struct csv_table *t, struct
 }
 
 /* Write the rows of every table, inputs in order, to out with a header. */
-static int merge_write(const char *out, const struct csv_table *t, int n_in, struct diag *d)
+static int merge_write(const char *out, const struct csv_table *t, int n_in, enum header_kind kind,
+                       struct diag *d)
 {
     FILE *f = fopen(out, "w");
     if (!f)
         return diag_set(d, CAV_EIO, out, 0, NULL, "cannot open for writing: %s", strerror(errno));
-    fputs(SWEEP_HEADER "\n", f);
+    fputs(kind == HEADER_CHANNEL ? SWEEP_HEADER "," SWEEP_CHANNEL_COLUMNS "\n" : SWEEP_HEADER "\n",
+          f);
     struct csv_writer w;
     csv_writer_wrap(&w, f, out);
     for (int i = 0; i < n_in; i++)
@@ -1274,8 +1404,9 @@ int sweep_merge(const char *out, const char *const *in, int n_in, const char *co
     }
     if ((rc = merge_check_metas(in, n_in, first, m, d)) != CAV_OK)
         goto out;
+    enum header_kind kind = HEADER_CURRENT;
     for (int i = 0; i < n_in && rc == CAV_OK; i++)
-        rc = merge_read_input(in[i], i, &t[i], &keys, &n_keys, &cap_keys, d);
+        rc = merge_read_input(in[i], i, &t[i], &keys, &n_keys, &cap_keys, &kind, d);
     if (rc != CAV_OK)
         goto out;
     qsort(keys, (size_t)n_keys, sizeof *keys, merge_key_cmp);
@@ -1295,7 +1426,7 @@ int sweep_merge(const char *out, const char *const *in, int n_in, const char *co
         goto out;
     }
     wrote = true;
-    if ((rc = merge_write(out, t, n_in, d)) != CAV_OK)
+    if ((rc = merge_write(out, t, n_in, kind, d)) != CAV_OK)
         goto out;
     char mpath[RUN_DIR_PATH_MAX + 8];
     snprintf(first->command, sizeof first->command, "%s", command_line ? command_line : "");

@@ -2,7 +2,10 @@
  * sweep.h - `cavsim sweep`: the scenario's [sweep] grid x runs, on N forked
  * worker processes, written row by row into one resumable CSV file.
  *
- * A job is (G, p_p, p_a, run).  Its draw is made once, from the scenario's
+ * A job is (G, p_p, p_a, run), and with channel lists in the grid (G, p_p,
+ * p_a, channel point, run); a channel point is one (noise, p_loss,
+ * latency_steps, observer) of their product, and every point of a run
+ * shares its draw and its channel's random streams.  Its draw is made once, from the scenario's
  * parameters with gap_km = G, p_probe = p_p, p_actuator = p_a and seed
  * draw_run_seed(base seed, run), and every case of the grid runs on it
  * (none first; each case's delay ratio is against the none run of the same
@@ -39,6 +42,11 @@
     "plant,G_km,p_p,p_a,run,seed,case,tts_veh_h,tts_min_veh_h,delay_ratio,tts_free_veh_h,"         \
     "removable_ratio,messages,rmse,veh_in,veh_out,queue_end_veh,wall_s"
 
+/* The columns a grid with any channel list (sweep.noise, sweep.p_loss,
+ * sweep.latency_steps, sweep.observer) appends to SWEEP_HEADER: the values
+ * each row ran with. */
+#define SWEEP_CHANNEL_COLUMNS "noise,p_loss,latency_steps,observer"
+
 struct sweep_options {
     const char *out_path;           /* FILE.csv; FILE.csv.meta beside it          */
     int runs;                       /* > 0: replaces grid.runs                    */
@@ -68,13 +76,12 @@ int sweep_parse_shard(const char *text, int *k, int *m, struct diag *d);
 
 /*
  * Run (or resume) the sweep of s (checked) into o->out_path.  Returns
- * CAV_OK; CAV_ECONFLICT (o->fill_in and FILE does not exist, FILE from another scenario/seed/plant/grid/shard,
- * no sidecar, a foreign header, or the header of an older format without
- * tts_free_veh_h and removable_ratio); CAV_EPARSE (FILE unreadable as a sweep
- * file); CAV_EIO; CAV_ENOMEM; or a worker's error (e.g. CAV_EPLANT) with
- * its diagnostic.  On SIGINT/SIGTERM the workers are killed, FILE keeps
- * every whole job, report->signal is set and CAV_EIO is returned.  Rows
- * already written stay written in every case.
+ * CAV_OK; CAV_ECONFLICT (o->fill_in and FILE does not exist, FILE from another
+ * scenario/seed/plant/grid/shard, no sidecar, a foreign header, or the header of an older format
+ * without tts_free_veh_h and removable_ratio); CAV_EPARSE (FILE unreadable as a sweep file);
+ * CAV_EIO; CAV_ENOMEM; or a worker's error (e.g. CAV_EPLANT) with its diagnostic.  On
+ * SIGINT/SIGTERM the workers are killed, FILE keeps every whole job, report->signal is set and
+ * CAV_EIO is returned.  Rows already written stay written in every case.
  */
 int sweep_run(const struct scenario *s, const struct sweep_options *o, struct sweep_report *report,
               struct diag *d);
@@ -82,8 +89,8 @@ int sweep_run(const struct scenario *s, const struct sweep_options *o, struct sw
 /*
  * Merge sweep files (e.g. the shards of one sweep) into out, which must not
  * exist.  A missing input is named as given (not its sidecar).  Keys are
- * sorted to find the ones in two inputs: O(n log n) in the rows.  Every input's sidecar must agree on fingerprint, seed, plant and
- * grid; a (G, p_p, p_a, run, case) key in two inputs is an error
+ * sorted to find the ones in two inputs: O(n log n) in the rows.  Every input's sidecar must agree
+ * on fingerprint, seed, plant and grid; a (G, p_p, p_a, run, case) key in two inputs is an error
  * (CAV_ECONFLICT).  Writes out and out.meta (shard 1/1), so that a sweep
  * resumed into out fills what the inputs lacked.
  */
