@@ -161,8 +161,8 @@ static bool sumo_option(int c, struct plant_choice *pc, int *rc, struct diag *d)
     const char *key = sumo_option_names[c - SUMO_OPTION_BASE];
     const char *value = optarg ? optarg : "1"; /* --gui */
     if (pc->n_opts >= RUN_RECORD_OPTS_MAX) {
-        *rc = diag_set(d, CAV_EINVAL, NULL, 0, key, "more than %d SUMO options",
-                       RUN_RECORD_OPTS_MAX);
+        *rc =
+            diag_set(d, CAV_EINVAL, NULL, 0, key, "more than %d SUMO options", RUN_RECORD_OPTS_MAX);
         return true;
     }
     pc->opt_key[pc->n_opts] = key;
@@ -272,6 +272,7 @@ static void help_run(FILE *f)
           "  --G km           gap_km=km: mean spacing G of the CAVs\n"
           "  --pp p           p_probe=p: probability a CAV is a probe\n"
           "  --pa p           p_actuator=p: probability a CAV is an actuator\n"
+          "  --observer O     observer=O: paper (default) or enkf, the ensemble Kalman filter\n"
           "  --set key=value  any scenario key (bare name, e.g. sigma=40, or section.key)\n"
           "  --case C         none (default), predefined, adaptive, all or full\n"
           "  --plant P        ctm (default) or sumo (microscopic traffic, docs/SUMO.md)\n"
@@ -328,7 +329,11 @@ static void help_sweep(FILE *f)
           "  --shard K/M      only jobs with index % M == K-1 (1 <= K <= M), index =\n"
           "                   run * combinations + combination; the M slices are disjoint\n"
           "                   and together the whole sweep.  Join them with 'cavsim merge'.\n"
-          "  --set key=value  override a scenario key (as for run; e.g. sweep.gap_km=0.5,1)\n"
+          "  --set key=value  override a scenario key (as for run; e.g. sweep.gap_km=0.5,1;\n"
+          "                   sweep.noise, sweep.p_loss, sweep.latency_steps, sweep.observer\n"
+          "                   sweep the sensing channel and add the columns noise,p_loss,\n"
+          "                   latency_steps,observer to the rows)\n"
+          "  --observer O     observer=O: paper or enkf\n"
           "  --seed N         the base seed (seed=N)\n"
           "  --plant P        ctm (default) or sumo: one headless SUMO per worker process\n"
           "  --quiet          no progress on stderr\n"
@@ -409,7 +414,8 @@ enum {
     OPT_QUIET,
     OPT_FILL_IN,
     OPT_STOP,
-    OPT_CSV
+    OPT_CSV,
+    OPT_OBSERVER
 };
 
 /* An override collected from the command line, applied after loading. */
@@ -457,6 +463,7 @@ static bool common_option(int c, struct override_list *ol, int *rc)
     case OPT_G: key = "gap_km"; break;
     case OPT_PP: key = "p_probe"; break;
     case OPT_PA: key = "p_actuator"; break;
+    case OPT_OBSERVER: key = "observer"; break;
     case OPT_SET: key = NULL; break;
     default: return false;
     }
@@ -506,8 +513,7 @@ static int baselines_fill(const struct scenario *s, const struct draw *dr, enum 
  */
 static int run_to_dir(const struct scenario *s, const struct draw *dr, enum control_case cc,
                       const struct plant_factory *pf, const struct plant_choice *pc,
-                      const char *dir, struct baselines *b, struct run_summary *sum,
-                      struct diag *d)
+                      const char *dir, struct baselines *b, struct run_summary *sum, struct diag *d)
 {
     struct run_dir *rd = malloc(sizeof *rd);
     if (!rd)
@@ -592,6 +598,7 @@ static int parse_run_args(const char *cmd, int argc, char **argv, struct run_arg
         {"G", required_argument, NULL, OPT_G},
         {"pp", required_argument, NULL, OPT_PP},
         {"pa", required_argument, NULL, OPT_PA},
+        {"observer", required_argument, NULL, OPT_OBSERVER},
         {"case", required_argument, NULL, OPT_CASE},
         {"set", required_argument, NULL, OPT_SET},
         {"out", required_argument, NULL, OPT_OUT},
@@ -879,7 +886,8 @@ static int cmd_calibrate(int argc, char **argv)
         switch (c) {
         case OPT_OUT: out_path = optarg; break;
         case OPT_HELP: help_calibrate(stdout); return 0;
-        default: return usage_error("calibrate", "bad option or missing value: %s", argv[optind - 1]);
+        default:
+            return usage_error("calibrate", "bad option or missing value: %s", argv[optind - 1]);
         }
     }
     if (argc - optind > 1)
@@ -928,6 +936,7 @@ static int cmd_sweep(int argc, char **argv)
     static const struct option opts[] = {
         {"seed", required_argument, NULL, OPT_SEED},
         {"set", required_argument, NULL, OPT_SET},
+        {"observer", required_argument, NULL, OPT_OBSERVER},
         {"out", required_argument, NULL, OPT_OUT},
         {"runs", required_argument, NULL, OPT_RUNS},
         {"jobs", required_argument, NULL, OPT_JOBS},
@@ -986,7 +995,9 @@ static int cmd_sweep(int argc, char **argv)
         case OPT_QUIET: o.progress = false; break;
         case OPT_FILL_IN: o.fill_in = true; break;
         case OPT_HELP: help_sweep(stdout); goto out;
-        default: status = usage_error("sweep", "bad option or missing value: %s", argv[optind - 1]); goto out;
+        default:
+            status = usage_error("sweep", "bad option or missing value: %s", argv[optind - 1]);
+            goto out;
         }
     }
     if (rc != CAV_OK) {
@@ -1047,7 +1058,8 @@ static int cmd_summarize(int argc, char **argv)
         switch (c) {
         case OPT_CSV: csv = true; break;
         case OPT_HELP: help_summarize(stdout); return 0;
-        default: return usage_error("summarize", "bad option or missing value: %s", argv[optind - 1]);
+        default:
+            return usage_error("summarize", "bad option or missing value: %s", argv[optind - 1]);
         }
     }
     if (optind != argc - 1)

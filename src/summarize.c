@@ -17,14 +17,18 @@
 struct group {
     char plant[64];
     double gap_km, p_probe, p_actuator;
-    int c;             /* enum control_case */
+    int c; /* enum control_case */
+    /* the channel point (sweep files with SWEEP_CHANNEL_COLUMNS; else 0, "") */
+    double noise, p_loss, latency_steps;
+    char observer[16];
     long n_rows;       /* runs */
     long n_ratio;      /* non-NaN delay ratios */
     long n_removable;  /* non-NaN removable ratios */
     double *ratio;     /* [n_rows] */
     double *removable; /* [n_rows] */
     double *messages;  /* [n_rows] */
-    double med_ratio, med_removable, med_messages;
+    double *rmse;      /* [n_rows] */
+    double med_ratio, med_removable, med_messages, med_rmse;
 };
 
 /* The values of one row of the sweep file. */
@@ -33,6 +37,7 @@ struct row {
     double ratio;     /* NaN if empty */
     double removable; /* NaN if empty or no such column */
     double messages;
+    double rmse; /* NaN if empty */
 };
 
 static int group_cmp(const void *a, const void *b)
@@ -43,6 +48,14 @@ static int group_cmp(const void *a, const void *b)
         return s;
     if (x->p_actuator != y->p_actuator)
         return x->p_actuator < y->p_actuator ? -1 : 1;
+    if ((s = strcmp(x->observer, y->observer)) != 0)
+        return s;
+    if (x->noise != y->noise)
+        return x->noise < y->noise ? -1 : 1;
+    if (x->p_loss != y->p_loss)
+        return x->p_loss < y->p_loss ? -1 : 1;
+    if (x->latency_steps != y->latency_steps)
+        return x->latency_steps < y->latency_steps ? -1 : 1;
     if (x->gap_km != y->gap_km)
         return x->gap_km < y->gap_km ? -1 : 1;
     if (x->p_probe != y->p_probe)
@@ -77,11 +90,13 @@ static double median(double *v, long n)
     return gsl_stats_median_from_sorted_data(v, 1, (size_t)n);
 }
 
-static void print_csv(FILE *out, const struct group *g, long n)
+static void print_csv(FILE *out, const struct group *g, long n, bool channel)
 {
     struct csv_writer w;
     csv_writer_wrap(&w, out, "stdout");
-    fputs(SUMMARIZE_CSV_HEADER "\n", out);
+    fputs(channel ? SUMMARIZE_CSV_HEADER "," SUMMARIZE_CHANNEL_COLUMNS "\n"
+                  : SUMMARIZE_CSV_HEADER "\n",
+          out);
     for (long i = 0; i < n; i++) {
         double ratio = g[i].med_ratio;
         csv_field_str(&w, g[i].plant);
@@ -97,18 +112,27 @@ static void print_csv(FILE *out, const struct group *g, long n)
             &w, summarize_paper_reduction(g[i].gap_km, g[i].p_probe, g[i].p_actuator, g[i].c), 15);
         csv_field_num(&w, g[i].med_removable, 6); /* NaN (none defined) stays empty */
         csv_field_int(&w, g[i].n_removable);
+        if (channel) {
+            csv_field_num(&w, g[i].noise, 15);
+            csv_field_num(&w, g[i].p_loss, 15);
+            csv_field_num(&w, g[i].latency_steps, 15);
+            csv_field_str(&w, g[i].observer);
+            csv_field_num(&w, g[i].med_rmse, 6);
+        }
         csv_row_end(&w);
     }
 }
 
 /* The two tables of summarize: delay ratios, then removable ratios. */
-enum table_kind { TABLE_DELAY, TABLE_REMOVABLE };
+enum table_kind { TABLE_DELAY, TABLE_REMOVABLE, TABLE_RMSE };
 
 /* Text of the cell of group x (NULL: no such group) in a table of kind. */
 static void format_cell(char *cell, size_t size, const struct group *x, enum table_kind kind)
 {
     if (!x)
         snprintf(cell, size, "-");
+    else if (kind == TABLE_RMSE)
+        snprintf(cell, size, "%.2f", x->med_rmse);
     else if (kind == TABLE_REMOVABLE && !isnan(x->med_removable))
         snprintf(cell, size, "%.3f [%ld]", x->med_removable, x->n_removable);
     else if (kind == TABLE_REMOVABLE)
@@ -139,16 +163,22 @@ static void format_paper(char *paper, size_t size, const struct group *g, long r
 static void print_block(FILE *out, const struct group *g, long b, long i, const bool *has_case,
                         enum table_kind kind)
 {
+    if (g[b].observer[0])
+        fprintf(out, "observer %s, noise %g, p_loss %g, latency %g steps: ", g[b].observer,
+                g[b].noise, g[b].p_loss, g[b].latency_steps);
     if (kind == TABLE_DELAY)
         fprintf(out,
                 "plant %s, p_a = %g: median delay ratio (reduction %%) [median messages per run]\n",
                 g[b].plant, g[b].p_actuator);
+    else if (kind == TABLE_RMSE)
+        fprintf(out, "plant %s, p_a = %g: median RMSE of rho_hat against rho, veh/km\n", g[b].plant,
+                g[b].p_actuator);
     else
         fprintf(out,
                 "plant %s, p_a = %g: median removable ratio, the share of the waves' cost left "
                 "[runs whose waves cost >= %g veh h]\n",
                 g[b].plant, g[b].p_actuator, EXPERIMENT_REMOVABLE_MIN_VEH_H);
-    int width = kind == TABLE_DELAY ? 27 : 16;
+    int width = kind == TABLE_DELAY ? 27 : kind == TABLE_RMSE ? 10 : 16;
     fprintf(out, "%6s %5s %5s", "G_km", "p_p", "runs");
     for (int c = 0; c < CASE_COUNT; c++)
         if (has_case[c])
@@ -184,6 +214,14 @@ static void print_block(FILE *out, const struct group *g, long b, long i, const 
  * Per (plant, p_a): the block of delay ratios, then that of removable
  * ratios (or, for a file without removable_ratio, one line saying so).
  */
+/* Whether groups a and b are of one block: plant, p_a and channel point. */
+static bool same_block(const struct group *a, const struct group *b)
+{
+    return strcmp(a->plant, b->plant) == 0 && a->p_actuator == b->p_actuator &&
+           strcmp(a->observer, b->observer) == 0 && a->noise == b->noise &&
+           a->p_loss == b->p_loss && a->latency_steps == b->latency_steps;
+}
+
 static void print_table(FILE *out, const struct group *g, long n, bool has_removable)
 {
     bool has_case[CASE_COUNT];
@@ -193,7 +231,7 @@ static void print_table(FILE *out, const struct group *g, long n, bool has_remov
     long i = 0;
     while (i < n) {
         long b = i;
-        while (i < n && strcmp(g[i].plant, g[b].plant) == 0 && g[i].p_actuator == g[b].p_actuator)
+        while (i < n && same_block(&g[i], &g[b]))
             i++;
         print_block(out, g, b, i, has_case, TABLE_DELAY);
         fputc('\n', out);
@@ -203,6 +241,10 @@ static void print_table(FILE *out, const struct group *g, long n, bool has_remov
             fprintf(out,
                     "(no removable_ratio column: a sweep file of an older cavsim; no removable "
                     "ratios)\n");
+        if (g[b].observer[0]) { /* a channel sweep: the estimate's error too */
+            fputc('\n', out);
+            print_block(out, g, b, i, has_case, TABLE_RMSE);
+        }
         if (i < n)
             fputc('\n', out);
     }
@@ -218,9 +260,25 @@ static int number_or_nan(const struct csv_table *t, long r, int col, const char 
     return csv_table_number(t, r, col, path, out, d);
 }
 
-enum { C_PLANT, C_G, C_PP, C_PA, C_CASE, C_RATIO, C_MSG, C_REMOVABLE, N_COL };
-static const char *const col_names[N_COL] = {"plant", "G_km",        "p_p",      "p_a",
-                                             "case",  "delay_ratio", "messages", "removable_ratio"};
+enum {
+    C_PLANT,
+    C_G,
+    C_PP,
+    C_PA,
+    C_CASE,
+    C_RATIO,
+    C_MSG,
+    C_REMOVABLE, /* the columns from here on may be missing */
+    C_RMSE,
+    C_NOISE,
+    C_LOSS,
+    C_LATENCY,
+    C_OBSERVER,
+    N_COL
+};
+static const char *const col_names[N_COL] = {
+    "plant",           "G_km", "p_p",   "p_a",    "case",          "delay_ratio", "messages",
+    "removable_ratio", "rmse", "noise", "p_loss", "latency_steps", "observer"};
 
 /* Read row r of t (columns col[], col[C_REMOVABLE] may be -1) into *row. */
 static int row_read(const struct csv_table *t, long r, const int *col, const char *path,
@@ -238,8 +296,19 @@ static int row_read(const struct csv_table *t, long r, const int *col, const cha
         (rc = csv_table_number(t, r, col[C_PA], path, &key->p_actuator, d)) != CAV_OK ||
         (rc = csv_table_number(t, r, col[C_MSG], path, &row->messages, d)) != CAV_OK ||
         (rc = number_or_nan(t, r, col[C_RATIO], path, &row->ratio, d)) != CAV_OK ||
-        (rc = number_or_nan(t, r, col[C_REMOVABLE], path, &row->removable, d)) != CAV_OK)
+        (rc = number_or_nan(t, r, col[C_REMOVABLE], path, &row->removable, d)) != CAV_OK ||
+        (rc = number_or_nan(t, r, col[C_RMSE], path, &row->rmse, d)) != CAV_OK)
         return rc;
+    if (col[C_OBSERVER] >= 0) {
+        const char *obs = csv_table_get(t, r, col[C_OBSERVER]);
+        if (!obs[0] || strlen(obs) >= sizeof key->observer)
+            return diag_set(d, CAV_EPARSE, path, t->line[r], "observer", "empty or too long");
+        snprintf(key->observer, sizeof key->observer, "%s", obs);
+        if ((rc = csv_table_number(t, r, col[C_NOISE], path, &key->noise, d)) != CAV_OK ||
+            (rc = csv_table_number(t, r, col[C_LOSS], path, &key->p_loss, d)) != CAV_OK ||
+            (rc = csv_table_number(t, r, col[C_LATENCY], path, &key->latency_steps, d)) != CAV_OK)
+            return rc;
+    }
     key->c = control_case_parse(csv_table_get(t, r, col[C_CASE]));
     if (key->c < 0)
         return diag_set(d, CAV_EPARSE, path, t->line[r], "case", "unknown case '%s'",
@@ -252,7 +321,8 @@ static long group_of(struct group *g, long *n, const struct group *key)
 {
     for (long k = 0; k < *n; k++)
         if (strcmp(g[k].plant, key->plant) == 0 && g[k].gap_km == key->gap_km &&
-            g[k].p_probe == key->p_probe && g[k].p_actuator == key->p_actuator && g[k].c == key->c)
+            g[k].p_probe == key->p_probe && g[k].p_actuator == key->p_actuator &&
+            g[k].c == key->c && same_block(&g[k], key))
             return k;
     g[*n] = *key;
     return (*n)++;
@@ -268,12 +338,14 @@ static int group_medians(struct group *g, long n, const struct row *rows, const 
         g[k].ratio = malloc(size);
         g[k].removable = malloc(size);
         g[k].messages = malloc(size);
-        if (!g[k].ratio || !g[k].removable || !g[k].messages)
+        g[k].rmse = malloc(size);
+        if (!g[k].ratio || !g[k].removable || !g[k].messages || !g[k].rmse)
             return CAV_ENOMEM;
         g[k].n_rows = 0;
     }
     for (long r = 0; r < n_rows; r++) {
         struct group *x = &g[row_group[r]];
+        x->rmse[x->n_rows] = rows[r].rmse;
         x->messages[x->n_rows++] = rows[r].messages;
         if (!isnan(rows[r].ratio))
             x->ratio[x->n_ratio++] = rows[r].ratio;
@@ -284,6 +356,7 @@ static int group_medians(struct group *g, long n, const struct row *rows, const 
         g[k].med_ratio = median(g[k].ratio, g[k].n_ratio);
         g[k].med_removable = median(g[k].removable, g[k].n_removable);
         g[k].med_messages = median(g[k].messages, g[k].n_rows);
+        g[k].med_rmse = median(g[k].rmse, g[k].n_rows);
     }
     return CAV_OK;
 }
@@ -296,10 +369,14 @@ int summarize_file(const char *path, bool csv, FILE *out, struct diag *d)
         return rc;
     int col[N_COL];
     for (int k = 0; k < N_COL; k++)
-        if ((col[k] = csv_table_column(&t, col_names[k])) < 0 && k != C_REMOVABLE) {
+        if ((col[k] = csv_table_column(&t, col_names[k])) < 0 && k < C_REMOVABLE) {
             csv_table_free(&t);
             return diag_set(d, CAV_EPARSE, path, 1, col_names[k], "column missing from the header");
         }
+    bool channel =
+        col[C_NOISE] >= 0 && col[C_LOSS] >= 0 && col[C_LATENCY] >= 0 && col[C_OBSERVER] >= 0;
+    if (!channel)
+        col[C_OBSERVER] = -1; /* a partial set of channel columns: not a channel sweep */
     size_t m = (size_t)(t.n_rows > 0 ? t.n_rows : 1);
     struct group *g = calloc(m, sizeof *g);
     struct row *rows = calloc(m, sizeof *rows);
@@ -321,7 +398,7 @@ int summarize_file(const char *path, bool csv, FILE *out, struct diag *d)
     }
     qsort(g, (size_t)n, sizeof *g, group_cmp);
     if (csv)
-        print_csv(out, g, n);
+        print_csv(out, g, n, channel);
     else if (n == 0)
         fprintf(out, "%s: no rows\n", path);
     else
@@ -333,6 +410,7 @@ out:
         free(g[k].ratio);
         free(g[k].removable);
         free(g[k].messages);
+        free(g[k].rmse);
     }
     free(g);
     free(rows);

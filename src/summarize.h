@@ -1,7 +1,9 @@
 /*
  * summarize.h - `cavsim summarize`: medians of a sweep file.
  *
- * Rows are grouped by (plant, G, p_p, p_a, case).  Per group: the number of
+ * Rows are grouped by (plant, G, p_p, p_a, case), and in a sweep over the
+ * channel (its rows have the columns noise, p_loss, latency_steps and
+ * observer) by those too, with the median RMSE beside.  Per group: the number of
  * runs, the median delay ratio (empty/NaN ratios ignored), the reduction of
  * the delay in % (100 (1 - median)), the median messages per run, and the
  * median removable ratio over the rows that have one (removable_runs of
@@ -22,6 +24,9 @@
 #define SUMMARIZE_CSV_HEADER                                                                       \
     "plant,G_km,p_p,p_a,case,runs,median_delay_ratio,reduction_pct,median_messages,"               \
     "paper_reduction_pct,median_removable_ratio,removable_runs"
+
+/* The columns `summarize --csv` appends for a sweep over the channel. */
+#define SUMMARIZE_CHANNEL_COLUMNS "noise,p_loss,latency_steps,observer,median_rmse"
 
 /*
  * Read the sweep file at path and print the summary to out: an aligned
