@@ -5,7 +5,7 @@
  * For a report y of cell j with variance R, members x^m (m < N):
  *     h^m = x^m_j,  h' = h - mean(h),  P_hh = h'.h' / (N - 1)
  *     for every cell i with w = GC(|i - j| L / c) > 0:
- *         P_ih = w x_i . h' / (N - 1),   K_i = P_ih / (P_hh + R)
+ *         P_ih = w x'_i . h' / (N - 1),  K_i = P_ih / (P_hh + R)
  *         x_i += K_i (y - mean(h))                      (the mean)
  *         x_i -= alpha K_i h',  alpha = 1 / (1 + sqrt(R / (P_hh + R)))
  * where x_i is the column of cell i over the members.  The second line
@@ -50,11 +50,12 @@ int enkf_init(struct enkf *kf, const struct params *p, uint64_t seed)
     kf->block = -1;
     kf->x = gsl_matrix_alloc((size_t)N, (size_t)n);
     kf->h = gsl_vector_alloc((size_t)N);
+    kf->a = gsl_vector_alloc((size_t)N);
     kf->member = calloc((size_t)N, sizeof *kf->member);
     kf->inflow_block_vehh = calloc((size_t)N, sizeof *kf->inflow_block_vehh);
     kf->loc = malloc((size_t)n * sizeof *kf->loc);
     kf->rng = gsl_rng_alloc(gsl_rng_mt19937);
-    if (!kf->x || !kf->h || !kf->member || !kf->inflow_block_vehh || !kf->loc || !kf->rng)
+    if (!kf->x || !kf->h || !kf->a || !kf->member || !kf->inflow_block_vehh || !kf->loc || !kf->rng)
         return CAV_ENOMEM;
     gsl_rng_set(kf->rng, (unsigned long)draw_stream_seed(seed, STREAM_ENKF));
     for (int m = 0; m < N; m++)
@@ -82,6 +83,8 @@ void enkf_release(struct enkf *kf)
         gsl_matrix_free(kf->x);
     if (kf->h)
         gsl_vector_free(kf->h);
+    if (kf->a)
+        gsl_vector_free(kf->a);
     if (kf->rng)
         gsl_rng_free(kf->rng);
     memset(kf, 0, sizeof *kf);
@@ -126,8 +129,12 @@ void enkf_assimilate(struct enkf *kf, int cell, double y, int n_reports)
         if (w <= 0.0)
             continue;
         gsl_vector_view xi = gsl_matrix_column(kf->x, (size_t)i);
+        /* x'_i . h' from the anomalies themselves: a cell that every member
+           holds at one value (an exact report) has exactly no covariance */
+        gsl_vector_memcpy(kf->a, &xi.vector);
+        gsl_vector_add_constant(kf->a, -gsl_stats_mean(kf->a->data, 1, N));
         double p_ih;
-        gsl_blas_ddot(&xi.vector, kf->h, &p_ih); /* x_i . h' = x'_i . h' (h' sums to 0) */
+        gsl_blas_ddot(kf->a, kf->h, &p_ih);
         double K = w * p_ih / (double)(N - 1) / (p_hh + R);
         gsl_vector_add_constant(&xi.vector, K * innovation);
         gsl_blas_daxpy(-alpha * K, kf->h, &xi.vector);
@@ -135,6 +142,8 @@ void enkf_assimilate(struct enkf *kf, int cell, double y, int n_reports)
     for (int i = 0; i < kf->n_cells; i++)
         if (kf->loc[abs(i - cell)] > 0.0)
             clip_column(kf, i);
+    if (R == 0.0) /* K_j = alpha = 1: y in every member, without rounding */
+        gsl_vector_set_all(&hj.vector, y);
 }
 
 void enkf_mean(const struct enkf *kf, double *rho, double *sd)

@@ -35,6 +35,7 @@ struct enkf {
     double *inflow_block_vehh; /* [N] each member's inflow in the current block */
     int block;                 /* index of that block (-1 before the first) */
     gsl_vector *h;             /* [N] anomalies of the observed cell (scratch) */
+    gsl_vector *a;             /* [N] anomalies of an updated cell (scratch)  */
     double *loc;               /* [n_cells] Gaspari-Cohn weight at a distance of i cells */
     gsl_rng *rng;              /* model error, inflow and the initial ensemble */
     double model_sd, obs_sd, obs_rel, p_jam;

@@ -31,8 +31,8 @@ void sensing_free(struct sensing *sn)
     if (sn->has_enkf)
         enkf_release(&sn->kf);
     free(sn->above);
-    free(sn->sum_rho);
-    free(sn->sum_speed);
+    free(sn->mean_rho);
+    free(sn->mean_speed);
     free(sn->n_rho);
     free(sn->n_speed);
     free(sn->touched);
@@ -56,8 +56,8 @@ int sensing_open(struct sensing **out, const struct params *p, const struct draw
     int rc = channel_init(&sn->ch, p, dr->n_cavs, counts, dr->seed);
     sn->robust = p->trigger_margin > 0.0 || p->trigger_steps > 1;
     sn->above = calloc(n, sizeof *sn->above);
-    sn->sum_rho = calloc(n, sizeof *sn->sum_rho);
-    sn->sum_speed = calloc(n, sizeof *sn->sum_speed);
+    sn->mean_rho = calloc(n, sizeof *sn->mean_rho);
+    sn->mean_speed = calloc(n, sizeof *sn->mean_speed);
     sn->n_rho = calloc(n, sizeof *sn->n_rho);
     sn->n_speed = calloc(n, sizeof *sn->n_speed);
     sn->touched = calloc(n, sizeof *sn->touched);
@@ -68,7 +68,7 @@ int sensing_open(struct sensing **out, const struct params *p, const struct draw
         sn->has_enkf = true;
         rc = enkf_init(&sn->kf, p, dr->seed);
     }
-    if (rc != CAV_OK || !sn->above || !sn->sum_rho || !sn->sum_speed || !sn->n_rho ||
+    if (rc != CAV_OK || !sn->above || !sn->mean_rho || !sn->mean_speed || !sn->n_rho ||
         !sn->n_speed || !sn->touched || !sn->cells || !sn->rho_mean || !sn->u_applied) {
         sensing_free(sn);
         return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory for the sensing channel");
@@ -98,33 +98,33 @@ static void fuse(struct sensing *sn, struct observer *o)
         int i = r[j].cell;
         if (sn->n_rho[i] == 0)
             sn->touched[n_touched++] = i;
-        sn->sum_rho[i] += r[j].rho;
+        /* running means: equal reports give their value exactly */
         sn->n_rho[i]++;
+        sn->mean_rho[i] += (r[j].rho - sn->mean_rho[i]) / sn->n_rho[i];
         if (!isnan(r[j].speed_kmh)) {
-            sn->sum_speed[i] += r[j].speed_kmh;
             sn->n_speed[i]++;
+            sn->mean_speed[i] += (r[j].speed_kmh - sn->mean_speed[i]) / sn->n_speed[i];
         }
     }
     for (int t = 0; t < n_touched; t++) {
         int i = sn->touched[t];
-        double rho = sn->sum_rho[i] / sn->n_rho[i];
+        double rho = sn->mean_rho[i];
         if (sn->has_enkf)
             enkf_assimilate(&sn->kf, i, rho, sn->n_rho[i]);
         else
-            observer_measure(o, i, rho, sn->n_speed[i] ? sn->sum_speed[i] / sn->n_speed[i] : NAN);
+            observer_measure(o, i, rho, sn->n_speed[i] ? sn->mean_speed[i] : NAN);
     }
     if (sn->has_enkf) {
         enkf_mean(&sn->kf, sn->rho_mean, NULL);
         memcpy(o->est.rho, sn->rho_mean, (size_t)o->est.n * sizeof *o->est.rho);
         for (int t = 0; t < n_touched; t++) { /* the measured mask and speeds */
             int i = sn->touched[t];
-            observer_measure(o, i, sn->rho_mean[i],
-                             sn->n_speed[i] ? sn->sum_speed[i] / sn->n_speed[i] : NAN);
+            observer_measure(o, i, sn->rho_mean[i], sn->n_speed[i] ? sn->mean_speed[i] : NAN);
         }
     }
     for (int t = 0; t < n_touched; t++) {
         int i = sn->touched[t];
-        sn->sum_rho[i] = sn->sum_speed[i] = 0.0;
+        sn->mean_rho[i] = sn->mean_speed[i] = 0.0;
         sn->n_rho[i] = sn->n_speed[i] = 0;
     }
 }

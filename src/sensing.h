@@ -35,8 +35,8 @@ struct sensing {
     struct enkf kf;
     bool robust;              /* the robust trigger (trigger_margin, trigger_steps) */
     int *above;               /* [n_cells] its memory                             */
-    double *sum_rho;          /* [n_cells] fusing the reports that arrive together */
-    double *sum_speed;        /* [n_cells] */
+    double *mean_rho;         /* [n_cells] fusing the reports that arrive together */
+    double *mean_speed;       /* [n_cells] */
     int *n_rho;               /* [n_cells] */
     int *n_speed;             /* [n_cells] */
     int *touched;             /* [n_cells] cells with a report, in order */

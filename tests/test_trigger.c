@@ -219,6 +219,74 @@ static void cells_marked_and_clipped(void **state)
     }
 }
 
+/*
+ * The robust trigger with margin 0 and one step is the paper's: on the
+ * road of setup_rho and the CAVs above it switches on the same CAVs.
+ */
+static void robust_at_zero_is_the_papers(void **state)
+{
+    (void)state;
+    struct params p;
+    double rho[N_CELLS];
+    setup_params(&p);
+    setup_rho(rho);
+    struct plant_cav cavs[N_CAVS];
+    for (int k = 0; k < N_CAVS; k++)
+        cavs[k] = cav_in(k, cav_cell[k], cav_kind[k]);
+    bool paper[N_CAVS], robust[N_CAVS];
+    trigger_base(CASE_ADAPTIVE, cavs, N_CAVS, paper);
+    trigger_base(CASE_ADAPTIVE, cavs, N_CAVS, robust);
+    int above[N_CELLS] = {0};
+    for (int steps = 0; steps <= 1; steps++) {
+        p.trigger_steps = steps;
+        memset(above, 0, sizeof above);
+        trigger_persistence_update(&p, rho, above);
+        bool r[N_CAVS];
+        memcpy(r, robust, sizeof r);
+        int added = trigger_adaptive_robust(&p, cavs, N_CAVS, above, r);
+        bool q[N_CAVS];
+        memcpy(q, paper, sizeof q);
+        assert_int_equal(added, trigger_adaptive(&p, cavs, N_CAVS, rho, q));
+        assert_memory_equal(q, r, sizeof q);
+    }
+}
+
+/*
+ * rho_hat > sigma + m for n steps in a row: with m = 10 a cell at 45
+ * (> sigma = 40, < 50) never triggers; one at 55 triggers at the third
+ * step with n = 3, and a step below the margin starts the count again.
+ */
+static void robust_needs_margin_and_persistence(void **state)
+{
+    (void)state;
+    struct params p;
+    double rho[N_CELLS];
+    setup_params(&p);
+    p.trigger_margin = 10.0;
+    p.trigger_steps = 3;
+    for (int i = 0; i < N_CELLS; i++)
+        rho[i] = 30.0;
+    rho[20] = 45.0; /* reach of the CAV in cell 17: cells 17..22 */
+    struct plant_cav cavs[] = {cav_in(0, 17, CAV_INACTIVE)};
+    int above[N_CELLS] = {0};
+    bool sensing[1];
+    for (int t = 0; t < 5; t++) {
+        trigger_persistence_update(&p, rho, above);
+        sensing[0] = false;
+        assert_int_equal(trigger_adaptive_robust(&p, cavs, 1, above, sensing), 0);
+    }
+    rho[20] = 55.0;
+    const bool expect[] = {false, false, true, true, false, false, false, true};
+    for (int t = 0; t < 8; t++) {
+        rho[20] = t == 4 ? 49.0 : 55.0; /* one step within the margin at t = 4 */
+        trigger_persistence_update(&p, rho, above);
+        sensing[0] = false;
+        trigger_adaptive_robust(&p, cavs, 1, above, sensing);
+        if (sensing[0] != expect[t])
+            fail_msg("step %d: sensing %d, expected %d", t, sensing[0], expect[t]);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -228,6 +296,8 @@ int main(void)
         cmocka_unit_test(adaptive_zero_reach),
         cmocka_unit_test(adaptive_at_road_end),
         cmocka_unit_test(cells_marked_and_clipped),
+        cmocka_unit_test(robust_at_zero_is_the_papers),
+        cmocka_unit_test(robust_needs_margin_and_persistence),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
