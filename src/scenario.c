@@ -131,6 +131,10 @@ static const struct key_def key_table[] = {
      1000000, 0, "guard: released once the road ahead was measured free this many steps; 0 off"},
     {"control", "release_at_tail", "release_at_tail", KT_INT, P_(release_at_tail), NULL, 0, 1, 0,
      "guard: 1 releases an actuator that cannot dissolve its wave before it meets the tail"},
+    {"control", "trigger_margin", "trigger_margin", KT_DOUBLE, P_(trigger_margin), NULL, 0, INF,
+     OMIT_DEFAULT, "robust adaptive trigger: rho_hat > sigma + this, veh/km; 0: the paper's"},
+    {"control", "trigger_steps", "trigger_steps", KT_INT, P_(trigger_steps), NULL, 0, 1000,
+     OMIT_DEFAULT, "robust adaptive trigger: ... for this many steps in a row; 0, 1: at once"},
 
     {"demand", "q0_vehh", "q0_vehh", KT_DOUBLE, P_(q0_vehh), NULL, 0, INF, MIN_OPEN,
      "mean inflow q0, veh/h (Table II); below V*sigma"},
@@ -162,11 +166,6 @@ static const struct key_def key_table[] = {
      "p_p, probability a CAV is a probe (single run)"},
     {"cavs", "p_actuator", "p_actuator", KT_DOUBLE, P_(p_actuator), NULL, 0, 1, 0,
      "p_a, probability a CAV is an actuator; p_p + p_a <= 1"},
-
-    {"control", "trigger_margin", "trigger_margin", KT_DOUBLE, P_(trigger_margin), NULL, 0, INF,
-     OMIT_DEFAULT, "robust adaptive trigger: rho_hat > sigma + this, veh/km; 0: the paper's"},
-    {"control", "trigger_steps", "trigger_steps", KT_INT, P_(trigger_steps), NULL, 0, 1000,
-     OMIT_DEFAULT, "robust adaptive trigger: ... for this many steps in a row; 0, 1: at once"},
 
     {"sensing", "noise", "noise", KT_DOUBLE, P_(noise), NULL, 0, INF, OMIT_DEFAULT,
      "relative sd of log-normal noise on each reported density; 0: exact"},
