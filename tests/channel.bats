@@ -130,3 +130,22 @@ EOF
     assert_failure 2
     assert_output --partial "bad.ini:2: latency_steps"
 }
+
+@test "fig_channel draws a channel sweep and refuses a plain one" {
+    "$CAVSIM" sweep scenarios/short.ini --quiet --jobs 1 --runs 2 --set sweep.gap_km=0.5 \
+        --set sweep.p_probe=0.1 --set cases=none,adaptive --set sweep.noise=0,0.3 \
+        --set sweep.observer=paper,enkf --out "$T/ch.csv"
+    MPLBACKEND=Agg run "$PYTHON" analysis/fig_channel.py "$T/ch.csv" "$T/ch.png"
+    assert_success
+    run "$PYTHON" -c 'import sys, struct
+b = open(sys.argv[1], "rb").read(24)
+assert b[:8] == b"\x89PNG\r\n\x1a\n"
+print(*struct.unpack(">II", b[16:24]))' "$T/ch.png"
+    assert_output "1200 1000"
+    "$CAVSIM" sweep scenarios/short.ini --quiet --jobs 1 --runs 1 --set sweep.gap_km=0.5 \
+        --set sweep.p_probe=0.1 --set cases=none,adaptive --out "$T/plain.csv"
+    run "$PYTHON" analysis/fig_channel.py "$T/plain.csv" "$T/x.png"
+    assert_failure 2
+    assert_output --partial "missing column 'noise'"
+    [ "${#lines[@]}" -eq 1 ]
+}
