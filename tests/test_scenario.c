@@ -288,7 +288,7 @@ static void fingerprint(void **state)
 static void print_keys_lists_every_key(void **state)
 {
     (void)state;
-    char buf[16384];
+    char buf[32768];
     FILE *f = tmpfile();
     assert_non_null(f);
     scenario_print_keys(f);
@@ -322,6 +322,8 @@ static void print_keys_lists_every_key(void **state)
         {"control", "release_timeout_s"},
         {"control", "release_free_steps"},
         {"control", "release_at_tail"},
+        {"control", "trigger_margin"},
+        {"control", "trigger_steps"},
         {"demand", "q0_vehh"},
         {"demand", "inflow_block_s"},
         {"demand", "inflow_spread"},
@@ -336,12 +338,31 @@ static void print_keys_lists_every_key(void **state)
         {"cavs", "gap_km"},
         {"cavs", "p_probe"},
         {"cavs", "p_actuator"},
+        {"sensing", "noise"},
+        {"sensing", "noise_abs_vehkm"},
+        {"sensing", "count_noise"},
+        {"sensing", "p_loss"},
+        {"sensing", "ge_p_gb"},
+        {"sensing", "ge_p_bg"},
+        {"sensing", "ge_loss_bad"},
+        {"sensing", "latency_steps"},
+        {"sensing", "commands_exact"},
+        {"estimator", "observer"},
+        {"estimator", "enkf_members"},
+        {"estimator", "enkf_model_sd"},
+        {"estimator", "enkf_obs_sd"},
+        {"estimator", "enkf_obs_rel"},
+        {"estimator", "enkf_loc_km"},
         {"run", "seed"},
         {"sweep", "gap_km"},
         {"sweep", "p_probe"},
         {"sweep", "p_actuator"},
         {"sweep", "cases"},
         {"sweep", "runs"},
+        {"sweep", "noise"},
+        {"sweep", "p_loss"},
+        {"sweep", "latency_steps"},
+        {"sweep", "observer"},
     };
     const int n_keys = (int)(sizeof keys / sizeof keys[0]);
     int rows = 0;
