@@ -296,6 +296,7 @@ static void help_run(FILE *f)
           "  --G km           gap_km=km: mean spacing G of the CAVs\n"
           "  --pp p           p_probe=p: probability a CAV is a probe\n"
           "  --pa p           p_actuator=p: probability a CAV is an actuator\n"
+          "  --observer O     observer=O: paper (default) or enkf, the ensemble Kalman filter\n"
           "  --set key=value  any scenario key (bare name, e.g. sigma=40, or section.key)\n"
           "  --case C         none (default), predefined, adaptive, all or full\n"
           "  --plant P        ctm (default) or sumo (microscopic traffic, docs/SUMO.md)\n"
@@ -358,7 +359,11 @@ static void help_sweep(FILE *f)
           "  --shard K/M      only jobs with index % M == K-1 (1 <= K <= M), index =\n"
           "                   run * combinations + combination; the M slices are disjoint\n"
           "                   and together the whole sweep.  Join them with 'cavsim merge'.\n"
-          "  --set key=value  override a scenario key (as for run; e.g. sweep.gap_km=0.5,1)\n"
+          "  --set key=value  override a scenario key (as for run; e.g. sweep.gap_km=0.5,1;\n"
+          "                   sweep.noise, sweep.p_loss, sweep.latency_steps, sweep.observer\n"
+          "                   sweep the sensing channel and add the columns noise,p_loss,\n"
+          "                   latency_steps,observer to the rows)\n"
+          "  --observer O     observer=O: paper or enkf\n"
           "  --seed N         the base seed (seed=N)\n"
           "  --plant P        ctm (default) or sumo: one headless SUMO per worker process\n"
           "  --quiet          no progress on stderr\n"
@@ -442,7 +447,8 @@ enum {
     OPT_QUIET,
     OPT_FILL_IN,
     OPT_STOP,
-    OPT_CSV
+    OPT_CSV,
+    OPT_OBSERVER
 };
 
 /* An override collected from the command line, applied after loading. */
@@ -490,6 +496,7 @@ static bool common_option(int c, struct override_list *ol, int *rc)
     case OPT_G: key = "gap_km"; break;
     case OPT_PP: key = "p_probe"; break;
     case OPT_PA: key = "p_actuator"; break;
+    case OPT_OBSERVER: key = "observer"; break;
     case OPT_SET: key = NULL; break;
     default: return false;
     }
@@ -646,6 +653,7 @@ static int parse_run_args(const char *cmd, int argc, char **argv, struct run_arg
         {"G", required_argument, NULL, OPT_G},
         {"pp", required_argument, NULL, OPT_PP},
         {"pa", required_argument, NULL, OPT_PA},
+        {"observer", required_argument, NULL, OPT_OBSERVER},
         {"case", required_argument, NULL, OPT_CASE},
         {"set", required_argument, NULL, OPT_SET},
         {"out", required_argument, NULL, OPT_OUT},
@@ -996,6 +1004,7 @@ static int cmd_sweep(int argc, char **argv)
     static const struct option opts[] = {
         {"seed", required_argument, NULL, OPT_SEED},
         {"set", required_argument, NULL, OPT_SET},
+        {"observer", required_argument, NULL, OPT_OBSERVER},
         {"out", required_argument, NULL, OPT_OUT},
         {"runs", required_argument, NULL, OPT_RUNS},
         {"jobs", required_argument, NULL, OPT_JOBS},

@@ -21,11 +21,12 @@
 
 #define SWEEP_MAX_VALUES 32
 #define SCENARIO_OVERRIDES_MAX 1024
-#define SCENARIO_KEYS_MAX 64
+#define SCENARIO_KEYS_MAX 96
 #define SCENARIO_SET_BY_OPTION (-1L) /* set_at[] of a key an override set */
 
-/* The [sweep] grid: every combination of gap x p_probe x p_actuator, each
- * with `runs` random draws, each draw under every listed case. */
+/* The [sweep] grid: every combination of gap x p_probe x p_actuator (x the
+ * channel lists noise x p_loss x latency_steps x observer, where given),
+ * each with `runs` random draws, each draw under every listed case. */
 struct sweep_grid {
     int n_gap;
     double gap_km[SWEEP_MAX_VALUES];
@@ -36,6 +37,16 @@ struct sweep_grid {
     int n_cases;
     enum control_case cases[CASE_COUNT]; /* CASE_NONE always first */
     int runs;                            /* draws per combination    */
+    /* the sensing channel and estimator (empty: the scenario's single
+       value, and no channel columns in the sweep rows) */
+    int n_noise;
+    double noise[SWEEP_MAX_VALUES];
+    int n_loss;
+    double p_loss[SWEEP_MAX_VALUES];
+    int n_latency;
+    double latency_steps[SWEEP_MAX_VALUES]; /* whole numbers */
+    int n_observer;
+    int observer[OBSERVER_COUNT]; /* enum observer_kind */
 };
 
 struct scenario {

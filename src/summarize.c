@@ -20,7 +20,10 @@
 struct group {
     char plant[64];
     double gap_km, p_probe, p_actuator;
-    int c;             /* enum control_case */
+    int c; /* enum control_case */
+    /* the channel point (sweep files with SWEEP_CHANNEL_COLUMNS; else 0, "") */
+    double noise, p_loss, latency_steps;
+    char observer[16];
     long n_rows;       /* runs */
     long n_ratio;      /* non-NaN delay ratios */
     long n_removable;  /* non-NaN removable ratios */
@@ -30,7 +33,8 @@ struct group {
     long n_fuel;       /* non-NaN fuel ratios (SUMO rows) */
     double *fuel;      /* [n_rows] fuel ratios */
     double *co2;       /* [n_rows] CO2 ratios */
-    double med_ratio, med_removable, med_messages, med_fuel, med_co2;
+    double *rmse;      /* [n_rows] */
+    double med_ratio, med_removable, med_messages, med_fuel, med_co2, med_rmse;
 };
 
 /* The values of one row of the sweep file. */
@@ -40,6 +44,7 @@ struct row {
     double removable; /* NaN if empty or no such column */
     double messages;
     double fuel, co2; /* fuel and CO2 ratios; NaN if empty or no such column */
+    double rmse;      /* NaN if empty */
 };
 
 static int group_cmp(const void *a, const void *b)
@@ -50,6 +55,14 @@ static int group_cmp(const void *a, const void *b)
         return s;
     if (x->p_actuator != y->p_actuator)
         return x->p_actuator < y->p_actuator ? -1 : 1;
+    if ((s = strcmp(x->observer, y->observer)) != 0)
+        return s;
+    if (x->noise != y->noise)
+        return x->noise < y->noise ? -1 : 1;
+    if (x->p_loss != y->p_loss)
+        return x->p_loss < y->p_loss ? -1 : 1;
+    if (x->latency_steps != y->latency_steps)
+        return x->latency_steps < y->latency_steps ? -1 : 1;
     if (x->gap_km != y->gap_km)
         return x->gap_km < y->gap_km ? -1 : 1;
     if (x->p_probe != y->p_probe)
@@ -84,11 +97,13 @@ static double median(double *v, long n)
     return gsl_stats_median_from_sorted_data(v, 1, (size_t)n);
 }
 
-static void print_csv(FILE *out, const struct group *g, long n)
+static void print_csv(FILE *out, const struct group *g, long n, bool channel)
 {
     struct csv_writer w;
     csv_writer_wrap(&w, out, "stdout");
-    fputs(SUMMARIZE_CSV_HEADER "\n", out);
+    fputs(channel ? SUMMARIZE_CSV_HEADER "," SUMMARIZE_CHANNEL_COLUMNS "\n"
+                  : SUMMARIZE_CSV_HEADER "\n",
+          out);
     for (long i = 0; i < n; i++) {
         double ratio = g[i].med_ratio;
         csv_field_str(&w, g[i].plant);
@@ -106,13 +121,20 @@ static void print_csv(FILE *out, const struct group *g, long n)
         csv_field_int(&w, g[i].n_removable);
         csv_field_num(&w, g[i].med_fuel, 6); /* NaN (CTM) stays empty */
         csv_field_num(&w, g[i].med_co2, 6);
+        if (channel) {
+            csv_field_num(&w, g[i].noise, 15);
+            csv_field_num(&w, g[i].p_loss, 15);
+            csv_field_num(&w, g[i].latency_steps, 15);
+            csv_field_str(&w, g[i].observer);
+            csv_field_num(&w, g[i].med_rmse, 6);
+        }
         csv_row_end(&w);
     }
 }
 
-/* The tables of summarize: delay ratios, removable ratios, and (SUMO)
- * fuel and CO2 ratios. */
-enum table_kind { TABLE_DELAY, TABLE_REMOVABLE, TABLE_FUEL };
+/* The tables of summarize: delay ratios, removable ratios, (SUMO) fuel and
+ * CO2 ratios, and (a channel sweep) the estimate's RMSE. */
+enum table_kind { TABLE_DELAY, TABLE_REMOVABLE, TABLE_FUEL, TABLE_RMSE };
 
 /* Text of the cell of group x (NULL: no such group) in a table of kind. */
 static void format_cell(char *cell, size_t size, const struct group *x, enum table_kind kind)
@@ -121,6 +143,8 @@ static void format_cell(char *cell, size_t size, const struct group *x, enum tab
         snprintf(cell, size, "-");
     else if (kind == TABLE_FUEL)
         snprintf(cell, size, "%.3f / %.3f", x->med_fuel, x->med_co2);
+    else if (kind == TABLE_RMSE)
+        snprintf(cell, size, "%.2f", x->med_rmse);
     else if (kind == TABLE_REMOVABLE && !isnan(x->med_removable))
         snprintf(cell, size, "%.3f [%ld]", x->med_removable, x->n_removable);
     else if (kind == TABLE_REMOVABLE)
@@ -151,10 +175,16 @@ static void format_paper(char *paper, size_t size, const struct group *g, long r
 static void print_block(FILE *out, const struct group *g, long b, long i, const bool *has_case,
                         enum table_kind kind)
 {
+    if (g[b].observer[0])
+        fprintf(out, "observer %s, noise %g, p_loss %g, latency %g steps: ", g[b].observer,
+                g[b].noise, g[b].p_loss, g[b].latency_steps);
     if (kind == TABLE_DELAY)
         fprintf(out,
                 "plant %s, p_a = %g: median delay ratio (reduction %%) [median messages per run]\n",
                 g[b].plant, g[b].p_actuator);
+    else if (kind == TABLE_RMSE)
+        fprintf(out, "plant %s, p_a = %g: median RMSE of rho_hat against rho, veh/km\n", g[b].plant,
+                g[b].p_actuator);
     else if (kind == TABLE_REMOVABLE)
         fprintf(out,
                 "plant %s, p_a = %g: median removable ratio, the share of the waves' cost left "
@@ -165,7 +195,7 @@ static void print_block(FILE *out, const struct group *g, long b, long i, const 
                 "plant %s, p_a = %g: median fuel ratio / CO2 ratio, against case none of the "
                 "same draw\n",
                 g[b].plant, g[b].p_actuator);
-    int width = kind == TABLE_DELAY ? 27 : 16;
+    int width = kind == TABLE_DELAY ? 27 : kind == TABLE_RMSE ? 10 : 16;
     fprintf(out, "%6s %5s %5s", "G_km", "p_p", "runs");
     for (int c = 0; c < CASE_COUNT; c++)
         if (has_case[c])
@@ -201,6 +231,14 @@ static void print_block(FILE *out, const struct group *g, long b, long i, const 
  * Per (plant, p_a): the block of delay ratios, then that of removable
  * ratios (or, for a file without removable_ratio, one line saying so).
  */
+/* Whether groups a and b are of one block: plant, p_a and channel point. */
+static bool same_block(const struct group *a, const struct group *b)
+{
+    return strcmp(a->plant, b->plant) == 0 && a->p_actuator == b->p_actuator &&
+           strcmp(a->observer, b->observer) == 0 && a->noise == b->noise &&
+           a->p_loss == b->p_loss && a->latency_steps == b->latency_steps;
+}
+
 static void print_table(FILE *out, const struct group *g, long n, bool has_removable)
 {
     bool has_case[CASE_COUNT];
@@ -210,7 +248,7 @@ static void print_table(FILE *out, const struct group *g, long n, bool has_remov
     long i = 0;
     while (i < n) {
         long b = i;
-        while (i < n && strcmp(g[i].plant, g[b].plant) == 0 && g[i].p_actuator == g[b].p_actuator)
+        while (i < n && same_block(&g[i], &g[b]))
             i++;
         print_block(out, g, b, i, has_case, TABLE_DELAY);
         fputc('\n', out);
@@ -227,13 +265,17 @@ static void print_table(FILE *out, const struct group *g, long n, bool has_remov
             fputc('\n', out);
             print_block(out, g, b, i, has_case, TABLE_FUEL);
         }
+        if (g[b].observer[0]) { /* a channel sweep: the estimate's error too */
+            fputc('\n', out);
+            print_block(out, g, b, i, has_case, TABLE_RMSE);
+        }
         if (i < n)
             fputc('\n', out);
     }
 }
 
 /* The values of row sr of the sweep file, for grouping. */
-static void row_of(const struct sweep_row *sr, struct row *row)
+static void row_of(const struct sweep_row *sr, bool channel, struct row *row)
 {
     memset(row, 0, sizeof *row);
     snprintf(row->key.plant, sizeof row->key.plant, "%s", sr->plant);
@@ -241,11 +283,19 @@ static void row_of(const struct sweep_row *sr, struct row *row)
     row->key.p_probe = sr->p_probe;
     row->key.p_actuator = sr->p_actuator;
     row->key.c = (int)sr->c;
+    if (channel) {
+        row->key.noise = sr->noise;
+        row->key.p_loss = sr->p_loss;
+        row->key.latency_steps = sr->latency_steps;
+        snprintf(row->key.observer, sizeof row->key.observer, "%s",
+                 observer_kind_name((enum observer_kind)sr->observer));
+    }
     row->ratio = sr->delay_ratio;
     row->removable = sr->removable_ratio;
     row->messages = sr->messages;
     row->fuel = sr->fuel_ratio;
     row->co2 = sr->co2_ratio;
+    row->rmse = sr->rmse;
 }
 
 /* Index of the group of key in g[0..*n), added at *n if new. */
@@ -253,7 +303,8 @@ static long group_of(struct group *g, long *n, const struct group *key)
 {
     for (long k = 0; k < *n; k++)
         if (strcmp(g[k].plant, key->plant) == 0 && g[k].gap_km == key->gap_km &&
-            g[k].p_probe == key->p_probe && g[k].p_actuator == key->p_actuator && g[k].c == key->c)
+            g[k].p_probe == key->p_probe && g[k].p_actuator == key->p_actuator &&
+            g[k].c == key->c && same_block(&g[k], key))
             return k;
     g[*n] = *key;
     return (*n)++;
@@ -271,12 +322,15 @@ static int group_medians(struct group *g, long n, const struct row *rows, const 
         g[k].messages = malloc(size);
         g[k].fuel = malloc(size);
         g[k].co2 = malloc(size);
-        if (!g[k].ratio || !g[k].removable || !g[k].messages || !g[k].fuel || !g[k].co2)
+        g[k].rmse = malloc(size);
+        if (!g[k].ratio || !g[k].removable || !g[k].messages || !g[k].fuel || !g[k].co2 ||
+            !g[k].rmse)
             return CAV_ENOMEM;
         g[k].n_rows = 0;
     }
     for (long r = 0; r < n_rows; r++) {
         struct group *x = &g[row_group[r]];
+        x->rmse[x->n_rows] = rows[r].rmse;
         x->messages[x->n_rows++] = rows[r].messages;
         if (!isnan(rows[r].ratio))
             x->ratio[x->n_ratio++] = rows[r].ratio;
@@ -293,6 +347,7 @@ static int group_medians(struct group *g, long n, const struct row *rows, const 
         g[k].med_messages = median(g[k].messages, g[k].n_rows);
         g[k].med_fuel = median(g[k].fuel, g[k].n_fuel);
         g[k].med_co2 = median(g[k].co2, g[k].n_fuel);
+        g[k].med_rmse = median(g[k].rmse, g[k].n_rows);
     }
     return CAV_OK;
 }
@@ -314,6 +369,7 @@ int summarize_file(const char *path, bool csv, FILE *out, struct diag *d)
     if (rc != CAV_OK)
         return rc;
     const long n_rows = sr.n;
+    const bool channel = sr.has_channel;
     size_t m = (size_t)(n_rows > 0 ? n_rows : 1);
     struct group *g = calloc(m, sizeof *g);
     struct row *rows = calloc(m, sizeof *rows);
@@ -324,7 +380,7 @@ int summarize_file(const char *path, bool csv, FILE *out, struct diag *d)
         goto out;
     }
     for (long r = 0; r < n_rows; r++) {
-        row_of(&sr.row[r], &rows[r]);
+        row_of(&sr.row[r], channel, &rows[r]);
         row_group[r] = group_of(g, &n, &rows[r].key);
         g[row_group[r]].n_rows++;
     }
@@ -334,7 +390,7 @@ int summarize_file(const char *path, bool csv, FILE *out, struct diag *d)
     }
     qsort(g, (size_t)n, sizeof *g, group_cmp);
     if (csv)
-        print_csv(out, g, n);
+        print_csv(out, g, n, channel);
     else if (n == 0)
         fprintf(out, "%s: no rows\n", path);
     else
@@ -348,6 +404,7 @@ out:
         free(g[k].messages);
         free(g[k].fuel);
         free(g[k].co2);
+        free(g[k].rmse);
     }
     free(g);
     free(rows);

@@ -42,9 +42,92 @@
 
 /* ---- the grid and its jobs --------------------------------------------- */
 
+/*
+ * The channel dimension (sweep.noise x sweep.p_loss x sweep.latency_steps x
+ * sweep.observer; an empty list is the scenario's one value): the
+ * innermost part of a combination, so a grid without it numbers its jobs
+ * as before.  A grid with any of these lists has the channel columns.
+ */
+bool sweep_grid_has_channel(const struct sweep_grid *g)
+{
+    return g->n_noise > 0 || g->n_loss > 0 || g->n_latency > 0 || g->n_observer > 0;
+}
+
+static int dim_of(int n)
+{
+    return n > 0 ? n : 1;
+}
+
+struct channel_point {
+    int i_noise, i_loss, i_latency, i_observer;
+};
+
+static long channel_points(const struct sweep_grid *g)
+{
+    return (long)dim_of(g->n_noise) * dim_of(g->n_loss) * dim_of(g->n_latency) *
+           dim_of(g->n_observer);
+}
+
+static struct channel_point channel_point_of(const struct sweep_grid *g, int index)
+{
+    struct channel_point c;
+    c.i_observer = index % dim_of(g->n_observer);
+    index /= dim_of(g->n_observer);
+    c.i_latency = index % dim_of(g->n_latency);
+    index /= dim_of(g->n_latency);
+    c.i_loss = index % dim_of(g->n_loss);
+    c.i_noise = index / dim_of(g->n_loss);
+    return c;
+}
+
+static int channel_point_index(const struct sweep_grid *g, struct channel_point c)
+{
+    return ((c.i_noise * dim_of(g->n_loss) + c.i_loss) * dim_of(g->n_latency) + c.i_latency) *
+               dim_of(g->n_observer) +
+           c.i_observer;
+}
+
+int sweep_channel_index(const struct sweep_grid *g, double noise, double p_loss,
+                        double latency_steps, int observer)
+{
+    struct channel_point c = {0, 0, 0, 0};
+    if (g->n_noise > 0 && (c.i_noise = sweep_list_find(g->noise, g->n_noise, noise)) < 0)
+        return -1;
+    if (g->n_loss > 0 && (c.i_loss = sweep_list_find(g->p_loss, g->n_loss, p_loss)) < 0)
+        return -1;
+    if (g->n_latency > 0 &&
+        (c.i_latency = sweep_list_find(g->latency_steps, g->n_latency, latency_steps)) < 0)
+        return -1;
+    if (g->n_observer > 0) {
+        c.i_observer = -1;
+        for (int i = 0; i < g->n_observer; i++)
+            if (g->observer[i] == observer)
+                c.i_observer = i;
+        if (c.i_observer < 0)
+            return -1;
+    }
+    return channel_point_index(g, c);
+}
+
+/* p at channel point `index` of g. */
+static void channel_point_apply(const struct sweep_grid *g, int index, struct params *p)
+{
+    struct channel_point c = channel_point_of(g, index);
+    if (g->n_noise > 0)
+        p->noise = g->noise[c.i_noise];
+    if (g->n_loss > 0)
+        p->p_loss = g->p_loss[c.i_loss];
+    if (g->n_latency > 0)
+        p->latency_steps = (int)g->latency_steps[c.i_latency];
+    if (g->n_observer > 0)
+        snprintf(p->observer, sizeof p->observer, "%s",
+                 observer_kind_name((enum observer_kind)g->observer[c.i_observer]));
+}
+
 struct job_space {
     const struct sweep_grid *g;
     int runs;
+    long n_chan; /* channel points per (G, p_p, p_a) */
     long n_combos;
     long n_jobs;
 };
@@ -53,12 +136,13 @@ static void job_space_init(struct job_space *js, const struct sweep_grid *g, int
 {
     js->g = g;
     js->runs = runs;
-    js->n_combos = (long)g->n_gap * g->n_probe * g->n_actuator;
+    js->n_chan = channel_points(g);
+    js->n_combos = (long)g->n_gap * g->n_probe * g->n_actuator * js->n_chan;
     js->n_jobs = js->n_combos * runs;
 }
 
 struct job {
-    int i_gap, i_probe, i_act, run;
+    int i_gap, i_probe, i_act, i_chan, run;
 };
 
 static struct job job_of(const struct job_space *js, long index)
@@ -67,6 +151,8 @@ static struct job job_of(const struct job_space *js, long index)
     long combo = index % js->n_combos;
     struct job j;
     j.run = (int)(index / js->n_combos);
+    j.i_chan = (int)(combo % js->n_chan);
+    combo /= js->n_chan;
     j.i_act = (int)(combo % g->n_actuator);
     j.i_probe = (int)(combo / g->n_actuator % g->n_probe);
     j.i_gap = (int)(combo / ((long)g->n_actuator * g->n_probe));
@@ -77,6 +163,7 @@ static long job_index(const struct job_space *js, struct job j)
 {
     const struct sweep_grid *g = js->g;
     long combo = ((long)j.i_gap * g->n_probe + j.i_probe) * g->n_actuator + j.i_act;
+    combo = combo * js->n_chan + j.i_chan;
     return (long)j.run * js->n_combos + combo;
 }
 
@@ -419,6 +506,7 @@ out:
 enum header_kind {
     HEADER_EMPTY,   /* no bytes at all                         */
     HEADER_CURRENT, /* exactly SWEEP_HEADER                    */
+    HEADER_CHANNEL, /* SWEEP_HEADER,SWEEP_CHANNEL_COLUMNS       */
     HEADER_OLD,     /* SWEEP_HEADER_V1 or _V2: a sweep of an older cavsim */
     HEADER_FOREIGN, /* anything else                           */
 };
@@ -434,11 +522,12 @@ static int header_check(const char *path, enum header_kind *kind, struct diag *d
     if (fgets(line, sizeof line, f)) {
         bool torn = !strpbrk(line, "\r\n") && feof(f); /* no line end before EOF */
         line[strcspn(line, "\r\n")] = '\0';
-        *kind = strcmp(line, SWEEP_HEADER) == 0      ? HEADER_CURRENT
-                : strcmp(line, SWEEP_HEADER_V1) == 0 ? HEADER_OLD
-                : strcmp(line, SWEEP_HEADER_V2) == 0 ? HEADER_OLD
-                                                     : HEADER_FOREIGN;
-        if (torn && strncmp(line, SWEEP_HEADER, strlen(line)) == 0)
+        *kind = strcmp(line, SWEEP_HEADER) == 0                             ? HEADER_CURRENT
+                : strcmp(line, SWEEP_HEADER "," SWEEP_CHANNEL_COLUMNS) == 0 ? HEADER_CHANNEL
+                : strcmp(line, SWEEP_HEADER_V1) == 0                        ? HEADER_OLD
+                : strcmp(line, SWEEP_HEADER_V2) == 0                        ? HEADER_OLD
+                                                                            : HEADER_FOREIGN;
+        if (torn && strncmp(line, SWEEP_HEADER "," SWEEP_CHANNEL_COLUMNS, strlen(line)) == 0)
             *kind = HEADER_EMPTY; /* the header itself was torn: nothing written yet */
     }
     fclose(f);
@@ -456,6 +545,13 @@ static int header_refuse(const char *path, enum header_kind kind, const char *do
                         doing);
     return diag_set(d, CAV_ECONFLICT, path, 1, NULL,
                     "header is not that of a cavsim sweep file: not %s", doing);
+}
+
+/* The header line of a sweep of grid g, with its line break. */
+static const char *header_of(const struct sweep_grid *g)
+{
+    return sweep_grid_has_channel(g) ? SWEEP_HEADER "," SWEEP_CHANNEL_COLUMNS "\n"
+                                     : SWEEP_HEADER "\n";
 }
 
 /*
@@ -476,7 +572,7 @@ static int scan_existing(const char *path, const struct job_space *js, const cha
         const struct sweep_row *row = &sr.row[r];
         if (row->run >= js->runs)
             continue;
-        struct job j = {row->i_gap, row->i_probe, row->i_act, row->run};
+        struct job j = {row->i_gap, row->i_probe, row->i_act, row->i_chan, row->run};
         long idx = job_index(js, j);
         if (have[idx] & (1u << row->slot)) {
             rc = diag_set(d, CAV_ECONFLICT, path, row->line, NULL,
@@ -601,7 +697,7 @@ static void put_num_text(struct csv_writer *w, double v)
  * waves (tts_free). */
 static void put_row(struct csv_writer *w, const char *plant, const struct params *p, int run,
                     enum control_case c, const struct run_result *res, const struct run_result *unc,
-                    double tts_free)
+                    double tts_free, bool channel)
 {
     double tts_unc = unc->tts_veh_h;
     double ratio =
@@ -632,6 +728,12 @@ static void put_row(struct csv_writer *w, const char *plant, const struct params
     csv_field_num(w, experiment_plain_ratio(res->fuel_kg, unc->fuel_kg), 10);
     csv_field_num(w, experiment_plain_ratio(res->co2_kg, unc->co2_kg), 10);
     csv_field_fixed(w, res->wall_s, 6);
+    if (channel) { /* SWEEP_CHANNEL_COLUMNS */
+        put_num_text(w, p->noise);
+        put_num_text(w, p->p_loss);
+        csv_field_int(w, p->latency_steps);
+        csv_field_str(w, p->observer);
+    }
     csv_row_end(w);
 }
 
@@ -658,6 +760,7 @@ static int worker_job(const struct scenario *s, const struct job_space *js,
     p.p_probe = g->p_probe[j.i_probe];
     p.p_actuator = g->p_actuator[j.i_act];
     p.seed = draw_run_seed(s->p.seed, j.run);
+    channel_point_apply(g, j.i_chan, &p);
     struct draw dr;
     int rc = draw_make(&dr, &p, p.seed);
     if (rc != CAV_OK)
@@ -675,7 +778,8 @@ static int worker_job(const struct scenario *s, const struct job_space *js,
             break;
         if (g->cases[k] == CASE_NONE)
             unc = res;
-        put_row(w, pf->name, &p, j.run, g->cases[k], &res, &unc, tts_free);
+        put_row(w, pf->name, &p, j.run, g->cases[k], &res, &unc, tts_free,
+                sweep_grid_has_channel(g));
     }
     draw_release(&dr);
     return rc;
@@ -919,8 +1023,8 @@ bad:
 }
 
 /* Make sure FILE and FILE.meta exist and agree with m; cut a torn tail. */
-static int prepare_file(const char *path, struct sweep_meta *m, bool *existed,
-                        enum header_kind *kind, struct diag *d)
+static int prepare_file(const char *path, const struct sweep_grid *g, struct sweep_meta *m,
+                        bool *existed, enum header_kind *kind, struct diag *d)
 {
     char mpath[RUN_DIR_PATH_MAX + 8];
     meta_path(mpath, sizeof mpath, path);
@@ -933,7 +1037,7 @@ static int prepare_file(const char *path, struct sweep_meta *m, bool *existed,
         int fd = open(path, O_WRONLY | O_CREAT | O_EXCL, 0666);
         if (fd < 0)
             return diag_set(d, CAV_EIO, path, 0, NULL, "cannot create: %s", strerror(errno));
-        const char *h = SWEEP_HEADER "\n";
+        const char *h = header_of(g);
         int err = write_all(fd, h, strlen(h)) == 0 ? 0 : errno;
         if (err && ftruncate(fd, 0) != 0) {
             /* a torn header alone is read as no header */
@@ -956,7 +1060,8 @@ static int prepare_file(const char *path, struct sweep_meta *m, bool *existed,
         return rc;
     if ((rc = header_check(path, kind, d)) != CAV_OK)
         return rc;
-    if (*kind != HEADER_CURRENT && *kind != HEADER_EMPTY)
+    enum header_kind want = sweep_grid_has_channel(g) ? HEADER_CHANNEL : HEADER_CURRENT;
+    if (*kind != want && *kind != HEADER_EMPTY)
         return header_refuse(path, *kind, "resuming into it (sweep into a new --out)", d);
     return CAV_OK;
 }
@@ -966,7 +1071,8 @@ static int prepare_file(const char *path, struct sweep_meta *m, bool *existed,
  * cut a torn last line, write the header again if it was torn itself, and
  * record this call in the sidecar.
  */
-static int finish_existing(const char *path, struct sweep_meta *m, struct diag *d)
+static int finish_existing(const char *path, const struct sweep_grid *g, struct sweep_meta *m,
+                           struct diag *d)
 {
     char mpath[RUN_DIR_PATH_MAX + 8];
     meta_path(mpath, sizeof mpath, path);
@@ -981,7 +1087,7 @@ static int finish_existing(const char *path, struct sweep_meta *m, struct diag *
         return rc;
     if (kind == HEADER_EMPTY) {
         int fd = open(path, O_WRONLY | O_APPEND);
-        const char *h = SWEEP_HEADER "\n";
+        const char *h = header_of(g);
         if (fd < 0 || write_all(fd, h, strlen(h)) != 0) {
             int err = errno;
             if (fd >= 0)
@@ -1034,12 +1140,12 @@ int sweep_run(const struct scenario *s, const struct sweep_options *o, struct sw
         goto out;
     bool existed;
     enum header_kind kind = HEADER_CURRENT;
-    if ((rc = prepare_file(o->out_path, m, &existed, &kind, d)) != CAV_OK)
+    if ((rc = prepare_file(o->out_path, &s->grid, m, &existed, &kind, d)) != CAV_OK)
         goto out;
-    if (existed && kind == HEADER_CURRENT &&
+    if (existed && kind != HEADER_EMPTY &&
         (rc = scan_existing(o->out_path, &js, pf->name, have, d)) != CAV_OK)
         goto out;
-    if (existed && (rc = finish_existing(o->out_path, m, d)) != CAV_OK)
+    if (existed && (rc = finish_existing(o->out_path, &s->grid, m, d)) != CAV_OK)
         goto out;
 
     const unsigned all = (1u << s->grid.n_cases) - 1u;
@@ -1342,8 +1448,11 @@ static int merge_read_input(const char *path, int i, const struct job_space *js,
     int rc = header_check(path, &kind, d);
     if (rc != CAV_OK)
         return rc;
-    if (kind != HEADER_CURRENT)
+    if (kind != HEADER_CURRENT && kind != HEADER_CHANNEL)
         return header_refuse(path, kind, "merging it", d);
+    if (kind != (sweep_grid_has_channel(js->g) ? HEADER_CHANNEL : HEADER_CURRENT))
+        return diag_set(d, CAV_ECONFLICT, path, 1, NULL,
+                        "channel columns and the sidecar's grid disagree: not merging it");
     struct sweep_expect e = {js->g, plant};
     if ((rc = sweep_rows_read(r, path, &e, d)) != CAV_OK)
         return rc;
@@ -1357,7 +1466,7 @@ static int merge_read_input(const char *path, int i, const struct job_space *js,
             *keys = nk;
             *cap = nc;
         }
-        struct job j = {row->i_gap, row->i_probe, row->i_act, row->run};
+        struct job j = {row->i_gap, row->i_probe, row->i_act, row->i_chan, row->run};
         (*keys)[*n] = (struct merge_key){job_index(js, j), row->slot, i, q};
         (*n)++;
     }
@@ -1365,12 +1474,13 @@ static int merge_read_input(const char *path, int i, const struct job_space *js,
 }
 
 /* Write the rows of every table, inputs in order, to out with a header. */
-static int merge_write(const char *out, const struct sweep_rows *r, int n_in, struct diag *d)
+static int merge_write(const char *out, const struct sweep_rows *r, int n_in,
+                       const struct sweep_grid *g, struct diag *d)
 {
     FILE *f = fopen(out, "w");
     if (!f)
         return diag_set(d, CAV_EIO, out, 0, NULL, "cannot open for writing: %s", strerror(errno));
-    fputs(SWEEP_HEADER "\n", f);
+    fputs(header_of(g), f);
     struct csv_writer w;
     csv_writer_wrap(&w, f, out);
     for (int i = 0; i < n_in; i++)
@@ -1446,7 +1556,7 @@ int sweep_merge(const char *out, const char *const *in, int n_in, const char *co
         goto out;
     }
     wrote = true;
-    if ((rc = merge_write(out, r, n_in, d)) != CAV_OK)
+    if ((rc = merge_write(out, r, n_in, g, d)) != CAV_OK)
         goto out;
     char mpath[RUN_DIR_PATH_MAX + 8];
     snprintf(first->command, sizeof first->command, "%s", command_line ? command_line : "");

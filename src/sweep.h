@@ -2,7 +2,10 @@
  * sweep.h - `cavsim sweep`: the scenario's [sweep] grid x runs, on N forked
  * worker processes, written row by row into one resumable CSV file.
  *
- * A job is (G, p_p, p_a, run).  Its draw is made once, from the scenario's
+ * A job is (G, p_p, p_a, run), and with channel lists in the grid (G, p_p,
+ * p_a, channel point, run); a channel point is one (noise, p_loss,
+ * latency_steps, observer) of their product, and every point of a run
+ * shares its draw and its channel's random streams.  Its draw is made once, from the scenario's
  * parameters with gap_km = G, p_probe = p_p, p_actuator = p_a and seed
  * draw_run_seed(base seed, run), and every case of the grid runs on it
  * (none first; each case's delay ratio is against the none run of the same
@@ -43,6 +46,11 @@
     "plant,G_km,p_p,p_a,run,seed,case,tts_veh_h,tts_min_veh_h,delay_ratio,tts_free_veh_h,"         \
     "removable_ratio,messages,rmse,veh_in,veh_out,queue_end_veh,fuel_kg,co2_kg,fuel_ratio,"        \
     "co2_ratio,wall_s"
+
+/* The columns a grid with any channel list (sweep.noise, sweep.p_loss,
+ * sweep.latency_steps, sweep.observer) appends to SWEEP_HEADER: the values
+ * each row ran with. */
+#define SWEEP_CHANNEL_COLUMNS "noise,p_loss,latency_steps,observer"
 
 struct sweep_options {
     const char *out_path;           /* FILE.csv; FILE.csv.meta beside it          */
@@ -92,6 +100,17 @@ int sweep_run(const struct scenario *s, const struct sweep_options *o, struct sw
 int sweep_file_expect(const char *csv_path, struct sweep_grid *g, char *plant, size_t plant_size,
                       bool *has_meta, struct diag *d);
 
+/* Whether g has a channel dimension (sweep.noise, sweep.p_loss,
+ * sweep.latency_steps or sweep.observer): its rows then end with
+ * SWEEP_CHANNEL_COLUMNS. */
+bool sweep_grid_has_channel(const struct sweep_grid *g);
+
+/* The index of a row's channel point (its noise, p_loss, latency_steps and
+ * observer, enum observer_kind) in g's channel dimension, -1 if the point
+ * is not on it; 0 when g has no channel dimension. */
+int sweep_channel_index(const struct sweep_grid *g, double noise, double p_loss,
+                        double latency_steps, int observer);
+
 /*
  * Merge sweep files (e.g. the shards of one sweep) into out, which must not
  * exist.  A missing input is named as given (not its sidecar).  Every
@@ -99,7 +118,8 @@ int sweep_file_expect(const char *csv_path, struct sweep_grid *g, char *plant, s
  * grid; every row is read as a resume reads it (sweep_rows.h: on that grid
  * and plant).  Keys are compared as numbers (their places on the grid, so
  * 0.5 and 0.50 are one key) and sorted to find the ones in two inputs,
- * O(n log n); a (G, p_p, p_a, run, case) key twice is an error
+ * O(n log n); a (G, p_p, p_a, run, case and the channel's keys) key twice is
+ * an error
  * (CAV_ECONFLICT).  Writes out and out.meta (shard 1/1), so that a sweep
  * resumed into out fills what the inputs lacked.
  */

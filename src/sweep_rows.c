@@ -52,13 +52,15 @@ static bool header_is(const struct csv_table *t, const char *list)
 
 /* The rules of the columns (by header name). */
 enum rule {
-    R_PLANT,  /* a known plant                  */
-    R_GAP,    /* finite, > 0                    */
-    R_SHARE,  /* finite, in [0, 1]              */
-    R_COUNT,  /* whole number >= 0 (run, messages) */
-    R_SEED,   /* unsigned whole number          */
-    R_CASE,   /* a known case                   */
-    R_METRIC, /* finite, or empty               */
+    R_PLANT,    /* a known plant                  */
+    R_GAP,      /* finite, > 0                    */
+    R_NONNEG,   /* finite, >= 0                   */
+    R_SHARE,    /* finite, in [0, 1]              */
+    R_COUNT,    /* whole number >= 0 (run, messages) */
+    R_SEED,     /* unsigned whole number          */
+    R_CASE,     /* a known case                   */
+    R_OBSERVER, /* a known observer (paper, enkf) */
+    R_METRIC,   /* finite, or empty               */
 };
 
 static enum rule rule_of(const char *column)
@@ -67,8 +69,12 @@ static enum rule rule_of(const char *column)
         const char *name;
         enum rule rule;
     } rules[] = {
-        {"plant", R_PLANT}, {"G_km", R_GAP},  {"p_p", R_SHARE}, {"p_a", R_SHARE},
-        {"run", R_COUNT},   {"seed", R_SEED}, {"case", R_CASE}, {"messages", R_COUNT},
+        {"plant", R_PLANT},         {"G_km", R_GAP},
+        {"p_p", R_SHARE},           {"p_a", R_SHARE},
+        {"run", R_COUNT},           {"seed", R_SEED},
+        {"case", R_CASE},           {"messages", R_COUNT},
+        {"noise", R_NONNEG},        {"p_loss", R_SHARE},
+        {"latency_steps", R_COUNT}, {"observer", R_OBSERVER},
     };
     for (size_t i = 0; i < sizeof rules / sizeof rules[0]; i++)
         if (strcmp(rules[i].name, column) == 0)
@@ -107,6 +113,11 @@ static int cell_check(const struct csv_table *t, long row, int col, const char *
             return CAV_OK;
         return diag_set(d, CAV_EPARSE, path, line, name,
                         "unknown case '%.60s' (none, predefined, adaptive, all, full)", s);
+    case R_OBSERVER:
+        if (observer_kind_parse(s) >= 0)
+            return CAV_OK;
+        return diag_set(d, CAV_EPARSE, path, line, name, "unknown observer '%.60s' (paper, enkf)",
+                        s);
     case R_SEED:
         if (is_unsigned(s))
             return CAV_OK;
@@ -117,6 +128,7 @@ static int cell_check(const struct csv_table *t, long row, int col, const char *
             return CAV_OK;
         return csv_table_number(t, row, col, path, v, d);
     case R_GAP:
+    case R_NONNEG:
     case R_SHARE:
     case R_COUNT: break;
     }
@@ -126,6 +138,8 @@ static int cell_check(const struct csv_table *t, long row, int col, const char *
     enum rule r = rule_of(name);
     if (r == R_GAP && !(*v > 0))
         return diag_set(d, CAV_EPARSE, path, line, name, "%.60s must be above 0", s);
+    if (r == R_NONNEG && !(*v >= 0))
+        return diag_set(d, CAV_EPARSE, path, line, name, "%.60s must be 0 or above", s);
     if (r == R_SHARE && !(*v >= 0 && *v <= 1))
         return diag_set(d, CAV_EPARSE, path, line, name, "%.60s must be in [0, 1]", s);
     if (r == R_COUNT && !(*v >= 0 && *v == floor(*v) && *v <= 2e9))
@@ -159,6 +173,19 @@ static int on_grid(const struct csv_table *t, long r, const int *col, const stru
                             csv_table_get(t, r, col[1 + k]), text);
         }
     }
+    bool channel = sweep_grid_has_channel(g);
+    if (channel != (col[11] >= 0))
+        return diag_set(d, CAV_EPARSE, path, t->line[r], NULL,
+                        channel ? "the sweep's grid has a channel dimension, the file no "
+                                  "channel columns"
+                                : "channel columns in a sweep without a channel dimension");
+    row->i_chan =
+        sweep_channel_index(g, row->noise, row->p_loss, row->latency_steps, row->observer);
+    if (row->i_chan < 0)
+        return diag_set(d, CAV_EPARSE, path, t->line[r], "noise",
+                        "channel point (noise %g, p_loss %g, latency_steps %g, observer %s) is "
+                        "not on the sweep's grid",
+                        row->noise, row->p_loss, row->latency_steps, csv_table_get(t, r, col[14]));
     for (int i = 0; i < g->n_cases; i++)
         if (g->cases[i] == row->c) {
             row->slot = i;
@@ -169,9 +196,8 @@ static int on_grid(const struct csv_table *t, long r, const int *col, const stru
 }
 
 /* Check every cell of row r and fill *row. */
-static int row_read(const struct csv_table *t, long r, const int *col,
-                    const struct sweep_expect *e, const char *path, struct sweep_row *row,
-                    struct diag *d)
+static int row_read(const struct csv_table *t, long r, const int *col, const struct sweep_expect *e,
+                    const char *path, struct sweep_row *row, struct diag *d)
 {
     double v[64];
     for (int c = 0; c < t->n_cols && c < 64; c++) {
@@ -196,7 +222,12 @@ static int row_read(const struct csv_table *t, long r, const int *col,
     row->removable_ratio = col[8] >= 0 ? v[col[8]] : NAN;
     row->fuel_ratio = col[9] >= 0 ? v[col[9]] : NAN;
     row->co2_ratio = col[10] >= 0 ? v[col[10]] : NAN;
-    row->i_gap = row->i_probe = row->i_act = row->slot = -1;
+    row->rmse = v[col[15]];
+    row->noise = col[11] >= 0 ? v[col[11]] : 0.0;
+    row->p_loss = col[12] >= 0 ? v[col[12]] : 0.0;
+    row->latency_steps = col[13] >= 0 ? v[col[13]] : 0.0;
+    row->observer = col[14] >= 0 ? observer_kind_parse(csv_table_get(t, r, col[14])) : -1;
+    row->i_gap = row->i_probe = row->i_act = row->i_chan = row->slot = -1;
     if (e && e->grid)
         return on_grid(t, r, col, e->grid, path, row, d);
     return CAV_OK;
@@ -207,16 +238,21 @@ static int rows_check(struct sweep_rows *r, const char *path, const struct sweep
                       struct diag *d)
 {
     struct csv_table *t = &r->t;
-    r->has_removable = header_is(t, SWEEP_HEADER) || header_is(t, header_v2);
+    r->has_channel = header_is(t, SWEEP_HEADER "," SWEEP_CHANNEL_COLUMNS);
+    r->has_removable = r->has_channel || header_is(t, SWEEP_HEADER) || header_is(t, header_v2);
     if (!r->has_removable && !header_is(t, header_v1))
         return diag_set(d, CAV_EPARSE, path, 1, NULL,
                         "header is not that of a cavsim sweep file (%s)", SWEEP_HEADER);
-    /* the last three are missing (-1) from older files */
-    static const char *const names[11] = {
-        "plant",       "G_km",     "p_p",             "p_a",        "run",      "case",
-        "delay_ratio", "messages", "removable_ratio", "fuel_ratio", "co2_ratio"};
-    int col[11];
-    for (int k = 0; k < 11; k++)
+    /* from removable_ratio on missing (-1) from older files, and the
+     * channel columns (noise on) from sweeps without a channel dimension */
+    static const char *const names[16] = {"plant",       "G_km",          "p_p",
+                                          "p_a",         "run",           "case",
+                                          "delay_ratio", "messages",      "removable_ratio",
+                                          "fuel_ratio",  "co2_ratio",     "noise",
+                                          "p_loss",      "latency_steps", "observer",
+                                          "rmse"};
+    int col[16];
+    for (int k = 0; k < 16; k++)
         col[k] = csv_table_column(t, names[k]);
     r->row = calloc((size_t)(t->n_rows > 0 ? t->n_rows : 1), sizeof *r->row);
     if (!r->row)

@@ -13,9 +13,12 @@
  *   run        a whole number >= 0;   seed  an unsigned whole number;
  *   case       one of the five cases;
  *   messages   a whole number >= 0;
+ *   noise >= 0, p_loss in [0, 1], latency_steps a whole number >= 0,
+ *   observer a known observer (the channel columns, where present);
  *   every other column  a finite decimal, or empty (a NaN as cavsim writes it);
  * and, when an expected grid is given (from FILE.meta or the scenario),
- * G_km, p_p, p_a on its lists and case among its cases.  The lines read
+ * G_km, p_p, p_a on its lists, case among its cases, and the channel
+ * columns there exactly when the grid has a channel dimension, on it.  The lines read
  * are those of csv_read_table(): quotes balanced, LF, CRLF or CR line ends,
  * a torn last line (no line end after it) dropped.  Each error is
  * "file:line: column: reason" (CAV_EPARSE).
@@ -40,10 +43,15 @@ struct sweep_row {
     double removable_ratio; /* NaN: empty, or a file without the column */
     double fuel_ratio;      /* NaN: empty (the CTM), or no such column   */
     double co2_ratio;       /* NaN: empty (the CTM), or no such column   */
+    /* the channel columns (SWEEP_CHANNEL_COLUMNS); 0 and -1 (observer)
+     * in a file without them */
+    double noise, p_loss, latency_steps;
+    int observer; /* enum observer_kind */
     double messages;
+    double rmse; /* NaN: empty */
     long line; /* 1-based line in the file */
     /* with an expected grid: the indices on it, else -1 */
-    int i_gap, i_probe, i_act, slot;
+    int i_gap, i_probe, i_act, i_chan, slot;
 };
 
 /* What the rows must agree with; a NULL member is not checked. */
@@ -55,6 +63,7 @@ struct sweep_expect {
 struct sweep_rows {
     struct csv_table t;    /* the cells as read                      */
     bool has_removable;    /* current format (removable_ratio column) */
+    bool has_channel;      /* the channel columns after wall_s        */
     long n;                /* rows                                    */
     struct sweep_row *row; /* [n]                                     */
 };

@@ -3,8 +3,6 @@
  */
 #include "trigger.h"
 
-#include <math.h>
-
 #include "ctm.h"
 #include "numeric.h"
 
@@ -21,8 +19,10 @@ void trigger_base(enum control_case c, const struct plant_cav *cavs, int n, bool
     }
 }
 
-int trigger_adaptive(const struct params *p, const struct plant_cav *cavs, int n,
-                     const double *rho_hat, bool *sensing)
+/* Switch on every CAV not yet sensing within floor(delta/L) cells
+ * upstream of (or in) a cell with congested[i]; returns how many. */
+static int switch_on_near(const struct params *p, const struct plant_cav *cavs, int n,
+                          const bool *congested, bool *sensing)
 {
     int reach = floor_to_int(p->delta_km / p->cell_km + 1e-9);
     int added = 0;
@@ -31,7 +31,7 @@ int trigger_adaptive(const struct params *p, const struct plant_cav *cavs, int n
             continue;
         int cell = ctm_cell_of(p, cavs[k].y_km);
         for (int i = cell; i <= cell + reach && i < p->n_cells; i++) {
-            if (rho_hat[i] > p->sigma) {
+            if (congested[i]) {
                 sensing[k] = true;
                 added++;
                 break;
@@ -41,11 +41,36 @@ int trigger_adaptive(const struct params *p, const struct plant_cav *cavs, int n
     return added;
 }
 
+int trigger_adaptive(const struct params *p, const struct plant_cav *cavs, int n,
+                     const double *rho_hat, bool *sensing)
+{
+    bool congested[PARAMS_MAX_CELLS];
+    for (int i = 0; i < p->n_cells; i++)
+        congested[i] = rho_hat[i] > p->sigma;
+    return switch_on_near(p, cavs, n, congested, sensing);
+}
+
 void trigger_reported_cells(const struct params *p, double y_km, int *first, int *last)
 {
     int cell = ctm_cell_of(p, y_km);
     *first = cell > 0 ? cell - 1 : 0;
     *last = cell + 1 < p->n_cells ? cell + 1 : p->n_cells - 1;
+}
+
+void trigger_persistence_update(const struct params *p, const double *rho_hat, int *above)
+{
+    for (int i = 0; i < p->n_cells; i++)
+        above[i] = rho_hat[i] > p->sigma + p->trigger_margin ? above[i] + 1 : 0;
+}
+
+int trigger_adaptive_robust(const struct params *p, const struct plant_cav *cavs, int n,
+                            const int *above, bool *sensing)
+{
+    int need = p->trigger_steps > 1 ? p->trigger_steps : 1;
+    bool congested[PARAMS_MAX_CELLS];
+    for (int i = 0; i < p->n_cells; i++)
+        congested[i] = above[i] >= need;
+    return switch_on_near(p, cavs, n, congested, sensing);
 }
 
 void trigger_cells(const struct params *p, const struct plant_cav *cavs, int n, const bool *sensing,
