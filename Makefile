@@ -2,6 +2,8 @@
 #
 #   make              build build/cavsim (and the SUMO network)
 #   make test         build and run every test
+#   make check        make test, then each fuzz target for 20 s (the README's test
+#                     command, and what CI runs)
 #   make SAN=1 test   the same under AddressSanitizer + UBSan
 #   make fuzz         libFuzzer targets, each run FUZZ_SECONDS (tests/fuzz/fuzz.mk)
 #   make bench        run the benchmarks and print figures (~1 min; FULL=1: long)
@@ -57,7 +59,7 @@ SUMO_MODULES =
 -include analysis/analysis.mk
 -include tests/fuzz/fuzz.mk
 
-.PHONY: all test bench clean reproduce deps
+.PHONY: all test check bench clean reproduce deps
 .SECONDARY:
 all: $(BUILD)/cavsim $(SUMO_MODULES) $(NET_FILES)
 
@@ -104,6 +106,10 @@ test: $(BUILD)/cavsim $(SUMO_MODULES) $(TEST_BINS) $(NET_FILES) $(REPLAY_BINS)
 	@fail=0; $(MAKE) --no-print-directory -s fuzz-replay || fail=1; \
 	CAVSIM=$(CURDIR)/$(BUILD)/cavsim BUILD=$(BUILD) PYTHON=$(PYTHON) \
 	    tests/run_tests.sh $(TEST_BINS) || fail=1; exit $$fail
+
+check:
+	@$(MAKE) --no-print-directory test
+	@$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=20
 
 # make bench: about a minute; make bench FULL=1: the long measurements
 # (whole paper sweep, SUMO hours, both read methods per backend).

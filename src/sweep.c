@@ -204,6 +204,11 @@ struct sweep_meta {
     char command[META_TEXT_MAX];
     char cavsim_version[64]; /* of the program that last wrote the file */
     char cavsim_commit[64];
+    /* the channel dimension's lists; empty (and not written) without it */
+    char noise[META_TEXT_MAX];
+    char p_loss[META_TEXT_MAX];
+    char latency_steps[META_TEXT_MAX];
+    char observer[64];
 };
 
 static void meta_make(struct sweep_meta *m, const struct scenario *s, const char *plant, int runs,
@@ -224,23 +229,49 @@ static void meta_make(struct sweep_meta *m, const struct scenario *s, const char
     snprintf(m->command, sizeof m->command, "%s", command ? command : "");
     snprintf(m->cavsim_version, sizeof m->cavsim_version, "%s", cavsim_version());
     snprintf(m->cavsim_commit, sizeof m->cavsim_commit, "%s", cavsim_commit());
+    const struct sweep_grid *g = &s->grid;
+    format_list(m->noise, sizeof m->noise, g->noise, g->n_noise);
+    format_list(m->p_loss, sizeof m->p_loss, g->p_loss, g->n_loss);
+    format_list(m->latency_steps, sizeof m->latency_steps, g->latency_steps, g->n_latency);
+    size_t used = 0;
+    for (int i = 0; i < g->n_observer && used < sizeof m->observer; i++)
+        used +=
+            (size_t)snprintf(m->observer + used, sizeof m->observer - used, "%s%s", i ? "," : "",
+                             observer_kind_name((enum observer_kind)g->observer[i]));
 }
 
 struct meta_field {
     const char *key;
     size_t off, size;
     bool must_agree; /* a resume or merge refuses a difference */
+    bool optional;   /* not written when empty (the channel's lists) */
 };
 
-#define MF(name, agree)                                                                            \
+#define MF_(name, agree, optional)                                                                 \
     {                                                                                              \
-#name, offsetof(struct sweep_meta, name), sizeof(((struct sweep_meta *)0)->name), agree    \
+#name, offsetof(struct sweep_meta, name), sizeof(((struct sweep_meta *)0)->name), agree,   \
+            optional                                                                               \
     }
+#define MF(name, agree) MF_(name, agree, false)
 static const struct meta_field meta_fields[] = {
-    MF(format, true),          MF(fingerprint, true),    MF(seed, true),       MF(plant, true),
-    MF(gap_km, true),          MF(p_probe, true),        MF(p_actuator, true), MF(cases, true),
-    MF(shard, true),           MF(runs, false),          MF(scenario, false),  MF(command, false),
-    MF(cavsim_version, false), MF(cavsim_commit, false),
+    MF(format, true),
+    MF(fingerprint, true),
+    MF(seed, true),
+    MF(plant, true),
+    MF(gap_km, true),
+    MF(p_probe, true),
+    MF(p_actuator, true),
+    MF(cases, true),
+    MF(shard, true),
+    MF(runs, false),
+    MF(scenario, false),
+    MF(command, false),
+    MF(cavsim_version, false),
+    MF(cavsim_commit, false),
+    MF_(noise, true, true),
+    MF_(p_loss, true, true),
+    MF_(latency_steps, true, true),
+    MF_(observer, true, true),
 };
 #define N_META_FIELDS ((int)(sizeof meta_fields / sizeof meta_fields[0]))
 
@@ -268,6 +299,8 @@ static int meta_write(struct sweep_meta *m, const char *path, struct diag *d)
         for (char *c = meta_value(m, i); *c; c++)
             if (*c == '\n' || *c == '\r')
                 *c = ' ';
+        if (meta_fields[i].optional && !meta_value(m, i)[0])
+            continue;
         fprintf(f, "%s=%s\n", meta_fields[i].key, meta_value(m, i));
     }
     errno = 0;
@@ -337,6 +370,28 @@ static int meta_compare(struct sweep_meta *a, const char *what_a, struct sweep_m
 }
 
 /* Parse the comma-separated decimals of text into list[0..*n). */
+/* The observer names of a sidecar's list into g->observer. */
+static bool meta_observers(const char *text, struct sweep_grid *g)
+{
+    g->n_observer = 0;
+    for (const char *p = text; *p;) {
+        char item[32];
+        size_t len = strcspn(p, ",");
+        if (len == 0 || len >= sizeof item || g->n_observer >= OBSERVER_COUNT)
+            return false;
+        memcpy(item, p, len);
+        item[len] = '\0';
+        int k = observer_kind_parse(item);
+        if (k < 0)
+            return false;
+        g->observer[g->n_observer++] = k;
+        p += len;
+        if (*p == ',' && !*++p)
+            return false;
+    }
+    return g->n_observer > 0;
+}
+
 static bool meta_list(const char *text, double *list, int *n)
 {
     *n = 0;
@@ -416,6 +471,14 @@ static int meta_validate(const struct sweep_meta *m, const char *path, struct sw
         BAD(runs);
     else if (sweep_parse_shard(m->shard, &k, &mm, NULL) != CAV_OK)
         BAD(shard);
+    else if (m->noise[0] && !meta_list(m->noise, g->noise, &g->n_noise))
+        BAD(noise);
+    else if (m->p_loss[0] && !meta_list(m->p_loss, g->p_loss, &g->n_loss))
+        BAD(p_loss);
+    else if (m->latency_steps[0] && !meta_list(m->latency_steps, g->latency_steps, &g->n_latency))
+        BAD(latency_steps);
+    else if (m->observer[0] && !meta_observers(m->observer, g))
+        BAD(observer);
     if (bad)
         return diag_set(d, CAV_ECONFLICT, path, 0, bad, "not a valid sweep sidecar value: '%.80s'",
                         bad_value);

@@ -60,9 +60,8 @@ static int one(enum sumo_backend b, bool skip, int method, const struct params *
  * drifts), the fastest of each shown.
  */
 static int bridge(enum sumo_backend b, const struct params *p, const struct draw *dr,
-                  const char *net, int rounds)
+                  const char *net, int rounds, double *best)
 {
-    double best[CASE_COUNT + 1];
     struct run_result res[CASE_COUNT];
     struct sumo_timing plain = {0};
     int rc = CAV_OK;
@@ -165,8 +164,16 @@ int main(void)
            full ? 3 : 2);
     printf("%-8s %-10s %8s %10s %10s %8s\n", "backend", "case", "run_s", "overhead", "per_T_ms",
            "tts");
+    double best[2][CASE_COUNT + 1]; /* per backend: each case, then plain stepping */
     for (int be = 0; be < 2 && rc == 0; be++)
-        rc = bridge((enum sumo_backend)be, &p, &dr, net, be == 0 ? (full ? 3 : 2) : 1);
+        rc = bridge((enum sumo_backend)be, &p, &dr, net, be == 0 ? (full ? 3 : 2) : 1, best[be]);
+    if (rc == 0) {
+        printf("\nbench_sumo: the same closed-loop run under traci against libsumo\n");
+        for (int c = 0; c < CASE_COUNT; c++)
+            printf("traci/libsumo %-10s %5.2fx\n", control_case_name((enum control_case)c),
+                   best[1][c] / best[0][c]);
+        printf("traci/libsumo %-10s %5.2fx\n", "plain", best[1][CASE_COUNT] / best[0][CASE_COUNT]);
+    }
     draw_release(&dr);
     return rc ? 1 : 0;
 }

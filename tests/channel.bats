@@ -74,7 +74,8 @@ EOF
     head -1 "$T/ch.csv" | grep -q ',wall_s,noise,p_loss,latency_steps,observer$'
     # 2 runs x (2 noise x 2 loss x 2 observers) x 2 cases
     [ "$(tail -n +2 "$T/ch.csv" | wc -l)" -eq 32 ]
-    [ "$(cut -d, -f19-22 "$T/ch.csv" | tail -n +2 | sort -u | wc -l)" -eq 8 ]
+    # the channel columns are the last four
+    [ "$(awk -F, 'NR > 1 { print $(NF-3), $(NF-2), $(NF-1), $NF }' "$T/ch.csv" | sort -u | wc -l)" -eq 8 ]
     # resuming adds nothing
     run "$CAVSIM" sweep scenarios/short.ini --jobs 2 --runs 2 \
         --set sweep.gap_km=0.5 --set sweep.p_probe=0.1 --set cases=none,predefined \
@@ -90,7 +91,7 @@ EOF
     assert_line --index 0 --partial ',noise,p_loss,latency_steps,observer,median_rmse'
     assert_line --partial 'predefined,2,'
     # the none rows of a draw are the same at every point (no sensing, no command)
-    [ "$(awk -F, '$7 == "none" && $22 == "paper" {print $5, $8}' "$T/ch.csv" | sort -u | wc -l)" -eq 2 ]
+    [ "$(awk -F, '$7 == "none" && $NF == "paper" {print $5, $8}' "$T/ch.csv" | sort -u | wc -l)" -eq 2 ]
 }
 
 @test "shards of a channel sweep merge into the whole sweep" {
@@ -99,7 +100,9 @@ EOF
     "$CAVSIM" sweep scenarios/short.ini $args --shard 1/2 --out "$T/p1.csv"
     "$CAVSIM" sweep scenarios/short.ini $args --shard 2/2 --out "$T/p2.csv"
     "$CAVSIM" merge "$T/m.csv" "$T/p1.csv" "$T/p2.csv"
-    diff <(cut -d, -f1-17,19- "$T/all.csv" | sort) <(cut -d, -f1-17,19- "$T/m.csv" | sort)
+    # every column but wall_s (the fifth from the end)
+    drop_wall() { awk -F, -v OFS=, '{ $(NF-4) = ""; print }' "$1" | sort; }
+    diff <(drop_wall "$T/all.csv") <(drop_wall "$T/m.csv")
     run "$CAVSIM" merge "$T/twice.csv" "$T/p1.csv" "$T/p1.csv"
     assert_failure 2
 }

@@ -28,6 +28,8 @@ REPLAY_BINS   = $(FUZZ_TARGETS:%=$(BUILD)/fuzz/replay_%)
 fuzz-build: $(FUZZ_BINS)
 
 $(FUZZ_BUILD)/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz.h $(FUZZ_SRCS) $(wildcard src/*.h)
+	@command -v $(FUZZ_CC) > /dev/null || \
+	    { echo "make fuzz: $(FUZZ_CC) is missing (Debian: apt-get install clang)" >&2; exit 1; }
 	@mkdir -p $(dir $@)
 	$(FUZZ_CC) $(FUZZ_CFLAGS) $< $(FUZZ_SRCS) -o $@ -lcsv -linih -lm
 
@@ -52,7 +54,7 @@ $(BUILD)/fuzz/%.o: tests/fuzz/%.c tests/fuzz/fuzz.h
 	$(CC) $(CFLAGS) -Itests/fuzz -c $< -o $@
 
 $(BUILD)/fuzz/replay_%: $(BUILD)/fuzz/replay.o $(BUILD)/fuzz/fuzz_%.o $(BUILD)/libcavsim.a
-	$(CXX) $(LDFLAGS) -o $@ $^ $(SHIM_LIBS) $(LDLIBS)
+	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
 # Replay every regression input and seed through each target.
 fuzz-replay: $(REPLAY_BINS)
