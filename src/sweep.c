@@ -33,6 +33,7 @@
 #include "decimal.h"
 #include "draw.h"
 #include "run_output.h"
+#include "sweep_channel.h"
 #include "sweep_rows.h"
 #include "version.h"
 
@@ -41,88 +42,6 @@
 #define JOBS_AHEAD 2 /* job numbers queued at a worker */
 
 /* ---- the grid and its jobs --------------------------------------------- */
-
-/*
- * The channel dimension (sweep.noise x sweep.p_loss x sweep.latency_steps x
- * sweep.observer; an empty list is the scenario's one value): the
- * innermost part of a combination, so a grid without it numbers its jobs
- * as before.  A grid with any of these lists has the channel columns.
- */
-bool sweep_grid_has_channel(const struct sweep_grid *g)
-{
-    return g->n_noise > 0 || g->n_loss > 0 || g->n_latency > 0 || g->n_observer > 0;
-}
-
-static int dim_of(int n)
-{
-    return n > 0 ? n : 1;
-}
-
-struct channel_point {
-    int i_noise, i_loss, i_latency, i_observer;
-};
-
-static long channel_points(const struct sweep_grid *g)
-{
-    return (long)dim_of(g->n_noise) * dim_of(g->n_loss) * dim_of(g->n_latency) *
-           dim_of(g->n_observer);
-}
-
-static struct channel_point channel_point_of(const struct sweep_grid *g, int index)
-{
-    struct channel_point c;
-    c.i_observer = index % dim_of(g->n_observer);
-    index /= dim_of(g->n_observer);
-    c.i_latency = index % dim_of(g->n_latency);
-    index /= dim_of(g->n_latency);
-    c.i_loss = index % dim_of(g->n_loss);
-    c.i_noise = index / dim_of(g->n_loss);
-    return c;
-}
-
-static int channel_point_index(const struct sweep_grid *g, struct channel_point c)
-{
-    return ((c.i_noise * dim_of(g->n_loss) + c.i_loss) * dim_of(g->n_latency) + c.i_latency) *
-               dim_of(g->n_observer) +
-           c.i_observer;
-}
-
-int sweep_channel_index(const struct sweep_grid *g, double noise, double p_loss,
-                        double latency_steps, int observer)
-{
-    struct channel_point c = {0, 0, 0, 0};
-    if (g->n_noise > 0 && (c.i_noise = sweep_list_find(g->noise, g->n_noise, noise)) < 0)
-        return -1;
-    if (g->n_loss > 0 && (c.i_loss = sweep_list_find(g->p_loss, g->n_loss, p_loss)) < 0)
-        return -1;
-    if (g->n_latency > 0 &&
-        (c.i_latency = sweep_list_find(g->latency_steps, g->n_latency, latency_steps)) < 0)
-        return -1;
-    if (g->n_observer > 0) {
-        c.i_observer = -1;
-        for (int i = 0; i < g->n_observer; i++)
-            if (g->observer[i] == observer)
-                c.i_observer = i;
-        if (c.i_observer < 0)
-            return -1;
-    }
-    return channel_point_index(g, c);
-}
-
-/* p at channel point `index` of g. */
-static void channel_point_apply(const struct sweep_grid *g, int index, struct params *p)
-{
-    struct channel_point c = channel_point_of(g, index);
-    if (g->n_noise > 0)
-        p->noise = g->noise[c.i_noise];
-    if (g->n_loss > 0)
-        p->p_loss = g->p_loss[c.i_loss];
-    if (g->n_latency > 0)
-        p->latency_steps = (int)g->latency_steps[c.i_latency];
-    if (g->n_observer > 0)
-        snprintf(p->observer, sizeof p->observer, "%s",
-                 observer_kind_name((enum observer_kind)g->observer[c.i_observer]));
-}
 
 struct job_space {
     const struct sweep_grid *g;
@@ -136,7 +55,7 @@ static void job_space_init(struct job_space *js, const struct sweep_grid *g, int
 {
     js->g = g;
     js->runs = runs;
-    js->n_chan = channel_points(g);
+    js->n_chan = sweep_channel_points(g);
     js->n_combos = (long)g->n_gap * g->n_probe * g->n_actuator * js->n_chan;
     js->n_jobs = js->n_combos * runs;
 }
@@ -823,7 +742,7 @@ static int worker_job(const struct scenario *s, const struct job_space *js,
     p.p_probe = g->p_probe[j.i_probe];
     p.p_actuator = g->p_actuator[j.i_act];
     p.seed = draw_run_seed(s->p.seed, j.run);
-    channel_point_apply(g, j.i_chan, &p);
+    sweep_channel_apply(g, j.i_chan, &p);
     struct draw dr;
     int rc = draw_make(&dr, &p, p.seed);
     if (rc != CAV_OK)

@@ -100,17 +100,6 @@ int sweep_run(const struct scenario *s, const struct sweep_options *o, struct sw
 int sweep_file_expect(const char *csv_path, struct sweep_grid *g, char *plant, size_t plant_size,
                       bool *has_meta, struct diag *d);
 
-/* Whether g has a channel dimension (sweep.noise, sweep.p_loss,
- * sweep.latency_steps or sweep.observer): its rows then end with
- * SWEEP_CHANNEL_COLUMNS. */
-bool sweep_grid_has_channel(const struct sweep_grid *g);
-
-/* The index of a row's channel point (its noise, p_loss, latency_steps and
- * observer, enum observer_kind) in g's channel dimension, -1 if the point
- * is not on it; 0 when g has no channel dimension. */
-int sweep_channel_index(const struct sweep_grid *g, double noise, double p_loss,
-                        double latency_steps, int observer);
-
 /*
  * Merge sweep files (e.g. the shards of one sweep) into out, which must not
  * exist.  A missing input is named as given (not its sidecar).  Every

@@ -12,6 +12,7 @@
 
 #include "decimal.h"
 #include "sweep.h"
+#include "sweep_channel.h"
 
 /* The plants a sweep row may name: those of plant_ctm_factory and the
  * SUMO factory. */
