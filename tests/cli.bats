@@ -684,6 +684,11 @@ removable_of() {
     [ "$n_got" = "$n_want" ] || fail "removable_runs $n_got, the rows have $n_want"
 }
 
+@test "summarize shows the paper's numbers" {
+    run grep -q "full ~80%" "$F/sum.out"
+    assert_success
+}
+
 @test "summarize table shows the removable block" {
     run grep "median removable ratio" "$F/sum.out"
     assert_success
