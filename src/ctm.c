@@ -59,8 +59,10 @@ double ctm_capacity(const struct params *p, double rho)
 
 void ctm_reset_speeds(struct ctm_state *s, const struct params *p)
 {
+    const double V = p->v_kmh; /* a local: the stores cannot change it */
+    double *u_free = s->u_free;
     for (int i = 0; i < s->n; i++)
-        s->u_free[i] = p->v_kmh;
+        u_free[i] = V;
 }
 
 void ctm_impose_profile(struct ctm_state *s, const struct params *p, int first, int count,
@@ -145,8 +147,5 @@ VECTOR_CLONES void ctm_step(struct ctm_state *s, const struct params *p, double 
 
 double ctm_vehicles(const struct ctm_state *s, const struct params *p)
 {
-    double sum = 0.0;
-    for (int i = 0; i < s->n; i++)
-        sum += s->rho[i];
-    return sum * p->cell_km;
+    return sum_of(s->rho, s->n) * p->cell_km;
 }

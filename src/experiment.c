@@ -230,7 +230,7 @@ int experiment_run(const struct params *p, const struct draw *dr, enum control_c
             for (int k = 0; k < v.n_cavs; k++)
                 w.u_kmh[k] = p->v_kmh;
         }
-        sq_err = observer_add_squared_error(&o, v.rho, sq_err);
+        sq_err += observer_squared_error(&o, v.rho);
         double t_s = step * p->step_s;
         if (out && out->density)
             write_cells(out->density, t_s, v.rho, v.n_cells);

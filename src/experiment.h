@@ -29,6 +29,13 @@ struct plant_factory {
      * directory <label>/ under its output and screenshot roots); NULL for
      * a plant that writes none.  label is copied; CAV_OK or CAV_EINVAL. */
     int (*label)(void *ctx, const char *label, struct diag *d);
+    /* A run nobody commands and nobody reports in (case none, the draw
+     * without waves) is the same whichever vehicles are CAVs, so the same
+     * for every G, p_p and p_a of one draw seed: true for the CTM, where
+     * CAVs act on the traffic only when commanded; false for SUMO, where
+     * they are vehicles of their own type.  A sweep then runs those two
+     * once per draw seed and channel setting (sweep.c, reuse). */
+    bool uncontrolled_ignores_cavs;
 };
 
 /* Set pf's run label if it has one (see plant_factory.label). */

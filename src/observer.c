@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "numeric.h"
 #include "profile.h"
 
 int observer_init(struct observer *o, const struct params *p)
@@ -22,6 +23,7 @@ int observer_init(struct observer *o, const struct params *p)
         return CAV_ENOMEM;
     }
     o->inflow_vehh = p->q0_vehh;
+    o->head_step_km = params_lambda_d(p) * (p->step_s / 3600.0);
     observer_begin(o);
     for (int i = 0; i < p->n_cells; i++)
         o->est.rho[i] = p->q0_vehh / p->v_kmh;
@@ -43,21 +45,11 @@ void observer_begin(struct observer *o)
     memcpy(o->speed, o->est.speed, (size_t)o->est.n * sizeof *o->speed);
 }
 
-void observer_measure(struct observer *o, int cell, double rho, double speed_kmh)
-{
-    if (cell < 0 || cell >= o->est.n)
-        return;
-    o->est.rho[cell] = rho;
-    if (!isnan(speed_kmh))
-        o->speed[cell] = speed_kmh;
-    o->measured[cell] = true;
-}
-
 void observer_predict(struct observer *o, const struct params *p, const struct tracker *tr,
                       const struct observer_bottleneck *b, int n_bottlenecks)
 {
     const double T_h = p->step_s / 3600.0;
-    const double step_km = params_lambda_d(p) * T_h;
+    const double step_km = o->head_step_km;
     int first, count;
     ctm_reset_speeds(&o->est, p);
     for (int k = 0; k < tr->n; k++) {
@@ -76,11 +68,7 @@ void observer_predict(struct observer *o, const struct params *p, const struct t
     ctm_step(&o->est, p, o->inflow_vehh, p->v_kmh * p->sigma);
 }
 
-double observer_add_squared_error(const struct observer *o, const double *truth, double acc)
+double observer_squared_error(const struct observer *o, const double *truth)
 {
-    for (int i = 0; i < o->est.n; i++) {
-        double e = o->est.rho[i] - truth[i];
-        acc += e * e;
-    }
-    return acc;
+    return sum_of_squared_differences(o->est.rho, truth, o->est.n);
 }

@@ -37,6 +37,7 @@ struct observer {
                              measured, else the prediction's v = q / rho   */
     double *ref;          /* [PROFILE_MAX] scratch               */
     double inflow_vehh;   /* the inflow it assumes               */
+    double head_step_km;  /* lambda_d T: a wave head's step      */
 };
 
 /* CAV_OK or CAV_ENOMEM; release with observer_release(). */
@@ -46,15 +47,24 @@ void observer_release(struct observer *o);
 void observer_begin(struct observer *o);
 
 /* Take the measured density (veh/km) and mean speed (km/h; NaN: none
- * reported, the prediction's stays) of cell i; ignored outside the road. */
-void observer_measure(struct observer *o, int cell, double rho, double speed_kmh);
+ * reported, the prediction's stays) of cell i; ignored outside the road.
+ * Inline: every sensing CAV reports three cells a step. */
+static inline void observer_measure(struct observer *o, int cell, double rho, double speed_kmh)
+{
+    if (cell < 0 || cell >= o->est.n)
+        return;
+    o->est.rho[cell] = rho;
+    if (speed_kmh == speed_kmh) /* not NaN */
+        o->speed[cell] = speed_kmh;
+    o->measured[cell] = true;
+}
 
 /* Predict rho_hat(t + T) with the extended CTM. */
 void observer_predict(struct observer *o, const struct params *p, const struct tracker *tr,
                       const struct observer_bottleneck *b, int n_bottlenecks);
 
-/* acc plus the squared error of rho_hat against truth[n_cells], summed in
- * cell order (the run's RMSE accumulates it step by step). */
-double observer_add_squared_error(const struct observer *o, const double *truth, double acc);
+/* The squared error of rho_hat against truth[n_cells], summed over the
+ * cells (the run's RMSE accumulates it step by step). */
+double observer_squared_error(const struct observer *o, const double *truth);
 
 #endif

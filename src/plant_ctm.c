@@ -94,4 +94,4 @@ int plant_ctm_open(void *ctx, const struct params *p, const struct draw *dr, str
     return CAV_OK;
 }
 
-const struct plant_factory plant_ctm_factory = {"ctm", plant_ctm_open, NULL, NULL};
+const struct plant_factory plant_ctm_factory = {"ctm", plant_ctm_open, NULL, NULL, true};

@@ -729,11 +729,26 @@ static int label_run(const struct plant_factory *pf, const struct params *p, int
     return plant_factory_label(pf, label, d);
 }
 
+/*
+ * A worker's runs that do not depend on G, p_p and p_a (see
+ * plant_factory.uncontrolled_ignores_cavs): the last draw seed's run
+ * without waves and its case none, one slot per channel setting.  Jobs come
+ * run by run (job_of), so one slot per setting is all a worker needs.
+ */
+struct reuse {
+    int run;                /* -1: empty                         */
+    double tts_free;        /* the draw without waves             */
+    bool have_none;         /* case none ran (it is in the grid)  */
+    struct run_result none; /* its result                         */
+};
+
 /* Run job idx and write its rows (one per grid case) to w.  The draw
- * without waves runs first (case none, no row of its own). */
+ * without waves runs first (case none, no row of its own).  With a reuse
+ * slot (NULL: none), the runs it holds for this draw are not run again;
+ * their rows say wall_s 0. */
 static int worker_job(const struct scenario *s, const struct job_space *js,
-                      const struct plant_factory *pf, long idx, struct csv_writer *w,
-                      struct diag *d)
+                      const struct plant_factory *pf, long idx, struct reuse *reuse,
+                      struct csv_writer *w, struct diag *d)
 {
     const struct sweep_grid *g = js->g;
     struct job j = job_of(js, idx);
@@ -750,14 +765,29 @@ static int worker_job(const struct scenario *s, const struct job_space *js,
                         cav_strerror(rc));
     double tts_free = NAN;
     struct run_result unc = {.tts_veh_h = NAN, .fuel_kg = NAN, .co2_kg = NAN};
-    rc = label_run(pf, &p, j.run, "nowaves", d);
-    if (rc == CAV_OK)
-        rc = experiment_free_tts(&p, &dr, pf, &tts_free, d);
+    struct reuse *r = reuse ? &reuse[j.i_chan] : NULL;
+    bool reused = r && r->run == j.run;
+    if (reused) {
+        tts_free = r->tts_free;
+    } else {
+        rc = label_run(pf, &p, j.run, "nowaves", d);
+        if (rc == CAV_OK)
+            rc = experiment_free_tts(&p, &dr, pf, &tts_free, d);
+        if (r && rc == CAV_OK)
+            *r = (struct reuse){.run = j.run, .tts_free = tts_free};
+    }
     for (int k = 0; rc == CAV_OK && k < g->n_cases; k++) {
         struct run_result res;
-        if ((rc = label_run(pf, &p, j.run, control_case_name(g->cases[k]), d)) != CAV_OK ||
-            (rc = experiment_run(&p, &dr, g->cases[k], pf, NULL, &res, d)) != CAV_OK)
+        if (g->cases[k] == CASE_NONE && reused && r->have_none) {
+            res = r->none;
+            res.wall_s = 0.0;
+        } else if ((rc = label_run(pf, &p, j.run, control_case_name(g->cases[k]), d)) != CAV_OK ||
+                   (rc = experiment_run(&p, &dr, g->cases[k], pf, NULL, &res, d)) != CAV_OK) {
             break;
+        } else if (g->cases[k] == CASE_NONE && r) {
+            r->have_none = true;
+            r->none = res;
+        }
         if (g->cases[k] == CASE_NONE)
             unc = res;
         put_row(w, pf->name, &p, j.run, g->cases[k], &res, &unc, tts_free,
@@ -781,6 +811,10 @@ static void worker_main(const struct scenario *s, const struct job_space *js,
 {
     int32_t idx;
     int status = 0;
+    struct reuse *reuse = NULL; /* [channel points], when the plant allows */
+    if (pf->uncontrolled_ignores_cavs && (reuse = malloc((size_t)js->n_chan * sizeof *reuse)))
+        for (long i = 0; i < js->n_chan; i++)
+            reuse[i].run = -1;
     while (read_all(job_fd, &idx, sizeof idx) == 0) {
         char *buf = NULL;
         size_t len = 0;
@@ -793,7 +827,7 @@ static void worker_main(const struct scenario *s, const struct job_space *js,
         } else {
             struct csv_writer w;
             csv_writer_wrap(&w, mem, "(rows)");
-            rc = worker_job(s, js, pf, idx, &w, &d);
+            rc = worker_job(s, js, pf, idx, reuse, &w, &d);
             if (rc == CAV_OK && (fflush(mem) != 0 || w.failed))
                 rc = diag_set(&d, CAV_ENOMEM, NULL, 0, NULL, "out of memory in a worker");
             fclose(mem);
@@ -811,6 +845,7 @@ static void worker_main(const struct scenario *s, const struct job_space *js,
         if (sent != 0 || rc != CAV_OK)
             break;
     }
+    free(reuse);
     _exit(status);
 }
 

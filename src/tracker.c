@@ -184,15 +184,18 @@ void tracker_update(struct tracker *tr, const struct params *p, const double *rh
                     int n_bottlenecks)
 {
     const int n = p->n_cells;
+    const double sigma = p->sigma;
     struct tracked_wave found[TRACKER_MAX];
     bool taken[TRACKER_MAX] = {false};
     int n_found = 0;
     for (int b = n - 1; b >= 0 && n_found < TRACKER_MAX; b--) {
-        if (rho_hat[b] <= p->sigma)
-            continue;
+        while (b >= 0 && rho_hat[b] <= sigma) /* free flow: most of the road */
+            b--;
+        if (b < 0)
+            break;
         /* a piece of congestion: cells above sigma, cut at an actuator */
         struct piece pc = {b, b, rho_hat, measured, speed};
-        while (pc.a > 0 && rho_hat[pc.a - 1] > p->sigma &&
+        while (pc.a > 0 && rho_hat[pc.a - 1] > sigma &&
                !is_bottleneck_cell(pc.a, bottleneck_cell, n_bottlenecks))
             pc.a--;
         b = pc.a; /* the scan continues below this piece, or below its jam */

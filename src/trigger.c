@@ -50,13 +50,6 @@ int trigger_adaptive(const struct params *p, const struct plant_cav *cavs, int n
     return switch_on_near(p, cavs, n, congested, sensing);
 }
 
-void trigger_reported_cells(const struct params *p, double y_km, int *first, int *last)
-{
-    int cell = ctm_cell_of(p, y_km);
-    *first = cell > 0 ? cell - 1 : 0;
-    *last = cell + 1 < p->n_cells ? cell + 1 : p->n_cells - 1;
-}
-
 void trigger_persistence_update(const struct params *p, const double *rho_hat, int *above)
 {
     for (int i = 0; i < p->n_cells; i++)

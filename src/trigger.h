@@ -19,6 +19,7 @@
 
 #include <stdbool.h>
 
+#include "ctm.h"
 #include "params.h"
 #include "plant.h"
 
@@ -34,8 +35,15 @@ int trigger_adaptive(const struct params *p, const struct plant_cav *cavs, int n
                      const double *rho_hat, bool *sensing);
 
 /* The cells a sensing CAV at y_km reports: |i - i_y| <= 1, inside the
- * road; *first and *last inclusive. */
-void trigger_reported_cells(const struct params *p, double y_km, int *first, int *last);
+ * road; *first and *last inclusive.  Inline: asked for every sensing CAV
+ * at every step. */
+static inline void trigger_reported_cells(const struct params *p, double y_km, int *first,
+                                          int *last)
+{
+    int cell = ctm_cell_of(p, y_km);
+    *first = cell > 0 ? cell - 1 : 0;
+    *last = cell + 1 < p->n_cells ? cell + 1 : p->n_cells - 1;
+}
 
 /*
  * The robust trigger's memory, once per step: above[i] (n_cells) counts

@@ -11,6 +11,7 @@
 void waves_init(struct wave_set *ws, const struct params *p, const struct draw *dr)
 {
     ws->n = dr->n_waves;
+    ws->head_step_km = params_lambda_d(p) * p->step_s / 3600.0;
     for (int k = 0; k < ws->n; k++) {
         struct wave_truth *w = &ws->w[k];
         w->phase = WAVE_PENDING;
@@ -62,7 +63,7 @@ double waves_begin_step(struct wave_set *ws, const struct params *p, const struc
 void waves_impose(const struct wave_set *ws, const struct params *p, struct ctm_state *s,
                   double *ref)
 {
-    double step_km = params_lambda_d(p) * p->step_s / 3600.0;
+    double step_km = ws->head_step_km;
     for (int k = 0; k < ws->n; k++) {
         const struct wave_truth *w = &ws->w[k];
         if (w->phase != WAVE_INSIDE)
@@ -77,7 +78,7 @@ void waves_impose(const struct wave_set *ws, const struct params *p, struct ctm_
 void waves_end_step(struct wave_set *ws, const struct params *p, const struct ctm_state *s,
                     double t_next_s)
 {
-    double step_km = params_lambda_d(p) * p->step_s / 3600.0;
+    double step_km = ws->head_step_km;
     for (int k = 0; k < ws->n; k++) {
         struct wave_truth *w = &ws->w[k];
         if (w->phase != WAVE_INSIDE)

@@ -37,6 +37,7 @@ struct wave_truth {
 
 struct wave_set {
     int n;
+    double head_step_km; /* lambda_d T: how far a head moves in a step */
     struct wave_truth w[PARAMS_MAX_WAVES];
 };
 

@@ -6,8 +6,10 @@
 #   - a SUMO sweep (scenarios/sumo_fit.ini, libsumo, one grid point, 4 draws
 #     of 0.1 h; BENCH_FULL=1: 4 draws of the whole hour) on 1 and 2 workers:
 #     the speed-up.
-# Each job also runs its draw without waves (no row of its own): the rates
-# count every run made, 6 per job of 5 rows.
+# A row is one closed-loop one-hour run's result; a job also runs its draw
+# without waves (no row of its own), and on the CTM a worker runs case none
+# and the draw without waves once per seed for the whole grid (sweep.c,
+# reuse): the rates count rows, the runs actually made are said beside.
 cd "$(dirname "$0")/.." || exit 1
 CAVSIM=${CAVSIM:-build/cavsim}
 N=$(nproc)
@@ -34,10 +36,11 @@ for jobs in 1 "$N"; do
     timed "$CAVSIM" sweep scenarios/paper.ini --runs "$RUNS" --jobs "$jobs" --quiet \
         --out "$T/paper.csv" || exit 1
     rows=$(($(wc -l < "$T/paper.csv") - 1))
-    echo "$wall $cpu" | awk -v rows="$rows" -v jobs="$jobs" '{
-        runs = rows / 5 * 6
-        printf "bench_cli: paper sweep, %d draws/point, %d rows (%d one-hour runs), %d worker(s): %.2f s wall, %.2f s CPU, %.0f runs/s, %.3f ms CPU per run\n",
-               rows / 80, rows, runs, jobs, $1, $2, runs / $1, 1000 * $2 / runs }'
+    # runs made: the rows that took time, plus one run without waves per case none run
+    made=$(awk -F, 'NR > 1 && $22 > 0 { n++; if ($7 == "none") n++ } END { print n + 0 }' "$T/paper.csv")
+    echo "$wall $cpu" | awk -v rows="$rows" -v made="$made" -v jobs="$jobs" '{
+        printf "bench_cli: paper sweep, %d draws/point, %d rows (%d one-hour runs made), %d worker(s): %.2f s wall, %.2f s CPU, %.0f rows/s, %.3f ms CPU per row\n",
+               rows / 80, rows, made, jobs, $1, $2, rows / $1, 1000 * $2 / rows }'
 done
 
 sumo_wall=""

@@ -64,6 +64,14 @@ setup_file() {
     cp "$F/full.csv" "$F/full.before"
     record full_again "$CAVSIM" sweep "$S" --jobs 2 --quiet --out "$F/full.csv"
 
+    # ---- sweep: case none and the draw without waves run once per seed on the
+    # CTM (one worker gets every job), against each grid point swept alone ----
+    record one_worker "$CAVSIM" sweep "$S" --jobs 1 --quiet --out "$F/one.csv"
+    for g in 0.5 1; do for pp in 0.1 0.5; do
+        "$CAVSIM" sweep "$S" --set sweep.gap_km=$g --set sweep.p_probe=$pp --jobs 1 --quiet \
+            --out "$F/alone_${g}_$pp.csv" || echo "alone $g $pp: exit $?" >> "$F/alone.failed"
+    done; done
+
     # ---- sweep: killed mid-write (a torn last line) and resumed ----
     record cut "$CAVSIM" sweep "$S" --jobs 2 --quiet --stop-after-jobs 5 --out "$F/cut.csv"
     cp "$F/cut.csv" "$F/cut.killed"
@@ -345,6 +353,24 @@ removable_counts() {
 @test "every row of a job has the same tts_free" {
     run sh -c "tail -n +2 '$F/full.csv' | cut -d, -f2-5,11 | sort -u | wc -l"
     assert_output 12
+}
+
+@test "one worker: rows equal to each grid point swept alone, but wall_s" {
+    assert_recorded_status one_worker 0
+    [ ! -e "$F/alone.failed" ]
+    drop_wall() { awk -F, -v OFS=, '{ $22 = ""; print }' "$@" | sort; }
+    drop_wall "$F"/alone_*.csv | grep -v '^plant,' > "$T/alone"
+    tail -n +2 "$F/one.csv" | drop_wall > "$T/one"
+    [ "$(wc -l < "$T/one")" -eq 60 ]
+    assert_same "$T/one" "$T/alone"
+}
+
+@test "one worker: case none ran once per seed, its other rows say wall_s 0" {
+    # 4 grid points x 3 seeds: each seed's first point runs, the 3 others reuse
+    run awk -F, '$7 == "none" { n++; if ($22 == 0) z++ } END { print n + 0, z + 0 }' "$F/one.csv"
+    assert_output "12 9"
+    run awk -F, 'NR > 1 && $7 != "none" && $22 == 0' "$F/one.csv"
+    assert_output ""
 }
 
 @test "resuming a finished sweep exits 0" {

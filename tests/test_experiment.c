@@ -10,7 +10,13 @@
  *   3. its TTS on the CTM is the one worked out by hand: with T V = L and
  *      no congestion the CTM shifts every cell one cell downstream per step,
  *      so the TTS is a sum over the draw's own rho0 and inflow -- and it is
- *      within the inflow's spread of TTS_min.
+ *      within the inflow's spread of TTS_min;
+ *   4. a run nobody commands and nobody reports in (case none, the draw
+ *      without waves) is the same, to the bit, for every G, p_p and p_a of
+ *      one seed, with the exact channel and with a noisy, lossy one read by
+ *      the EnKF: what plant_ctm_factory.uncontrolled_ignores_cavs claims
+ *      and a sweep relies on when it runs them once per seed.  The
+ *      predefined case on the same draws differs, so the CAVs do differ.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -123,12 +129,64 @@ static void free_tts_on_the_ctm_is_the_shifted_draw(void **state)
     }
 }
 
+/* 4. Seed 30 (two waves) under four CAV settings and two channels. */
+static void uncontrolled_runs_ignore_the_cavs(void **state)
+{
+    (void)state;
+    const double cav_settings[][3] = {
+        {0.5, 0.1, 0.3}, {2.5, 0.7, 0.3}, {1.0, 0.3, 0.7}, {0.2, 0.0, 0.0}};
+    for (int channel = 0; channel < 2; channel++) {
+        struct run_result first = {0};
+        double first_free = NAN, first_predefined = NAN;
+        for (int k = 0; k < 4; k++) {
+            struct params p;
+            paper_params(&p);
+            p.gap_km = cav_settings[k][0];
+            p.p_probe = cav_settings[k][1];
+            p.p_actuator = cav_settings[k][2];
+            if (channel) {
+                p.noise = 0.3;
+                p.p_loss = 0.2;
+                strcpy(p.observer, "enkf");
+            }
+            struct diag d;
+            assert_int_equal(params_check(&p, &d), CAV_OK);
+            struct draw dr;
+            assert_int_equal(draw_make(&dr, &p, 30), CAV_OK);
+            struct run_result none;
+            double free_tts;
+            assert_int_equal(
+                experiment_run(&p, &dr, CASE_NONE, &plant_ctm_factory, NULL, &none, &d), CAV_OK);
+            assert_int_equal(experiment_free_tts(&p, &dr, &plant_ctm_factory, &free_tts, &d),
+                             CAV_OK);
+            double predefined = run_tts(&p, &dr, CASE_PREDEFINED);
+            if (k == 0) {
+                first = none;
+                first_free = free_tts;
+                first_predefined = predefined;
+            } else {
+                assert_true(none.tts_veh_h == first.tts_veh_h);
+                assert_true(none.rmse == first.rmse);
+                assert_int_equal(none.messages, 0);
+                assert_true(none.veh_in == first.veh_in && none.veh_out == first.veh_out);
+                assert_true(none.queue_end_veh == first.queue_end_veh);
+                assert_true(free_tts == first_free);
+                if (k == 1) /* other CAVs: control comes out otherwise */
+                    assert_true(fabs(predefined - first_predefined) > 1e-6);
+            }
+            assert_true(plant_ctm_factory.uncontrolled_ignores_cavs);
+            draw_release(&dr);
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(removable_ratio_hand_values),
         cmocka_unit_test(without_waves_runs_as_a_no_wave_draw),
         cmocka_unit_test(free_tts_on_the_ctm_is_the_shifted_draw),
+        cmocka_unit_test(uncontrolled_runs_ignore_the_cavs),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
