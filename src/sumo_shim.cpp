@@ -57,9 +57,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <cmath>
 #include <exception>
 #include <memory>
 #include <new>
+#include <map>
 #include <set>
 #include <string>
 #include <vector>
@@ -71,12 +73,32 @@ namespace
 
 namespace S = SHIM_NS;
 
+/*
+ * An edge whose lanes are straight lines along +x at their own y (every
+ * network cavsim builds, sumo_net.c): a vehicle's (x, y) then says its lane
+ * and its lane position, so the context read asks two variables (position
+ * and speed) instead of three (lane position, speed and the lane's id, to
+ * drop the vehicles just past the edge that the range takes in).  Each
+ * variable of each vehicle costs the TraCI server about as much as a tenth
+ * of the simulation (docs/SUMO.md, "Speed").
+ */
+struct StraightLane {
+    double y, x0, x1;  /* centre line y, x of its start and end, m   */
+    double half_width; /* m                                           */
+    double factor;     /* lane length / (x1 - x0): SUMO's geometry factor */
+};
+
+struct EdgeRead {
+    bool straight = false;           /* read by (x, y) */
+    std::vector<StraightLane> lanes; /* by lane index  */
+};
+
 struct Impl {
     unsigned tag = SHIM_TAG;
     bool dead = false; /* SUMO is gone or unusable            */
     std::string err;
     enum sumo_shim_read_method method = SHIM_READ_DEFAULT;
-    std::set<std::string> subscribed; /* edges with a context subscription */
+    std::map<std::string, EdgeRead> subscribed; /* edges with a context subscription */
     /* the edge whose fuel and CO2 every step adds up (meter_edge), "" none */
     std::string metered;
     double step_s = 0.0;                /* SUMO step length while metering, s */
@@ -434,14 +456,57 @@ int traci_spawn_and_connect(Impl *p, const struct sumo_shim_start *st)
 }
 #endif
 
+/* The edge's lanes if each is one straight segment along +x (see
+ * StraightLane), at y far enough apart to tell them by y; else straight
+ * is false. */
+EdgeRead straight_lanes(const std::string &edge)
+{
+    EdgeRead r;
+    int n = S::Edge::getLaneNumber(edge);
+    for (int i = 0; i < n; i++) {
+        const std::string id = edge + "_" + std::to_string(i);
+        const std::vector<libsumo::TraCIPosition> &pts = S::Lane::getShape(id).value;
+        if (pts.size() != 2 || pts[0].y != pts[1].y || !(pts[1].x > pts[0].x))
+            return EdgeRead();
+        StraightLane l = {pts[0].y, pts[0].x, pts[1].x, 0.5 * S::Lane::getWidth(id),
+                          S::Lane::getLength(id) / (pts[1].x - pts[0].x)};
+        for (const StraightLane &o : r.lanes)
+            if (std::fabs(o.y - l.y) < o.half_width + l.half_width - 1e-6)
+                return EdgeRead(); /* overlapping lanes: y would not tell them */
+        r.lanes.push_back(l);
+    }
+    r.straight = n > 0;
+    return r;
+}
+
 int do_subscribe(Impl *p, const std::string &edge)
 {
-    /* the lane ID ("<edge>_<index>") gives road and lane in one variable */
-    S::Edge::subscribeContext(
-        edge, libsumo::CMD_GET_VEHICLE_VARIABLE, 1.0,
-        {libsumo::VAR_LANEPOSITION, libsumo::VAR_SPEED, libsumo::VAR_LANE_ID});
-    p->subscribed.insert(edge);
+    EdgeRead r = straight_lanes(edge);
+    if (r.straight)
+        S::Edge::subscribeContext(edge, libsumo::CMD_GET_VEHICLE_VARIABLE, 1.0,
+                                  {libsumo::VAR_POSITION, libsumo::VAR_SPEED});
+    else /* the lane ID ("<edge>_<index>") gives road and lane in one variable */
+        S::Edge::subscribeContext(
+            edge, libsumo::CMD_GET_VEHICLE_VARIABLE, 1.0,
+            {libsumo::VAR_LANEPOSITION, libsumo::VAR_SPEED, libsumo::VAR_LANE_ID});
+    p->subscribed[edge] = r;
     return SHIM_OK;
+}
+
+/* A context result of a straight edge: true and the lane and lane position
+ * if (x, y) is on one of its lanes (x0 <= x <= x1: the vehicles the range
+ * takes in just before or past the edge are not). */
+bool on_straight_lane(const EdgeRead &r, double x, double y, int *lane, double *pos)
+{
+    for (size_t i = 0; i < r.lanes.size(); i++) {
+        const StraightLane &l = r.lanes[i];
+        if (std::fabs(y - l.y) <= l.half_width && x >= l.x0 && x <= l.x1) {
+            *lane = (int)i;
+            *pos = (x - l.x0) * l.factor;
+            return true;
+        }
+    }
+    return false;
 }
 
 /* Fuel and CO2 of the vehicles on the metered edge in the step just made,
@@ -817,9 +882,25 @@ int shim_read_edge(struct sumo_shim *h, const char *edge, struct sumo_shim_vehic
     if (effective_method(p) == SHIM_READ_CONTEXT) {
         if (!p->subscribed.count(e))
             do_subscribe(p, e); /* answers at once with the current step */
+        const EdgeRead &geometry = p->subscribed[e];
         const libsumo::SubscriptionResults res = S::Edge::getContextSubscriptionResults(e);
         for (const auto &kv : res) {
             const libsumo::TraCIResults &r = kv.second;
+            if (geometry.straight) {
+                auto xy = r.find(libsumo::VAR_POSITION);
+                auto sp = r.find(libsumo::VAR_SPEED);
+                const libsumo::TraCIPosition *at =
+                    xy == r.end() ? nullptr
+                                  : dynamic_cast<const libsumo::TraCIPosition *>(xy->second.get());
+                const libsumo::TraCIDouble *sd =
+                    sp == r.end() ? nullptr
+                                  : dynamic_cast<const libsumo::TraCIDouble *>(sp->second.get());
+                int lane;
+                double pos;
+                if (at && sd && on_straight_lane(geometry, at->x, at->y, &lane, &pos))
+                    push_vehicle(p, kv.first, pos, sd->value, lane);
+                continue;
+            }
             auto lane = r.find(libsumo::VAR_LANE_ID);
             auto lp = r.find(libsumo::VAR_LANEPOSITION);
             auto sp = r.find(libsumo::VAR_SPEED);

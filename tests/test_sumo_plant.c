@@ -100,14 +100,23 @@ static double vehicles_on(const struct plant_view *v, const struct params *p)
  * One draw, run twice over TraCI: once read with the edge context
  * subscription, once with vehicle ids + getters.  Reading does not change
  * the simulation, so every view must be the same, cell by cell and CAV by
- * CAV (positions and speeds to the bit: the same doubles cross the socket).
+ * CAV: densities and speeds to the bit (the same doubles cross the socket);
+ * positions to 1e-9 m, as the context read of a straight road takes them
+ * from x = x0 + lane position (x0 = 500 m), which rounds to ~2e-13 m.  A
+ * third run reads the same road with main's lanes drawn through a midpoint
+ * (bent_net), where the context read asks the lane ids instead: the same
+ * to the bit.
  */
-static void run_views(int method, const struct params *p, const struct draw *dr, double *rho,
-                      double *cav_y, int *n_cavs)
+static void run_views(int method, const char *net, const struct params *p, const struct draw *dr,
+                      double *rho, double *cav_y, double *cav_v, int *n_cavs)
 {
     struct sumo_options o;
     options(&o, SUMO_BACKEND_TRACI);
     o.read_method = method;
+    if (net) {
+        snprintf(o.net_path, sizeof o.net_path, "%s", net);
+        snprintf(o.vtypes_path, sizeof o.vtypes_path, "%s", vtypes_path);
+    }
     struct plant_factory pf;
     struct diag d;
     assert_int_equal(plant_sumo_factory_init(&pf, &o, &d), CAV_OK);
@@ -120,11 +129,38 @@ static void run_views(int method, const struct params *p, const struct draw *dr,
         memcpy(rho + (size_t)k * p->n_cells, v.rho, (size_t)p->n_cells * sizeof *rho);
         n_cavs[k] = v.n_cavs;
         for (int c = 0; c < v.n_cavs && c < 64; c++)
-            cav_y[k * 64 + c] = v.cavs[c].y_km;
+            cav_y[k * 64 + c] = v.cavs[c].y_km, cav_v[k * 64 + c] = v.cavs[c].v_kmh;
         assert_int_equal(pl.ops->advance(pl.impl, &d), CAV_OK);
     }
     pl.ops->destroy(pl.impl);
     plant_sumo_factory_release(&pf);
+}
+
+/* net_path with each lane of main drawn as two collinear segments: the
+ * same road, which the context read no longer takes for straight. */
+static void bent_net(char *out, size_t size)
+{
+    snprintf(out, size, "%s/bent.net.xml", getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp");
+    FILE *in = fopen(net_path, "r"), *w = fopen(out, "w");
+    assert_true(in && w);
+    char line[4096];
+    int bent = 0;
+    while (fgets(line, sizeof line, in)) {
+        char *sh = strstr(line, " shape=\"");
+        double x0, y0, x1, y1;
+        if (strstr(line, "<lane id=\"main_") && sh &&
+            sscanf(sh, " shape=\"%lf,%lf %lf,%lf\"", &x0, &y0, &x1, &y1) == 4) {
+            char *rest = strchr(sh + 8, '"');
+            fprintf(w, "%.*s shape=\"%.2f,%.2f %.2f,%.2f %.2f,%.2f%s", (int)(sh - line), line, x0,
+                    y0, (x0 + x1) / 2, y0, x1, y1, rest);
+            bent++;
+        } else {
+            fputs(line, w);
+        }
+    }
+    assert_int_equal(bent, 2);
+    fclose(in);
+    assert_int_equal(fclose(w), 0);
 }
 
 static void test_read_methods_agree(void **state)
@@ -137,11 +173,12 @@ static void test_read_methods_agree(void **state)
     size_t cells = (size_t)p.n_steps * p.n_cells, slots = (size_t)p.n_steps * 64;
     double *rho_a = calloc(cells, sizeof *rho_a), *rho_b = calloc(cells, sizeof *rho_b);
     double *y_a = calloc(slots, sizeof *y_a), *y_b = calloc(slots, sizeof *y_b);
+    double *v_a = calloc(slots, sizeof *v_a), *v_b = calloc(slots, sizeof *v_b);
     int *n_a = calloc((size_t)p.n_steps, sizeof *n_a),
         *n_b = calloc((size_t)p.n_steps, sizeof *n_b);
-    assert_true(rho_a && rho_b && y_a && y_b && n_a && n_b);
-    run_views(SHIM_READ_CONTEXT, &p, &dr, rho_a, y_a, n_a);
-    run_views(SHIM_READ_GETTERS, &p, &dr, rho_b, y_b, n_b);
+    assert_true(rho_a && rho_b && y_a && y_b && v_a && v_b && n_a && n_b);
+    run_views(SHIM_READ_CONTEXT, NULL, &p, &dr, rho_a, y_a, v_a, n_a);
+    run_views(SHIM_READ_GETTERS, NULL, &p, &dr, rho_b, y_b, v_b, n_b);
     double on_road = 0.0;
     for (size_t k = 0; k < cells; k++) {
         assert_true(rho_a[k] == rho_b[k]);
@@ -149,8 +186,24 @@ static void test_read_methods_agree(void **state)
     }
     assert_true(on_road > 0.0); /* the road was not empty */
     assert_memory_equal(n_a, n_b, (size_t)p.n_steps * sizeof *n_a);
+    int moving = 0;
+    for (size_t k = 0; k < slots; k++) {
+        assert_true(fabs(y_a[k] - y_b[k]) <= 1e-12); /* km */
+        assert_true(v_a[k] == v_b[k]);
+        moving += v_a[k] > 0.0;
+    }
+    assert_true(moving > 0); /* there were CAVs, and they moved */
+    char bent[512];
+    bent_net(bent, sizeof bent);
+    memset(y_a, 0, slots * sizeof *y_a);
+    memset(v_a, 0, slots * sizeof *v_a);
+    run_views(SHIM_READ_CONTEXT, bent, &p, &dr, rho_a, y_a, v_a, n_a);
+    assert_memory_equal(rho_a, rho_b, cells * sizeof *rho_a);
+    assert_memory_equal(n_a, n_b, (size_t)p.n_steps * sizeof *n_a);
     assert_memory_equal(y_a, y_b, slots * sizeof *y_a);
-    free(rho_a), free(rho_b), free(y_a), free(y_b), free(n_a), free(n_b);
+    assert_memory_equal(v_a, v_b, slots * sizeof *v_a);
+    unlink(bent);
+    free(rho_a), free(rho_b), free(y_a), free(y_b), free(v_a), free(v_b), free(n_a), free(n_b);
     draw_release(&dr);
 }
 
