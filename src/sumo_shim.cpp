@@ -79,8 +79,8 @@ namespace S = SHIM_NS;
  * and its lane position, so the context read asks two variables (position
  * and speed) instead of three (lane position, speed and the lane's id, to
  * drop the vehicles just past the edge that the range takes in).  Each
- * variable of each vehicle costs the TraCI server about as much as a tenth
- * of the simulation (docs/SUMO.md, "Speed").
+ * variable of each vehicle read costs the TraCI server about a tenth of the
+ * simulation's own work (docs/SUMO.md, "Reading all vehicles every T").
  */
 struct StraightLane {
     double y, x0, x1;  /* centre line y, x of its start and end, m   */
@@ -91,6 +91,7 @@ struct StraightLane {
 struct EdgeRead {
     bool straight = false;           /* read by (x, y) */
     std::vector<StraightLane> lanes; /* by lane index  */
+    bool subscribed = false;         /* libsumo: the context subscription is on */
 };
 
 struct Impl {
@@ -98,7 +99,7 @@ struct Impl {
     bool dead = false; /* SUMO is gone or unusable            */
     std::string err;
     enum sumo_shim_read_method method = SHIM_READ_DEFAULT;
-    std::map<std::string, EdgeRead> subscribed; /* edges with a context subscription */
+    std::map<std::string, EdgeRead> edges; /* edges read by context, since the load */
     /* the edge whose fuel and CO2 every step adds up (meter_edge), "" none */
     std::string metered;
     double step_s = 0.0;                /* SUMO step length while metering, s */
@@ -479,9 +480,17 @@ EdgeRead straight_lanes(const std::string &edge)
     return r;
 }
 
-int do_subscribe(Impl *p, const std::string &edge)
+/*
+ * The context subscription of an edge's vehicles; it answers at once with
+ * the current step.  Under TraCI a subscription is a one-shot, taken back
+ * after the read (context_read): SUMO's server evaluates every subscription
+ * after every SUMO step, whether or not a client is due (TraCIServer::
+ * processCommandsUntilSimStep), so a standing one was evaluated
+ * T / step = 6 times per read, 5 of them for nothing; libsumo evaluates its
+ * subscriptions once per Simulation.step call.
+ */
+void context_subscribe(const std::string &edge, const EdgeRead &r)
 {
-    EdgeRead r = straight_lanes(edge);
     if (r.straight)
         S::Edge::subscribeContext(edge, libsumo::CMD_GET_VEHICLE_VARIABLE, 1.0,
                                   {libsumo::VAR_POSITION, libsumo::VAR_SPEED});
@@ -489,8 +498,30 @@ int do_subscribe(Impl *p, const std::string &edge)
         S::Edge::subscribeContext(
             edge, libsumo::CMD_GET_VEHICLE_VARIABLE, 1.0,
             {libsumo::VAR_LANEPOSITION, libsumo::VAR_SPEED, libsumo::VAR_LANE_ID});
-    p->subscribed[edge] = r;
-    return SHIM_OK;
+}
+
+/* The vehicles on edge now, by context subscription: its geometry found at
+ * the first read since the load. */
+libsumo::SubscriptionResults context_read(Impl *p, const std::string &edge,
+                                          const EdgeRead **geometry)
+{
+    auto it = p->edges.find(edge);
+    if (it == p->edges.end())
+        it = p->edges.emplace(edge, straight_lanes(edge)).first;
+    EdgeRead &r = it->second;
+    *geometry = &r;
+#ifdef SHIM_TRACI
+    context_subscribe(edge, r);
+    libsumo::SubscriptionResults res = S::Edge::getContextSubscriptionResults(edge);
+    S::Edge::unsubscribeContext(edge, libsumo::CMD_GET_VEHICLE_VARIABLE, 1.0);
+    return res;
+#else
+    if (!r.subscribed) {
+        context_subscribe(edge, r);
+        r.subscribed = true;
+    }
+    return S::Edge::getContextSubscriptionResults(edge);
+#endif
 }
 
 /* A context result of a straight edge: true and the lane and lane position
@@ -644,7 +675,7 @@ int shim_load(struct sumo_shim *h, const char *const *args, int n_args)
 {
     SHIM_BEGIN(h, "load")
     std::vector<std::string> a = to_vector(args, n_args);
-    p->subscribed.clear();
+    p->edges.clear();
     p->metered.clear();
     p->fuel_mg = p->co2_mg = 0.0;
 #ifdef SHIM_TRACI
@@ -880,13 +911,11 @@ int shim_read_edge(struct sumo_shim *h, const char *edge, struct sumo_shim_vehic
     p->lane.clear();
     const std::string e(edge);
     if (effective_method(p) == SHIM_READ_CONTEXT) {
-        if (!p->subscribed.count(e))
-            do_subscribe(p, e); /* answers at once with the current step */
-        const EdgeRead &geometry = p->subscribed[e];
-        const libsumo::SubscriptionResults res = S::Edge::getContextSubscriptionResults(e);
+        const EdgeRead *geometry;
+        const libsumo::SubscriptionResults res = context_read(p, e, &geometry);
         for (const auto &kv : res) {
             const libsumo::TraCIResults &r = kv.second;
-            if (geometry.straight) {
+            if (geometry->straight) {
                 auto xy = r.find(libsumo::VAR_POSITION);
                 auto sp = r.find(libsumo::VAR_SPEED);
                 const libsumo::TraCIPosition *at =
@@ -897,7 +926,7 @@ int shim_read_edge(struct sumo_shim *h, const char *edge, struct sumo_shim_vehic
                                   : dynamic_cast<const libsumo::TraCIDouble *>(sp->second.get());
                 int lane;
                 double pos;
-                if (at && sd && on_straight_lane(geometry, at->x, at->y, &lane, &pos))
+                if (at && sd && on_straight_lane(*geometry, at->x, at->y, &lane, &pos))
                     push_vehicle(p, kv.first, pos, sd->value, lane);
                 continue;
             }
