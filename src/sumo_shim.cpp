@@ -62,7 +62,6 @@
 #include <memory>
 #include <new>
 #include <map>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -78,9 +77,9 @@ namespace S = SHIM_NS;
  * network cavsim builds, sumo_net.c): a vehicle's (x, y) then says its lane
  * and its lane position, so the context read asks two variables (position
  * and speed) instead of three (lane position, speed and the lane's id, to
- * drop the vehicles just past the edge that the range takes in).  Each
- * variable of each vehicle read costs the TraCI server about a tenth of the
- * simulation's own work (docs/SUMO.md, "Reading all vehicles every T").
+ * drop the vehicles just past the edge that the range takes in): each
+ * variable of each vehicle costs the TraCI server 3-4 k instructions per
+ * read (docs/SUMO.md, "Reading all vehicles every T").
  */
 struct StraightLane {
     double y, x0, x1;  /* centre line y, x of its start and end, m   */

@@ -10,9 +10,12 @@
  * for libsumo and for libtraci; then the bridge: the same hour closed-loop
  * under each of the five cases (observer, tracker, trigger, controller,
  * speed and colour commands), against plain stepping, which is our
- * overhead per step.  Wall-clock seconds; the figures are noisy
- * (x2 run to run on a busy machine), so each case is run twice and the
- * faster run is shown (traci + getters, ~30 s per hour, once).
+ * overhead per step, in three rounds with the backends in turn.
+ * Wall-clock seconds; the figures are noisy (x2 run to run on a busy
+ * machine), so each reading is run three times and each case once per
+ * round, the fastest shown (traci + getters, ~30 s per hour, once), and the
+ * traci/libsumo ratio of the closed loop is also the median over the
+ * rounds of each round's own ratio (all cases summed).
  */
 #include <stdbool.h>
 #include <stdio.h>
@@ -23,10 +26,19 @@
 #include "plant_sumo.h"
 #include "sumo_shim.h"
 
+/* Say why a run failed; returns rc. */
+static int failed(const struct diag *d, int rc)
+{
+    char buf[1024];
+    diag_format(d, buf, sizeof buf);
+    fprintf(stderr, "bench_sumo: %s\n", buf);
+    return rc;
+}
+
 static int one(enum sumo_backend b, bool skip, int method, const struct params *p,
                const struct draw *dr, const char *net, struct sumo_timing *best)
 {
-    int reps = (b == SUMO_BACKEND_TRACI && method == SHIM_READ_GETTERS) ? 1 : 2; /* ~30 s each */
+    int reps = (b == SUMO_BACKEND_TRACI && method == SHIM_READ_GETTERS) ? 1 : 3; /* ~30 s each */
     for (int rep = 0; rep < reps; rep++) {
         struct sumo_options o;
         sumo_options_default(&o);
@@ -42,12 +54,8 @@ static int one(enum sumo_backend b, bool skip, int method, const struct params *
         if (rc == CAV_OK)
             rc = plant_sumo_time_run(&pf, p, dr, &t, &d);
         plant_sumo_factory_release(&pf);
-        if (rc != CAV_OK) {
-            char buf[1024];
-            diag_format(&d, buf, sizeof buf);
-            fprintf(stderr, "bench_sumo: %s\n", buf);
-            return rc;
-        }
+        if (rc != CAV_OK)
+            return failed(&d, rc);
         if (rep == 0 || t.run_s < best->run_s)
             *best = t;
     }
@@ -56,55 +64,69 @@ static int one(enum sumo_backend b, bool skip, int method, const struct params *
 
 /*
  * The bridge: plain stepping and experiment_run of every case on the SUMO
- * plant of backend b, interleaved for `rounds` rounds (the machine's speed
- * drifts), the fastest of each shown.
+ * plant of each backend, the backends in turn within each of `rounds`
+ * rounds (the machine's speed drifts): best[b][c] is the fastest run of
+ * case c (c = CASE_COUNT: plain stepping) under backend b, round_ratio[r]
+ * the traci/libsumo ratio of round r's closed-loop runs, all cases summed.
  */
-static int bridge(enum sumo_backend b, const struct params *p, const struct draw *dr,
-                  const char *net, int rounds, double *best)
+static int bridge(const struct params *p, const struct draw *dr, const char *net, int rounds,
+                  double best[2][CASE_COUNT + 1], double tts[2][CASE_COUNT], double *round_ratio)
 {
-    struct run_result res[CASE_COUNT];
-    struct sumo_timing plain = {0};
-    int rc = CAV_OK;
-    for (int r = 0; r < rounds && rc == CAV_OK; r++) {
-        rc = one(b, true, 0, p, dr, net, &plain);
-        if (rc != CAV_OK)
-            break;
-        if (r == 0 || plain.run_s < best[CASE_COUNT])
-            best[CASE_COUNT] = plain.run_s;
-        struct sumo_options o;
-        sumo_options_default(&o);
-        o.backend = b;
-        snprintf(o.net_path, sizeof o.net_path, "%s", net);
-        struct plant_factory pf;
-        struct diag d;
-        diag_clear(&d);
-        rc = plant_sumo_factory_init(&pf, &o, &d);
-        for (int c = 0; rc == CAV_OK && c < CASE_COUNT; c++) {
-            struct run_result x;
-            rc = experiment_run(p, dr, (enum control_case)c, &pf, NULL, &x, &d);
-            if (rc == CAV_OK && (r == 0 || x.wall_s < best[c])) {
-                best[c] = x.wall_s;
-                res[c] = x;
+    for (int r = 0; r < rounds; r++) {
+        double sum[2] = {0.0, 0.0};
+        for (int b = 0; b < 2; b++) {
+            struct sumo_timing plain = {0};
+            int rc = one((enum sumo_backend)b, true, 0, p, dr, net, &plain);
+            if (rc != CAV_OK)
+                return rc;
+            if (r == 0 || plain.run_s < best[b][CASE_COUNT])
+                best[b][CASE_COUNT] = plain.run_s;
+            struct sumo_options o;
+            sumo_options_default(&o);
+            o.backend = (enum sumo_backend)b;
+            snprintf(o.net_path, sizeof o.net_path, "%s", net);
+            struct plant_factory pf;
+            struct diag d;
+            diag_clear(&d);
+            rc = plant_sumo_factory_init(&pf, &o, &d);
+            for (int c = 0; rc == CAV_OK && c < CASE_COUNT; c++) {
+                struct run_result x;
+                rc = experiment_run(p, dr, (enum control_case)c, &pf, NULL, &x, &d);
+                if (rc != CAV_OK)
+                    break;
+                sum[b] += x.wall_s;
+                tts[b][c] = x.tts_veh_h;
+                if (r == 0 || x.wall_s < best[b][c])
+                    best[b][c] = x.wall_s;
             }
+            plant_sumo_factory_release(&pf);
+            if (rc != CAV_OK)
+                return failed(&d, rc);
         }
-        plant_sumo_factory_release(&pf);
-        if (rc != CAV_OK) {
-            char buf[1024];
-            diag_format(&d, buf, sizeof buf);
-            fprintf(stderr, "bench_sumo: %s\n", buf);
-        }
+        round_ratio[r] = sum[1] / sum[0];
     }
-    if (rc != CAV_OK)
-        return rc;
-    const char *bn = b == SUMO_BACKEND_LIBSUMO ? "libsumo" : "traci";
-    printf("%-8s %-10s %8.3f %10s %10s %8s\n", bn, "plain", best[CASE_COUNT], "", "", "");
-    for (int c = 0; c < CASE_COUNT; c++)
-        printf("%-8s %-10s %8.3f %+9.1f%% %10.3f %8.1f\n", bn,
-               control_case_name((enum control_case)c), best[c],
-               100.0 * (best[c] - best[CASE_COUNT]) / best[CASE_COUNT],
-               1000.0 * (best[c] - best[CASE_COUNT]) / p->n_steps, res[c].tts_veh_h);
-    fflush(stdout);
     return CAV_OK;
+}
+
+static int by_value(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static void print_bridge(const struct params *p, double best[2][CASE_COUNT + 1],
+                         double tts[2][CASE_COUNT])
+{
+    const char *bn[] = {"libsumo", "traci"};
+    for (int b = 0; b < 2; b++) {
+        double plain = best[b][CASE_COUNT];
+        printf("%-8s %-10s %8.3f %10s %10s %8s\n", bn[b], "plain", plain, "", "", "");
+        for (int c = 0; c < CASE_COUNT; c++)
+            printf("%-8s %-10s %8.3f %+9.1f%% %10.3f %8.1f\n", bn[b],
+                   control_case_name((enum control_case)c), best[b][c],
+                   100.0 * (best[b][c] - plain) / plain, 1000.0 * (best[b][c] - plain) / p->n_steps,
+                   tts[b][c]);
+    }
 }
 
 int main(void)
@@ -159,20 +181,26 @@ int main(void)
     }
     printf("(per_T_ms: extra wall time per step of T for reading and binning; the plant uses "
            "getters with libsumo, context with traci)\n");
+    const int rounds = 3;
     printf("\nbench_sumo: the bridge, closed loop, same road and time; overhead against plain "
-           "stepping\n(fastest of %d interleaved rounds for libsumo, 1 for traci)\n",
-           full ? 3 : 2);
+           "stepping\n(fastest of %d rounds, the backends in turn within each)\n",
+           rounds);
     printf("%-8s %-10s %8s %10s %10s %8s\n", "backend", "case", "run_s", "overhead", "per_T_ms",
            "tts");
-    double best[2][CASE_COUNT + 1]; /* per backend: each case, then plain stepping */
-    for (int be = 0; be < 2 && rc == 0; be++)
-        rc = bridge((enum sumo_backend)be, &p, &dr, net, be == 0 ? (full ? 3 : 2) : 1, best[be]);
+    double best[2][CASE_COUNT + 1], tts[2][CASE_COUNT], ratio[3];
+    if (rc == 0)
+        rc = bridge(&p, &dr, net, rounds, best, tts, ratio);
     if (rc == 0) {
+        print_bridge(&p, best, tts);
         printf("\nbench_sumo: the same closed-loop run under traci against libsumo\n");
         for (int c = 0; c < CASE_COUNT; c++)
-            printf("traci/libsumo %-10s %5.2fx\n", control_case_name((enum control_case)c),
-                   best[1][c] / best[0][c]);
+            printf("traci/libsumo %-10s %5.2fx (fastest against fastest)\n",
+                   control_case_name((enum control_case)c), best[1][c] / best[0][c]);
         printf("traci/libsumo %-10s %5.2fx\n", "plain", best[1][CASE_COUNT] / best[0][CASE_COUNT]);
+        qsort(ratio, (size_t)rounds, sizeof ratio[0], by_value);
+        printf("traci/libsumo, the five cases' runs of a round summed: median of %d rounds %.2fx "
+               "(%.2f to %.2f)\n",
+               rounds, ratio[rounds / 2], ratio[0], ratio[rounds - 1]);
     }
     draw_release(&dr);
     return rc ? 1 : 0;

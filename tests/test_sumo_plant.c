@@ -105,13 +105,14 @@ static double vehicles_on(const struct plant_view *v, const struct params *p)
  * from x = x0 + lane position (x0 = 500 m), which rounds to ~2e-13 m.  A
  * third run reads the same road with main's lanes drawn through a midpoint
  * (bent_net), where the context read asks the lane ids instead: the same
- * to the bit.
+ * to the bit.  And libsumo's context read (a standing subscription, where
+ * traci's is a one-shot) of the straight road sees what traci's getters do.
  */
-static void run_views(int method, const char *net, const struct params *p, const struct draw *dr,
-                      double *rho, double *cav_y, double *cav_v, int *n_cavs)
+static void run_views(enum sumo_backend b, int method, const char *net, const struct params *p,
+                      const struct draw *dr, double *rho, double *cav_y, double *cav_v, int *n_cavs)
 {
     struct sumo_options o;
-    options(&o, SUMO_BACKEND_TRACI);
+    options(&o, b);
     o.read_method = method;
     if (net) {
         snprintf(o.net_path, sizeof o.net_path, "%s", net);
@@ -177,27 +178,31 @@ static void test_read_methods_agree(void **state)
     int *n_a = calloc((size_t)p.n_steps, sizeof *n_a),
         *n_b = calloc((size_t)p.n_steps, sizeof *n_b);
     assert_true(rho_a && rho_b && y_a && y_b && v_a && v_b && n_a && n_b);
-    run_views(SHIM_READ_CONTEXT, NULL, &p, &dr, rho_a, y_a, v_a, n_a);
-    run_views(SHIM_READ_GETTERS, NULL, &p, &dr, rho_b, y_b, v_b, n_b);
+    run_views(SUMO_BACKEND_TRACI, SHIM_READ_GETTERS, NULL, &p, &dr, rho_b, y_b, v_b, n_b);
+    const enum sumo_backend straight_by[] = {SUMO_BACKEND_TRACI, SUMO_BACKEND_LIBSUMO};
+    for (int k = 0; k < 2; k++) {
+        memset(y_a, 0, slots * sizeof *y_a);
+        memset(v_a, 0, slots * sizeof *v_a);
+        run_views(straight_by[k], SHIM_READ_CONTEXT, NULL, &p, &dr, rho_a, y_a, v_a, n_a);
+        assert_memory_equal(rho_a, rho_b, cells * sizeof *rho_a);
+        assert_memory_equal(n_a, n_b, (size_t)p.n_steps * sizeof *n_a);
+        int moving = 0;
+        for (size_t i = 0; i < slots; i++) {
+            assert_true(fabs(y_a[i] - y_b[i]) <= 1e-12); /* km */
+            assert_true(v_a[i] == v_b[i]);
+            moving += v_a[i] > 0.0;
+        }
+        assert_true(moving > 0); /* there were CAVs, and they moved */
+    }
     double on_road = 0.0;
-    for (size_t k = 0; k < cells; k++) {
-        assert_true(rho_a[k] == rho_b[k]);
-        on_road += rho_a[k];
-    }
+    for (size_t i = 0; i < cells; i++)
+        on_road += rho_b[i];
     assert_true(on_road > 0.0); /* the road was not empty */
-    assert_memory_equal(n_a, n_b, (size_t)p.n_steps * sizeof *n_a);
-    int moving = 0;
-    for (size_t k = 0; k < slots; k++) {
-        assert_true(fabs(y_a[k] - y_b[k]) <= 1e-12); /* km */
-        assert_true(v_a[k] == v_b[k]);
-        moving += v_a[k] > 0.0;
-    }
-    assert_true(moving > 0); /* there were CAVs, and they moved */
     char bent[512];
     bent_net(bent, sizeof bent);
     memset(y_a, 0, slots * sizeof *y_a);
     memset(v_a, 0, slots * sizeof *v_a);
-    run_views(SHIM_READ_CONTEXT, bent, &p, &dr, rho_a, y_a, v_a, n_a);
+    run_views(SUMO_BACKEND_TRACI, SHIM_READ_CONTEXT, bent, &p, &dr, rho_a, y_a, v_a, n_a);
     assert_memory_equal(rho_a, rho_b, cells * sizeof *rho_a);
     assert_memory_equal(n_a, n_b, (size_t)p.n_steps * sizeof *n_a);
     assert_memory_equal(y_a, y_b, slots * sizeof *y_a);
