@@ -13,7 +13,9 @@ S=scenarios/short.ini
 
 setup_file() {
     load helper
-    "$CAVSIM" sweep "$S" --runs 3 --quiet --out "$F/s.csv"
+    # one worker: rows in job order, so row 2 is (G 0.5, p_p 0.1, p_a 0.3, run 0,
+    # none), which the checks below edit (with two, whichever job ends first)
+    "$CAVSIM" sweep "$S" --runs 3 --jobs 1 --quiet --out "$F/s.csv"
 }
 
 # copy_sweep NAME: $T/NAME.csv and its sidecar, copies of the reference.

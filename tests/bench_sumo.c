@@ -12,7 +12,7 @@
  * speed and colour commands), against plain stepping, which is our
  * overhead per step, in three rounds with the backends in turn.
  * Wall-clock seconds; the figures are noisy (x2 run to run on a busy
- * machine), so each reading is run three times and each case once per
+ * machine), so each reading is run twice and each case once per
  * round, the fastest shown (traci + getters, ~30 s per hour, once), and the
  * traci/libsumo ratio of the closed loop is also the median over the
  * rounds of each round's own ratio (all cases summed).
@@ -38,7 +38,7 @@ static int failed(const struct diag *d, int rc)
 static int one(enum sumo_backend b, bool skip, int method, const struct params *p,
                const struct draw *dr, const char *net, struct sumo_timing *best)
 {
-    int reps = (b == SUMO_BACKEND_TRACI && method == SHIM_READ_GETTERS) ? 1 : 3; /* ~30 s each */
+    int reps = (b == SUMO_BACKEND_TRACI && method == SHIM_READ_GETTERS) ? 1 : 2; /* ~30 s each */
     for (int rep = 0; rep < reps; rep++) {
         struct sumo_options o;
         sumo_options_default(&o);
