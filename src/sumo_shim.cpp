@@ -540,26 +540,14 @@ bool on_straight_lane(const EdgeRead &r, double x, double y, int *lane, double *
 }
 
 /* Fuel and CO2 of the vehicles on the metered edge in the step just made,
- * mg/s: libsumo asks, traci reads the variable subscription that came with
- * the step (no round trip). */
+ * mg/s, asked for (two round trips under traci).  Not a subscription: SUMO's
+ * server evaluates a subscription after every SUMO step, and this one sums
+ * the emission model over every vehicle on the edge, so a standing one
+ * cost ~1.5 ms per T of 3.6 s (six steps) where two questions cost ~0.1. */
 void meter_rates(Impl *p, double *fuel, double *co2)
 {
-#ifdef SHIM_TRACI
-    const libsumo::TraCIResults r = S::Edge::getSubscriptionResults(p->metered);
-    auto f = r.find(libsumo::VAR_FUELCONSUMPTION);
-    auto c = r.find(libsumo::VAR_CO2EMISSION);
-    const libsumo::TraCIDouble *fd =
-        f == r.end() ? nullptr : dynamic_cast<const libsumo::TraCIDouble *>(f->second.get());
-    const libsumo::TraCIDouble *cd =
-        c == r.end() ? nullptr : dynamic_cast<const libsumo::TraCIDouble *>(c->second.get());
-    if (!fd || !cd)
-        throw libsumo::TraCIException("no fuel/CO2 subscription results for edge " + p->metered);
-    *fuel = fd->value;
-    *co2 = cd->value;
-#else
     *fuel = S::Edge::getFuelConsumption(p->metered);
     *co2 = S::Edge::getCO2Emission(p->metered);
-#endif
 }
 
 void push_vehicle(Impl *p, const std::string &id, double pos, double v, int lane)
@@ -762,9 +750,6 @@ int shim_meter_edge(struct sumo_shim *h, const char *edge)
     p->fuel_mg = p->co2_mg = 0.0;
     p->step_s = S::Simulation::getDeltaT();
     p->now = S::Simulation::getTime();
-#ifdef SHIM_TRACI
-    S::Edge::subscribe(p->metered, {libsumo::VAR_FUELCONSUMPTION, libsumo::VAR_CO2EMISSION});
-#endif
     SHIM_END
 }
 
