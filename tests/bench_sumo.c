@@ -26,6 +26,8 @@
 #include "plant_sumo.h"
 #include "sumo_shim.h"
 
+#define BRIDGE_ROUNDS 3 /* of the closed-loop comparison */
+
 /* Say why a run failed; returns rc. */
 static int failed(const struct diag *d, int rc)
 {
@@ -181,15 +183,14 @@ int main(void)
     }
     printf("(per_T_ms: extra wall time per step of T for reading and binning; the plant uses "
            "getters with libsumo, context with traci)\n");
-    const int rounds = 3;
     printf("\nbench_sumo: the bridge, closed loop, same road and time; overhead against plain "
            "stepping\n(fastest of %d rounds, the backends in turn within each)\n",
-           rounds);
+           BRIDGE_ROUNDS);
     printf("%-8s %-10s %8s %10s %10s %8s\n", "backend", "case", "run_s", "overhead", "per_T_ms",
            "tts");
-    double best[2][CASE_COUNT + 1], tts[2][CASE_COUNT], ratio[3];
+    double best[2][CASE_COUNT + 1], tts[2][CASE_COUNT], ratio[BRIDGE_ROUNDS];
     if (rc == 0)
-        rc = bridge(&p, &dr, net, rounds, best, tts, ratio);
+        rc = bridge(&p, &dr, net, BRIDGE_ROUNDS, best, tts, ratio);
     if (rc == 0) {
         print_bridge(&p, best, tts);
         printf("\nbench_sumo: the same closed-loop run under traci against libsumo\n");
@@ -197,10 +198,10 @@ int main(void)
             printf("traci/libsumo %-10s %5.2fx (fastest against fastest)\n",
                    control_case_name((enum control_case)c), best[1][c] / best[0][c]);
         printf("traci/libsumo %-10s %5.2fx\n", "plain", best[1][CASE_COUNT] / best[0][CASE_COUNT]);
-        qsort(ratio, (size_t)rounds, sizeof ratio[0], by_value);
+        qsort(ratio, (size_t)BRIDGE_ROUNDS, sizeof ratio[0], by_value);
         printf("traci/libsumo, the five cases' runs of a round summed: median of %d rounds %.2fx "
                "(%.2f to %.2f)\n",
-               rounds, ratio[rounds / 2], ratio[0], ratio[rounds - 1]);
+               BRIDGE_ROUNDS, ratio[BRIDGE_ROUNDS / 2], ratio[0], ratio[BRIDGE_ROUNDS - 1]);
     }
     draw_release(&dr);
     return rc ? 1 : 0;

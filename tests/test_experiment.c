@@ -133,6 +133,7 @@ static void free_tts_on_the_ctm_is_the_shifted_draw(void **state)
 static void uncontrolled_runs_ignore_the_cavs(void **state)
 {
     (void)state;
+    assert_true(plant_ctm_factory.uncontrolled_ignores_cavs); /* what a sweep relies on */
     const double cav_settings[][3] = {
         {0.5, 0.1, 0.3}, {2.5, 0.7, 0.3}, {1.0, 0.3, 0.7}, {0.2, 0.0, 0.0}};
     for (int channel = 0; channel < 2; channel++) {
@@ -174,7 +175,6 @@ static void uncontrolled_runs_ignore_the_cavs(void **state)
                 if (k == 1) /* other CAVs: control comes out otherwise */
                     assert_true(fabs(predefined - first_predefined) > 1e-6);
             }
-            assert_true(plant_ctm_factory.uncontrolled_ignores_cavs);
             draw_release(&dr);
         }
     }
