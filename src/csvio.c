@@ -30,6 +30,7 @@
 #include <unistd.h>
 
 #include "decimal.h"
+#include "safefile.h"
 
 /* ---- writing ------------------------------------------------------------ */
 
@@ -39,9 +40,9 @@ int csv_writer_open(struct csv_writer *w, const char *path, const char *mode, st
 {
     memset(w, 0, sizeof *w);
     w->path = path;
-    w->f = fopen(path, mode);
+    w->f = safefile_fopen(path, mode[0] == 'a' ? SAFEFILE_APPEND : SAFEFILE_TRUNCATE, d);
     if (!w->f)
-        return diag_set(d, CAV_EIO, path, 0, NULL, "cannot open for writing: %s", strerror(errno));
+        return CAV_EIO;
     w->owns_file = true;
     return CAV_OK;
 }
@@ -224,7 +225,7 @@ int csv_writer_close(struct csv_writer *w, struct diag *d)
         if (w->owns_file && w->failed) {
             /* what stdio still holds cannot be written: drop it, cut to whole rows */
             fclose(w->f);
-            int fd = open(w->path, O_RDWR); /* the stream may be write-only */
+            int fd = safefile_open(w->path, SAFEFILE_EXISTING, NULL); /* the stream may be write-only */
             if (fd >= 0) {
                 keep_whole_rows(fd);
                 close(fd);
@@ -488,9 +489,9 @@ int csv_parse_buffer(struct csv_table *t, const char *name, const char *data, si
 int csv_read_table(struct csv_table *t, const char *path, bool allow_partial_tail, struct diag *d)
 {
     memset(t, 0, sizeof *t);
-    FILE *f = fopen(path, "rb");
+    FILE *f = safefile_fopen_read(path, d);
     if (!f)
-        return diag_set(d, CAV_EIO, path, 0, NULL, "cannot open: %s", strerror(errno));
+        return CAV_EIO;
     size_t len = 0;
     bool nomem;
     char *data = slurp(f, &len, &nomem);

@@ -293,19 +293,25 @@ static void numbers_are_decimal(void **state)
     unlink(path);
 }
 
-/* A full device: the failure is reported with its reason. */
+/* A full device (a stream the caller opened, as stdout is): the failure is
+ * reported with its reason.  csv_writer_open itself refuses a device. */
 static void write_error_named(void **state)
 {
     (void)state;
     struct csv_writer w;
     struct diag d;
-    assert_int_equal(csv_writer_open(&w, "/dev/full", "w", &d), CAV_OK);
+    assert_int_equal(csv_writer_open(&w, "/dev/full", "w", &d), CAV_EIO);
+    assert_non_null(strstr(d.reason, "device"));
+    FILE *f = fopen("/dev/full", "w");
+    assert_non_null(f);
+    csv_writer_wrap(&w, f, "/dev/full");
     static const char *const header[] = {"a", "b", NULL};
     csv_header(&w, header);
     diag_clear(&d);
     assert_int_equal(csv_writer_close(&w, &d), CAV_EIO);
     assert_string_equal(d.file, "/dev/full");
     assert_non_null(strstr(d.reason, strerror(ENOSPC)));
+    fclose(f);
 }
 
 /* A file-size limit in the middle of a row: the file keeps whole rows. */
