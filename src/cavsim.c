@@ -23,6 +23,7 @@
 #include "calibrate.h"
 #include "plant_sumo.h"
 #include "run_output.h"
+#include "safefile.h"
 #include "scenario.h"
 #include "summarize.h"
 #include "sweep.h"
@@ -821,7 +822,7 @@ static int cmd_compare(int argc, char **argv)
     if (rc == CAV_OK)
         rc = plant_choice_output_root(&a.plant, a.out_dir, &d);
     if (rc == CAV_OK)
-        rc = run_output_mkdirs(a.out_dir, &d);
+        rc = safefile_mkdirs(a.out_dir, &d);
     if (rc == CAV_OK) {
         snprintf(path, sizeof path, "%s/compare.csv", a.out_dir);
         rc = csv_writer_open(&w, path, "w", &d);

@@ -27,7 +27,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "run_output.h"
+#include "safefile.h"
 #include "sumo_load.h"
 #include "sumo_net.h"
 #include "sumo_shim.h"
@@ -984,7 +984,7 @@ static int run_files_dir(const char *root, const char *label, char *out, size_t 
     int n = snprintf(out, size, "%s/%s", root, label[0] ? label : "run");
     if (n < 0 || (size_t)n >= size)
         return diag_set(d, CAV_EIO, root, 0, NULL, "path too long");
-    return run_output_mkdirs(out, d);
+    return safefile_mkdirs(out, d);
 }
 
 static int plant_sumo_open(void *ctx, const struct params *p, const struct draw *dr,

@@ -11,6 +11,7 @@
 #include <sys/stat.h>
 #include <sys/types.h>
 
+#include "safefile.h"
 #include "version.h"
 
 static const char *const table_name[4] = {"density.csv", "estimate.csv", "cavs.csv", "waves.csv"};
@@ -30,33 +31,6 @@ void run_output_format_num(double v, char *buf, size_t size)
         snprintf(buf, size, "%.17g", v);
 }
 
-int run_output_mkdirs(const char *dir, struct diag *d)
-{
-    char buf[RUN_DIR_PATH_MAX];
-    if (!dir[0])
-        return diag_set(d, CAV_EIO, NULL, 0, NULL, "empty output directory name");
-    if (strlen(dir) >= sizeof buf)
-        return diag_set(d, CAV_EIO, dir, 0, NULL, "path too long");
-    snprintf(buf, sizeof buf, "%s", dir);
-    for (char *p = buf + 1;; p++) {
-        bool end = *p == '\0';
-        if (*p == '/' || end) {
-            char saved = *p;
-            *p = '\0';
-            if (mkdir(buf, 0777) != 0 && errno != EEXIST)
-                return diag_set(d, CAV_EIO, buf, 0, NULL, "cannot create directory: %s",
-                                strerror(errno));
-            struct stat st;
-            if (stat(buf, &st) != 0 || !S_ISDIR(st.st_mode))
-                return diag_set(d, CAV_EIO, buf, 0, NULL, "not a directory");
-            *p = saved;
-        }
-        if (end)
-            break;
-    }
-    return CAV_OK;
-}
-
 static int join(char *out, size_t size, const char *dir, const char *name, struct diag *d)
 {
     int n = snprintf(out, size, "%s/%s", dir, name);
@@ -68,7 +42,7 @@ static int join(char *out, size_t size, const char *dir, const char *name, struc
 int run_dir_open(struct run_dir *rd, const char *dir, struct diag *d)
 {
     memset(rd, 0, sizeof *rd);
-    int rc = run_output_mkdirs(dir, d);
+    int rc = safefile_mkdirs(dir, d);
     if (rc != CAV_OK)
         return rc;
     snprintf(rd->dir, sizeof rd->dir, "%s", dir);

@@ -36,9 +36,6 @@ struct run_dir {
     struct run_outputs out; /* points at w[]                  */
 };
 
-/* mkdir -p dir; returns CAV_OK or CAV_EIO naming the component that failed. */
-int run_output_mkdirs(const char *dir, struct diag *d);
-
 /*
  * Make dir and create the four per-step tables with headers.  Returns
  * CAV_OK or CAV_EIO (d names the file); on error everything opened so far

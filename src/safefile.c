@@ -12,6 +12,7 @@
 #include "safefile.h"
 
 #include <errno.h>
+#include <stdbool.h>
 #include <fcntl.h>
 #include <stdlib.h>
 #include <string.h>
@@ -208,4 +209,31 @@ int safefile_exists(const char *path)
 {
     struct stat st;
     return lstat(path, &st) == 0;
+}
+
+int safefile_mkdirs(const char *dir, struct diag *d)
+{
+    char buf[4096];
+    if (!dir[0])
+        return diag_set(d, CAV_EIO, NULL, 0, NULL, "empty output directory name");
+    if (strlen(dir) >= sizeof buf)
+        return diag_set(d, CAV_EIO, dir, 0, NULL, "path too long");
+    snprintf(buf, sizeof buf, "%s", dir);
+    for (char *p = buf + 1;; p++) {
+        bool end = *p == '\0';
+        if (*p == '/' || end) {
+            char saved = *p;
+            *p = '\0';
+            if (mkdir(buf, 0777) != 0 && errno != EEXIST)
+                return diag_set(d, CAV_EIO, buf, 0, NULL, "cannot create directory: %s",
+                                strerror(errno));
+            struct stat st;
+            if (stat(buf, &st) != 0 || !S_ISDIR(st.st_mode))
+                return diag_set(d, CAV_EIO, buf, 0, NULL, "not a directory");
+            *p = saved;
+        }
+        if (end)
+            break;
+    }
+    return CAV_OK;
 }

@@ -59,6 +59,10 @@ FILE *safefile_temp_beside(const char *path, char *tmp, size_t tmp_size, struct 
  * CAV_EIO with d filled. */
 int safefile_commit(FILE *f, const char *tmp, const char *path, struct diag *d);
 
+/* mkdir -p dir (mode 0777 under the umask); CAV_OK or CAV_EIO naming the
+ * component that failed or is not a directory. */
+int safefile_mkdirs(const char *dir, struct diag *d);
+
 /* true if path exists as anything (a dangling symlink counts). */
 int safefile_exists(const char *path);
 
