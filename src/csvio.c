@@ -225,7 +225,8 @@ int csv_writer_close(struct csv_writer *w, struct diag *d)
         if (w->owns_file && w->failed) {
             /* what stdio still holds cannot be written: drop it, cut to whole rows */
             fclose(w->f);
-            int fd = safefile_open(w->path, SAFEFILE_EXISTING, NULL); /* the stream may be write-only */
+            int fd =
+                safefile_open(w->path, SAFEFILE_EXISTING, NULL); /* the stream may be write-only */
             if (fd >= 0) {
                 keep_whole_rows(fd);
                 close(fd);

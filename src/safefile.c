@@ -65,8 +65,9 @@ static int make_blocking(int fd, const char *path, struct diag *d)
 static int open_error(const char *path, int e, struct diag *d)
 {
     if (e == ELOOP)
-        return diag_set(d, CAV_EIO, path, 0, NULL, "refused: a symlink (cavsim never writes "
-                                                   "through one)");
+        return diag_set(d, CAV_EIO, path, 0, NULL,
+                        "refused: a symlink (cavsim never writes "
+                        "through one)");
     if (e == ENXIO)
         return diag_set(d, CAV_EIO, path, 0, NULL, "refused: a FIFO, not a regular file");
     if (e == EEXIST)

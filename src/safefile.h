@@ -24,11 +24,11 @@
 
 /* How a file is opened for writing. */
 enum safefile_mode {
-    SAFEFILE_TRUNCATE, /* create or truncate (fopen's "w")                 */
-    SAFEFILE_APPEND,   /* create or append (fopen's "a")                   */
-    SAFEFILE_EXISTING, /* open an existing file read-write, no create      */
+    SAFEFILE_TRUNCATE,        /* create or truncate (fopen's "w")                 */
+    SAFEFILE_APPEND,          /* create or append (fopen's "a")                   */
+    SAFEFILE_EXISTING,        /* open an existing file read-write, no create      */
     SAFEFILE_APPEND_EXISTING, /* append to an existing file, no create     */
-    SAFEFILE_EXCLUSIVE /* create a new file; it must not exist (O_EXCL)    */
+    SAFEFILE_EXCLUSIVE        /* create a new file; it must not exist (O_EXCL)    */
 };
 
 /* Open path for writing in mode m; returns a descriptor (O_CLOEXEC, blocking)

@@ -75,8 +75,8 @@ static void symlink_refused_target_untouched(void **state)
         diag_clear(&d);
         assert_true(safefile_open(t->path, all_modes[k], &d) < 0);
         assert_string_equal(d.file, t->path);
-        assert_non_null(strstr(d.reason, all_modes[k] == SAFEFILE_EXCLUSIVE ? "exists"
-                                                                            : "symlink"));
+        assert_non_null(
+            strstr(d.reason, all_modes[k] == SAFEFILE_EXCLUSIVE ? "exists" : "symlink"));
     }
     assert_int_equal(size_of(t->target), 8);
     unlink(t->path);
