@@ -373,6 +373,8 @@ static void read_row_end(int term, void *data)
                          "end of the file",
                          c->line - c->break_line + 1);
     }
+    if (c->rc == CAV_OK && term == -1 && c->allow_partial_tail && c->t->header)
+        c->t->torn_line = c->row_line; /* for the reader to report */
     if (c->rc != CAV_OK || (term == -1 && c->allow_partial_tail)) {
         row_discard(c); /* a torn last line: no line break after it */
         return;

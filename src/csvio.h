@@ -56,12 +56,15 @@ struct csv_table {
     long n_rows;   /* data rows, header excluded                 */
     char **cell;   /* [n_rows * n_cols], row-major               */
     long *line;    /* [n_rows] 1-based file line of each row     */
+    long torn_line; /* allow_partial_tail: the line of the torn last
+                       row that was dropped (no line end after it), 0 if none */
 };
 
 /*
  * Read path (header + rows).  Every row must have the header's number of
  * fields.  A file that ends in the middle of a row (an interrupted writer)
- * is accepted with that partial last row dropped when allow_partial_tail.
+ * is accepted with that partial last row dropped when allow_partial_tail
+ * (its line in t->torn_line, so that the reader can report it).
  * Returns CAV_OK, CAV_EIO, CAV_EPARSE (with line), CAV_ENOMEM.
  * The caller frees with csv_table_free().
  */

@@ -76,7 +76,7 @@ double experiment_plain_ratio(double x, double x_unc)
 double experiment_delay_ratio(double tts, double tts_unc, double tts_min)
 {
     double denom = tts_unc - tts_min;
-    if (denom == 0.0)
+    if (!(denom >= EXPERIMENT_REMOVABLE_MIN_VEH_H)) /* also NaN inputs */
         return NAN;
     return (tts - tts_min) / denom;
 }

@@ -78,7 +78,15 @@ int experiment_run(const struct params *p, const struct draw *dr, enum control_c
  * is NaN (a plant without emissions) or x_unc is not positive. */
 double experiment_plain_ratio(double x, double x_unc);
 
-/* (tts - tts_min) / (tts_unc - tts_min); NaN if the denominator is 0. */
+/*
+ * The delay ratio (tts - tts_min) / (tts_unc - tts_min), all in veh*h, with
+ * tts_unc the TTS of case none of the same draw and tts_min the least TTS
+ * the inflow allows.  NaN (an empty field) where the denominator, the delay
+ * case none has, is below EXPERIMENT_REMOVABLE_MIN_VEH_H (1 veh*h) or any
+ * input is NaN: the same rule as the removable ratio's, as a ratio of two
+ * near-zero (or negative) delays is noise that flips sign.  (Case none's
+ * own ratio is 1 by definition; the sweep and the CLI write it so.)
+ */
 double experiment_delay_ratio(double tts, double tts_unc, double tts_min);
 
 /*

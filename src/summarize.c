@@ -121,6 +121,7 @@ static void print_csv(FILE *out, const struct group *g, long n, bool channel)
         csv_field_int(&w, g[i].n_removable);
         csv_field_num(&w, g[i].med_fuel, 6); /* NaN (CTM) stays empty */
         csv_field_num(&w, g[i].med_co2, 6);
+        csv_field_int(&w, g[i].n_ratio);
         if (channel) {
             csv_field_num(&w, g[i].noise, 15);
             csv_field_num(&w, g[i].p_loss, 15);
@@ -239,6 +240,22 @@ static bool same_block(const struct group *a, const struct group *b)
            a->p_loss == b->p_loss && a->latency_steps == b->latency_steps;
 }
 
+/* Under a block of delay ratios, the rows of groups [b, i) whose ratio is
+ * empty (left out of the medians), when there are any. */
+static void print_delay_empty(FILE *out, const struct group *g, long b, long i)
+{
+    long empty = 0, rows = 0;
+    for (long k = b; k < i; k++) {
+        empty += g[k].n_rows - g[k].n_ratio;
+        rows += g[k].n_rows;
+    }
+    if (empty > 0)
+        fprintf(out,
+                "(%ld of %ld rows without a delay ratio, their case none delayed under %g veh h: "
+                "left out of the medians)\n",
+                empty, rows, EXPERIMENT_REMOVABLE_MIN_VEH_H);
+}
+
 static void print_table(FILE *out, const struct group *g, long n, bool has_removable)
 {
     bool has_case[CASE_COUNT];
@@ -251,6 +268,7 @@ static void print_table(FILE *out, const struct group *g, long n, bool has_remov
         while (i < n && same_block(&g[i], &g[b]))
             i++;
         print_block(out, g, b, i, has_case, TABLE_DELAY);
+        print_delay_empty(out, g, b, i);
         fputc('\n', out);
         if (has_removable)
             print_block(out, g, b, i, has_case, TABLE_REMOVABLE);
@@ -352,6 +370,23 @@ static int group_medians(struct group *g, long n, const struct row *rows, const 
     return CAV_OK;
 }
 
+/* A file whose last row is cut short is not summarized (its group would
+ * count one run less): CAV_EPARSE naming the line, and how to repair it,
+ * or that a running sweep (it holds the file's lock) is writing it. */
+static int torn_refuse(const char *path, long line, struct diag *d)
+{
+    long writer = sweep_file_writer(path);
+    if (writer > 0)
+        return diag_set(d, CAV_EPARSE, path, line, NULL,
+                        "the last row is still being written by a running sweep (pid %ld): "
+                        "summarize when it has finished",
+                        writer);
+    return diag_set(d, CAV_EPARSE, path, line, NULL,
+                    "the last row is cut short (a sweep killed while writing it): resume the "
+                    "sweep with the same command, or `cavsim sweep --fill-in` after a merge, "
+                    "to repair it");
+}
+
 int summarize_file(const char *path, bool csv, FILE *out, struct diag *d)
 {
     /* the rows resume and merge accept: on FILE.meta's grid when there is one */
@@ -368,6 +403,11 @@ int summarize_file(const char *path, bool csv, FILE *out, struct diag *d)
     free(grid);
     if (rc != CAV_OK)
         return rc;
+    if (sr.torn_line > 0) {
+        rc = torn_refuse(path, sr.torn_line, d);
+        sweep_rows_free(&sr);
+        return rc;
+    }
     const long n_rows = sr.n;
     const bool channel = sr.has_channel;
     size_t m = (size_t)(n_rows > 0 ? n_rows : 1);

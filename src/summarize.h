@@ -4,7 +4,9 @@
  * Rows are grouped by (plant, G, p_p, p_a, case), and in a sweep over the
  * channel (its rows have the columns noise, p_loss, latency_steps and
  * observer) by those too, with the median RMSE beside.  Per group: the number of
- * runs, the median delay ratio (empty/NaN ratios ignored), the reduction of
+ * runs, the median delay ratio over the rows that have one (delay_runs of
+ * them: the ratio is empty where case none's delay TTS_unc - TTS_min is
+ * under 1 veh h, experiment_delay_ratio), the reduction of
  * the delay in % (100 (1 - median)), the median messages per run, and the
  * median removable ratio over the rows that have one (removable_runs of
  * them; a file without the column, from an older cavsim, has none).  The
@@ -25,7 +27,7 @@
 #define SUMMARIZE_CSV_HEADER                                                                       \
     "plant,G_km,p_p,p_a,case,runs,median_delay_ratio,reduction_pct,median_messages,"               \
     "paper_reduction_pct,median_removable_ratio,removable_runs,median_fuel_ratio,"                 \
-    "median_co2_ratio"
+    "median_co2_ratio,delay_runs"
 
 /* The columns `summarize --csv` appends for a sweep over the channel. */
 #define SUMMARIZE_CHANNEL_COLUMNS "noise,p_loss,latency_steps,observer,median_rmse"

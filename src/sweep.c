@@ -11,7 +11,7 @@
  * job's rows, one line per case in grid order, or the formatted diagnostic
  * when head.code < 0.
  */
-#define _DEFAULT_SOURCE /* kill, open_memstream, ftruncate, sigaction */
+#define _GNU_SOURCE /* pipe2; kill, open_memstream, ftruncate, sigaction */
 #include "sweep.h"
 
 #include <errno.h>
@@ -33,6 +33,7 @@
 #include "decimal.h"
 #include "draw.h"
 #include "run_output.h"
+#include "safefile.h"
 #include "sweep_channel.h"
 #include "sweep_rows.h"
 #include "version.h"
@@ -207,11 +208,10 @@ static void meta_path(char *buf, size_t size, const char *csv_path)
 /* Write m to path via a temporary file and rename().  CAV_OK or CAV_EIO. */
 static int meta_write(struct sweep_meta *m, const char *path, struct diag *d)
 {
-    char tmp[RUN_DIR_PATH_MAX + 16];
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    FILE *f = fopen(tmp, "w");
+    char tmp[RUN_DIR_PATH_MAX + 32];
+    FILE *f = safefile_temp_beside(path, tmp, sizeof tmp, d);
     if (!f)
-        return diag_set(d, CAV_EIO, tmp, 0, NULL, "cannot open for writing: %s", strerror(errno));
+        return CAV_EIO;
     fprintf(f, "# cavsim sweep sidecar: what made the CSV beside it (key=value)\n");
     for (int i = 0; i < N_META_FIELDS; i++) {
         /* keep the file line-based: no line break inside a value */
@@ -222,28 +222,19 @@ static int meta_write(struct sweep_meta *m, const char *path, struct diag *d)
             continue;
         fprintf(f, "%s=%s\n", meta_fields[i].key, meta_value(m, i));
     }
-    errno = 0;
-    int err = fflush(f) != 0 || ferror(f) ? (errno ? errno : EIO) : 0;
-    if (fclose(f) != 0 && !err)
-        err = errno;
-    if (err) {
-        remove(tmp);
-        return diag_set(d, CAV_EIO, tmp, 0, NULL, "write failed: %s", strerror(err));
-    }
-    if (rename(tmp, path) != 0)
-        return diag_set(d, CAV_EIO, path, 0, NULL, "cannot rename %s: %s", tmp, strerror(errno));
-    return CAV_OK;
+    return safefile_commit(f, tmp, path, d);
 }
 
 /* Read path into m.  CAV_OK, CAV_EIO (errno in *err) or CAV_EPARSE. */
 static int meta_read(struct sweep_meta *m, const char *path, int *err, struct diag *d)
 {
     memset(m, 0, sizeof *m);
-    FILE *f = fopen(path, "r");
-    if (!f) {
-        *err = errno;
-        return diag_set(d, CAV_EIO, path, 0, NULL, "cannot open: %s", strerror(errno));
-    }
+    *err = safefile_exists(path) ? 0 : ENOENT;
+    if (*err)
+        return diag_set(d, CAV_EIO, path, 0, NULL, "cannot open: %s", strerror(*err));
+    FILE *f = safefile_fopen_read(path, d);
+    if (!f)
+        return CAV_EIO;
     char line[META_TEXT_MAX + 128];
     long ln = 0;
     int rc = CAV_OK;
@@ -271,10 +262,11 @@ static int meta_read(struct sweep_meta *m, const char *path, int *err, struct di
 /* CAV_OK if a and b agree on every must_agree field, else CAV_ECONFLICT
  * naming the first difference.  what_a/what_b say where each comes from. */
 static int meta_compare(struct sweep_meta *a, const char *what_a, struct sweep_meta *b,
-                        const char *what_b, const char *file, struct diag *d)
+                        const char *what_b, const char *file, bool runs_too, struct diag *d)
 {
     for (int i = 0; i < N_META_FIELDS; i++) {
-        if (!meta_fields[i].must_agree)
+        bool runs = strcmp(meta_fields[i].key, "runs") == 0;
+        if (!meta_fields[i].must_agree && !(runs_too && runs))
             continue;
         const char *va = meta_value(a, i), *vb = meta_value(b, i);
         if (strcmp(va, vb) != 0)
@@ -283,7 +275,8 @@ static int meta_compare(struct sweep_meta *a, const char *what_a, struct sweep_m
                             meta_fields[i].key, va, what_b, meta_fields[i].key, vb,
                             strcmp(meta_fields[i].key, "fingerprint") == 0
                                 ? " (another scenario or --set): write to another file"
-                                : "");
+                            : runs ? " (the shards of one sweep have one --runs)"
+                                   : "");
     }
     return CAV_OK;
 }
@@ -438,9 +431,9 @@ int sweep_file_expect(const char *csv_path, struct sweep_grid *g, char *plant, s
 static int cut_torn_tail(const char *path, long *cut, struct diag *d)
 {
     *cut = 0;
-    int fd = open(path, O_RDWR);
+    int fd = safefile_open(path, SAFEFILE_EXISTING, d);
     if (fd < 0)
-        return diag_set(d, CAV_EIO, path, 0, NULL, "cannot open: %s", strerror(errno));
+        return CAV_EIO;
     int rc = CAV_OK;
     off_t size = lseek(fd, 0, SEEK_END);
     if (size <= 0)
@@ -496,9 +489,9 @@ enum header_kind {
 /* Which header path starts with, into *kind.  CAV_OK or CAV_EIO. */
 static int header_check(const char *path, enum header_kind *kind, struct diag *d)
 {
-    FILE *f = fopen(path, "r");
+    FILE *f = safefile_fopen_read(path, d);
     if (!f)
-        return diag_set(d, CAV_EIO, path, 0, NULL, "cannot open: %s", strerror(errno));
+        return CAV_EIO;
     char line[1024];
     *kind = HEADER_EMPTY;
     if (fgets(line, sizeof line, f)) {
@@ -586,9 +579,9 @@ static int output_lock(const char *path, int *fd_out, struct diag *d)
     if (strlen(path) > 4096)
         return diag_set(d, CAV_EIO, path, 0, NULL, "path too long");
     snprintf(lock, sizeof lock, "%s.lock", path);
-    int fd = open(lock, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+    int fd = safefile_open(lock, SAFEFILE_APPEND, d); /* no symlink, FIFO or device */
     if (fd < 0)
-        return diag_set(d, CAV_EIO, lock, 0, NULL, "cannot create the lock: %s", strerror(errno));
+        return CAV_EIO;
     struct flock fl = {.l_type = F_WRLCK, .l_whence = SEEK_SET};
     if (fcntl(fd, F_SETLK, &fl) != 0) {
         int err = errno;
@@ -609,6 +602,21 @@ static int output_lock(const char *path, int *fd_out, struct diag *d)
     }
     *fd_out = fd;
     return CAV_OK;
+}
+
+long sweep_file_writer(const char *csv_path)
+{
+    char lock[RUN_DIR_PATH_MAX + 8];
+    snprintf(lock, sizeof lock, "%s.lock", csv_path);
+    if (!safefile_exists(lock))
+        return 0;
+    int fd = safefile_open_read(lock, NULL);
+    if (fd < 0)
+        return 0;
+    struct flock who = {.l_type = F_WRLCK, .l_whence = SEEK_SET};
+    long pid = fcntl(fd, F_GETLK, &who) == 0 && who.l_type != F_UNLCK ? (long)who.l_pid : 0;
+    close(fd);
+    return pid;
 }
 
 static void output_unlock(int fd)
@@ -682,9 +690,9 @@ static void put_row(struct csv_writer *w, const char *plant, const struct params
                     double tts_free, bool channel)
 {
     double tts_unc = unc->tts_veh_h;
+    /* case none is 1 by definition (tts == tts_unc), as the CLI writes it */
     double ratio =
         c == CASE_NONE ? 1.0 : experiment_delay_ratio(res->tts_veh_h, tts_unc, res->tts_min_veh_h);
-    /* case none: tts == tts_unc, so exactly 1 where defined */
     double removable = experiment_removable_ratio(res->tts_veh_h, tts_unc, tts_free);
     char seed[32];
     snprintf(seed, sizeof seed, "%llu", (unsigned long long)p->seed);
@@ -1039,52 +1047,108 @@ bad:
                     text);
 }
 
-/* Make sure FILE and FILE.meta exist and agree with m; cut a torn tail. */
-static int prepare_file(const char *path, const struct sweep_grid *g, struct sweep_meta *m,
-                        bool *existed, enum header_kind *kind, struct diag *d)
+/*
+ * The files a sweep or merge into out writes: out, out.meta and out.lock.
+ * Refused before any of them is touched: an empty name (CAV_EINVAL), a
+ * name too long, and any of them that exists as anything but a regular
+ * file (a symlink, even a dangling one, a FIFO, a directory, a device:
+ * CAV_EIO naming it, as safefile.h refuses it when opening).
+ */
+static int output_paths_check(const char *out, struct diag *d)
 {
-    char mpath[RUN_DIR_PATH_MAX + 8];
-    meta_path(mpath, sizeof mpath, path);
-    struct stat st;
-    *existed = stat(path, &st) == 0;
-    if (!*existed) {
-        int rc = meta_write(m, mpath, d);
-        if (rc != CAV_OK)
-            return rc;
-        int fd = open(path, O_WRONLY | O_CREAT | O_EXCL, 0666);
-        if (fd < 0)
-            return diag_set(d, CAV_EIO, path, 0, NULL, "cannot create: %s", strerror(errno));
-        const char *h = header_of(g);
-        int err = write_all(fd, h, strlen(h)) == 0 ? 0 : errno;
-        if (err && ftruncate(fd, 0) != 0) {
-            /* a torn header alone is read as no header */
-        }
-        if (close(fd) != 0 && !err)
-            err = errno;
-        return err ? diag_set(d, CAV_EIO, path, 0, NULL, "write failed: %s", strerror(err))
-                   : CAV_OK;
+    if (!out || !out[0])
+        return diag_set(d, CAV_EINVAL, NULL, 0, NULL,
+                        "the output file name is empty: name the sweep file to write");
+    if (strlen(out) > RUN_DIR_PATH_MAX - 64)
+        return diag_set(d, CAV_EINVAL, out, 0, NULL, "path too long");
+    static const char *const ext[] = {"", ".meta", ".lock"};
+    for (size_t i = 0; i < sizeof ext / sizeof ext[0]; i++) {
+        char path[RUN_DIR_PATH_MAX];
+        snprintf(path, sizeof path, "%s%s", out, ext[i]);
+        struct stat st;
+        if (lstat(path, &st) != 0 || S_ISREG(st.st_mode))
+            continue;
+        if (S_ISLNK(st.st_mode))
+            return diag_set(d, CAV_EIO, path, 0, NULL,
+                            "refused: a symlink (cavsim never writes through one)");
+        return diag_set(d, CAV_EIO, path, 0, NULL, "refused: %s, not a regular file",
+                        S_ISFIFO(st.st_mode)  ? "a FIFO"
+                        : S_ISDIR(st.st_mode) ? "a directory"
+                                              : "not a regular file");
     }
-    /* an existing file: checked here, changed only by finish_existing() */
-    struct sweep_meta old;
-    int err = 0;
-    int rc = meta_read(&old, mpath, &err, d);
-    if (rc == CAV_EIO && err == ENOENT)
-        return diag_set(d, CAV_ECONFLICT, path, 0, NULL,
-                        "exists without its sidecar %s: not resuming into it", mpath);
-    if (rc != CAV_OK)
-        return rc == CAV_EPARSE ? CAV_ECONFLICT : rc;
-    if ((rc = meta_compare(&old, mpath, m, "this sweep", path, d)) != CAV_OK)
-        return rc;
-    if ((rc = header_check(path, kind, d)) != CAV_OK)
-        return rc;
-    enum header_kind want = sweep_grid_has_channel(g) ? HEADER_CHANNEL : HEADER_CURRENT;
-    if (*kind != want && *kind != HEADER_EMPTY)
-        return header_refuse(path, *kind, "resuming into it (sweep into a new --out)", d);
     return CAV_OK;
 }
 
+/* What check_output found. */
+struct out_state {
+    bool existed;          /* FILE was there                    */
+    enum header_kind kind; /* its header (HEADER_CURRENT if new) */
+};
+
 /*
- * An existing file that passed every check (prepare_file, scan_existing):
+ * Read-only: if FILE exists, its sidecar must agree with m, its header be
+ * this sweep's (or torn/empty), and its rows (marked in have, which is
+ * cleared first) be rows of this sweep.  Nothing is changed, so a refused
+ * sweep leaves every file as it was.
+ */
+static int check_output(const char *path, const struct job_space *js, const char *plant,
+                        struct sweep_meta *m, unsigned *have, struct out_state *st,
+                        struct diag *d)
+{
+    memset(have, 0, (size_t)js->n_jobs * sizeof *have);
+    st->kind = HEADER_CURRENT;
+    st->existed = safefile_exists(path);
+    if (!st->existed)
+        return CAV_OK;
+    char mpath[RUN_DIR_PATH_MAX + 8];
+    meta_path(mpath, sizeof mpath, path);
+    struct sweep_meta *old = malloc(sizeof *old);
+    if (!old)
+        return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
+    int err = 0;
+    int rc = meta_read(old, mpath, &err, d);
+    if (rc == CAV_EIO && err == ENOENT)
+        rc = diag_set(d, CAV_ECONFLICT, path, 0, NULL,
+                      "exists without its sidecar %s: not resuming into it", mpath);
+    else if (rc == CAV_EPARSE)
+        rc = CAV_ECONFLICT;
+    if (rc == CAV_OK)
+        rc = meta_compare(old, mpath, m, "this sweep", path, false, d);
+    free(old);
+    if (rc == CAV_OK)
+        rc = header_check(path, &st->kind, d);
+    enum header_kind want = sweep_grid_has_channel(js->g) ? HEADER_CHANNEL : HEADER_CURRENT;
+    if (rc == CAV_OK && st->kind != want && st->kind != HEADER_EMPTY)
+        rc = header_refuse(path, st->kind, "resuming into it (sweep into a new --out)", d);
+    if (rc == CAV_OK && st->kind != HEADER_EMPTY)
+        rc = scan_existing(path, js, plant, have, d);
+    return rc;
+}
+
+/* A new FILE: its sidecar m, then FILE itself with its header alone. */
+static int create_output(const char *path, const struct sweep_grid *g, struct sweep_meta *m,
+                         struct diag *d)
+{
+    char mpath[RUN_DIR_PATH_MAX + 8];
+    meta_path(mpath, sizeof mpath, path);
+    int rc = meta_write(m, mpath, d);
+    if (rc != CAV_OK)
+        return rc;
+    int fd = safefile_open(path, SAFEFILE_EXCLUSIVE, d);
+    if (fd < 0)
+        return CAV_EIO;
+    const char *h = header_of(g);
+    int err = write_all(fd, h, strlen(h)) == 0 ? 0 : errno;
+    if (err && ftruncate(fd, 0) != 0) {
+        /* a torn header alone is read as no header */
+    }
+    if (close(fd) != 0 && !err)
+        err = errno;
+    return err ? diag_set(d, CAV_EIO, path, 0, NULL, "write failed: %s", strerror(err)) : CAV_OK;
+}
+
+/*
+ * An existing file that passed every check (check_output):
  * cut a torn last line, write the header again if it was torn itself, and
  * record this call in the sidecar.
  */
@@ -1103,12 +1167,13 @@ static int finish_existing(const char *path, const struct sweep_grid *g, struct 
     if ((rc = header_check(path, &kind, d)) != CAV_OK)
         return rc;
     if (kind == HEADER_EMPTY) {
-        int fd = open(path, O_WRONLY | O_APPEND);
+        int fd = safefile_open(path, SAFEFILE_APPEND_EXISTING, d);
+        if (fd < 0)
+            return CAV_EIO;
         const char *h = header_of(g);
-        if (fd < 0 || write_all(fd, h, strlen(h)) != 0) {
+        if (write_all(fd, h, strlen(h)) != 0) {
             int err = errno;
-            if (fd >= 0)
-                close(fd);
+            close(fd);
             return diag_set(d, CAV_EIO, path, 0, NULL, "write failed: %s", strerror(err));
         }
         if (close(fd) != 0)
@@ -1145,24 +1210,25 @@ int sweep_run(const struct scenario *s, const struct sweep_options *o, struct sw
         goto out;
     }
     meta_make(m, s, pf->name, runs, o->shard_k, o->shard_m, o->command_line);
-    struct stat out_st;
-    if (o->fill_in && stat(o->out_path, &out_st) != 0) {
+    if ((rc = output_paths_check(o->out_path, d)) != CAV_OK)
+        goto out;
+    if (o->fill_in && !safefile_exists(o->out_path)) {
         rc = diag_set(d, CAV_ECONFLICT, o->out_path, 0, "--fill-in",
                       "%s: nothing to fill in (merge the shards into it first, or drop "
                       "--fill-in to run the whole sweep)",
-                      strerror(errno));
+                      strerror(ENOENT));
         goto out;
     }
-    if ((rc = output_lock(o->out_path, &lock_fd, d)) != CAV_OK)
+    /* everything checked before the lock (a refused sweep creates no
+     * FILE.lock), and again under it: another cavsim may have been at it */
+    struct out_state ost;
+    if ((rc = check_output(o->out_path, &js, pf->name, m, have, &ost, d)) != CAV_OK ||
+        (rc = output_lock(o->out_path, &lock_fd, d)) != CAV_OK ||
+        (rc = check_output(o->out_path, &js, pf->name, m, have, &ost, d)) != CAV_OK)
         goto out;
-    bool existed;
-    enum header_kind kind = HEADER_CURRENT;
-    if ((rc = prepare_file(o->out_path, &s->grid, m, &existed, &kind, d)) != CAV_OK)
-        goto out;
-    if (existed && kind != HEADER_EMPTY &&
-        (rc = scan_existing(o->out_path, &js, pf->name, have, d)) != CAV_OK)
-        goto out;
-    if (existed && (rc = finish_existing(o->out_path, &s->grid, m, d)) != CAV_OK)
+    rc = ost.existed ? finish_existing(o->out_path, &s->grid, m, d)
+                     : create_output(o->out_path, &s->grid, m, d);
+    if (rc != CAV_OK)
         goto out;
 
     const unsigned all = (1u << s->grid.n_cases) - 1u;
@@ -1190,10 +1256,9 @@ int sweep_run(const struct scenario *s, const struct sweep_options *o, struct sw
         rc = CAV_OK;
         goto out;
     }
-    out_fd = open(o->out_path, O_WRONLY | O_APPEND);
+    out_fd = safefile_open(o->out_path, SAFEFILE_APPEND_EXISTING, d);
     if (out_fd < 0) {
-        rc = diag_set(d, CAV_EIO, o->out_path, 0, NULL, "cannot open for appending: %s",
-                      strerror(errno));
+        rc = CAV_EIO;
         goto out;
     }
 
@@ -1219,11 +1284,11 @@ int sweep_run(const struct scenario *s, const struct sweep_options *o, struct sw
     fflush(NULL); /* nothing buffered is written twice by a child */
     for (int i = 0; i < n_workers; i++) {
         int jp[2], rp[2];
-        if (pipe(jp) != 0) {
+        if (pipe2(jp, O_CLOEXEC) != 0) { /* a sumo a worker starts inherits neither */
             rc = diag_set(d, CAV_EIO, NULL, 0, NULL, "pipe: %s", strerror(errno));
             goto out;
         }
-        if (pipe(rp) != 0) {
+        if (pipe2(rp, O_CLOEXEC) != 0) {
             close(jp[0]);
             close(jp[1]);
             rc = diag_set(d, CAV_EIO, NULL, 0, NULL, "pipe: %s", strerror(errno));
@@ -1411,21 +1476,21 @@ static bool merge_key_same(const struct merge_key *a, const struct merge_key *b)
 
 /* Read every input's sidecar (the CSV itself must exist first: its name is
  * the one the user typed), check each one whole and that they describe
- * one sweep.  The first one's meta is left in *first, its grid in *g, and
- * the largest run count of them all in first->runs. */
+ * one sweep: every grid setting, the scenario's fingerprint, seed, plant
+ * and --runs agree (only the shard may differ).  The first one's meta is
+ * left in *first, its grid in *g. */
 static int merge_check_metas(const char *const *in, int n_in, struct sweep_meta *first,
                              struct sweep_meta *m, struct sweep_grid *g, struct diag *d)
 {
     char mpath[RUN_DIR_PATH_MAX + 8], first_mpath[RUN_DIR_PATH_MAX + 8];
-    int err, max_runs = 0;
+    int err;
     struct sweep_grid *gi = malloc(sizeof *gi);
     if (!gi)
         return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
     int rc = CAV_OK;
     for (int i = 0; i < n_in && rc == CAV_OK; i++) {
-        struct stat st;
-        if (stat(in[i], &st) != 0) {
-            rc = diag_set(d, CAV_ECONFLICT, in[i], 0, NULL, "cannot open: %s%s", strerror(errno),
+        if (!safefile_exists(in[i])) {
+            rc = diag_set(d, CAV_ECONFLICT, in[i], 0, NULL, "cannot open: %s%s", strerror(ENOENT),
                           strchr(in[i], '{') || strstr(in[i], "...")
                               ? " (list every input: the shell did not expand this name)"
                               : "");
@@ -1439,19 +1504,13 @@ static int merge_check_metas(const char *const *in, int n_in, struct sweep_meta 
         }
         if ((rc = meta_validate(mm, mpath, i == 0 ? g : gi, d)) != CAV_OK)
             break;
-        int runs = i == 0 ? g->runs : gi->runs;
-        max_runs = runs > max_runs ? runs : max_runs;
         snprintf(mm->shard, sizeof mm->shard, "%s", "1/1"); /* shards may differ */
         if (i == 0)
             snprintf(first_mpath, sizeof first_mpath, "%s", mpath);
         else
-            rc = meta_compare(first, first_mpath, m, mpath, in[i], d);
+            rc = meta_compare(first, first_mpath, m, mpath, in[i], true, d);
     }
     free(gi);
-    if (rc == CAV_OK) {
-        g->runs = max_runs;
-        snprintf(first->runs, sizeof first->runs, "%d", max_runs);
-    }
     return rc;
 }
 
@@ -1473,6 +1532,10 @@ static int merge_read_input(const char *path, int i, const struct job_space *js,
     struct sweep_expect e = {js->g, plant};
     if ((rc = sweep_rows_read(r, path, &e, d)) != CAV_OK)
         return rc;
+    if (r->torn_line > 0)
+        return diag_set(d, CAV_EPARSE, path, r->torn_line, NULL,
+                        "the last row is cut short (the sweep writing it was killed): resume "
+                        "that sweep with the same command to repair it, then merge");
     for (long q = 0; q < r->n; q++) {
         const struct sweep_row *row = &r->row[q];
         if (*n == *cap) {
@@ -1490,35 +1553,111 @@ static int merge_read_input(const char *path, int i, const struct job_space *js,
     return CAV_OK;
 }
 
-/* Write the rows of every table, inputs in order, to out with a header. */
-static int merge_write(const char *out, const struct sweep_rows *r, int n_in,
+static volatile sig_atomic_t merge_signal;
+
+static void on_merge_signal(int sig)
+{
+    merge_signal = sig;
+}
+
+/* Write the rows of every table, inputs in order, with a header, to f (the
+ * temporary tmp); flushed and synced, not closed.  A SIGINT or SIGTERM
+ * (merge_signal) stops it: CAV_EIO. */
+static int merge_write(FILE *f, const char *tmp, const struct sweep_rows *r, int n_in,
                        const struct sweep_grid *g, struct diag *d)
 {
-    FILE *f = fopen(out, "w");
-    if (!f)
-        return diag_set(d, CAV_EIO, out, 0, NULL, "cannot open for writing: %s", strerror(errno));
     fputs(header_of(g), f);
     struct csv_writer w;
-    csv_writer_wrap(&w, f, out);
-    for (int i = 0; i < n_in; i++)
-        for (long q = 0; q < r[i].t.n_rows; q++) {
+    csv_writer_wrap(&w, f, tmp);
+    for (int i = 0; i < n_in && !merge_signal; i++)
+        for (long q = 0; q < r[i].t.n_rows && !merge_signal; q++) {
             for (int c = 0; c < r[i].t.n_cols; c++)
                 csv_field_str(&w, csv_table_get(&r[i].t, q, c));
             csv_row_end(&w);
         }
-    if ((fflush(f) != 0 || ferror(f)) && !w.failed) {
+    if (merge_signal)
+        return diag_set(d, CAV_EIO, NULL, 0, NULL,
+                        "interrupted by signal %d: nothing written (run the same merge again)",
+                        (int)merge_signal);
+    if ((fflush(f) != 0 || ferror(f) || fsync(fileno(f)) != 0) && !w.failed) {
         w.failed = true;
         w.err = errno;
     }
-    int err = w.failed ? w.err : 0;
-    if (fclose(f) != 0 && !w.failed) {
-        w.failed = true;
-        err = errno;
-    }
     if (w.failed)
-        return diag_set(d, CAV_EIO, out, 0, NULL, "write failed: %s",
-                        err ? strerror(err) : "error on the stream");
+        return diag_set(d, CAV_EIO, tmp, 0, NULL, "write failed: %s",
+                        w.err ? strerror(w.err) : "error on the stream");
     return CAV_OK;
+}
+
+/*
+ * Write the merged rows and the sidecar so that a reader never sees out
+ * without its sidecar, nor a part of out: the rows go to a temporary
+ * beside out (deleted on SIGINT/SIGTERM), then the sidecar is written
+ * (temporary and rename), then the temporary is renamed to out.  A merge
+ * killed at any moment leaves no out (at most a temporary out.tmp.XXXXXX
+ * after SIGKILL, and a sidecar without its CSV, which a merge replaces).
+ */
+static int merge_commit(const char *out, const struct sweep_rows *r, int n_in,
+                        const struct sweep_grid *g, struct sweep_meta *meta, struct diag *d)
+{
+    struct sigaction sa, old_int, old_term;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_merge_signal;
+    sigemptyset(&sa.sa_mask);
+    merge_signal = 0;
+    sigaction(SIGINT, &sa, &old_int);
+    sigaction(SIGTERM, &sa, &old_term);
+    char tmp[RUN_DIR_PATH_MAX + 32], mpath[RUN_DIR_PATH_MAX + 8];
+    meta_path(mpath, sizeof mpath, out);
+    int rc = CAV_EIO;
+    FILE *f = safefile_temp_beside(out, tmp, sizeof tmp, d);
+    if (f && (rc = merge_write(f, tmp, r, n_in, g, d)) == CAV_OK &&
+        (rc = meta_write(meta, mpath, d)) == CAV_OK) {
+        rc = safefile_commit(f, tmp, out, d); /* closes f, unlinks tmp on failure */
+        f = NULL;
+        if (rc != CAV_OK)
+            unlink(mpath);
+    }
+    if (f) {
+        fclose(f);
+        unlink(tmp);
+    }
+    sigaction(SIGINT, &old_int, NULL);
+    sigaction(SIGTERM, &old_term, NULL);
+    return rc;
+}
+
+/* CAV_ECONFLICT if out exists (a merge never overwrites). */
+static int merge_out_absent(const char *out, struct diag *d)
+{
+    return safefile_exists(out)
+               ? diag_set(d, CAV_ECONFLICT, out, 0, NULL, "exists: not overwriting it")
+               : CAV_OK;
+}
+
+/* Of the sorted keys, the row whose key an earlier row has (the first in
+ * input order), refused naming it; CAV_OK if every key is once. */
+static int merge_find_twice(const struct merge_key *keys, long n_keys, const struct sweep_rows *r,
+                            const char *const *in, struct diag *d)
+{
+    long dup = -1;
+    for (long q = 1; q < n_keys; q++)
+        if (merge_key_same(&keys[q], &keys[q - 1]) &&
+            (dup < 0 || keys[q].input < keys[dup].input ||
+             (keys[q].input == keys[dup].input && keys[q].row < keys[dup].row)))
+            dup = q;
+    if (dup < 0)
+        return CAV_OK;
+    const struct merge_key *k = &keys[dup];
+    const struct csv_table *t = &r[k->input].t;
+    const struct sweep_row *row = &r[k->input].row[k->row];
+    return diag_set(d, CAV_ECONFLICT, in[k->input], row->line, NULL,
+                    keys[dup - 1].input == k->input
+                        ? "row (G %s, p_p %s, p_a %s, run %d, %s) appears twice"
+                        : "row (G %s, p_p %s, p_a %s, run %d, %s) is already in an earlier "
+                          "input",
+                    csv_table_get(t, k->row, 1), csv_table_get(t, k->row, 2),
+                    csv_table_get(t, k->row, 3), row->run, control_case_name(row->c));
 }
 
 int sweep_merge(const char *out, const char *const *in, int n_in, const char *command_line,
@@ -1526,23 +1665,22 @@ int sweep_merge(const char *out, const char *const *in, int n_in, const char *co
 {
     if (n_in < 1)
         return diag_set(d, CAV_EPARSE, NULL, 0, NULL, "merge needs at least one input");
-    struct stat st;
-    if (stat(out, &st) == 0)
-        return diag_set(d, CAV_ECONFLICT, out, 0, NULL, "exists: not overwriting it");
-    int lock_fd;
-    int rc = output_lock(out, &lock_fd, d);
+    int rc = output_paths_check(out, d);
+    if (rc == CAV_OK)
+        rc = merge_out_absent(out, d);
     if (rc != CAV_OK)
         return rc;
+    int lock_fd = -1;
     struct sweep_meta *first = malloc(sizeof *first), *m = malloc(sizeof *m);
     struct sweep_grid *g = malloc(sizeof *g);
     struct sweep_rows *r = calloc((size_t)n_in, sizeof *r);
     struct merge_key *keys = NULL;
     long n_keys = 0, cap_keys = 0;
-    bool wrote = false;
     if (!first || !m || !g || !r) {
         rc = diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
         goto out;
     }
+    /* every input checked before the lock: a refused merge creates nothing */
     if ((rc = merge_check_metas(in, n_in, first, m, g, d)) != CAV_OK)
         goto out;
     struct job_space js;
@@ -1552,38 +1690,15 @@ int sweep_merge(const char *out, const char *const *in, int n_in, const char *co
     if (rc != CAV_OK)
         goto out;
     qsort(keys, (size_t)n_keys, sizeof *keys, merge_key_cmp);
-    /* of the rows whose key came before, name the first in input order */
-    long dup = -1;
-    for (long q = 1; q < n_keys; q++)
-        if (merge_key_same(&keys[q], &keys[q - 1]) &&
-            (dup < 0 || keys[q].input < keys[dup].input ||
-             (keys[q].input == keys[dup].input && keys[q].row < keys[dup].row)))
-            dup = q;
-    if (dup >= 0) {
-        const struct merge_key *k = &keys[dup];
-        const struct csv_table *t = &r[k->input].t;
-        const struct sweep_row *row = &r[k->input].row[k->row];
-        rc = diag_set(d, CAV_ECONFLICT, in[k->input], row->line, NULL,
-                      keys[dup - 1].input == k->input
-                          ? "row (G %s, p_p %s, p_a %s, run %d, %s) appears twice"
-                          : "row (G %s, p_p %s, p_a %s, run %d, %s) is already in an earlier "
-                            "input",
-                      csv_table_get(t, k->row, 1), csv_table_get(t, k->row, 2),
-                      csv_table_get(t, k->row, 3), row->run, control_case_name(row->c));
+    if ((rc = merge_find_twice(keys, n_keys, r, in, d)) != CAV_OK)
         goto out;
-    }
-    wrote = true;
-    if ((rc = merge_write(out, r, n_in, g, d)) != CAV_OK)
+    if ((rc = output_lock(out, &lock_fd, d)) != CAV_OK || (rc = merge_out_absent(out, d)) != CAV_OK)
         goto out;
-    char mpath[RUN_DIR_PATH_MAX + 8];
     snprintf(first->command, sizeof first->command, "%s", command_line ? command_line : "");
     snprintf(first->cavsim_version, sizeof first->cavsim_version, "%s", cavsim_version());
     snprintf(first->cavsim_commit, sizeof first->cavsim_commit, "%s", cavsim_commit());
-    meta_path(mpath, sizeof mpath, out);
-    rc = meta_write(first, mpath, d);
+    rc = merge_commit(out, r, n_in, g, first, d);
 out:
-    if (rc != CAV_OK && wrote)
-        remove(out);
     free(keys);
     if (r)
         for (int i = 0; i < n_in; i++)

@@ -100,6 +100,10 @@ int sweep_run(const struct scenario *s, const struct sweep_options *o, struct sw
 int sweep_file_expect(const char *csv_path, struct sweep_grid *g, char *plant, size_t plant_size,
                       bool *has_meta, struct diag *d);
 
+/* The pid of the cavsim that holds the lock of csv_path (a sweep or merge
+ * writing it now), or 0. */
+long sweep_file_writer(const char *csv_path);
+
 /*
  * Merge sweep files (e.g. the shards of one sweep) into out, which must not
  * exist.  A missing input is named as given (not its sidecar).  Every

@@ -264,6 +264,7 @@ static int rows_check(struct sweep_rows *r, const char *path, const struct sweep
             return rc;
     }
     r->n = t->n_rows;
+    r->torn_line = t->torn_line;
     return CAV_OK;
 }
 

@@ -20,7 +20,8 @@
  * G_km, p_p, p_a on its lists, case among its cases, and the channel
  * columns there exactly when the grid has a channel dimension, on it.  The lines read
  * are those of csv_read_table(): quotes balanced, LF, CRLF or CR line ends,
- * a torn last line (no line end after it) dropped.  Each error is
+ * a torn last line (no line end after it) dropped from the rows and its
+ * line given in torn_line.  Each error is
  * "file:line: column: reason" (CAV_EPARSE).
  */
 #ifndef CAVSIM_SWEEP_ROWS_H
@@ -66,6 +67,9 @@ struct sweep_rows {
     bool has_channel;      /* the channel columns after wall_s        */
     long n;                /* rows                                    */
     struct sweep_row *row; /* [n]                                     */
+    long torn_line;        /* line of a torn last row (cut short, not read:
+                              a killed sweep, or one still writing), 0 if none;
+                              resume cuts it, summarize and merge refuse it */
 };
 
 /*

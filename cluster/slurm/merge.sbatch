@@ -2,7 +2,8 @@
 # merge.sbatch - after every task of a sweep array (--dependency=afterok):
 # merge OUTDIR/part1..M.csv into OUTDIR/all.csv, then check with
 # `sweep --fill-in` that nothing is missing (it adds any job a part lacks,
-# and refuses to start from nothing if the merge made no file).
+# and refuses to start from nothing if the merge made no file).  Safe to
+# resubmit: an all.csv already merged is not merged again.
 #   sbatch --dependency=afterok:JOBID cluster/slurm/merge.sbatch SCENARIO OUTDIR M [sweep options]
 # The sweep options must be those of the array (the sidecars must agree).
 #SBATCH --job-name=cavsim-merge
@@ -17,7 +18,12 @@ cavsim=${CAVSIM:-${SLURM_SUBMIT_DIR:-.}/build/cavsim}
 parts=""
 k=1
 while [ "$k" -le "$m" ]; do parts="$parts $outdir/part$k.csv"; k=$((k + 1)); done
-# shellcheck disable=SC2086 # the part names have no blanks: OUTDIR is checked by submit.sh
-"$cavsim" merge "$outdir/all.csv" $parts
+# A merge writes all.csv whole or not at all (a temporary renamed), so an
+# all.csv that exists is a finished merge: a resubmitted job (the fill-in
+# killed or preempted) goes on to the fill-in.
+if [ ! -e "$outdir/all.csv" ]; then
+    # shellcheck disable=SC2086 # the part names have no blanks: OUTDIR is checked by submit.sh
+    "$cavsim" merge "$outdir/all.csv" $parts
+fi
 exec "$cavsim" sweep "$scenario" --fill-in --jobs "${SLURM_CPUS_PER_TASK:-1}" \
     --out "$outdir/all.csv" "$@"
