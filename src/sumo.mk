@@ -6,23 +6,29 @@
 # exporting one table (sumo_shim_libsumo_ops, sumo_shim_traci_ops); the
 # program loads the one --sumo-backend names when a SUMO plant opens
 # (src/sumo_load.c), so SUMO's ~220 libraries are loaded only then.
+# Both modules carry their own copy of src/sumo_spawn.c (compiled -fPIC),
+# the one way cavsim starts a SUMO program.
 
 SUMO_MODULES = $(BUILD)/lib/cavsim-sumo-libsumo.so $(BUILD)/lib/cavsim-sumo-traci.so
 
-$(BUILD)/obj/sumo_shim_libsumo.o: src/sumo_shim.cpp src/sumo_shim.h
+$(BUILD)/obj/sumo_shim_libsumo.o: src/sumo_shim.cpp src/sumo_shim.h src/sumo_spawn.h
 	@mkdir -p $(dir $@)
 	$(CXX) $(CXXFLAGS) -fPIC -DSHIM_LIBSUMO -c $< -o $@
 
-$(BUILD)/obj/sumo_shim_traci.o: src/sumo_shim.cpp src/sumo_shim.h
+$(BUILD)/obj/sumo_shim_traci.o: src/sumo_shim.cpp src/sumo_shim.h src/sumo_spawn.h
 	@mkdir -p $(dir $@)
 	$(CXX) $(CXXFLAGS) -fPIC -DSHIM_TRACI -c $< -o $@
 
-$(BUILD)/lib/cavsim-sumo-libsumo.so: $(BUILD)/obj/sumo_shim_libsumo.o
+$(BUILD)/obj/sumo_spawn_pic.o: src/sumo_spawn.c src/sumo_spawn.h
 	@mkdir -p $(dir $@)
-	$(CXX) $(LDFLAGS) -shared -o $@ $< -lsumocpp
+	$(CC) $(CFLAGS) -fPIC -fvisibility=hidden -c $< -o $@
 
-$(BUILD)/lib/cavsim-sumo-traci.so: $(BUILD)/obj/sumo_shim_traci.o
+$(BUILD)/lib/cavsim-sumo-libsumo.so: $(BUILD)/obj/sumo_shim_libsumo.o $(BUILD)/obj/sumo_spawn_pic.o
 	@mkdir -p $(dir $@)
-	$(CXX) $(LDFLAGS) -shared -o $@ $< -ltracicpp
+	$(CXX) $(LDFLAGS) -shared -o $@ $^ -lsumocpp
 
--include $(BUILD)/obj/sumo_shim_libsumo.d $(BUILD)/obj/sumo_shim_traci.d
+$(BUILD)/lib/cavsim-sumo-traci.so: $(BUILD)/obj/sumo_shim_traci.o $(BUILD)/obj/sumo_spawn_pic.o
+	@mkdir -p $(dir $@)
+	$(CXX) $(LDFLAGS) -shared -o $@ $^ -ltracicpp
+
+-include $(BUILD)/obj/sumo_shim_libsumo.d $(BUILD)/obj/sumo_shim_traci.d $(BUILD)/obj/sumo_spawn_pic.d

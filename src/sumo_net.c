@@ -2,11 +2,10 @@
  * sumo_net.c - cavsim's freeway for any road length (see sumo_net.h).
  */
 #include "sumo_net.h"
+#include "sumo_spawn.h"
 
 #include <errno.h>
-#include <fcntl.h>
 #include <math.h>
-#include <spawn.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -30,29 +29,38 @@ static int write_text(const char *path, const char *text, struct diag *d)
     return CAV_OK;
 }
 
-/* The last non-empty line of the log at path, into buf. */
-static void log_last_line(const char *path, char *buf, size_t size)
+/* The last non-empty line of the log open at fd, into buf (a line is
+ * taken in pieces of 511 bytes, as fgets into 512 would). */
+static void log_last_line(int fd, char *buf, size_t size)
 {
     buf[0] = '\0';
-    FILE *f = fopen(path, "r");
-    if (!f)
+    size_t len = 0;
+    char *text = sumo_spawn_log_text(fd, &len);
+    if (!text)
         return;
-    char line[512];
-    while (fgets(line, sizeof line, f)) {
-        line[strcspn(line, "\r\n")] = '\0';
-        if (line[0])
-            snprintf(buf, size, "%s", line);
+    for (size_t at = 0; at < len;) {
+        size_t n = strcspn(text + at, "\n");
+        if (n > 511)
+            n = 511;
+        size_t keep = strcspn(text + at, "\r\n");
+        if (keep > n)
+            keep = n;
+        if (keep > 0)
+            snprintf(buf, size, "%.*s", (int)keep, text + at);
+        at += n;
+        if (at < len && (text[at] == '\n' || n == 0))
+            at++; /* the newline, or a NUL byte */
     }
-    fclose(f);
+    free(text);
 }
 
-/* Run netconvert on the two files; its output goes to log_path. */
-static int run_netconvert(const char *nod, const char *edg, const char *out, const char *log_path,
-                          struct diag *d)
+/* Run netconvert on the two files; its output goes to an unnamed log. */
+static int run_netconvert(const char *nod, const char *edg, const char *out, struct diag *d)
 {
-    int fd = open(log_path, O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    int fd = sumo_spawn_log();
     if (fd < 0)
-        return diag_set(d, CAV_EIO, log_path, 0, NULL, "cannot write: %s", strerror(errno));
+        return diag_set(d, CAV_EIO, out, 0, NULL, "cannot create a log file for netconvert: %s",
+                        strerror(-fd));
     char *argv[] = {"netconvert",   "--node-files",     (char *)nod,
                     "--edge-files", (char *)edg,        "--no-turnarounds",
                     "true",         "--xml-validation", "never",
@@ -72,26 +80,23 @@ static int run_netconvert(const char *nod, const char *edg, const char *out, con
         envp[k] = environ[k];
     if (!has_home)
         envp[n_env] = "SUMO_HOME=/usr/share/sumo";
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-    posix_spawn_file_actions_adddup2(&fa, fd, 1);
-    posix_spawn_file_actions_adddup2(&fa, fd, 2);
-    posix_spawn_file_actions_addclose(&fa, fd);
-    pid_t pid;
-    int rc = posix_spawnp(&pid, "netconvert", &fa, NULL, argv, envp);
-    posix_spawn_file_actions_destroy(&fa);
-    close(fd);
+    pid_t pid = sumo_spawn("netconvert", argv, envp, fd);
     free(envp);
-    if (rc != 0)
-        return diag_set(d, CAV_EPLANT, out, 0, NULL, "cannot start netconvert: %s", strerror(rc));
+    if (pid < 0) {
+        close(fd);
+        return diag_set(d, CAV_EPLANT, out, 0, NULL, "cannot start netconvert: %s",
+                        strerror((int)-pid));
+    }
     int st = 0;
     while (waitpid(pid, &st, 0) < 0 && errno == EINTR)
         ;
-    if (WIFEXITED(st) && WEXITSTATUS(st) == 0)
+    if (WIFEXITED(st) && WEXITSTATUS(st) == 0) {
+        close(fd);
         return CAV_OK;
+    }
     char last[512];
-    log_last_line(log_path, last, sizeof last);
+    log_last_line(fd, last, sizeof last);
+    close(fd);
     return diag_set(d, CAV_EPLANT, out, 0, NULL, "netconvert failed (%s %d): %s",
                     WIFEXITED(st) ? "status" : "signal",
                     WIFEXITED(st) ? WEXITSTATUS(st) : WTERMSIG(st), last);
@@ -99,15 +104,13 @@ static int run_netconvert(const char *nod, const char *edg, const char *out, con
 
 int sumo_net_build(double road_m, const char *net_path, struct diag *d)
 {
-    char nod[NET_PATH_MAX + 32], edg[NET_PATH_MAX + 32], tmp[NET_PATH_MAX + 32],
-        log[NET_PATH_MAX + 32];
+    char nod[NET_PATH_MAX + 32], edg[NET_PATH_MAX + 32], tmp[NET_PATH_MAX + 32];
     if (strlen(net_path) >= NET_PATH_MAX)
         return diag_set(d, CAV_EINVAL, net_path, 0, NULL, "path too long");
     long pid = (long)getpid();
     snprintf(nod, sizeof nod, "%s.%ld.nod.xml", net_path, pid);
     snprintf(edg, sizeof edg, "%s.%ld.edg.xml", net_path, pid);
     snprintf(tmp, sizeof tmp, "%s.%ld.tmp", net_path, pid);
-    snprintf(log, sizeof log, "%s.%ld.log", net_path, pid);
     char nodes[1024], edges[1024];
     snprintf(nodes, sizeof nodes,
              "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
@@ -137,13 +140,12 @@ int sumo_net_build(double road_m, const char *net_path, struct diag *d)
     if (rc == CAV_OK)
         rc = write_text(edg, edges, d);
     if (rc == CAV_OK)
-        rc = run_netconvert(nod, edg, tmp, log, d);
+        rc = run_netconvert(nod, edg, tmp, d);
     if (rc == CAV_OK && rename(tmp, net_path) != 0)
         rc = diag_set(d, CAV_EIO, net_path, 0, NULL, "cannot rename %s to it: %s", tmp,
                       strerror(errno));
     unlink(nod);
     unlink(edg);
-    unlink(log);
     if (rc != CAV_OK)
         unlink(tmp);
     return rc;

@@ -14,10 +14,12 @@
  * the handle dead, so that every later call fails fast with the same
  * message.  The message goes into the handle (last_error).
  *
- * The traci backend starts SUMO itself with posix_spawn (not with
+ * The traci backend starts SUMO itself with sumo_spawn (not with
  * libtraci::Simulation::start, which goes through a shell and hides the
- * process id): it picks a free port, sends SUMO's stdout and stderr to a
- * temporary log file (read back into the error message when SUMO fails),
+ * process id): SUMO dies with the thread that started it and inherits no
+ * descriptor but 0-2 (sumo_spawn.h).  It picks a free port, sends SUMO's
+ * stdout and stderr to an unnamed log file (sumo_spawn_log; read back into
+ * the error message when SUMO fails, and never named in $TMPDIR),
  * waits until SUMO listens (Linux: /proc/net/tcp) and then connects with
  * libtraci::Simulation::init.  SIGPIPE is set to "ignore" when it is at its
  * default, so that a SUMO that dies turns into an error, not a dead cavsim.
@@ -41,12 +43,12 @@
 #endif
 
 #include "sumo_shim.h"
+#include "sumo_spawn.h"
 
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <netinet/in.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -107,7 +109,7 @@ struct Impl {
     /* traci: the SUMO we started */
     pid_t pid = 0;
     bool remote_gui = false; /* connected to a sumo-gui started by someone else */
-    std::string log_path;
+    int log_fd = -1;         /* SUMO's messages: an unnamed file (sumo_spawn_log) */
     /* read_edge buffers */
     std::vector<char> kind;
     std::vector<long> num;
@@ -133,28 +135,27 @@ const Impl *impl_of(const struct sumo_shim *h)
  * into one line), else its last non-empty line; "" if nothing. */
 std::string log_tail(const Impl *p)
 {
-    if (p->log_path.empty())
-        return "";
-    FILE *f = std::fopen(p->log_path.c_str(), "r");
-    if (!f)
+    size_t len = 0;
+    char *text = sumo_spawn_log_text(p->log_fd, &len);
+    if (!text)
         return "";
     std::vector<std::string> lines;
-    char buf[1024];
-    std::string line;
-    while (std::fgets(buf, sizeof buf, f)) {
-        line += buf;
-        if (line.back() != '\n')
-            continue;
-        while (!line.empty() && (line.back() == '\n' || line.back() == '\r'))
+    size_t at = 0;
+    while (at < len) {
+        const char *nl = static_cast<const char *>(std::memchr(text + at, '\n', len - at));
+        if (!nl) { /* an unfinished last line, as it is */
+            lines.emplace_back(text + at, len - at);
+            break;
+        }
+        std::string line(text + at, (size_t)(nl - (text + at)));
+        at = (size_t)(nl - text) + 1;
+        while (!line.empty() && line.back() == '\r')
             line.pop_back();
         size_t a = line.find_first_not_of(" \t");
         if (a != std::string::npos && line.compare(a, 19, "Quitting (on error)") != 0)
             lines.push_back(line.substr(a));
-        line.clear();
     }
-    if (!line.empty())
-        lines.push_back(line);
-    std::fclose(f);
+    std::free(text);
     if (lines.empty())
         return "";
     size_t from = lines.size() - 1;
@@ -167,24 +168,6 @@ std::string log_tail(const Impl *p)
     for (size_t i = from; i < lines.size() && out.size() < 400; i++)
         out += (out.empty() ? "" : " ") + lines[i];
     return out;
-}
-
-/* A private temporary file for SUMO's messages; "" on failure.  With
- * fd_out the file stays open and its descriptor is returned there. */
-std::string make_log_file(int *fd_out)
-{
-    const char *tmpdir = std::getenv("TMPDIR");
-    std::string tmpl = std::string(tmpdir && *tmpdir ? tmpdir : "/tmp") + "/cavsim-sumo-XXXXXX";
-    std::vector<char> path(tmpl.begin(), tmpl.end());
-    path.push_back('\0');
-    int fd = mkstemp(path.data());
-    if (fd < 0)
-        return "";
-    if (fd_out)
-        *fd_out = fd;
-    else
-        ::close(fd);
-    return path.data();
 }
 
 /* If the SUMO we started has exited, reap it and say how. */
@@ -267,18 +250,14 @@ int fail_current(Impl *p, const char *what_call)
  * is emptied first and read back by fail_current(). */
 struct StderrCapture {
     int saved = -1;
-    explicit StderrCapture(const std::string &path)
+    explicit StderrCapture(int log_fd)
     {
-        if (path.empty())
-            return;
-        int fd = open(path.c_str(), O_WRONLY | O_TRUNC);
-        if (fd < 0)
+        if (log_fd < 0 || ftruncate(log_fd, 0) != 0 || lseek(log_fd, 0, SEEK_SET) != 0)
             return;
         std::fflush(stderr);
-        saved = dup(2);
+        saved = fcntl(2, F_DUPFD_CLOEXEC, 3);
         if (saved >= 0)
-            dup2(fd, 2);
-        ::close(fd);
+            dup2(log_fd, 2);
     }
     ~StderrCapture()
     {
@@ -382,10 +361,9 @@ int traci_spawn_and_connect(Impl *p, const struct sumo_shim_start *st)
         p->err = "traci: no free TCP port";
         return SHIM_ECONN;
     }
-    int logfd = -1;
-    p->log_path = make_log_file(&logfd);
-    if (p->log_path.empty()) {
-        p->err = std::string("traci: cannot create a log file for sumo: ") + std::strerror(errno);
+    p->log_fd = sumo_spawn_log();
+    if (p->log_fd < 0) {
+        p->err = std::string("traci: cannot create a log file for sumo: ") + std::strerror(-p->log_fd);
         return SHIM_ECONN;
     }
 
@@ -414,18 +392,9 @@ int traci_spawn_and_connect(Impl *p, const struct sumo_shim_start *st)
         envp.push_back(&sumo_home[0]);
     envp.push_back(nullptr);
 
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-    posix_spawn_file_actions_adddup2(&fa, logfd, 1);
-    posix_spawn_file_actions_adddup2(&fa, logfd, 2);
-    posix_spawn_file_actions_addclose(&fa, logfd);
-    pid_t pid = 0;
-    int rc = posix_spawnp(&pid, bin.c_str(), &fa, nullptr, argv.data(), envp.data());
-    posix_spawn_file_actions_destroy(&fa);
-    ::close(logfd);
-    if (rc != 0) {
-        p->err = "traci: cannot start '" + bin + "': " + std::strerror(rc);
+    pid_t pid = sumo_spawn(bin.c_str(), argv.data(), envp.data(), p->log_fd);
+    if (pid < 0) {
+        p->err = "traci: cannot start '" + bin + "': " + std::strerror((int)-pid);
         return SHIM_ECONN;
     }
     p->pid = pid;
@@ -623,8 +592,8 @@ int shim_open(struct sumo_shim **out, const struct sumo_shim_start *st, char *er
         std::vector<std::string> cmd;
         cmd.push_back(st->binary && *st->binary ? st->binary : "sumo");
         cmd.insert(cmd.end(), args.begin(), args.end());
-        p->log_path = make_log_file(nullptr);
-        StderrCapture cap(p->log_path);
+        p->log_fd = sumo_spawn_log();
+        StderrCapture cap(p->log_fd);
         S::Simulation::start(cmd);
 #endif
     } catch (...) {
@@ -648,8 +617,8 @@ int shim_open(struct sumo_shim **out, const struct sumo_shim_start *st, char *er
         } catch (...) {
         }
 #endif
-        if (!p->log_path.empty())
-            unlink(p->log_path.c_str());
+        if (p->log_fd >= 0)
+            ::close(p->log_fd);
         delete p;
         return rc;
     }
@@ -670,7 +639,7 @@ int shim_load(struct sumo_shim *h, const char *const *args, int n_args)
         a.push_back("--start");
     S::Simulation::load(a);
 #else
-    StderrCapture cap(p->log_path);
+    StderrCapture cap(p->log_fd);
     S::Simulation::load(a);
 #endif
     SHIM_END
@@ -708,8 +677,8 @@ void shim_close(struct sumo_shim *h)
         }
     }
 #endif
-    if (!p->log_path.empty())
-        unlink(p->log_path.c_str());
+    if (p->log_fd >= 0)
+        ::close(p->log_fd);
     p->tag = 0;
     delete p;
     g_open = false;

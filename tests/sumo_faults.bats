@@ -1,0 +1,183 @@
+#!/usr/bin/env bats
+# sumo_faults.bats - a TraCI run or sweep ended by a signal leaves nothing
+# behind (issue 23, finding 3):
+#  - no sumo process of that run is left, even one that ignores TERM and INT
+#    (as SUMO does inside accept(), between listening and the client's
+#    connect) and even after a SIGKILL of cavsim or of its sweep worker;
+#  - no file in the temporary directory (SUMO's log has no name there);
+#  - a sweep says why it stopped in one line, releases OUT.lock, and the
+#    same command then finishes it;
+#  - a SUMO that dies in the middle of a sweep is one line naming SUMO, and
+#    the rows already written stay.
+# The moment before the client connects is widened by a wrapper given as
+# --sumo-binary: it ignores TERM and INT, says it started, sleeps 2 s and
+# then execs the real sumo under a name unique to the test (pgrep -f finds
+# it, and finds nothing of another test's).
+load helper
+
+SCN=scenarios/short.ini
+GRID=(--set sweep.gap_km=0.5 --set sweep.p_probe=0.1)
+
+setup() {
+    MARK="cavsim-fault-$$-$BATS_TEST_NUMBER-$RANDOM"
+    export FAULT_MARK=$MARK FAULT_DIR=$T
+    export TMPDIR=$T/tmp
+    mkdir -p "$TMPDIR"
+    WRAP=$T/sumo-wrapper
+    cat > "$WRAP" <<'EOF'
+#!/bin/bash
+trap '' TERM INT
+echo $$ >> "$FAULT_DIR/started"
+sleep 2
+exec -a "sumo-$FAULT_MARK" sumo "$@"
+EOF
+    chmod +x "$WRAP"
+}
+
+teardown() {
+    # whatever a failed test left: only this test's processes, by pid
+    local p
+    for p in $(pgrep -f -- "$MARK") $(pgrep -f -- "$WRAP"); do kill -9 "$p" 2> /dev/null || true; done
+}
+
+# start_bg ARGS...: cavsim ARGS in its own process group ($PID is its pid
+# and group), stderr in $T/err.
+start_bg() {
+    # (env: a background job of a script starts with SIGINT ignored)
+    setsid env --default-signal=INT "$CAVSIM" "$@" > "$T/out" 2> "$T/err" &
+    PID=$!
+}
+
+# wait_started: until the wrapper runs (at most 20 s).
+wait_started() {
+    local i=0
+    while [ ! -s "$T/started" ] && [ $i -lt 200 ]; do sleep 0.1; i=$((i + 1)); done
+    [ -s "$T/started" ] || fail "the sumo wrapper did not start: $(cat "$T/err")"
+}
+
+# wait_exit: until cavsim has exited (at most 30 s); its status in $RC.
+wait_exit() {
+    local i=0
+    while kill -0 "$PID" 2> /dev/null && [ $i -lt 300 ]; do sleep 0.1; i=$((i + 1)); done
+    kill -0 "$PID" 2> /dev/null && fail "cavsim still runs 30 s after the signal"
+    RC=0
+    wait "$PID" || RC=$?
+}
+
+# assert_nothing_left: past the wrapper's sleep, no process of this test and
+# no file in its TMPDIR.
+assert_nothing_left() {
+    sleep 2.5
+    run pgrep -af -- "$MARK"
+    [ -z "$output" ] || fail "a sumo is left: $output"
+    run pgrep -af -- "$WRAP"
+    [ -z "$output" ] || fail "the wrapper is left: $output"
+    run ls -A "$TMPDIR"
+    [ -z "$output" ] || fail "left in TMPDIR: $output"
+}
+
+run_traci() {
+    start_bg run "$SCN" --plant sumo --sumo-backend traci --sumo-binary "$WRAP" --case none \
+        --out "$T/o"
+}
+
+sweep_traci() { # sweep_traci JOBS [BINARY]
+    start_bg sweep "$SCN" --plant sumo --sumo-backend traci --sumo-binary "${2:-$WRAP}" \
+        --runs 2 "${GRID[@]}" --jobs "$1" --quiet --out "$T/s.csv"
+}
+
+# assert_resumes: the same sweep with the real sumo finishes the file (the
+# lock was released): 2 runs x 5 cases and the header.
+assert_resumes() {
+    run "$CAVSIM" sweep "$SCN" --plant sumo --sumo-backend traci --runs 2 "${GRID[@]}" \
+        --jobs 1 --quiet --out "$T/s.csv"
+    assert_success
+    assert_lines_count "$T/s.csv" 11
+}
+
+@test "run: SIGKILL of cavsim before SUMO connects leaves no sumo and no temp file" {
+    run_traci
+    wait_started
+    kill -KILL "$PID"
+    wait_exit
+    [ "$RC" -ne 0 ]
+    assert_nothing_left
+}
+
+@test "run: SIGTERM to the group before SUMO connects: exit non-zero, nothing left" {
+    run_traci
+    wait_started
+    kill -TERM -- "-$PID"
+    wait_exit
+    [ "$RC" -ne 0 ]
+    assert_nothing_left
+}
+
+@test "run: SIGINT to the group before SUMO connects: exit non-zero, nothing left" {
+    run_traci
+    wait_started
+    kill -INT -- "-$PID"
+    wait_exit
+    [ "$RC" -ne 0 ]
+    assert_nothing_left
+}
+
+@test "sweep --jobs 1: SIGTERM to the group before SUMO connects: one line, nothing left, resumes" {
+    sweep_traci 1
+    wait_started
+    kill -TERM -- "-$PID"
+    wait_exit
+    [ "$RC" -ne 0 ]
+    assert_one_line "$T/err" "interrupted by signal 15"
+    assert_nothing_left
+    assert_resumes
+}
+
+@test "sweep --jobs 2: SIGINT to the group before SUMO connects: one line, nothing left, resumes" {
+    sweep_traci 2
+    wait_started
+    kill -INT -- "-$PID"
+    wait_exit
+    [ "$RC" -ne 0 ]
+    assert_one_line "$T/err" "interrupted by signal 2"
+    assert_nothing_left
+    assert_resumes
+}
+
+@test "sweep --jobs 1: SIGKILL of the worker before SUMO connects: one line, nothing left, resumes" {
+    sweep_traci 1
+    wait_started
+    local worker
+    worker=$(pgrep -P "$PID")
+    [ -n "$worker" ]
+    kill -KILL "$worker"
+    wait_exit
+    [ "$RC" -eq 1 ]
+    assert_one_line "$T/err" "worker 1 died of signal 9"
+    assert_nothing_left
+    assert_resumes
+}
+
+@test "sweep: a SUMO killed after the first job: exit 1, one line naming SUMO, the first job's rows stay" {
+    # this sumo is killed as soon as the first job's 5 rows are in the file
+    cat > "$T/sumo-dies" <<'EOF'
+#!/bin/bash
+out=$FAULT_DIR/s.csv
+( while [ "$(wc -l < "$out" 2> /dev/null || echo 0)" -lt 6 ]; do sleep 0.05; done
+  kill -9 $$ ) &
+exec -a "sumo-$FAULT_MARK" sumo "$@"
+EOF
+    chmod +x "$T/sumo-dies"
+    start_bg sweep "$SCN" --plant sumo --sumo-backend traci --sumo-binary "$T/sumo-dies" \
+        --runs 2 "${GRID[@]}" --jobs 1 --quiet --out "$T/s.csv"
+    wait_exit
+    [ "$RC" -eq 1 ]
+    assert_one_line "$T/err" "[Ss][Uu][Mm][Oo]"
+    assert_lines_count "$T/s.csv" 6
+    [ "$(last_byte "$T/s.csv")" = '\n' ]
+    run awk -F, 'NR > 1 && $5 != 0 { bad++ } END { print bad + 0 }' "$T/s.csv"
+    assert_output 0
+    run ls -A "$TMPDIR"
+    assert_output ""
+    assert_resumes
+}
