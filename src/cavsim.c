@@ -187,14 +187,59 @@ static bool sumo_option(int c, struct plant_choice *pc, int *rc, struct diag *d)
 }
 
 /*
+ * Trust (README, "Trust"): what a file (a params.ini's #@run lines, or a
+ * scenario's) may set.  A file may choose the case, the plant and the
+ * SUMO plant's numbers: sumo-step, sumo-depart-speed, sumo-gate-speed, and
+ * sumo-output (SUMO's own files, written under DIR/sumo/ like every other
+ * file of the run).  It may not choose what starts a program, opens a
+ * connection or names a path, which only the command line gives:
+ *   sumo-backend  traci starts the sumo program and listens on a port;
+ *   gui           starts sumo-gui (a window, a port);
+ *   sumo-binary   the program to start;
+ *   sumo-connect  a host to take traffic from and send commands to;
+ *   sumo-args     SUMO options, which write files, load files, open ports;
+ *   sumo-net      a path SUMO reads (resolved from the reader's directory;
+ *                 may be a FIFO, a device, another user's file);
+ *   sumo-vtypes   an additional file, whose detectors write files anywhere;
+ *   screenshots   frames into any directory.
+ */
+static bool file_may_set(const char *key)
+{
+    static const char *const allowed[] = {"sumo-step", "sumo-depart-speed", "sumo-gate-speed",
+                                          "sumo-output", NULL};
+    for (int i = 0; allowed[i]; i++)
+        if (strcmp(allowed[i], key) == 0)
+            return true;
+    return false;
+}
+
+/* Whether the command line gave SUMO option key (pc's first n_typed options). */
+static bool typed_option(const struct plant_choice *pc, int n_typed, const char *key)
+{
+    for (int i = 0; i < n_typed; i++)
+        if (strcmp(pc->opt_key[i], key) == 0)
+            return true;
+    return false;
+}
+
+/* The #@run options of a file that were not applied: indices into rec. */
+struct refused {
+    int n;
+    int i[RUN_RECORD_OPTS_MAX];
+};
+
+/*
  * Take what rec (the #@run lines of a params.ini) says of the plant into
  * pc, under what the command line gave: the recorded plant unless --plant
  * or a SUMO option was typed, and, when the plant is the recorded SUMO,
- * the recorded SUMO options first and the typed ones over them.
+ * the recorded SUMO options first and the typed ones over them.  A
+ * recorded option a file may not set is never applied: the command line's
+ * own value stands in for it, or, if none was typed, it goes into *rf.
  */
 static int plant_choice_take_record(struct plant_choice *pc, const struct run_record *rec,
-                                    struct diag *d)
+                                    struct refused *rf, struct diag *d)
 {
+    rf->n = 0;
     if (!rec->plant[0])
         return CAV_OK;
     if (!pc->name && !pc->sumo_option_seen)
@@ -202,16 +247,27 @@ static int plant_choice_take_record(struct plant_choice *pc, const struct run_re
     const char *name = pc->name ? pc->name : "sumo";
     if (strcmp(name, "sumo") != 0 || strcmp(rec->plant, "sumo") != 0)
         return CAV_OK;
-    if (pc->n_opts + rec->n_opts > RUN_RECORD_OPTS_MAX)
+    int n_typed = pc->n_opts, n_file = 0;
+    const char *key[RUN_RECORD_OPTS_MAX], *val[RUN_RECORD_OPTS_MAX];
+    for (int i = 0; i < rec->n_opts; i++) {
+        if (file_may_set(rec->opt_key[i])) {
+            key[n_file] = rec->opt_key[i];
+            val[n_file++] = rec->opt_val[i];
+        } else if (!typed_option(pc, n_typed, rec->opt_key[i]) &&
+                   !(strcmp(rec->opt_key[i], "gui") == 0 && strcmp(rec->opt_val[i], "0") == 0)) {
+            rf->i[rf->n++] = i;
+        }
+    }
+    if (n_typed + n_file > RUN_RECORD_OPTS_MAX)
         return diag_set(d, CAV_EINVAL, NULL, 0, NULL, "more than %d SUMO options",
                         RUN_RECORD_OPTS_MAX);
-    memmove(pc->opt_key + rec->n_opts, pc->opt_key, (size_t)pc->n_opts * sizeof pc->opt_key[0]);
-    memmove(pc->opt_val + rec->n_opts, pc->opt_val, (size_t)pc->n_opts * sizeof pc->opt_val[0]);
-    for (int i = 0; i < rec->n_opts; i++) {
-        pc->opt_key[i] = rec->opt_key[i];
-        pc->opt_val[i] = rec->opt_val[i];
+    memmove(pc->opt_key + n_file, pc->opt_key, (size_t)n_typed * sizeof pc->opt_key[0]);
+    memmove(pc->opt_val + n_file, pc->opt_val, (size_t)n_typed * sizeof pc->opt_val[0]);
+    for (int i = 0; i < n_file; i++) {
+        pc->opt_key[i] = key[i];
+        pc->opt_val[i] = val[i];
     }
-    pc->n_opts += rec->n_opts;
+    pc->n_opts += n_file;
     sumo_options_default(&pc->sumo);
     for (int i = 0; i < pc->n_opts; i++) {
         int rc = sumo_options_set(&pc->sumo, pc->opt_key[i], pc->opt_val[i], d);
@@ -219,6 +275,60 @@ static int plant_choice_take_record(struct plant_choice *pc, const struct run_re
             return rc;
     }
     return CAV_OK;
+}
+
+/* w as one shell word (single-quoted unless plain), control characters escaped. */
+static void print_shell_word(FILE *f, const char *w)
+{
+    char safe[4 * RUN_RECORD_VALUE_MAX + 8];
+    diag_escape(safe, sizeof safe, w);
+    static const char plain[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789"
+                                "_./:=,+-@%";
+    fputc(' ', f);
+    if (safe[0] && strspn(safe, plain) == strlen(safe)) {
+        fputs(safe, f);
+        return;
+    }
+    fputc('\'', f);
+    for (const char *p = safe; *p; p++)
+        if (*p == '\'')
+            fputs("'\\''", f);
+        else
+            fputc(*p, f);
+    fputc('\'', f);
+}
+
+/*
+ * The refusal of a file's options (rf, from path): one line per option
+ * naming the file, its line and the option, then the command line that
+ * redoes the run with them typed.  Returns EXIT_INPUT.
+ */
+static int refuse_file_options(const char *prog, int argc, char **argv, const char *path,
+                               const struct run_record *rec, const struct refused *rf)
+{
+    char file[512];
+    diag_escape(file, sizeof file, path);
+    for (int k = 0; k < rf->n; k++) {
+        int i = rf->i[k];
+        fprintf(stderr,
+                "cavsim: %s:%ld: %s: not applied: a file may not start a program, open a "
+                "connection or name a path; only the command line can (README, Trust)\n",
+                file, rec->opt_line[i], rec->opt_key[i]);
+    }
+    fprintf(stderr, "cavsim: %s: to redo this run, check those values and type:", file);
+    print_shell_word(stderr, prog);
+    for (int k = 0; k < argc; k++) /* argv[0] is the command's name */
+        print_shell_word(stderr, argv[k]);
+    for (int k = 0; k < rf->n; k++) {
+        int i = rf->i[k];
+        char opt[40];
+        snprintf(opt, sizeof opt, "--%s", rec->opt_key[i]);
+        print_shell_word(stderr, opt);
+        if (strcmp(rec->opt_key[i], "gui") != 0)
+            print_shell_word(stderr, rec->opt_val[i]);
+    }
+    fputc('\n', stderr);
+    return EXIT_INPUT;
 }
 
 /* SUMO's own outputs of a run-like command go under DIR/sumo. */
@@ -301,7 +411,9 @@ static void help_run(FILE *f)
           "  --set key=value  any scenario key (bare name, e.g. sigma=40, or section.key)\n"
           "  --case C         none (default), predefined, adaptive, all or full\n"
           "  --plant P        ctm (default) or sumo (microscopic traffic, docs/SUMO.md)\n"
-          "  --out DIR        output directory, created if missing (required)\n"
+          "  --out DIR        output directory (required): new or empty, or the directory\n"
+          "                   of an earlier run, which is replaced whole at the end; any\n"
+          "                   other directory is refused\n"
           "  --keys           list every scenario key with default, range and meaning\n"
           "\n",
           f);
@@ -319,7 +431,9 @@ static void help_run(FILE *f)
           "                source plant (truth) or tracker (estimate); head_km the head z,\n"
           "                rho_c jam density veh/km\n"
           "  params.ini    every resolved parameter and the seed: 'cavsim run DIR/params.ini'\n"
-          "                redoes the run exactly\n"
+          "                redoes the run exactly; an option that starts a program, opens a\n"
+          "                connection or names a path is not taken from a file (README,\n"
+          "                Trust): it prints the command line to type instead (exit 2)\n"
           "  summary.csv   one row: scenario,plant,case,seed,G_km,p_p,p_a,overrides (key=value;..\n"
           "                as applied), tts_veh_h (total time spent, segment + queue, veh h),\n"
           "                tts_min_veh_h (q0/V*l*t_sim), tts_unc_veh_h (TTS of case none, same\n"
@@ -485,6 +599,8 @@ static int load_with_overrides(struct scenario *s, const char *path, const struc
     int rc = scenario_load(s, path, d);
     if (rc == CAV_OK)
         rc = scenario_override_all(s, (const char *const *)ol->kv, ol->n, d);
+    if (rc == CAV_OK)
+        rc = scenario_check_trust(s, d);
     return rc;
 }
 
@@ -703,6 +819,8 @@ static int parse_run_args(const char *cmd, int argc, char **argv, struct run_arg
         return usage_error(cmd, "%s", "expected exactly one SCENARIO file");
     if (!a->out_dir)
         return usage_error(cmd, "%s", "--out DIR is required");
+    if (!a->out_dir[0])
+        return usage_error(cmd, "%s", "--out: expected a directory, got an empty path");
     return -1;
 }
 
@@ -722,7 +840,53 @@ static int load_scenario_and_draw(const char *path, const struct override_list *
     return rc;
 }
 
-static int cmd_run(int argc, char **argv)
+/*
+ * The run of `cavsim run`: the record of path (its #@run lines) taken in,
+ * then case a->cc into a fresh temporary beside the output directory,
+ * swapped in at the end.  Returns an exit status; its line is printed.
+ */
+static int run_command(const char *prog, int argc, char **argv, char **typed, struct run_args *a,
+                       struct scenario *s, struct draw *dr, struct run_record *rec,
+                       struct diag *d)
+{
+    const char *path = argv[optind];
+    struct refused rf;
+    int rc = run_output_read_record(path, rec, d);
+    if (rc == CAV_OK && !a->case_seen && rec->case_name[0]) {
+        int k = control_case_parse(rec->case_name);
+        if (k < 0)
+            rc = diag_set(d, CAV_EPARSE, path, 0, "case", "unknown case '%s'", rec->case_name);
+        else
+            a->cc = (enum control_case)k;
+    }
+    if (rc == CAV_OK)
+        rc = plant_choice_take_record(&a->plant, rec, &rf, d);
+    if (rc == CAV_OK && rf.n > 0)
+        return refuse_file_options(prog, argc, typed, path, rec, &rf);
+    if (rc == CAV_OK)
+        rc = run_output_check_size(&s->p, a->out_dir, d);
+    struct run_out ro;
+    if (rc != CAV_OK || (rc = run_out_begin(&ro, a->out_dir, RUN_OUT_RUN, d)) != CAV_OK)
+        return fail(rc, d);
+    const struct plant_factory *pf;
+    rc = plant_choice_output_root(&a->plant, ro.tmp, d);
+    if (rc == CAV_OK)
+        rc = plant_choose(&a->plant, &pf, d);
+    struct baselines base = BASELINES_UNKNOWN;
+    struct run_summary sum;
+    if (rc == CAV_OK)
+        rc = run_to_dir(s, dr, a->cc, pf, &a->plant, ro.tmp, &base, &sum, d);
+    if (rc == CAV_OK)
+        rc = run_out_commit(&ro, d);
+    else
+        run_out_abort(&ro, d);
+    if (rc != CAV_OK)
+        return fail(rc, d);
+    print_run(s, &sum, ro.dir);
+    return 0;
+}
+
+static int cmd_run(const char *prog, int argc, char **argv)
 {
     struct run_args a = {
         {0, calloc((size_t)argc + 1, sizeof(char *))}, NULL, CASE_NONE, false, false, {0}};
@@ -731,48 +895,30 @@ static int cmd_run(int argc, char **argv)
     diag_clear(&d);
     if (!a.ol.kv)
         return fail(diag_set(&d, CAV_ENOMEM, NULL, 0, NULL, "out of memory"), &d);
-    int status = parse_run_args("run", argc, argv, &a, help_run);
+    /* the words as typed, before getopt reorders argv (for refuse_file_options) */
+    char **typed = calloc((size_t)argc + 1, sizeof(char *));
+    if (typed)
+        memcpy(typed, argv, (size_t)argc * sizeof(char *));
+    int status = typed ? parse_run_args("run", argc, argv, &a, help_run)
+                       : fail(diag_set(&d, CAV_ENOMEM, NULL, 0, NULL, "out of memory"), &d);
     if (status >= 0)
         goto out;
-    status = 0;
-    const struct plant_factory *pf;
     struct scenario *s = NULL;
     struct draw dr;
     memset(&dr, 0, sizeof dr);
-    struct run_summary sum;
     /* a params.ini says how its run was made: case, plant, SUMO options */
     struct run_record *rec = calloc(1, sizeof *rec);
     int rc = rec ? CAV_OK : diag_set(&d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
     if (rc == CAV_OK)
         rc = load_scenario_and_draw(argv[optind], &a.ol, &s, &dr, &d);
-    if (rc == CAV_OK)
-        rc = run_output_read_record(argv[optind], rec, &d);
-    if (rc == CAV_OK && !a.case_seen && rec->case_name[0]) {
-        int k = control_case_parse(rec->case_name);
-        if (k < 0)
-            rc = diag_set(&d, CAV_EPARSE, argv[optind], 0, "case", "unknown case '%s'",
-                          rec->case_name);
-        else
-            a.cc = (enum control_case)k;
-    }
-    if (rc == CAV_OK)
-        rc = plant_choice_take_record(&a.plant, rec, &d);
-    if (rc == CAV_OK)
-        rc = plant_choice_output_root(&a.plant, a.out_dir, &d);
-    if (rc == CAV_OK)
-        rc = plant_choose(&a.plant, &pf, &d);
-    struct baselines base = BASELINES_UNKNOWN;
-    if (rc == CAV_OK)
-        rc = run_to_dir(s, &dr, a.cc, pf, &a.plant, a.out_dir, &base, &sum, &d);
-    if (rc == CAV_OK)
-        print_run(s, &sum, a.out_dir);
-    else
-        status = fail(rc, &d);
+    status = rc == CAV_OK ? run_command(prog, argc, argv, typed, &a, s, &dr, rec, &d)
+                          : fail(rc, &d);
     draw_release(&dr);
     plant_choice_release(&a.plant);
     free(s);
     free(rec);
 out:
+    free(typed);
     override_free(&a.ol);
     return status;
 }
@@ -795,13 +941,90 @@ static void help_compare(FILE *f)
           "                   of the same plant; tts_free the plant's TTS of the draw\n"
           "                   without waves, run once per plant; rmse of the reconstruction)\n"
           "\n"
-          "Options --seed --G --pp --pa --set --case as for 'cavsim run'.\n"
+          "Options --seed --G --pp --pa --set --case as for 'cavsim run'.  DIR is new or\n"
+          "empty, or an earlier compare's, replaced whole at the end.\n"
           "\n" SUMO_HELP,
           f);
 }
 
-static int cmd_compare(int argc, char **argv)
+static void compare_row(struct csv_writer *w, const struct scenario *s,
+                        const struct run_summary *sum)
 {
+    csv_field_str(w, sum->plant);
+    csv_field_str(w, control_case_name(sum->c));
+    csv_field_int(w, (long long)s->p.seed);
+    csv_field_num(w, sum->res.tts_veh_h, 10);
+    csv_field_num(w, sum->res.tts_min_veh_h, 10);
+    csv_field_num(w, sum->delay_ratio, 10);
+    csv_field_num(w, sum->tts_free_veh_h, 10);
+    csv_field_num(w, sum->removable_ratio, 10);
+    csv_field_int(w, sum->res.messages);
+    csv_field_num(w, sum->res.rmse, 10);
+    csv_field_num(w, sum->res.fuel_kg, 10);
+    csv_field_num(w, sum->res.co2_kg, 10);
+    csv_field_num(w, sum->fuel_ratio, 10);
+    csv_field_num(w, sum->co2_ratio, 10);
+    csv_row_end(w);
+}
+
+/* The cases of a compare on one plant into ro's temporary, rows to w. */
+static int compare_plant(const struct scenario *s, const struct draw *dr, struct run_args *a,
+                         const char *plant, const struct run_out *ro, struct csv_writer *w,
+                         struct diag *d)
+{
+    const struct plant_factory *pf = NULL;
+    int rc = plant_open(&a->plant, plant, &pf, d);
+    struct baselines base = BASELINES_UNKNOWN; /* run once per plant */
+    for (int c = 0; rc == CAV_OK && c < CASE_COUNT; c++) {
+        if (c != CASE_NONE && !a->all_cases && c != (int)a->cc)
+            continue;
+        const char *name = control_case_name((enum control_case)c);
+        char path[RUN_DIR_PATH_MAX + 64], shown[RUN_DIR_PATH_MAX + 64];
+        snprintf(path, sizeof path, "%s/%s/%s", ro->tmp, plant, name);
+        snprintf(shown, sizeof shown, "%s/%s/%s", ro->dir, plant, name);
+        struct run_summary sum;
+        rc = run_to_dir(s, dr, (enum control_case)c, pf, &a->plant, path, &base, &sum, d);
+        if (rc != CAV_OK)
+            break;
+        print_run(s, &sum, shown);
+        compare_row(w, s, &sum);
+    }
+    plant_choice_release(&a->plant);
+    return rc;
+}
+
+/* compare.csv and both plants' runs into ro's temporary. */
+static int compare_into(const struct scenario *s, const struct draw *dr, struct run_args *a,
+                        const struct run_out *ro, struct diag *d)
+{
+    static const char *const header[] = {
+        "plant",    "case", "seed",   "tts_veh_h", "tts_min_veh_h", "delay_ratio", "tts_free_veh_h",
+        "removable_ratio", "messages", "rmse", "fuel_kg", "co2_kg", "fuel_ratio", "co2_ratio",
+        NULL,
+    };
+    char path[RUN_DIR_PATH_MAX + 64];
+    snprintf(path, sizeof path, "%s/compare.csv", ro->tmp);
+    struct csv_writer w;
+    int rc = plant_choice_output_root(&a->plant, ro->tmp, d);
+    if (rc != CAV_OK || (rc = csv_writer_open(&w, path, "w", d)) != CAV_OK)
+        return rc;
+    w.flush_each_row = true;
+    csv_header(&w, header);
+    const char *const plants[] = {"ctm", "sumo"};
+    for (int k = 0; rc == CAV_OK && k < 2; k++)
+        rc = compare_plant(s, dr, a, plants[k], ro, &w, d);
+    struct diag d2;
+    int rc2 = csv_writer_close(&w, &d2);
+    if (rc == CAV_OK && rc2 != CAV_OK) {
+        rc = rc2;
+        *d = d2;
+    }
+    return rc;
+}
+
+static int cmd_compare(const char *prog, int argc, char **argv)
+{
+    (void)prog;
     struct run_args a = {
         {0, calloc((size_t)argc + 1, sizeof(char *))}, NULL, CASE_NONE, true, false, {0}};
     plant_choice_init(&a.plant);
@@ -812,85 +1035,20 @@ static int cmd_compare(int argc, char **argv)
     int status = parse_run_args("compare", argc, argv, &a, help_compare);
     if (status >= 0)
         goto out;
-    status = 0;
     struct scenario *s;
     struct draw dr;
-    struct csv_writer w = {0};
-    bool w_open = false;
-    char path[RUN_DIR_PATH_MAX + 64];
+    struct run_out ro;
     int rc = load_scenario_and_draw(argv[optind], &a.ol, &s, &dr, &d);
     if (rc == CAV_OK)
-        rc = plant_choice_output_root(&a.plant, a.out_dir, &d);
-    if (rc == CAV_OK)
-        rc = safefile_mkdirs(a.out_dir, &d);
-    if (rc == CAV_OK) {
-        snprintf(path, sizeof path, "%s/compare.csv", a.out_dir);
-        rc = csv_writer_open(&w, path, "w", &d);
-        w_open = rc == CAV_OK;
-        w.flush_each_row = true;
-        static const char *const header[] = {
-            "plant",
-            "case",
-            "seed",
-            "tts_veh_h",
-            "tts_min_veh_h",
-            "delay_ratio",
-            "tts_free_veh_h",
-            "removable_ratio",
-            "messages",
-            "rmse",
-            "fuel_kg",
-            "co2_kg",
-            "fuel_ratio",
-            "co2_ratio",
-            NULL,
-        };
-        if (w_open)
-            csv_header(&w, header);
+        rc = run_output_check_size(&s->p, a.out_dir, &d);
+    if (rc == CAV_OK && (rc = run_out_begin(&ro, a.out_dir, RUN_OUT_COMPARE, &d)) == CAV_OK) {
+        rc = compare_into(s, &dr, &a, &ro, &d);
+        if (rc == CAV_OK)
+            rc = run_out_commit(&ro, &d);
+        else
+            run_out_abort(&ro, &d);
     }
-    const char *const plants[] = {"ctm", "sumo"};
-    for (int k = 0; rc == CAV_OK && k < 2; k++) {
-        const struct plant_factory *pf;
-        rc = plant_open(&a.plant, plants[k], &pf, &d);
-        struct baselines base = BASELINES_UNKNOWN; /* run once per plant */
-        for (int c = 0; rc == CAV_OK && c < CASE_COUNT; c++) {
-            if (c != CASE_NONE && !a.all_cases && c != (int)a.cc)
-                continue;
-            struct run_summary sum;
-            snprintf(path, sizeof path, "%s/%s/%s", a.out_dir, plants[k],
-                     control_case_name((enum control_case)c));
-            rc = run_to_dir(s, &dr, (enum control_case)c, pf, &a.plant, path, &base, &sum, &d);
-            if (rc != CAV_OK)
-                break;
-            print_run(s, &sum, path);
-            csv_field_str(&w, sum.plant);
-            csv_field_str(&w, control_case_name(sum.c));
-            csv_field_int(&w, (long long)s->p.seed);
-            csv_field_num(&w, sum.res.tts_veh_h, 10);
-            csv_field_num(&w, sum.res.tts_min_veh_h, 10);
-            csv_field_num(&w, sum.delay_ratio, 10);
-            csv_field_num(&w, sum.tts_free_veh_h, 10);
-            csv_field_num(&w, sum.removable_ratio, 10);
-            csv_field_int(&w, sum.res.messages);
-            csv_field_num(&w, sum.res.rmse, 10);
-            csv_field_num(&w, sum.res.fuel_kg, 10);
-            csv_field_num(&w, sum.res.co2_kg, 10);
-            csv_field_num(&w, sum.fuel_ratio, 10);
-            csv_field_num(&w, sum.co2_ratio, 10);
-            csv_row_end(&w);
-        }
-        plant_choice_release(&a.plant);
-    }
-    if (w_open) {
-        struct diag d2;
-        int rc2 = csv_writer_close(&w, &d2);
-        if (rc == CAV_OK && rc2 != CAV_OK) {
-            rc = rc2;
-            d = d2;
-        }
-    }
-    if (rc != CAV_OK)
-        status = fail(rc, &d);
+    status = rc == CAV_OK ? 0 : fail(rc, &d);
     draw_release(&dr);
     free(s);
 out:
@@ -1081,6 +1239,10 @@ static int cmd_sweep(int argc, char **argv)
         status = usage_error("sweep", "%s", "--out FILE.csv is required");
         goto out;
     }
+    if (!o.out_path[0]) {
+        status = usage_error("sweep", "%s", "--out: expected a file, got an empty path");
+        goto out;
+    }
     /* SUMO's own outputs: FILE.sumo/ beside FILE.csv */
     size_t stem = strlen(o.out_path);
     if (stem > 4 && strcmp(o.out_path + stem - 4, ".csv") == 0)
@@ -1165,6 +1327,9 @@ static int cmd_merge(int argc, char **argv)
     }
     if (argc - optind < 2)
         return usage_error("merge", "%s", "expected OUT.csv and at least one input");
+    for (int k = optind; k < argc; k++)
+        if (!argv[k][0])
+            return usage_error("merge", "%s", "expected file names, got an empty path");
     char cmdline[8192];
     join_argv(cmdline, sizeof cmdline, argc, argv);
     struct diag d;
@@ -1192,7 +1357,7 @@ static int dispatch(int argc, char **argv)
     }
     /* subcommands see argv[0] = their name */
     if (strcmp(cmd, "run") == 0)
-        return cmd_run(argc - 1, argv + 1);
+        return cmd_run(argv[0], argc - 1, argv + 1);
     if (strcmp(cmd, "sweep") == 0)
         return cmd_sweep(argc - 1, argv + 1);
     if (strcmp(cmd, "summarize") == 0)
@@ -1200,7 +1365,7 @@ static int dispatch(int argc, char **argv)
     if (strcmp(cmd, "merge") == 0)
         return cmd_merge(argc - 1, argv + 1);
     if (strcmp(cmd, "compare") == 0)
-        return cmd_compare(argc - 1, argv + 1);
+        return cmd_compare(argv[0], argc - 1, argv + 1);
     if (strcmp(cmd, "calibrate") == 0)
         return cmd_calibrate(argc - 1, argv + 1);
     char safe[256];

@@ -130,6 +130,35 @@ static void write_waves(struct csv_writer *w, double t_s, const struct plant_vie
                    tr->w[k].rho_c, "tracker");
 }
 
+/* The second guard of max_output_mb (the first, run_output_check_size,
+ * refuses a run whose size must pass it): after a step's rows, the tables
+ * together against the limit.  Only whole rows are ever written, so a run
+ * stopped here leaves whole rows.  CAV_OK, or CAV_EIO naming the largest
+ * table. */
+static int output_guard(const struct run_outputs *out, const struct params *p, double t_s,
+                        struct diag *d)
+{
+    struct csv_writer *const w[4] = {out->density, out->estimate, out->cavs, out->waves};
+    double total = 0.0, most = -1.0;
+    const char *largest = NULL;
+    for (int k = 0; k < 4; k++) {
+        long pos = w[k] && w[k]->f ? ftell(w[k]->f) : -1;
+        if (pos < 0)
+            continue;
+        total += (double)pos;
+        if ((double)pos > most) {
+            most = (double)pos;
+            largest = w[k]->path;
+        }
+    }
+    if (total <= p->max_output_mb * 1e6)
+        return CAV_OK;
+    return diag_set(d, CAV_EIO, largest, 0, "max_output_mb",
+                    "the run's tables passed the output limit of %g MB at t = %g s: stopped, "
+                    "whole rows kept (--set max_output_mb=N to allow more)",
+                    p->max_output_mb, t_s);
+}
+
 /* Each sensing CAV's cells go to o (a cell two CAVs cover twice). */
 static void report(const struct params *p, const struct plant_view *v, const bool *sensing,
                    struct observer *o)
@@ -240,6 +269,8 @@ int experiment_run(const struct params *p, const struct draw *dr, enum control_c
             write_cavs(out->cavs, t_s, &v, w.u_kmh, w.sensing);
         if (out && out->waves)
             write_waves(out->waves, t_s, &v, &tr);
+        if (out && (rc = output_guard(out, p, t_s, d)) != CAV_OK)
+            goto out;
 
         struct plant_command cmd = {v.n_cavs, w.ids, w.u_kmh, w.sensing};
         if ((rc = plant.ops->command(plant.impl, sensing_command(w.sn, p, &cmd), d)) != CAV_OK)

@@ -102,6 +102,7 @@ void params_default(struct params *p)
     p->enkf_loc_km = 0.3;
 
     p->seed = 1;
+    p->max_output_mb = PARAMS_MAX_OUTPUT_MB;
 }
 
 static const char *const observer_names[OBSERVER_COUNT] = {"paper", "enkf"};

@@ -124,6 +124,11 @@ struct params {
 
     /* run */
     uint64_t seed; /* base seed of the random draw                 */
+    /* the most a run's per-step tables (density, estimate, cavs, waves) may
+     * hold together, MB (10^6 bytes): a run stops (exit 1) before it fills
+     * a disk.  A file may lower it; only the command line raises it above
+     * PARAMS_MAX_OUTPUT_MB (scenario_check_trust). */
+    double max_output_mb;
 
     /* derived by params_check(): */
     int n_cells; /* N = l / L                                    */
@@ -163,6 +168,9 @@ void params_for_plant(struct params *p, const char *plant);
 double params_tts_min(const struct params *p); /* q0/V * l * t_sim */
 
 /* The estimators of the observer key. */
+/* The default of max_output_mb: 1 GB, 40 times a paper run (25 MB). */
+#define PARAMS_MAX_OUTPUT_MB 1024.0
+
 enum observer_kind { OBSERVER_PAPER = 0, OBSERVER_ENKF, OBSERVER_COUNT };
 const char *observer_kind_name(enum observer_kind k); /* "paper", "enkf", "?" */
 int observer_kind_parse(const char *name);            /* the kind, or -1        */

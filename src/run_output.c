@@ -2,14 +2,19 @@
  * run_output.c - the files of one run directory (see run_output.h).
  */
 #define _DEFAULT_SOURCE /* mkdir modes on older libcs */
+#define _XOPEN_SOURCE 700 /* nftw */
 #include "run_output.h"
 
+#include <dirent.h>
 #include <errno.h>
+#include <ftw.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/types.h>
+#include <unistd.h>
 
 #include "safefile.h"
 #include "version.h"
@@ -155,6 +160,7 @@ static int record_parse_line(char *text, struct run_record *rec, char **last, co
         if (strlen(key) >= sizeof rec->opt_key[0])
             return diag_set(d, CAV_EPARSE, path, ln, NULL, "#@run key too long");
         snprintf(rec->opt_key[rec->n_opts], sizeof rec->opt_key[0], "%s", key);
+        rec->opt_line[rec->n_opts] = ln;
         dst = rec->opt_val[rec->n_opts++], size = RUN_RECORD_VALUE_MAX;
     } else {
         return diag_set(d, CAV_EPARSE, path, ln, key, "unknown #@run key");
@@ -169,9 +175,9 @@ static int record_parse_line(char *text, struct run_record *rec, char **last, co
 int run_output_read_record(const char *path, struct run_record *rec, struct diag *d)
 {
     memset(rec, 0, sizeof *rec);
-    FILE *f = fopen(path, "r");
+    FILE *f = safefile_fopen_read(path, d);
     if (!f)
-        return diag_set(d, CAV_EIO, path, 0, NULL, "cannot open: %s", strerror(errno));
+        return CAV_EIO;
     char line[1024], *last = NULL;
     long ln = 0;
     int rc = CAV_OK;
@@ -197,9 +203,9 @@ int run_output_write_params(const char *dir, const struct scenario *s, const str
     int rc = join(path, sizeof path, dir, "params.ini", d);
     if (rc != CAV_OK)
         return rc;
-    FILE *f = fopen(path, "w");
+    FILE *f = safefile_fopen(path, SAFEFILE_TRUNCATE, d);
     if (!f)
-        return diag_set(d, CAV_EIO, path, 0, NULL, "cannot open for writing: %s", strerror(errno));
+        return CAV_EIO;
     errno = 0;
     record_write(f, rec);
     rc = scenario_write(s, f);
@@ -282,4 +288,182 @@ int run_output_write_summary(const char *dir, const struct run_summary *s, struc
     csv_field_str(&w, cavsim_version_string());
     csv_row_end(&w);
     return csv_writer_close(&w, d);
+}
+
+/* ---- the output directory, replaced whole ---- */
+
+static const char *const run_names[] = {"density.csv", "estimate.csv", "cavs.csv", "waves.csv",
+                                        "params.ini",  "summary.csv",  "sumo",     NULL};
+static const char *const compare_names[] = {"compare.csv", "ctm", "sumo", NULL};
+
+static int name_index(const char *const *names, const char *name)
+{
+    for (int i = 0; names[i]; i++)
+        if (strcmp(names[i], name) == 0)
+            return i;
+    return -1;
+}
+
+/* Whether dir (a directory) holds only kind's names, at least one of its
+ * files (*empty: nothing at all); *stranger gets the first other name. */
+static int dir_is_kind(const char *dir, enum run_out_kind kind, bool *ok, bool *empty,
+                       char *stranger, size_t size, struct diag *d)
+{
+    const char *const *names = kind == RUN_OUT_RUN ? run_names : compare_names;
+    int n_files = kind == RUN_OUT_RUN ? 6 : 1; /* the names before the subdirectories */
+    DIR *dp = opendir(dir);
+    if (!dp)
+        return diag_set(d, CAV_EIO, dir, 0, NULL, "cannot read the directory: %s", strerror(errno));
+    bool own_file = false, other = false;
+    *empty = true;
+    struct dirent *e;
+    while ((e = readdir(dp)) != NULL) {
+        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
+            continue;
+        *empty = false;
+        int i = name_index(names, e->d_name);
+        if (i < 0 && !other) {
+            other = true;
+            diag_escape(stranger, size, e->d_name);
+        }
+        own_file |= i >= 0 && i < n_files;
+    }
+    closedir(dp);
+    *ok = !other && own_file;
+    return CAV_OK;
+}
+
+static mode_t current_umask(void)
+{
+    mode_t mask = umask(0);
+    umask(mask);
+    return mask;
+}
+
+int run_out_begin(struct run_out *o, const char *dir, enum run_out_kind kind, struct diag *d)
+{
+    memset(o, 0, sizeof *o);
+    size_t n = strlen(dir);
+    while (n > 1 && dir[n - 1] == '/')
+        n--;
+    const char *base = dir + n;
+    while (base > dir && base[-1] != '/')
+        base--;
+    size_t bn = n - (size_t)(base - dir);
+    if (n == 0 || (bn == 1 && base[0] == '.') || (bn == 2 && strncmp(base, "..", 2) == 0) ||
+        (n == 1 && dir[0] == '/'))
+        return diag_set(d, CAV_EINVAL, dir, 0, "--out", "expected the name of a directory");
+    if (n + 16 >= sizeof o->dir)
+        return diag_set(d, CAV_EINVAL, dir, 0, "--out", "path too long");
+    snprintf(o->dir, sizeof o->dir, "%.*s", (int)n, dir);
+    const char *what = kind == RUN_OUT_RUN ? "run" : "compare";
+    struct stat st;
+    if (lstat(o->dir, &st) == 0) {
+        if (S_ISLNK(st.st_mode))
+            return diag_set(d, CAV_EINVAL, o->dir, 0, "--out",
+                            "is a symlink; give the directory it points to");
+        if (!S_ISDIR(st.st_mode))
+            return diag_set(d, CAV_EINVAL, o->dir, 0, "--out", "exists and is not a directory");
+        bool ok = false, empty = false;
+        char stranger[128] = "";
+        int rc = dir_is_kind(o->dir, kind, &ok, &empty, stranger, sizeof stranger, d);
+        if (rc != CAV_OK)
+            return rc;
+        if (!ok && !empty)
+            return diag_set(d, CAV_EINVAL, o->dir, 0, "--out",
+                            "not the directory of a cavsim %s%s%s (nothing written; a %s "
+                            "replaces only a directory of its own kind or an empty one)",
+                            what, stranger[0] ? ": it holds " : "", stranger, what);
+        o->had_old = !empty;
+    } else if (errno != ENOENT) {
+        return diag_set(d, CAV_EIO, o->dir, 0, NULL, "cannot stat: %s", strerror(errno));
+    }
+    if (!o->had_old) { /* nothing to keep: the run writes in DIR itself */
+        snprintf(o->tmp, sizeof o->tmp, "%s", o->dir);
+        return safefile_mkdirs(o->dir, d);
+    }
+    snprintf(o->tmp, sizeof o->tmp, "%s.tmp.XXXXXX", o->dir); /* beside DIR */
+    if (!mkdtemp(o->tmp))
+        return diag_set(d, CAV_EIO, o->tmp, 0, NULL, "cannot create: %s", strerror(errno));
+    if (chmod(o->tmp, 0777 & ~current_umask()) != 0) { /* mkdtemp's 0700: as mkdir would */
+        int err = errno;
+        rmdir(o->tmp);
+        return diag_set(d, CAV_EIO, o->tmp, 0, NULL, "cannot chmod: %s", strerror(err));
+    }
+    return CAV_OK;
+}
+
+static int remove_entry(const char *path, const struct stat *st, int flag, struct FTW *ftw)
+{
+    (void)st, (void)flag, (void)ftw;
+    return remove(path) != 0 ? -1 : 0;
+}
+
+/* rm -rf path, never following a symlink; 0 or -1. */
+static int remove_tree(const char *path)
+{
+    return nftw(path, remove_entry, 16, FTW_DEPTH | FTW_PHYS);
+}
+
+int run_out_commit(struct run_out *o, struct diag *d)
+{
+    if (!o->had_old)
+        return CAV_OK; /* written in place */
+    char old[RUN_DIR_PATH_MAX + 16];
+    snprintf(old, sizeof old, "%s.old.XXXXXX", o->dir);
+    int err = 0;
+    if (!mkdtemp(old) || rename(o->dir, old) != 0) { /* onto the empty directory mkdtemp made */
+        err = errno;
+        rmdir(old);
+    } else if (rename(o->tmp, o->dir) != 0) {
+        err = errno;
+        rename(old, o->dir); /* defensive: put the old run back */
+    } else {
+        remove_tree(old);
+        return CAV_OK;
+    }
+    remove_tree(o->tmp);
+    return diag_set(d, CAV_EIO, o->dir, 0, NULL, "cannot replace the old directory: %s",
+                    strerror(err));
+}
+
+void run_out_rename_diag(const struct run_out *o, struct diag *d)
+{
+    size_t n = strlen(o->tmp);
+    if (!d || !o->had_old || strncmp(d->file, o->tmp, n) != 0)
+        return;
+    char name[sizeof d->file];
+    size_t used = 0;
+    for (const char *p = o->dir; *p && used + 1 < sizeof name; p++)
+        name[used++] = *p;
+    for (const char *p = d->file + n; *p && used + 1 < sizeof name; p++)
+        name[used++] = *p;
+    name[used] = '\0';
+    memcpy(d->file, name, sizeof name);
+}
+
+void run_out_abort(struct run_out *o, struct diag *d)
+{
+    run_out_rename_diag(o, d);
+    if (!o->had_old)
+        return;
+    remove_tree(o->tmp); /* the old DIR stays; what the failed run wrote goes */
+    if (d) {
+        size_t used = strlen(d->reason);
+        snprintf(d->reason + used, sizeof d->reason - used, "%s",
+                 " (the old directory is left as it was)");
+    }
+}
+
+int run_output_check_size(const struct params *p, const char *dir, struct diag *d)
+{
+    double mb = 2.0 * 6.0 * (double)p->n_cells * (double)p->n_steps / 1e6;
+    if (mb <= p->max_output_mb)
+        return CAV_OK;
+    char path[RUN_DIR_PATH_MAX];
+    snprintf(path, sizeof path, "%s/density.csv", dir);
+    return diag_set(d, CAV_EINVAL, path, 0, "max_output_mb",
+                    "the run's tables would pass the output limit of %g MB (at least %.0f MB: "
+                    "%d cells x %d steps); nothing written (--set max_output_mb=N to allow more)",
+                    p->max_output_mb, ceil(mb), p->n_cells, p->n_steps);
 }

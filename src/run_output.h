@@ -16,6 +16,7 @@
 #ifndef CAVSIM_RUN_OUTPUT_H
 #define CAVSIM_RUN_OUTPUT_H
 
+#include <stdbool.h>
 #include <stdint.h>
 
 #include "csvio.h"
@@ -67,6 +68,7 @@ struct run_record {
     int n_opts;         /* SUMO options (sumo_options_set keys)     */
     char opt_key[RUN_RECORD_OPTS_MAX][32];
     char opt_val[RUN_RECORD_OPTS_MAX][RUN_RECORD_VALUE_MAX];
+    long opt_line[RUN_RECORD_OPTS_MAX]; /* line of each option in the file read */
 };
 
 /* Write dir/params.ini: the cavsim version, rec (may be NULL) and every
@@ -102,6 +104,49 @@ struct run_summary {
 /* Write dir/summary.csv (header + one row; a NaN is an empty field).
  * CAV_OK or CAV_EIO. */
 int run_output_write_summary(const char *dir, const struct run_summary *s, struct diag *d);
+
+/*
+ * The output directory of a command, replaced whole (README, "Outputs").
+ * DIR may be absent or empty (the command writes in it, as it goes), or
+ * hold what the same kind of command writes (only cavsim's own names:
+ * run_out_kind): then the command writes into a fresh temporary beside it
+ * (DIR.tmp.XXXXXX) and run_out_commit() swaps that in at the end, so DIR
+ * never mixes two runs and a failed command leaves the old DIR as it was.
+ * Anything else is refused before a byte is written.
+ */
+enum run_out_kind {
+    RUN_OUT_RUN,    /* density.csv estimate.csv cavs.csv waves.csv params.ini summary.csv sumo/ */
+    RUN_OUT_COMPARE /* compare.csv ctm/ sumo/                                                  */
+};
+struct run_out {
+    char dir[RUN_DIR_PATH_MAX]; /* DIR as given, without a trailing slash */
+    char tmp[RUN_DIR_PATH_MAX + 16]; /* where the command writes: DIR or DIR.tmp.XXXXXX */
+    bool had_old;                    /* DIR held a run, which is replaced at the end  */
+};
+
+/* Check dir and make the temporary; CAV_OK, CAV_EINVAL (dir holds
+ * something else, or is not a directory; nothing created) or CAV_EIO. */
+int run_out_begin(struct run_out *o, const char *dir, enum run_out_kind kind, struct diag *d);
+
+/* Put the temporary in DIR's place and remove the old DIR.  CAV_OK or
+ * CAV_EIO (then DIR is as it was and the temporary removed). */
+int run_out_commit(struct run_out *o, struct diag *d);
+
+/* A failed command: a new DIR keeps what was written (tables cut to whole
+ * rows, no summary.csv); an old DIR stays as it was and the temporary is
+ * removed.  In d (may be NULL), the temporary's name becomes DIR's. */
+void run_out_abort(struct run_out *o, struct diag *d);
+
+/* In d's file name, the temporary's path becomes DIR. */
+void run_out_rename_diag(const struct run_out *o, struct diag *d);
+
+/*
+ * Refuse, before anything is written, a run whose per-step tables must
+ * pass p->max_output_mb: the density and estimate tables alone hold at
+ * least 6 bytes ("t,i,r" and a line end) per cell and step.  CAV_OK or
+ * CAV_EINVAL naming dir/density.csv and max_output_mb.
+ */
+int run_output_check_size(const struct params *p, const char *dir, struct diag *d);
 
 /* Shortest %g text (15 or 17 digits) that reads back as v exactly. */
 void run_output_format_num(double v, char *buf, size_t size);

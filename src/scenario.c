@@ -24,8 +24,17 @@
  *
  * Fingerprint: FNV-1a 64 over the text scenario_write() produces, minus its
  * comment lines (path, overrides, meanings), minus the [run] seed line and
- * minus the [sweep] runs line, so a sweep may be resumed with more runs.
- * Every other key, including the scenario name, is part of it.
+ * minus the [sweep] runs line, so a sweep may be resumed with more runs,
+ * and minus the [run] max_output_mb line (a limit, not the model).  Every
+ * other key, including the scenario name, is part of it.
+ *
+ * Trust (README, "Trust"): a scenario travels between people, so a key may
+ * only describe the model and its numbers.  Every key here is a number, a
+ * list of numbers or cases, or a name from a closed set (model_plant,
+ * observer) or of plain characters (name, which no path is made of): none
+ * starts a program, names a path or a host.  The one key that could hurt
+ * the reader is max_output_mb, which bounds what a run writes: a file may
+ * lower it but not raise it above the default (scenario_check_trust).
  */
 #include "scenario.h"
 
@@ -203,6 +212,10 @@ static const struct key_def key_table[] = {
 
     {"run", "seed", "seed", KT_U64, P_(seed), NULL, 0, 0, 0,
      "base seed of the random draw (run i uses a seed derived from it)"},
+    {"run", "max_output_mb", "max_output_mb", KT_DOUBLE, P_(max_output_mb), NULL, 0, INF,
+     MIN_OPEN | OMIT_DEFAULT,
+     "most MB a run's per-step tables may hold: stops a run before it fills a disk (a file may "
+     "only lower it)"},
 
     {"sweep", "gap_km", "sweep.gap_km", KT_DLIST, G_(gap_km, n_gap), "0.5,1,1.5,2.5", 0, INF,
      MIN_OPEN, "list of G to sweep, km"},
@@ -1118,7 +1131,8 @@ static void hash_emit(void *ctx, const struct key_def *k, bool is_comment, const
     unsigned long long *h = ctx;
     if (is_comment)
         return;
-    if (k && ((strcmp(k->section, "run") == 0 && strcmp(k->key, "seed") == 0) ||
+    if (k && ((strcmp(k->section, "run") == 0 &&
+               (strcmp(k->key, "seed") == 0 || strcmp(k->key, "max_output_mb") == 0)) ||
               (strcmp(k->section, "sweep") == 0 && strcmp(k->key, "runs") == 0)))
         return;
     for (const unsigned char *p = (const unsigned char *)line; *p; p++) {
@@ -1163,4 +1177,16 @@ void scenario_print_keys(FILE *f)
             "wave_spill_min_s <= wave_spill_max_s; p_probe + p_actuator <= 1.\n"
             "Lists are comma separated.  --set key=value overrides a key; a bare\n"
             "gap_km/p_probe/p_actuator is the [cavs] value, sweep.gap_km etc. the list.\n");
+}
+
+int scenario_check_trust(const struct scenario *s, struct diag *d)
+{
+    int i = key_find_id("max_output_mb");
+    assert(i >= 0);
+    if (s->set_at[i] > 0 && s->p.max_output_mb > PARAMS_MAX_OUTPUT_MB)
+        return diag_set(d, CAV_EINVAL, s->path, s->set_at[i], "max_output_mb",
+                        "a file may lower the output limit, not raise it above %g MB (type "
+                        "--set max_output_mb=%g to allow %g MB)",
+                        PARAMS_MAX_OUTPUT_MB, s->p.max_output_mb, s->p.max_output_mb);
+    return CAV_OK;
 }

@@ -99,6 +99,14 @@ int scenario_write(const struct scenario *s, FILE *f);
  * (or base seed, checked separately) differs. */
 unsigned long long scenario_fingerprint(const struct scenario *s);
 
+/*
+ * What a file may not decide (README, "Trust"): a max_output_mb above
+ * PARAMS_MAX_OUTPUT_MB set by a line of s's file (not by an override).
+ * CAV_OK, or CAV_EINVAL naming the file, line and key.  Call it after the
+ * overrides are applied.
+ */
+int scenario_check_trust(const struct scenario *s, struct diag *d);
+
 /* List every key: section, name, default, range, meaning (for --help). */
 void scenario_print_keys(FILE *f);
 
