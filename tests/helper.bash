@@ -81,3 +81,28 @@ median() {
 near() {
     awk -v a="$1" -v b="$2" 'BEGIN { d = a - b; exit !((a == "" && b == "") || (a != "" && b != "" && d < 1e-6 && d > -1e-6)) }'
 }
+
+# The sweep of scenarios/short.ini that the cli_*.bats files share.  Its grid
+# is G 0.5,1 x p_p 0.1,0.5 x p_a 0.3, 3 runs, 5 cases: 12 jobs, 60 rows.
+
+# short_sweep_keys FILE: the (G,p_p,p_a,run,case) keys that sweep must have,
+# written from the grid (not from a run), sorted, to FILE.
+short_sweep_keys() {
+    for g in 0.5 1; do for pp in 0.1 0.5; do for r in 0 1 2; do
+        for c in none predefined adaptive all full; do echo "$g,$pp,0.3,$r,$c"; done
+    done; done; done | sort > "$1"
+}
+
+# short_sweep NAME FILE: `record NAME` the uninterrupted sweep of short.ini
+# (2 workers) into FILE.
+short_sweep() {
+    record "$1" "$CAVSIM" sweep scenarios/short.ini --jobs 2 --quiet --out "$2"
+}
+
+# old_format SWEEP OLD: OLD (with a copy of SWEEP's sidecar) holds the rows of
+# sweep file SWEEP in the format before tts_free_veh_h,removable_ratio
+# (columns 11, 12) and fuel_kg,co2_kg,fuel_ratio,co2_ratio (18-21).
+old_format() {
+    cut -d, -f1-10,13-17,22- "$1" > "$2"
+    cp "$1.meta" "$2.meta"
+}
