@@ -5,8 +5,6 @@
 # malformed files refused naming file:line: column.
 load helper
 
-S=scenarios/short.ini
-
 setup_file() {
     load helper
     short_sweep full "$F/full.csv"
