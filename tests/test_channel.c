@@ -17,6 +17,8 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include "testutil.h"
+
 #include <math.h>
 #include <stdbool.h>
 #include <string.h>
@@ -266,7 +268,7 @@ static void counting_noise_is_poisson(void **state)
         const struct channel_report *r;
         assert_int_equal(channel_receive(&ch, &r), 1);
         double count = r[0].rho * 0.1;
-        assert_true(fabs(count - round(count)) < 1e-9);
+        assert_near(count, round(count), 1e-9);
         sum += r[0].rho;
         sum2 += r[0].rho * r[0].rho;
     }

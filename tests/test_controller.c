@@ -24,6 +24,8 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include "testutil.h"
+
 #include <math.h>
 #include <string.h>
 
@@ -33,13 +35,6 @@
 #include "tracker.h"
 
 #define N_CELLS 50
-
-#define assert_double_equal(a, b, eps)                                                             \
-    do {                                                                                           \
-        double a_ = (a), b_ = (b);                                                                 \
-        if (!(fabs(a_ - b_) <= (eps)))                                                             \
-            fail_msg("%s = %.17g != %.17g", #a, a_, b_);                                           \
-    } while (0)
 
 static void setup_params(struct params *p)
 {

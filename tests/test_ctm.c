@@ -12,6 +12,8 @@
 
 #include <cmocka.h>
 
+#include "testutil.h"
+
 #include "draw.h"
 #include "experiment.h"
 #include "plant_ctm.h"
@@ -77,10 +79,9 @@ static void conserves_vehicles_and_bounds(void **state)
             assert_int_equal(pl.ops->advance(pl.impl, NULL), CAV_OK);
             double road = ctm_vehicles(&pc->road, &p);
             double scale = fmax(1.0, pc->road.entered);
-            assert_true(fabs((pc->road.entered - pc->road.left) - (road - road0)) < 1e-9 * scale);
-            assert_true(fabs((pc->road.demand - pc->road.entered) - (pc->road.queue - queue0)) <
-                        1e-9 * scale);
-            assert_true(fabs(pc->road.demand - arrived) < 1e-9 * scale); /* the draw's q_in */
+            assert_near(pc->road.entered - pc->road.left, road - road0, 1e-9 * scale);
+            assert_near(pc->road.demand - pc->road.entered, pc->road.queue - queue0, 1e-9 * scale);
+            assert_near(pc->road.demand, arrived, 1e-9 * scale); /* the draw's q_in */
             for (int i = 0; i < p.n_cells; i++) {
                 assert_false(isnan(pc->road.rho[i]));
                 assert_true(pc->road.rho[i] >= -1e-12 && pc->road.rho[i] <= p.p_jam + 1e-9);
@@ -132,7 +133,7 @@ static void wave_head_moves_at_lambda_and_discharges_rho_d(void **state)
                 if (!(fabs(pc->road.rho[i] - rho_d) < 0.02 * rho_d))
                     fail_msg("sigma %g alpha %g t %g: cell %d (head %d) at %g, rho_d %g", p.sigma,
                              p.alpha, t, i, head, pc->road.rho[i], rho_d);
-                assert_true(fabs(pc->road.flow[i + 1] - p.v_kmh * rho_d) < 0.02 * p.v_kmh * rho_d);
+                assert_near(pc->road.flow[i + 1], p.v_kmh * rho_d, 0.02 * p.v_kmh * rho_d);
             }
             checked++;
         }
@@ -171,7 +172,7 @@ static void wave_fed_below_discharge_dissipates_on_time(void **state)
         assert_int_equal(pc->waves.w[0].phase, WAVE_GONE);
         assert_true(pc->waves.w[0].dissipated);
         assert_true(expect_s - (t0 + tau) > 4.0 * tol_s); /* the test can tell */
-        assert_true(fabs(pc->waves.w[0].end_s - expect_s) <= tol_s);
+        assert_double_equal(pc->waves.w[0].end_s, expect_s, tol_s);
         pl.ops->destroy(pl.impl);
         draw_release(&dr);
     }
@@ -202,7 +203,7 @@ static void actuator_at_u_is_a_moving_bottleneck(void **state)
             double y = v.cavs[0].y_km;
             command_all(&pl, &v, u);
             assert_int_equal(pl.ops->advance(pl.impl, NULL), CAV_OK);
-            assert_true(fabs(pc->fleet.y_km[0] - (y + u * p.step_s / 3600.0)) < 1e-9);
+            assert_near(pc->fleet.y_km[0], y + u * p.step_s / 3600.0, 1e-9);
             if (pc->fleet.y_km[0] > p.road_km - 0.4)
                 break;     /* cell + 3 must stay on the road */
             if (step < 40) /* let the queue and the region ahead form */
@@ -210,8 +211,8 @@ static void actuator_at_u_is_a_moving_bottleneck(void **state)
             int cell = ctm_cell_of(&p, pc->fleet.y_km[0]);
             double passed = p.v_kmh * (p.sigma - p.sigma_b);
             double rho_b = params_rho_bottleneck(&p, u);
-            assert_true(fabs(pc->road.flow[cell + 3] - passed) < 0.02 * passed);
-            assert_true(fabs(pc->road.rho[cell - 2] - rho_b) < 0.03 * rho_b);
+            assert_near(pc->road.flow[cell + 3], passed, 0.02 * passed);
+            assert_near(pc->road.rho[cell - 2], rho_b, 0.03 * rho_b);
             checked++;
         }
         assert_true(checked >= 20);
@@ -240,12 +241,47 @@ static void one_step_by_hand(void **state)
     /* entry: min(1000, 4000, W (P - 30) = 4500) = 1000
      * 0 -> 1: min(3000, Q(30) = 4000, W (P - 100) = 1000) = 1000
      * out of 1: min(V 100, Q(100) = 50 (120 - 30 - 25) = 3250, 4000) = 3250 */
-    assert_true(fabs(s.flow[0] - 1000.0) < 1e-9);
-    assert_true(fabs(s.flow[1] - 1000.0) < 1e-9);
-    assert_true(fabs(s.flow[2] - 3250.0) < 1e-9);
-    assert_true(fabs(s.rho[0] - (30.0 + (1000.0 - 1000.0) / p.v_kmh)) < 1e-9);
-    assert_true(fabs(s.rho[1] - (100.0 + (1000.0 - 3250.0) / p.v_kmh)) < 1e-9);
+    assert_near(s.flow[0], 1000.0, 1e-9);
+    assert_near(s.flow[1], 1000.0, 1e-9);
+    assert_near(s.flow[2], 3250.0, 1e-9);
+    assert_near(s.rho[0], 30.0 + (1000.0 - 1000.0) / p.v_kmh, 1e-9);
+    assert_near(s.rho[1], 100.0 + (1000.0 - 3250.0) / p.v_kmh, 1e-9);
     ctm_release(&s);
+}
+
+/* A hand-made draw (testutil.h's make_draw): uniform free flow q/V, inflow
+ * q below capacity, no wave, one actuator at 1 km never commanded.  Free
+ * flow is the CTM's steady state: every cell keeps q/V and every interface
+ * carries q, step after step; the actuator drives at V (an uncommanded CAV
+ * does nothing to the traffic) and nothing queues at the entry. */
+static void hand_made_free_flow_stays_steady(void **state)
+{
+    (void)state;
+    struct params p;
+    params_default(&p);
+    p.duration_h = 0.03; /* the actuator stays on the road: 1 km + V t < road_km */
+    p.wave_start_max_h = 0.0;
+    check_params(&p);
+    const double q = 2000.0, rho = q / p.v_kmh, y0 = 1.0;
+    assert_true(y0 + p.v_kmh * p.duration_h < p.road_km);
+    struct test_draw t;
+    make_draw(&t, &p, 5, rho, q, NULL, &y0, 1);
+    struct plant pl;
+    assert_int_equal(plant_ctm_open(NULL, &p, &t.dr, &pl, NULL), CAV_OK);
+    const struct plant_ctm *pc = pl.impl;
+    struct plant_view v = {.n_cavs = 0};
+    for (int step = 0; step < p.n_steps; step++) {
+        assert_int_equal(pl.ops->observe(pl.impl, &v, NULL), CAV_OK);
+        assert_int_equal(v.n_cavs, 1);
+        assert_near(v.cavs[0].y_km, y0 + p.v_kmh * step * p.step_s / 3600.0, 1e-9);
+        assert_int_equal(pl.ops->advance(pl.impl, NULL), CAV_OK);
+        for (int i = 0; i < p.n_cells; i++)
+            assert_near(pc->road.rho[i], rho, 1e-9);
+        for (int i = 0; i <= p.n_cells; i++)
+            assert_near(pc->road.flow[i], q, 1e-9);
+        assert_near(pc->road.queue, 0.0, 1e-9);
+    }
+    pl.ops->destroy(pl.impl);
 }
 
 int main(void)
@@ -256,6 +292,7 @@ int main(void)
         cmocka_unit_test(wave_head_moves_at_lambda_and_discharges_rho_d),
         cmocka_unit_test(wave_fed_below_discharge_dissipates_on_time),
         cmocka_unit_test(actuator_at_u_is_a_moving_bottleneck),
+        cmocka_unit_test(hand_made_free_flow_stays_steady),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

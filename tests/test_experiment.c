@@ -24,6 +24,8 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include "testutil.h"
+
 #include <math.h>
 #include <string.h>
 
@@ -51,12 +53,12 @@ static void removable_ratio_hand_values(void **state)
 {
     (void)state;
     /* the waves cost 150 - 120 = 30; a run at 130 leaves 10 of them: 1/3 */
-    assert_true(fabs(experiment_removable_ratio(130.0, 150.0, 120.0) - 1.0 / 3.0) < 1e-15);
+    assert_near(experiment_removable_ratio(130.0, 150.0, 120.0), 1.0 / 3.0, 1e-15);
     assert_true(experiment_removable_ratio(120.0, 150.0, 120.0) == 0.0); /* all removed */
     assert_true(experiment_removable_ratio(150.0, 150.0, 120.0) == 1.0); /* case none */
     assert_true(experiment_removable_ratio(165.0, 150.0, 120.0) == 1.5); /* made worse */
     /* below TTS_free (control beats the draw without waves): negative, -5/30 */
-    assert_true(fabs(experiment_removable_ratio(115.0, 150.0, 120.0) + 1.0 / 6.0) < 1e-15);
+    assert_near(experiment_removable_ratio(115.0, 150.0, 120.0), -1.0 / 6.0, 1e-15);
     /* exactly at the threshold: defined; (120.5 - 120) / 1 */
     assert_true(experiment_removable_ratio(120.5, 121.0, 120.0) == 0.5);
     assert_true(experiment_removable_ratio(121.0, 121.0, 120.0) == 1.0);
@@ -121,10 +123,10 @@ static void free_tts_on_the_ctm_is_the_shifted_draw(void **state)
                 sum += i >= t ? dr.rho0[i - t] : draw_inflow(&dr, (t - 1 - i) * p.step_s) / p.v_kmh;
         double want = p.step_s / 3600.0 * p.cell_km * sum;
         double got = run_tts(&p, &removed, CASE_NONE);
-        assert_true(fabs(got - want) < 1e-9 * want);
+        assert_near(got, want, 1e-9 * want);
         double tts_min = params_tts_min(&p);
         double bound = p.inflow_spread + p.rho0_spread * p.n_cells / p.n_steps;
-        assert_true(fabs(got / tts_min - 1.0) <= bound);
+        assert_double_equal(got / tts_min, 1.0, bound);
         draw_release(&dr);
     }
 }
@@ -173,7 +175,7 @@ static void uncontrolled_runs_ignore_the_cavs(void **state)
                 assert_true(none.queue_end_veh == first.queue_end_veh);
                 assert_true(free_tts == first_free);
                 if (k == 1) /* other CAVs: control comes out otherwise */
-                    assert_true(fabs(predefined - first_predefined) > 1e-6);
+                    assert_not_near(predefined, first_predefined, 1e-6);
             }
             draw_release(&dr);
         }

@@ -18,6 +18,8 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include "testutil.h"
+
 #include <math.h>
 #include <stdbool.h>
 #include <stdlib.h>
@@ -413,10 +415,8 @@ static void one_wave_one_tracker_id(void **state)
     const uint64_t issue_seeds[] = {7642741104477870149u, 8222913165774693344u,
                                     6500931253569136579u, 1899178537430733627u,
                                     7090537174904960428u};
-    char path[] = "/tmp/cavsim-waves-XXXXXX";
-    int fd = mkstemp(path);
-    assert_true(fd >= 0);
-    close(fd);
+    char path[512];
+    temp_path(path, sizeof path);
     int found = 0;
     for (int r = 0; r < 15; r++) {
         uint64_t seed = r < 10 ? draw_run_seed(1, r) : issue_seeds[r - 10];

@@ -23,6 +23,8 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include "testutil.h"
+
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
 #include <math.h>
@@ -43,10 +45,10 @@ static void setup(struct params *p)
 static void gaspari_cohn_values(void **state)
 {
     (void)state;
-    assert_true(fabs(enkf_gaspari_cohn(0.0) - 1.0) < 1e-15);
-    assert_true(fabs(enkf_gaspari_cohn(1.0) - 5.0 / 24.0) < 1e-12);
-    assert_true(fabs(enkf_gaspari_cohn(1.0 + 1e-9) - 5.0 / 24.0) < 1e-8); /* continuous */
-    assert_true(fabs(enkf_gaspari_cohn(2.0)) < 1e-12);
+    assert_near(enkf_gaspari_cohn(0.0), 1.0, 1e-15);
+    assert_near(enkf_gaspari_cohn(1.0), 5.0 / 24.0, 1e-12);
+    assert_near(enkf_gaspari_cohn(1.0 + 1e-9), 5.0 / 24.0, 1e-8); /* continuous */
+    assert_near(enkf_gaspari_cohn(2.0), 0.0, 1e-12);
     assert_true(enkf_gaspari_cohn(2.5) == 0.0);
     for (double r = 0.0; r < 2.0; r += 0.01) /* decreasing */
         assert_true(enkf_gaspari_cohn(r + 0.01) <= enkf_gaspari_cohn(r) + 1e-15);

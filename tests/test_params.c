@@ -9,6 +9,8 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include "testutil.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -16,14 +18,6 @@
 #include "params.h"
 
 #define EPS 1e-12
-
-/* cmocka's assert_float_equal works in float; compare doubles here. */
-#define assert_double_equal(a, b, eps)                                                             \
-    do {                                                                                           \
-        double a_ = (a), b_ = (b);                                                                 \
-        if (!(fabs(a_ - b_) <= (eps)))                                                             \
-            fail_msg("%.17g != %.17g", a_, b_);                                                    \
-    } while (0)
 
 static void defaults_check_and_derive(void **state)
 {

@@ -10,6 +10,8 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include "testutil.h"
+
 #include <stdio.h>
 #include <stdlib.h>
 #include <stdbool.h>
@@ -22,11 +24,8 @@
 /* Write text to a new temporary file; its name goes to path. */
 static void write_temp(const char *text, char *path, size_t size)
 {
-    const char *dir = getenv("TMPDIR");
-    snprintf(path, size, "%s/cavsim_scen_XXXXXX", dir && dir[0] ? dir : "/tmp");
-    int fd = mkstemp(path);
-    assert_true(fd >= 0);
-    FILE *f = fdopen(fd, "w");
+    temp_path(path, size);
+    FILE *f = fopen(path, "w");
     assert_non_null(f);
     assert_true(fputs(text, f) >= 0);
     assert_int_equal(fclose(f), 0);

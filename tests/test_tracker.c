@@ -21,6 +21,8 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include "testutil.h"
+
 #include <math.h>
 #include <stdbool.h>
 #include <string.h>
@@ -29,13 +31,6 @@
 #include "tracker.h"
 
 #define N_CELLS 50
-
-#define assert_double_equal(a, b, eps)                                                             \
-    do {                                                                                           \
-        double a_ = (a), b_ = (b);                                                                 \
-        if (!(fabs(a_ - b_) <= (eps)))                                                             \
-            fail_msg("%s = %.17g != %.17g", #a, a_, b_);                                           \
-    } while (0)
 
 static const double Z0 = (25.0 + 11.0 / 27.0) * 0.1; /* head of the basic run, km */
 static const double STEP_KM = -1.0 / 30.0;           /* lambda_d T, km */
