@@ -2,9 +2,11 @@
 
 Every figure script reads its input only through this module, so that all of them
 treat bad input the same way: a missing file, a missing column, a value that is not
-a number, a ragged row or an empty table raises InputError, and run_main() turns it
-into ONE line on stderr ("analysis: FILE: line N: column C: not a number: 'x'") and
-exit status 2.  Nothing here draws; the plotting helpers shared by several figures
+a number, a ragged row, an empty table, an incomplete run directory or a wrong
+argument raises InputError, and run_main() turns it into ONE line on stderr,
+"SCRIPT: FILE: line N: column C: not a number: 'x'" (SCRIPT the script's file name;
+"SCRIPT: arguments: ..." for a wrong argument), and exit status 2.  An output that
+cannot be written is one line too, with exit status 1.  Nothing here draws; the plotting helpers shared by several figures
 (trajectories, heatmaps) are at the end and take already-checked data.
 
 Formats (see the cavsim README): a run directory holds density.csv, estimate.csv,
@@ -13,6 +15,7 @@ cavs.csv, waves.csv, summary.csv and params.ini; a sweep file one row per
 and sumo/<case>/ run directories.
 """
 
+import argparse
 import configparser
 import csv
 import math
@@ -21,7 +24,7 @@ import sys
 
 import numpy as np
 
-PROG = "analysis"
+PROG = "analysis"  # the script's file name once run_main() runs: prefixes every message
 
 CASES = ("none", "predefined", "adaptive", "all", "full")
 CONTROLLED = ("predefined", "adaptive", "all", "full")
@@ -63,6 +66,20 @@ class InputError(Exception):
     """Bad or missing input; str() is the whole message, file first."""
 
 
+class OutputError(Exception):
+    """An output that cannot be written; str() is the whole message, file first."""
+
+
+class Arguments(argparse.ArgumentParser):
+    """argparse.ArgumentParser whose errors (a missing or extra argument, a bad
+    value) raise InputError, so that they are one line and exit 2 like any bad
+    input: "SCRIPT: arguments: REASON (usage: ...)"."""
+
+    def error(self, message):
+        usage = " ".join(self.format_usage().split())
+        raise InputError(f"arguments: {message} ({usage})")
+
+
 def fail(path, what, line=None):
     """Raise InputError for path (and 1-based line, if given)."""
     where = f"{path}: line {line}: " if line is not None else f"{path}: "
@@ -70,13 +87,16 @@ def fail(path, what, line=None):
 
 
 def run_main(main):
-    """Call main(sys.argv[1:]) and exit: 0, its return code, or 2 on InputError."""
+    """Call main(sys.argv[1:]) and exit: 0, its return code, 2 on InputError or
+    1 on OutputError, each error one line on stderr prefixed with the script's name."""
+    global PROG
+    PROG = os.path.basename(sys.argv[0]) or PROG
     try:
         rc = main(sys.argv[1:])
-    except InputError as e:
+    except (InputError, OutputError) as e:
         msg = " ".join(str(e).split())  # always one line
         print(f"{PROG}: {msg}", file=sys.stderr)
-        sys.exit(2)
+        sys.exit(2 if isinstance(e, InputError) else 1)
     sys.exit(rc or 0)
 
 
@@ -124,7 +144,10 @@ def read_table(path, columns, allow_empty=False, allow_partial_tail=False):
         fail(path, f"cannot read: {e.strerror or e}")
     except UnicodeDecodeError:
         fail(path, "not a text file")
-    rows = list(csv.reader(text.splitlines()))
+    try:
+        rows = list(csv.reader(text.splitlines()))
+    except csv.Error as e:
+        fail(path, f"not a CSV file: {e}")
     if not rows or not any(h.strip() for h in rows[0]):
         fail(path, "empty file (no header line)")
     header = [h.strip() for h in rows[0]]
@@ -244,6 +267,8 @@ def read_params(path):
             cp.read_file(f)
     except OSError as e:
         fail(path, f"cannot read: {e.strerror or e}")
+    except UnicodeDecodeError:
+        fail(path, "not a text file")
     except configparser.Error as e:
         fail(path, f"not a valid INI file: {e}")
     flat = {}
@@ -296,6 +321,9 @@ class RunDir:
         self.path = path
         if not os.path.isdir(path):
             fail(path, "no such run directory")
+        if not os.path.isfile(os.path.join(path, "summary.csv")):
+            # cavsim writes summary.csv last: without it the tables may be cut short
+            fail(path, "incomplete run: no summary.csv (cavsim writes it last)")
         ini = os.path.join(path, "params.ini")
         params = read_params(ini)
         self.cell_km = param_float(params, "cell_km", ini)
@@ -443,11 +471,15 @@ def trajectory_legend_handles():
 
 
 def save(fig, out, dpi):
-    """Save fig to out (making its directory), PNG at the figure's own pixel size."""
-    d = os.path.dirname(out)
-    if d:
-        os.makedirs(d, exist_ok=True)
-    fig.savefig(out, dpi=dpi)  # no bbox_inches: the pixel size stays as set
+    """Save fig to out (making its directory), PNG at the figure's own pixel size.
+    Raises OutputError if it cannot be written."""
+    try:
+        d = os.path.dirname(out)
+        if d:
+            os.makedirs(d, exist_ok=True)
+        fig.savefig(out, dpi=dpi)  # no bbox_inches: the pixel size stays as set
+    except OSError as e:
+        raise OutputError(f"{out}: cannot write: {e.strerror or e}") from None
 
 
 def setup_matplotlib():

@@ -11,7 +11,6 @@ depends on p_p), predefined ~0.40 and adaptive ~0.35 at the lowest p_p.
 Exit 2 with one line on stderr on bad input.
 """
 
-import argparse
 import math
 import os
 import sys
@@ -30,7 +29,7 @@ PAPER_LOWEST_PP_ONLY = ("predefined", "adaptive")
 
 
 def main(argv):
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap = cavcsv.Arguments(description=__doc__.split("\n")[0])
     cavcsv.sweep_arguments(ap)
     a = ap.parse_args(argv)
 

@@ -11,10 +11,10 @@ the jam density p_jam of params.ini).  CAV trajectories from cavs.csv: inactive
 black, probe green, actuator red, an inactive CAV while it senses (triggered)
 dashed green.  The time window is --window T0 T1 (h), or --full for the whole
 run, or by default from 0.05 h before the first wave of waves.csv (none case
-first) to 0.25 h after it.  Exit 2 with one line on stderr on bad input.
+first) to 0.25 h after it.  Exit 2 with one line on stderr on bad input, an
+incomplete run directory (no summary.csv, which cavsim writes last) included.
 """
 
-import argparse
 import os
 import sys
 
@@ -48,7 +48,7 @@ def pick_window(runs, args):
 
 
 def main(argv):
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap = cavcsv.Arguments(description=__doc__.split("\n")[0])
     ap.add_argument("runroot")
     ap.add_argument("out")
     g = ap.add_mutually_exclusive_group()

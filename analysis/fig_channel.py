@@ -13,7 +13,6 @@ rho_hat (veh/km), median messages per run.  Colour = case, solid = the paper's
 observer, dashed = the EnKF.  Exit 2 with one line on stderr on bad input.
 """
 
-import argparse
 import os
 import sys
 
@@ -31,7 +30,7 @@ METRICS = (("delay_ratio", "median delay ratio"), ("rmse", "median RMSE of ρ̂ 
 
 
 def main(argv):
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap = cavcsv.Arguments(description=__doc__.split("\n")[0])
     cavcsv.sweep_arguments(ap)
     a = ap.parse_args(argv)
 

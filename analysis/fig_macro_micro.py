@@ -12,7 +12,6 @@ compare.csv (none is 1 by definition where its ratio is empty).  Exit 2 with one
 line on stderr on bad input.
 """
 
-import argparse
 import math
 import os
 import sys
@@ -42,7 +41,7 @@ def pick_case(compdir, wanted):
 
 
 def main(argv):
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap = cavcsv.Arguments(description=__doc__.split("\n")[0])
     ap.add_argument("compare_dir")
     ap.add_argument("out")
     ap.add_argument("--case", choices=cavcsv.CONTROLLED)

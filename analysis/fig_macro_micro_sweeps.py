@@ -12,7 +12,6 @@ TTS_free); rows whose waves cost nothing (empty ratio) are left out.
 Exit 2 with one line on stderr on bad input.
 """
 
-import argparse
 import math
 import os
 import sys
@@ -44,7 +43,7 @@ def quantiles(values):
 
 
 def main(argv):
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap = cavcsv.Arguments(description=__doc__.split("\n")[0])
     ap.add_argument("ctm_sweep")
     ap.add_argument("out")
     ap.add_argument("--sumo", dest="sumo_sweep", required=True)

@@ -11,7 +11,6 @@ is the dashed line.  The adaptive trigger should sit well below "all" at a simil
 delay ratio.  Exit 2 with one line on stderr on bad input.
 """
 
-import argparse
 import math
 import os
 import sys
@@ -27,7 +26,7 @@ G_MARKERS = ("o", "s", "^", "D", "v", "P", "X", "*")
 
 
 def main(argv):
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap = cavcsv.Arguments(description=__doc__.split("\n")[0])
     cavcsv.sweep_arguments(ap)
     ap.add_argument("--pp", type=float, help="p_p to show (default the lowest)")
     ap.add_argument("--all-pp", action="store_true", help="also the other p_p, smaller")

@@ -9,22 +9,25 @@ fig_macro_micro.png; DIR/sweep_sumo.csv, if present, -> fig3_delay_sumo.png,
 and with DIR/sweep_ctm_fit.csv (the same scenario on the CTM) ->
 fig_macro_micro_sweeps.png.
 Figures go to --out (default DIR/figures).  Draws everything it can; then, if an
-input was missing or a script failed, says which on stderr and exits 1.
+input was missing or a script failed, says which on stderr and exits 1.  A wrong
+argument is one line on stderr and exit 2.
 """
 
-import argparse
 import os
 import subprocess
 import sys
 
+sys.dont_write_bytecode = True  # keep analysis/ free of __pycache__
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+import cavcsv  # noqa: E402
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+def main(argv):
+    ap = cavcsv.Arguments(description=__doc__.split("\n")[0])
     ap.add_argument("--results", default="results")
     ap.add_argument("--out", help="figure directory (default RESULTS/figures)")
-    a = ap.parse_args()
+    a = ap.parse_args(argv)
     res = a.results
     out = a.out or os.path.join(res, "figures")
     sweep_ctm = os.path.join(res, "sweep_ctm.csv")
@@ -65,4 +68,4 @@ def main():
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    cavcsv.run_main(main)

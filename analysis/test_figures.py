@@ -9,7 +9,7 @@ every kind and an inactive CAV triggered to sense; a compare directory), runs
 every script and the figures.py driver, and checks that each PNG exists, has the
 expected pixel size and is not blank.  Then checks the bad-input path: a missing
 file, a missing column and a non-numeric value must each give exit status 2 and
-exactly one stderr line naming the file.  Prints every failure; exits 1 if any.
+exactly one stderr line "SCRIPT: FILE: reason".  Prints every failure; exits 1 if any.
 """
 
 import argparse
@@ -179,10 +179,11 @@ class Checker:
     def bad_input(self, args, path):
         p = self.run(args, expect_rc=2)
         lines = p.stderr.strip().splitlines()
+        prefix = f"{os.path.basename(args[0])}: {path}: "  # "SCRIPT: FILE: reason"
         if len(lines) != 1:
             self.bad(f"{' '.join(args)}: expected one stderr line, got {len(lines)}: {p.stderr!r}")
-        elif path not in lines[0]:
-            self.bad(f"{' '.join(args)}: message does not name {path}: {lines[0]!r}")
+        elif not lines[0].startswith(prefix):
+            self.bad(f"{' '.join(args)}: message does not start {prefix!r}: {lines[0]!r}")
         else:
             print(f"ok   bad input -> {lines[0]}")
 
