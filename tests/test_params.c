@@ -1,7 +1,7 @@
 /*
  * test_params.c - params_default(), params_check() and the derived
  * quantities, against values worked out by hand from the paper's Table II
- * and the MODEL_NOTES defaults.
+ * and the defaults docs/MODEL.md gives for what the paper leaves open.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -45,7 +45,7 @@ static void derived_quantities(void **state)
     assert_double_equal(params_lambda_d(&p), -100.0 * 30.0 / 90.0, EPS);
     /* (W P - (V - u)(sigma - sigma_b)) / (u + W) = (6000 - 70*19) / 80 at sigma_b = 21 */
     assert_double_equal(params_rho_bottleneck(&p, 30.0), 58.375, EPS);
-    p.sigma_b = 20.0; /* and (6000 - 70*20) / 80 at MODEL_NOTES' 20 */
+    p.sigma_b = 20.0; /* and (6000 - 70*20) / 80 at the first default 20 */
     assert_double_equal(params_rho_bottleneck(&p, 30.0), 57.5, EPS);
     /* at u = V the bottleneck is gone: W P / (V + W) = sigma */
     assert_double_equal(params_rho_bottleneck(&p, 100.0), 40.0, EPS);
