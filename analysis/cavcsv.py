@@ -9,7 +9,7 @@ argument raises InputError, and run_main() turns it into ONE line on stderr,
 cannot be written is one line too, with exit status 1.  Nothing here draws; the plotting helpers shared by several figures
 (trajectories, heatmaps) are at the end and take already-checked data.
 
-Formats (see the cavsim README): a run directory holds density.csv, estimate.csv,
+Formats (see docs/OUTPUTS.md): a run directory holds density.csv, estimate.csv,
 cavs.csv, waves.csv, summary.csv and params.ini; a sweep file one row per
 (plant, G, p_p, p_a, run, case); a compare directory compare.csv plus ctm/<case>/
 and sumo/<case>/ run directories.
