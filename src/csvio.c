@@ -492,9 +492,14 @@ int csv_parse_buffer(struct csv_table *t, const char *name, const char *data, si
 int csv_read_table(struct csv_table *t, const char *path, bool allow_partial_tail, struct diag *d)
 {
     memset(t, 0, sizeof *t);
-    FILE *f = safefile_fopen_read(path, d);
-    if (!f)
-        return CAV_EIO;
+    int fd = safefile_open_read(path, d);
+    if (fd < 0)
+        return fd; /* CAV_EINVAL for a FIFO, device or directory */
+    FILE *f = fdopen(fd, "rb");
+    if (!f) {
+        close(fd);
+        return diag_set(d, CAV_EIO, path, 0, NULL, "cannot open: %s", strerror(errno));
+    }
     size_t len = 0;
     bool nomem;
     char *data = slurp(f, &len, &nomem);

@@ -33,8 +33,10 @@ static const char *kind_of(mode_t m)
     return "not a regular file";
 }
 
-/* Refuse fd unless it is a regular file; closes fd on refusal. */
-static int check_regular(int fd, const char *path, struct diag *d)
+/* Refuse fd unless it is a regular file; closes fd on refusal.  refusal is
+ * the code: CAV_EIO for a file to write (the place is unusable), CAV_EINVAL
+ * for one to read (the input named is bad). */
+static int check_regular(int fd, const char *path, int refusal, struct diag *d)
 {
     struct stat st;
     if (fstat(fd, &st) != 0) {
@@ -44,7 +46,7 @@ static int check_regular(int fd, const char *path, struct diag *d)
     }
     if (!S_ISREG(st.st_mode)) {
         close(fd);
-        return diag_set(d, CAV_EIO, path, 0, NULL, "refused: %s, not a regular file",
+        return diag_set(d, refusal, path, 0, NULL, "refused: %s, not a regular file",
                         kind_of(st.st_mode));
     }
     return CAV_OK;
@@ -90,7 +92,7 @@ int safefile_open(const char *path, enum safefile_mode m, struct diag *d)
     int fd = open(path, flags, 0666);
     if (fd < 0)
         return open_error(path, errno, d);
-    int rc = check_regular(fd, path, d);
+    int rc = check_regular(fd, path, CAV_EIO, d);
     if (rc != CAV_OK)
         return rc;
     if ((rc = make_blocking(fd, path, d)) != CAV_OK)
@@ -140,7 +142,7 @@ int safefile_open_read(const char *path, struct diag *d)
     int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
     if (fd < 0)
         return diag_set(d, CAV_EIO, path, 0, NULL, "cannot open: %s", strerror(errno));
-    int rc = check_regular(fd, path, d);
+    int rc = check_regular(fd, path, CAV_EINVAL, d);
     if (rc != CAV_OK)
         return rc;
     if ((rc = make_blocking(fd, path, d)) != CAV_OK)

@@ -42,8 +42,9 @@ int safefile_open(const char *path, enum safefile_mode m, struct diag *d);
 FILE *safefile_fopen(const char *path, enum safefile_mode m, struct diag *d);
 
 /* Open path for reading: symlinks are followed, but the file must be a
- * regular file (a FIFO is refused without blocking).  Descriptor or a
- * negative cav_error; the stream form returns NULL on error. */
+ * regular file (a FIFO is refused without blocking): CAV_EINVAL then, as
+ * for any bad input.  Descriptor or a negative cav_error; the stream form
+ * returns NULL on error. */
 int safefile_open_read(const char *path, struct diag *d);
 FILE *safefile_fopen_read(const char *path, struct diag *d);
 

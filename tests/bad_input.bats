@@ -129,7 +129,14 @@ resume_nan() { # a resume into the reference with a NaN key
 @test "summarize /dev/zero exits 2 at once (it allocated until out of memory)" {
     run timeout 20 "$CAVSIM" summarize /dev/zero
     assert_failure 2
-    assert_output "cavsim: /dev/zero:1: a NUL byte: not a text file"
+    assert_output "cavsim: /dev/zero: refused: a device, not a regular file"
+}
+
+@test "summarize of a FIFO exits 2 at once (it waited for a writer)" {
+    mkfifo "$T/fifo.csv"
+    run timeout 20 "$CAVSIM" summarize "$T/fifo.csv"
+    assert_failure 2
+    assert_output "cavsim: $T/fifo.csv: refused: a FIFO, not a regular file"
 }
 
 @test "run /dev/zero exits 2 at once (it hung)" {
