@@ -622,62 +622,16 @@ static bool common_option(int c, struct override_list *ol, int *rc)
 }
 
 /*
- * What a run is measured against, on one draw and one plant: the TTS of
- * case none (tts_unc) and of the draw without its waves (tts_free), veh*h.
- * NaN: not run yet.
- */
-struct baselines {
-    double tts_unc_veh_h;
-    double tts_free_veh_h;
-    double fuel_unc_kg, co2_unc_kg; /* case none's fuel and CO2 (NaN on the CTM) */
-};
-#define BASELINES_UNKNOWN                                                                          \
-    {                                                                                              \
-        NAN, NAN, NAN, NAN                                                                         \
-    }
-
-/*
- * Fill what is still NaN in *b for the draw dr on pf (no output), given
- * res, the run of case cc on it: case none gives tts_unc itself.  Each
- * baseline is run at most once per *b, so a command sharing b over its
- * cases runs each once.
- */
-static int baselines_fill(const struct scenario *s, const struct draw *dr, enum control_case cc,
-                          const struct plant_factory *pf, const struct run_result *res,
-                          struct baselines *b, struct diag *d)
-{
-    int rc = CAV_OK;
-    if (cc == CASE_NONE) {
-        b->tts_unc_veh_h = res->tts_veh_h;
-        b->fuel_unc_kg = res->fuel_kg;
-        b->co2_unc_kg = res->co2_kg;
-    } else if (isnan(b->tts_unc_veh_h)) {
-        struct run_result unc;
-        rc = plant_factory_label(pf, "none", d);
-        if (rc == CAV_OK)
-            rc = experiment_run(&s->p, dr, CASE_NONE, pf, NULL, &unc, d);
-        b->tts_unc_veh_h = unc.tts_veh_h;
-        b->fuel_unc_kg = unc.fuel_kg;
-        b->co2_unc_kg = unc.co2_kg;
-    }
-    if (rc == CAV_OK && isnan(b->tts_free_veh_h)) {
-        rc = plant_factory_label(pf, "nowaves", d);
-        if (rc == CAV_OK)
-            rc = experiment_free_tts(&s->p, dr, pf, &b->tts_free_veh_h, d);
-    }
-    return rc;
-}
-
-/*
  * Run case cc of s on the draw dr and plant pf into dir: every per-step
- * table, params.ini and summary.csv.  b: the baselines of dr on pf, NaN
- * where not yet known; they are run here (without output) and kept in *b
- * for the next case.  Fills *sum; the caller prints.  Rows already written
- * stay written on error.
+ * table, params.ini and summary.csv.  refs: the references of dr on pf,
+ * run here (without output) where not yet known and kept for the next
+ * case (experiment_measure).  Fills *sum; the caller prints.  Rows already
+ * written stay written on error.
  */
 static int run_to_dir(const struct scenario *s, const struct draw *dr, enum control_case cc,
                       const struct plant_factory *pf, const struct plant_choice *pc,
-                      const char *dir, struct baselines *b, struct run_summary *sum, struct diag *d)
+                      const char *dir, struct experiment_refs *refs, struct run_summary *sum,
+                      struct diag *d)
 {
     struct run_dir *rd = malloc(sizeof *rd);
     if (!rd)
@@ -687,10 +641,8 @@ static int run_to_dir(const struct scenario *s, const struct draw *dr, enum cont
         free(rd);
         return rc;
     }
-    struct run_result res;
-    rc = plant_factory_label(pf, control_case_name(cc), d);
-    if (rc == CAV_OK)
-        rc = experiment_run(&s->p, dr, cc, pf, &rd->out, &res, d);
+    struct experiment_measurement m;
+    rc = experiment_measure(&s->p, dr, cc, pf, &rd->out, refs, &m, d);
     struct diag d2;
     diag_clear(&d2);
     int rc2 = run_dir_close(rd, &d2);
@@ -699,8 +651,6 @@ static int run_to_dir(const struct scenario *s, const struct draw *dr, enum cont
         rc = rc2;
         *d = d2;
     }
-    if (rc == CAV_OK)
-        rc = baselines_fill(s, dr, cc, pf, &res, b, d);
     if (rc == CAV_OK) {
         struct run_record *rec = malloc(sizeof *rec);
         if (!rec)
@@ -720,18 +670,14 @@ static int run_to_dir(const struct scenario *s, const struct draw *dr, enum cont
         .p_probe = s->p.p_probe,
         .p_actuator = s->p.p_actuator,
         .overrides = s->overrides,
-        .res = res,
-        .tts_unc_veh_h = b->tts_unc_veh_h,
-        .tts_free_veh_h = b->tts_free_veh_h,
+        .res = m.res,
+        .tts_unc_veh_h = m.tts_unc_veh_h,
+        .delay_ratio = m.delay_ratio,
+        .tts_free_veh_h = m.tts_free_veh_h,
+        .removable_ratio = m.removable_ratio,
+        .fuel_ratio = m.fuel_ratio,
+        .co2_ratio = m.co2_ratio,
     };
-    sum->delay_ratio = cc == CASE_NONE ? 1.0
-                                       : experiment_delay_ratio(res.tts_veh_h, sum->tts_unc_veh_h,
-                                                                res.tts_min_veh_h);
-    /* case none: tts == tts_unc, so exactly 1 where defined */
-    sum->removable_ratio =
-        experiment_removable_ratio(res.tts_veh_h, sum->tts_unc_veh_h, sum->tts_free_veh_h);
-    sum->fuel_ratio = experiment_plain_ratio(res.fuel_kg, b->fuel_unc_kg);
-    sum->co2_ratio = experiment_plain_ratio(res.co2_kg, b->co2_unc_kg);
     return run_output_write_summary(dir, sum, d);
 }
 
@@ -872,10 +818,10 @@ static int run_command(const char *prog, int argc, char **argv, char **typed, st
     rc = plant_choice_output_root(&a->plant, ro.tmp, d);
     if (rc == CAV_OK)
         rc = plant_choose(&a->plant, &pf, d);
-    struct baselines base = BASELINES_UNKNOWN;
+    struct experiment_refs refs = EXPERIMENT_REFS_UNKNOWN;
     struct run_summary sum;
     if (rc == CAV_OK)
-        rc = run_to_dir(s, dr, a->cc, pf, &a->plant, ro.tmp, &base, &sum, d);
+        rc = run_to_dir(s, dr, a->cc, pf, &a->plant, ro.tmp, &refs, &sum, d);
     if (rc == CAV_OK)
         rc = run_out_commit(&ro, d);
     else
@@ -974,7 +920,7 @@ static int compare_plant(const struct scenario *s, const struct draw *dr, struct
 {
     const struct plant_factory *pf = NULL;
     int rc = plant_open(&a->plant, plant, &pf, d);
-    struct baselines base = BASELINES_UNKNOWN; /* run once per plant */
+    struct experiment_refs refs = EXPERIMENT_REFS_UNKNOWN; /* run once per plant */
     for (int c = 0; rc == CAV_OK && c < CASE_COUNT; c++) {
         if (c != CASE_NONE && !a->all_cases && c != (int)a->cc)
             continue;
@@ -983,7 +929,7 @@ static int compare_plant(const struct scenario *s, const struct draw *dr, struct
         snprintf(path, sizeof path, "%s/%s/%s", ro->tmp, plant, name);
         snprintf(shown, sizeof shown, "%s/%s/%s", ro->dir, plant, name);
         struct run_summary sum;
-        rc = run_to_dir(s, dr, (enum control_case)c, pf, &a->plant, path, &base, &sum, d);
+        rc = run_to_dir(s, dr, (enum control_case)c, pf, &a->plant, path, &refs, &sum, d);
         if (rc != CAV_OK)
             break;
         print_run(s, &sum, shown);

@@ -79,18 +79,76 @@ static const struct tracked_wave *wave_by_id(const struct tracker *tr, int id)
     return NULL;
 }
 
+/* What controller_compute carries from one actuator to the next upstream. */
+struct focus_state {
+    bool handing_over; /* an actuator downstream saturated: its focus is handed on */
+    struct control_focus handed;
+    int handed_id;
+    bool have_lead; /* a controlled actuator downstream: its queue is a focus */
+    struct control_focus lead;
+    int lead_id;
+};
+
+/* The nearest tracked wave ahead of cell (head beyond it) into *f, *f_id. */
+static bool nearest_wave(const struct tracker *tr, int cell, struct control_focus *f, int *f_id)
+{
+    bool have = false;
+    for (int w = 0; w < tr->n; w++) {
+        const struct tracked_wave *tw = &tr->w[w];
+        if (tw->head_cell <= cell || (have && tw->head_cell >= f->head_cell))
+            continue;
+        *f = (struct control_focus){tw->z_km, tw->head_cell, tw->rho_d, tw->lambda_kmh};
+        *f_id = tw->id;
+        have = true;
+    }
+    return have;
+}
+
+/* The focus of the actuator in cell: the one handed over, else the nearest
+ * tracked wave or controlled-actuator queue ahead. */
+static bool choose_focus(const struct tracker *tr, const struct focus_state *st, int cell,
+                         struct control_focus *f, int *f_id)
+{
+    if (st->handing_over && st->handed.head_cell > cell) {
+        *f = st->handed, *f_id = st->handed_id;
+        return true;
+    }
+    bool have = nearest_wave(tr, cell, f, f_id);
+    if (st->have_lead && st->lead.head_cell > cell && (!have || st->lead.head_cell <= f->head_cell)) {
+        *f = st->lead, *f_id = st->lead_id;
+        have = true;
+    }
+    return have;
+}
+
+/* The speed of actuator cav (in cell) on focus f, or NAN if it is left
+ * uncommanded; st records a saturation. */
+static double actuator_speed(const struct params *p, const struct controller_input *in,
+                             const struct plant_cav *cav, int cell, const struct control_focus *f,
+                             int f_id, struct focus_state *st)
+{
+    bool released = in->mem && in->mem[cav->id].released_from == f_id;
+    const struct tracked_wave *tw = f_id >= 0 ? wave_by_id(in->tr, f_id) : NULL;
+    int last = f->head_cell < p->n_cells ? f->head_cell : p->n_cells - 1;
+    double u = released
+                   ? -INFINITY
+                   : controller_speed(p, f, controller_mean_density(p, in->rho_hat, cell, last));
+    if (!(u >= p->u_min_kmh)) { /* also catches rho_bar <= sigma - sigma_b */
+        st->handing_over = true;
+        st->handed = *f;
+        st->handed_id = f_id;
+        if (released || (p->release_at_tail && tw && cell >= tw->tail_cell - 1))
+            return NAN; /* guard: not commanded into the jam it cannot dissolve */
+        u = p->u_min_kmh;
+    }
+    return u > p->v_kmh ? p->v_kmh : u;
+}
+
 int controller_compute(const struct params *p, const struct controller_input *in, double *u_kmh,
                        int *focus_wave)
 {
-    const struct tracker *tr = in->tr;
     int controlled = 0;
-    bool handing_over = false; /* an actuator downstream saturated */
-    struct control_focus handed = {0};
-    int handed_id = CONTROLLER_NO_FOCUS;
-    bool have_lead = false; /* a controlled actuator downstream */
-    struct control_focus lead = {0};
-    int lead_id = CONTROLLER_NO_FOCUS;
-
+    struct focus_state st = {.handed_id = CONTROLLER_NO_FOCUS, .lead_id = CONTROLLER_NO_FOCUS};
     for (int k = 0; k < in->n; k++) {
         const struct plant_cav *cav = &in->cavs[k];
         u_kmh[k] = p->v_kmh;
@@ -101,51 +159,23 @@ int controller_compute(const struct params *p, const struct controller_input *in
         int cell = ctm_cell_of(p, cav->y_km);
         struct control_focus f = {0};
         int f_id = CONTROLLER_NO_FOCUS;
-        bool have = false;
-        if (handing_over && handed.head_cell > cell) {
-            f = handed, f_id = handed_id, have = true;
-        } else {
-            /* the nearest tracked wave or controlled-actuator queue ahead */
-            for (int w = 0; w < tr->n; w++) {
-                const struct tracked_wave *tw = &tr->w[w];
-                if (tw->head_cell > cell && (!have || tw->head_cell < f.head_cell)) {
-                    f = (struct control_focus){tw->z_km, tw->head_cell, tw->rho_d, tw->lambda_kmh};
-                    f_id = tw->id;
-                    have = true;
-                }
-            }
-            if (have_lead && lead.head_cell > cell && (!have || lead.head_cell <= f.head_cell))
-                f = lead, f_id = lead_id, have = true;
-        }
-        handing_over = false;
+        bool have = choose_focus(in->tr, &st, cell, &f, &f_id);
+        st.handing_over = false;
         if (!have)
             continue;
         if (focus_wave)
             focus_wave[k] = f_id;
         if (cav->y_km < p->guard_entry_km)
             continue; /* guard: a slow actuator here blocks insertion */
-        bool released = in->mem && in->mem[cav->id].released_from == f_id;
-        const struct tracked_wave *tw = f_id >= 0 ? wave_by_id(tr, f_id) : NULL;
-        int last = f.head_cell < p->n_cells ? f.head_cell : p->n_cells - 1;
-        double u =
-            released ? -INFINITY
-                     : controller_speed(p, &f, controller_mean_density(p, in->rho_hat, cell, last));
-        if (!(u >= p->u_min_kmh)) { /* also catches rho_bar <= sigma - sigma_b */
-            handing_over = true;
-            handed = f;
-            handed_id = f_id;
-            if (released || (p->release_at_tail && tw && cell >= tw->tail_cell - 1))
-                continue; /* guard: not commanded into the jam it cannot dissolve */
-            u = p->u_min_kmh;
-        }
-        if (u > p->v_kmh)
-            u = p->v_kmh;
+        double u = actuator_speed(p, in, cav, cell, &f, f_id, &st);
+        if (isnan(u))
+            continue;
         u_kmh[k] = u;
         if (u < p->v_kmh) {
             controlled++;
-            have_lead = true;
-            lead = (struct control_focus){cav->y_km, cell, params_rho_bottleneck(p, u), u};
-            lead_id = -2 - cav->id;
+            st.have_lead = true;
+            st.lead = (struct control_focus){cav->y_km, cell, params_rho_bottleneck(p, u), u};
+            st.lead_id = -2 - cav->id;
         }
     }
     return controlled;

@@ -344,3 +344,53 @@ int experiment_free_tts(const struct params *p, const struct draw *dr,
     *tts = 0.0;
     return run_plant_only(p, &free_dr, pf, tts, d);
 }
+
+void experiment_ratios(enum control_case c, const struct experiment_refs *refs,
+                       struct experiment_measurement *m)
+{
+    m->tts_unc_veh_h = refs->tts_unc_veh_h;
+    m->tts_free_veh_h = refs->tts_free_veh_h;
+    m->delay_ratio = c == CASE_NONE ? 1.0
+                                    : experiment_delay_ratio(m->res.tts_veh_h, refs->tts_unc_veh_h,
+                                                             m->res.tts_min_veh_h);
+    /* case none: tts == tts_unc, so exactly 1 where defined */
+    m->removable_ratio =
+        experiment_removable_ratio(m->res.tts_veh_h, refs->tts_unc_veh_h, refs->tts_free_veh_h);
+    m->fuel_ratio = experiment_plain_ratio(m->res.fuel_kg, refs->fuel_unc_kg);
+    m->co2_ratio = experiment_plain_ratio(m->res.co2_kg, refs->co2_unc_kg);
+}
+
+/* Take res (case none's run) as the draw's reference. */
+static void refs_take_unc(struct experiment_refs *refs, const struct run_result *res)
+{
+    refs->have_unc = true;
+    refs->tts_unc_veh_h = res->tts_veh_h;
+    refs->fuel_unc_kg = res->fuel_kg;
+    refs->co2_unc_kg = res->co2_kg;
+}
+
+int experiment_measure(const struct params *p, const struct draw *dr, enum control_case c,
+                       const struct plant_factory *pf, const struct run_outputs *out,
+                       struct experiment_refs *refs, struct experiment_measurement *m,
+                       struct diag *d)
+{
+    int rc = plant_factory_label(pf, control_case_name(c), d);
+    if (rc == CAV_OK)
+        rc = experiment_run(p, dr, c, pf, out, &m->res, d);
+    if (rc == CAV_OK && c == CASE_NONE)
+        refs_take_unc(refs, &m->res);
+    if (rc == CAV_OK && !refs->have_unc) {
+        struct run_result unc;
+        if ((rc = plant_factory_label(pf, "none", d)) == CAV_OK &&
+            (rc = experiment_run(p, dr, CASE_NONE, pf, NULL, &unc, d)) == CAV_OK)
+            refs_take_unc(refs, &unc);
+    }
+    if (rc == CAV_OK && !refs->have_free) {
+        if ((rc = plant_factory_label(pf, "nowaves", d)) == CAV_OK &&
+            (rc = experiment_free_tts(p, dr, pf, &refs->tts_free_veh_h, d)) == CAV_OK)
+            refs->have_free = true;
+    }
+    if (rc == CAV_OK)
+        experiment_ratios(c, refs, m);
+    return rc;
+}

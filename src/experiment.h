@@ -11,6 +11,7 @@
 #ifndef CAVSIM_EXPERIMENT_H
 #define CAVSIM_EXPERIMENT_H
 
+#include <math.h>
 #include <stdbool.h>
 
 #include "csvio.h"
@@ -105,5 +106,50 @@ double experiment_removable_ratio(double tts, double tts_unc, double tts_free);
  */
 int experiment_free_tts(const struct params *p, const struct draw *dr,
                         const struct plant_factory *pf, double *tts, struct diag *d);
+
+/*
+ * What one draw's runs are measured against, on one plant: case none on
+ * the draw (its TTS, fuel and CO2) and case none on the draw without its
+ * waves (TTS_free).  have_*: known.  A caller that runs several cases of a
+ * draw passes the same refs to each, so each reference runs once; one that
+ * knows them already (a sweep reusing the case-none runs of a draw seed
+ * over its grid points, when plant_factory.uncontrolled_ignores_cavs)
+ * fills them in beforehand, and nothing more is run for them.
+ */
+struct experiment_refs {
+    bool have_unc;
+    double tts_unc_veh_h, fuel_unc_kg, co2_unc_kg; /* case none (NaN fuel on the CTM) */
+    bool have_free;
+    double tts_free_veh_h; /* case none without the waves */
+};
+#define EXPERIMENT_REFS_UNKNOWN {false, NAN, NAN, NAN, false, NAN}
+
+/* One run measured: its result and its ratios against the references. */
+struct experiment_measurement {
+    struct run_result res;  /* the run of the case                              */
+    double tts_unc_veh_h;   /* refs used                                        */
+    double tts_free_veh_h;
+    double delay_ratio;     /* 1 for case none, else experiment_delay_ratio     */
+    double removable_ratio; /* experiment_removable_ratio                       */
+    double fuel_ratio;      /* fuel / case none's (NaN on the CTM)              */
+    double co2_ratio;
+};
+
+/*
+ * Run case c on dr with plant pf (labelled with the case's name; out may be
+ * NULL), then the references refs lacks (no output: case none labelled
+ * "none", unless c is none, whose run is its own reference; the draw
+ * without waves labelled "nowaves"), in that order, and fill *m.  refs is
+ * updated for the next case of the same draw.  Returns experiment_run's
+ * code; rows already written stay written.
+ */
+int experiment_measure(const struct params *p, const struct draw *dr, enum control_case c,
+                       const struct plant_factory *pf, const struct run_outputs *out,
+                       struct experiment_refs *refs, struct experiment_measurement *m,
+                       struct diag *d);
+
+/* The ratios of *m from m->res (a run of case c) and refs (both known). */
+void experiment_ratios(enum control_case c, const struct experiment_refs *refs,
+                       struct experiment_measurement *m);
 
 #endif
