@@ -435,11 +435,12 @@ limited_run() {
     head -1 "$T/r/waves.csv" | grep -qx "t_s,wave,tail_cell,head_cell,head_km,rho_c,source"
 }
 
-@test "... and no summary.csv marks the directory incomplete (an old one is removed)" {
+@test "... and an old run in the directory is left as it was (two runs never mix)" {
     "$CAVSIM" run "$S" --seed 2 --out "$T/r" > /dev/null
     [ -s "$T/r/summary.csv" ]
+    cp "$T/r/summary.csv" "$T/summary.before"
     limited_run || true
-    [ ! -e "$T/r/summary.csv" ]
+    cmp "$T/r/summary.csv" "$T/summary.before"
 }
 
 @test "a sweep under a file-size limit exits 1 naming the reason, keeping whole jobs" {
