@@ -360,7 +360,7 @@ few_waves() {
     run "$CAVSIM" sweep "$ROOT/$S" --runs 2 --jobs 1 --quiet --out ""
     cd "$ROOT"
     assert_failure 2
-    assert_output "cavsim: the output file name is empty: name the sweep file to write"
+    assert_output "cavsim: sweep: --out: expected a file, got an empty path (see 'cavsim sweep --help')"
     run ls -A "$T/cwd"
     assert_output ""
 }

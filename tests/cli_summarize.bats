@@ -53,13 +53,13 @@ setup_file() {
 }
 
 @test "summarize --csv: paper's full at G 0.5" {
-    run grep '^ctm,0.5,0.1,0.3,full,3,.*,80,[^,]*,[0-9]*,,$' "$F/sumcsv.out"
+    run grep -E '^ctm,0.5,0.1,0.3,full,3,.*,80,[^,]*,[0-9]*,,,[0-9]+$' "$F/sumcsv.out"
     assert_success
 }
 
 @test "summarize --csv header" {
     run head -1 "$F/sumcsv.out"
-    assert_output "plant,G_km,p_p,p_a,case,runs,median_delay_ratio,reduction_pct,median_messages,paper_reduction_pct,median_removable_ratio,removable_runs,median_fuel_ratio,median_co2_ratio"
+    assert_output "plant,G_km,p_p,p_a,case,runs,median_delay_ratio,reduction_pct,median_messages,paper_reduction_pct,median_removable_ratio,removable_runs,median_fuel_ratio,median_co2_ratio,delay_runs"
 }
 
 # removable_of G PP CASE: "WANT N_WANT GOT N_GOT": the middle of the group's

@@ -142,9 +142,10 @@ expect2() {
     assert_lines_count "$F/m.csv" 26 # 1 combination x 5 runs x 5 cases
 }
 
-# median_delay CASE: "WANT GOT": the 3rd of the 5 sorted delay ratios, and summarize's.
+# median_delay CASE: "WANT GOT": the middle of the defined delay ratios (an
+# empty one: the waves cost under 1 veh h), and summarize's.
 median_delay() {
-    echo "$(awk -F, -v c="$1" 'NR > 1 && $7 == c { print $10 }' "$F/m.csv" | sort -g | sed -n 3p)" \
+    echo "$(awk -F, -v c="$1" 'NR > 1 && $7 == c && $10 != "" { print $10 }' "$F/m.csv" | median)" \
         "$(awk -F, -v c="$1" 'NR > 1 && $5 == c { print $7 }' "$F/msum.out")"
 }
 
@@ -155,7 +156,7 @@ median_removable() {
     echo "$(echo "$vals" | median);$(echo "$vals" | grep -c . || true);$(awk -F, -v c="$1" 'NR > 1 && $5 == c { print $11 ";" $12 }' "$F/msum.out")"
 }
 
-@test "median of predefined = 3rd of 5 sorted ratios" {
+@test "median of predefined = middle of its defined delay ratios" {
     assert_recorded_status msum 0
     read -r want got <<< "$(median_delay predefined)"
     [ -n "$want" ] && near "$want" "$got"
@@ -171,7 +172,7 @@ median_removable() {
     [ "$n_got" = "$n" ] || fail "removable_runs $n_got, the rows have $n"
 }
 
-@test "median of adaptive = 3rd of 5 sorted ratios" {
+@test "median of adaptive = middle of its defined delay ratios" {
     assert_recorded_status msum 0
     read -r want got <<< "$(median_delay adaptive)"
     [ -n "$want" ] && near "$want" "$got"
@@ -187,7 +188,7 @@ median_removable() {
     [ "$n_got" = "$n" ] || fail "removable_runs $n_got, the rows have $n"
 }
 
-@test "median of all = 3rd of 5 sorted ratios" {
+@test "median of all = middle of its defined delay ratios" {
     assert_recorded_status msum 0
     read -r want got <<< "$(median_delay all)"
     [ -n "$want" ] && near "$want" "$got"
@@ -203,7 +204,7 @@ median_removable() {
     [ "$n_got" = "$n" ] || fail "removable_runs $n_got, the rows have $n"
 }
 
-@test "median of full = 3rd of 5 sorted ratios" {
+@test "median of full = middle of its defined delay ratios" {
     assert_recorded_status msum 0
     read -r want got <<< "$(median_delay full)"
     [ -n "$want" ] && near "$want" "$got"

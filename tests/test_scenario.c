@@ -354,6 +354,7 @@ static void print_keys_lists_every_key(void **state)
         {"estimator", "enkf_obs_rel"},
         {"estimator", "enkf_loc_km"},
         {"run", "seed"},
+        {"run", "max_output_mb"},
         {"sweep", "gap_km"},
         {"sweep", "p_probe"},
         {"sweep", "p_actuator"},
