@@ -196,6 +196,142 @@ static int sense(enum control_case c, const struct params *p, const struct plant
     return reports;
 }
 
+/* What one run holds: the plant, the estimator, the tracker, the scratch arrays. */
+struct loop {
+    struct plant plant;
+    struct observer o;
+    struct tracker tr;
+    struct loop_work w;
+    struct plant_view v;
+};
+
+/* The estimator, tracker and scratch arrays of a run on an opened plant;
+ * on failure nothing of them is left allocated (the plant stays open). */
+static int loop_init(struct loop *L, const struct params *p, const struct draw *dr,
+                     const char *plant_name, struct diag *d)
+{
+    int rc;
+    if (observer_init(&L->o, p) != CAV_OK)
+        return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory for the observer");
+    if (work_alloc(&L->w, dr->n_cavs) != CAV_OK) {
+        rc = diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory for the run");
+        goto out_observer;
+    }
+    if ((rc = sensing_open(&L->w.sn, p, dr, plant_name, d)) != CAV_OK)
+        goto out_work;
+    tracker_init(&L->tr);
+    for (int j = 0; j < dr->n_cavs; j++)
+        L->w.last_u[j] = p->v_kmh;
+    controller_memory_init(L->w.mem, dr->n_cavs);
+    return CAV_OK;
+out_work:
+    work_free(&L->w);
+out_observer:
+    observer_release(&L->o);
+    return rc;
+}
+
+static void loop_release(struct loop *L)
+{
+    work_free(&L->w);
+    observer_release(&L->o);
+    L->plant.ops->destroy(L->plant.impl);
+}
+
+/* Step 4: the CAVs' ids, and the tracker re-finds the waves on rho_hat(t)
+ * (under control, knowing the cells where actuators act as bottlenecks). */
+static void track(bool control, const struct params *p, struct loop *L)
+{
+    struct loop_work *w = &L->w;
+    const struct plant_view *v = &L->v;
+    int n_bn = 0;
+    for (int k = 0; k < v->n_cavs; k++) {
+        w->ids[k] = v->cavs[k].id;
+        if (controller_acts_as_bottleneck(p, w->last_u[w->ids[k]], v->cavs[k].v_kmh))
+            w->bottleneck_cell[n_bn++] = ctm_cell_of(p, v->cavs[k].y_km);
+    }
+    if (control)
+        tracker_update(&L->tr, p, L->o.est.rho, L->o.measured, L->o.speed, w->bottleneck_cell,
+                       n_bn);
+    else
+        tracker_update(&L->tr, p, L->o.est.rho, L->o.measured, L->o.speed, NULL, 0);
+}
+
+/* Step 5: the actuators' speeds (V for all without control); returns how
+ * many of them are commanded below V (w->commanded, for the prediction). */
+static int control_speeds(bool control, const struct params *p, double t_s, struct loop *L)
+{
+    struct loop_work *w = &L->w;
+    const struct plant_view *v = &L->v;
+    if (!control) {
+        for (int k = 0; k < v->n_cavs; k++)
+            w->u_kmh[k] = p->v_kmh;
+        return 0; /* no actuator was ever commanded below V: none acts as a bottleneck */
+    }
+    struct controller_input in = {v->cavs, v->n_cavs, L->o.est.rho, L->o.measured,
+                                  &L->tr,  t_s,       w->mem};
+    controller_compute(p, &in, w->u_kmh, w->focus);
+    controller_remember(p, &in, w->u_kmh, w->focus, w->mem);
+    int n = 0;
+    for (int k = 0; k < v->n_cavs; k++) {
+        w->last_u[w->ids[k]] = w->u_kmh[k];
+        if (w->u_kmh[k] < p->v_kmh)
+            w->commanded[n++] = (struct observer_bottleneck){v->cavs[k].y_km, w->u_kmh[k]};
+    }
+    return n;
+}
+
+/* Step 6: this step's rows of the tables asked for, then the size limit. */
+static int write_rows(const struct run_outputs *out, const struct params *p, double t_s,
+                      const struct loop *L, struct diag *d)
+{
+    if (!out)
+        return CAV_OK;
+    if (out->density)
+        write_cells(out->density, t_s, L->v.rho, L->v.n_cells);
+    if (out->estimate)
+        write_cells(out->estimate, t_s, L->o.est.rho, L->v.n_cells);
+    if (out->cavs)
+        write_cavs(out->cavs, t_s, &L->v, L->w.u_kmh, L->w.sensing);
+    if (out->waves)
+        write_waves(out->waves, t_s, &L->v, &L->tr);
+    return output_guard(out, p, t_s, d);
+}
+
+/* The speeds and sensing flags go to the plant (through the channel's uplink, if any). */
+static int command(const struct params *p, struct loop *L, struct diag *d)
+{
+    struct plant_command cmd = {L->v.n_cavs, L->w.ids, L->w.u_kmh, L->w.sensing};
+    return L->plant.ops->command(L->plant.impl, sensing_command(L->w.sn, p, &cmd), d);
+}
+
+/* Step 7: the observer predicts rho_hat(t + T), the tracker moves its heads. */
+static void predict(const struct params *p, int n_commanded, int step, struct loop *L)
+{
+    observer_predict(&L->o, p, &L->tr, L->w.commanded, n_commanded);
+    sensing_predict(L->w.sn, &L->o, p, &L->tr, L->w.commanded, n_commanded, step);
+    tracker_predict(&L->tr, p);
+}
+
+/* The run's totals, read from the plant after its last step. */
+static int finish(const struct params *p, double sq_err, struct loop *L, struct run_result *res,
+                  struct diag *d)
+{
+    int rc = L->plant.ops->observe(L->plant.impl, &L->v, d);
+    if (rc != CAV_OK)
+        return rc;
+    const struct plant_view *v = &L->v;
+    res->tts_veh_h = v->tts_veh_h;
+    res->tts_min_veh_h = params_tts_min(p);
+    res->veh_in = v->entered_veh;
+    res->veh_out = v->left_veh;
+    res->queue_end_veh = v->queue_veh;
+    res->rmse = sqrt(sq_err / ((double)p->n_steps * p->n_cells));
+    res->fuel_kg = v->fuel_g / 1000.0;
+    res->co2_kg = v->co2_g / 1000.0;
+    return CAV_OK;
+}
+
 int experiment_run(const struct params *p, const struct draw *dr, enum control_case c,
                    const struct plant_factory *pf, const struct run_outputs *out,
                    struct run_result *res, struct diag *d)
@@ -203,99 +339,40 @@ int experiment_run(const struct params *p, const struct draw *dr, enum control_c
     struct timespec t0, t1;
     clock_gettime(CLOCK_MONOTONIC, &t0);
     memset(res, 0, sizeof *res);
-    struct plant plant = {0};
-    struct observer o;
-    struct tracker tr;
-    struct loop_work w = {0};
-    struct plant_view v = {0};
-    int rc = pf->open(pf->ctx, p, dr, &plant, d);
+    struct loop L = {0};
+    int rc = pf->open(pf->ctx, p, dr, &L.plant, d);
     struct params on_plant = *p; /* what estimator and controller know of this plant */
     params_for_plant(&on_plant, pf->name);
     p = &on_plant;
     if (rc != CAV_OK)
         return rc;
-    if (observer_init(&o, p) != CAV_OK) {
-        plant.ops->destroy(plant.impl);
-        return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory for the observer");
+    if ((rc = loop_init(&L, p, dr, pf->name, d)) != CAV_OK) {
+        L.plant.ops->destroy(L.plant.impl);
+        goto out_time;
     }
-    if (work_alloc(&w, dr->n_cavs) != CAV_OK) {
-        rc = diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory for the run");
-        goto out_observer;
-    }
-    if ((rc = sensing_open(&w.sn, p, dr, pf->name, d)) != CAV_OK)
-        goto out;
-    tracker_init(&tr);
-    for (int j = 0; j < dr->n_cavs; j++)
-        w.last_u[j] = p->v_kmh;
-    controller_memory_init(w.mem, dr->n_cavs);
     const bool control = c != CASE_NONE;
     double sq_err = 0.0;
 
     for (int step = 0; step < p->n_steps; step++) {
-        if ((rc = plant.ops->observe(plant.impl, &v, d)) != CAV_OK)
-            goto out;
-        res->messages += sense(c, p, &v, &o, &w);
-
-        int n_bn = 0;
-        for (int k = 0; k < v.n_cavs; k++) {
-            w.ids[k] = v.cavs[k].id;
-            if (controller_acts_as_bottleneck(p, w.last_u[w.ids[k]], v.cavs[k].v_kmh))
-                w.bottleneck_cell[n_bn++] = ctm_cell_of(p, v.cavs[k].y_km);
-        }
-        if (control) {
-            tracker_update(&tr, p, o.est.rho, o.measured, o.speed, w.bottleneck_cell, n_bn);
-            struct controller_input in = {v.cavs, v.n_cavs,         o.est.rho, o.measured,
-                                          &tr,    step * p->step_s, w.mem};
-            controller_compute(p, &in, w.u_kmh, w.focus);
-            controller_remember(p, &in, w.u_kmh, w.focus, w.mem);
-            n_bn = 0;
-            for (int k = 0; k < v.n_cavs; k++) {
-                w.last_u[w.ids[k]] = w.u_kmh[k];
-                if (w.u_kmh[k] < p->v_kmh)
-                    w.commanded[n_bn++] = (struct observer_bottleneck){v.cavs[k].y_km, w.u_kmh[k]};
-            }
-        } else {
-            tracker_update(&tr, p, o.est.rho, o.measured, o.speed, NULL, 0);
-            for (int k = 0; k < v.n_cavs; k++)
-                w.u_kmh[k] = p->v_kmh;
-        }
-        sq_err += observer_squared_error(&o, v.rho);
         double t_s = step * p->step_s;
-        if (out && out->density)
-            write_cells(out->density, t_s, v.rho, v.n_cells);
-        if (out && out->estimate)
-            write_cells(out->estimate, t_s, o.est.rho, v.n_cells);
-        if (out && out->cavs)
-            write_cavs(out->cavs, t_s, &v, w.u_kmh, w.sensing);
-        if (out && out->waves)
-            write_waves(out->waves, t_s, &v, &tr);
-        if (out && (rc = output_guard(out, p, t_s, d)) != CAV_OK)
+        if ((rc = L.plant.ops->observe(L.plant.impl, &L.v, d)) != CAV_OK)
             goto out;
-
-        struct plant_command cmd = {v.n_cavs, w.ids, w.u_kmh, w.sensing};
-        if ((rc = plant.ops->command(plant.impl, sensing_command(w.sn, p, &cmd), d)) != CAV_OK)
+        res->messages += sense(c, p, &L.v, &L.o, &L.w);
+        track(control, p, &L);
+        int n_commanded = control_speeds(control, p, t_s, &L);
+        sq_err += observer_squared_error(&L.o, L.v.rho);
+        if ((rc = write_rows(out, p, t_s, &L, d)) != CAV_OK)
             goto out;
-        if ((rc = plant.ops->advance(plant.impl, d)) != CAV_OK)
+        if ((rc = command(p, &L, d)) != CAV_OK)
             goto out;
-        observer_predict(&o, p, &tr, w.commanded, n_bn);
-        sensing_predict(w.sn, &o, p, &tr, w.commanded, n_bn, step);
-        tracker_predict(&tr, p);
+        if ((rc = L.plant.ops->advance(L.plant.impl, d)) != CAV_OK)
+            goto out;
+        predict(p, n_commanded, step, &L);
     }
-    if ((rc = plant.ops->observe(plant.impl, &v, d)) != CAV_OK)
-        goto out;
-    res->tts_veh_h = v.tts_veh_h;
-    res->tts_min_veh_h = params_tts_min(p);
-    res->veh_in = v.entered_veh;
-    res->veh_out = v.left_veh;
-    res->queue_end_veh = v.queue_veh;
-    res->rmse = sqrt(sq_err / ((double)p->n_steps * p->n_cells));
-    res->fuel_kg = v.fuel_g / 1000.0;
-    res->co2_kg = v.co2_g / 1000.0;
+    rc = finish(p, sq_err, &L, res, d);
 out:
-    work_free(&w);
-out_observer:
-    observer_release(&o);
-    plant.ops->destroy(plant.impl);
+    loop_release(&L);
+out_time:
     clock_gettime(CLOCK_MONOTONIC, &t1);
     res->wall_s = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
     return rc;

@@ -227,27 +227,16 @@ static int check_sensing(const struct params *p, struct diag *d)
     return need_positive(d, "enkf_loc_km", p->enkf_loc_km, "EnKF localisation half-width");
 }
 
-/*
- * Check every range and relation; on success fill n_cells and n_steps and
- * return CAV_OK.  On failure return CAV_EINVAL with d->field the scenario
- * key at fault (file and line left empty: the caller knows them) and p's
- * derived fields untouched.  Checks run in key order, so the first bad key
- * of a file is the one reported.
- */
-int params_check(struct params *p, struct diag *d)
-{
-    int rc;
 #define TRY(expr)                                                                                  \
     do {                                                                                           \
-        if ((rc = (expr)) != CAV_OK)                                                               \
-            return rc;                                                                             \
+        int rc_ = (expr);                                                                          \
+        if (rc_ != CAV_OK)                                                                         \
+            return rc_;                                                                            \
     } while (0)
 
-    if (p->name[0] == '\0' || memchr(p->name, '\0', sizeof p->name) == NULL)
-        return diag_set(d, CAV_EINVAL, NULL, 0, "name", "name must be 1 to %d characters",
-                        PARAMS_NAME_MAX - 1);
-
-    /* road and discretisation */
+/* road, discretisation and fundamental diagram */
+static int check_road(const struct params *p, struct diag *d)
+{
     TRY(need_positive(d, "road_km", p->road_km, "road length l"));
     TRY(need_positive(d, "cell_km", p->cell_km, "cell length L"));
     TRY(need_positive(d, "step_s", p->step_s, "time step T"));
@@ -262,15 +251,19 @@ int params_check(struct params *p, struct diag *d)
         return diag_set(d, CAV_EINVAL, NULL, 0, "sigma",
                         "sigma (%g) must be below jam density p_jam (%g)", p->sigma, p->p_jam);
     TRY(need_in(d, "alpha", p->alpha, 0.0, false, 1.0, false));
+    return CAV_OK;
+}
 
-    double cells, steps;
-    if (!near_integer(p->road_km / p->cell_km, &cells))
+/* the road as whole cells, the CFL condition, the run as whole steps; fills the counts */
+static int check_grid(const struct params *p, double *cells, double *steps, struct diag *d)
+{
+    if (!near_integer(p->road_km / p->cell_km, cells))
         return diag_set(d, CAV_EINVAL, NULL, 0, "cell_km",
                         "road length l = %g km is not a whole number of cells of L = %g km "
                         "(l/L = %.12g)",
                         p->road_km, p->cell_km, p->road_km / p->cell_km);
-    if (cells < 1.0 || cells > PARAMS_MAX_CELLS)
-        return diag_set(d, CAV_EINVAL, NULL, 0, "cell_km", "l/L = %g cells, must be 1 to %d", cells,
+    if (*cells < 1.0 || *cells > PARAMS_MAX_CELLS)
+        return diag_set(d, CAV_EINVAL, NULL, 0, "cell_km", "l/L = %g cells, must be 1 to %d", *cells,
                         PARAMS_MAX_CELLS);
     /* CFL: no characteristic of the FD crosses more than a cell in a step */
     double speed = params_max_wave_speed(p);
@@ -280,16 +273,20 @@ int params_check(struct params *p, struct diag *d)
                         "T*%s = %g s * %g km/h = %g km exceeds cell length L = %g km (CFL: "
                         "T*V <= L and T*W <= L)",
                         speed == p->v_kmh ? "V" : "W", p->step_s, speed, travel_km, p->cell_km);
-    if (!near_integer(p->duration_h * 3600.0 / p->step_s, &steps))
+    if (!near_integer(p->duration_h * 3600.0 / p->step_s, steps))
         return diag_set(d, CAV_EINVAL, NULL, 0, "duration_h",
                         "duration %g h is not a whole number of steps of T = %g s "
                         "(%.12g steps)",
                         p->duration_h, p->step_s, p->duration_h * 3600.0 / p->step_s);
-    if (steps < 1.0 || steps > PARAMS_MAX_STEPS)
+    if (*steps < 1.0 || *steps > PARAMS_MAX_STEPS)
         return diag_set(d, CAV_EINVAL, NULL, 0, "duration_h", "%g time steps, must be 1 to %g",
-                        steps, PARAMS_MAX_STEPS);
+                        *steps, PARAMS_MAX_STEPS);
+    return CAV_OK;
+}
 
-    /* moving bottleneck and control */
+/* moving bottleneck and control */
+static int check_control(const struct params *p, struct diag *d)
+{
     if (!(isfinite(p->sigma_b) && p->sigma_b >= 0.0 && p->sigma_b < p->sigma))
         return diag_set(d, CAV_EINVAL, NULL, 0, "sigma_b",
                         "sigma_b (%g) must be in [0, sigma = %g)", p->sigma_b, p->sigma);
@@ -330,8 +327,12 @@ int params_check(struct params *p, struct diag *d)
     if (!(isfinite(p->delta_km) && p->delta_km >= 0.0))
         return diag_set(d, CAV_EINVAL, NULL, 0, "delta_km",
                         "trigger distance delta_km (%g) must be >= 0", p->delta_km);
+    return CAV_OK;
+}
 
-    /* demand and initial state */
+/* demand and initial state */
+static int check_demand(const struct params *p, struct diag *d)
+{
     TRY(need_positive(d, "q0_vehh", p->q0_vehh, "mean inflow q0"));
     if (!(p->q0_vehh < params_capacity(p)))
         return diag_set(d, CAV_EINVAL, NULL, 0, "q0_vehh",
@@ -340,8 +341,12 @@ int params_check(struct params *p, struct diag *d)
     TRY(need_positive(d, "inflow_block_s", p->inflow_block_s, "inflow block length"));
     TRY(need_in(d, "inflow_spread", p->inflow_spread, 0.0, false, 1.0, true));
     TRY(need_in(d, "rho0_spread", p->rho0_spread, 0.0, false, 1.0, true));
+    return CAV_OK;
+}
 
-    /* waves */
+/* waves */
+static int check_waves(const struct params *p, struct diag *d)
+{
     if (p->waves_min < 0 || p->waves_min > PARAMS_MAX_WAVES)
         return diag_set(d, CAV_EINVAL, NULL, 0, "waves_min", "waves_min (%d) must be in [0, %d]",
                         p->waves_min, PARAMS_MAX_WAVES);
@@ -371,8 +376,12 @@ int params_check(struct params *p, struct diag *d)
         return diag_set(d, CAV_EINVAL, NULL, 0, "wave_spill_max_s",
                         "wave_spill_max_s (%g) must be >= wave_spill_min_s (%g)",
                         p->wave_spill_max_s, p->wave_spill_min_s);
+    return CAV_OK;
+}
 
-    /* CAVs */
+/* CAVs and their sensing */
+static int check_cavs(const struct params *p, struct diag *d)
+{
     TRY(need_positive(d, "gap_km", p->gap_km, "mean CAV gap G"));
     TRY(need_in(d, "p_probe", p->p_probe, 0.0, false, 1.0, false));
     TRY(need_in(d, "p_actuator", p->p_actuator, 0.0, false, 1.0, false));
@@ -381,12 +390,34 @@ int params_check(struct params *p, struct diag *d)
                         "p_probe + p_actuator = %g + %g = %g exceeds 1", p->p_probe, p->p_actuator,
                         p->p_probe + p->p_actuator);
     TRY(check_sensing(p, d));
-#undef TRY
+    return CAV_OK;
+}
 
+/*
+ * Check every range and relation; on success fill n_cells and n_steps and
+ * return CAV_OK.  On failure return CAV_EINVAL with d->field the scenario
+ * key at fault (file and line left empty: the caller knows them) and p's
+ * derived fields untouched.  Checks run in key order, so the first bad key
+ * of a file is the one reported.
+ */
+int params_check(struct params *p, struct diag *d)
+{
+    if (p->name[0] == '\0' || memchr(p->name, '\0', sizeof p->name) == NULL)
+        return diag_set(d, CAV_EINVAL, NULL, 0, "name", "name must be 1 to %d characters",
+                        PARAMS_NAME_MAX - 1);
+
+    double cells = 0.0, steps = 0.0;
+    TRY(check_road(p, d));
+    TRY(check_grid(p, &cells, &steps, d));
+    TRY(check_control(p, d));
+    TRY(check_demand(p, d));
+    TRY(check_waves(p, d));
+    TRY(check_cavs(p, d));
     p->n_cells = (int)cells;
     p->n_steps = (int)steps;
     return CAV_OK;
 }
+#undef TRY
 
 /* The fastest characteristic of the FD, km/h: the free branch moves at V,
  * the congested branch at W (upstream) and the capacity-drop branch at
