@@ -21,6 +21,7 @@
 #include "experiment.h"
 #include "params.h"
 #include "calibrate.h"
+#include "cli_stop.h"
 #include "plant_sumo.h"
 #include "run_output.h"
 #include "safefile.h"
@@ -786,6 +787,36 @@ static int load_scenario_and_draw(const char *path, const struct override_list *
     return rc;
 }
 
+/* The temporaries of other commands that run_out_begin left beside DIR: a
+ * note each (not an error: the command goes on). */
+static void note_stale(const struct run_out *ro)
+{
+    for (int i = 0; i < ro->n_stale && i < RUN_OUT_STALE_MAX; i++)
+        fprintf(stderr,
+                "cavsim: %s: note: a temporary of another cavsim command, left as it is "
+                "(remove it if no command is writing %s)\n",
+                ro->stale[i], ro->dir);
+}
+
+/* Swap a finished command's directory in, or (rc an error, or a signal
+ * noted) drop what it wrote; rc or the error of the swap. */
+static int run_out_end(struct run_out *ro, int rc, struct diag *d)
+{
+    if (rc == CAV_OK && cli_stop_signal())
+        rc = cli_stop_diag(ro->dir, d);
+    if (rc == CAV_OK)
+        return run_out_commit(ro, d);
+    run_out_abort(ro, d);
+    return rc;
+}
+
+/* The failure's line; the exit status 128 + N if signal N stopped the command. */
+static int fail_or_signal(int rc, const struct diag *d)
+{
+    int status = fail(rc, d);
+    return cli_stop_signal() ? 128 + cli_stop_signal() : status;
+}
+
 /*
  * The run of `cavsim run`: the record of path (its #@run lines) taken in,
  * then case a->cc into a fresh temporary beside the output directory,
@@ -811,25 +842,33 @@ static int run_command(const char *prog, int argc, char **argv, char **typed, st
         return refuse_file_options(prog, argc, typed, path, rec, &rf);
     if (rc == CAV_OK)
         rc = run_output_check_size(&s->p, a->out_dir, d);
-    struct run_out ro;
-    if (rc != CAV_OK || (rc = run_out_begin(&ro, a->out_dir, RUN_OUT_RUN, d)) != CAV_OK)
-        return fail(rc, d);
+    struct run_out *ro = malloc(sizeof *ro);
+    struct cli_stop_factory *sf = malloc(sizeof *sf);
+    if (!ro || !sf) {
+        free(ro);
+        free(sf);
+        return fail(diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory"), d);
+    }
+    struct cli_stop cs;
+    cli_stop_begin(&cs);
     const struct plant_factory *pf;
-    rc = plant_choice_output_root(&a->plant, ro.tmp, d);
-    if (rc == CAV_OK)
-        rc = plant_choose(&a->plant, &pf, d);
-    struct experiment_refs refs = EXPERIMENT_REFS_UNKNOWN;
-    struct run_summary sum;
-    if (rc == CAV_OK)
-        rc = run_to_dir(s, dr, a->cc, pf, &a->plant, ro.tmp, &refs, &sum, d);
-    if (rc == CAV_OK)
-        rc = run_out_commit(&ro, d);
-    else
-        run_out_abort(&ro, d);
-    if (rc != CAV_OK)
-        return fail(rc, d);
-    print_run(s, &sum, ro.dir);
-    return 0;
+    if (rc == CAV_OK && (rc = run_out_begin(ro, a->out_dir, RUN_OUT_RUN, d)) == CAV_OK) {
+        note_stale(ro);
+        rc = plant_choice_output_root(&a->plant, ro->tmp, d);
+        if (rc == CAV_OK && (rc = plant_choose(&a->plant, &pf, d)) == CAV_OK)
+            cli_stop_wrap(sf, pf, ro->dir);
+        struct experiment_refs refs = EXPERIMENT_REFS_UNKNOWN;
+        struct run_summary sum;
+        if (rc == CAV_OK)
+            rc = run_to_dir(s, dr, a->cc, &sf->f, &a->plant, ro->tmp, &refs, &sum, d);
+        rc = run_out_end(ro, rc, d);
+        if (rc == CAV_OK)
+            print_run(s, &sum, ro->dir);
+    }
+    cli_stop_end(&cs);
+    free(ro);
+    free(sf);
+    return rc == CAV_OK ? 0 : fail_or_signal(rc, d);
 }
 
 static int cmd_run(const char *prog, int argc, char **argv)
@@ -920,6 +959,13 @@ static int compare_plant(const struct scenario *s, const struct draw *dr, struct
 {
     const struct plant_factory *pf = NULL;
     int rc = plant_open(&a->plant, plant, &pf, d);
+    struct cli_stop_factory *sf = rc == CAV_OK ? malloc(sizeof *sf) : NULL;
+    if (rc == CAV_OK && !sf)
+        rc = diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
+    if (rc == CAV_OK) {
+        cli_stop_wrap(sf, pf, ro->dir);
+        pf = &sf->f;
+    }
     struct experiment_refs refs = EXPERIMENT_REFS_UNKNOWN; /* run once per plant */
     for (int c = 0; rc == CAV_OK && c < CASE_COUNT; c++) {
         if (c != CASE_NONE && !a->all_cases && c != (int)a->cc)
@@ -935,6 +981,7 @@ static int compare_plant(const struct scenario *s, const struct draw *dr, struct
         print_run(s, &sum, shown);
         compare_row(w, s, &sum);
     }
+    free(sf);
     plant_choice_release(&a->plant);
     return rc;
 }
@@ -983,19 +1030,22 @@ static int cmd_compare(const char *prog, int argc, char **argv)
         goto out;
     struct scenario *s;
     struct draw dr;
-    struct run_out ro;
+    struct run_out *ro = malloc(sizeof *ro);
     int rc = load_scenario_and_draw(argv[optind], &a.ol, &s, &dr, &d);
+    if (rc == CAV_OK && !ro)
+        rc = diag_set(&d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
     if (rc == CAV_OK)
         rc = run_output_check_size(&s->p, a.out_dir, &d);
-    if (rc == CAV_OK && (rc = run_out_begin(&ro, a.out_dir, RUN_OUT_COMPARE, &d)) == CAV_OK) {
-        rc = compare_into(s, &dr, &a, &ro, &d);
-        if (rc == CAV_OK)
-            rc = run_out_commit(&ro, &d);
-        else
-            run_out_abort(&ro, &d);
+    struct cli_stop cs;
+    cli_stop_begin(&cs);
+    if (rc == CAV_OK && (rc = run_out_begin(ro, a.out_dir, RUN_OUT_COMPARE, &d)) == CAV_OK) {
+        note_stale(ro);
+        rc = run_out_end(ro, compare_into(s, &dr, &a, ro, &d), &d);
     }
-    status = rc == CAV_OK ? 0 : fail(rc, &d);
+    cli_stop_end(&cs);
+    status = rc == CAV_OK ? 0 : fail_or_signal(rc, &d);
     draw_release(&dr);
+    free(ro);
     free(s);
 out:
     override_free(&a.ol);

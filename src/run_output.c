@@ -7,6 +7,7 @@
 
 #include <dirent.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <ftw.h>
 #include <math.h>
 #include <stdio.h>
@@ -16,6 +17,7 @@
 #include <sys/types.h>
 #include <unistd.h>
 
+#include "diag.h"
 #include "safefile.h"
 #include "version.h"
 
@@ -340,9 +342,141 @@ static mode_t current_umask(void)
     return mask;
 }
 
+static int remove_entry(const char *path, const struct stat *st, int flag, struct FTW *ftw)
+{
+    (void)st, (void)flag, (void)ftw;
+    return remove(path) != 0 ? -1 : 0;
+}
+
+/* rm -rf path, never following a symlink; 0 or -1. */
+static int remove_tree(const char *path)
+{
+    return nftw(path, remove_entry, 16, FTW_DEPTH | FTW_PHYS);
+}
+
+/* ---- the temporaries' locks ---- */
+
+/* A write lock on all of fd, without waiting; 0 or -1. */
+static int lock_whole(int fd)
+{
+    struct flock fl = {.l_type = F_WRLCK, .l_whence = SEEK_SET};
+    return fcntl(fd, F_SETLK, &fl);
+}
+
+/* Lock tmp (a new, empty temporary): its lock file is made under a
+ * temporary name, locked, then named RUN_OUT_LOCK, so that the name is
+ * never seen unlocked.  Returns the held descriptor, or -1 where the file
+ * system has no locks (the temporary is then never taken for a dead one). */
+static int lock_temp(const char *tmp)
+{
+    char part[RUN_DIR_PATH_MAX + 64], name[RUN_DIR_PATH_MAX + 64];
+    snprintf(part, sizeof part, "%s/%s.XXXXXX", tmp, RUN_OUT_LOCK);
+    snprintf(name, sizeof name, "%s/%s", tmp, RUN_OUT_LOCK);
+    int fd = mkstemp(part);
+    if (fd < 0)
+        return -1;
+    if (fcntl(fd, F_SETFD, FD_CLOEXEC) != 0 || lock_whole(fd) != 0 || rename(part, name) != 0) {
+        close(fd);
+        unlink(part);
+        return -1;
+    }
+    return fd;
+}
+
+/* Drop the temporary's lock: its file first (so DIR never holds it), the
+ * lock with the descriptor, after the swap. */
+static void unlink_lock(const struct run_out *o)
+{
+    char name[RUN_DIR_PATH_MAX + 64];
+    snprintf(name, sizeof name, "%s/%s", o->tmp, RUN_OUT_LOCK);
+    if (o->lock_fd >= 0)
+        unlink(name);
+}
+
+static void release_lock(struct run_out *o)
+{
+    if (o->lock_fd >= 0)
+        close(o->lock_fd);
+    o->lock_fd = -1;
+}
+
+/* Whether path (a temporary of another command) is a dead command's: its
+ * lock file can be locked now, and is still the one at its name. */
+static bool temp_is_dead(const char *path)
+{
+    char name[RUN_DIR_PATH_MAX + 300];
+    snprintf(name, sizeof name, "%s/%s", path, RUN_OUT_LOCK);
+    int fd = open(name, O_RDWR | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
+    if (fd < 0)
+        return false;
+    struct stat held, named;
+    bool dead = fstat(fd, &held) == 0 && S_ISREG(held.st_mode) && lock_whole(fd) == 0 &&
+                lstat(name, &named) == 0 && named.st_ino == held.st_ino &&
+                named.st_dev == held.st_dev;
+    close(fd); /* the lock goes with it; a dead command's temporary has no other user */
+    return dead;
+}
+
+/* Whether name is base + ".tmp." + mkdtemp's six characters. */
+static bool is_temp_of(const char *name, const char *base, size_t bn)
+{
+    return strncmp(name, base, bn) == 0 && strncmp(name + bn, ".tmp.", 5) == 0 &&
+           strlen(name + bn + 5) == 6 && strchr(name + bn + 5, '.') == NULL;
+}
+
+/* Remove the temporaries beside o->dir of commands that no longer exist;
+ * name the others in o->stale. */
+static void remove_dead_temps(struct run_out *o)
+{
+    char parent[RUN_DIR_PATH_MAX];
+    const char *slash = strrchr(o->dir, '/');
+    const char *base = slash ? slash + 1 : o->dir;
+    if (slash)
+        snprintf(parent, sizeof parent, "%.*s", slash == o->dir ? 1 : (int)(slash - o->dir),
+                 o->dir);
+    else
+        snprintf(parent, sizeof parent, ".");
+    DIR *dp = opendir(parent);
+    if (!dp)
+        return;
+    size_t bn = strlen(base);
+    struct dirent *e;
+    while ((e = readdir(dp)) != NULL) {
+        if (!is_temp_of(e->d_name, base, bn))
+            continue;
+        char path[RUN_DIR_PATH_MAX + 16];
+        int n = snprintf(path, sizeof path, "%.*s%s", (int)(base - o->dir), o->dir, e->d_name);
+        struct stat st;
+        if (n < 0 || (size_t)n >= sizeof path || lstat(path, &st) != 0 || !S_ISDIR(st.st_mode))
+            continue;
+        if (temp_is_dead(path) && remove_tree(path) == 0)
+            continue;
+        if (o->n_stale < RUN_OUT_STALE_MAX)
+            diag_escape(o->stale[o->n_stale], sizeof o->stale[0], path);
+        o->n_stale++;
+    }
+    closedir(dp);
+}
+
+/* The fresh temporary beside o->dir, locked. */
+static int make_temp(struct run_out *o, struct diag *d)
+{
+    snprintf(o->tmp, sizeof o->tmp, "%s.tmp.XXXXXX", o->dir); /* beside DIR */
+    if (!mkdtemp(o->tmp))
+        return diag_set(d, CAV_EIO, o->tmp, 0, NULL, "cannot create: %s", strerror(errno));
+    if (chmod(o->tmp, 0777 & ~current_umask()) != 0) { /* mkdtemp's 0700: as mkdir would */
+        int err = errno;
+        rmdir(o->tmp);
+        return diag_set(d, CAV_EIO, o->tmp, 0, NULL, "cannot chmod: %s", strerror(err));
+    }
+    o->lock_fd = lock_temp(o->tmp);
+    return CAV_OK;
+}
+
 int run_out_begin(struct run_out *o, const char *dir, enum run_out_kind kind, struct diag *d)
 {
     memset(o, 0, sizeof *o);
+    o->lock_fd = -1;
     size_t n = strlen(dir);
     while (n > 1 && dir[n - 1] == '/')
         n--;
@@ -378,31 +512,12 @@ int run_out_begin(struct run_out *o, const char *dir, enum run_out_kind kind, st
     } else if (errno != ENOENT) {
         return diag_set(d, CAV_EIO, o->dir, 0, NULL, "cannot stat: %s", strerror(errno));
     }
+    remove_dead_temps(o);
     if (!o->had_old) { /* nothing to keep: the run writes in DIR itself */
         snprintf(o->tmp, sizeof o->tmp, "%s", o->dir);
         return safefile_mkdirs(o->dir, d);
     }
-    snprintf(o->tmp, sizeof o->tmp, "%s.tmp.XXXXXX", o->dir); /* beside DIR */
-    if (!mkdtemp(o->tmp))
-        return diag_set(d, CAV_EIO, o->tmp, 0, NULL, "cannot create: %s", strerror(errno));
-    if (chmod(o->tmp, 0777 & ~current_umask()) != 0) { /* mkdtemp's 0700: as mkdir would */
-        int err = errno;
-        rmdir(o->tmp);
-        return diag_set(d, CAV_EIO, o->tmp, 0, NULL, "cannot chmod: %s", strerror(err));
-    }
-    return CAV_OK;
-}
-
-static int remove_entry(const char *path, const struct stat *st, int flag, struct FTW *ftw)
-{
-    (void)st, (void)flag, (void)ftw;
-    return remove(path) != 0 ? -1 : 0;
-}
-
-/* rm -rf path, never following a symlink; 0 or -1. */
-static int remove_tree(const char *path)
-{
-    return nftw(path, remove_entry, 16, FTW_DEPTH | FTW_PHYS);
+    return make_temp(o, d);
 }
 
 int run_out_commit(struct run_out *o, struct diag *d)
@@ -412,6 +527,7 @@ int run_out_commit(struct run_out *o, struct diag *d)
     char old[RUN_DIR_PATH_MAX + 16];
     snprintf(old, sizeof old, "%s.old.XXXXXX", o->dir);
     int err = 0;
+    unlink_lock(o);
     if (!mkdtemp(old) || rename(o->dir, old) != 0) { /* onto the empty directory mkdtemp made */
         err = errno;
         rmdir(old);
@@ -420,9 +536,11 @@ int run_out_commit(struct run_out *o, struct diag *d)
         rename(old, o->dir); /* defensive: put the old run back */
     } else {
         remove_tree(old);
+        release_lock(o);
         return CAV_OK;
     }
     remove_tree(o->tmp);
+    release_lock(o);
     return diag_set(d, CAV_EIO, o->dir, 0, NULL, "cannot replace the old directory: %s",
                     strerror(err));
 }
@@ -448,6 +566,7 @@ void run_out_abort(struct run_out *o, struct diag *d)
     if (!o->had_old)
         return;
     remove_tree(o->tmp); /* the old DIR stays; what the failed run wrote goes */
+    release_lock(o);
     if (d) {
         size_t used = strlen(d->reason);
         snprintf(d->reason + used, sizeof d->reason - used, "%s",

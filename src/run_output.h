@@ -118,15 +118,36 @@ enum run_out_kind {
     RUN_OUT_RUN,    /* density.csv estimate.csv cavs.csv waves.csv params.ini summary.csv sumo/ */
     RUN_OUT_COMPARE /* compare.csv ctm/ sumo/                                                  */
 };
+#define RUN_OUT_STALE_MAX 4
 struct run_out {
     char dir[RUN_DIR_PATH_MAX]; /* DIR as given, without a trailing slash */
     char tmp[RUN_DIR_PATH_MAX + 16]; /* where the command writes: DIR or DIR.tmp.XXXXXX */
     bool had_old;                    /* DIR held a run, which is replaced at the end  */
+    int lock_fd; /* the temporary's lock (RUN_OUT_LOCK), held to the end; -1: none */
+    int n_stale; /* temporaries of other commands found beside DIR and left (see below) */
+    char stale[RUN_OUT_STALE_MAX][RUN_DIR_PATH_MAX + 16]; /* the first of them */
 };
 
-/* Check dir and make the temporary; CAV_OK, CAV_EINVAL (dir holds
- * something else, or is not a directory; nothing created) or CAV_EIO. */
+/*
+ * A temporary DIR.tmp.XXXXXX holds, while its command lives, a lock file
+ * RUN_OUT_LOCK that the command holds an fcntl write lock on (taken before
+ * the file gets its name; unlinked just before the swap).  A temporary left
+ * by a killed command (SIGKILL, a crash) is found by the next command into
+ * DIR: one whose lock can be taken belongs to no living process and is
+ * removed.  One whose lock is held (a command running now), one without
+ * the lock file (killed between its creation and its lock, or made on a
+ * file system without locks) and one that cannot be removed are left, and
+ * named in n_stale/stale[] for the caller to report.
+ */
+#define RUN_OUT_LOCK ".cavsim.lock"
+
+/* Check dir, remove the temporaries beside it of commands that no longer
+ * exist (the lock above), and make the temporary; CAV_OK, CAV_EINVAL (dir
+ * holds something else, or is not a directory; nothing created) or
+ * CAV_EIO.  After CAV_OK the caller ends with run_out_commit or
+ * run_out_abort. */
 int run_out_begin(struct run_out *o, const char *dir, enum run_out_kind kind, struct diag *d);
+
 
 /* Put the temporary in DIR's place and remove the old DIR.  CAV_OK or
  * CAV_EIO (then DIR is as it was and the temporary removed). */

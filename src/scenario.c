@@ -47,8 +47,10 @@
 #include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "decimal.h"
+#include "safefile.h"
 
 enum key_type {
     KT_DOUBLE, /* double                                        */
@@ -381,6 +383,169 @@ static int split_list(const char *text, char *buf, size_t size, char **items, in
     }
 }
 
+static int set_double(const struct key_def *k, struct scenario *s, const char *text,
+                      struct where w, struct diag *d)
+{
+    double v;
+    int rc = parse_double_checked(k, text, &v, w, d);
+    if (rc == CAV_OK)
+        *(double *)key_ptr(k, s) = v;
+    return rc;
+}
+
+static int set_int(const struct key_def *k, struct scenario *s, const char *text, struct where w,
+                   struct diag *d)
+{
+    char *end;
+    errno = 0;
+    long long v = strtoll(text, &end, 10);
+    if (end == text || *end != '\0')
+        return diag_set(d, CAV_EPARSE, w.file, w.line, k->id, "not an integer: '%s'", text);
+    if (errno == ERANGE || v < INT_MIN || v > INT_MAX || !in_range(k, (double)v)) {
+        char r[64];
+        range_text(k, r, sizeof r);
+        return diag_set(d, CAV_EINVAL, w.file, w.line, k->id, "%s (%s) must be in %s", k->id,
+                        text, r);
+    }
+    *(int *)key_ptr(k, s) = (int)v;
+    return CAV_OK;
+}
+
+static int set_u64(const struct key_def *k, struct scenario *s, const char *text, struct where w,
+                   struct diag *d)
+{
+    char *end;
+    const char *t = text;
+    while (isspace((unsigned char)*t))
+        t++;
+    errno = 0;
+    unsigned long long v = strtoull(t, &end, 10);
+    if (*t == '-' || *t == '+' || end == t || *end != '\0')
+        return diag_set(d, CAV_EPARSE, w.file, w.line, k->id, "not an unsigned integer: '%s'",
+                        text);
+    if (errno == ERANGE)
+        return diag_set(d, CAV_EINVAL, w.file, w.line, k->id, "%s (%s) must be below 2^64", k->id,
+                        text);
+    *(uint64_t *)key_ptr(k, s) = (uint64_t)v;
+    return CAV_OK;
+}
+
+static int set_string(const struct key_def *k, struct scenario *s, const char *text,
+                      struct where w, struct diag *d)
+{
+    size_t n = strlen(text);
+    if ((double)n < k->min || (double)n > k->max)
+        return diag_set(d, CAV_EINVAL, w.file, w.line, k->id,
+                        "%s must be %g to %g characters, not %zu", k->id, k->min, k->max, n);
+    for (size_t i = 0; i < n; i++)
+        if (!name_char_ok(text[i]))
+            return diag_set(d, CAV_EINVAL, w.file, w.line, k->id,
+                            "%s '%s' has a character other than letters, digits, _ . + -", k->id,
+                            text);
+    memset(key_ptr(k, s), 0, PARAMS_NAME_MAX); /* no bytes of a longer old value */
+    snprintf((char *)key_ptr(k, s), PARAMS_NAME_MAX, "%s", text);
+    return CAV_OK;
+}
+
+static int set_observers(const struct key_def *k, struct scenario *s, const char *text,
+                         struct where w, struct diag *d)
+{
+    char buf[256];
+    char *items[OBSERVER_COUNT + 1];
+    int n = split_list(text, buf, sizeof buf, items, OBSERVER_COUNT);
+    if (n == -1)
+        return diag_set(d, CAV_EPARSE, w.file, w.line, k->id, "missing value in list '%s'", text);
+    int v[OBSERVER_COUNT] = {0};
+    for (int i = 0; i < n; i++) {
+        v[i] = observer_kind_parse(items[i]);
+        if (v[i] < 0)
+            return diag_set(d, CAV_EPARSE, w.file, w.line, k->id,
+                            "unknown observer '%s' (paper, enkf)", items[i]);
+        for (int j = 0; j < i; j++)
+            if (v[j] == v[i])
+                return diag_set(d, CAV_EINVAL, w.file, w.line, k->id,
+                                "observer '%s' listed twice", items[i]);
+    }
+    if (n == -2)
+        return diag_set(d, CAV_EINVAL, w.file, w.line, k->id, "more than %d observers",
+                        OBSERVER_COUNT);
+    memcpy(key_ptr(k, s), v, sizeof v); /* v[n..) are 0 */
+    *key_count(k, s) = n;
+    return CAV_OK;
+}
+
+/* The list's items (n of them), already split: the values of a table or a grid axis. */
+static int set_doubles(const struct key_def *k, struct scenario *s, char **items, int n,
+                       struct where w, struct diag *d)
+{
+    size_t cap = k->home == IN_PARAMS ? PARAMS_MAX_PASS : SWEEP_MAX_VALUES;
+    double v[SWEEP_MAX_VALUES] = {0};
+    for (int i = 0; i < n; i++) {
+        int rc = parse_double_checked(k, items[i], &v[i], w, d);
+        if (rc != CAV_OK)
+            return rc;
+        for (int j = 0; j < i && k->home == IN_GRID; j++) /* a grid lists points */
+            if (v[j] == v[i])
+                return diag_set(d, CAV_EINVAL, w.file, w.line, k->id, "value %g listed twice",
+                                v[i]);
+    }
+    memcpy(key_ptr(k, s), v, cap * sizeof v[0]); /* v[n..cap) are 0 */
+    *key_count(k, s) = n;
+    return CAV_OK;
+}
+
+/* The list's items (n of them), already split: control cases, 'none' stored first. */
+static int set_cases(const struct key_def *k, struct scenario *s, char **items, int n,
+                     struct where w, struct diag *d)
+{
+    enum control_case c[CASE_COUNT];
+    int at_none = -1;
+    for (int i = 0; i < n; i++) {
+        int ci = control_case_parse(items[i]);
+        if (ci < 0)
+            return diag_set(d, CAV_EPARSE, w.file, w.line, k->id, "unknown case '%s'", items[i]);
+        for (int j = 0; j < i; j++)
+            if ((int)c[j] == ci)
+                return diag_set(d, CAV_EINVAL, w.file, w.line, k->id, "case '%s' listed twice",
+                                items[i]);
+        c[i] = (enum control_case)ci;
+        if (ci == CASE_NONE)
+            at_none = i;
+    }
+    if (at_none < 0)
+        return diag_set(d, CAV_EINVAL, w.file, w.line, k->id,
+                        "cases must include 'none' (the delay ratio needs it)");
+    /* 'none' first, the others in the given order */
+    enum control_case *dst = key_ptr(k, s);
+    memset(dst, 0, CASE_COUNT * sizeof *dst);
+    dst[0] = CASE_NONE;
+    for (int i = 0, j = 1; i < n; i++)
+        if (i != at_none)
+            dst[j++] = c[i];
+    *key_count(k, s) = n;
+    return CAV_OK;
+}
+
+static int set_list(const struct key_def *k, struct scenario *s, const char *text, struct where w,
+                    struct diag *d)
+{
+    char buf[1024];
+    char *items[SWEEP_MAX_VALUES + 1];
+    if (strlen(text) >= sizeof buf)
+        return diag_set(d, CAV_EINVAL, w.file, w.line, k->id, "list too long");
+    int max = k->type == KT_CASES    ? CASE_COUNT
+              : k->home == IN_PARAMS ? PARAMS_MAX_PASS
+                                     : SWEEP_MAX_VALUES;
+    int n = split_list(text, buf, sizeof buf, items, max);
+    if (n == -1)
+        return diag_set(d, CAV_EPARSE, w.file, w.line, k->id, "missing value in list '%s'", text);
+    if (n == -2)
+        return diag_set(d, CAV_EINVAL, w.file, w.line, k->id, "more than %d values in list", max);
+    if (k->type == KT_DLIST)
+        return set_doubles(k, s, items, n, w, d);
+    return set_cases(k, s, items, n, w, d);
+}
+
 /*
  * Parse text as the value of key k and store it in s.  Returns CAV_OK,
  * CAV_EPARSE (missing value, not a number) or CAV_EINVAL (out of range),
@@ -405,142 +570,19 @@ static int set_value(const struct key_def *k, struct scenario *s, const char *te
         return diag_set(d, CAV_EPARSE, w.file, w.line, k->id, "missing value");
 
     switch (k->type) {
-    case KT_DOUBLE: {
-        double v;
-        int rc = parse_double_checked(k, text, &v, w, d);
-        if (rc == CAV_OK)
-            *(double *)key_ptr(k, s) = v;
-        return rc;
-    }
-    case KT_INT: {
-        char *end;
-        errno = 0;
-        long long v = strtoll(text, &end, 10);
-        if (end == text || *end != '\0')
-            return diag_set(d, CAV_EPARSE, w.file, w.line, k->id, "not an integer: '%s'", text);
-        if (errno == ERANGE || v < INT_MIN || v > INT_MAX || !in_range(k, (double)v)) {
-            char r[64];
-            range_text(k, r, sizeof r);
-            return diag_set(d, CAV_EINVAL, w.file, w.line, k->id, "%s (%s) must be in %s", k->id,
-                            text, r);
-        }
-        *(int *)key_ptr(k, s) = (int)v;
-        return CAV_OK;
-    }
-    case KT_U64: {
-        char *end;
-        const char *t = text;
-        while (isspace((unsigned char)*t))
-            t++;
-        errno = 0;
-        unsigned long long v = strtoull(t, &end, 10);
-        if (*t == '-' || *t == '+' || end == t || *end != '\0')
-            return diag_set(d, CAV_EPARSE, w.file, w.line, k->id, "not an unsigned integer: '%s'",
-                            text);
-        if (errno == ERANGE)
-            return diag_set(d, CAV_EINVAL, w.file, w.line, k->id, "%s (%s) must be below 2^64",
-                            k->id, text);
-        *(uint64_t *)key_ptr(k, s) = (uint64_t)v;
-        return CAV_OK;
-    }
-    case KT_STRING: {
-        size_t n = strlen(text);
-        if ((double)n < k->min || (double)n > k->max)
-            return diag_set(d, CAV_EINVAL, w.file, w.line, k->id,
-                            "%s must be %g to %g characters, not %zu", k->id, k->min, k->max, n);
-        for (size_t i = 0; i < n; i++)
-            if (!name_char_ok(text[i]))
-                return diag_set(d, CAV_EINVAL, w.file, w.line, k->id,
-                                "%s '%s' has a character other than letters, digits, _ . + -",
-                                k->id, text);
-        memset(key_ptr(k, s), 0, PARAMS_NAME_MAX); /* no bytes of a longer old value */
-        snprintf((char *)key_ptr(k, s), PARAMS_NAME_MAX, "%s", text);
-        return CAV_OK;
-    }
-    case KT_OBSLIST: {
-        char buf[256];
-        char *items[OBSERVER_COUNT + 1];
-        int n = split_list(text, buf, sizeof buf, items, OBSERVER_COUNT);
-        if (n == -1)
-            return diag_set(d, CAV_EPARSE, w.file, w.line, k->id, "missing value in list '%s'",
-                            text);
-        int v[OBSERVER_COUNT] = {0};
-        for (int i = 0; i < n; i++) {
-            v[i] = observer_kind_parse(items[i]);
-            if (v[i] < 0)
-                return diag_set(d, CAV_EPARSE, w.file, w.line, k->id,
-                                "unknown observer '%s' (paper, enkf)", items[i]);
-            for (int j = 0; j < i; j++)
-                if (v[j] == v[i])
-                    return diag_set(d, CAV_EINVAL, w.file, w.line, k->id,
-                                    "observer '%s' listed twice", items[i]);
-        }
-        if (n == -2)
-            return diag_set(d, CAV_EINVAL, w.file, w.line, k->id, "more than %d observers",
-                            OBSERVER_COUNT);
-        memcpy(key_ptr(k, s), v, sizeof v); /* v[n..) are 0 */
-        *key_count(k, s) = n;
-        return CAV_OK;
-    }
+    case KT_DOUBLE:
+        return set_double(k, s, text, w, d);
+    case KT_INT:
+        return set_int(k, s, text, w, d);
+    case KT_U64:
+        return set_u64(k, s, text, w, d);
+    case KT_STRING:
+        return set_string(k, s, text, w, d);
+    case KT_OBSLIST:
+        return set_observers(k, s, text, w, d);
     case KT_DLIST:
-    case KT_CASES: {
-        char buf[1024];
-        char *items[SWEEP_MAX_VALUES + 1];
-        if (strlen(text) >= sizeof buf)
-            return diag_set(d, CAV_EINVAL, w.file, w.line, k->id, "list too long");
-        int max = k->type == KT_CASES    ? CASE_COUNT
-                  : k->home == IN_PARAMS ? PARAMS_MAX_PASS
-                                         : SWEEP_MAX_VALUES;
-        int n = split_list(text, buf, sizeof buf, items, max);
-        if (n == -1)
-            return diag_set(d, CAV_EPARSE, w.file, w.line, k->id, "missing value in list '%s'",
-                            text);
-        if (n == -2)
-            return diag_set(d, CAV_EINVAL, w.file, w.line, k->id, "more than %d values in list",
-                            max);
-        if (k->type == KT_DLIST) {
-            double v[SWEEP_MAX_VALUES] = {0};
-            for (int i = 0; i < n; i++) {
-                int rc = parse_double_checked(k, items[i], &v[i], w, d);
-                if (rc != CAV_OK)
-                    return rc;
-                for (int j = 0; j < i && k->home == IN_GRID; j++) /* a grid lists points */
-                    if (v[j] == v[i])
-                        return diag_set(d, CAV_EINVAL, w.file, w.line, k->id,
-                                        "value %g listed twice", v[i]);
-            }
-            memcpy(key_ptr(k, s), v, cap * sizeof v[0]); /* v[n..cap) are 0 */
-            *key_count(k, s) = n;
-            return CAV_OK;
-        }
-        enum control_case c[CASE_COUNT];
-        int at_none = -1;
-        for (int i = 0; i < n; i++) {
-            int ci = control_case_parse(items[i]);
-            if (ci < 0)
-                return diag_set(d, CAV_EPARSE, w.file, w.line, k->id, "unknown case '%s'",
-                                items[i]);
-            for (int j = 0; j < i; j++)
-                if ((int)c[j] == ci)
-                    return diag_set(d, CAV_EINVAL, w.file, w.line, k->id, "case '%s' listed twice",
-                                    items[i]);
-            c[i] = (enum control_case)ci;
-            if (ci == CASE_NONE)
-                at_none = i;
-        }
-        if (at_none < 0)
-            return diag_set(d, CAV_EINVAL, w.file, w.line, k->id,
-                            "cases must include 'none' (the delay ratio needs it)");
-        /* 'none' first, the others in the given order */
-        enum control_case *dst = key_ptr(k, s);
-        memset(dst, 0, CASE_COUNT * sizeof *dst);
-        dst[0] = CASE_NONE;
-        for (int i = 0, j = 1; i < n; i++)
-            if (i != at_none)
-                dst[j++] = c[i];
-        *key_count(k, s) = n;
-        return CAV_OK;
-    }
+    case KT_CASES:
+        return set_list(k, s, text, w, d);
     }
     return diag_set(d, CAV_EINVAL, w.file, w.line, k->id, "bad key type"); /* defensive */
 }
@@ -892,9 +934,15 @@ out:
  */
 int scenario_load(struct scenario *s, const char *path, struct diag *d)
 {
-    FILE *f = fopen(path, "r");
-    if (!f)
-        return diag_set(d, CAV_EIO, path, 0, NULL, "cannot open: %s", strerror(errno));
+    int fd = safefile_open_read(path, d); /* a FIFO or a directory: refused, never waited on */
+    if (fd < 0)
+        return fd;
+    FILE *f = fdopen(fd, "r");
+    if (!f) {
+        int e = errno;
+        close(fd);
+        return diag_set(d, CAV_EIO, path, 0, NULL, "cannot open: %s", strerror(e));
+    }
     int rc = scenario_load_stream(s, path, f, d);
     fclose(f);
     return rc;

@@ -142,7 +142,7 @@ resume_nan() { # a resume into the reference with a NaN key
 @test "run /dev/zero exits 2 at once (it hung)" {
     run timeout 20 "$CAVSIM" run /dev/zero --out "$T/z"
     assert_failure 2
-    assert_output "cavsim: /dev/zero:1: a NUL byte: not a text file"
+    assert_output "cavsim: /dev/zero: refused: a device, not a regular file"
 }
 
 # ---- a refused resume changes nothing, not even a torn last line ----

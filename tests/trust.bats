@@ -15,7 +15,12 @@
 #    leaves the old directory as it was;
 #  - --out "" is exit 2 with no file written, for run, compare, sweep, merge;
 #  - the output limit: refused before writing when steps x cells must pass
-#    it, else stopped at the limit with whole rows (exit 1).
+#    it, else stopped at the limit with whole rows (exit 1);
+#  - a FIFO named as a scenario is refused at once (exit 2), not waited on;
+#  - SIGTERM or SIGINT mid-run or mid-compare: the old directory as it was,
+#    no temporary left, exit 128+N; a temporary a SIGKILL left is removed by
+#    the next command into DIR, one of a command still running is left and
+#    named.
 load helper
 
 S=scenarios/short.ini
@@ -206,4 +211,97 @@ evil_ini() {
         awk -F, -v n="$(head -1 "$T/lim/$f.csv" | tr -cd , | wc -c)" \
             'NF != n + 1 { exit 1 }' "$T/lim/$f.csv" || fail "$f.csv has a short row"
     done
+}
+
+@test "a FIFO as the scenario: run, compare and sweep exit 2 at once (they waited for a writer)" {
+    mkfifo "$T/fifo.ini"
+    for cmd in run compare sweep; do
+        out="$T/o"
+        [ "$cmd" = sweep ] && out="$T/o.csv"
+        run timeout 20 "$CAVSIM" "$cmd" "$T/fifo.ini" --out "$out"
+        assert_failure 2
+        assert_output "cavsim: $T/fifo.ini: refused: a FIFO, not a regular file"
+    done
+    run ls "$T"
+    assert_output "fifo.ini"
+}
+
+# catch_writing CMD...: start CMD (writing $T/D) in the background and, as
+# soon as a temporary D.tmp.* not there before holds its lock file, stop it
+# (SIGSTOP); $pid is the command, $seen its temporary, $T/stop.err its stderr.
+catch_writing() {
+    local before f
+    before=$(ls -d "$T"/D.tmp.* 2> /dev/null || true)
+    "$@" > /dev/null 2> "$T/stop.err" &
+    pid=$!
+    seen=""
+    while [ -z "$seen" ] && kill -0 $pid 2> /dev/null; do
+        for f in "$T"/D.tmp.*; do
+            if [ -f "$f/.cavsim.lock" ] && ! grep -qxF "$f" <<< "$before"; then seen=$f; fi
+        done
+    done
+    kill -STOP $pid 2> /dev/null || true
+    [ -n "$seen" ] || { wait $pid || true; fail "the command was not caught writing"; }
+}
+
+# signal_mid_run SIG CMD...: catch_writing CMD, send SIG, let it go on;
+# $stopped its exit status.
+signal_mid_run() {
+    local sig=$1
+    shift
+    catch_writing "$@"
+    kill -"$sig" $pid
+    kill -CONT $pid
+    stopped=0
+    wait $pid || stopped=$?
+}
+
+@test "outputs: SIGTERM or SIGINT mid-run: the old directory as it was, no temporary left, exit 128+N" {
+    "$CAVSIM" run "$S" --out "$T/D" > /dev/null
+    cp -r "$T/D" "$T/D.before"
+    for sig in TERM INT; do
+        signal_mid_run $sig "$CAVSIM" run "$S" --set duration_h=20 --out "$T/D"
+        n=$(kill -l $sig)
+        [ "$stopped" -eq $((128 + n)) ] || fail "$sig: exit status $stopped"
+        run cat "$T/stop.err"
+        assert_output "cavsim: $T/D: interrupted by signal $n (the old directory is left as it was)"
+        diff -r "$T/D" "$T/D.before"
+        run ls -A "$T"
+        assert_output "$(printf 'D\nD.before\nstop.err')"
+    done
+}
+
+@test "outputs: SIGTERM mid-compare: the old compare as it was, no temporary left" {
+    "$CAVSIM" compare "$S" --case predefined --out "$T/D" > /dev/null
+    cp -r "$T/D" "$T/D.before"
+    signal_mid_run TERM "$CAVSIM" compare "$S" --case full --set duration_h=20 --out "$T/D"
+    [ "$stopped" -eq 143 ] || fail "exit status $stopped"
+    run cat "$T/stop.err"
+    assert_output "cavsim: $T/D: interrupted by signal 15 (the old directory is left as it was)"
+    diff -r "$T/D" "$T/D.before"
+    run ls -A "$T"
+    assert_output "$(printf 'D\nD.before\nstop.err')"
+}
+
+@test "outputs: a killed run's temporary goes with the next run into DIR; a running one's is left, named" {
+    "$CAVSIM" run "$S" --out "$T/D" > /dev/null
+    signal_mid_run KILL "$CAVSIM" run "$S" --set duration_h=20 --out "$T/D"
+    [ "$stopped" -eq 137 ] || fail "exit status $stopped"
+    dead=$seen
+    [ -f "$dead/density.csv" ] || fail "SIGKILL left no temporary"
+    catch_writing "$CAVSIM" run "$S" --set duration_h=20 --out "$T/D"
+    live=$seen
+    live_pid=$pid
+    run "$CAVSIM" run "$S" --seed 9 --out "$T/D"
+    kill -TERM $live_pid
+    kill -CONT $live_pid
+    wait $live_pid || true
+    assert_success
+    assert_line "cavsim: $live: note: a temporary of another cavsim command, left as it is (remove it if no command is writing $T/D)"
+    assert_equal "${#lines[@]}" 2
+    [ ! -e "$dead" ] || fail "the killed run's temporary is still there"
+    run cut -d, -f4 "$T/D/summary.csv"
+    assert_output "$(printf 'seed\n9')"
+    run ls -A "$T"
+    assert_output "$(printf 'D\nstop.err')"
 }
