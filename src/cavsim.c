@@ -893,26 +893,6 @@ static void help_compare(FILE *f)
           f);
 }
 
-static void compare_row(struct csv_writer *w, const struct scenario *s,
-                        const struct run_summary *sum)
-{
-    csv_field_str(w, sum->plant);
-    csv_field_str(w, control_case_name(sum->c));
-    csv_field_int(w, (long long)s->p.seed);
-    csv_field_num(w, sum->res.tts_veh_h, 10);
-    csv_field_num(w, sum->res.tts_min_veh_h, 10);
-    csv_field_num(w, sum->delay_ratio, 10);
-    csv_field_num(w, sum->tts_free_veh_h, 10);
-    csv_field_num(w, sum->removable_ratio, 10);
-    csv_field_int(w, sum->res.messages);
-    csv_field_num(w, sum->res.rmse, 10);
-    csv_field_num(w, sum->res.fuel_kg, 10);
-    csv_field_num(w, sum->res.co2_kg, 10);
-    csv_field_num(w, sum->fuel_ratio, 10);
-    csv_field_num(w, sum->co2_ratio, 10);
-    csv_row_end(w);
-}
-
 /* The cases of a compare on one plant into ro's temporary, rows to w. */
 static int compare_plant(const struct scenario *s, const struct draw *dr, struct run_args *a,
                          const char *plant, const struct run_out *ro, struct csv_writer *w,
@@ -933,7 +913,7 @@ static int compare_plant(const struct scenario *s, const struct draw *dr, struct
         if (rc != CAV_OK)
             break;
         print_run(s, &sum, shown);
-        compare_row(w, s, &sum);
+        result_columns_write_row(w, RESULT_COMPARE, &sum);
     }
     plant_choice_release(&a->plant);
     return rc;
@@ -943,11 +923,6 @@ static int compare_plant(const struct scenario *s, const struct draw *dr, struct
 static int compare_into(const struct scenario *s, const struct draw *dr, struct run_args *a,
                         const struct run_out *ro, struct diag *d)
 {
-    static const char *const header[] = {
-        "plant",    "case", "seed",   "tts_veh_h", "tts_min_veh_h", "delay_ratio", "tts_free_veh_h",
-        "removable_ratio", "messages", "rmse", "fuel_kg", "co2_kg", "fuel_ratio", "co2_ratio",
-        NULL,
-    };
     char path[RUN_DIR_PATH_MAX + 64];
     snprintf(path, sizeof path, "%s/compare.csv", ro->tmp);
     struct csv_writer w;
@@ -955,7 +930,7 @@ static int compare_into(const struct scenario *s, const struct draw *dr, struct 
     if (rc != CAV_OK || (rc = csv_writer_open(&w, path, "w", d)) != CAV_OK)
         return rc;
     w.flush_each_row = true;
-    csv_header(&w, header);
+    result_columns_write_header(&w, RESULT_COMPARE);
     const char *const plants[] = {"ctm", "sumo"};
     for (int k = 0; rc == CAV_OK && k < 2; k++)
         rc = compare_plant(s, dr, a, plants[k], ro, &w, d);

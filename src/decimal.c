@@ -7,6 +7,7 @@
 #include <ctype.h>
 #include <math.h>
 #include <stdbool.h>
+#include <stdio.h>
 #include <stdlib.h>
 
 /* Skip the digits at *p; true if there was at least one. */
@@ -45,4 +46,11 @@ enum decimal_status decimal_parse(const char *text, double *out)
         return DECIMAL_NOT_FINITE;
     *out = v;
     return DECIMAL_OK;
+}
+
+void decimal_format_shortest(double v, char *buf, size_t size)
+{
+    snprintf(buf, size, "%.15g", v);
+    if (strtod(buf, NULL) != v)
+        snprintf(buf, size, "%.17g", v);
 }

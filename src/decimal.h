@@ -11,6 +11,8 @@
 #ifndef CAVSIM_DECIMAL_H
 #define CAVSIM_DECIMAL_H
 
+#include <stddef.h>
+
 enum decimal_status {
     DECIMAL_OK = 0,
     DECIMAL_NOT_NUMBER = -1, /* empty, hexadecimal, a word, trailing text */
@@ -19,5 +21,10 @@ enum decimal_status {
 
 /* Parse text as a finite decimal number into *out (left alone on error). */
 enum decimal_status decimal_parse(const char *text, double *out);
+
+/* The shortest %g text (15 or 17 significant digits) that reads back as v
+ * exactly, into buf (size bytes; 32 is enough).  How cavsim writes the
+ * numbers of a grid (G, p_p, p_a) and of params.ini. */
+void decimal_format_shortest(double v, char *buf, size_t size);
 
 #endif

@@ -16,6 +16,7 @@
 #include <sys/types.h>
 #include <unistd.h>
 
+#include "decimal.h"
 #include "safefile.h"
 #include "version.h"
 
@@ -31,9 +32,7 @@ static const char *const *const table_cols[4] = {density_cols, estimate_cols, ca
 
 void run_output_format_num(double v, char *buf, size_t size)
 {
-    snprintf(buf, size, "%.15g", v);
-    if (strtod(buf, NULL) != v)
-        snprintf(buf, size, "%.17g", v);
+    decimal_format_shortest(v, buf, size);
 }
 
 static int join(char *out, size_t size, const char *dir, const char *name, struct diag *d)
@@ -221,72 +220,15 @@ int run_output_write_params(const char *dir, const struct scenario *s, const str
 
 int run_output_write_summary(const char *dir, const struct run_summary *s, struct diag *d)
 {
-    static const char *const cols[] = {
-        "scenario",
-        "plant",
-        "case",
-        "seed",
-        "G_km",
-        "p_p",
-        "p_a",
-        "overrides",
-        "tts_veh_h",
-        "tts_min_veh_h",
-        "tts_unc_veh_h",
-        "delay_ratio",
-        "tts_free_veh_h",
-        "removable_ratio",
-        "messages",
-        "rmse",
-        "veh_in",
-        "veh_out",
-        "queue_end_veh",
-        "fuel_kg",
-        "co2_kg",
-        "fuel_ratio",
-        "co2_ratio",
-        "wall_s",
-        "cavsim_version",
-        NULL,
-    };
-    char path[RUN_DIR_PATH_MAX], num[64];
+    char path[RUN_DIR_PATH_MAX];
     int rc = join(path, sizeof path, dir, "summary.csv", d);
     if (rc != CAV_OK)
         return rc;
     struct csv_writer w;
     if ((rc = csv_writer_open(&w, path, "w", d)) != CAV_OK)
         return rc;
-    csv_header(&w, cols);
-    csv_field_str(&w, s->scenario);
-    csv_field_str(&w, s->plant);
-    csv_field_str(&w, control_case_name(s->c));
-    snprintf(num, sizeof num, "%llu", (unsigned long long)s->seed);
-    csv_field_str(&w, num);
-    run_output_format_num(s->gap_km, num, sizeof num);
-    csv_field_str(&w, num);
-    run_output_format_num(s->p_probe, num, sizeof num);
-    csv_field_str(&w, num);
-    run_output_format_num(s->p_actuator, num, sizeof num);
-    csv_field_str(&w, num);
-    csv_field_str(&w, s->overrides);
-    csv_field_num(&w, s->res.tts_veh_h, 10);
-    csv_field_num(&w, s->res.tts_min_veh_h, 10);
-    csv_field_num(&w, s->tts_unc_veh_h, 10);
-    csv_field_num(&w, s->delay_ratio, 10);
-    csv_field_num(&w, s->tts_free_veh_h, 10);
-    csv_field_num(&w, s->removable_ratio, 10);
-    csv_field_int(&w, s->res.messages);
-    csv_field_num(&w, s->res.rmse, 10);
-    csv_field_num(&w, s->res.veh_in, 10);
-    csv_field_num(&w, s->res.veh_out, 10);
-    csv_field_num(&w, s->res.queue_end_veh, 10);
-    csv_field_num(&w, s->res.fuel_kg, 10); /* NaN (CTM): empty */
-    csv_field_num(&w, s->res.co2_kg, 10);
-    csv_field_num(&w, s->fuel_ratio, 10);
-    csv_field_num(&w, s->co2_ratio, 10);
-    csv_field_fixed(&w, s->res.wall_s, 6);
-    csv_field_str(&w, cavsim_version_string());
-    csv_row_end(&w);
+    result_columns_write_header(&w, RESULT_SUMMARY);
+    result_columns_write_row(&w, RESULT_SUMMARY, s);
     return csv_writer_close(&w, d);
 }
 

@@ -23,6 +23,7 @@
 #include "diag.h"
 #include "experiment.h"
 #include "params.h"
+#include "result_columns.h"
 #include "scenario.h"
 
 #define RUN_DIR_PATH_MAX 4096
@@ -85,21 +86,6 @@ int run_output_write_params(const char *dir, const struct scenario *s, const str
 int run_output_read_record(const char *path, struct run_record *rec, struct diag *d);
 
 /* The one row of summary.csv. */
-struct run_summary {
-    const char *scenario; /* scenario name                            */
-    const char *plant;    /* plant_factory name                       */
-    enum control_case c;
-    uint64_t seed; /* seed of the draw                         */
-    double gap_km, p_probe, p_actuator;
-    const char *overrides;  /* "key=value;..." or ""                    */
-    struct run_result res;  /* the run of case c                        */
-    double tts_unc_veh_h;   /* TTS of case none on the same draw        */
-    double delay_ratio;     /* against that none run; 1 for none        */
-    double tts_free_veh_h;  /* TTS of case none on the draw without waves */
-    double removable_ratio; /* experiment_removable_ratio; NaN: no cost to remove */
-    double fuel_ratio;      /* fuel / that of case none on the same draw; NaN on the CTM */
-    double co2_ratio;       /* CO2 / that of case none on the same draw; NaN on the CTM */
-};
 
 /* Write dir/summary.csv (header + one row; a NaN is an empty field).
  * CAV_OK or CAV_EIO. */
