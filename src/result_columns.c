@@ -39,7 +39,7 @@ struct result_column {
 #define F(member) offsetof(struct run_summary, member)
 
 static const struct result_column columns[] = {
-    /* name              unit      format        field                  summary compare sweep */
+    /* name, unit, format, field, place in {summary.csv, compare.csv, a sweep row}, channel only */
     {"scenario", "", FMT_TEXT, F(scenario), {1, 0, 0}, false},
     {"plant", "", FMT_TEXT, F(plant), {2, 1, 1}, false},
     {"G_km", "km", FMT_GRID, F(gap_km), {5, 0, 2}, false},
