@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include "csvio.h"
+#include "plant_sumo.h"
 #include "sumo_load.h"
 #include "sumo_shim.h"
 
@@ -321,6 +322,29 @@ static int exp_bottleneck(struct cal *c, double u_kmh, int lane, double *q_pass,
     return CAV_OK;
 }
 
+/* Experiment 4's draw on p: free flow at q0 everywhere, one wave (rho_c
+ * 110 veh/km from 120 s, spilling back for 60 s), no CAVs; its arrays are
+ * rho0 [p->n_cells] and *inflow (one block). */
+static void plant_wave_draw(const struct params *p, struct draw *dr, double *rho0, double *inflow)
+{
+    memset(dr, 0, sizeof *dr);
+    dr->seed = 14;
+    dr->n_cells = p->n_cells;
+    for (int i = 0; i < p->n_cells; i++)
+        rho0[i] = p->q0_vehh / p->v_kmh;
+    dr->rho0 = rho0;
+    *inflow = p->q0_vehh;
+    dr->n_blocks = 1;
+    dr->inflow_vehh = inflow;
+    dr->block_s = p->duration_h * 3600.0;
+    dr->n_waves = 1;
+    dr->wave[0].start_s = 120;
+    dr->wave[0].spill_s = 60;
+    dr->wave[0].rho_c = 110;
+    dr->n_cavs = 0;
+    dr->cav = NULL;
+}
+
 /* 4: the SUMO plant with one wave from a hand-made draw, no CAVs. */
 static int exp_plant_wave(const struct sumo_options *opt, const struct params *p0,
                           struct sumo_calibration *out, struct diag *d)
@@ -330,23 +354,8 @@ static int exp_plant_wave(const struct sumo_options *opt, const struct params *p
     p.n_steps = (int)floor(p.duration_h * 3600.0 / p.step_s + 0.5);
     p.gap_km = 1e9; /* no CAV share in the demand */
     struct draw dr;
-    memset(&dr, 0, sizeof dr);
-    dr.seed = 14;
-    dr.n_cells = p.n_cells;
-    double rho0[PARAMS_MAX_CELLS];
-    for (int i = 0; i < p.n_cells; i++)
-        rho0[i] = p.q0_vehh / p.v_kmh;
-    dr.rho0 = rho0;
-    double inflow = p.q0_vehh;
-    dr.n_blocks = 1;
-    dr.inflow_vehh = &inflow;
-    dr.block_s = p.duration_h * 3600.0;
-    dr.n_waves = 1;
-    dr.wave[0].start_s = 120;
-    dr.wave[0].spill_s = 60;
-    dr.wave[0].rho_c = 110;
-    dr.n_cavs = 0;
-    dr.cav = NULL;
+    double rho0[PARAMS_MAX_CELLS], inflow;
+    plant_wave_draw(&p, &dr, rho0, &inflow);
 
     struct plant_factory pf;
     int rc = plant_sumo_factory_init(&pf, opt, d);
@@ -404,6 +413,117 @@ static int exp_plant_wave(const struct sumo_options *opt, const struct params *p
     return CAV_OK;
 }
 
+/* The shim, the files and the buffers of the direct experiments (1-3). */
+static int cal_open(struct cal *c, const struct sumo_options *opt, struct diag *d)
+{
+    memset(c, 0, sizeof *c);
+    c->opt = opt;
+    c->d = d;
+    int rc = sumo_load_shim(opt->backend, &c->ops, d);
+    if (rc != CAV_OK)
+        return rc;
+    sumo_options_vtypes(opt, c->vtypes, sizeof c->vtypes);
+    if (access(opt->net_path, R_OK) != 0)
+        return diag_set(d, CAV_EIO, opt->net_path, 0, "sumo-net",
+                        "cannot read the SUMO network (build it with make)");
+    if (access(c->vtypes, R_OK) != 0)
+        return diag_set(d, CAV_EIO, c->vtypes, 0, "sumo-vtypes",
+                        "cannot read the SUMO vehicle types");
+    c->prev_pos = malloc(CAL_MAX_VEH * sizeof *c->prev_pos);
+    c->cur_pos = malloc(CAL_MAX_VEH * sizeof *c->cur_pos);
+    if (!c->prev_pos || !c->cur_pos) {
+        free(c->prev_pos);
+        free(c->cur_pos);
+        return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
+    }
+    return CAV_OK;
+}
+
+/* Close the SUMO of experiments 1-3 and free their buffers. */
+static void cal_close(struct cal *c)
+{
+    if (c->h)
+        c->ops->close(c->h);
+    c->h = NULL;
+    free(c->prev_pos);
+    free(c->cur_pos);
+}
+
+/* Experiments 1 and 2 and their rows. */
+static int report_capacity_discharge(struct cal *c, const struct params *p, FILE *f,
+                                     struct sumo_calibration *res)
+{
+    double ctm_qd = p->v_kmh * params_rho_discharge(p, p->p_jam); /* a standing jam */
+    int rc = exp_capacity(c, res);
+    if (rc != CAV_OK)
+        return rc;
+    row(f, "v_free", res->v_free_kmh, "km/h", p->v_kmh, "mean speed, 1200 veh/h");
+    row(f, "capacity", res->capacity_vehh, "veh/h", params_capacity(p),
+        "best 5-min flow at 2.5 km, saturated demand from the entry");
+    if ((rc = exp_discharge(c, res)) != CAV_OK)
+        return rc;
+    row(f, "discharge", res->discharge_vehh, "veh/h", ctm_qd,
+        "flow at 4.9 km, 1-5 min after a 4-min standing jam is released (ctm: q_d at rho_c = "
+        "P)");
+    row(f, "capacity_drop", 1.0 - res->discharge_vehh / res->capacity_vehh, "1",
+        1.0 - ctm_qd / params_capacity(p), "1 - discharge / capacity");
+    row(f, "jam_density", res->jam_density, "veh/km", p->p_jam,
+        "vehicles on 4.5-4.9 km just before the release");
+    row(f, "head_speed", res->head_speed_kmh, "km/h", params_lambda_d(p),
+        "downstream end of the released jam (ctm: lambda_d)");
+    double q_up = fmin(4200.0, params_capacity(p));
+    row(f, "tail_speed", res->tail_speed_kmh, "km/h", -q_up / (p->p_jam - q_up / p->v_kmh),
+        "upstream end while the gate is closed, demand 4200 veh/h (ctm: capacity flow "
+        "meets the jam)");
+    return CAV_OK;
+}
+
+/* Experiment 3 at every speed in both lanes, and its rows. */
+static int report_pass(struct cal *c, const struct params *p, FILE *f,
+                       struct sumo_calibration *res)
+{
+    static const double u[CAL_PASS_POINTS] = {10, 20, 30, 50, 70};
+    static const char *const lane_name[2] = {"right", "left"};
+    for (int lane = 0; lane < 2; lane++)
+        for (int k = 0; k < CAL_PASS_POINTS; k++) {
+            res->pass_u_kmh[k] = u[k];
+            int rc = exp_bottleneck(c, u[k], lane, &res->pass_vehh[lane][k],
+                                    &res->downstream_vehh[lane][k]);
+            if (rc != CAV_OK)
+                return rc;
+            char q[48], note[200];
+            snprintf(q, sizeof q, "pass_%s_u%.0f", lane_name[lane], u[k]);
+            snprintf(note, sizeof note,
+                     "flow passing an actuator held at %.0f km/h in the %s lane, in its "
+                     "frame (the controller's q_pass); ctm: (V - u)(sigma - sigma_b)",
+                     u[k], lane_name[lane]);
+            row(f, q, res->pass_vehh[lane][k], "veh/h", params_pass_flow(p, u[k]), note);
+            snprintf(q, sizeof q, "ahead_%s_u%.0f", lane_name[lane], u[k]);
+            snprintf(note, sizeof note,
+                     "flow ahead of it at a fixed point (passing + u x density ahead); "
+                     "ctm: V(sigma - sigma_b)");
+            row(f, q, res->downstream_vehh[lane][k], "veh/h", p->v_kmh * (p->sigma - p->sigma_b),
+                note);
+        }
+    return CAV_OK;
+}
+
+/* Experiment 4 and its rows. */
+static int report_plant_wave(const struct sumo_options *opt, const struct params *p, FILE *f,
+                             struct sumo_calibration *res, struct diag *d)
+{
+    int rc = exp_plant_wave(opt, p, res, d);
+    if (rc != CAV_OK)
+        return rc;
+    row(f, "wave_reach", res->wave_reach_km, "km", p->road_km,
+        "plant wave (rho_c 110, 60 s): farthest upstream extent of its jam from x = l");
+    row(f, "wave_head_speed", res->wave_speed_kmh, "km/h", params_lambda_d(p),
+        "plant wave: head speed after the spill-back");
+    row(f, "wave_life", res->wave_life_s, "s", NAN,
+        "plant wave: time from the first to the last congested cell");
+    return CAV_OK;
+}
+
 int sumo_calibrate(const struct sumo_options *opt, const struct params *p, FILE *report_csv,
                    struct sumo_calibration *out, struct diag *d)
 {
@@ -411,32 +531,9 @@ int sumo_calibrate(const struct sumo_options *opt, const struct params *p, FILE 
     for (size_t k = 0; k < sizeof res / sizeof(double); k++)
         ((double *)&res)[k] = NAN;
     struct cal c;
-    memset(&c, 0, sizeof c);
-    c.opt = opt;
-    c.d = d;
-    int rc = sumo_load_shim(opt->backend, &c.ops, d);
+    int rc = cal_open(&c, opt, d);
     if (rc != CAV_OK)
         return rc;
-    if (opt->vtypes_path[0]) {
-        snprintf(c.vtypes, sizeof c.vtypes, "%s", opt->vtypes_path);
-    } else {
-        const char *slash = strrchr(opt->net_path, '/');
-        int dir = slash ? (int)(slash - opt->net_path + 1) : 0;
-        snprintf(c.vtypes, sizeof c.vtypes, "%.*svtypes.add.xml", dir, opt->net_path);
-    }
-    if (access(opt->net_path, R_OK) != 0)
-        return diag_set(d, CAV_EIO, opt->net_path, 0, "sumo-net",
-                        "cannot read the SUMO network (build it with make)");
-    if (access(c.vtypes, R_OK) != 0)
-        return diag_set(d, CAV_EIO, c.vtypes, 0, "sumo-vtypes",
-                        "cannot read the SUMO vehicle types");
-    c.prev_pos = malloc(CAL_MAX_VEH * sizeof *c.prev_pos);
-    c.cur_pos = malloc(CAL_MAX_VEH * sizeof *c.cur_pos);
-    if (!c.prev_pos || !c.cur_pos) {
-        free(c.prev_pos);
-        free(c.cur_pos);
-        return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
-    }
     if (report_csv) {
         static const char *const header[] = {"quantity", "value", "unit", "ctm", "comment", NULL};
         struct csv_writer w;
@@ -444,70 +541,12 @@ int sumo_calibrate(const struct sumo_options *opt, const struct params *p, FILE 
         w.flush_each_row = true;
         csv_header(&w, header);
     }
-    double ctm_qd = p->v_kmh * params_rho_discharge(p, p->p_jam); /* a standing jam */
-    rc = exp_capacity(&c, &res);
-    if (rc == CAV_OK) {
-        row(report_csv, "v_free", res.v_free_kmh, "km/h", p->v_kmh, "mean speed, 1200 veh/h");
-        row(report_csv, "capacity", res.capacity_vehh, "veh/h", params_capacity(p),
-            "best 5-min flow at 2.5 km, saturated demand from the entry");
-        rc = exp_discharge(&c, &res);
-    }
-    if (rc == CAV_OK) {
-        row(report_csv, "discharge", res.discharge_vehh, "veh/h", ctm_qd,
-            "flow at 4.9 km, 1-5 min after a 4-min standing jam is released (ctm: q_d at rho_c = "
-            "P)");
-        row(report_csv, "capacity_drop", 1.0 - res.discharge_vehh / res.capacity_vehh, "1",
-            1.0 - ctm_qd / params_capacity(p), "1 - discharge / capacity");
-        row(report_csv, "jam_density", res.jam_density, "veh/km", p->p_jam,
-            "vehicles on 4.5-4.9 km just before the release");
-        row(report_csv, "head_speed", res.head_speed_kmh, "km/h", params_lambda_d(p),
-            "downstream end of the released jam (ctm: lambda_d)");
-        double q_up = fmin(4200.0, params_capacity(p));
-        row(report_csv, "tail_speed", res.tail_speed_kmh, "km/h",
-            -q_up / (p->p_jam - q_up / p->v_kmh),
-            "upstream end while the gate is closed, demand 4200 veh/h (ctm: capacity flow "
-            "meets the jam)");
-        static const double u[CAL_PASS_POINTS] = {10, 20, 30, 50, 70};
-        static const char *const lane_name[2] = {"right", "left"};
-        for (int lane = 0; lane < 2; lane++)
-            for (int k = 0; k < CAL_PASS_POINTS && rc == CAV_OK; k++) {
-                res.pass_u_kmh[k] = u[k];
-                rc = exp_bottleneck(&c, u[k], lane, &res.pass_vehh[lane][k],
-                                    &res.downstream_vehh[lane][k]);
-                if (rc != CAV_OK)
-                    break;
-                char q[48], note[200];
-                snprintf(q, sizeof q, "pass_%s_u%.0f", lane_name[lane], u[k]);
-                snprintf(note, sizeof note,
-                         "flow passing an actuator held at %.0f km/h in the %s lane, in its "
-                         "frame (the controller's q_pass); ctm: (V - u)(sigma - sigma_b)",
-                         u[k], lane_name[lane]);
-                row(report_csv, q, res.pass_vehh[lane][k], "veh/h", params_pass_flow(p, u[k]),
-                    note);
-                snprintf(q, sizeof q, "ahead_%s_u%.0f", lane_name[lane], u[k]);
-                snprintf(note, sizeof note,
-                         "flow ahead of it at a fixed point (passing + u x density ahead); "
-                         "ctm: V(sigma - sigma_b)");
-                row(report_csv, q, res.downstream_vehh[lane][k], "veh/h",
-                    p->v_kmh * (p->sigma - p->sigma_b), note);
-            }
-    }
-    if (c.h)
-        c.ops->close(c.h);
-    c.h = NULL;
-    free(c.prev_pos);
-    free(c.cur_pos);
-    if (rc == CAV_OK) {
-        rc = exp_plant_wave(opt, p, &res, d);
-        if (rc == CAV_OK) {
-            row(report_csv, "wave_reach", res.wave_reach_km, "km", p->road_km,
-                "plant wave (rho_c 110, 60 s): farthest upstream extent of its jam from x = l");
-            row(report_csv, "wave_head_speed", res.wave_speed_kmh, "km/h", params_lambda_d(p),
-                "plant wave: head speed after the spill-back");
-            row(report_csv, "wave_life", res.wave_life_s, "s", NAN,
-                "plant wave: time from the first to the last congested cell");
-        }
-    }
+    rc = report_capacity_discharge(&c, p, report_csv, &res);
+    if (rc == CAV_OK)
+        rc = report_pass(&c, p, report_csv, &res);
+    cal_close(&c);
+    if (rc == CAV_OK)
+        rc = report_plant_wave(opt, p, report_csv, &res, d);
     if (out)
         *out = res;
     return rc;

@@ -28,7 +28,7 @@
 
 #include "diag.h"
 #include "params.h"
-#include "plant_sumo.h"
+#include "sumo_options.h"
 
 #define CAL_PASS_POINTS 5
 

@@ -12,6 +12,7 @@
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
 #include <math.h>
+#include <stdbool.h>
 #include <stdlib.h>
 #include <string.h>
 #include "numeric.h"
@@ -186,4 +187,150 @@ double draw_inflow(const struct draw *dr, double t_s)
     if (b >= dr->n_blocks)
         b = dr->n_blocks - 1;
     return dr->inflow_vehh[b];
+}
+
+/* ---- the SUMO plant's humans -------------------------------------------- */
+
+/* Grow *a (of *cap doubles) to hold one more than n; false if out of memory. */
+static bool grow_times(double **a, int *cap, int n)
+{
+    if (n < *cap)
+        return true;
+    double *g = realloc(*a, (size_t)(2 * *cap) * sizeof *g);
+    if (!g)
+        return false;
+    *a = g;
+    *cap *= 2;
+    return true;
+}
+
+int draw_human_arrivals(const struct draw *dr, const struct params *p, double **times, int *n_out)
+{
+    *times = NULL;
+    *n_out = 0;
+    double t_end = p->duration_h * 3600.0;
+    double cav_vehh = p->gap_km > 0.0 ? p->v_kmh / p->gap_km : 0.0;
+    gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+    if (!r)
+        return CAV_ENOMEM;
+    gsl_rng_set(r, (unsigned long)splitmix64(dr->seed ^ DRAW_HUMAN_STREAM));
+    int cap = 1024, n = 0;
+    double *t_arr = malloc((size_t)cap * sizeof *t_arr);
+    if (!t_arr) {
+        gsl_rng_free(r);
+        return CAV_ENOMEM;
+    }
+    double t = 0.0, need = gsl_ran_exponential(r, 1.0);
+    while (t < t_end) {
+        int b = (int)floor(t / dr->block_s + 1e-12);
+        double end = fmin((b + 1) * dr->block_s, t_end);
+        if (end <= t)
+            end = fmin(t + dr->block_s, t_end); /* guard against rounding at a block edge */
+        double rate = fmax(0.0, draw_inflow(dr, t) - cav_vehh) / 3600.0;
+        if (!(rate * (end - t) >= need)) { /* no arrival before the block ends */
+            need -= rate * (end - t);
+            t = end;
+            continue;
+        }
+        t += need / rate;
+        if (t >= t_end)
+            break;
+        if (!grow_times(&t_arr, &cap, n)) {
+            free(t_arr);
+            gsl_rng_free(r);
+            return CAV_ENOMEM;
+        }
+        t_arr[n++] = t;
+        need = gsl_ran_exponential(r, 1.0);
+    }
+    gsl_rng_free(r);
+    *times = t_arr;
+    *n_out = n;
+    return CAV_OK;
+}
+
+static int place_by_x(const void *a, const void *b)
+{
+    double x = ((const struct draw_place *)a)->x_m, y = ((const struct draw_place *)b)->x_m;
+    return (x > y) - (x < y);
+}
+
+/* Cell i's m evenly spaced slots into pl; its c initial CAVs cv[0..c)
+ * (sorted by x) take the slots nearest their x in order, one each. */
+static void place_cell(int i, double cell_m, int m, const struct draw_place *cv, int c,
+                       struct draw_place *pl)
+{
+    int last = -1;
+    for (int j = 0; j < m; j++)
+        pl[j] = (struct draw_place){(i + (j + 0.5) / m) * cell_m, -1};
+    for (int q = 0; q < c; q++) {
+        double frac = cv[q].x_m / cell_m - i;
+        int slot = (int)floor(frac * m);
+        if (slot <= last)
+            slot = last + 1;
+        if (slot > m - (c - q))
+            slot = m - (c - q);
+        pl[slot].cav = cv[q].cav;
+        last = slot;
+    }
+}
+
+/* The draw's initial CAVs on the segment, sorted by position, into cv. */
+static int initial_cavs(const struct draw *dr, int n_cells, double cell_m, struct draw_place *cv)
+{
+    int nc = 0;
+    for (int k = 0; k < dr->n_cavs; k++) {
+        double x = dr->cav[k].y0_km * 1000.0;
+        if (dr->cav[k].time_s < 0.0 && x >= 0.0 && x < n_cells * cell_m)
+            cv[nc++] = (struct draw_place){x, k};
+    }
+    qsort(cv, (size_t)nc, sizeof *cv, place_by_x);
+    return nc;
+}
+
+int draw_initial_places(const struct draw *dr, const struct params *p, struct draw_place **places,
+                        int *n_out, int *n_humans)
+{
+    *places = NULL;
+    *n_out = *n_humans = 0;
+    int n_cells = p->n_cells;
+    double cell_m = p->cell_km * 1000.0;
+    struct draw_place *cv = malloc(((size_t)dr->n_cavs + 1) * sizeof *cv);
+    int cap = n_cells * 8 + dr->n_cavs + 16;
+    struct draw_place *pl = malloc((size_t)cap * sizeof *pl);
+    if (!cv || !pl)
+        goto nomem;
+    int nc = initial_cavs(dr, n_cells, cell_m, cv);
+    int n = 0, kc = 0;
+    double carry = 0.0;
+    for (int i = 0; i < n_cells; i++) {
+        int c0 = kc;
+        while (kc < nc && (int)floor(cv[kc].x_m / cell_m) <= i)
+            kc++;
+        int c = kc - c0;
+        double want = dr->rho0[i] * p->cell_km + carry;
+        int total = (int)floor(want + 0.5);
+        carry = want - total;
+        int m = total > c ? total : c;
+        if (n + m > cap) {
+            cap = 2 * (n + m);
+            struct draw_place *g = realloc(pl, (size_t)cap * sizeof *g);
+            if (!g)
+                goto nomem;
+            pl = g;
+        }
+        place_cell(i, cell_m, m, cv + c0, c, pl + n);
+        n += m;
+    }
+    free(cv);
+    for (int k = 0; k < n; k++)
+        if (pl[k].cav < 0)
+            (*n_humans)++;
+    *places = pl;
+    *n_out = n;
+    return CAV_OK;
+nomem:
+    free(cv);
+    free(pl);
+    return CAV_ENOMEM;
 }

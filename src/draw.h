@@ -77,4 +77,38 @@ uint64_t draw_stream_seed(uint64_t seed, int stream);
 /* Seed of run `run` of an experiment with base seed `base` (splitmix64). */
 uint64_t draw_run_seed(uint64_t base, int run);
 
+/*
+ * The humans of the SUMO plant, which draws its traffic vehicle by vehicle
+ * (docs/SUMO.md, "How a run's draw is replayed").
+ *
+ * draw_human_arrivals: their arrival times at x = 0 on [0, duration_h), s,
+ * ascending: a Poisson process of rate max(0, q_in(t) - V/G) veh/h (the
+ * CAVs are the rest of the demand; none with gap_km = 0), drawn by
+ * inverting its cumulative intensity Lambda: the k-th arrival is where
+ * Lambda reaches E_1 + ... + E_k, E unit exponentials of the draw's own
+ * stream (seeded from dr->seed), so a change of the rate moves arrivals
+ * instead of reshuffling them.  *times is malloc'ed (the caller frees it),
+ * *n its length.  CAV_OK or CAV_ENOMEM.
+ *
+ * draw_initial_places: the vehicles on the road at t = 0.  Cell i holds
+ * round(rho0_i L) of them (the rounding carried on to the next cell), at
+ * the centres of m evenly spaced slots; the draw's initial CAVs of the cell
+ * take the slots nearest their y0 in order (so a CAV moves by less than one
+ * slot, never out of its cell, and two CAVs drawn a metre apart do not
+ * collide; a cell with more CAVs than its round(rho0_i L) gets one slot per
+ * CAV), humans the rest.  *places (malloc'ed, the caller frees it) lists
+ * them upstream first, *n of them, *n_humans with cav = -1.  CAV_OK or
+ * CAV_ENOMEM.
+ */
+#define DRAW_HUMAN_STREAM 0x48554d414e530000ULL /* "HUMANS": xored into the seed */
+
+struct draw_place {
+    double x_m; /* position on the segment, m */
+    int cav;    /* the CAV's draw index, or -1 for a human */
+};
+
+int draw_human_arrivals(const struct draw *dr, const struct params *p, double **times, int *n);
+int draw_initial_places(const struct draw *dr, const struct params *p, struct draw_place **places,
+                        int *n, int *n_humans);
+
 #endif

@@ -16,20 +16,13 @@
  */
 #include "plant_sumo.h"
 
-#include <errno.h>
-#include <gsl/gsl_randist.h>
-#include <gsl/gsl_rng.h>
 #include <math.h>
-#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
-#include <unistd.h>
 
-#include "safefile.h"
 #include "sumo_load.h"
-#include "sumo_net.h"
 #include "sumo_shim.h"
 
 #define NET_SPEED_MS 27.78 /* speed limit of every edge in sumo_net/freeway.edg.xml */
@@ -40,159 +33,6 @@
 #define LC_MODE_DEFAULT 1621 /* SUMO's default lane-change mode              */
 #define LC_MODE_KEEP 512     /* no own lane changes; others' gaps respected  */
 #define SPEED_MODE_SAFE 31   /* SUMO's default: safe speed, accel/decel limits */
-#define MAX_ARGS 96
-
-/* ---- options ------------------------------------------------------------ */
-
-void sumo_options_default(struct sumo_options *o)
-{
-    memset(o, 0, sizeof *o);
-    o->backend = SUMO_BACKEND_LIBSUMO;
-    snprintf(o->net_path, sizeof o->net_path, "build/sumo/freeway.net.xml");
-    o->connect_port = 0;
-    o->step_length_s = 0.6;
-    snprintf(o->depart_speed, sizeof o->depart_speed, "avg");
-    o->gate_min_speed_ms = 0.5;
-    o->gate_speed_ms = 0.01; /* closed: see docs/SUMO.md, "How waves are started" */
-    o->shots_every_s = SUMO_SHOTS_EVERY_S;
-}
-
-static const char *const output_name[] = {"fcd", "tripinfo", "emissions", "edgedata", "summary"};
-#define N_OUTPUTS ((int)(sizeof output_name / sizeof output_name[0]))
-
-/* "fcd,tripinfo" -> SUMO_OUT_* bits; "" or "none" -> 0. */
-static int parse_outputs(const char *value, unsigned *bits, struct diag *d)
-{
-    *bits = 0;
-    if (!value)
-        return diag_set(d, CAV_EINVAL, NULL, 0, "sumo-output", "needs a value");
-    if (strcmp(value, "none") == 0)
-        return CAV_OK;
-    const char *p = value;
-    while (*p) {
-        size_t n = strcspn(p, ",");
-        int k = 0;
-        while (k < N_OUTPUTS &&
-               !(strlen(output_name[k]) == n && strncmp(p, output_name[k], n) == 0))
-            k++;
-        if (k == N_OUTPUTS)
-            return diag_set(d, CAV_EINVAL, NULL, 0, "sumo-output",
-                            "unknown output '%.*s' (" SUMO_OUTPUT_NAMES ")", (int)n, p);
-        *bits |= 1u << k;
-        p += n;
-        if (*p == ',')
-            p++;
-    }
-    return CAV_OK;
-}
-
-/* "DIR" or "DIR:EVERY_S" (EVERY_S > 0, s). */
-static int parse_shots(struct sumo_options *o, const char *value, struct diag *d)
-{
-    if (!value || !value[0])
-        return diag_set(d, CAV_EINVAL, NULL, 0, "screenshots", "needs DIR[:EVERY_S]");
-    const char *colon = strrchr(value, ':');
-    size_t n = colon ? (size_t)(colon - value) : strlen(value);
-    double every = SUMO_SHOTS_EVERY_S;
-    if (colon) {
-        char *end = NULL;
-        errno = 0;
-        every = strtod(colon + 1, &end);
-        if (end == colon + 1 || *end || errno || !(every > 0.0 && every <= 86400.0))
-            return diag_set(d, CAV_EINVAL, NULL, 0, "screenshots",
-                            "'%s' is not DIR:EVERY_S with EVERY_S in (0, 86400] s", value);
-    }
-    if (n == 0 || n >= sizeof o->shots_root)
-        return diag_set(d, CAV_EINVAL, NULL, 0, "screenshots", "'%s': empty or too long a DIR",
-                        value);
-    memcpy(o->shots_root, value, n);
-    o->shots_root[n] = '\0';
-    o->shots_every_s = every;
-    o->gui = true;
-    o->backend = SUMO_BACKEND_TRACI;
-    return CAV_OK;
-}
-
-static int copy_opt(char *dst, size_t size, const char *key, const char *value, struct diag *d)
-{
-    if (!value)
-        return diag_set(d, CAV_EINVAL, NULL, 0, key, "needs a value");
-    if (strlen(value) >= size)
-        return diag_set(d, CAV_EINVAL, NULL, 0, key, "value longer than %zu characters", size - 1);
-    memcpy(dst, value, strlen(value) + 1);
-    return CAV_OK;
-}
-
-int sumo_options_set(struct sumo_options *o, const char *key, const char *value, struct diag *d)
-{
-    if (strcmp(key, "sumo-backend") == 0) {
-        if (value && strcmp(value, "libsumo") == 0)
-            o->backend = SUMO_BACKEND_LIBSUMO;
-        else if (value && strcmp(value, "traci") == 0)
-            o->backend = SUMO_BACKEND_TRACI;
-        else
-            return diag_set(d, CAV_EINVAL, NULL, 0, key, "'%s' is not libsumo or traci",
-                            value ? value : "");
-        return CAV_OK;
-    }
-    if (strcmp(key, "sumo-net") == 0) {
-        o->net_given = true;
-        return copy_opt(o->net_path, sizeof o->net_path, key, value, d);
-    }
-    if (strcmp(key, "sumo-output") == 0)
-        return parse_outputs(value, &o->outputs, d);
-    if (strcmp(key, "screenshots") == 0)
-        return parse_shots(o, value, d);
-    if (strcmp(key, "sumo-vtypes") == 0)
-        return copy_opt(o->vtypes_path, sizeof o->vtypes_path, key, value, d);
-    if (strcmp(key, "sumo-binary") == 0)
-        return copy_opt(o->binary, sizeof o->binary, key, value, d);
-    if (strcmp(key, "sumo-args") == 0)
-        return copy_opt(o->extra_args, sizeof o->extra_args, key, value, d);
-    if (strcmp(key, "sumo-depart-speed") == 0)
-        return copy_opt(o->depart_speed, sizeof o->depart_speed, key, value, d);
-    if (strcmp(key, "gui") == 0) {
-        if (!value || strcmp(value, "1") == 0 || strcmp(value, "true") == 0)
-            o->gui = true;
-        else if (strcmp(value, "0") == 0 || strcmp(value, "false") == 0)
-            o->gui = false;
-        else
-            return diag_set(d, CAV_EINVAL, NULL, 0, key, "'%s' is not 0 or 1", value);
-        if (o->gui)
-            o->backend = SUMO_BACKEND_TRACI;
-        return CAV_OK;
-    }
-    if (strcmp(key, "sumo-step") == 0 || strcmp(key, "sumo-gate-speed") == 0) {
-        bool step = strcmp(key, "sumo-step") == 0;
-        char *end = NULL;
-        errno = 0;
-        double v = value ? strtod(value, &end) : 0.0;
-        double lo = step ? 0.01 : 0.0, hi = step ? 10.0 : 50.0;
-        if (!value || end == value || *end || errno || !(v >= lo && v <= hi))
-            return diag_set(d, CAV_EINVAL, NULL, 0, key, "'%s' is not a number in [%g, %g]",
-                            value ? value : "", lo, hi);
-        if (step)
-            o->step_length_s = v;
-        else
-            o->gate_speed_ms = v;
-        return CAV_OK;
-    }
-    if (strcmp(key, "sumo-connect") == 0) {
-        const char *colon = value ? strrchr(value, ':') : NULL;
-        char *end = NULL;
-        long port = colon ? strtol(colon + 1, &end, 10) : 0;
-        if (!colon || colon == value || !end || *end || port < 1 || port > 65535 ||
-            (size_t)(colon - value) >= sizeof o->connect_host)
-            return diag_set(d, CAV_EINVAL, NULL, 0, key, "'%s' is not HOST:PORT",
-                            value ? value : "");
-        memcpy(o->connect_host, value, (size_t)(colon - value));
-        o->connect_host[colon - value] = '\0';
-        o->connect_port = (int)port;
-        o->backend = SUMO_BACKEND_TRACI;
-        return CAV_OK;
-    }
-    return diag_set(d, CAV_EINVAL, NULL, 0, key, "unknown SUMO option");
-}
 
 /* ---- the session: one SUMO kept across the runs of a factory -------------- */
 
@@ -336,70 +176,6 @@ static const char *cav_sumo_id(struct plant_sumo *ps, int id)
 {
     snprintf(ps->vid, sizeof ps->vid, "cav%d", id);
     return ps->vid;
-}
-
-static uint64_t mix64(uint64_t x)
-{
-    x += 0x9E3779B97F4A7C15ULL;
-    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
-    x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
-    return x ^ (x >> 31);
-}
-
-/*
- * Human arrival times on [0, t_sim): a Poisson process of rate
- * max(0, q_in(t) - V/G) (veh/h), drawn by inverting its cumulative
- * intensity, so a change of the rate moves arrivals instead of reshuffling
- * them.  Own generator stream, seeded from the draw's seed.
- */
-static int draw_humans(struct plant_sumo *ps)
-{
-    const struct params *p = ps->p;
-    const struct draw *dr = ps->dr;
-    double t_end = p->duration_h * 3600.0;
-    double cav_vehh = p->gap_km > 0.0 ? p->v_kmh / p->gap_km : 0.0;
-    gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
-    if (!r)
-        return CAV_ENOMEM;
-    gsl_rng_set(r, (unsigned long)mix64(dr->seed ^ 0x48554d414e530000ULL));
-    int cap = 1024, n = 0;
-    double *t_arr = malloc((size_t)cap * sizeof *t_arr);
-    if (!t_arr) {
-        gsl_rng_free(r);
-        return CAV_ENOMEM;
-    }
-    double t = 0.0, need = gsl_ran_exponential(r, 1.0);
-    while (t < t_end) {
-        int b = (int)floor(t / dr->block_s + 1e-12);
-        double end = fmin((b + 1) * dr->block_s, t_end);
-        if (end <= t)
-            end = fmin(t + dr->block_s, t_end); /* guard against rounding at a block edge */
-        double rate = fmax(0.0, draw_inflow(dr, t) - cav_vehh) / 3600.0;
-        if (rate * (end - t) >= need) {
-            t += need / rate;
-            if (t >= t_end)
-                break;
-            if (n == cap) {
-                cap *= 2;
-                double *g = realloc(t_arr, (size_t)cap * sizeof *g);
-                if (!g) {
-                    free(t_arr);
-                    gsl_rng_free(r);
-                    return CAV_ENOMEM;
-                }
-                t_arr = g;
-            }
-            t_arr[n++] = t;
-            need = gsl_ran_exponential(r, 1.0);
-        } else {
-            need -= rate * (end - t);
-            t = end;
-        }
-    }
-    gsl_rng_free(r);
-    ps->h_time = t_arr;
-    ps->n_h = n;
-    return CAV_OK;
 }
 
 /* The gate speed (m/s) at which SUMO's car following passes the flow of
@@ -567,124 +343,60 @@ static double demand_by(const struct plant_sumo *ps, double t)
     return (double)n;
 }
 
-/* Place the vehicles of t = 0: cell i holds round(rho0_i L) vehicles (the
- * rounding carried on), at evenly spaced slots; the draw's initial CAVs of
- * the cell take the slots nearest their y0 in order (so a CAV moves by less
- * than one slot, never out of its cell, and two CAVs drawn a metre apart do
- * not collide), humans the rest.  Lanes alternate along the road. */
-struct place {
-    double x_m;
-    int cav; /* draw index, or -1 for a human */
-};
-
-static int place_cmp(const void *a, const void *b)
+/* Add one vehicle of t = 0 at x (m) in lane ln, at the highest speed the
+ * gap to its leader in the lane allows (*lead_x, updated). */
+static int place_one(struct plant_sumo *ps, const struct sumo_vtype_info *vt,
+                     const struct draw_place *pl, int ln, const char *human_id, double *lead_x)
 {
-    double x = ((const struct place *)a)->x_m, y = ((const struct place *)b)->x_m;
-    return (x > y) - (x < y);
+    struct sumo_session *s = ps->s;
+    double x = pl->x_m;
+    if (x < vt->length_m + 0.1)
+        x = vt->length_m + 0.1; /* the front must be a length into the edge */
+    double gap = *lead_x - x - vt->length_m - vt->min_gap_m;
+    double v = fmin(0.9 * ps->p->v_kmh / 3.6, fmax(0.0, gap / fmax(vt->tau_s, 0.1)));
+    *lead_x = x;
+    char pos[32], lane[8], speed[32];
+    snprintf(pos, sizeof pos, "%.2f", x);
+    snprintf(lane, sizeof lane, "%d", ln);
+    snprintf(speed, sizeof speed, "%.2f", v);
+    const char *vid = human_id, *type = "human";
+    if (pl->cav >= 0) {
+        vid = cav_sumo_id(ps, pl->cav);
+        type = cav_type_id(ps->dr->cav[pl->cav].type);
+    }
+    if (s->ops->add_vehicle(s->h, vid, ROUTE_ID, type, "now", lane, pos, speed) != SHIM_OK)
+        return CAV_EPLANT;
+    ps->added++;
+    return CAV_OK;
 }
 
+/* Place the vehicles of t = 0 where the draw puts them
+ * (draw_initial_places), lanes alternating along the road.  Speeds: 0.9 V
+ * (SUMO rejects the vehicle's own higher desired speed when the gaps are
+ * tight), less where the gap to the leader on the same lane needs it
+ * (v = gap / tau, Krauss's secure gap). */
 static int place_initial(struct plant_sumo *ps, struct diag *d)
 {
-    const struct params *p = ps->p;
-    const struct draw *dr = ps->dr;
-    int n_cells = p->n_cells;
-    /* initial CAVs sorted by position (the draw lists them downstream first) */
-    struct place *cv = malloc(((size_t)dr->n_cavs + 1) * sizeof *cv);
-    int cap = n_cells * 8 + dr->n_cavs + 16;
-    struct place *pl = malloc((size_t)cap * sizeof *pl);
-    if (!cv || !pl) {
-        free(cv);
-        free(pl);
+    struct draw_place *pl;
+    int n, n_init;
+    if (draw_initial_places(ps->dr, ps->p, &pl, &n, &n_init) != CAV_OK)
         return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory placing vehicles");
-    }
-    int nc = 0;
-    for (int k = 0; k < dr->n_cavs; k++) {
-        double x = dr->cav[k].y0_km * 1000.0;
-        if (dr->cav[k].time_s < 0.0 && x >= 0.0 && x < n_cells * ps->cell_m)
-            cv[nc++] = (struct place){x, k};
-    }
-    qsort(cv, (size_t)nc, sizeof *cv, place_cmp);
-    int n = 0, kc = 0;
-    double carry = 0.0;
-    for (int i = 0; i < n_cells; i++) {
-        int c0 = kc;
-        while (kc < nc && (int)floor(cv[kc].x_m / ps->cell_m) <= i)
-            kc++;
-        int c = kc - c0;
-        double want = dr->rho0[i] * p->cell_km + carry;
-        int total = (int)floor(want + 0.5);
-        carry = want - total;
-        int m = total > c ? total : c;
-        if (n + m > cap) {
-            cap = 2 * (n + m);
-            struct place *g = realloc(pl, (size_t)cap * sizeof *g);
-            if (!g) {
-                free(cv);
-                free(pl);
-                return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory placing vehicles");
-            }
-            pl = g;
-        }
-        int last = -1;
-        for (int j = 0; j < m; j++)
-            pl[n + j] = (struct place){(i + (j + 0.5) / m) * ps->cell_m, -1};
-        for (int q = 0; q < c; q++) {
-            double frac = cv[c0 + q].x_m / ps->cell_m - i;
-            int slot = (int)floor(frac * m);
-            if (slot <= last)
-                slot = last + 1;
-            if (slot > m - (c - q))
-                slot = m - (c - q);
-            pl[n + slot].cav = cv[c0 + q].cav;
-            last = slot;
-        }
-        n += m;
-    }
-    free(cv);
-    int n_init = 0;
-    for (int k = 0; k < n; k++)
-        if (pl[k].cav < 0)
-            n_init++;
     ps->n_init = n_init;
-
-    /* Speeds: 0.9 V (SUMO rejects the vehicle's own higher desired speed
-     * when the gaps are tight), less where the gap to the leader on the same
-     * lane needs it (v = gap / tau, Krauss's secure gap). */
     struct sumo_session *s = ps->s;
     struct sumo_vtype_info vt;
     if (s->ops->vtype_info(s->h, "human", &vt) != SHIM_OK) {
         free(pl);
         return plant_fail(ps, d, "reading the vehicle type 'human'");
     }
-    int rc = CAV_OK;
-    int hk = 0;
+    int rc = CAV_OK, hk = 0;
     double lead_x[2] = {INFINITY, INFINITY};
-    char id[32], pos[32], lane[8], speed[32];
+    char id[32];
     /* downstream first: each vehicle joins behind the ones placed already */
     for (int k = n - 1; k >= 0 && rc == CAV_OK; k--) {
-        double x = pl[k].x_m;
-        if (x < vt.length_m + 0.1)
-            x = vt.length_m + 0.1; /* the front must be a length into the edge */
-        int ln = k % 2;
-        double gap = lead_x[ln] - x - vt.length_m - vt.min_gap_m;
-        double v = fmin(0.9 * p->v_kmh / 3.6, fmax(0.0, gap / fmax(vt.tau_s, 0.1)));
-        lead_x[ln] = x;
-        snprintf(pos, sizeof pos, "%.2f", x);
-        snprintf(lane, sizeof lane, "%d", ln);
-        snprintf(speed, sizeof speed, "%.2f", v);
-        const char *vid, *type;
-        if (pl[k].cav >= 0) {
-            vid = cav_sumo_id(ps, pl[k].cav);
-            type = cav_type_id(dr->cav[pl[k].cav].type);
-        } else {
+        if (pl[k].cav < 0)
             snprintf(id, sizeof id, "i%d", n_init - 1 - hk++);
-            vid = id;
-            type = "human";
-        }
-        if (s->ops->add_vehicle(s->h, vid, ROUTE_ID, type, "now", lane, pos, speed) != SHIM_OK)
+        if (place_one(ps, &vt, &pl[k], k % 2, id, &lead_x[k % 2]) != CAV_OK)
             rc = plant_fail(ps, d, "placing the initial vehicles");
-        else
-            ps->added++;
     }
     free(pl);
     return rc;
@@ -847,144 +559,128 @@ static const struct plant_ops plant_sumo_ops = {
     "sumo", sumo_observe, sumo_command, sumo_advance, sumo_destroy,
 };
 
-/* SUMO's options for one run; argv points into the struct and the options. */
-struct run_args {
-    char step[32], seed[32], period[32], begin[32];
-    char additional[2 * SUMO_PATH_MAX + 2];
-    char files[N_OUTPUTS + 2][SUMO_PATH_MAX + 32];
-    char gui_settings[SUMO_PATH_MAX + 32];
-    char window[32];
-    char extra[SUMO_ARGS_MAX];
-    const char *argv[MAX_ARGS + 64];
-    int argc;
-};
-
-/* dir/edgedata.add.xml: SUMO's meandata, traffic and emission totals per
- * edge and minute (file names relative to it). */
-static int write_edgedata_def(const char *path, struct diag *d)
+/* The plant's arrays for (p, dr) and its humans' arrivals; CAV_ENOMEM. */
+static int plant_alloc(struct plant_sumo *ps)
 {
-    FILE *f = fopen(path, "w");
-    if (!f)
-        return diag_set(d, CAV_EIO, path, 0, NULL, "cannot write: %s", strerror(errno));
-    fputs("<additional>\n"
-          "    <edgeData id=\"traffic\" file=\"edgedata.xml\" period=\"60\"/>\n"
-          "    <edgeData id=\"emissions\" type=\"emissions\" file=\"edgedata_emissions.xml\" "
-          "period=\"60\"/>\n"
-          "</additional>\n",
-          f);
-    if (fclose(f) != 0)
-        return diag_set(d, CAV_EIO, path, 0, NULL, "write failed");
+    const struct draw *dr = ps->dr;
+    int n_cells = ps->p->n_cells;
+    ps->rho = calloc((size_t)n_cells, sizeof *ps->rho);
+    ps->speed = calloc((size_t)n_cells, sizeof *ps->speed);
+    ps->cavs = calloc((size_t)dr->n_cavs + 1, sizeof *ps->cavs);
+    ps->cav_u = malloc(((size_t)dr->n_cavs + 1) * sizeof *ps->cav_u);
+    ps->cav_color = malloc(((size_t)dr->n_cavs + 1) * sizeof *ps->cav_color);
+    ps->cav_lane = malloc(((size_t)dr->n_cavs + 1) * sizeof *ps->cav_lane);
+    if (!ps->rho || !ps->speed || !ps->cavs || !ps->cav_u || !ps->cav_color || !ps->cav_lane ||
+        draw_human_arrivals(dr, ps->p, &ps->h_time, &ps->n_h) != CAV_OK)
+        return CAV_ENOMEM;
+    for (int k = 0; k < dr->n_cavs; k++) {
+        ps->cav_u[k] = -1.0;
+        ps->cav_color[k] = COL_TYPE;
+        ps->cav_lane[k] = -1;
+    }
     return CAV_OK;
 }
 
-/* The options that write SUMO's own files (opt->outputs) into out_dir. */
-static int output_args(const struct sumo_session *s, const char *out_dir, double period_s,
-                       struct run_args *a, int *n, struct diag *d)
+/* The per-vehicle arrays, once the vehicles of t = 0 are counted. */
+static int slots_alloc(struct plant_sumo *ps)
 {
-    unsigned bits = s->opt.outputs;
-    snprintf(a->period, sizeof a->period, "%g", period_s);
-    snprintf(a->begin, sizeof a->begin, "%g", s->opt.step_length_s); /* plant time 0 */
-    int f = 0;
-#define OUT_FILE(name)                                                                             \
-    (snprintf(a->files[f], sizeof a->files[f], "%s/%s", out_dir, name), a->files[f++])
-    if (bits & SUMO_OUT_FCD) {
-        a->argv[(*n)++] = "--fcd-output";
-        a->argv[(*n)++] = OUT_FILE("fcd.xml");
-        a->argv[(*n)++] = "--device.fcd.period"; /* at the plant's steps */
-        a->argv[(*n)++] = a->period;
-        a->argv[(*n)++] = "--device.fcd.begin";
-        a->argv[(*n)++] = a->begin;
-    }
-    if (bits & SUMO_OUT_TRIPINFO) {
-        a->argv[(*n)++] = "--tripinfo-output";
-        a->argv[(*n)++] = OUT_FILE("tripinfo.xml");
-        a->argv[(*n)++] = "--tripinfo-output.write-unfinished";
-    }
-    if (bits & SUMO_OUT_EMISSIONS) {
-        a->argv[(*n)++] = "--emission-output";
-        a->argv[(*n)++] = OUT_FILE("emissions.xml");
-        a->argv[(*n)++] = "--device.emissions.period";
-        a->argv[(*n)++] = a->period;
-        a->argv[(*n)++] = "--device.emissions.begin";
-        a->argv[(*n)++] = a->begin;
-    }
-    if (bits & (SUMO_OUT_TRIPINFO | SUMO_OUT_EMISSIONS)) {
-        a->argv[(*n)++] = "--device.emissions.probability"; /* emissions in tripinfo too */
-        a->argv[(*n)++] = "1";
-    }
-    if (bits & SUMO_OUT_SUMMARY) {
-        a->argv[(*n)++] = "--summary-output";
-        a->argv[(*n)++] = OUT_FILE("summary.xml");
-    }
-    if (bits & SUMO_OUT_EDGEDATA) {
-        const char *def = OUT_FILE("edgedata.add.xml");
-        int rc = write_edgedata_def(def, d);
-        if (rc != CAV_OK)
-            return rc;
-        size_t len = strlen(a->additional);
-        snprintf(a->additional + len, sizeof a->additional - len, ",%s", def);
-    }
-#undef OUT_FILE
-    return CAV_OK;
+    int n_slots = slots(ps);
+    ps->state = calloc((size_t)n_slots + 1, 1);
+    ps->stamp = calloc((size_t)n_slots + 1, sizeof *ps->stamp);
+    ps->on = malloc(((size_t)n_slots + 1) * sizeof *ps->on);
+    ps->on_next = malloc(((size_t)n_slots + 1) * sizeof *ps->on_next);
+    return ps->state && ps->stamp && ps->on && ps->on_next ? CAV_OK : CAV_ENOMEM;
 }
 
-static int build_args(const struct sumo_session *s, const struct params *p, const struct draw *dr,
-                      const char *net, const char *vtypes, const char *out_dir, struct run_args *a,
-                      struct diag *d)
+/* Reload the session's SUMO with the run's options a, or start one. */
+static int session_run(struct plant_sumo *ps, const struct sumo_args *a, const char *net,
+                       struct diag *d)
 {
-    int n = 0;
-    snprintf(a->step, sizeof a->step, "%g", s->opt.step_length_s);
-    snprintf(a->seed, sizeof a->seed, "%d", (int)(dr->seed % 2147483647ULL));
-    snprintf(a->additional, sizeof a->additional, "%s", vtypes);
-    const char *fixed[] = {"-n",      net, "--step-length",       a->step, "--seed", a->seed,
-                           "--begin", "0", PLANT_SUMO_COMMON_ARGS};
-    for (size_t k = 0; k < sizeof fixed / sizeof fixed[0]; k++)
-        a->argv[n++] = fixed[k];
-    a->argv[n++] = "-a";
-    a->argv[n++] = a->additional;
-    if (out_dir[0]) {
-        int rc = output_args(s, out_dir, p->step_s, a, &n, d);
-        if (rc != CAV_OK)
-            return rc;
-    }
-    if (s->opt.gui && !s->opt.connect_host[0]) {
-        a->argv[n++] = "--start";
-        a->argv[n++] = "--quit-on-end";
-        /* the view: colours, vehicles exaggerated (sumo_net/gui.view.xml) */
-        const char *slash = strrchr(net, '/');
-        int dir = slash ? (int)(slash - net + 1) : 0;
-        snprintf(a->gui_settings, sizeof a->gui_settings, "%.*s" SUMO_GUI_SETTINGS, dir, net);
-        if (access(a->gui_settings, R_OK) == 0) {
-            a->argv[n++] = "--gui-settings-file";
-            a->argv[n++] = a->gui_settings;
-        }
-        snprintf(a->window, sizeof a->window, "%d,%d", SUMO_GUI_WIDTH, SUMO_GUI_HEIGHT);
-        a->argv[n++] = "--window-size";
-        a->argv[n++] = a->window;
-    }
-    memcpy(a->extra, s->opt.extra_args, sizeof a->extra);
-    a->extra[sizeof a->extra - 1] = '\0';
-    char *save = NULL;
-    for (char *tok = strtok_r(a->extra, " \t", &save); tok; tok = strtok_r(NULL, " \t", &save)) {
-        if (n >= MAX_ARGS + 30)
-            return diag_set(d, CAV_EINVAL, NULL, 0, "sumo-args", "too many SUMO options");
-        a->argv[n++] = tok;
-    }
-    a->argc = n;
-    return CAV_OK;
-}
-
-/* The directory root/label (made), into out; "" when root is "". */
-static int run_files_dir(const char *root, const char *label, char *out, size_t size,
-                         struct diag *d)
-{
-    out[0] = '\0';
-    if (!root[0])
+    struct sumo_session *s = ps->s;
+    if (s->h)
+        return s->ops->load(s->h, a->argv, a->argc) == SHIM_OK
+                   ? CAV_OK
+                   : plant_fail(ps, d, "loading the run");
+    char err[600];
+    const char *bin = s->opt.binary[0] ? s->opt.binary : s->opt.gui ? "sumo-gui" : "sumo";
+    struct sumo_shim_start st = {bin, s->opt.connect_host[0] ? s->opt.connect_host : NULL,
+                                 s->opt.connect_port, a->argv, a->argc};
+    if (s->ops->open(&s->h, &st, err, sizeof err) == SHIM_OK)
         return CAV_OK;
-    int n = snprintf(out, size, "%s/%s", root, label[0] ? label : "run");
-    if (n < 0 || (size_t)n >= size)
-        return diag_set(d, CAV_EIO, root, 0, NULL, "path too long");
-    return safefile_mkdirs(out, d);
+    s->h = NULL;
+    if (s->opt.connect_host[0])
+        return diag_set(d, CAV_EPLANT, NULL, 0, "sumo-connect",
+                        "cannot use the SUMO at %s:%d: %s (a sumo or sumo-gui started "
+                        "with --remote-port serves one cavsim command: start it again)",
+                        s->opt.connect_host, s->opt.connect_port, err);
+    return diag_set(d, CAV_EPLANT, net, 0, NULL, "SUMO (%s) did not start: %s", s->ops->name,
+                    err);
+}
+
+/* The loaded run: the read method, a check that the network is ours (main
+ * as long as the segment), the route, the waves' gate speeds and events. */
+static int run_setup(struct plant_sumo *ps, const char *net, struct diag *d)
+{
+    struct sumo_session *s = ps->s;
+    const struct params *p = ps->p;
+    const struct draw *dr = ps->dr;
+    if (s->ops->set_read_method(s->h, (enum sumo_shim_read_method)s->opt.read_method) != SHIM_OK)
+        return diag_set(d, CAV_EINVAL, NULL, 0, NULL, "unknown read method %d", s->opt.read_method);
+    double main_m = 0.0;
+    if (s->ops->lane_length(s->h, MAIN_EDGE "_0", &main_m) != SHIM_OK)
+        return plant_fail(ps, d, "finding the edge 'main' in the network");
+    if (fabs(main_m - p->road_km * 1000.0) > 0.5)
+        return diag_set(d, CAV_EINVAL, net, 0, "road_km",
+                        "the SUMO network's segment 'main' is %.1f m long, the scenario's "
+                        "road %.1f m (leave out --sumo-net: the network follows road_km)",
+                        main_m, p->road_km * 1000.0);
+    struct sumo_vtype_info vt;
+    const char *route[] = {MAIN_EDGE, GATE_EDGE, EXIT_EDGE};
+    if (s->ops->vtype_info(s->h, "human", &vt) != SHIM_OK ||
+        s->ops->add_route(s->h, ROUTE_ID, route, 3) != SHIM_OK)
+        return plant_fail(ps, d, "setting up the run (vehicle type 'human', route)");
+    for (int k = 0; k < dr->n_waves; k++) {
+        ps->gate_speed[k] = gate_speed_for(ps, dr->wave[k].rho_c, &vt);
+        ps->ev[ps->n_ev++].t_s = dr->wave[k].start_s;
+        ps->ev[ps->n_ev++].t_s = dr->wave[k].start_s + dr->wave[k].spill_s;
+    }
+    qsort(ps->ev, (size_t)ps->n_ev, sizeof ps->ev[0], event_cmp);
+    return CAV_OK;
+}
+
+/* Plant time 0, once the vehicles of t = 0 are added: one SUMO step
+ * inserts them, the first read, fuel and CO2 metered from then on, the
+ * view, the check that SUMO placed them all, the waves that start at 0. */
+static int run_begin(struct plant_sumo *ps, struct diag *d)
+{
+    struct sumo_session *s = ps->s;
+    int rc;
+    if (slots_alloc(ps) != CAV_OK)
+        return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory opening the SUMO plant");
+    if (s->ops->step(s->h, ps->t0) != SHIM_OK)
+        return plant_fail(ps, d, "the first step");
+    if ((rc = read_main(ps, d)) != CAV_OK)
+        return rc;
+    if (s->ops->meter_edge(s->h, MAIN_EDGE) != SHIM_OK)
+        return plant_fail(ps, d, "metering fuel and CO2 on main");
+    if ((rc = gui_prepare(ps, d)) != CAV_OK)
+        return rc;
+    if (!s->opt.skip_read && ps->n_main != ps->added)
+        return diag_set(d, CAV_EPLANT, NULL, 0, NULL,
+                        "SUMO placed %d of the %d vehicles of t = 0 (initial densities too high "
+                        "for its car following?)",
+                        ps->n_main, ps->added);
+    ps->demand = demand_by(ps, 0.0);
+    while (ps->next_ev < ps->n_ev && ps->ev[ps->next_ev].t_s <= 1e-9) {
+        double v = gate_speed_at(ps, 0.0);
+        if (fabs(v - ps->gate_now) > 1e-9) {
+            if (s->ops->set_edge_max_speed(s->h, GATE_EDGE, v) != SHIM_OK)
+                return plant_fail(ps, d, "setting the gate speed");
+            ps->gate_now = v;
+        }
+        ps->next_ev++;
+    }
+    return CAV_OK;
 }
 
 static int plant_sumo_open(void *ctx, const struct params *p, const struct draw *dr,
@@ -999,37 +695,10 @@ static int plant_sumo_open(void *ctx, const struct params *p, const struct draw 
         return diag_set(d, CAV_EINVAL, NULL, 0, "step_s",
                         "T = %g s is not a multiple of the SUMO step %g s", p->step_s,
                         s->opt.step_length_s);
-    /* files first: a clear CAV_EIO beats SUMO's message */
-    char vtypes[SUMO_PATH_MAX], net[SUMO_PATH_MAX];
-    if (s->opt.vtypes_path[0]) {
-        snprintf(vtypes, sizeof vtypes, "%s", s->opt.vtypes_path);
-    } else {
-        const char *slash = strrchr(s->opt.net_path, '/');
-        int dir = slash ? (int)(slash - s->opt.net_path + 1) : 0;
-        snprintf(vtypes, sizeof vtypes, "%.*svtypes.add.xml", dir, s->opt.net_path);
-    }
-    if (access(s->opt.net_path, R_OK) != 0)
-        return diag_set(d, CAV_EIO, s->opt.net_path, 0, "sumo-net",
-                        "cannot read the SUMO network: %s (build it with make, or give "
-                        "--sumo-net)",
-                        strerror(errno));
-    if (access(vtypes, R_OK) != 0)
-        return diag_set(d, CAV_EIO, vtypes, 0, "sumo-vtypes",
-                        "cannot read the SUMO vehicle types: %s", strerror(errno));
-    /* the network for this road length, built beside the default one */
-    int rc = CAV_OK;
-    if (s->opt.net_given)
-        snprintf(net, sizeof net, "%s", s->opt.net_path);
-    else if ((rc = sumo_net_for_road(s->opt.net_path, p->road_km, net, sizeof net, d)) != CAV_OK)
+    struct sumo_run_files f;
+    int rc = sumo_run_files(&s->opt, p->road_km, s->label, &f, d);
+    if (rc != CAV_OK)
         return rc;
-    char out_dir[SUMO_PATH_MAX], shots_dir[SUMO_PATH_MAX];
-    if (s->opt.outputs && !s->opt.output_root[0])
-        return diag_set(d, CAV_EINVAL, NULL, 0, "sumo-output", "no directory for SUMO's outputs");
-    if ((rc = run_files_dir(s->opt.outputs ? s->opt.output_root : "", s->label, out_dir,
-                            sizeof out_dir, d)) != CAV_OK ||
-        (rc = run_files_dir(s->opt.shots_root, s->label, shots_dir, sizeof shots_dir, d)) != CAV_OK)
-        return rc;
-
     struct plant_sumo *ps = calloc(1, sizeof *ps);
     if (!ps)
         return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory opening the SUMO plant");
@@ -1040,147 +709,24 @@ static int plant_sumo_open(void *ctx, const struct params *p, const struct draw 
     ps->t0 = ps->dt;
     ps->cell_m = p->cell_km * 1000.0;
     ps->gate_now = NET_SPEED_MS;
-    snprintf(ps->out_dir, sizeof ps->out_dir, "%s", out_dir);
-    snprintf(ps->shots_dir, sizeof ps->shots_dir, "%s", shots_dir);
-    ps->rho = calloc((size_t)p->n_cells, sizeof *ps->rho);
-    ps->speed = calloc((size_t)p->n_cells, sizeof *ps->speed);
-    ps->cavs = calloc((size_t)dr->n_cavs + 1, sizeof *ps->cavs);
-    ps->cav_u = malloc(((size_t)dr->n_cavs + 1) * sizeof *ps->cav_u);
-    ps->cav_color = malloc(((size_t)dr->n_cavs + 1) * sizeof *ps->cav_color);
-    ps->cav_lane = malloc(((size_t)dr->n_cavs + 1) * sizeof *ps->cav_lane);
-    if (!ps->rho || !ps->speed || !ps->cavs || !ps->cav_u || !ps->cav_color || !ps->cav_lane ||
-        draw_humans(ps) != CAV_OK) {
-        sumo_destroy(ps);
-        return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory opening the SUMO plant");
-    }
-    for (int k = 0; k < dr->n_cavs; k++) {
-        ps->cav_u[k] = -1.0;
-        ps->cav_color[k] = COL_TYPE;
-        ps->cav_lane[k] = -1;
+    snprintf(ps->out_dir, sizeof ps->out_dir, "%s", f.out_dir);
+    snprintf(ps->shots_dir, sizeof ps->shots_dir, "%s", f.shots_dir);
+    struct sumo_args ra;
+    if (plant_alloc(ps) != CAV_OK) {
+        rc = diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory opening the SUMO plant");
+        goto fail;
     }
     s->busy = true;
-
-    /* start or reload SUMO */
-    struct run_args ra;
-    memset(&ra, 0, sizeof ra);
-    if ((rc = build_args(s, p, dr, net, vtypes, out_dir, &ra, d)) != CAV_OK) {
-        sumo_destroy(ps);
-        return rc;
-    }
-    if (s->h && s->ops->load(s->h, ra.argv, ra.argc) != SHIM_OK) {
-        rc = plant_fail(ps, d, "loading the run");
-        sumo_destroy(ps);
-        return rc;
-    }
-    if (!s->h) {
-        char err[600];
-        const char *bin = s->opt.binary[0] ? s->opt.binary : s->opt.gui ? "sumo-gui" : "sumo";
-        struct sumo_shim_start st = {bin, s->opt.connect_host[0] ? s->opt.connect_host : NULL,
-                                     s->opt.connect_port, ra.argv, ra.argc};
-        if (s->ops->open(&s->h, &st, err, sizeof err) != SHIM_OK) {
-            s->h = NULL;
-            sumo_destroy(ps);
-            if (s->opt.connect_host[0])
-                return diag_set(d, CAV_EPLANT, NULL, 0, "sumo-connect",
-                                "cannot use the SUMO at %s:%d: %s (a sumo or sumo-gui started "
-                                "with --remote-port serves one cavsim command: start it again)",
-                                s->opt.connect_host, s->opt.connect_port, err);
-            return diag_set(d, CAV_EPLANT, net, 0, NULL, "SUMO (%s) did not start: %s",
-                            s->ops->name, err);
-        }
-    }
-
-    if (s->ops->set_read_method(s->h, (enum sumo_shim_read_method)s->opt.read_method) != SHIM_OK) {
-        sumo_destroy(ps);
-        return diag_set(d, CAV_EINVAL, NULL, 0, NULL, "unknown read method %d", s->opt.read_method);
-    }
-    /* the network must be ours: main as long as the segment */
-    double main_m = 0.0;
-    if (s->ops->lane_length(s->h, MAIN_EDGE "_0", &main_m) != SHIM_OK) {
-        rc = plant_fail(ps, d, "finding the edge 'main' in the network");
-        sumo_destroy(ps);
-        return rc;
-    }
-    if (fabs(main_m - p->road_km * 1000.0) > 0.5) {
-        sumo_destroy(ps);
-        return diag_set(d, CAV_EINVAL, net, 0, "road_km",
-                        "the SUMO network's segment 'main' is %.1f m long, the scenario's "
-                        "road %.1f m (leave out --sumo-net: the network follows road_km)",
-                        main_m, p->road_km * 1000.0);
-    }
-    struct sumo_vtype_info vt;
-    const char *route[] = {MAIN_EDGE, GATE_EDGE, EXIT_EDGE};
-    if (s->ops->vtype_info(s->h, "human", &vt) != SHIM_OK ||
-        s->ops->add_route(s->h, ROUTE_ID, route, 3) != SHIM_OK) {
-        rc = plant_fail(ps, d, "setting up the run (vehicle type 'human', route)");
-        sumo_destroy(ps);
-        return rc;
-    }
-    for (int k = 0; k < dr->n_waves; k++) {
-        ps->gate_speed[k] = gate_speed_for(ps, dr->wave[k].rho_c, &vt);
-        ps->ev[ps->n_ev++].t_s = dr->wave[k].start_s;
-        ps->ev[ps->n_ev++].t_s = dr->wave[k].start_s + dr->wave[k].spill_s;
-    }
-    qsort(ps->ev, (size_t)ps->n_ev, sizeof ps->ev[0], event_cmp);
-
-    if ((rc = place_initial(ps, d)) != CAV_OK) {
-        sumo_destroy(ps);
-        return rc;
-    }
-    int n_slots = slots(ps);
-    ps->state = calloc((size_t)n_slots + 1, 1);
-    ps->stamp = calloc((size_t)n_slots + 1, sizeof *ps->stamp);
-    ps->on = malloc(((size_t)n_slots + 1) * sizeof *ps->on);
-    ps->on_next = malloc(((size_t)n_slots + 1) * sizeof *ps->on_next);
-    if (!ps->state || !ps->stamp || !ps->on || !ps->on_next) {
-        sumo_destroy(ps);
-        return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory opening the SUMO plant");
-    }
-    /* one SUMO step inserts the initial vehicles: plant time 0 */
-    if (s->ops->step(s->h, ps->t0) != SHIM_OK) {
-        rc = plant_fail(ps, d, "the first step");
-        sumo_destroy(ps);
-        return rc;
-    }
-    if ((rc = read_main(ps, d)) != CAV_OK) {
-        sumo_destroy(ps);
-        return rc;
-    }
-    /* fuel and CO2 on main, from plant time 0 on */
-    if (s->ops->meter_edge(s->h, MAIN_EDGE) != SHIM_OK) {
-        rc = plant_fail(ps, d, "metering fuel and CO2 on main");
-        sumo_destroy(ps);
-        return rc;
-    }
-    if ((rc = gui_prepare(ps, d)) != CAV_OK) {
-        sumo_destroy(ps);
-        return rc;
-    }
-    if (!s->opt.skip_read && ps->n_main != ps->added) {
-        rc = diag_set(d, CAV_EPLANT, NULL, 0, NULL,
-                      "SUMO placed %d of the %d vehicles of t = 0 (initial densities too high "
-                      "for its car following?)",
-                      ps->n_main, ps->added);
-        sumo_destroy(ps);
-        return rc;
-    }
-    ps->demand = demand_by(ps, 0.0);
-    /* waves starting at 0 */
-    while (ps->next_ev < ps->n_ev && ps->ev[ps->next_ev].t_s <= 1e-9) {
-        double v = gate_speed_at(ps, 0.0);
-        if (fabs(v - ps->gate_now) > 1e-9) {
-            if (s->ops->set_edge_max_speed(s->h, GATE_EDGE, v) != SHIM_OK) {
-                rc = plant_fail(ps, d, "setting the gate speed");
-                sumo_destroy(ps);
-                return rc;
-            }
-            ps->gate_now = v;
-        }
-        ps->next_ev++;
-    }
+    if ((rc = sumo_args_build(&ra, &s->opt, p, dr, &f, d)) != CAV_OK ||
+        (rc = session_run(ps, &ra, f.net, d)) != CAV_OK || (rc = run_setup(ps, f.net, d)) != CAV_OK ||
+        (rc = place_initial(ps, d)) != CAV_OK || (rc = run_begin(ps, d)) != CAV_OK)
+        goto fail;
     out->ops = &plant_sumo_ops;
     out->impl = ps;
     return CAV_OK;
+fail:
+    sumo_destroy(ps);
+    return rc;
 }
 
 int plant_sumo_counts(void *impl, struct plant_sumo_counts *c, struct diag *d)

@@ -17,7 +17,7 @@
 #define CAVSIM_SUMO_LOAD_H
 
 #include "diag.h"
-#include "plant_sumo.h"
+#include "sumo_backend.h"
 #include "sumo_shim.h"
 
 /* *ops = the backend's table; CAV_OK, or CAV_EPLANT with a one-line reason

@@ -2,7 +2,6 @@
  * sumo_net.c - cavsim's freeway for any road length (see sumo_net.h).
  */
 #include "sumo_net.h"
-#include "sumo_spawn.h"
 
 #include <errno.h>
 #include <math.h>
@@ -13,6 +12,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "safefile.h"
+#include "sumo_spawn.h"
+
 extern char **environ;
 
 #define NET_PATH_MAX 1024
@@ -20,9 +22,9 @@ extern char **environ;
 
 static int write_text(const char *path, const char *text, struct diag *d)
 {
-    FILE *f = fopen(path, "w");
+    FILE *f = safefile_fopen(path, SAFEFILE_TRUNCATE, d);
     if (!f)
-        return diag_set(d, CAV_EIO, path, 0, NULL, "cannot write: %s", strerror(errno));
+        return CAV_EIO;
     int bad = fputs(text, f) < 0;
     if (fclose(f) != 0 || bad)
         return diag_set(d, CAV_EIO, path, 0, NULL, "write failed");
