@@ -52,10 +52,10 @@ int csv_writer_close(struct csv_writer *w, struct diag *d);
 
 struct csv_table {
     int n_cols;
-    char **header; /* [n_cols]                                   */
-    long n_rows;   /* data rows, header excluded                 */
-    char **cell;   /* [n_rows * n_cols], row-major               */
-    long *line;    /* [n_rows] 1-based file line of each row     */
+    char **header;  /* [n_cols]                                   */
+    long n_rows;    /* data rows, header excluded                 */
+    char **cell;    /* [n_rows * n_cols], row-major               */
+    long *line;     /* [n_rows] 1-based file line of each row     */
     long torn_line; /* allow_partial_tail: the line of the torn last
                        row that was dropped (no line end after it), 0 if none */
 };

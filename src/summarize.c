@@ -14,7 +14,8 @@
 #include "csvio.h"
 #include "experiment.h"
 #include "params.h"
-#include "sweep.h"
+#include "sweep_file.h"
+#include "sweep_meta.h"
 #include "sweep_rows.h"
 
 struct group {

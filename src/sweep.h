@@ -19,17 +19,26 @@
  * G<G>_pp<p_p>_pa<p_a>_run<r>/<case> for each run (nowaves for the draw
  * without waves), so no two runs share a file.
  *
- * Processes: the parent forks the workers before any plant exists (one SUMO
- * per process), hands out job numbers through a pipe per worker, and is the
- * only writer of FILE: a job's rows arrive through the worker's result pipe
- * and are appended with one write(), so FILE only ever holds whole jobs,
- * except for a torn last line if the parent itself is killed mid-write.
+ * Processes (sweep_pool.h): the parent forks the workers before any plant
+ * exists (one SUMO per process), hands out job numbers through a pipe per
+ * worker, and is the only writer of FILE: a job's rows arrive through the
+ * worker's result pipe and are appended with one write(), so FILE only ever
+ * holds whole jobs, except for a torn last line if the parent itself is
+ * killed mid-write.
+ *
+ * The parts, each in its own file, each header including only those below
+ * it: sweep_format.h (the columns), sweep_channel (the channel dimension),
+ * sweep_plan (job numbers <-> grid points, shards), sweep_rows (the one
+ * reader of sweep files), sweep_meta (FILE.meta), sweep_file (FILE, its
+ * checks and its lock), sweep_job (one job and its rows), sweep_progress,
+ * sweep_pool (the worker processes), sweep_merge; this file runs a sweep.
  *
  * Resume: FILE.meta records the scenario fingerprint, the base seed, the
  * plant, the grid lists, the shard and the command line.  If FILE exists,
  * its meta must agree (else CAV_ECONFLICT), a torn last line is cut off,
  * and jobs whose rows are all there are skipped; missing rows only are
- * added.
+ * added.  Everything is checked before FILE.lock is taken (and again under
+ * it), so a refused sweep leaves every file as it was and creates none.
  */
 #ifndef CAVSIM_SWEEP_H
 #define CAVSIM_SWEEP_H
@@ -40,17 +49,9 @@
 #include "diag.h"
 #include "experiment.h"
 #include "scenario.h"
-
-/* The columns of a sweep file, in order. */
-#define SWEEP_HEADER                                                                               \
-    "plant,G_km,p_p,p_a,run,seed,case,tts_veh_h,tts_min_veh_h,delay_ratio,tts_free_veh_h,"         \
-    "removable_ratio,messages,rmse,veh_in,veh_out,queue_end_veh,fuel_kg,co2_kg,fuel_ratio,"        \
-    "co2_ratio,wall_s"
-
-/* The columns a grid with any channel list (sweep.noise, sweep.p_loss,
- * sweep.latency_steps, sweep.observer) appends to SWEEP_HEADER: the values
- * each row ran with. */
-#define SWEEP_CHANNEL_COLUMNS "noise,p_loss,latency_steps,observer"
+#include "sweep_format.h" /* SWEEP_HEADER, for the sweep's clients */
+#include "sweep_merge.h"  /* sweep_merge */
+#include "sweep_plan.h"   /* sweep_parse_shard */
 
 struct sweep_options {
     const char *out_path;           /* FILE.csv; FILE.csv.meta beside it          */
@@ -76,47 +77,18 @@ struct sweep_report {
 /* Fill o with the defaults: all CPUs, shard 1/1, progress on, no stop. */
 void sweep_options_default(struct sweep_options *o);
 
-/* Parse "K/M" (1 <= K <= M).  CAV_OK or CAV_EPARSE. */
-int sweep_parse_shard(const char *text, int *k, int *m, struct diag *d);
-
 /*
  * Run (or resume) the sweep of s (checked) into o->out_path.  Returns
- * CAV_OK; CAV_ECONFLICT (o->fill_in and FILE does not exist, FILE from another
+ * CAV_OK; CAV_EINVAL (an empty o->out_path, a grid without case none first);
+ * CAV_ECONFLICT (o->fill_in and FILE does not exist, FILE from another
  * scenario/seed/plant/grid/shard, no sidecar, a foreign header, or the header of an older format
  * without tts_free_veh_h and removable_ratio); CAV_EPARSE (FILE unreadable as a sweep file);
- * CAV_EIO; CAV_ENOMEM; or a worker's error (e.g. CAV_EPLANT) with its diagnostic.  On
- * SIGINT/SIGTERM the workers are killed, FILE keeps every whole job, report->signal is set and
- * CAV_EIO is returned.  Rows already written stay written in every case.
+ * CAV_EIO (also FILE, FILE.meta or FILE.lock a symlink, FIFO or other non-regular file);
+ * CAV_ENOMEM; or a worker's error (e.g. CAV_EPLANT) with its diagnostic.  On SIGINT/SIGTERM the
+ * workers are killed, FILE keeps every whole job, report->signal is set and CAV_EIO is returned.
+ * Rows already written stay written in every case.
  */
 int sweep_run(const struct scenario *s, const struct sweep_options *o, struct sweep_report *report,
               struct diag *d);
-
-/*
- * The grid and plant that FILE.meta beside csv_path records, for checking
- * the rows of csv_path (sweep_rows.h).  No sidecar: *has_meta false and
- * CAV_OK.  A sidecar that cannot be read or holds a value that makes no
- * sense: CAV_ECONFLICT (or CAV_EIO) naming it and the field.
- */
-int sweep_file_expect(const char *csv_path, struct sweep_grid *g, char *plant, size_t plant_size,
-                      bool *has_meta, struct diag *d);
-
-/* The pid of the cavsim that holds the lock of csv_path (a sweep or merge
- * writing it now), or 0. */
-long sweep_file_writer(const char *csv_path);
-
-/*
- * Merge sweep files (e.g. the shards of one sweep) into out, which must not
- * exist.  A missing input is named as given (not its sidecar).  Every
- * input's sidecar must make sense and agree on fingerprint, seed, plant and
- * grid; every row is read as a resume reads it (sweep_rows.h: on that grid
- * and plant).  Keys are compared as numbers (their places on the grid, so
- * 0.5 and 0.50 are one key) and sorted to find the ones in two inputs,
- * O(n log n); a (G, p_p, p_a, run, case and the channel's keys) key twice is
- * an error
- * (CAV_ECONFLICT).  Writes out and out.meta (shard 1/1), so that a sweep
- * resumed into out fills what the inputs lacked.
- */
-int sweep_merge(const char *out, const char *const *in, int n_in, const char *command_line,
-                struct diag *d);
 
 #endif

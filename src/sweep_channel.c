@@ -4,9 +4,8 @@
  */
 #include "sweep_channel.h"
 
+#include <math.h>
 #include <stdio.h>
-
-#include "sweep_rows.h"
 
 bool sweep_grid_has_channel(const struct sweep_grid *g)
 {
@@ -82,4 +81,14 @@ void sweep_channel_apply(const struct sweep_grid *g, int index, struct params *p
     if (g->n_observer > 0)
         snprintf(p->observer, sizeof p->observer, "%s",
                  observer_kind_name((enum observer_kind)g->observer[c.i_observer]));
+}
+
+int sweep_list_find(const double *list, int n, double v)
+{
+    if (!isfinite(v))
+        return -1;
+    for (int i = 0; i < n; i++)
+        if (list[i] == v || fabs(list[i] - v) <= 1e-12 * fmax(1.0, fabs(v)))
+            return i;
+    return -1;
 }

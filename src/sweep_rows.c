@@ -11,30 +11,12 @@
 #include <string.h>
 
 #include "decimal.h"
-#include "sweep.h"
 #include "sweep_channel.h"
+#include "sweep_format.h"
 
 /* The plants a sweep row may name: those of plant_ctm_factory and the
  * SUMO factory. */
 static const char *const known_plants[] = {"ctm", "sumo"};
-
-/* The headers of sweep files before tts_free_veh_h and removable_ratio
- * (v1), and before fuel_kg, co2_kg, fuel_ratio, co2_ratio (v2). */
-static const char header_v1[] = "plant,G_km,p_p,p_a,run,seed,case,tts_veh_h,tts_min_veh_h,"
-                                "delay_ratio,messages,rmse,veh_in,veh_out,queue_end_veh,wall_s";
-static const char header_v2[] = "plant,G_km,p_p,p_a,run,seed,case,tts_veh_h,tts_min_veh_h,"
-                                "delay_ratio,tts_free_veh_h,removable_ratio,messages,rmse,"
-                                "veh_in,veh_out,queue_end_veh,wall_s";
-
-int sweep_list_find(const double *list, int n, double v)
-{
-    if (!isfinite(v))
-        return -1;
-    for (int i = 0; i < n; i++)
-        if (list[i] == v || fabs(list[i] - v) <= 1e-12 * fmax(1.0, fabs(v)))
-            return i;
-    return -1;
-}
 
 /* Whether the header of t is, name by name, the comma-separated list. */
 static bool header_is(const struct csv_table *t, const char *list)
@@ -240,8 +222,9 @@ static int rows_check(struct sweep_rows *r, const char *path, const struct sweep
 {
     struct csv_table *t = &r->t;
     r->has_channel = header_is(t, SWEEP_HEADER "," SWEEP_CHANNEL_COLUMNS);
-    r->has_removable = r->has_channel || header_is(t, SWEEP_HEADER) || header_is(t, header_v2);
-    if (!r->has_removable && !header_is(t, header_v1))
+    r->has_removable =
+        r->has_channel || header_is(t, SWEEP_HEADER) || header_is(t, SWEEP_HEADER_V2);
+    if (!r->has_removable && !header_is(t, SWEEP_HEADER_V1))
         return diag_set(d, CAV_EPARSE, path, 1, NULL,
                         "header is not that of a cavsim sweep file (%s)", SWEEP_HEADER);
     /* from removable_ratio on missing (-1) from older files, and the

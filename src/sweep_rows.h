@@ -3,7 +3,8 @@
  * resumed sweep and `cavsim merge` all read a sweep file through
  * sweep_rows_read(), so they accept exactly the same rows.
  *
- * The header must be that of a sweep file, current (SWEEP_HEADER) or of an
+ * The header must be that of a sweep file (sweep_format.h), current
+ * (SWEEP_HEADER) or of an
  * older cavsim (without fuel_kg .. co2_ratio, or also without
  * tts_free_veh_h and removable_ratio; summarize only reads those, resume
  * and merge refuse them before calling this).  Every
@@ -50,7 +51,7 @@ struct sweep_row {
     int observer; /* enum observer_kind */
     double messages;
     double rmse; /* NaN: empty */
-    long line; /* 1-based line in the file */
+    long line;   /* 1-based line in the file */
     /* with an expected grid: the indices on it, else -1 */
     int i_gap, i_probe, i_act, i_chan, slot;
 };
@@ -83,9 +84,5 @@ int sweep_rows_read(struct sweep_rows *r, const char *path, const struct sweep_e
 int sweep_rows_parse(struct sweep_rows *r, const char *name, const char *data, size_t len,
                      const struct sweep_expect *e, struct diag *d);
 void sweep_rows_free(struct sweep_rows *r);
-
-/* Index of v in list[0..n) (exact, or within rounding of a printed value),
- * or -1; a value that is not finite is on no list. */
-int sweep_list_find(const double *list, int n, double v);
 
 #endif

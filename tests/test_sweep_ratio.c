@@ -18,7 +18,7 @@
 #include <string.h>
 
 #include "experiment.h"
-#include "sweep.h"
+#include "sweep_format.h"
 #include "sweep_rows.h"
 
 static void delay_ratio_formula(void **state)
