@@ -35,7 +35,13 @@
 /*
  * Read the sweep file at path and print the summary to out: an aligned
  * table, or CSV when csv.  Returns CAV_OK, CAV_EIO, CAV_ENOMEM or
- * CAV_EPARSE (a malformed file: d names file, line and column).
+ * CAV_EPARSE (a malformed file: d names file, line and column).  A file
+ * whose last row is cut short is not summarized (its grid point would count
+ * a run less): CAV_EPARSE naming its line and the repair (resume the sweep,
+ * or sweep --fill-in after a merge), or, when a running sweep or merge holds
+ * the file's lock (it is writing that row now), naming its pid.  A file a
+ * sweep is writing whose rows are whole at that moment is summarized as it
+ * stands.
  */
 int summarize_file(const char *path, bool csv, FILE *out, struct diag *d);
 
