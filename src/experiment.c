@@ -360,8 +360,7 @@ void experiment_ratios(enum control_case c, const struct experiment_refs *refs,
     m->co2_ratio = experiment_plain_ratio(m->res.co2_kg, refs->co2_unc_kg);
 }
 
-/* Take res (case none's run) as the draw's reference. */
-static void refs_take_unc(struct experiment_refs *refs, const struct run_result *res)
+void experiment_refs_take_unc(struct experiment_refs *refs, const struct run_result *res)
 {
     refs->have_unc = true;
     refs->tts_unc_veh_h = res->tts_veh_h;
@@ -369,28 +368,48 @@ static void refs_take_unc(struct experiment_refs *refs, const struct run_result 
     refs->co2_unc_kg = res->co2_kg;
 }
 
-int experiment_measure(const struct params *p, const struct draw *dr, enum control_case c,
-                       const struct plant_factory *pf, const struct run_outputs *out,
-                       struct experiment_refs *refs, struct experiment_measurement *m,
-                       struct diag *d)
+/* Label the next run of pf "prefix/what", or "what" without a prefix. */
+static int label_next(const struct plant_factory *pf, const char *prefix, const char *what,
+                      struct diag *d)
 {
-    int rc = plant_factory_label(pf, control_case_name(c), d);
+    if (!prefix)
+        return plant_factory_label(pf, what, d);
+    char label[256];
+    snprintf(label, sizeof label, "%s/%s", prefix, what);
+    return plant_factory_label(pf, label, d);
+}
+
+int experiment_measure_labelled(const struct params *p, const struct draw *dr,
+                                enum control_case c, const struct plant_factory *pf,
+                                const struct run_outputs *out, const char *label_prefix,
+                                struct experiment_refs *refs, struct experiment_measurement *m,
+                                struct diag *d)
+{
+    int rc = label_next(pf, label_prefix, control_case_name(c), d);
     if (rc == CAV_OK)
         rc = experiment_run(p, dr, c, pf, out, &m->res, d);
     if (rc == CAV_OK && c == CASE_NONE)
-        refs_take_unc(refs, &m->res);
+        experiment_refs_take_unc(refs, &m->res);
     if (rc == CAV_OK && !refs->have_unc) {
         struct run_result unc;
-        if ((rc = plant_factory_label(pf, "none", d)) == CAV_OK &&
+        if ((rc = label_next(pf, label_prefix, "none", d)) == CAV_OK &&
             (rc = experiment_run(p, dr, CASE_NONE, pf, NULL, &unc, d)) == CAV_OK)
-            refs_take_unc(refs, &unc);
+            experiment_refs_take_unc(refs, &unc);
     }
     if (rc == CAV_OK && !refs->have_free) {
-        if ((rc = plant_factory_label(pf, "nowaves", d)) == CAV_OK &&
+        if ((rc = label_next(pf, label_prefix, "nowaves", d)) == CAV_OK &&
             (rc = experiment_free_tts(p, dr, pf, &refs->tts_free_veh_h, d)) == CAV_OK)
             refs->have_free = true;
     }
     if (rc == CAV_OK)
         experiment_ratios(c, refs, m);
     return rc;
+}
+
+int experiment_measure(const struct params *p, const struct draw *dr, enum control_case c,
+                       const struct plant_factory *pf, const struct run_outputs *out,
+                       struct experiment_refs *refs, struct experiment_measurement *m,
+                       struct diag *d)
+{
+    return experiment_measure_labelled(p, dr, c, pf, out, NULL, refs, m, d);
 }

@@ -156,6 +156,18 @@ int experiment_measure(const struct params *p, const struct draw *dr, enum contr
                        struct experiment_refs *refs, struct experiment_measurement *m,
                        struct diag *d);
 
+/* The same, with each run labelled "label_prefix/<case>" (plant_factory.label;
+ * "none" and "nowaves" for the references): a sweep names its runs by grid
+ * point and draw.  NULL: the case name alone, as experiment_measure. */
+int experiment_measure_labelled(const struct params *p, const struct draw *dr,
+                                enum control_case c, const struct plant_factory *pf,
+                                const struct run_outputs *out, const char *label_prefix,
+                                struct experiment_refs *refs, struct experiment_measurement *m,
+                                struct diag *d);
+
+/* Take res, case none's run of the draw, as refs' reference. */
+void experiment_refs_take_unc(struct experiment_refs *refs, const struct run_result *res);
+
 /* The ratios of *m from m->res (a run of case c) and refs (both known). */
 void experiment_ratios(enum control_case c, const struct experiment_refs *refs,
                        struct experiment_measurement *m);

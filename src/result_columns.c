@@ -13,7 +13,6 @@
 #include <string.h>
 
 #include "decimal.h"
-#include "version.h"
 
 enum column_format {
     FMT_TEXT,     /* const char *                                   */
@@ -23,8 +22,7 @@ enum column_format {
     FMT_COUNT,    /* long long                                      */
     FMT_GRID,     /* double, shortest exact text                    */
     FMT_MEASURED, /* double, 10 significant digits; NaN empty       */
-    FMT_SECONDS,  /* double, 6 decimals                             */
-    FMT_VERSION   /* cavsim's version (no field)                    */
+    FMT_SECONDS   /* double, 6 decimals                             */
 };
 
 struct result_column {
@@ -65,7 +63,7 @@ static const struct result_column columns[] = {
     {"fuel_ratio", "", FMT_MEASURED, F(fuel_ratio), {22, 13, 20}, false},
     {"co2_ratio", "", FMT_MEASURED, F(co2_ratio), {23, 14, 21}, false},
     {"wall_s", "s", FMT_SECONDS, F(res.wall_s), {24, 0, 22}, false},
-    {"cavsim_version", "", FMT_VERSION, 0, {25, 0, 0}, false},
+    {"cavsim_version", "", FMT_TEXT, F(version), {25, 0, 0}, false},
     {"noise", "", FMT_GRID, F(noise), {0, 0, 23}, true},
     {"p_loss", "", FMT_GRID, F(p_loss), {0, 0, 24}, true},
     {"latency_steps", "steps", FMT_INT, F(latency_steps), {0, 0, 25}, true},
@@ -149,7 +147,6 @@ static void put_field(struct csv_writer *w, const struct result_column *col,
         return;
     case FMT_INT: csv_field_int(w, *(const int *)(const void *)field); return;
     case FMT_COUNT: csv_field_int(w, *(const long long *)(const void *)field); return;
-    case FMT_VERSION: csv_field_str(w, cavsim_version_string()); return;
     case FMT_GRID:
     case FMT_MEASURED:
     case FMT_SECONDS: break;

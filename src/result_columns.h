@@ -45,6 +45,7 @@ struct run_summary {
     double noise, p_loss;
     int latency_steps;
     const char *observer;
+    const char *version; /* summary.csv: the cavsim that made it (cavsim_version_string) */
 };
 
 enum result_output {

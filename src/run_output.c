@@ -227,8 +227,10 @@ int run_output_write_summary(const char *dir, const struct run_summary *s, struc
     struct csv_writer w;
     if ((rc = csv_writer_open(&w, path, "w", d)) != CAV_OK)
         return rc;
+    struct run_summary row = *s;
+    row.version = cavsim_version_string();
     result_columns_write_header(&w, RESULT_SUMMARY);
-    result_columns_write_row(&w, RESULT_SUMMARY, s);
+    result_columns_write_row(&w, RESULT_SUMMARY, &row);
     return csv_writer_close(&w, d);
 }
 

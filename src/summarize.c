@@ -22,7 +22,7 @@ struct group {
     char plant[64];
     double gap_km, p_probe, p_actuator;
     int c; /* enum control_case */
-    /* the channel point (sweep files with SWEEP_CHANNEL_COLUMNS; else 0, "") */
+    /* the channel point (sweep files with the channel columns; else 0, "") */
     double noise, p_loss, latency_steps;
     char observer[16];
     long n_rows;       /* runs */

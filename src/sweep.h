@@ -49,7 +49,7 @@
 #include "diag.h"
 #include "experiment.h"
 #include "scenario.h"
-#include "sweep_format.h" /* SWEEP_HEADER, for the sweep's clients */
+#include "sweep_format.h" /* the header, for the sweep's clients */
 #include "sweep_merge.h"  /* sweep_merge */
 #include "sweep_plan.h"   /* sweep_parse_shard */
 

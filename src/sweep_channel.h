@@ -3,7 +3,7 @@
  * sweep.p_loss x sweep.latency_steps x sweep.observer (an empty list is the
  * scenario's one value).  It is the innermost part of a combination, so a
  * grid without it numbers its jobs as before, and a grid with any of these
- * lists has the channel columns (SWEEP_CHANNEL_COLUMNS) in its rows.  The
+ * lists has the channel columns (sweep_format.h) in its rows.  The
  * bottom of the sweep's files (with sweep_format.h), so that the sweep-file
  * reader (and its fuzz target) can place a row on the grid without the
  * sweep's runner; sweep_list_find is the lookup of a value on a grid list.

@@ -73,12 +73,15 @@ int sweep_file_header(const char *path, enum sweep_header_kind *kind, struct dia
     if (fgets(line, sizeof line, f)) {
         bool torn = !strpbrk(line, "\r\n") && feof(f); /* no line end before EOF */
         line[strcspn(line, "\r\n")] = '\0';
-        *kind = strcmp(line, SWEEP_HEADER) == 0                             ? SWEEP_HDR_CURRENT
-                : strcmp(line, SWEEP_HEADER "," SWEEP_CHANNEL_COLUMNS) == 0 ? SWEEP_HDR_CHANNEL
-                : strcmp(line, SWEEP_HEADER_V1) == 0                        ? SWEEP_HDR_OLD
-                : strcmp(line, SWEEP_HEADER_V2) == 0                        ? SWEEP_HDR_OLD
-                                                                            : SWEEP_HDR_FOREIGN;
-        if (torn && strncmp(line, SWEEP_HEADER "," SWEEP_CHANNEL_COLUMNS, strlen(line)) == 0)
+        char current[SWEEP_HEADER_MAX], channel[SWEEP_HEADER_MAX];
+        sweep_format_current(false, current);
+        sweep_format_current(true, channel);
+        *kind = strcmp(line, current) == 0           ? SWEEP_HDR_CURRENT
+                : strcmp(line, channel) == 0         ? SWEEP_HDR_CHANNEL
+                : strcmp(line, SWEEP_HEADER_V1) == 0 ? SWEEP_HDR_OLD
+                : strcmp(line, SWEEP_HEADER_V2) == 0 ? SWEEP_HDR_OLD
+                                                     : SWEEP_HDR_FOREIGN;
+        if (torn && strncmp(line, channel, strlen(line)) == 0)
             *kind = SWEEP_HDR_EMPTY; /* the header itself was torn: nothing written yet */
     }
     fclose(f);
@@ -309,7 +312,8 @@ int sweep_file_create(const char *path, const struct sweep_grid *g, struct sweep
     int fd = safefile_open(path, SAFEFILE_EXCLUSIVE, d);
     if (fd < 0)
         return CAV_EIO;
-    const char *h = sweep_format_header(g);
+    char h[SWEEP_HEADER_MAX + 1];
+    sweep_format_header(g, h);
     int err = sweep_write_all(fd, h, strlen(h)) == 0 ? 0 : errno;
     if (err && ftruncate(fd, 0) != 0) {
         /* a torn header alone is read as no header */
@@ -342,7 +346,8 @@ int sweep_file_finish(const char *path, const struct sweep_grid *g, struct sweep
         int fd = safefile_open(path, SAFEFILE_APPEND_EXISTING, d);
         if (fd < 0)
             return CAV_EIO;
-        const char *h = sweep_format_header(g);
+        char h[SWEEP_HEADER_MAX + 1];
+        sweep_format_header(g, h);
         if (sweep_write_all(fd, h, strlen(h)) != 0) {
             int err = errno;
             close(fd);

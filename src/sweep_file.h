@@ -24,8 +24,8 @@
 /* What the first line of a file is. */
 enum sweep_header_kind {
     SWEEP_HDR_EMPTY,   /* no bytes at all                         */
-    SWEEP_HDR_CURRENT, /* exactly SWEEP_HEADER                    */
-    SWEEP_HDR_CHANNEL, /* SWEEP_HEADER,SWEEP_CHANNEL_COLUMNS       */
+    SWEEP_HDR_CURRENT, /* exactly sweep_format_current(false)      */
+    SWEEP_HDR_CHANNEL, /* sweep_format_current(true)               */
     SWEEP_HDR_OLD,     /* SWEEP_HEADER_V1 or _V2: a sweep of an older cavsim */
     SWEEP_HDR_FOREIGN, /* anything else                           */
 };

@@ -41,15 +41,12 @@ struct sweep_reuse {
 struct sweep_reuse *sweep_job_reuse_new(const struct plant_factory *pf, long n_chan);
 
 /*
- * The one writer of a sweep row (SWEEP_HEADER, and SWEEP_CHANNEL_COLUMNS
- * when channel): case c's result res on the draw of run `run` with
- * parameters p, against that draw's none run (unc) and its run without
- * waves (tts_free).  Case none's delay ratio is 1; the others' are
- * experiment_delay_ratio (empty where case none's delay is under 1 veh h).
+ * The one writer of a sweep row (result_columns.h: RESULT_SWEEP, or
+ * RESULT_SWEEP_CHANNEL when channel): case c's measurement m on the draw of
+ * run `run` with parameters p.
  */
 void sweep_job_row(struct csv_writer *w, const char *plant, const struct params *p, int run,
-                   enum control_case c, const struct run_result *res, const struct run_result *unc,
-                   double tts_free, bool channel);
+                   enum control_case c, const struct experiment_measurement *m, bool channel);
 
 /*
  * Run job idx of plan js on the scenario s (plants from pf) and write its

@@ -141,7 +141,9 @@ static void on_merge_signal(int sig)
 static int merge_write(FILE *f, const char *tmp, const struct sweep_rows *r, int n_in,
                        const struct sweep_grid *g, struct diag *d)
 {
-    fputs(sweep_format_header(g), f);
+    char header[SWEEP_HEADER_MAX + 1];
+    sweep_format_header(g, header);
+    fputs(header, f);
     struct csv_writer w;
     csv_writer_wrap(&w, f, tmp);
     for (int i = 0; i < n_in && !merge_signal; i++)

@@ -4,6 +4,7 @@
 #include "sweep_plan.h"
 
 #include <stdlib.h>
+#include <string.h>
 
 #include "sweep_channel.h"
 #include "sweep_format.h"
@@ -62,9 +63,9 @@ bad:
                     text);
 }
 
-/* The header line of a sweep of grid g, with its line break. */
-const char *sweep_format_header(const struct sweep_grid *g)
+/* The header line of a sweep of grid g, with its line break, into buf. */
+void sweep_format_header(const struct sweep_grid *g, char buf[SWEEP_HEADER_MAX + 1])
 {
-    return sweep_grid_has_channel(g) ? SWEEP_HEADER "," SWEEP_CHANNEL_COLUMNS "\n"
-                                     : SWEEP_HEADER "\n";
+    sweep_format_current(sweep_grid_has_channel(g), buf);
+    strcat(buf, "\n");
 }

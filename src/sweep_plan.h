@@ -14,6 +14,7 @@
 
 #include "diag.h"
 #include "scenario.h"
+#include "sweep_format.h"
 
 struct sweep_plan {
     const struct sweep_grid *g; /* not owned                         */
@@ -44,6 +45,6 @@ int sweep_plan_in_shard(long index, int k, int m);
 int sweep_parse_shard(const char *text, int *k, int *m, struct diag *d);
 
 /* The header line of a sweep file of grid g, with its line break. */
-const char *sweep_format_header(const struct sweep_grid *g);
+void sweep_format_header(const struct sweep_grid *g, char buf[SWEEP_HEADER_MAX + 1]);
 
 #endif

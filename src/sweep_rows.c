@@ -221,12 +221,14 @@ static int rows_check(struct sweep_rows *r, const char *path, const struct sweep
                       struct diag *d)
 {
     struct csv_table *t = &r->t;
-    r->has_channel = header_is(t, SWEEP_HEADER "," SWEEP_CHANNEL_COLUMNS);
-    r->has_removable =
-        r->has_channel || header_is(t, SWEEP_HEADER) || header_is(t, SWEEP_HEADER_V2);
+    char current[SWEEP_HEADER_MAX], channel[SWEEP_HEADER_MAX];
+    sweep_format_current(false, current);
+    sweep_format_current(true, channel);
+    r->has_channel = header_is(t, channel);
+    r->has_removable = r->has_channel || header_is(t, current) || header_is(t, SWEEP_HEADER_V2);
     if (!r->has_removable && !header_is(t, SWEEP_HEADER_V1))
         return diag_set(d, CAV_EPARSE, path, 1, NULL,
-                        "header is not that of a cavsim sweep file (%s)", SWEEP_HEADER);
+                        "header is not that of a cavsim sweep file (%s)", current);
     /* from removable_ratio on missing (-1) from older files, and the
      * channel columns (noise on) from sweeps without a channel dimension */
     static const char *const names[16] = {"plant",       "G_km",          "p_p",

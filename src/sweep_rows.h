@@ -4,7 +4,7 @@
  * sweep_rows_read(), so they accept exactly the same rows.
  *
  * The header must be that of a sweep file (sweep_format.h), current
- * (SWEEP_HEADER) or of an
+ * (sweep_format_current) or of an
  * older cavsim (without fuel_kg .. co2_ratio, or also without
  * tts_free_veh_h and removable_ratio; summarize only reads those, resume
  * and merge refuse them before calling this).  Every
@@ -45,7 +45,7 @@ struct sweep_row {
     double removable_ratio; /* NaN: empty, or a file without the column */
     double fuel_ratio;      /* NaN: empty (the CTM), or no such column   */
     double co2_ratio;       /* NaN: empty (the CTM), or no such column   */
-    /* the channel columns (SWEEP_CHANNEL_COLUMNS); 0 and -1 (observer)
+    /* the channel columns (sweep_format.h); 0 and -1 (observer)
      * in a file without them */
     double noise, p_loss, latency_steps;
     int observer; /* enum observer_kind */

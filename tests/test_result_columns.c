@@ -15,6 +15,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "formats.h"
 #include "result_columns.h"
 #include "testutil.h"
 
@@ -51,15 +52,10 @@ static void headers_are_the_documented_formats(void **state)
     assert_string_equal(line, "plant,case,seed,tts_veh_h,tts_min_veh_h,delay_ratio,"
                               "tts_free_veh_h,removable_ratio,messages,rmse,fuel_kg,co2_kg,"
                               "fuel_ratio,co2_ratio");
-    const char *sweep = "plant,G_km,p_p,p_a,run,seed,case,tts_veh_h,tts_min_veh_h,delay_ratio,"
-                        "tts_free_veh_h,removable_ratio,messages,rmse,veh_in,veh_out,"
-                        "queue_end_veh,fuel_kg,co2_kg,fuel_ratio,co2_ratio,wall_s";
     assert_int_equal(result_columns_header_line(RESULT_SWEEP, line, sizeof line), 22);
-    assert_string_equal(line, sweep);
-    char with_channel[1024];
-    snprintf(with_channel, sizeof with_channel, "%s,noise,p_loss,latency_steps,observer", sweep);
+    assert_string_equal(line, SWEEP_HEADER_DOC);
     assert_int_equal(result_columns_header_line(RESULT_SWEEP_CHANNEL, line, sizeof line), 26);
-    assert_string_equal(line, with_channel);
+    assert_string_equal(line, SWEEP_HEADER_DOC "," SWEEP_CHANNEL_COLUMNS_DOC);
 }
 
 /* One sweep row of a hand-made record, field by field. */

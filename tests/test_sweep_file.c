@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "sweep_file.h"
+#include "formats.h"
 #include "sweep_format.h"
 
 static char dir[64];
@@ -92,8 +93,8 @@ static void header_kinds(void **state)
         enum sweep_header_kind kind;
     } cases[] = {
         {"", SWEEP_HDR_EMPTY},
-        {SWEEP_HEADER "\n", SWEEP_HDR_CURRENT},
-        {SWEEP_HEADER "," SWEEP_CHANNEL_COLUMNS "\r\n", SWEEP_HDR_CHANNEL},
+        {SWEEP_HEADER_DOC "\n", SWEEP_HDR_CURRENT},
+        {SWEEP_HEADER_DOC "," SWEEP_CHANNEL_COLUMNS_DOC "\r\n", SWEEP_HDR_CHANNEL},
         {SWEEP_HEADER_V1 "\n", SWEEP_HDR_OLD},
         {SWEEP_HEADER_V2 "\n", SWEEP_HDR_OLD},
         {"plant,G_km,p_p", SWEEP_HDR_EMPTY}, /* a torn header: nothing written yet */

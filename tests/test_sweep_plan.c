@@ -12,6 +12,7 @@
 
 #include <string.h>
 
+#include "formats.h"
 #include "sweep_format.h"
 #include "sweep_plan.h"
 
@@ -117,8 +118,11 @@ static void header_by_grid(void **state)
 {
     (void)state;
     struct sweep_grid g = grid(false), gc = grid(true);
-    assert_string_equal(sweep_format_header(&g), SWEEP_HEADER "\n");
-    assert_string_equal(sweep_format_header(&gc), SWEEP_HEADER "," SWEEP_CHANNEL_COLUMNS "\n");
+    char h[SWEEP_HEADER_MAX + 1];
+    sweep_format_header(&g, h);
+    assert_string_equal(h, SWEEP_HEADER_DOC "\n");
+    sweep_format_header(&gc, h);
+    assert_string_equal(h, SWEEP_HEADER_DOC "," SWEEP_CHANNEL_COLUMNS_DOC "\n");
 }
 
 int main(void)

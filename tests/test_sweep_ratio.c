@@ -18,6 +18,7 @@
 #include <string.h>
 
 #include "experiment.h"
+#include "formats.h"
 #include "sweep_format.h"
 #include "sweep_rows.h"
 
@@ -53,7 +54,7 @@ static void delay_ratio_empty_below_one_veh_h(void **state)
 static void torn_last_row_is_reported(void **state)
 {
     (void)state;
-    const char whole[] = SWEEP_HEADER "\n" ROW "\n" ROW "\n";
+    const char whole[] = SWEEP_HEADER_DOC "\n" ROW "\n" ROW "\n";
     struct sweep_rows r;
     struct diag d;
     assert_int_equal(sweep_rows_parse(&r, "w.csv", whole, strlen(whole), NULL, &d), CAV_OK);
@@ -67,7 +68,7 @@ static void torn_last_row_is_reported(void **state)
     assert_int_equal(r.torn_line, 3);
     sweep_rows_free(&r);
     /* cut right after the line end of row 1: whole, nothing torn */
-    cut = strlen(SWEEP_HEADER "\n" ROW "\n");
+    cut = strlen(SWEEP_HEADER_DOC "\n" ROW "\n");
     assert_int_equal(sweep_rows_parse(&r, "t.csv", whole, cut, NULL, &d), CAV_OK);
     assert_int_equal(r.n, 1);
     assert_int_equal(r.torn_line, 0);

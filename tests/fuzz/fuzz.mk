@@ -18,7 +18,7 @@ FUZZ_CC      ?= clang
 FUZZ_SECONDS ?= 60
 FUZZ_BUILD   ?= build-fuzz
 FUZZ_TARGETS  = scenario override csv sweep_rows
-FUZZ_SRCS     = src/scenario.c src/params.c src/diag.c src/decimal.c src/safefile.c src/csvio.c src/sweep_rows.c src/sweep_channel.c
+FUZZ_SRCS     = src/scenario.c src/params.c src/diag.c src/decimal.c src/safefile.c src/csvio.c src/sweep_rows.c src/sweep_channel.c src/result_columns.c
 FUZZ_CFLAGS   = -g -O1 -std=c11 -D_POSIX_C_SOURCE=200809L -Isrc -Itests/fuzz \
                 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
 FUZZ_BINS     = $(FUZZ_TARGETS:%=$(FUZZ_BUILD)/fuzz_%)
