@@ -33,8 +33,11 @@ setup_file() {
     echo $rc > "$F/k.rc"
 
     # ---- summarize: a small sweep for the median ----
+    # (two or three waves over 0.4 h, so that case none's delay passes 1 veh h
+    # and the delay ratios are defined: short.ini's one wave costs less)
     record m "$CAVSIM" sweep scenarios/short.ini --runs 5 --set sweep.gap_km=0.5 \
-        --set sweep.p_probe=0.1 --quiet --out "$F/m.csv"
+        --set sweep.p_probe=0.1 --set waves_min=2 --set waves_max=3 --set duration_h=0.4 \
+        --set wave_start_max_h=0.2 --quiet --out "$F/m.csv"
     record msum "$CAVSIM" summarize "$F/m.csv" --csv
 
     # ---- compare: both plants ----
@@ -142,11 +145,13 @@ expect2() {
     assert_lines_count "$F/m.csv" 26 # 1 combination x 5 runs x 5 cases
 }
 
-# median_delay CASE: "WANT GOT": the middle of the defined delay ratios (an
-# empty one: the waves cost under 1 veh h), and summarize's.
+# median_delay CASE: "WANT;N;GOT;N_GOT": the middle of the defined delay
+# ratios (an empty one: the waves cost under 1 veh h) and their count, and
+# what summarize --csv says (median_delay_ratio, delay_runs: the last column).
 median_delay() {
-    echo "$(awk -F, -v c="$1" 'NR > 1 && $7 == c && $10 != "" { print $10 }' "$F/m.csv" | median)" \
-        "$(awk -F, -v c="$1" 'NR > 1 && $5 == c { print $7 }' "$F/msum.out")"
+    local vals
+    vals=$(awk -F, -v c="$1" 'NR > 1 && $7 == c && $10 != "" { print $10 }' "$F/m.csv")
+    echo "$(echo "$vals" | median);$(echo "$vals" | grep -c . || true);$(awk -F, -v c="$1" 'NR > 1 && $5 == c { print $7 ";" $NF }' "$F/msum.out")"
 }
 
 # median_removable CASE: "WANT;N;GOT;N_GOT": the middle of the defined removable ratios.
@@ -158,8 +163,10 @@ median_removable() {
 
 @test "median of predefined = middle of its defined delay ratios" {
     assert_recorded_status msum 0
-    read -r want got <<< "$(median_delay predefined)"
-    [ -n "$want" ] && near "$want" "$got"
+    IFS=';' read -r want n got n_got <<< "$(median_delay predefined)"
+    [ "$n" -gt 0 ] || fail "no defined delay ratio: the check would be empty"
+    near "$want" "$got" || fail "want '$want', got '$got'"
+    [ "$n_got" = "$n" ] || fail "delay_runs $n_got, the rows have $n"
 }
 
 @test "median removable ratio of predefined = middle of its defined ones" {
@@ -174,8 +181,10 @@ median_removable() {
 
 @test "median of adaptive = middle of its defined delay ratios" {
     assert_recorded_status msum 0
-    read -r want got <<< "$(median_delay adaptive)"
-    [ -n "$want" ] && near "$want" "$got"
+    IFS=';' read -r want n got n_got <<< "$(median_delay adaptive)"
+    [ "$n" -gt 0 ] || fail "no defined delay ratio: the check would be empty"
+    near "$want" "$got" || fail "want '$want', got '$got'"
+    [ "$n_got" = "$n" ] || fail "delay_runs $n_got, the rows have $n"
 }
 
 @test "median removable ratio of adaptive = middle of its defined ones" {
@@ -190,8 +199,10 @@ median_removable() {
 
 @test "median of all = middle of its defined delay ratios" {
     assert_recorded_status msum 0
-    read -r want got <<< "$(median_delay all)"
-    [ -n "$want" ] && near "$want" "$got"
+    IFS=';' read -r want n got n_got <<< "$(median_delay all)"
+    [ "$n" -gt 0 ] || fail "no defined delay ratio: the check would be empty"
+    near "$want" "$got" || fail "want '$want', got '$got'"
+    [ "$n_got" = "$n" ] || fail "delay_runs $n_got, the rows have $n"
 }
 
 @test "median removable ratio of all = middle of its defined ones" {
@@ -206,8 +217,10 @@ median_removable() {
 
 @test "median of full = middle of its defined delay ratios" {
     assert_recorded_status msum 0
-    read -r want got <<< "$(median_delay full)"
-    [ -n "$want" ] && near "$want" "$got"
+    IFS=';' read -r want n got n_got <<< "$(median_delay full)"
+    [ "$n" -gt 0 ] || fail "no defined delay ratio: the check would be empty"
+    near "$want" "$got" || fail "want '$want', got '$got'"
+    [ "$n_got" = "$n" ] || fail "delay_runs $n_got, the rows have $n"
 }
 
 @test "median removable ratio of full = middle of its defined ones" {
