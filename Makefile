@@ -59,7 +59,7 @@ SUMO_MODULES =
 -include analysis/analysis.mk
 -include tests/fuzz/fuzz.mk
 
-.PHONY: all test check bench clean reproduce deps
+.PHONY: all test check bench clean reproduce deps lint
 .SECONDARY:
 all: $(BUILD)/cavsim $(SUMO_MODULES) $(NET_FILES)
 
@@ -108,8 +108,32 @@ test: $(BUILD)/cavsim $(SUMO_MODULES) $(TEST_BINS) $(NET_FILES) $(REPLAY_BINS)
 	    tests/run_tests.sh $(TEST_BINS) || fail=1; exit $$fail
 
 check:
+	@$(MAKE) --no-print-directory lint
 	@$(MAKE) --no-print-directory test
 	@$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=20
+
+# make lint: zero findings from each of
+#  - the layer rule of src/ (tests/lint/check_layers.py: one folder a layer,
+#    includes only from itself and below, no include cycle);
+#  - cppcheck (warning, style, performance, portability);
+#  - clang-tidy's readability-function-size: no function over 80 lines;
+#  - clang-format 14 against .clang-format (the layout, without rewriting).
+LINT_C    = $(wildcard src/*.c src/*/*.c)
+LINT_CPP  = $(wildcard src/*.cpp src/*/*.cpp)
+LINT_ALL  = $(LINT_C) $(LINT_CPP) $(wildcard src/*.h src/*/*.h tests/*.c tests/*.h)
+LINT_DEFS = -D_POSIX_C_SOURCE=200809L -Isrc -I$(BUILD)/gen
+LINT_SIZE = -checks='-*,readability-function-size' --warnings-as-errors='*' \
+            -config='{CheckOptions: [{key: readability-function-size.LineThreshold, value: 80}]}'
+lint: $(VERSION_H)
+	@for t in cppcheck clang-tidy clang-format; do command -v $$t > /dev/null || \
+	    { echo "make lint: $$t is missing (Debian: apt-get install $$t)" >&2; exit 1; }; done
+	$(PYTHON) tests/lint/check_layers.py src
+	cppcheck --error-exitcode=1 --enable=warning,style,performance,portability --std=c11 \
+	    --inline-suppr -q --template='{file}:{line}: {id}: {message}' $(LINT_DEFS) $(LINT_C)
+	clang-tidy --quiet $(LINT_SIZE) $(LINT_C) -- -std=c11 $(LINT_DEFS) 2> /dev/null
+	clang-tidy --quiet $(LINT_SIZE) $(LINT_CPP) -- -std=c++17 -DSHIM_LIBSUMO $(LINT_DEFS) 2> /dev/null
+	clang-format --dry-run -Werror $(LINT_ALL)
+	@echo "make lint: clean"
 
 # make bench: about a minute; make bench FULL=1: the long measurements
 # (whole paper sweep, SUMO hours, both read methods per backend).
