@@ -90,8 +90,8 @@ static int sf_open(void *ctx, const struct params *p, const struct draw *dr, str
         free(sp);
         return rc;
     }
-    sp->ops = (struct plant_ops){sp->inner.ops->name, sp_observe, sp_command, sp_advance,
-                                 sp_destroy};
+    sp->ops =
+        (struct plant_ops){sp->inner.ops->name, sp_observe, sp_command, sp_advance, sp_destroy};
     sp->where = sf->where;
     out->ops = &sp->ops;
     out->impl = sp;

@@ -114,7 +114,8 @@ static bool choose_focus(const struct tracker *tr, const struct focus_state *st,
         return true;
     }
     bool have = nearest_wave(tr, cell, f, f_id);
-    if (st->have_lead && st->lead.head_cell > cell && (!have || st->lead.head_cell <= f->head_cell)) {
+    if (st->have_lead && st->lead.head_cell > cell &&
+        (!have || st->lead.head_cell <= f->head_cell)) {
         *f = st->lead, *f_id = st->lead_id;
         have = true;
     }

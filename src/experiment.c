@@ -456,11 +456,10 @@ static int label_next(const struct plant_factory *pf, const char *prefix, const 
     return plant_factory_label(pf, label, d);
 }
 
-int experiment_measure_labelled(const struct params *p, const struct draw *dr,
-                                enum control_case c, const struct plant_factory *pf,
-                                const struct run_outputs *out, const char *label_prefix,
-                                struct experiment_refs *refs, struct experiment_measurement *m,
-                                struct diag *d)
+int experiment_measure_labelled(const struct params *p, const struct draw *dr, enum control_case c,
+                                const struct plant_factory *pf, const struct run_outputs *out,
+                                const char *label_prefix, struct experiment_refs *refs,
+                                struct experiment_measurement *m, struct diag *d)
 {
     int rc = label_next(pf, label_prefix, control_case_name(c), d);
     if (rc == CAV_OK)

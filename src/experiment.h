@@ -130,12 +130,15 @@ struct experiment_refs {
     bool have_free;
     double tts_free_veh_h; /* case none without the waves */
 };
-#define EXPERIMENT_REFS_UNKNOWN {false, NAN, NAN, NAN, false, NAN}
+#define EXPERIMENT_REFS_UNKNOWN                                                                    \
+    {                                                                                              \
+        false, NAN, NAN, NAN, false, NAN                                                           \
+    }
 
 /* One run measured: its result and its ratios against the references. */
 struct experiment_measurement {
-    struct run_result res;  /* the run of the case                              */
-    double tts_unc_veh_h;   /* refs used                                        */
+    struct run_result res; /* the run of the case                              */
+    double tts_unc_veh_h;  /* refs used                                        */
     double tts_free_veh_h;
     double delay_ratio;     /* 1 for case none, else experiment_delay_ratio     */
     double removable_ratio; /* experiment_removable_ratio                       */
@@ -159,11 +162,10 @@ int experiment_measure(const struct params *p, const struct draw *dr, enum contr
 /* The same, with each run labelled "label_prefix/<case>" (plant_factory.label;
  * "none" and "nowaves" for the references): a sweep names its runs by grid
  * point and draw.  NULL: the case name alone, as experiment_measure. */
-int experiment_measure_labelled(const struct params *p, const struct draw *dr,
-                                enum control_case c, const struct plant_factory *pf,
-                                const struct run_outputs *out, const char *label_prefix,
-                                struct experiment_refs *refs, struct experiment_measurement *m,
-                                struct diag *d);
+int experiment_measure_labelled(const struct params *p, const struct draw *dr, enum control_case c,
+                                const struct plant_factory *pf, const struct run_outputs *out,
+                                const char *label_prefix, struct experiment_refs *refs,
+                                struct experiment_measurement *m, struct diag *d);
 
 /* Take res, case none's run of the draw, as refs' reference. */
 void experiment_refs_take_unc(struct experiment_refs *refs, const struct run_result *res);

@@ -263,8 +263,8 @@ static int check_grid(const struct params *p, double *cells, double *steps, stru
                         "(l/L = %.12g)",
                         p->road_km, p->cell_km, p->road_km / p->cell_km);
     if (*cells < 1.0 || *cells > PARAMS_MAX_CELLS)
-        return diag_set(d, CAV_EINVAL, NULL, 0, "cell_km", "l/L = %g cells, must be 1 to %d", *cells,
-                        PARAMS_MAX_CELLS);
+        return diag_set(d, CAV_EINVAL, NULL, 0, "cell_km", "l/L = %g cells, must be 1 to %d",
+                        *cells, PARAMS_MAX_CELLS);
     /* CFL: no characteristic of the FD crosses more than a cell in a step */
     double speed = params_max_wave_speed(p);
     double travel_km = p->step_s * speed / 3600.0;

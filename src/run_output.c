@@ -1,7 +1,7 @@
 /*
  * run_output.c - the files of one run directory (see run_output.h).
  */
-#define _DEFAULT_SOURCE /* mkdir modes on older libcs */
+#define _DEFAULT_SOURCE   /* mkdir modes on older libcs */
 #define _XOPEN_SOURCE 700 /* nftw */
 #include "run_output.h"
 

@@ -106,7 +106,7 @@ enum run_out_kind {
 };
 #define RUN_OUT_STALE_MAX 4
 struct run_out {
-    char dir[RUN_DIR_PATH_MAX]; /* DIR as given, without a trailing slash */
+    char dir[RUN_DIR_PATH_MAX];      /* DIR as given, without a trailing slash */
     char tmp[RUN_DIR_PATH_MAX + 16]; /* where the command writes: DIR or DIR.tmp.XXXXXX */
     bool had_old;                    /* DIR held a run, which is replaced at the end  */
     int lock_fd; /* the temporary's lock (RUN_OUT_LOCK), held to the end; -1: none */
@@ -133,7 +133,6 @@ struct run_out {
  * CAV_EIO.  After CAV_OK the caller ends with run_out_commit or
  * run_out_abort. */
 int run_out_begin(struct run_out *o, const char *dir, enum run_out_kind kind, struct diag *d);
-
 
 /* Put the temporary in DIR's place and remove the old DIR.  CAV_OK or
  * CAV_EIO (then DIR is as it was and the temporary removed). */

@@ -383,8 +383,8 @@ static int split_list(const char *text, char *buf, size_t size, char **items, in
     }
 }
 
-static int set_double(const struct key_def *k, struct scenario *s, const char *text,
-                      struct where w, struct diag *d)
+static int set_double(const struct key_def *k, struct scenario *s, const char *text, struct where w,
+                      struct diag *d)
 {
     double v;
     int rc = parse_double_checked(k, text, &v, w, d);
@@ -404,8 +404,8 @@ static int set_int(const struct key_def *k, struct scenario *s, const char *text
     if (errno == ERANGE || v < INT_MIN || v > INT_MAX || !in_range(k, (double)v)) {
         char r[64];
         range_text(k, r, sizeof r);
-        return diag_set(d, CAV_EINVAL, w.file, w.line, k->id, "%s (%s) must be in %s", k->id,
-                        text, r);
+        return diag_set(d, CAV_EINVAL, w.file, w.line, k->id, "%s (%s) must be in %s", k->id, text,
+                        r);
     }
     *(int *)key_ptr(k, s) = (int)v;
     return CAV_OK;
@@ -430,8 +430,8 @@ static int set_u64(const struct key_def *k, struct scenario *s, const char *text
     return CAV_OK;
 }
 
-static int set_string(const struct key_def *k, struct scenario *s, const char *text,
-                      struct where w, struct diag *d)
+static int set_string(const struct key_def *k, struct scenario *s, const char *text, struct where w,
+                      struct diag *d)
 {
     size_t n = strlen(text);
     if ((double)n < k->min || (double)n > k->max)
@@ -463,8 +463,8 @@ static int set_observers(const struct key_def *k, struct scenario *s, const char
                             "unknown observer '%s' (paper, enkf)", items[i]);
         for (int j = 0; j < i; j++)
             if (v[j] == v[i])
-                return diag_set(d, CAV_EINVAL, w.file, w.line, k->id,
-                                "observer '%s' listed twice", items[i]);
+                return diag_set(d, CAV_EINVAL, w.file, w.line, k->id, "observer '%s' listed twice",
+                                items[i]);
     }
     if (n == -2)
         return diag_set(d, CAV_EINVAL, w.file, w.line, k->id, "more than %d observers",
@@ -570,19 +570,13 @@ static int set_value(const struct key_def *k, struct scenario *s, const char *te
         return diag_set(d, CAV_EPARSE, w.file, w.line, k->id, "missing value");
 
     switch (k->type) {
-    case KT_DOUBLE:
-        return set_double(k, s, text, w, d);
-    case KT_INT:
-        return set_int(k, s, text, w, d);
-    case KT_U64:
-        return set_u64(k, s, text, w, d);
-    case KT_STRING:
-        return set_string(k, s, text, w, d);
-    case KT_OBSLIST:
-        return set_observers(k, s, text, w, d);
+    case KT_DOUBLE: return set_double(k, s, text, w, d);
+    case KT_INT: return set_int(k, s, text, w, d);
+    case KT_U64: return set_u64(k, s, text, w, d);
+    case KT_STRING: return set_string(k, s, text, w, d);
+    case KT_OBSLIST: return set_observers(k, s, text, w, d);
     case KT_DLIST:
-    case KT_CASES:
-        return set_list(k, s, text, w, d);
+    case KT_CASES: return set_list(k, s, text, w, d);
     }
     return diag_set(d, CAV_EINVAL, w.file, w.line, k->id, "bad key type"); /* defensive */
 }
