@@ -235,10 +235,10 @@ void cli_help_main(FILE *f)
     for (int i = 0; i < CLI_COMMAND_COUNT; i++) {
         char head[64];
         snprintf(head, sizeof head, "%s %s", cli_commands[i].name, cli_commands[i].args);
-        fprintf(f, "  %-30s%s\n", head, cli_commands[i].summary);
+        fprintf(f, "  %-33s%s\n", head, cli_commands[i].summary);
     }
-    fputs("  --version                     the version and git commit of this build\n"
-          "\n"
+    fprintf(f, "  %-33s%s\n", "--version", "the version and git commit of this build");
+    fputs("\n"
           "'cavsim COMMAND --help' describes each command, its options and its output\n"
           "columns; 'cavsim run --keys' lists every scenario key.\n"
           "Exit status: 0 ok, 2 bad input, 1 runtime failure, 128+N killed by signal N.\n",
