@@ -6,6 +6,8 @@
 
 #include <string.h>
 
+#include "plant_ctm.h"
+
 int cli_plant_option(struct plant_choice *pc, const struct cli_option *o, const char *value,
                      struct diag *d)
 {

@@ -378,11 +378,6 @@ out_time:
     return rc;
 }
 
-int plant_factory_label(const struct plant_factory *pf, const char *label, struct diag *d)
-{
-    return pf->label ? pf->label(pf->ctx, label, d) : CAV_OK;
-}
-
 double experiment_removable_ratio(double tts, double tts_unc, double tts_free)
 {
     double denom = tts_unc - tts_free;

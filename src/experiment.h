@@ -20,31 +20,6 @@
 #include "params.h"
 #include "plant.h"
 
-/* Opens a plant on (p, dr); the caller destroys it. */
-struct plant_factory {
-    const char *name; /* "ctm" or "sumo", written to the plant column */
-    int (*open)(void *ctx, const struct params *p, const struct draw *dr, struct plant *out,
-                struct diag *d);
-    void *ctx;
-    /* Name the plant's own files of the runs opened next (SUMO: the
-     * directory <label>/ under its output and screenshot roots); NULL for
-     * a plant that writes none.  label is copied; CAV_OK or CAV_EINVAL. */
-    int (*label)(void *ctx, const char *label, struct diag *d);
-    /* A run nobody commands and nobody reports in (case none, the draw
-     * without waves) is the same whichever vehicles are CAVs, so the same
-     * for every G, p_p and p_a of one draw seed: true for the CTM, where
-     * CAVs act on the traffic only when commanded; false for SUMO, where
-     * they are vehicles of their own type.  A sweep then runs those two
-     * once per draw seed and channel setting (sweep.c, reuse). */
-    bool uncontrolled_ignores_cavs;
-};
-
-/* Set pf's run label if it has one (see plant_factory.label). */
-int plant_factory_label(const struct plant_factory *pf, const char *label, struct diag *d);
-
-/* The CTM plant's factory (ctx unused). */
-extern const struct plant_factory plant_ctm_factory;
-
 /* Per-step CSV outputs; any may be NULL. */
 struct run_outputs {
     struct csv_writer *density;  /* t_s,cell,rho_veh_per_km           */

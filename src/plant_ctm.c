@@ -7,7 +7,6 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "experiment.h"
 #include "profile.h"
 
 static int ctm_observe(void *impl, struct plant_view *v, struct diag *d)
@@ -95,3 +94,8 @@ int plant_ctm_open(void *ctx, const struct params *p, const struct draw *dr, str
 }
 
 const struct plant_factory plant_ctm_factory = {"ctm", plant_ctm_open, NULL, NULL, true};
+
+int plant_factory_label(const struct plant_factory *pf, const char *label, struct diag *d)
+{
+    return pf->label ? pf->label(pf->ctx, label, d) : CAV_OK;
+}

@@ -24,6 +24,9 @@ struct plant_ctm {
     double tts_veh_h;
 };
 
+/* The CTM plant's factory (ctx unused). */
+extern const struct plant_factory plant_ctm_factory;
+
 /* Open a CTM plant on (p, dr); both must outlive it.  CAV_OK/CAV_ENOMEM. */
 int plant_ctm_open(void *ctx, const struct params *p, const struct draw *dr, struct plant *out,
                    struct diag *d);

@@ -38,7 +38,6 @@
 
 #include "diag.h"
 #include "draw.h"
-#include "experiment.h"
 #include "params.h"
 #include "plant.h"
 #include "sumo_args.h"

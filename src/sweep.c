@@ -18,6 +18,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "plant_ctm.h"
 #include "safefile.h"
 #include "sweep_file.h"
 #include "sweep_meta.h"

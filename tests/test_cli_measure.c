@@ -20,6 +20,7 @@
 
 #include "draw.h"
 #include "experiment.h"
+#include "plant_ctm.h"
 #include "params.h"
 
 static void short_params(struct params *p)

@@ -31,6 +31,7 @@
 
 #include "draw.h"
 #include "experiment.h"
+#include "plant_ctm.h"
 #include "params.h"
 
 static void paper_params(struct params *p)

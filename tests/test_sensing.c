@@ -23,6 +23,7 @@
 
 #include "draw.h"
 #include "experiment.h"
+#include "plant_ctm.h"
 #include "params.h"
 #include "sensing.h"
 

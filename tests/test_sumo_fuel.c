@@ -28,6 +28,7 @@
 #include <stdlib.h>
 
 #include "experiment.h"
+#include "plant_ctm.h"
 #include "plant_sumo.h"
 
 static void setup(struct params *p, struct draw *dr)
