@@ -10,9 +10,11 @@
 #   make reproduce    the main job (README)
 #   make figures      redraw the figures from existing CSVs
 #
-# Source layout: every src/*.c except src/cavsim.c goes into
-# build/libcavsim.a; every tests/test_*.c is one test program.  The SUMO
-# shim and the network have their own fragments (src/sumo.mk,
+# Source layout: one folder a layer (src/util, core, plant, estimation,
+# control, experiment, io, batch, cli: README "Layout"); every src/*/*.c
+# outside src/cli goes into build/libcavsim.a, src/cli is the program; every
+# tests/test_*.c is one test program.  The SUMO shim and the network have
+# their own fragments (src/plant/sumo.mk,
 # sumo_net/net.mk), the figures theirs (analysis/analysis.mk).
 
 CC      ?= cc
@@ -42,8 +44,10 @@ export LSAN_OPTIONS = suppressions=$(CURDIR)/tests/lsan.supp
 export UBSAN_OPTIONS = print_stacktrace=1
 endif
 
-LIB_SRCS  = $(filter-out src/cavsim.c,$(wildcard src/*.c))
+LIB_SRCS  = $(filter-out src/cli/%,$(wildcard src/*/*.c))
 LIB_OBJS  = $(LIB_SRCS:src/%.c=$(BUILD)/obj/%.o)
+CLI_SRCS  = $(wildcard src/cli/*.c)
+CLI_OBJS  = $(CLI_SRCS:src/%.c=$(BUILD)/obj/%.o)
 TEST_SRCS = $(wildcard tests/test_*.c)
 TEST_BINS = $(TEST_SRCS:tests/%.c=$(BUILD)/tests/%)
 BENCH_SRCS = $(wildcard tests/bench_*.c)
@@ -52,9 +56,9 @@ BENCH_BINS = $(BENCH_SRCS:tests/%.c=$(BUILD)/tests/%)
 # The default goal comes first, before the fragments add their own rules.
 .DEFAULT_GOAL := all
 
-# Filled by src/sumo.mk: the SUMO shim modules the program loads.
+# Filled by src/plant/sumo.mk: the SUMO shim modules the program loads.
 SUMO_MODULES =
--include src/sumo.mk
+-include src/plant/sumo.mk
 -include sumo_net/net.mk
 -include analysis/analysis.mk
 -include tests/fuzz/fuzz.mk
@@ -80,7 +84,7 @@ $(VERSION_H): FORCE
 	@printf '#define CAVSIM_VERSION "%s"\n#define CAVSIM_COMMIT "%s"\n' '$(VERSION)' '$(GIT_COMMIT)' > $@.tmp
 	@if cmp -s $@.tmp $@; then rm -f $@.tmp; else mv $@.tmp $@; fi
 
-$(BUILD)/obj/version.o: src/version.c $(VERSION_H)
+$(BUILD)/obj/util/version.o: src/util/version.c $(VERSION_H)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -I$(BUILD)/gen -c $< -o $@
 
@@ -92,14 +96,19 @@ $(BUILD)/libcavsim.a: $(LIB_OBJS)
 	@rm -f $@
 	ar rcs $@ $^
 
-$(BUILD)/cavsim: $(BUILD)/obj/cavsim.o $(BUILD)/libcavsim.a
+# The command line's parts but main(), for the tests of the CLI's tables.
+$(BUILD)/libcavsim-cli.a: $(filter-out $(BUILD)/obj/cli/cavsim.o,$(CLI_OBJS))
+	@rm -f $@
+	ar rcs $@ $^
+
+$(BUILD)/cavsim: $(BUILD)/obj/cli/cavsim.o $(BUILD)/libcavsim-cli.a $(BUILD)/libcavsim.a
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
 $(BUILD)/tests/%.o: tests/%.c
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -Itests -c $< -o $@
 
-$(BUILD)/tests/%: $(BUILD)/tests/%.o $(BUILD)/libcavsim.a
+$(BUILD)/tests/%: $(BUILD)/tests/%.o $(BUILD)/libcavsim-cli.a $(BUILD)/libcavsim.a
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) -lcmocka
 
 test: $(BUILD)/cavsim $(SUMO_MODULES) $(TEST_BINS) $(NET_FILES) $(REPLAY_BINS)

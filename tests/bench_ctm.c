@@ -8,12 +8,12 @@
 #include <stdlib.h>
 #include <time.h>
 
-#include "diag.h"
-#include "draw.h"
-#include "experiment.h"
-#include "params.h"
-#include "plant.h"
-#include "plant_ctm.h"
+#include "util/diag.h"
+#include "core/draw.h"
+#include "experiment/experiment.h"
+#include "core/params.h"
+#include "plant/plant.h"
+#include "plant/plant_ctm.h"
 
 static double now_s(void)
 {

@@ -22,9 +22,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "experiment.h"
-#include "plant_sumo.h"
-#include "sumo_shim.h"
+#include "experiment/experiment.h"
+#include "plant/plant_sumo.h"
+#include "plant/sumo_shim.h"
 
 #define BRIDGE_ROUNDS 3 /* of the closed-loop comparison */
 

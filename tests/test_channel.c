@@ -23,8 +23,8 @@
 #include <stdbool.h>
 #include <string.h>
 
-#include "channel.h"
-#include "params.h"
+#include "estimation/channel.h"
+#include "core/params.h"
 
 static void setup(struct params *p)
 {

@@ -18,10 +18,10 @@
 #include <math.h>
 #include <string.h>
 
-#include "draw.h"
-#include "experiment.h"
-#include "plant_ctm.h"
-#include "params.h"
+#include "core/draw.h"
+#include "experiment/experiment.h"
+#include "plant/plant_ctm.h"
+#include "core/params.h"
 
 static void short_params(struct params *p)
 {

@@ -22,7 +22,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli_options.h"
+#include "cli/cli_options.h"
 
 static void test_names_unique(void **state)
 {

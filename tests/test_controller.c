@@ -29,10 +29,10 @@
 #include <math.h>
 #include <string.h>
 
-#include "controller.h"
-#include "params.h"
-#include "plant.h"
-#include "tracker.h"
+#include "control/controller.h"
+#include "core/params.h"
+#include "plant/plant.h"
+#include "estimation/tracker.h"
 
 #define N_CELLS 50
 

@@ -18,7 +18,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
-#include "csvio.h"
+#include "util/csvio.h"
 
 static void temp_path(char *path, size_t size)
 {

@@ -14,9 +14,9 @@
 
 #include "testutil.h"
 
-#include "draw.h"
-#include "experiment.h"
-#include "plant_ctm.h"
+#include "core/draw.h"
+#include "experiment/experiment.h"
+#include "plant/plant_ctm.h"
 
 static void check_params(struct params *p)
 {

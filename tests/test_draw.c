@@ -14,7 +14,7 @@
 
 #include <cmocka.h>
 
-#include "draw.h"
+#include "core/draw.h"
 
 static void long_params(struct params *p, double gap_km, double p_probe)
 {

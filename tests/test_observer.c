@@ -26,15 +26,15 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "csvio.h"
-#include "draw.h"
-#include "experiment.h"
-#include "observer.h"
-#include "params.h"
-#include "plant.h"
-#include "plant_ctm.h"
-#include "tracker.h"
-#include "trigger.h"
+#include "util/csvio.h"
+#include "core/draw.h"
+#include "experiment/experiment.h"
+#include "estimation/observer.h"
+#include "core/params.h"
+#include "plant/plant.h"
+#include "plant/plant_ctm.h"
+#include "estimation/tracker.h"
+#include "estimation/trigger.h"
 
 static void checked(struct params *p)
 {

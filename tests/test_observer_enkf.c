@@ -30,10 +30,10 @@
 #include <math.h>
 #include <stdbool.h>
 
-#include "ctm.h"
-#include "observer_enkf.h"
-#include "params.h"
-#include "tracker.h"
+#include "core/ctm.h"
+#include "estimation/observer_enkf.h"
+#include "core/params.h"
+#include "estimation/tracker.h"
 
 static void setup(struct params *p)
 {

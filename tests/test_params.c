@@ -15,7 +15,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "params.h"
+#include "core/params.h"
 
 #define EPS 1e-12
 

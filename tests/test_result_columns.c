@@ -16,7 +16,7 @@
 #include <string.h>
 
 #include "formats.h"
-#include "result_columns.h"
+#include "io/result_columns.h"
 #include "testutil.h"
 
 static void places_have_no_gap_and_no_twin(void **state)

@@ -16,7 +16,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "safefile.h"
+#include "util/safefile.h"
 
 struct dirs {
     char dir[256];

@@ -18,8 +18,8 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "params.h"
-#include "scenario.h"
+#include "core/params.h"
+#include "io/scenario.h"
 
 /* Write text to a new temporary file; its name goes to path. */
 static void write_temp(const char *text, char *path, size_t size)

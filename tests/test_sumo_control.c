@@ -31,11 +31,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "controller.h"
-#include "observer.h"
-#include "plant_sumo.h"
-#include "scenario.h"
-#include "tracker.h"
+#include "control/controller.h"
+#include "estimation/observer.h"
+#include "plant/plant_sumo.h"
+#include "io/scenario.h"
+#include "estimation/tracker.h"
 
 #define MAX_CAVS 4
 

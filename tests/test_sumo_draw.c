@@ -21,7 +21,7 @@
 
 #include <cmocka.h>
 
-#include "draw.h"
+#include "core/draw.h"
 
 /* A draw of n_cells cells of 0.1 km with densities rho0 and the CAVs cav. */
 static void hand_draw(struct draw *dr, struct params *p, double *rho0, int n_cells,

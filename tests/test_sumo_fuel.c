@@ -27,9 +27,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-#include "experiment.h"
-#include "plant_ctm.h"
-#include "plant_sumo.h"
+#include "experiment/experiment.h"
+#include "plant/plant_ctm.h"
+#include "plant/plant_sumo.h"
 
 static void setup(struct params *p, struct draw *dr)
 {

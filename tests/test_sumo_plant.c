@@ -25,8 +25,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "plant_sumo.h"
-#include "sumo_shim.h"
+#include "plant/plant_sumo.h"
+#include "plant/sumo_shim.h"
 
 static char net_path[400], vtypes_path[400];
 

@@ -23,7 +23,7 @@
 
 #include <cmocka.h>
 
-#include "sumo_spawn.h"
+#include "plant/sumo_spawn.h"
 
 extern char **environ;
 

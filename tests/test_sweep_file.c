@@ -16,9 +16,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "sweep_file.h"
+#include "batch/sweep_file.h"
 #include "formats.h"
-#include "sweep_format.h"
+#include "batch/sweep_format.h"
 
 static char dir[64];
 

@@ -16,7 +16,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "sweep_meta.h"
+#include "batch/sweep_meta.h"
 
 static void valid_meta(struct sweep_meta *m)
 {

@@ -13,8 +13,8 @@
 #include <string.h>
 
 #include "formats.h"
-#include "sweep_format.h"
-#include "sweep_plan.h"
+#include "batch/sweep_format.h"
+#include "batch/sweep_plan.h"
 
 /* 3 gaps x 2 p_p x 2 p_a (12 combos), 4 runs; channel: 2 noise x 3 p_loss. */
 static struct sweep_grid grid(bool channel)

@@ -12,7 +12,7 @@
 #include <stdint.h>
 #include <cmocka.h>
 
-#include "sweep_progress.h"
+#include "batch/sweep_progress.h"
 
 static struct sweep_progress log_of(long total)
 {

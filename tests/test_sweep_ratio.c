@@ -17,10 +17,10 @@
 #include <math.h>
 #include <string.h>
 
-#include "experiment.h"
+#include "experiment/experiment.h"
 #include "formats.h"
-#include "sweep_format.h"
-#include "sweep_rows.h"
+#include "batch/sweep_format.h"
+#include "batch/sweep_rows.h"
 
 static void delay_ratio_formula(void **state)
 {

@@ -27,8 +27,8 @@
 #include <stdbool.h>
 #include <string.h>
 
-#include "params.h"
-#include "tracker.h"
+#include "core/params.h"
+#include "estimation/tracker.h"
 
 #define N_CELLS 50
 

@@ -17,9 +17,9 @@
 #include <stdbool.h>
 #include <string.h>
 
-#include "params.h"
-#include "plant.h"
-#include "trigger.h"
+#include "core/params.h"
+#include "plant/plant.h"
+#include "estimation/trigger.h"
 
 #define N_CELLS 50
 

@@ -25,8 +25,8 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "draw.h"
-#include "params.h"
+#include "core/draw.h"
+#include "core/params.h"
 
 /*
  * assert_near(a, b, tol): |a - b| < tol, strictly.  On failure it names the

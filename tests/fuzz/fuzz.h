@@ -12,7 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "diag.h"
+#include "util/diag.h"
 
 #define FUZZ_ASSERT(cond)                                                                          \
     do {                                                                                           \

@@ -18,7 +18,9 @@ FUZZ_CC      ?= clang
 FUZZ_SECONDS ?= 60
 FUZZ_BUILD   ?= build-fuzz
 FUZZ_TARGETS  = scenario override csv sweep_rows
-FUZZ_SRCS     = src/scenario.c src/params.c src/diag.c src/decimal.c src/safefile.c src/csvio.c src/sweep_rows.c src/sweep_channel.c src/result_columns.c
+FUZZ_SRCS     = src/io/scenario.c src/core/params.c src/util/diag.c src/util/decimal.c \
+                src/util/safefile.c src/util/csvio.c src/batch/sweep_rows.c \
+                src/batch/sweep_channel.c src/io/result_columns.c
 FUZZ_CFLAGS   = -g -O1 -std=c11 -D_POSIX_C_SOURCE=200809L -Isrc -Itests/fuzz \
                 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
 FUZZ_BINS     = $(FUZZ_TARGETS:%=$(FUZZ_BUILD)/fuzz_%)
@@ -27,7 +29,7 @@ REPLAY_BINS   = $(FUZZ_TARGETS:%=$(BUILD)/fuzz/replay_%)
 .PHONY: fuzz fuzz-build fuzz-replay
 fuzz-build: $(FUZZ_BINS)
 
-$(FUZZ_BUILD)/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz.h $(FUZZ_SRCS) $(wildcard src/*.h)
+$(FUZZ_BUILD)/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz.h $(FUZZ_SRCS) $(wildcard src/*/*.h)
 	@command -v $(FUZZ_CC) > /dev/null || \
 	    { echo "make fuzz: $(FUZZ_CC) is missing (Debian: apt-get install clang)" >&2; exit 1; }
 	@mkdir -p $(dir $@)

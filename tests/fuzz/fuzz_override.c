@@ -13,7 +13,7 @@
 #include <string.h>
 
 #include "fuzz.h"
-#include "scenario.h"
+#include "io/scenario.h"
 
 #define MAX_OVERRIDES 16
 

@@ -12,7 +12,7 @@
 #include <string.h>
 
 #include "fuzz.h"
-#include "scenario.h"
+#include "io/scenario.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {

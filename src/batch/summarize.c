@@ -1,0 +1,455 @@
+/*
+ * summarize.c - medians of a sweep file (see summarize.h), on GSL's sort
+ * and median.
+ */
+#include "batch/summarize.h"
+
+#include <errno.h>
+#include <gsl/gsl_sort.h>
+#include <gsl/gsl_statistics_double.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "util/csvio.h"
+#include "experiment/experiment.h"
+#include "core/params.h"
+#include "batch/sweep_file.h"
+#include "batch/sweep_meta.h"
+#include "batch/sweep_rows.h"
+
+struct group {
+    char plant[64];
+    double gap_km, p_probe, p_actuator;
+    int c; /* enum control_case */
+    /* the channel point (sweep files with the channel columns; else 0, "") */
+    double noise, p_loss, latency_steps;
+    char observer[16];
+    long n_rows;       /* runs */
+    long n_ratio;      /* non-NaN delay ratios */
+    long n_removable;  /* non-NaN removable ratios */
+    double *ratio;     /* [n_rows] */
+    double *removable; /* [n_rows] */
+    double *messages;  /* [n_rows] */
+    long n_fuel;       /* non-NaN fuel ratios (SUMO rows) */
+    double *fuel;      /* [n_rows] fuel ratios */
+    double *co2;       /* [n_rows] CO2 ratios */
+    double *rmse;      /* [n_rows] */
+    double med_ratio, med_removable, med_messages, med_fuel, med_co2, med_rmse;
+};
+
+/* The values of one row of the sweep file. */
+struct row {
+    struct group key; /* plant, G, p_p, p_a, case */
+    double ratio;     /* NaN if empty */
+    double removable; /* NaN if empty or no such column */
+    double messages;
+    double fuel, co2; /* fuel and CO2 ratios; NaN if empty or no such column */
+    double rmse;      /* NaN if empty */
+};
+
+static int group_cmp(const void *a, const void *b)
+{
+    const struct group *x = a, *y = b;
+    int s = strcmp(x->plant, y->plant);
+    if (s)
+        return s;
+    if (x->p_actuator != y->p_actuator)
+        return x->p_actuator < y->p_actuator ? -1 : 1;
+    if ((s = strcmp(x->observer, y->observer)) != 0)
+        return s;
+    if (x->noise != y->noise)
+        return x->noise < y->noise ? -1 : 1;
+    if (x->p_loss != y->p_loss)
+        return x->p_loss < y->p_loss ? -1 : 1;
+    if (x->latency_steps != y->latency_steps)
+        return x->latency_steps < y->latency_steps ? -1 : 1;
+    if (x->gap_km != y->gap_km)
+        return x->gap_km < y->gap_km ? -1 : 1;
+    if (x->p_probe != y->p_probe)
+        return x->p_probe < y->p_probe ? -1 : 1;
+    return x->c - y->c;
+}
+
+static bool near(double a, double b)
+{
+    return fabs(a - b) < 1e-9;
+}
+
+double summarize_paper_reduction(double gap_km, double p_probe, double p_actuator, int control_case)
+{
+    if (!near(gap_km, 0.5) || !near(p_actuator, 0.3))
+        return NAN;
+    switch (control_case) {
+    case CASE_FULL: return 80.0;
+    case CASE_ALL: return 72.0;
+    case CASE_PREDEFINED: return near(p_probe, 0.1) ? 60.0 : NAN;
+    case CASE_ADAPTIVE: return near(p_probe, 0.1) ? 65.0 : NAN;
+    default: return NAN;
+    }
+}
+
+/* Median of the n values v (sorted in place), NaN if n == 0. */
+static double median(double *v, long n)
+{
+    if (n <= 0)
+        return NAN;
+    gsl_sort(v, 1, (size_t)n);
+    return gsl_stats_median_from_sorted_data(v, 1, (size_t)n);
+}
+
+static void print_csv(FILE *out, const struct group *g, long n, bool channel)
+{
+    struct csv_writer w;
+    csv_writer_wrap(&w, out, "stdout");
+    fputs(channel ? SUMMARIZE_CSV_HEADER "," SUMMARIZE_CHANNEL_COLUMNS "\n"
+                  : SUMMARIZE_CSV_HEADER "\n",
+          out);
+    for (long i = 0; i < n; i++) {
+        double ratio = g[i].med_ratio;
+        csv_field_str(&w, g[i].plant);
+        csv_field_num(&w, g[i].gap_km, 15);
+        csv_field_num(&w, g[i].p_probe, 15);
+        csv_field_num(&w, g[i].p_actuator, 15);
+        csv_field_str(&w, control_case_name((enum control_case)g[i].c));
+        csv_field_int(&w, g[i].n_rows);
+        csv_field_num(&w, ratio, 6);
+        csv_field_num(&w, 100.0 * (1.0 - ratio), 4); /* NaN stays empty */
+        csv_field_num(&w, g[i].med_messages, 15);
+        csv_field_num(
+            &w, summarize_paper_reduction(g[i].gap_km, g[i].p_probe, g[i].p_actuator, g[i].c), 15);
+        csv_field_num(&w, g[i].med_removable, 6); /* NaN (none defined) stays empty */
+        csv_field_int(&w, g[i].n_removable);
+        csv_field_num(&w, g[i].med_fuel, 6); /* NaN (CTM) stays empty */
+        csv_field_num(&w, g[i].med_co2, 6);
+        csv_field_int(&w, g[i].n_ratio);
+        if (channel) {
+            csv_field_num(&w, g[i].noise, 15);
+            csv_field_num(&w, g[i].p_loss, 15);
+            csv_field_num(&w, g[i].latency_steps, 15);
+            csv_field_str(&w, g[i].observer);
+            csv_field_num(&w, g[i].med_rmse, 6);
+        }
+        csv_row_end(&w);
+    }
+}
+
+/* The tables of summarize: delay ratios, removable ratios, (SUMO) fuel and
+ * CO2 ratios, and (a channel sweep) the estimate's RMSE. */
+enum table_kind { TABLE_DELAY, TABLE_REMOVABLE, TABLE_FUEL, TABLE_RMSE };
+
+/* Text of the cell of group x (NULL: no such group) in a table of kind. */
+static void format_cell(char *cell, size_t size, const struct group *x, enum table_kind kind)
+{
+    if (!x)
+        snprintf(cell, size, "-");
+    else if (kind == TABLE_FUEL)
+        snprintf(cell, size, "%.3f / %.3f", x->med_fuel, x->med_co2);
+    else if (kind == TABLE_RMSE)
+        snprintf(cell, size, "%.2f", x->med_rmse);
+    else if (kind == TABLE_REMOVABLE && !isnan(x->med_removable))
+        snprintf(cell, size, "%.3f [%ld]", x->med_removable, x->n_removable);
+    else if (kind == TABLE_REMOVABLE)
+        snprintf(cell, size, "- [0]");
+    else if (!isnan(x->med_ratio))
+        snprintf(cell, size, "%.3f (%3.0f%%) [%.0f]", x->med_ratio, 100.0 * (1.0 - x->med_ratio),
+                 x->med_messages);
+    else
+        snprintf(cell, size, "n/a [%.0f]", x->med_messages);
+}
+
+/* The paper's reductions for the groups of line [r, e), as text. */
+static void format_paper(char *paper, size_t size, const struct group *g, long r,
+                         const bool *has_case)
+{
+    size_t used = 0;
+    paper[0] = '\0';
+    for (int c = 0; c < CASE_COUNT; c++) {
+        double pr = summarize_paper_reduction(g[r].gap_km, g[r].p_probe, g[r].p_actuator, c);
+        if (has_case[c] && !isnan(pr) && used < size)
+            used += (size_t)snprintf(paper + used, size - used, "%s%s ~%.0f%%", used ? ", " : "",
+                                     control_case_name((enum control_case)c), pr);
+    }
+}
+
+/* The block of groups [b, i) (one plant and p_a): a line per (G, p_p), a
+ * column per case present in the file. */
+static void print_block(FILE *out, const struct group *g, long b, long i, const bool *has_case,
+                        enum table_kind kind)
+{
+    if (g[b].observer[0])
+        fprintf(out, "observer %s, noise %g, p_loss %g, latency %g steps: ", g[b].observer,
+                g[b].noise, g[b].p_loss, g[b].latency_steps);
+    if (kind == TABLE_DELAY)
+        fprintf(out,
+                "plant %s, p_a = %g: median delay ratio (reduction %%) [median messages per run]\n",
+                g[b].plant, g[b].p_actuator);
+    else if (kind == TABLE_RMSE)
+        fprintf(out, "plant %s, p_a = %g: median RMSE of rho_hat against rho, veh/km\n", g[b].plant,
+                g[b].p_actuator);
+    else if (kind == TABLE_REMOVABLE)
+        fprintf(out,
+                "plant %s, p_a = %g: median removable ratio, the share of the waves' cost left "
+                "[runs whose waves cost >= %g veh h]\n",
+                g[b].plant, g[b].p_actuator, EXPERIMENT_REMOVABLE_MIN_VEH_H);
+    else
+        fprintf(out,
+                "plant %s, p_a = %g: median fuel ratio / CO2 ratio, against case none of the "
+                "same draw\n",
+                g[b].plant, g[b].p_actuator);
+    int width = kind == TABLE_DELAY ? 27 : kind == TABLE_RMSE ? 10 : 16;
+    fprintf(out, "%6s %5s %5s", "G_km", "p_p", "runs");
+    for (int c = 0; c < CASE_COUNT; c++)
+        if (has_case[c])
+            fprintf(out, " | %-*s", width, control_case_name((enum control_case)c));
+    fputs(kind == TABLE_DELAY ? " | paper's reduction\n" : "\n", out);
+    for (long r = b, e; r < i; r = e) {
+        long runs = 0;
+        for (e = r; e < i && g[e].gap_km == g[r].gap_km && g[e].p_probe == g[r].p_probe; e++)
+            if (g[e].n_rows > runs)
+                runs = g[e].n_rows;
+        fprintf(out, "%6g %5g %5ld", g[r].gap_km, g[r].p_probe, runs);
+        for (int c = 0; c < CASE_COUNT; c++) {
+            if (!has_case[c])
+                continue;
+            const struct group *x = NULL;
+            for (long k = r; k < e; k++)
+                if (g[k].c == c)
+                    x = &g[k];
+            char cell[64];
+            format_cell(cell, sizeof cell, x, kind);
+            fprintf(out, " | %-*s", width, cell);
+        }
+        if (kind == TABLE_DELAY) {
+            char paper[128];
+            format_paper(paper, sizeof paper, g, r, has_case);
+            fprintf(out, " | %s", paper);
+        }
+        fputc('\n', out);
+    }
+}
+
+/*
+ * Per (plant, p_a): the block of delay ratios, then that of removable
+ * ratios (or, for a file without removable_ratio, one line saying so).
+ */
+/* Whether groups a and b are of one block: plant, p_a and channel point. */
+static bool same_block(const struct group *a, const struct group *b)
+{
+    return strcmp(a->plant, b->plant) == 0 && a->p_actuator == b->p_actuator &&
+           strcmp(a->observer, b->observer) == 0 && a->noise == b->noise &&
+           a->p_loss == b->p_loss && a->latency_steps == b->latency_steps;
+}
+
+/* Under a block of delay ratios, the rows of groups [b, i) whose ratio is
+ * empty (left out of the medians), when there are any. */
+static void print_delay_empty(FILE *out, const struct group *g, long b, long i)
+{
+    long empty = 0, rows = 0;
+    for (long k = b; k < i; k++) {
+        empty += g[k].n_rows - g[k].n_ratio;
+        rows += g[k].n_rows;
+    }
+    if (empty > 0)
+        fprintf(out,
+                "(%ld of %ld rows without a delay ratio, their case none delayed under %g veh h: "
+                "left out of the medians)\n",
+                empty, rows, EXPERIMENT_REMOVABLE_MIN_VEH_H);
+}
+
+static void print_table(FILE *out, const struct group *g, long n, bool has_removable)
+{
+    bool has_case[CASE_COUNT];
+    memset(has_case, 0, sizeof has_case);
+    for (long i = 0; i < n; i++)
+        has_case[g[i].c] = true;
+    long i = 0;
+    while (i < n) {
+        long b = i;
+        while (i < n && same_block(&g[i], &g[b]))
+            i++;
+        print_block(out, g, b, i, has_case, TABLE_DELAY);
+        print_delay_empty(out, g, b, i);
+        fputc('\n', out);
+        if (has_removable)
+            print_block(out, g, b, i, has_case, TABLE_REMOVABLE);
+        else
+            fprintf(out,
+                    "(no removable_ratio column: a sweep file of an older cavsim; no removable "
+                    "ratios)\n");
+        bool has_fuel = false;
+        for (long k = b; k < i; k++)
+            has_fuel = has_fuel || g[k].n_fuel > 0;
+        if (has_fuel) {
+            fputc('\n', out);
+            print_block(out, g, b, i, has_case, TABLE_FUEL);
+        }
+        if (g[b].observer[0]) { /* a channel sweep: the estimate's error too */
+            fputc('\n', out);
+            print_block(out, g, b, i, has_case, TABLE_RMSE);
+        }
+        if (i < n)
+            fputc('\n', out);
+    }
+}
+
+/* The values of row sr of the sweep file, for grouping. */
+static void row_of(const struct sweep_row *sr, bool channel, struct row *row)
+{
+    memset(row, 0, sizeof *row);
+    snprintf(row->key.plant, sizeof row->key.plant, "%s", sr->plant);
+    row->key.gap_km = sr->gap_km;
+    row->key.p_probe = sr->p_probe;
+    row->key.p_actuator = sr->p_actuator;
+    row->key.c = (int)sr->c;
+    if (channel) {
+        row->key.noise = sr->noise;
+        row->key.p_loss = sr->p_loss;
+        row->key.latency_steps = sr->latency_steps;
+        snprintf(row->key.observer, sizeof row->key.observer, "%s",
+                 observer_kind_name((enum observer_kind)sr->observer));
+    }
+    row->ratio = sr->delay_ratio;
+    row->removable = sr->removable_ratio;
+    row->messages = sr->messages;
+    row->fuel = sr->fuel_ratio;
+    row->co2 = sr->co2_ratio;
+    row->rmse = sr->rmse;
+}
+
+/* Index of the group of key in g[0..*n), added at *n if new. */
+static long group_of(struct group *g, long *n, const struct group *key)
+{
+    for (long k = 0; k < *n; k++)
+        if (strcmp(g[k].plant, key->plant) == 0 && g[k].gap_km == key->gap_km &&
+            g[k].p_probe == key->p_probe && g[k].p_actuator == key->p_actuator &&
+            g[k].c == key->c && same_block(&g[k], key))
+            return k;
+    g[*n] = *key;
+    return (*n)++;
+}
+
+/* Give every group of g[0..n) its value arrays, fill them from the rows
+ * and take the medians (NaN values left out).  CAV_OK or CAV_ENOMEM. */
+static int group_medians(struct group *g, long n, const struct row *rows, const long *row_group,
+                         long n_rows)
+{
+    for (long k = 0; k < n; k++) {
+        size_t size = (size_t)g[k].n_rows * sizeof(double);
+        g[k].ratio = malloc(size);
+        g[k].removable = malloc(size);
+        g[k].messages = malloc(size);
+        g[k].fuel = malloc(size);
+        g[k].co2 = malloc(size);
+        g[k].rmse = malloc(size);
+        if (!g[k].ratio || !g[k].removable || !g[k].messages || !g[k].fuel || !g[k].co2 ||
+            !g[k].rmse)
+            return CAV_ENOMEM;
+        g[k].n_rows = 0;
+    }
+    for (long r = 0; r < n_rows; r++) {
+        struct group *x = &g[row_group[r]];
+        x->rmse[x->n_rows] = rows[r].rmse;
+        x->messages[x->n_rows++] = rows[r].messages;
+        if (!isnan(rows[r].ratio))
+            x->ratio[x->n_ratio++] = rows[r].ratio;
+        if (!isnan(rows[r].removable))
+            x->removable[x->n_removable++] = rows[r].removable;
+        if (!isnan(rows[r].fuel) && !isnan(rows[r].co2)) {
+            x->fuel[x->n_fuel] = rows[r].fuel;
+            x->co2[x->n_fuel++] = rows[r].co2;
+        }
+    }
+    for (long k = 0; k < n; k++) {
+        g[k].med_ratio = median(g[k].ratio, g[k].n_ratio);
+        g[k].med_removable = median(g[k].removable, g[k].n_removable);
+        g[k].med_messages = median(g[k].messages, g[k].n_rows);
+        g[k].med_fuel = median(g[k].fuel, g[k].n_fuel);
+        g[k].med_co2 = median(g[k].co2, g[k].n_fuel);
+        g[k].med_rmse = median(g[k].rmse, g[k].n_rows);
+    }
+    return CAV_OK;
+}
+
+/* A file whose last row is cut short is not summarized (its group would
+ * count one run less): CAV_EPARSE naming the line, and how to repair it,
+ * or that a running sweep (it holds the file's lock) is writing it. */
+static int torn_refuse(const char *path, long line, struct diag *d)
+{
+    long writer = sweep_file_writer(path);
+    if (writer > 0)
+        return diag_set(d, CAV_EPARSE, path, line, NULL,
+                        "the last row is still being written by a running sweep (pid %ld): "
+                        "summarize when it has finished",
+                        writer);
+    return diag_set(d, CAV_EPARSE, path, line, NULL,
+                    "the last row is cut short (a sweep killed while writing it): resume the "
+                    "sweep with the same command, or `cavsim sweep --fill-in` after a merge, "
+                    "to repair it");
+}
+
+int summarize_file(const char *path, bool csv, FILE *out, struct diag *d)
+{
+    /* the rows resume and merge accept: on FILE.meta's grid when there is one */
+    struct sweep_grid *grid = malloc(sizeof *grid);
+    if (!grid)
+        return diag_set(d, CAV_ENOMEM, path, 0, NULL, "out of memory");
+    char plant[64];
+    bool has_meta = false;
+    int rc = sweep_file_expect(path, grid, plant, sizeof plant, &has_meta, d);
+    struct sweep_expect e = {has_meta ? grid : NULL, has_meta ? plant : NULL};
+    struct sweep_rows sr;
+    if (rc == CAV_OK)
+        rc = sweep_rows_read(&sr, path, &e, d);
+    free(grid);
+    if (rc != CAV_OK)
+        return rc;
+    if (sr.torn_line > 0) {
+        rc = torn_refuse(path, sr.torn_line, d);
+        sweep_rows_free(&sr);
+        return rc;
+    }
+    const long n_rows = sr.n;
+    const bool channel = sr.has_channel;
+    size_t m = (size_t)(n_rows > 0 ? n_rows : 1);
+    struct group *g = calloc(m, sizeof *g);
+    struct row *rows = calloc(m, sizeof *rows);
+    long *row_group = calloc(m, sizeof *row_group);
+    long n = 0;
+    if (!g || !rows || !row_group) {
+        rc = diag_set(d, CAV_ENOMEM, path, 0, NULL, "out of memory");
+        goto out;
+    }
+    for (long r = 0; r < n_rows; r++) {
+        row_of(&sr.row[r], channel, &rows[r]);
+        row_group[r] = group_of(g, &n, &rows[r].key);
+        g[row_group[r]].n_rows++;
+    }
+    if (group_medians(g, n, rows, row_group, n_rows) != CAV_OK) {
+        rc = diag_set(d, CAV_ENOMEM, path, 0, NULL, "out of memory");
+        goto out;
+    }
+    qsort(g, (size_t)n, sizeof *g, group_cmp);
+    if (csv)
+        print_csv(out, g, n, channel);
+    else if (n == 0)
+        fprintf(out, "%s: no rows\n", path);
+    else
+        print_table(out, g, n, sr.has_removable);
+    if (fflush(out) != 0 || ferror(out))
+        rc = diag_set(d, CAV_EIO, "stdout", 0, NULL, "write failed: %s", strerror(errno));
+out:
+    for (long k = 0; g && k < n; k++) {
+        free(g[k].ratio);
+        free(g[k].removable);
+        free(g[k].messages);
+        free(g[k].fuel);
+        free(g[k].co2);
+        free(g[k].rmse);
+    }
+    free(g);
+    free(rows);
+    free(row_group);
+    sweep_rows_free(&sr);
+    return rc;
+}

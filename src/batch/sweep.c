@@ -1,0 +1,225 @@
+/*
+ * sweep.c - the parallel, resumable Monte Carlo sweep (see sweep.h): a
+ * sweep is a short sequence of named steps over the parts below it.
+ *
+ *   state_init    check the grid, plan the jobs, make this call's sidecar
+ *   open_output   check FILE, take its lock, check again, create or repair it
+ *   plan_todo     the jobs of this shard not yet whole in FILE
+ *   run_jobs      the worker pool: each finished job's rows appended whole
+ */
+#define _DEFAULT_SOURCE /* sysconf */
+#include "batch/sweep.h"
+
+#include <errno.h>
+#include <signal.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "plant/plant_ctm.h"
+#include "util/safefile.h"
+#include "batch/sweep_file.h"
+#include "batch/sweep_meta.h"
+#include "batch/sweep_pool.h"
+#include "batch/sweep_progress.h"
+
+/* What one call of sweep_run works with. */
+struct sweep_state {
+    struct sweep_plan js;
+    struct sweep_meta *m; /* this call's sidecar                  */
+    unsigned *have;       /* [n_jobs]: case slots already in FILE */
+    int32_t *todo;        /* [n_jobs]: the jobs to run, n_todo     */
+    long n_todo;
+    int lock_fd, out_fd; /* -1: not open                          */
+};
+
+void sweep_options_default(struct sweep_options *o)
+{
+    memset(o, 0, sizeof *o);
+    o->shard_k = o->shard_m = 1;
+    o->progress = true;
+    o->stop_after_jobs = -1;
+    o->pf = &plant_ctm_factory;
+}
+
+/* Check the grid of s, plan its jobs and allocate st (which the caller
+ * releases with state_release, also on error). */
+static int state_init(struct sweep_state *st, const struct scenario *s,
+                      const struct sweep_options *o, const char *plant, struct diag *d)
+{
+    memset(st, 0, sizeof *st);
+    st->lock_fd = st->out_fd = -1;
+    int runs = o->runs > 0 ? o->runs : s->grid.runs;
+    if (s->grid.n_cases < 1 || s->grid.cases[0] != CASE_NONE)
+        return diag_set(d, CAV_EINVAL, s->path, 0, "cases", "the sweep needs case none, first");
+    if (s->grid.n_cases > 31)
+        return diag_set(d, CAV_EINVAL, s->path, 0, "cases", "too many cases");
+    sweep_plan_init(&st->js, &s->grid, runs);
+    if (st->js.n_jobs > INT32_MAX)
+        return diag_set(d, CAV_EINVAL, NULL, 0, "runs", "too many jobs (%ld)", st->js.n_jobs);
+    st->m = malloc(sizeof *st->m);
+    st->have = calloc((size_t)st->js.n_jobs, sizeof *st->have);
+    st->todo = malloc((size_t)st->js.n_jobs * sizeof *st->todo);
+    if (!st->m || !st->have || !st->todo)
+        return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory for %ld jobs", st->js.n_jobs);
+    sweep_meta_make(st->m, s, plant, runs, o->shard_k, o->shard_m, o->command_line);
+    return CAV_OK;
+}
+
+static void state_release(struct sweep_state *st)
+{
+    sweep_file_unlock(st->lock_fd);
+    free(st->m);
+    free(st->have);
+    free(st->todo);
+}
+
+/* FILE ready to append to, under its lock: everything checked first (a
+ * refused sweep creates no file), then locked and checked again (another
+ * cavsim may have been at it), then created or its torn tail cut. */
+static int open_output(const struct sweep_options *o, const char *plant, struct sweep_state *st,
+                       struct diag *d)
+{
+    int rc = sweep_file_check_paths(o->out_path, d);
+    if (rc != CAV_OK)
+        return rc;
+    if (o->fill_in && !safefile_exists(o->out_path))
+        return diag_set(d, CAV_ECONFLICT, o->out_path, 0, "--fill-in",
+                        "%s: nothing to fill in (merge the shards into it first, or drop "
+                        "--fill-in to run the whole sweep)",
+                        strerror(ENOENT));
+    struct sweep_file_state fs;
+    const char *path = o->out_path;
+    if ((rc = sweep_file_check(path, &st->js, plant, st->m, st->have, &fs, d)) != CAV_OK ||
+        (rc = sweep_file_lock(path, &st->lock_fd, d)) != CAV_OK ||
+        (rc = sweep_file_check(path, &st->js, plant, st->m, st->have, &fs, d)) != CAV_OK)
+        return rc;
+    return fs.existed ? sweep_file_finish(path, st->js.g, st->m, d)
+                      : sweep_file_create(path, st->js.g, st->m, d);
+}
+
+/* The jobs of this shard whose rows are not all in FILE, into st->todo. */
+static void plan_todo(const struct sweep_options *o, struct sweep_state *st,
+                      struct sweep_report *report)
+{
+    const unsigned all = (1u << st->js.g->n_cases) - 1u;
+    st->n_todo = 0;
+    for (long j = 0; j < st->js.n_jobs; j++) {
+        if (!sweep_plan_in_shard(j, o->shard_k, o->shard_m))
+            continue;
+        report->jobs_total++;
+        if ((st->have[j] & all) == all)
+            report->jobs_skipped++;
+        else
+            st->todo[st->n_todo++] = (int32_t)j;
+    }
+}
+
+/* Workers: o->jobs, or the online CPUs; no more than the jobs to run. */
+static int workers_for(const struct sweep_options *o, long n_todo)
+{
+    long n_cpu = sysconf(_SC_NPROCESSORS_ONLN);
+    int n = o->jobs > 0 ? o->jobs : (n_cpu > 0 ? (int)n_cpu : 1);
+    return n > n_todo ? (int)n_todo : n;
+}
+
+/* Append a finished job's rows to FILE (those not there yet) and give its
+ * worker the next job.  The test hook stop_after_jobs writes half a job
+ * and dies here like a killed process. */
+static int write_job(struct sweep_pool *pool, const struct sweep_options *o, struct sweep_state *st,
+                     struct sweep_result *res, struct sweep_report *report, struct diag *d)
+{
+    bool torn = o->stop_after_jobs >= 0 && report->jobs_done >= o->stop_after_jobs;
+    int rc = CAV_OK;
+    if (sweep_file_append_job(st->out_fd, res->rows, res->len, st->have[res->job],
+                              st->js.g->n_cases, torn) != 0)
+        rc = diag_set(d, CAV_EIO, o->out_path, 0, NULL, "write failed: %s", strerror(errno));
+    free(res->rows);
+    if (rc != CAV_OK)
+        return rc;
+    if (torn) { /* testing: die like a killed process, mid-file */
+        sweep_pool_kill(pool);
+        _exit(99);
+    }
+    report->jobs_done++;
+    sweep_pool_feed(pool, res->worker);
+    return CAV_OK;
+}
+
+/* Until every job is written, a job fails or a signal comes. */
+static int collect(struct sweep_pool *pool, const struct sweep_options *o, struct sweep_state *st,
+                   struct sweep_report *report, struct diag *d)
+{
+    struct sweep_progress pg;
+    sweep_progress_start(&pg, o->progress, st->n_todo);
+    int rc = CAV_OK;
+    while (report->jobs_done < st->n_todo && rc == CAV_OK && !sweep_pool_signal()) {
+        struct sweep_result res;
+        rc = sweep_pool_wait(pool, &res, d);
+        if (rc == CAV_OK && res.worker >= 0)
+            rc = write_job(pool, o, st, &res, report, d);
+        pg.done = report->jobs_done;
+        sweep_progress_show(&pg, false);
+    }
+    if (sweep_pool_signal()) {
+        report->signal = sweep_pool_signal();
+        rc = diag_set(d, CAV_EIO, o->out_path, 0, NULL,
+                      "interrupted by signal %d after %ld jobs; run the same command to resume",
+                      report->signal, report->jobs_done);
+    }
+    sweep_progress_show(&pg, true);
+    return rc;
+}
+
+/* Run st->todo on n_workers workers, appending to FILE. */
+static int run_jobs(const struct scenario *s, const struct sweep_options *o,
+                    const struct plant_factory *pf, struct sweep_state *st, int n_workers,
+                    struct sweep_report *report, struct diag *d)
+{
+    st->out_fd = safefile_open(o->out_path, SAFEFILE_APPEND_EXISTING, d);
+    if (st->out_fd < 0)
+        return CAV_EIO;
+    /* signals: the parent stops cleanly; a closed pipe is an error, not death */
+    struct sweep_signals saved;
+    sweep_pool_signals_catch(&saved);
+    struct sweep_pool pool;
+    int rc =
+        sweep_pool_start(&pool, n_workers, s, &st->js, pf, st->todo, st->n_todo, st->out_fd, d);
+    if (rc == CAV_OK) {
+        rc = collect(&pool, o, st, report, d);
+        sweep_pool_stop(&pool, rc == CAV_OK ? 0 : SIGTERM);
+    }
+    if (close(st->out_fd) != 0 && rc == CAV_OK)
+        rc = diag_set(d, CAV_EIO, o->out_path, 0, NULL, "write failed: %s", strerror(errno));
+    st->out_fd = -1;
+    sweep_pool_signals_restore(&saved);
+    return rc;
+}
+
+int sweep_run(const struct scenario *s, const struct sweep_options *o, struct sweep_report *report,
+              struct diag *d)
+{
+    memset(report, 0, sizeof *report);
+    const struct plant_factory *pf = o->pf ? o->pf : &plant_ctm_factory;
+    struct sweep_state st;
+    int rc = state_init(&st, s, o, pf->name, d);
+    if (rc == CAV_OK)
+        rc = open_output(o, pf->name, &st, d);
+    if (rc == CAV_OK) {
+        plan_todo(o, &st, report);
+        int n_workers = workers_for(o, st.n_todo);
+        if (o->progress)
+            fprintf(stderr,
+                    "sweep: %ld jobs x %d cases (shard %d/%d), %ld already in %s, %ld to run on "
+                    "%d worker%s\n",
+                    report->jobs_total, s->grid.n_cases, o->shard_k, o->shard_m,
+                    report->jobs_skipped, o->out_path, st.n_todo, n_workers,
+                    n_workers == 1 ? "" : "s");
+        if (st.n_todo > 0)
+            rc = run_jobs(s, o, pf, &st, n_workers, report, d);
+    }
+    state_release(&st);
+    return rc;
+}

@@ -1,0 +1,120 @@
+/*
+ * sweep_job.c - one job of a sweep and the rows it writes (see sweep_job.h).
+ */
+#include "batch/sweep_job.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "core/draw.h"
+#include "io/result_columns.h"
+#include "batch/sweep_channel.h"
+
+void sweep_job_row(struct csv_writer *w, const char *plant, const struct params *p, int run,
+                   enum control_case c, const struct experiment_measurement *m, bool channel)
+{
+    struct run_summary row = {
+        .plant = plant,
+        .c = c,
+        .seed = p->seed,
+        .gap_km = p->gap_km,
+        .p_probe = p->p_probe,
+        .p_actuator = p->p_actuator,
+        .run = run,
+        .res = m->res,
+        .tts_unc_veh_h = m->tts_unc_veh_h,
+        .delay_ratio = m->delay_ratio,
+        .tts_free_veh_h = m->tts_free_veh_h,
+        .removable_ratio = m->removable_ratio,
+        .fuel_ratio = m->fuel_ratio,
+        .co2_ratio = m->co2_ratio,
+        .noise = p->noise,
+        .p_loss = p->p_loss,
+        .latency_steps = p->latency_steps,
+        .observer = p->observer,
+    };
+    result_columns_write_row(w, channel ? RESULT_SWEEP_CHANNEL : RESULT_SWEEP, &row);
+}
+
+/* The parameters and the draw of job j of plan js; CAV_OK or the draw's error. */
+static int job_draw(const struct scenario *s, const struct sweep_grid *g, struct sweep_job j,
+                    struct params *p, struct draw *dr, struct diag *d)
+{
+    *p = s->p;
+    p->gap_km = g->gap_km[j.i_gap];
+    p->p_probe = g->p_probe[j.i_probe];
+    p->p_actuator = g->p_actuator[j.i_act];
+    p->seed = draw_run_seed(s->p.seed, j.run);
+    sweep_channel_apply(g, j.i_chan, p);
+    int rc = draw_make(dr, p, p->seed);
+    if (rc != CAV_OK)
+        return diag_set(d, rc, NULL, 0, NULL, "cannot make the draw of run %d: %s", j.run,
+                        cav_strerror(rc));
+    return CAV_OK;
+}
+
+/* Run job idx and write its rows (one per grid case) to w.  The draw
+ * without waves runs first (case none, no row of its own), then the grid's
+ * cases, none first (scenario.c requires it), each measured against the
+ * draw's references (experiment_measure).  With a reuse slot (NULL: none),
+ * the runs it holds for this draw are not run again; their rows say
+ * wall_s 0. */
+int sweep_job_run(const struct scenario *s, const struct sweep_plan *js,
+                  const struct plant_factory *pf, long idx, struct sweep_reuse *reuse,
+                  struct csv_writer *w, struct diag *d)
+{
+    const struct sweep_grid *g = js->g;
+    struct sweep_job j = sweep_plan_job(js, idx);
+    struct params p;
+    struct draw dr;
+    int rc = job_draw(s, g, j, &p, &dr, d);
+    if (rc != CAV_OK)
+        return rc;
+    char prefix[160];
+    snprintf(prefix, sizeof prefix, "G%g_pp%g_pa%g_run%d", p.gap_km, p.p_probe, p.p_actuator,
+             j.run);
+    struct experiment_refs refs = EXPERIMENT_REFS_UNKNOWN;
+    struct sweep_reuse *r = reuse ? &reuse[j.i_chan] : NULL;
+    bool reused = r && r->run == j.run;
+    if (reused) {
+        refs.tts_free_veh_h = r->tts_free;
+    } else {
+        char label[200];
+        snprintf(label, sizeof label, "%s/nowaves", prefix);
+        rc = plant_factory_label(pf, label, d);
+        if (rc == CAV_OK)
+            rc = experiment_free_tts(&p, &dr, pf, &refs.tts_free_veh_h, d);
+        if (r && rc == CAV_OK)
+            *r = (struct sweep_reuse){.run = j.run, .tts_free = refs.tts_free_veh_h};
+    }
+    refs.have_free = rc == CAV_OK;
+    for (int k = 0; rc == CAV_OK && k < g->n_cases; k++) {
+        enum control_case c = g->cases[k];
+        struct experiment_measurement m;
+        if (c == CASE_NONE && reused && r->have_none) {
+            m.res = r->none;
+            m.res.wall_s = 0.0;
+            experiment_refs_take_unc(&refs, &m.res);
+            experiment_ratios(c, &refs, &m);
+        } else if ((rc = experiment_measure_labelled(&p, &dr, c, pf, NULL, prefix, &refs, &m,
+                                                     d)) != CAV_OK) {
+            break;
+        } else if (c == CASE_NONE && r) {
+            r->have_none = true;
+            r->none = m.res;
+        }
+        sweep_job_row(w, pf->name, &p, j.run, c, &m, sweep_grid_has_channel(g));
+    }
+    draw_release(&dr);
+    return rc;
+}
+
+struct sweep_reuse *sweep_job_reuse_new(const struct plant_factory *pf, long n_chan)
+{
+    struct sweep_reuse *reuse = NULL;
+    if (pf->uncontrolled_ignores_cavs && (reuse = malloc((size_t)n_chan * sizeof *reuse)))
+        for (long i = 0; i < n_chan; i++)
+            reuse[i].run = -1;
+    return reuse;
+}

@@ -1,0 +1,52 @@
+/*
+ * cli_stop.h - runs of the command line that stop cleanly at SIGINT or
+ * SIGTERM.
+ *
+ * A command that writes a run directory (run, compare) installs the
+ * handlers (cli_stop_begin) and opens its plants through a wrapping
+ * factory (cli_stop_wrap).  The handler only notes the signal; the wrapped
+ * plant's next advance (or open) then fails with CAV_EIO, "interrupted by
+ * signal N", so the run unwinds through its ordinary error path: its
+ * temporary directory is removed and an old DIR stays as it was.  A
+ * signal that comes while the directory is being swapped in waits for the
+ * swap.  cli_stop_end restores the handlers the process had.
+ *
+ * The caught signal is the one process-wide state of the program (a
+ * signal handler can reach nothing else), as in sweep.c.
+ */
+#ifndef CAVSIM_CLI_STOP_H
+#define CAVSIM_CLI_STOP_H
+
+#include <signal.h>
+
+#include "util/diag.h"
+#include "experiment/experiment.h"
+
+struct cli_stop {
+    struct sigaction old_int, old_term; /* the handlers before cli_stop_begin */
+};
+
+/* Note SIGINT and SIGTERM from now on (no SA_RESTART: a blocking read of
+ * a SUMO connection returns at once). */
+void cli_stop_begin(struct cli_stop *cs);
+
+/* Restore the handlers cli_stop_begin replaced. */
+void cli_stop_end(struct cli_stop *cs);
+
+/* The signal noted since cli_stop_begin, or 0. */
+int cli_stop_signal(void);
+
+/* A factory of inner's plants whose runs stop at a noted signal, with a
+ * diagnostic naming where (e.g. the output directory; copied). */
+struct cli_stop_factory {
+    struct plant_factory f; /* pass &f where a factory is wanted */
+    const struct plant_factory *inner;
+    char where[512];
+};
+void cli_stop_wrap(struct cli_stop_factory *sf, const struct plant_factory *inner,
+                   const char *where);
+
+/* CAV_EIO "interrupted by signal N" naming where (the signal noted). */
+int cli_stop_diag(const char *where, struct diag *d);
+
+#endif

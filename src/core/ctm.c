@@ -1,0 +1,151 @@
+/*
+ * ctm.c - the extended CTM (see ctm.h).
+ */
+#include "core/ctm.h"
+
+#include <math.h>
+#include <stdbool.h>
+#include <stdlib.h>
+#include <string.h>
+#include "util/numeric.h"
+
+int ctm_init(struct ctm_state *s, const struct params *p)
+{
+    memset(s, 0, sizeof *s);
+    s->n = p->n_cells;
+    size_t n = (size_t)s->n;
+    s->rho = calloc(n, sizeof *s->rho);
+    s->u_free = calloc(n, sizeof *s->u_free);
+    s->flow = calloc(n + 1, sizeof *s->flow);
+    s->speed = calloc(n, sizeof *s->speed);
+    if (!s->rho || !s->u_free || !s->flow || !s->speed) {
+        ctm_release(s);
+        return CAV_ENOMEM;
+    }
+    ctm_reset_speeds(s, p);
+    for (int i = 0; i < s->n; i++)
+        s->speed[i] = p->v_kmh;
+    return CAV_OK;
+}
+
+void ctm_release(struct ctm_state *s)
+{
+    free(s->rho);
+    free(s->u_free);
+    free(s->flow);
+    free(s->speed);
+    memset(s, 0, sizeof *s);
+}
+
+void ctm_copy(struct ctm_state *dst, const struct ctm_state *src)
+{
+    size_t n = (size_t)src->n;
+    memcpy(dst->rho, src->rho, n * sizeof *dst->rho);
+    memcpy(dst->u_free, src->u_free, n * sizeof *dst->u_free);
+    memcpy(dst->flow, src->flow, (n + 1) * sizeof *dst->flow);
+    memcpy(dst->speed, src->speed, n * sizeof *dst->speed);
+    dst->queue = src->queue;
+    dst->entered = src->entered;
+    dst->left = src->left;
+    dst->demand = src->demand;
+}
+
+double ctm_capacity(const struct params *p, double rho)
+{
+    double dropped = p->w_kmh * ((p->p_jam - (1.0 - p->alpha) * p->sigma) - p->alpha * rho);
+    double cap = p->v_kmh * p->sigma;
+    return dropped < cap ? dropped : cap;
+}
+
+void ctm_reset_speeds(struct ctm_state *s, const struct params *p)
+{
+    const double V = p->v_kmh; /* a local: the stores cannot change it */
+    double *u_free = s->u_free;
+    for (int i = 0; i < s->n; i++)
+        u_free[i] = V;
+}
+
+void ctm_impose_profile(struct ctm_state *s, const struct params *p, int first, int count,
+                        const double *ref)
+{
+    const double V = p->v_kmh;
+    double u_next = V; /* U_{i+1} of the recursion; V above the head (eq. Uhead) */
+    for (int i = first + count - 2; i >= first - 1; i--) {
+        int j = i + 1; /* the cell whose density is steered */
+        if (i < 0)
+            break;
+        if (i >= s->n) {
+            u_next = V;
+            continue;
+        }
+        double rho_next = j < s->n ? s->rho[j] : 0.0;
+        double u = V;
+        if (j < s->n && s->rho[i] > 0.0) {
+            /* eq. (Ubody), with the target of the cell being filled (i+1):
+             * what i must send so that i+1 holds ref after sending on. */
+            double frac = (ref[j - first] - (V - u_next) / V * rho_next) / s->rho[i];
+            u = V * min_of(1.0, max_of(0.0, frac));
+        }
+        if (u < s->u_free[i])
+            s->u_free[i] = u;
+        u_next = u;
+    }
+}
+
+/* What a cell can send: min(U_i rho_i, Q(rho_i)), Q as in ctm_capacity
+ * with its cell-independent terms computed once per step. */
+struct send_terms {
+    double w, drop_base, alpha, cap_free;
+};
+
+static inline double cell_send(const struct send_terms *st, double rho, double u_free)
+{
+    double capacity = min_of(st->w * (st->drop_base - st->alpha * rho), st->cap_free);
+    return min_of(u_free * rho, capacity);
+}
+
+VECTOR_CLONES void ctm_step(struct ctm_state *s, const struct params *p, double demand_vehh,
+                            double supply_out_vehh)
+{
+    const int n = s->n;
+    const double T_h = p->step_s / 3600.0;
+    const double dt_dx = T_h / p->cell_km;
+    const double W = p->w_kmh, P = p->p_jam;
+    /* ctm_capacity's terms that do not depend on the cell */
+    const double cap_free = p->v_kmh * p->sigma;
+    const double drop_base = P - (1.0 - p->alpha) * p->sigma;
+    double *rho = s->rho, *f = s->flow;
+
+    /* entry from the queue: demand + n_0/T, capacity, supply of cell 0 */
+    double entry = demand_vehh + s->queue / T_h;
+    entry = min_of(entry, cap_free);
+    entry = min_of(entry, W * (P - rho[0]));
+    f[0] = max_of(entry, 0.0);
+    /* Flows first (cell i's outflow needs rho[i] and rho[i+1] of time t),
+     * then speeds and densities: loops without branches, which the
+     * compiler vectorises. */
+    const struct send_terms st = {W, drop_base, p->alpha, cap_free};
+    const double *u_free = s->u_free;
+    for (int i = 0; i + 1 < n; i++)
+        f[i + 1] = max_of(min_of(cell_send(&st, rho[i], u_free[i]), W * (P - rho[i + 1])), 0.0);
+    f[n] = max_of(min_of(cell_send(&st, rho[n - 1], u_free[n - 1]), supply_out_vehh), 0.0);
+    double *speed = s->speed;
+    for (int i = 0; i < n; i++) {
+        double r = rho[i], u = u_free[i];
+        bool occupied = r > 0.0;
+        double v = f[i + 1] / (occupied ? r : 1.0);
+        speed[i] = occupied ? v : u;
+        rho[i] = r + dt_dx * (f[i] - f[i + 1]);
+    }
+    s->queue += (demand_vehh - f[0]) * T_h;
+    if (s->queue < 0.0) /* rounding only: entry <= demand + n_0/T */
+        s->queue = 0.0;
+    s->entered += f[0] * T_h;
+    s->left += f[n] * T_h;
+    s->demand += demand_vehh * T_h;
+}
+
+double ctm_vehicles(const struct ctm_state *s, const struct params *p)
+{
+    return sum_of(s->rho, s->n) * p->cell_km;
+}

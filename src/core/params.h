@@ -1,0 +1,178 @@
+/*
+ * params.h - the read-only description of one experiment ("the plan").
+ *
+ * Every number the model, the random draw, the estimator and the
+ * controller use lives here, in the units given beside it.  A params is
+ * filled by the scenario reader (scenario.c), checked once by
+ * params_check(), and then shared read-only by every run that uses it.
+ * Densities are per km over both lanes, flows veh/h over both lanes.
+ */
+#ifndef CAVSIM_PARAMS_H
+#define CAVSIM_PARAMS_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "util/diag.h"
+
+#define PARAMS_MAX_CELLS 1000
+#define PARAMS_MAX_WAVES 16
+#define PARAMS_NAME_MAX 64
+#define PARAMS_MAX_PASS 16
+
+/* The five cases of the paper's Table I. */
+enum control_case {
+    CASE_NONE = 0,   /* no sensors, no actuators                     */
+    CASE_PREDEFINED, /* probes and actuators sense                   */
+    CASE_ADAPTIVE,   /* predefined plus CAVs triggered near congestion */
+    CASE_ALL,        /* every CAV senses                             */
+    CASE_FULL,       /* every cell is measured                       */
+    CASE_COUNT
+};
+
+const char *control_case_name(enum control_case c);
+/* Returns the case for name, or -1 if name is not one of the five. */
+int control_case_parse(const char *name);
+
+struct params {
+    char name[PARAMS_NAME_MAX]; /* scenario name, for output            */
+
+    /* road and discretisation */
+    double road_km;    /* l, length of the observed segment, km       */
+    double cell_km;    /* L, cell length, km                           */
+    double step_s;     /* T, time step, s                              */
+    double duration_h; /* t_sim, simulated time, h                     */
+
+    /* fundamental diagram (triangular, with capacity drop) */
+    double v_kmh; /* V, free-flow speed, km/h                     */
+    double w_kmh; /* W, congestion wave speed, km/h               */
+    double sigma; /* critical density, veh/km                     */
+    double p_jam; /* P, jam density, veh/km                       */
+    double alpha; /* capacity-drop parameter, [0, 1]              */
+
+    /* moving bottleneck and control */
+    double sigma_b;         /* density that a slow CAV does not pass, veh/km */
+    double u_min_kmh;       /* lowest commanded actuator speed, km/h        */
+    double delta_km;        /* trigger distance, km                         */
+    double wave_detect_rho; /* a congested run of rho_hat is tracked as a wave
+                               only when its densest cell reaches this, veh/km */
+    int rho_bar_as_printed; /* 1: eq. (um)'s rho_bar divides the sum over i_y..i_h by
+                               i_h - i_y as the paper prints it; 0: the mean */
+    double jam_speed_kmh;   /* a congested cell whose measured mean speed is at least
+                               this is a moving queue, not a jam; 0: off, km/h */
+
+    /* the controller's model of a slowed actuator, measured on the plant
+       (cavsim calibrate); n_pass = 0: the CTM's (V - u)(sigma - sigma_b) */
+    int n_pass;                         /* points of pass_u_kmh                 */
+    double pass_u_kmh[PARAMS_MAX_PASS]; /* actuator speeds u, increasing, km/h    */
+    int n_pass_flows;                   /* points of pass_vehh (= n_pass)       */
+    double pass_vehh[PARAMS_MAX_PASS];  /* flow passing it, in its frame, veh/h */
+    int actuator_lane;                  /* lane a commanded actuator holds (SUMO):
+                                           0 right, 1 left                       */
+    char model_plant[PARAMS_NAME_MAX];  /* the plant the passing-flow table and
+                                           jam_speed_kmh were measured on ("ctm",
+                                           "sumo"); on another plant the controller
+                                           uses the CTM's own law and densities only.
+                                           "any": on every plant               */
+
+    /* guards (docs/MODEL.md section 7); 0 turns each off */
+    double guard_entry_km;    /* no actuator is commanded closer than this to x = 0, km */
+    double release_timeout_s; /* an actuator commanded this long is released, s          */
+    int release_free_steps;   /* ... or once no measured cell ahead of it (up to its
+                                 wave's head) was congested for this many steps         */
+    int release_at_tail;      /* 1: an actuator that cannot dissolve its wave is not
+                              driven into it: released before it meets the tail       */
+
+    /* demand and initial state */
+    double q0_vehh;        /* mean inflow q0-bar, veh/h               */
+    double inflow_block_s; /* inflow is piecewise constant over this   */
+    double inflow_spread;  /* q_in = q0 * U[1 - s, 1 + s]             */
+    double rho0_spread;    /* rho_i(0) = q0/V * U[1 - s, 1 + s]       */
+
+    /* stop-and-go waves entering from downstream */
+    int waves_min, waves_max;                  /* number of waves per run, inclusive */
+    double wave_start_max_h;                   /* t_k ~ U[0, this]                 */
+    double wave_rho_c_min, wave_rho_c_max;     /* rho_c^k ~ U[min, max]       */
+    double wave_spill_min_s, wave_spill_max_s; /* tau_k ~ U[min, max]     */
+
+    /* connected automated vehicles */
+    double gap_km;     /* G, mean spacing between CAVs in free flow    */
+    double p_probe;    /* p_p                                          */
+    double p_actuator; /* p_a                                          */
+
+    /* the sensing channel between plant and estimator (src/channel.c,
+       docs/MODEL.md section 10); every key at 0: exact messages, at once */
+    double noise;           /* relative sd of the log-normal noise on a reported density */
+    double noise_abs_vehkm; /* sd of the additive Gaussian noise on it, veh/km       */
+    int count_noise;        /* 1: the CTM plant reports Poisson(rho L) / L (counts)   */
+    double p_loss;          /* probability that a message is lost (good state)        */
+    double ge_p_gb;         /* Gilbert-Elliott: P(good -> bad) per step; 0: no bursts */
+    double ge_p_bg;         /* P(bad -> good) per step: mean burst 1 / ge_p_bg steps  */
+    double ge_loss_bad;     /* probability that a message is lost in the bad state    */
+    int latency_steps;      /* k: a message measured at t arrives at t + k T          */
+    int commands_exact;     /* 1: speed commands bypass the channel (0: lost, late)   */
+    double trigger_margin;  /* robust trigger: rho_hat > sigma + this, veh/km         */
+    int trigger_steps;      /* ... for this many steps in a row (0, 1: the paper's)   */
+
+    /* the estimator (docs/MODEL.md section 11) */
+    char observer[PARAMS_NAME_MAX]; /* "paper" (Sec. IV-A) or "enkf"              */
+    int enkf_members;               /* ensemble size N                             */
+    double enkf_model_sd;           /* sd of the model error added per cell and step, veh/km */
+    double enkf_obs_sd;             /* sd of a reported density it assumes, veh/km  */
+    double enkf_obs_rel;            /* ... plus this share of the reported value   */
+    double enkf_loc_km;             /* localisation: Gaspari-Cohn half-width c, km  */
+
+    /* run */
+    uint64_t seed; /* base seed of the random draw                 */
+    /* the most a run's per-step tables (density, estimate, cavs, waves) may
+     * hold together, MB (10^6 bytes): a run stops (exit 1) before it fills
+     * a disk.  A file may lower it; only the command line raises it above
+     * PARAMS_MAX_OUTPUT_MB (scenario_check_trust). */
+    double max_output_mb;
+
+    /* derived by params_check(): */
+    int n_cells; /* N = l / L                                    */
+    int n_steps; /* t_sim / T                                    */
+};
+
+/* Fill p with the paper's values (Table II and MODEL_NOTES defaults). */
+void params_default(struct params *p);
+
+/*
+ * Check ranges and consistency and fill the derived fields.  On failure
+ * returns CAV_EINVAL with d->field naming the offending key (the
+ * scenario's key spelling) and d->reason saying why.
+ */
+int params_check(struct params *p, struct diag *d);
+
+/* The keys a failed check on key also depends on, comma-separated, or "":
+ * e.g. "step_s" -> "v_kmh,w_kmh,cell_km" (the CFL condition). */
+const char *params_check_related(const char *key);
+
+/* The fastest characteristic speed of the FD, max(V, W), km/h: the CFL
+ * condition is T * params_max_wave_speed(p) <= L. */
+double params_max_wave_speed(const struct params *p);
+
+/* Derived quantities of the fundamental diagram. */
+double params_capacity(const struct params *p);                     /* V*sigma, veh/h   */
+double params_rho_discharge(const struct params *p, double rho_c);  /* rho_d */
+double params_lambda_d(const struct params *p);                     /* head speed, km/h (<0) */
+double params_rho_bottleneck(const struct params *p, double u_kmh); /* rho_b */
+/* Flow passing an actuator held at u, in its frame, veh/h: the scenario's
+ * measured table (linear between its points, flat beyond them) or the
+ * CTM's (V - u)(sigma - sigma_b). */
+double params_pass_flow(const struct params *p, double u_kmh);
+/* p as the estimator and controller use it on plant `plant` ("ctm",
+ * "sumo"): without the measured model when it was measured on another. */
+void params_for_plant(struct params *p, const char *plant);
+double params_tts_min(const struct params *p); /* q0/V * l * t_sim */
+
+/* The estimators of the observer key. */
+/* The default of max_output_mb: 1 GB, 40 times a paper run (25 MB). */
+#define PARAMS_MAX_OUTPUT_MB 1024.0
+
+enum observer_kind { OBSERVER_PAPER = 0, OBSERVER_ENKF, OBSERVER_COUNT };
+const char *observer_kind_name(enum observer_kind k); /* "paper", "enkf", "?" */
+int observer_kind_parse(const char *name);            /* the kind, or -1        */
+
+#endif

@@ -1,0 +1,486 @@
+/*
+ * experiment.c - the closed loop of one run (see experiment.h).
+ *
+ * Per step t:
+ *   1. observe the plant (truth rho(t), CAVs);
+ *   2. the base sensing set reports: rho_hat takes their cells;
+ *   3. adaptive case: CAVs near estimated congestion switch on and report;
+ *   4. the tracker re-finds the waves on rho_hat(t);
+ *   5. the controller sets actuator speeds;
+ *   6. rows are written, the plant is commanded and advanced;
+ *   7. the observer predicts rho_hat(t + T), the tracker moves its heads.
+ */
+#include "experiment/experiment.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "control/controller.h"
+#include "estimation/observer.h"
+#include "estimation/sensing.h"
+#include "estimation/tracker.h"
+#include "estimation/trigger.h"
+
+/* Scratch arrays of one run, allocated once. */
+struct loop_work {
+    bool *sensing;                         /* [max CAVs] */
+    double *u_kmh;                         /* [max CAVs] */
+    int *ids;                              /* [max CAVs] */
+    int *focus;                            /* [max CAVs] each actuator's focus wave */
+    int *bottleneck_cell;                  /* [max CAVs] */
+    struct observer_bottleneck *commanded; /* [max CAVs] */
+    double *last_u;                        /* [draw CAVs] speed commanded at the last step, by id */
+    struct controller_memory *mem;         /* [draw CAVs] the controller's guards, by id */
+    struct sensing *sn;                    /* a real channel or the EnKF; NULL: exact (sense) */
+};
+
+static void work_free(struct loop_work *w)
+{
+    free(w->sensing);
+    free(w->u_kmh);
+    free(w->ids);
+    free(w->focus);
+    free(w->bottleneck_cell);
+    free(w->commanded);
+    free(w->last_u);
+    free(w->mem);
+    sensing_free(w->sn);
+}
+
+static int work_alloc(struct loop_work *w, int n_cavs)
+{
+    size_t m = (size_t)(n_cavs > 0 ? n_cavs : 1);
+    w->sensing = calloc(m, sizeof *w->sensing);
+    w->u_kmh = calloc(m, sizeof *w->u_kmh);
+    w->ids = calloc(m, sizeof *w->ids);
+    w->focus = calloc(m, sizeof *w->focus);
+    w->bottleneck_cell = calloc(m, sizeof *w->bottleneck_cell);
+    w->commanded = calloc(m, sizeof *w->commanded);
+    w->last_u = calloc(m, sizeof *w->last_u);
+    w->mem = calloc(m, sizeof *w->mem);
+    if (!w->sensing || !w->u_kmh || !w->ids || !w->bottleneck_cell || !w->commanded || !w->last_u ||
+        !w->mem || !w->focus) {
+        work_free(w);
+        return CAV_ENOMEM;
+    }
+    return CAV_OK;
+}
+
+double experiment_plain_ratio(double x, double x_unc)
+{
+    return x_unc > 0.0 ? x / x_unc : NAN; /* NaN inputs give NaN */
+}
+
+double experiment_delay_ratio(double tts, double tts_unc, double tts_min)
+{
+    double denom = tts_unc - tts_min;
+    if (!(denom >= EXPERIMENT_REMOVABLE_MIN_VEH_H)) /* also NaN inputs */
+        return NAN;
+    return (tts - tts_min) / denom;
+}
+
+static void write_cells(struct csv_writer *w, double t_s, const double *rho, int n)
+{
+    for (int i = 0; i < n; i++) {
+        csv_field_num(w, t_s, 10);
+        csv_field_int(w, i);
+        csv_field_num(w, rho[i], 10);
+        csv_row_end(w);
+    }
+}
+
+static void write_cavs(struct csv_writer *w, double t_s, const struct plant_view *v,
+                       const double *u, const bool *sensing)
+{
+    for (int k = 0; k < v->n_cavs; k++) {
+        csv_field_num(w, t_s, 10);
+        csv_field_int(w, v->cavs[k].id);
+        csv_field_str(w, cav_type_name(v->cavs[k].type));
+        csv_field_num(w, v->cavs[k].y_km, 10);
+        csv_field_num(w, v->cavs[k].v_kmh, 10);
+        csv_field_num(w, u[k], 10);
+        csv_field_int(w, sensing[k]);
+        csv_row_end(w);
+    }
+}
+
+static void write_wave(struct csv_writer *w, double t_s, int id, int tail, int head, double z_km,
+                       double rho_c, const char *source)
+{
+    csv_field_num(w, t_s, 10);
+    csv_field_int(w, id);
+    csv_field_int(w, tail);
+    csv_field_int(w, head);
+    csv_field_num(w, z_km, 10);
+    csv_field_num(w, rho_c, 10);
+    csv_field_str(w, source);
+    csv_row_end(w);
+}
+
+static void write_waves(struct csv_writer *w, double t_s, const struct plant_view *v,
+                        const struct tracker *tr)
+{
+    for (int k = 0; k < v->n_waves; k++)
+        write_wave(w, t_s, v->waves[k].id, v->waves[k].tail_cell, v->waves[k].head_cell,
+                   v->waves[k].head_km, v->waves[k].rho_c, "plant");
+    for (int k = 0; k < tr->n; k++)
+        write_wave(w, t_s, tr->w[k].id, tr->w[k].tail_cell, tr->w[k].head_cell, tr->w[k].z_km,
+                   tr->w[k].rho_c, "tracker");
+}
+
+/* The second guard of max_output_mb (the first, run_output_check_size,
+ * refuses a run whose size must pass it): after a step's rows, the tables
+ * together against the limit.  Only whole rows are ever written, so a run
+ * stopped here leaves whole rows.  CAV_OK, or CAV_EIO naming the largest
+ * table. */
+static int output_guard(const struct run_outputs *out, const struct params *p, double t_s,
+                        struct diag *d)
+{
+    struct csv_writer *const w[4] = {out->density, out->estimate, out->cavs, out->waves};
+    double total = 0.0, most = -1.0;
+    const char *largest = NULL;
+    for (int k = 0; k < 4; k++) {
+        long pos = w[k] && w[k]->f ? ftell(w[k]->f) : -1;
+        if (pos < 0)
+            continue;
+        total += (double)pos;
+        if ((double)pos > most) {
+            most = (double)pos;
+            largest = w[k]->path;
+        }
+    }
+    if (total <= p->max_output_mb * 1e6)
+        return CAV_OK;
+    return diag_set(d, CAV_EIO, largest, 0, "max_output_mb",
+                    "the run's tables passed the output limit of %g MB at t = %g s: stopped, "
+                    "whole rows kept (--set max_output_mb=N to allow more)",
+                    p->max_output_mb, t_s);
+}
+
+/* Each sensing CAV's cells go to o (a cell two CAVs cover twice). */
+static void report(const struct params *p, const struct plant_view *v, const bool *sensing,
+                   struct observer *o)
+{
+    for (int k = 0; k < v->n_cavs; k++) {
+        if (!sensing[k])
+            continue;
+        int first, last;
+        trigger_reported_cells(p, v->cavs[k].y_km, &first, &last);
+        for (int i = first; i <= last; i++)
+            observer_measure(o, i, v->rho[i], v->speed ? v->speed[i] : NAN);
+    }
+}
+
+/* Steps 2-3: fill the sensing flags and feed the measured cells to o;
+ * returns the messages sent. */
+static int sense(enum control_case c, const struct params *p, const struct plant_view *v,
+                 struct observer *o, struct loop_work *w)
+{
+    if (w->sn) /* a sensing channel: noise, loss, latency, other observers */
+        return sensing_step(w->sn, c, p, v, o, w->sensing);
+    observer_begin(o);
+    trigger_base(c, v->cavs, v->n_cavs, w->sensing);
+    if (c == CASE_FULL) { /* every cell reports, whoever is there */
+        for (int i = 0; i < v->n_cells; i++)
+            observer_measure(o, i, v->rho[i], v->speed ? v->speed[i] : NAN);
+        return v->n_cells;
+    }
+    report(p, v, w->sensing, o);
+    if (c == CASE_ADAPTIVE && trigger_adaptive(p, v->cavs, v->n_cavs, o->est.rho, w->sensing) > 0)
+        report(p, v, w->sensing, o);
+    int reports = 0;
+    for (int k = 0; k < v->n_cavs; k++)
+        reports += w->sensing[k];
+    return reports;
+}
+
+/* What one run holds: the plant, the estimator, the tracker, the scratch arrays. */
+struct loop {
+    struct plant plant;
+    struct observer o;
+    struct tracker tr;
+    struct loop_work w;
+    struct plant_view v;
+};
+
+/* The estimator, tracker and scratch arrays of a run on an opened plant;
+ * on failure nothing of them is left allocated (the plant stays open). */
+static int loop_init(struct loop *L, const struct params *p, const struct draw *dr,
+                     const char *plant_name, struct diag *d)
+{
+    int rc;
+    if (observer_init(&L->o, p) != CAV_OK)
+        return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory for the observer");
+    if (work_alloc(&L->w, dr->n_cavs) != CAV_OK) {
+        rc = diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory for the run");
+        goto out_observer;
+    }
+    if ((rc = sensing_open(&L->w.sn, p, dr, plant_name, d)) != CAV_OK)
+        goto out_work;
+    tracker_init(&L->tr);
+    for (int j = 0; j < dr->n_cavs; j++)
+        L->w.last_u[j] = p->v_kmh;
+    controller_memory_init(L->w.mem, dr->n_cavs);
+    return CAV_OK;
+out_work:
+    work_free(&L->w);
+out_observer:
+    observer_release(&L->o);
+    return rc;
+}
+
+static void loop_release(struct loop *L)
+{
+    work_free(&L->w);
+    observer_release(&L->o);
+    L->plant.ops->destroy(L->plant.impl);
+}
+
+/* Step 4: the CAVs' ids, and the tracker re-finds the waves on rho_hat(t)
+ * (under control, knowing the cells where actuators act as bottlenecks). */
+static void track(bool control, const struct params *p, struct loop *L)
+{
+    struct loop_work *w = &L->w;
+    const struct plant_view *v = &L->v;
+    int n_bn = 0;
+    for (int k = 0; k < v->n_cavs; k++) {
+        w->ids[k] = v->cavs[k].id;
+        if (controller_acts_as_bottleneck(p, w->last_u[w->ids[k]], v->cavs[k].v_kmh))
+            w->bottleneck_cell[n_bn++] = ctm_cell_of(p, v->cavs[k].y_km);
+    }
+    if (control)
+        tracker_update(&L->tr, p, L->o.est.rho, L->o.measured, L->o.speed, w->bottleneck_cell,
+                       n_bn);
+    else
+        tracker_update(&L->tr, p, L->o.est.rho, L->o.measured, L->o.speed, NULL, 0);
+}
+
+/* Step 5: the actuators' speeds (V for all without control); returns how
+ * many of them are commanded below V (w->commanded, for the prediction). */
+static int control_speeds(bool control, const struct params *p, double t_s, struct loop *L)
+{
+    struct loop_work *w = &L->w;
+    const struct plant_view *v = &L->v;
+    if (!control) {
+        for (int k = 0; k < v->n_cavs; k++)
+            w->u_kmh[k] = p->v_kmh;
+        return 0; /* no actuator was ever commanded below V: none acts as a bottleneck */
+    }
+    struct controller_input in = {v->cavs, v->n_cavs, L->o.est.rho, L->o.measured,
+                                  &L->tr,  t_s,       w->mem};
+    controller_compute(p, &in, w->u_kmh, w->focus);
+    controller_remember(p, &in, w->u_kmh, w->focus, w->mem);
+    int n = 0;
+    for (int k = 0; k < v->n_cavs; k++) {
+        w->last_u[w->ids[k]] = w->u_kmh[k];
+        if (w->u_kmh[k] < p->v_kmh)
+            w->commanded[n++] = (struct observer_bottleneck){v->cavs[k].y_km, w->u_kmh[k]};
+    }
+    return n;
+}
+
+/* Step 6: this step's rows of the tables asked for, then the size limit. */
+static int write_rows(const struct run_outputs *out, const struct params *p, double t_s,
+                      const struct loop *L, struct diag *d)
+{
+    if (!out)
+        return CAV_OK;
+    if (out->density)
+        write_cells(out->density, t_s, L->v.rho, L->v.n_cells);
+    if (out->estimate)
+        write_cells(out->estimate, t_s, L->o.est.rho, L->v.n_cells);
+    if (out->cavs)
+        write_cavs(out->cavs, t_s, &L->v, L->w.u_kmh, L->w.sensing);
+    if (out->waves)
+        write_waves(out->waves, t_s, &L->v, &L->tr);
+    return output_guard(out, p, t_s, d);
+}
+
+/* The speeds and sensing flags go to the plant (through the channel's uplink, if any). */
+static int command(const struct params *p, struct loop *L, struct diag *d)
+{
+    struct plant_command cmd = {L->v.n_cavs, L->w.ids, L->w.u_kmh, L->w.sensing};
+    return L->plant.ops->command(L->plant.impl, sensing_command(L->w.sn, p, &cmd), d);
+}
+
+/* Step 7: the observer predicts rho_hat(t + T), the tracker moves its heads. */
+static void predict(const struct params *p, int n_commanded, int step, struct loop *L)
+{
+    observer_predict(&L->o, p, &L->tr, L->w.commanded, n_commanded);
+    sensing_predict(L->w.sn, &L->o, p, &L->tr, L->w.commanded, n_commanded, step);
+    tracker_predict(&L->tr, p);
+}
+
+/* The run's totals, read from the plant after its last step. */
+static int finish(const struct params *p, double sq_err, struct loop *L, struct run_result *res,
+                  struct diag *d)
+{
+    int rc = L->plant.ops->observe(L->plant.impl, &L->v, d);
+    if (rc != CAV_OK)
+        return rc;
+    const struct plant_view *v = &L->v;
+    res->tts_veh_h = v->tts_veh_h;
+    res->tts_min_veh_h = params_tts_min(p);
+    res->veh_in = v->entered_veh;
+    res->veh_out = v->left_veh;
+    res->queue_end_veh = v->queue_veh;
+    res->rmse = sqrt(sq_err / ((double)p->n_steps * p->n_cells));
+    res->fuel_kg = v->fuel_g / 1000.0;
+    res->co2_kg = v->co2_g / 1000.0;
+    return CAV_OK;
+}
+
+int experiment_run(const struct params *p, const struct draw *dr, enum control_case c,
+                   const struct plant_factory *pf, const struct run_outputs *out,
+                   struct run_result *res, struct diag *d)
+{
+    struct timespec t0, t1;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    memset(res, 0, sizeof *res);
+    struct loop L = {0};
+    int rc = pf->open(pf->ctx, p, dr, &L.plant, d);
+    struct params on_plant = *p; /* what estimator and controller know of this plant */
+    params_for_plant(&on_plant, pf->name);
+    p = &on_plant;
+    if (rc != CAV_OK)
+        return rc;
+    if ((rc = loop_init(&L, p, dr, pf->name, d)) != CAV_OK) {
+        L.plant.ops->destroy(L.plant.impl);
+        goto out_time;
+    }
+    const bool control = c != CASE_NONE;
+    double sq_err = 0.0;
+
+    for (int step = 0; step < p->n_steps; step++) {
+        double t_s = step * p->step_s;
+        if ((rc = L.plant.ops->observe(L.plant.impl, &L.v, d)) != CAV_OK)
+            goto out;
+        res->messages += sense(c, p, &L.v, &L.o, &L.w);
+        track(control, p, &L);
+        int n_commanded = control_speeds(control, p, t_s, &L);
+        sq_err += observer_squared_error(&L.o, L.v.rho);
+        if ((rc = write_rows(out, p, t_s, &L, d)) != CAV_OK)
+            goto out;
+        if ((rc = command(p, &L, d)) != CAV_OK)
+            goto out;
+        if ((rc = L.plant.ops->advance(L.plant.impl, d)) != CAV_OK)
+            goto out;
+        predict(p, n_commanded, step, &L);
+    }
+    rc = finish(p, sq_err, &L, res, d);
+out:
+    loop_release(&L);
+out_time:
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    res->wall_s = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+    return rc;
+}
+
+double experiment_removable_ratio(double tts, double tts_unc, double tts_free)
+{
+    double denom = tts_unc - tts_free;
+    if (!(denom >= EXPERIMENT_REMOVABLE_MIN_VEH_H)) /* also NaN inputs */
+        return NAN;
+    return (tts - tts_free) / denom;
+}
+
+/* The plant alone, nobody commanded: TTS is all the no-control case
+ * yields when nothing else is wanted (no observer, tracker or outputs). */
+static int run_plant_only(const struct params *p, const struct draw *dr,
+                          const struct plant_factory *pf, double *tts, struct diag *d)
+{
+    struct plant plant = {0};
+    struct plant_view v = {0};
+    const struct plant_command nobody = {0, NULL, NULL, NULL};
+    int rc = pf->open(pf->ctx, p, dr, &plant, d);
+    if (rc != CAV_OK)
+        return rc;
+    for (int step = 0; step < p->n_steps && rc == CAV_OK; step++) {
+        if ((rc = plant.ops->observe(plant.impl, &v, d)) == CAV_OK &&
+            (rc = plant.ops->command(plant.impl, &nobody, d)) == CAV_OK)
+            rc = plant.ops->advance(plant.impl, d);
+    }
+    if (rc == CAV_OK && (rc = plant.ops->observe(plant.impl, &v, d)) == CAV_OK)
+        *tts = v.tts_veh_h;
+    plant.ops->destroy(plant.impl);
+    return rc;
+}
+
+int experiment_free_tts(const struct params *p, const struct draw *dr,
+                        const struct plant_factory *pf, double *tts, struct diag *d)
+{
+    struct draw free_dr; /* shares dr's arrays: never released */
+    draw_without_waves(dr, &free_dr);
+    *tts = 0.0;
+    return run_plant_only(p, &free_dr, pf, tts, d);
+}
+
+void experiment_ratios(enum control_case c, const struct experiment_refs *refs,
+                       struct experiment_measurement *m)
+{
+    m->tts_unc_veh_h = refs->tts_unc_veh_h;
+    m->tts_free_veh_h = refs->tts_free_veh_h;
+    m->delay_ratio = c == CASE_NONE ? 1.0
+                                    : experiment_delay_ratio(m->res.tts_veh_h, refs->tts_unc_veh_h,
+                                                             m->res.tts_min_veh_h);
+    /* case none: tts == tts_unc, so exactly 1 where defined */
+    m->removable_ratio =
+        experiment_removable_ratio(m->res.tts_veh_h, refs->tts_unc_veh_h, refs->tts_free_veh_h);
+    m->fuel_ratio = experiment_plain_ratio(m->res.fuel_kg, refs->fuel_unc_kg);
+    m->co2_ratio = experiment_plain_ratio(m->res.co2_kg, refs->co2_unc_kg);
+}
+
+void experiment_refs_take_unc(struct experiment_refs *refs, const struct run_result *res)
+{
+    refs->have_unc = true;
+    refs->tts_unc_veh_h = res->tts_veh_h;
+    refs->fuel_unc_kg = res->fuel_kg;
+    refs->co2_unc_kg = res->co2_kg;
+}
+
+/* Label the next run of pf "prefix/what", or "what" without a prefix. */
+static int label_next(const struct plant_factory *pf, const char *prefix, const char *what,
+                      struct diag *d)
+{
+    if (!prefix)
+        return plant_factory_label(pf, what, d);
+    char label[256];
+    snprintf(label, sizeof label, "%s/%s", prefix, what);
+    return plant_factory_label(pf, label, d);
+}
+
+int experiment_measure_labelled(const struct params *p, const struct draw *dr, enum control_case c,
+                                const struct plant_factory *pf, const struct run_outputs *out,
+                                const char *label_prefix, struct experiment_refs *refs,
+                                struct experiment_measurement *m, struct diag *d)
+{
+    int rc = label_next(pf, label_prefix, control_case_name(c), d);
+    if (rc == CAV_OK)
+        rc = experiment_run(p, dr, c, pf, out, &m->res, d);
+    if (rc == CAV_OK && c == CASE_NONE)
+        experiment_refs_take_unc(refs, &m->res);
+    if (rc == CAV_OK && !refs->have_unc) {
+        struct run_result unc;
+        if ((rc = label_next(pf, label_prefix, "none", d)) == CAV_OK &&
+            (rc = experiment_run(p, dr, CASE_NONE, pf, NULL, &unc, d)) == CAV_OK)
+            experiment_refs_take_unc(refs, &unc);
+    }
+    if (rc == CAV_OK && !refs->have_free) {
+        if ((rc = label_next(pf, label_prefix, "nowaves", d)) == CAV_OK &&
+            (rc = experiment_free_tts(p, dr, pf, &refs->tts_free_veh_h, d)) == CAV_OK)
+            refs->have_free = true;
+    }
+    if (rc == CAV_OK)
+        experiment_ratios(c, refs, m);
+    return rc;
+}
+
+int experiment_measure(const struct params *p, const struct draw *dr, enum control_case c,
+                       const struct plant_factory *pf, const struct run_outputs *out,
+                       struct experiment_refs *refs, struct experiment_measurement *m,
+                       struct diag *d)
+{
+    return experiment_measure_labelled(p, dr, c, pf, out, NULL, refs, m, d);
+}

@@ -1,0 +1,62 @@
+/*
+ * calibrate.h - measuring the SUMO network's traffic against the CTM.
+ *
+ * sumo_calibrate() runs a few short SUMO experiments on the network and
+ * vehicle types of the options (the same files the SUMO plant uses) and
+ * writes one CSV row per measured quantity, beside the CTM value it
+ * corresponds to (docs/SUMO.md has the table and how it was used):
+ *
+ *   free-flow speed and capacity   saturated demand from the entry stretch,
+ *                                  best 5-min flow at x = 2.5 km
+ *   queue discharge, jam density,  a standing jam made by closing the gate
+ *   head (wave) speed              for 4 min, then opened
+ *   flow past a slowed actuator    one CAV held at 10, 20, 30, 50, 70 km/h
+ *                                  in the right and in the left lane under
+ *                                  saturated demand: the passing flow in its
+ *                                  frame, the controller's q_pass(u)
+ *                                  (scenario keys pass_u_kmh, pass_vehh)
+ *   a plant wave                   the SUMO plant with one draw wave: how far
+ *                                  upstream the jam gets and how fast
+ *
+ * The columns are quantity,value,unit,ctm,comment.  Nothing is printed;
+ * rows are flushed as they are measured.  Takes about 30-60 s with libsumo.
+ */
+#ifndef CAVSIM_CALIBRATE_H
+#define CAVSIM_CALIBRATE_H
+
+#include <stdio.h>
+
+#include "util/diag.h"
+#include "core/params.h"
+#include "plant/sumo_options.h"
+
+#define CAL_PASS_POINTS 5
+
+/* The measured figures, also returned to the caller (NaN where an
+ * experiment could not tell). */
+struct sumo_calibration {
+    double v_free_kmh;                    /* mean speed in free flow                     */
+    double capacity_vehh;                 /* best sustained 5-min flow, both lanes        */
+    double discharge_vehh;                /* flow out of a standing jam                   */
+    double jam_density;                   /* veh/km, both lanes, inside the standing jam  */
+    double head_speed_kmh;                /* speed of the jam's downstream end (< 0: upstream) */
+    double tail_speed_kmh;                /* speed of its upstream end under the demand   */
+    double pass_u_kmh[CAL_PASS_POINTS];   /* 10, 20, 30, 50, 70 km/h          */
+    double pass_vehh[2][CAL_PASS_POINTS]; /* passing an actuator held at u, in
+                                             its frame; [lane]: 0 right, 1 left */
+    double downstream_vehh[2][CAL_PASS_POINTS]; /* flow ahead of it, at a fixed point */
+    double wave_reach_km;  /* how far upstream of x = l the plant wave's jam got */
+    double wave_speed_kmh; /* its head speed                               */
+    double wave_life_s;    /* how long it lasted                           */
+};
+
+/*
+ * Run the experiments with the SUMO of opt (backend, network, vehicle
+ * types, step) using p for the CTM side (V, sigma, W, P, alpha; p checked).
+ * Writes rows to report_csv (may be NULL) and fills out (may be NULL).
+ * Returns CAV_OK or the plant's error (CAV_EPLANT, CAV_EIO) with d filled.
+ */
+int sumo_calibrate(const struct sumo_options *opt, const struct params *p, FILE *report_csv,
+                   struct sumo_calibration *out, struct diag *d);
+
+#endif

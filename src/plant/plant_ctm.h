@@ -1,0 +1,34 @@
+/*
+ * plant_ctm.h - the CTM plant: the extended CTM with the draw's inflow,
+ * waves and CAVs as "the real road" behind the plant interface.
+ */
+#ifndef CAVSIM_PLANT_CTM_H
+#define CAVSIM_PLANT_CTM_H
+
+#include "core/ctm.h"
+#include "core/draw.h"
+#include "plant/fleet.h"
+#include "core/params.h"
+#include "plant/plant.h"
+#include "plant/waves.h"
+
+struct plant_ctm {
+    const struct params *p; /* borrowed, outlives the plant */
+    const struct draw *dr;  /* borrowed                     */
+    struct ctm_state road;
+    struct wave_set waves;
+    struct fleet fleet;
+    struct plant_wave wave_view[PARAMS_MAX_WAVES];
+    double *ref; /* [PROFILE_MAX] scratch        */
+    int step;
+    double tts_veh_h;
+};
+
+/* The CTM plant's factory (ctx unused). */
+extern const struct plant_factory plant_ctm_factory;
+
+/* Open a CTM plant on (p, dr); both must outlive it.  CAV_OK/CAV_ENOMEM. */
+int plant_ctm_open(void *ctx, const struct params *p, const struct draw *dr, struct plant *out,
+                   struct diag *d);
+
+#endif

@@ -1,0 +1,839 @@
+/*
+ * plant_sumo.c - the SUMO plant (see plant_sumo.h and docs/SUMO.md).
+ *
+ * Time: SUMO starts at 0; the initial vehicles are added at 0 and are
+ * inserted, at their positions and not yet moved, by SUMO's first step, so
+ * plant time 0 is SUMO time t0 = one step length, and an arrival at plant
+ * time tau departs at SUMO time t0 + tau.
+ *
+ * Counting: every vehicle has a slot (initial humans, arriving humans,
+ * CAVs).  A vehicle first seen on `main` has entered (unless it was placed
+ * there at t = 0); one that was on `main` at the last read and is not now
+ * has left.  demand counts the arrivals due by t, and the queue n_0 is
+ * demand - entered: the vehicles SUMO could not insert yet (its pending
+ * vehicles, up to those due within the last SUMO step).  TTS adds
+ * T * (n_0 + vehicles on main) after each step, as the CTM plant does.
+ */
+#include "plant/plant_sumo.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "plant/sumo_load.h"
+#include "plant/sumo_shim.h"
+
+#define NET_SPEED_MS 27.78 /* speed limit of every edge in sumo_net/freeway.edg.xml */
+#define MAIN_EDGE "main"
+#define GATE_EDGE "gate"
+#define EXIT_EDGE "exit"
+#define ROUTE_ID "r_main"
+#define LC_MODE_DEFAULT 1621 /* SUMO's default lane-change mode              */
+#define LC_MODE_KEEP 512     /* no own lane changes; others' gaps respected  */
+#define SPEED_MODE_SAFE 31   /* SUMO's default: safe speed, accel/decel limits */
+
+/* ---- the session: one SUMO kept across the runs of a factory -------------- */
+
+struct sumo_session {
+    struct sumo_options opt;
+    const struct sumo_shim_ops *ops;
+    struct sumo_shim *h; /* NULL until the first open, and after SUMO died */
+    bool busy;           /* a plant is open on it */
+    bool gui;            /* the SUMO at the other end shows a view (sumo-gui) */
+    char label[256];     /* names the runs' own files (plant_factory.label) */
+};
+
+static void session_drop(struct sumo_session *s)
+{
+    if (s->h)
+        s->ops->close(s->h);
+    s->h = NULL;
+}
+
+/* ---- the plant ---------------------------------------------------------- */
+
+struct gate_event {
+    double t_s; /* plant time, s */
+};
+
+struct plant_sumo {
+    struct sumo_session *s;
+    const struct params *p;
+    const struct draw *dr;
+    double dt; /* SUMO step, s                               */
+    double t0; /* SUMO time of plant time 0                  */
+    int step;
+    double cell_m;
+    double *rho;            /* [n_cells] veh/km                           */
+    double *speed;          /* [n_cells] mean speed of its vehicles, km/h (NaN: empty) */
+    struct plant_cav *cavs; /* [dr->n_cavs] on main now, downstream first */
+    int n_cavs_on;
+    /* vehicle slots: [0, n_init) initial humans, [n_init, n_init + n_h)
+     * arriving humans, then the draw's CAVs */
+    int n_init, n_h;
+    double *h_time;       /* [n_h] arrival times of the humans, s        */
+    int next_h, next_c;   /* next arrival not yet handed to SUMO         */
+    unsigned char *state; /* [slots] 0 not yet on main, 1 on main, 2 left */
+    int *stamp;           /* [slots] read that last saw it on main       */
+    int *on, n_on;        /* [slots] slots on main at the last read      */
+    int *on_next;         /* scratch                                     */
+    int read_no;
+    /* per CAV (draw index) */
+    double *cav_u;  /* commanded speed, km/h; < 0: released        */
+    int *cav_color; /* colour code last set, -1: the type's own    */
+    int *cav_lane;  /* lane index at the last read, -1: not on main */
+    /* waves */
+    double gate_speed[PARAMS_MAX_WAVES]; /* m/s while wave k spills back */
+    struct gate_event ev[2 * PARAMS_MAX_WAVES];
+    int n_ev, next_ev;
+    double gate_now; /* current gate speed limit, m/s               */
+    /* counters */
+    int added;
+    double demand, entered, left, tts;
+    int n_main;
+    char vid[32];
+    /* SUMO's own files and sumo-gui frames of this run */
+    char out_dir[SUMO_PATH_MAX];   /* "" : no --sumo-output */
+    char shots_dir[SUMO_PATH_MAX]; /* "" : no --screenshots */
+    double next_shot_s;            /* plant time of the next frame, s */
+};
+
+static int slots(const struct plant_sumo *ps)
+{
+    return ps->n_init + ps->n_h + ps->dr->n_cavs;
+}
+
+static int plant_fail(struct plant_sumo *ps, struct diag *d, const char *what)
+{
+    struct sumo_session *s = ps->s;
+    const char *msg = s->h ? s->ops->last_error(s->h) : "no SUMO";
+    int rc = diag_set(d, CAV_EPLANT, NULL, 0, NULL, "SUMO (%s) %s failed: %s", s->ops->name, what,
+                      msg && *msg ? msg : "unknown error");
+    /* a dead SUMO is dropped; the next open starts a new one */
+    session_drop(s);
+    return rc;
+}
+
+/* sumo-gui: find out whether the SUMO at the other end shows a view; if
+ * so, frame the second half of the segment and the gate, where the waves
+ * meet the actuators.  Frames need a view. */
+static int gui_prepare(struct plant_sumo *ps, struct diag *d)
+{
+    struct sumo_session *s = ps->s;
+    int yes = 0;
+    if (s->opt.backend == SUMO_BACKEND_TRACI && s->ops->gui_is_running(s->h, &yes) != SHIM_OK)
+        return plant_fail(ps, d, "asking for sumo-gui's view");
+    s->gui = yes != 0;
+    if (ps->shots_dir[0] && !s->gui)
+        return diag_set(d, CAV_EINVAL, NULL, 0, "screenshots",
+                        "the SUMO at the other end shows no view (screenshots need sumo-gui)");
+    double l_m = ps->p->road_km * 1000.0;
+    if (s->gui && !s->opt.connect_host[0] &&
+        s->ops->gui_set_boundary(s->h, 0.5 * l_m, -60.0, l_m + 150.0, 50.0) != SHIM_OK)
+        return plant_fail(ps, d, "framing the view");
+    ps->next_shot_s = 0.0;
+    return CAV_OK;
+}
+
+/* Ask sumo-gui for the frames due at plant time t (taken after SUMO's next step). */
+static int gui_frames(struct plant_sumo *ps, double t, struct diag *d)
+{
+    struct sumo_session *s = ps->s;
+    if (!ps->shots_dir[0] || t < ps->next_shot_s - 1e-9)
+        return CAV_OK;
+    char file[SUMO_PATH_MAX + 32];
+    snprintf(file, sizeof file, "%s/frame_%05.0f.png", ps->shots_dir, t);
+    if (s->ops->gui_screenshot(s->h, file, SUMO_GUI_WIDTH, SUMO_GUI_HEIGHT) != SHIM_OK)
+        return plant_fail(ps, d, "taking a screenshot");
+    while (ps->next_shot_s <= t + 1e-9)
+        ps->next_shot_s += s->opt.shots_every_s;
+    return CAV_OK;
+}
+
+static const char *cav_type_id(enum cav_type t)
+{
+    switch (t) {
+    case CAV_PROBE: return "cav_probe";
+    case CAV_ACTUATOR: return "cav_actuator";
+    default: return "cav_inactive";
+    }
+}
+
+/* Colours (docs/SUMO.md): the type's own colour (code -1) unless sensing
+ * (a brighter one) or controlled (magenta). */
+enum { COL_TYPE = -1, COL_SENSE_INACTIVE, COL_SENSE_PROBE, COL_SENSE_ACTUATOR, COL_CONTROLLED };
+static const int colour_rgb[][3] = {
+    {255, 230, 0}, /* a triggered (sensing) inactive CAV: yellow */
+    {0, 255, 0},   /* a sensing probe: bright green              */
+    {255, 140, 0}, /* a sensing actuator: orange                 */
+    {255, 0, 255}, /* a controlled actuator: magenta             */
+};
+static const int type_rgb[][3] = {{0, 0, 0}, {0, 160, 0}, {200, 0, 0}};
+
+static const char *cav_sumo_id(struct plant_sumo *ps, int id)
+{
+    snprintf(ps->vid, sizeof ps->vid, "cav%d", id);
+    return ps->vid;
+}
+
+/* The gate speed (m/s) at which SUMO's car following passes the flow of
+ * the CTM jam, W (P - rho_c) veh/h over both lanes: on each lane a flow q
+ * at speed v needs a spacing v/q = s0 + v tau, so v = q s0 / (1 - q tau). */
+static double gate_speed_for(const struct plant_sumo *ps, double rho_c,
+                             const struct sumo_vtype_info *vt)
+{
+    const struct params *p = ps->p;
+    if (ps->s->opt.gate_speed_ms > 0.0)
+        return ps->s->opt.gate_speed_ms;
+    double q = fmax(0.0, p->w_kmh * (p->p_jam - rho_c)) / 2.0 / 3600.0; /* veh/s per lane */
+    double s0 = vt->length_m + vt->min_gap_m;
+    double den = 1.0 - q * vt->tau_s;
+    double v = den > 0.0 ? q * s0 / den : NET_SPEED_MS;
+    return fmin(NET_SPEED_MS, fmax(ps->s->opt.gate_min_speed_ms, v));
+}
+
+static int event_cmp(const void *a, const void *b)
+{
+    double x = ((const struct gate_event *)a)->t_s, y = ((const struct gate_event *)b)->t_s;
+    return (x > y) - (x < y);
+}
+
+/* Gate speed at plant time t: the lowest of the waves spilling back then. */
+static double gate_speed_at(const struct plant_sumo *ps, double t)
+{
+    double v = NET_SPEED_MS;
+    for (int k = 0; k < ps->dr->n_waves; k++) {
+        const struct draw_wave *w = &ps->dr->wave[k];
+        if (t >= w->start_s - 1e-9 && t < w->start_s + w->spill_s - 1e-9)
+            v = fmin(v, ps->gate_speed[k]);
+    }
+    return v;
+}
+
+/* Bin the vehicles on main, list the CAVs, update entered/left. */
+static int cav_by_y_desc(const void *a, const void *b)
+{
+    double x = ((const struct plant_cav *)a)->y_km, y = ((const struct plant_cav *)b)->y_km;
+    return (x < y) - (x > y);
+}
+
+static int read_main(struct plant_sumo *ps, struct diag *d)
+{
+    struct sumo_session *s = ps->s;
+    const struct params *p = ps->p;
+    int n_cells = p->n_cells;
+    for (int i = 0; i < n_cells; i++)
+        ps->rho[i] = ps->speed[i] = 0.0;
+    if (s->opt.skip_read)
+        return CAV_OK;
+    struct sumo_shim_vehicles v;
+    if (s->ops->read_edge(s->h, MAIN_EDGE, &v) != SHIM_OK)
+        return plant_fail(ps, d, "reading the vehicles on main");
+    ps->read_no++;
+    int n_next = 0;
+    ps->n_cavs_on = 0;
+    for (int k = 0; k < v.n; k++) {
+        int cell = (int)floor(v.pos_m[k] / ps->cell_m);
+        if (cell < 0)
+            cell = 0;
+        if (cell >= n_cells)
+            cell = n_cells - 1;
+        ps->rho[cell] += 1.0;
+        ps->speed[cell] += v.speed_ms[k] * 3.6;
+        long num = v.num[k];
+        int slot = -1;
+        switch (v.kind[k]) {
+        case 'i': slot = (num >= 0 && num < ps->n_init) ? (int)num : -1; break;
+        case 'h': slot = (num >= 0 && num < ps->n_h) ? ps->n_init + (int)num : -1; break;
+        case 'c':
+            if (num >= 0 && num < ps->dr->n_cavs) {
+                slot = ps->n_init + ps->n_h + (int)num;
+                struct plant_cav *c = &ps->cavs[ps->n_cavs_on++];
+                c->id = (int)num;
+                c->type = ps->dr->cav[num].type;
+                c->y_km = v.pos_m[k] / 1000.0;
+                if (c->y_km >= p->road_km)
+                    c->y_km = nextafter(p->road_km, 0.0);
+                c->v_kmh = v.speed_ms[k] * 3.6;
+                ps->cav_lane[num] = v.lane[k];
+            }
+            break;
+        default: break;
+        }
+        if (slot < 0)
+            continue; /* not ours (a vehicle added by someone else): counted, not tracked */
+        if (ps->state[slot] == 0) {
+            ps->state[slot] = 1;
+            bool initial = slot < ps->n_init || (v.kind[k] == 'c' && ps->dr->cav[num].time_s < 0.0);
+            if (!initial)
+                ps->entered += 1.0;
+        }
+        ps->stamp[slot] = ps->read_no;
+        ps->on_next[n_next++] = slot;
+    }
+    for (int k = 0; k < ps->n_on; k++) {
+        int slot = ps->on[k];
+        if (ps->stamp[slot] != ps->read_no && ps->state[slot] == 1) {
+            ps->state[slot] = 2;
+            ps->left += 1.0;
+        }
+    }
+    int *tmp = ps->on;
+    ps->on = ps->on_next;
+    ps->on_next = tmp;
+    ps->n_on = n_next;
+    ps->n_main = v.n;
+    double inv_l = 1.0 / p->cell_km;
+    for (int i = 0; i < n_cells; i++) {
+        ps->speed[i] = ps->rho[i] > 0.0 ? ps->speed[i] / ps->rho[i] : NAN;
+        ps->rho[i] *= inv_l;
+    }
+    qsort(ps->cavs, (size_t)ps->n_cavs_on, sizeof *ps->cavs, cav_by_y_desc);
+    return CAV_OK;
+}
+
+/* Hand SUMO the arrivals due in [t_from, t_to) (plant time, s). */
+static int add_arrivals(struct plant_sumo *ps, double t_from, double t_to, struct diag *d)
+{
+    struct sumo_session *s = ps->s;
+    char id[32], dep[32];
+    (void)t_from;
+    const char *dspeed = s->opt.depart_speed;
+    while (ps->next_h < ps->n_h && ps->h_time[ps->next_h] < t_to) {
+        snprintf(id, sizeof id, "h%d", ps->next_h);
+        snprintf(dep, sizeof dep, "%.3f", ps->t0 + ps->h_time[ps->next_h]);
+        if (s->ops->add_vehicle(s->h, id, ROUTE_ID, "human", dep, "best", "base", dspeed) !=
+            SHIM_OK)
+            return plant_fail(ps, d, "adding a vehicle");
+        ps->next_h++;
+        ps->added++;
+    }
+    while (ps->next_c < ps->dr->n_cavs && ps->dr->cav[ps->next_c].time_s < t_to) {
+        const struct draw_cav *c = &ps->dr->cav[ps->next_c];
+        if (c->time_s >= 0.0) { /* initial CAVs were placed at t = 0 */
+            snprintf(dep, sizeof dep, "%.3f", ps->t0 + c->time_s);
+            if (s->ops->add_vehicle(s->h, cav_sumo_id(ps, ps->next_c), ROUTE_ID,
+                                    cav_type_id(c->type), dep, "best", "base", dspeed) != SHIM_OK)
+                return plant_fail(ps, d, "adding a CAV");
+            ps->added++;
+        }
+        ps->next_c++;
+    }
+    return CAV_OK;
+}
+
+/* Demand due by plant time t: arrivals with time <= t. */
+static double demand_by(const struct plant_sumo *ps, double t)
+{
+    /* h_time and the arriving CAVs are sorted; count with a binary search */
+    int lo = 0, hi = ps->n_h;
+    while (lo < hi) {
+        int mid = (lo + hi) / 2;
+        if (ps->h_time[mid] <= t)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    int n = lo;
+    for (int k = 0; k < ps->dr->n_cavs; k++)
+        if (ps->dr->cav[k].time_s >= 0.0 && ps->dr->cav[k].time_s <= t)
+            n++;
+    return (double)n;
+}
+
+/* Add one vehicle of t = 0 at x (m) in lane ln, at the highest speed the
+ * gap to its leader in the lane allows (*lead_x, updated). */
+static int place_one(struct plant_sumo *ps, const struct sumo_vtype_info *vt,
+                     const struct draw_place *pl, int ln, const char *human_id, double *lead_x)
+{
+    struct sumo_session *s = ps->s;
+    double x = pl->x_m;
+    if (x < vt->length_m + 0.1)
+        x = vt->length_m + 0.1; /* the front must be a length into the edge */
+    double gap = *lead_x - x - vt->length_m - vt->min_gap_m;
+    double v = fmin(0.9 * ps->p->v_kmh / 3.6, fmax(0.0, gap / fmax(vt->tau_s, 0.1)));
+    *lead_x = x;
+    char pos[32], lane[8], speed[32];
+    snprintf(pos, sizeof pos, "%.2f", x);
+    snprintf(lane, sizeof lane, "%d", ln);
+    snprintf(speed, sizeof speed, "%.2f", v);
+    const char *vid = human_id, *type = "human";
+    if (pl->cav >= 0) {
+        vid = cav_sumo_id(ps, pl->cav);
+        type = cav_type_id(ps->dr->cav[pl->cav].type);
+    }
+    if (s->ops->add_vehicle(s->h, vid, ROUTE_ID, type, "now", lane, pos, speed) != SHIM_OK)
+        return CAV_EPLANT;
+    ps->added++;
+    return CAV_OK;
+}
+
+/* Place the vehicles of t = 0 where the draw puts them
+ * (draw_initial_places), lanes alternating along the road.  Speeds: 0.9 V
+ * (SUMO rejects the vehicle's own higher desired speed when the gaps are
+ * tight), less where the gap to the leader on the same lane needs it
+ * (v = gap / tau, Krauss's secure gap). */
+static int place_initial(struct plant_sumo *ps, struct diag *d)
+{
+    struct draw_place *pl;
+    int n, n_init;
+    if (draw_initial_places(ps->dr, ps->p, &pl, &n, &n_init) != CAV_OK)
+        return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory placing vehicles");
+    ps->n_init = n_init;
+    struct sumo_session *s = ps->s;
+    struct sumo_vtype_info vt;
+    if (s->ops->vtype_info(s->h, "human", &vt) != SHIM_OK) {
+        free(pl);
+        return plant_fail(ps, d, "reading the vehicle type 'human'");
+    }
+    int rc = CAV_OK, hk = 0;
+    double lead_x[2] = {INFINITY, INFINITY};
+    char id[32];
+    /* downstream first: each vehicle joins behind the ones placed already */
+    for (int k = n - 1; k >= 0 && rc == CAV_OK; k--) {
+        if (pl[k].cav < 0)
+            snprintf(id, sizeof id, "i%d", n_init - 1 - hk++);
+        if (place_one(ps, &vt, &pl[k], k % 2, id, &lead_x[k % 2]) != CAV_OK)
+            rc = plant_fail(ps, d, "placing the initial vehicles");
+    }
+    free(pl);
+    return rc;
+}
+
+static int sumo_observe(void *impl, struct plant_view *v, struct diag *d)
+{
+    (void)d;
+    struct plant_sumo *ps = impl;
+    memset(v, 0, sizeof *v);
+    v->step = ps->step;
+    v->n_cells = ps->p->n_cells;
+    v->rho = ps->rho;
+    v->speed = ps->speed;
+    v->n_cavs = ps->n_cavs_on;
+    v->cavs = ps->cavs;
+    v->n_waves = 0; /* SUMO knows no waves, only vehicles */
+    v->waves = NULL;
+    v->queue_veh = ps->demand - ps->entered;
+    v->entered_veh = ps->entered;
+    v->left_veh = ps->left;
+    v->demand_veh = ps->demand;
+    v->tts_veh_h = ps->tts;
+    double fuel_mg = NAN, co2_mg = NAN;
+    if (ps->s->h && ps->s->ops->emissions(ps->s->h, &fuel_mg, &co2_mg) != SHIM_OK)
+        fuel_mg = co2_mg = NAN;
+    v->fuel_g = fuel_mg / 1000.0;
+    v->co2_g = co2_mg / 1000.0;
+    return CAV_OK;
+}
+
+static int sumo_command(void *impl, const struct plant_command *cmd, struct diag *d)
+{
+    struct plant_sumo *ps = impl;
+    struct sumo_session *s = ps->s;
+    if (!s->h)
+        return diag_set(d, CAV_EPLANT, NULL, 0, NULL, "SUMO is gone");
+    double v_free = ps->p->v_kmh;
+    for (int i = 0; i < cmd->n; i++) {
+        int id = cmd->id[i];
+        if (id < 0 || id >= ps->dr->n_cavs)
+            return diag_set(d, CAV_EINVAL, NULL, 0, NULL, "command for unknown CAV %d", id);
+        const char *vid = cav_sumo_id(ps, id);
+        double u = cmd->u_kmh ? cmd->u_kmh[i] : v_free;
+        bool controlled = u < v_free - 1e-9 && isfinite(u);
+        if (controlled) {
+            if (ps->cav_u[id] < 0.0) {
+                if (s->ops->set_speed_mode(s->h, vid, SPEED_MODE_SAFE) != SHIM_OK ||
+                    s->ops->set_lane_change_mode(s->h, vid, LC_MODE_KEEP) != SHIM_OK)
+                    return plant_fail(ps, d, "taking control of an actuator");
+            }
+            /* to its lane (params: right or left), asked again every T until
+             * it is there; then mode 512 (no own lane changes) keeps it
+             * there.  Humans pass on the other lane. */
+            if (ps->cav_lane[id] != ps->p->actuator_lane &&
+                s->ops->change_lane(s->h, vid, ps->p->actuator_lane, ps->p->step_s + ps->dt) !=
+                    SHIM_OK)
+                return plant_fail(ps, d, "keeping an actuator in its lane");
+            if (fabs(ps->cav_u[id] - u) > 1e-9) {
+                if (s->ops->set_speed(s->h, vid, fmax(0.0, u) / 3.6) != SHIM_OK)
+                    return plant_fail(ps, d, "setting an actuator's speed");
+                ps->cav_u[id] = u;
+            }
+        } else if (ps->cav_u[id] >= 0.0) {
+            if (s->ops->set_speed(s->h, vid, -1.0) != SHIM_OK ||
+                s->ops->set_lane_change_mode(s->h, vid, LC_MODE_DEFAULT) != SHIM_OK)
+                return plant_fail(ps, d, "releasing an actuator");
+            ps->cav_u[id] = -1.0;
+        }
+        bool sensing = cmd->sensing && cmd->sensing[i];
+        enum cav_type t = ps->dr->cav[id].type;
+        int col = controlled ? COL_CONTROLLED
+                  : sensing  ? (t == CAV_ACTUATOR ? COL_SENSE_ACTUATOR
+                                : t == CAV_PROBE  ? COL_SENSE_PROBE
+                                                  : COL_SENSE_INACTIVE)
+                             : COL_TYPE;
+        /* colours only for someone watching (sumo-gui): headless, each
+         * would be a round trip under traci for nothing */
+        bool watched = s->opt.gui || s->opt.connect_host[0];
+        if (watched && col != ps->cav_color[id]) {
+            const int *rgb = col == COL_TYPE ? type_rgb[t] : colour_rgb[col];
+            if (s->ops->set_color(s->h, vid, rgb[0], rgb[1], rgb[2], 255) != SHIM_OK)
+                return plant_fail(ps, d, "colouring a CAV");
+            ps->cav_color[id] = col;
+        }
+    }
+    return CAV_OK;
+}
+
+static int step_to(struct plant_sumo *ps, double sumo_t, struct diag *d)
+{
+    struct sumo_session *s = ps->s;
+    double now;
+    if (s->ops->time(s->h, &now) != SHIM_OK)
+        return plant_fail(ps, d, "reading the time");
+    if (sumo_t > now + 1e-6 && s->ops->step(s->h, sumo_t) != SHIM_OK)
+        return plant_fail(ps, d, "stepping");
+    return CAV_OK;
+}
+
+static int sumo_advance(void *impl, struct diag *d)
+{
+    struct plant_sumo *ps = impl;
+    struct sumo_session *s = ps->s;
+    const struct params *p = ps->p;
+    if (!s->h)
+        return diag_set(d, CAV_EPLANT, NULL, 0, NULL, "SUMO is gone");
+    double t = ps->step * p->step_s, t_next = (ps->step + 1) * p->step_s;
+    int rc = add_arrivals(ps, t, t_next, d);
+    if (rc == CAV_OK)
+        rc = gui_frames(ps, t, d);
+    if (rc != CAV_OK)
+        return rc;
+    /* gate changes inside the step happen at their own SUMO step */
+    while (ps->next_ev < ps->n_ev && ps->ev[ps->next_ev].t_s < t_next - 1e-9) {
+        double te = ps->ev[ps->next_ev].t_s;
+        double k_steps = ceil(te / ps->dt - 1e-9);
+        if ((rc = step_to(ps, ps->t0 + k_steps * ps->dt, d)) != CAV_OK)
+            return rc;
+        double v = gate_speed_at(ps, te);
+        if (fabs(v - ps->gate_now) > 1e-9) {
+            if (s->ops->set_edge_max_speed(s->h, GATE_EDGE, v) != SHIM_OK)
+                return plant_fail(ps, d, "setting the gate speed");
+            ps->gate_now = v;
+        }
+        ps->next_ev++;
+    }
+    if (s->ops->step(s->h, ps->t0 + t_next) != SHIM_OK)
+        return plant_fail(ps, d, "stepping");
+    ps->step++;
+    if ((rc = read_main(ps, d)) != CAV_OK)
+        return rc;
+    ps->demand = demand_by(ps, t_next);
+    ps->tts += p->step_s / 3600.0 * ((ps->demand - ps->entered) + ps->n_main);
+    return CAV_OK;
+}
+
+static void sumo_destroy(void *impl)
+{
+    struct plant_sumo *ps = impl;
+    if (!ps)
+        return;
+    if (ps->s)
+        ps->s->busy = false;
+    free(ps->rho);
+    free(ps->speed);
+    free(ps->cavs);
+    free(ps->h_time);
+    free(ps->state);
+    free(ps->stamp);
+    free(ps->on);
+    free(ps->on_next);
+    free(ps->cav_u);
+    free(ps->cav_color);
+    free(ps->cav_lane);
+    free(ps);
+}
+
+static const struct plant_ops plant_sumo_ops = {
+    "sumo", sumo_observe, sumo_command, sumo_advance, sumo_destroy,
+};
+
+/* The plant's arrays for (p, dr) and its humans' arrivals; CAV_ENOMEM. */
+static int plant_alloc(struct plant_sumo *ps)
+{
+    const struct draw *dr = ps->dr;
+    int n_cells = ps->p->n_cells;
+    ps->rho = calloc((size_t)n_cells, sizeof *ps->rho);
+    ps->speed = calloc((size_t)n_cells, sizeof *ps->speed);
+    ps->cavs = calloc((size_t)dr->n_cavs + 1, sizeof *ps->cavs);
+    ps->cav_u = malloc(((size_t)dr->n_cavs + 1) * sizeof *ps->cav_u);
+    ps->cav_color = malloc(((size_t)dr->n_cavs + 1) * sizeof *ps->cav_color);
+    ps->cav_lane = malloc(((size_t)dr->n_cavs + 1) * sizeof *ps->cav_lane);
+    if (!ps->rho || !ps->speed || !ps->cavs || !ps->cav_u || !ps->cav_color || !ps->cav_lane ||
+        draw_human_arrivals(dr, ps->p, &ps->h_time, &ps->n_h) != CAV_OK)
+        return CAV_ENOMEM;
+    for (int k = 0; k < dr->n_cavs; k++) {
+        ps->cav_u[k] = -1.0;
+        ps->cav_color[k] = COL_TYPE;
+        ps->cav_lane[k] = -1;
+    }
+    return CAV_OK;
+}
+
+/* The per-vehicle arrays, once the vehicles of t = 0 are counted. */
+static int slots_alloc(struct plant_sumo *ps)
+{
+    int n_slots = slots(ps);
+    ps->state = calloc((size_t)n_slots + 1, 1);
+    ps->stamp = calloc((size_t)n_slots + 1, sizeof *ps->stamp);
+    ps->on = malloc(((size_t)n_slots + 1) * sizeof *ps->on);
+    ps->on_next = malloc(((size_t)n_slots + 1) * sizeof *ps->on_next);
+    return ps->state && ps->stamp && ps->on && ps->on_next ? CAV_OK : CAV_ENOMEM;
+}
+
+/* Reload the session's SUMO with the run's options a, or start one. */
+static int session_run(struct plant_sumo *ps, const struct sumo_args *a, const char *net,
+                       struct diag *d)
+{
+    struct sumo_session *s = ps->s;
+    if (s->h)
+        return s->ops->load(s->h, a->argv, a->argc) == SHIM_OK
+                   ? CAV_OK
+                   : plant_fail(ps, d, "loading the run");
+    char err[600];
+    const char *bin = s->opt.binary[0] ? s->opt.binary : s->opt.gui ? "sumo-gui" : "sumo";
+    struct sumo_shim_start st = {bin, s->opt.connect_host[0] ? s->opt.connect_host : NULL,
+                                 s->opt.connect_port, a->argv, a->argc};
+    if (s->ops->open(&s->h, &st, err, sizeof err) == SHIM_OK)
+        return CAV_OK;
+    s->h = NULL;
+    if (s->opt.connect_host[0])
+        return diag_set(d, CAV_EPLANT, NULL, 0, "sumo-connect",
+                        "cannot use the SUMO at %s:%d: %s (a sumo or sumo-gui started "
+                        "with --remote-port serves one cavsim command: start it again)",
+                        s->opt.connect_host, s->opt.connect_port, err);
+    return diag_set(d, CAV_EPLANT, net, 0, NULL, "SUMO (%s) did not start: %s", s->ops->name,
+                    err);
+}
+
+/* The loaded run: the read method, a check that the network is ours (main
+ * as long as the segment), the route, the waves' gate speeds and events. */
+static int run_setup(struct plant_sumo *ps, const char *net, struct diag *d)
+{
+    struct sumo_session *s = ps->s;
+    const struct params *p = ps->p;
+    const struct draw *dr = ps->dr;
+    if (s->ops->set_read_method(s->h, (enum sumo_shim_read_method)s->opt.read_method) != SHIM_OK)
+        return diag_set(d, CAV_EINVAL, NULL, 0, NULL, "unknown read method %d", s->opt.read_method);
+    double main_m = 0.0;
+    if (s->ops->lane_length(s->h, MAIN_EDGE "_0", &main_m) != SHIM_OK)
+        return plant_fail(ps, d, "finding the edge 'main' in the network");
+    if (fabs(main_m - p->road_km * 1000.0) > 0.5)
+        return diag_set(d, CAV_EINVAL, net, 0, "road_km",
+                        "the SUMO network's segment 'main' is %.1f m long, the scenario's "
+                        "road %.1f m (leave out --sumo-net: the network follows road_km)",
+                        main_m, p->road_km * 1000.0);
+    struct sumo_vtype_info vt;
+    const char *route[] = {MAIN_EDGE, GATE_EDGE, EXIT_EDGE};
+    if (s->ops->vtype_info(s->h, "human", &vt) != SHIM_OK ||
+        s->ops->add_route(s->h, ROUTE_ID, route, 3) != SHIM_OK)
+        return plant_fail(ps, d, "setting up the run (vehicle type 'human', route)");
+    for (int k = 0; k < dr->n_waves; k++) {
+        ps->gate_speed[k] = gate_speed_for(ps, dr->wave[k].rho_c, &vt);
+        ps->ev[ps->n_ev++].t_s = dr->wave[k].start_s;
+        ps->ev[ps->n_ev++].t_s = dr->wave[k].start_s + dr->wave[k].spill_s;
+    }
+    qsort(ps->ev, (size_t)ps->n_ev, sizeof ps->ev[0], event_cmp);
+    return CAV_OK;
+}
+
+/* Plant time 0, once the vehicles of t = 0 are added: one SUMO step
+ * inserts them, the first read, fuel and CO2 metered from then on, the
+ * view, the check that SUMO placed them all, the waves that start at 0. */
+static int run_begin(struct plant_sumo *ps, struct diag *d)
+{
+    struct sumo_session *s = ps->s;
+    int rc;
+    if (slots_alloc(ps) != CAV_OK)
+        return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory opening the SUMO plant");
+    if (s->ops->step(s->h, ps->t0) != SHIM_OK)
+        return plant_fail(ps, d, "the first step");
+    if ((rc = read_main(ps, d)) != CAV_OK)
+        return rc;
+    if (s->ops->meter_edge(s->h, MAIN_EDGE) != SHIM_OK)
+        return plant_fail(ps, d, "metering fuel and CO2 on main");
+    if ((rc = gui_prepare(ps, d)) != CAV_OK)
+        return rc;
+    if (!s->opt.skip_read && ps->n_main != ps->added)
+        return diag_set(d, CAV_EPLANT, NULL, 0, NULL,
+                        "SUMO placed %d of the %d vehicles of t = 0 (initial densities too high "
+                        "for its car following?)",
+                        ps->n_main, ps->added);
+    ps->demand = demand_by(ps, 0.0);
+    while (ps->next_ev < ps->n_ev && ps->ev[ps->next_ev].t_s <= 1e-9) {
+        double v = gate_speed_at(ps, 0.0);
+        if (fabs(v - ps->gate_now) > 1e-9) {
+            if (s->ops->set_edge_max_speed(s->h, GATE_EDGE, v) != SHIM_OK)
+                return plant_fail(ps, d, "setting the gate speed");
+            ps->gate_now = v;
+        }
+        ps->next_ev++;
+    }
+    return CAV_OK;
+}
+
+static int plant_sumo_open(void *ctx, const struct params *p, const struct draw *dr,
+                           struct plant *out, struct diag *d)
+{
+    struct sumo_session *s = ctx;
+    if (s->busy)
+        return diag_set(d, CAV_EINVAL, NULL, 0, NULL,
+                        "a SUMO plant of this factory is still open (one SUMO per process)");
+    double ratio = p->step_s / s->opt.step_length_s;
+    if (fabs(ratio - floor(ratio + 0.5)) > 1e-6 || ratio < 0.999)
+        return diag_set(d, CAV_EINVAL, NULL, 0, "step_s",
+                        "T = %g s is not a multiple of the SUMO step %g s", p->step_s,
+                        s->opt.step_length_s);
+    struct sumo_run_files f;
+    int rc = sumo_run_files(&s->opt, p->road_km, s->label, &f, d);
+    if (rc != CAV_OK)
+        return rc;
+    struct plant_sumo *ps = calloc(1, sizeof *ps);
+    if (!ps)
+        return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory opening the SUMO plant");
+    ps->s = s;
+    ps->p = p;
+    ps->dr = dr;
+    ps->dt = s->opt.step_length_s;
+    ps->t0 = ps->dt;
+    ps->cell_m = p->cell_km * 1000.0;
+    ps->gate_now = NET_SPEED_MS;
+    snprintf(ps->out_dir, sizeof ps->out_dir, "%s", f.out_dir);
+    snprintf(ps->shots_dir, sizeof ps->shots_dir, "%s", f.shots_dir);
+    struct sumo_args ra;
+    if (plant_alloc(ps) != CAV_OK) {
+        rc = diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory opening the SUMO plant");
+        goto fail;
+    }
+    s->busy = true;
+    if ((rc = sumo_args_build(&ra, &s->opt, p, dr, &f, d)) != CAV_OK ||
+        (rc = session_run(ps, &ra, f.net, d)) != CAV_OK || (rc = run_setup(ps, f.net, d)) != CAV_OK ||
+        (rc = place_initial(ps, d)) != CAV_OK || (rc = run_begin(ps, d)) != CAV_OK)
+        goto fail;
+    out->ops = &plant_sumo_ops;
+    out->impl = ps;
+    return CAV_OK;
+fail:
+    sumo_destroy(ps);
+    return rc;
+}
+
+int plant_sumo_counts(void *impl, struct plant_sumo_counts *c, struct diag *d)
+{
+    struct plant_sumo *ps = impl;
+    struct sumo_session *s = ps->s;
+    memset(c, 0, sizeof *c);
+    if (!s->h)
+        return diag_set(d, CAV_EPLANT, NULL, 0, NULL, "SUMO is gone");
+    struct sumo_shim_counts sc;
+    int n_gate = 0, n_exit = 0;
+    if (s->ops->counts(s->h, &sc) != SHIM_OK ||
+        s->ops->edge_vehicle_count(s->h, GATE_EDGE, &n_gate) != SHIM_OK ||
+        s->ops->edge_vehicle_count(s->h, EXIT_EDGE, &n_exit) != SHIM_OK)
+        return plant_fail(ps, d, "counting");
+    c->added = ps->added;
+    c->on_main = ps->n_main;
+    c->on_rest = n_gate + n_exit;
+    c->pending = sc.pending;
+    c->not_due = sc.min_expected - sc.running - sc.pending;
+    c->arrived = ps->added - sc.min_expected;
+    return CAV_OK;
+}
+
+/* ---- the factory ---------------------------------------------------------- */
+
+static int plant_sumo_label(void *ctx, const char *label, struct diag *d)
+{
+    struct sumo_session *s = ctx;
+    if (strlen(label) >= sizeof s->label)
+        return diag_set(d, CAV_EINVAL, NULL, 0, NULL, "run label too long");
+    snprintf(s->label, sizeof s->label, "%s", label);
+    return CAV_OK;
+}
+
+int plant_sumo_factory_init(struct plant_factory *pf, const struct sumo_options *opt,
+                            struct diag *d)
+{
+    memset(pf, 0, sizeof *pf);
+    if (!(opt->step_length_s > 0.0))
+        return diag_set(d, CAV_EINVAL, NULL, 0, "sumo-step", "the SUMO step must be positive");
+    if (opt->connect_host[0] && opt->backend != SUMO_BACKEND_TRACI)
+        return diag_set(d, CAV_EINVAL, NULL, 0, "sumo-connect",
+                        "connecting to a running SUMO needs the traci backend");
+    const struct sumo_shim_ops *ops;
+    int rc = sumo_load_shim(opt->backend, &ops, d);
+    if (rc != CAV_OK)
+        return rc;
+    struct sumo_session *s = calloc(1, sizeof *s);
+    if (!s)
+        return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
+    s->opt = *opt;
+    s->ops = ops;
+    pf->name = "sumo";
+    pf->open = plant_sumo_open;
+    pf->ctx = s;
+    pf->label = plant_sumo_label;
+    return CAV_OK;
+}
+
+void plant_sumo_factory_release(struct plant_factory *pf)
+{
+    if (!pf || !pf->ctx)
+        return;
+    struct sumo_session *s = pf->ctx;
+    session_drop(s);
+    free(s);
+    pf->ctx = NULL;
+}
+
+long plant_sumo_server_pid(const struct plant_factory *pf)
+{
+    const struct sumo_session *s = pf->ctx;
+    return s && s->h ? s->ops->server_pid(s->h) : 0;
+}
+
+static double wall_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+int plant_sumo_time_run(const struct plant_factory *pf, const struct params *p,
+                        const struct draw *dr, struct sumo_timing *out, struct diag *d)
+{
+    memset(out, 0, sizeof *out);
+    struct plant pl;
+    double t_a = wall_now();
+    int rc = pf->open(pf->ctx, p, dr, &pl, d);
+    if (rc != CAV_OK)
+        return rc;
+    double t_b = wall_now();
+    struct plant_view v;
+    for (int k = 0; k < p->n_steps && rc == CAV_OK; k++) {
+        rc = pl.ops->observe(pl.impl, &v, d);
+        if (rc == CAV_OK)
+            rc = pl.ops->advance(pl.impl, d);
+    }
+    if (rc == CAV_OK)
+        rc = pl.ops->observe(pl.impl, &v, d);
+    double t_c = wall_now();
+    out->open_s = t_b - t_a;
+    out->run_s = t_c - t_b;
+    out->steps = p->n_steps;
+    out->veh_in = v.entered_veh;
+    out->tts_veh_h = v.tts_veh_h;
+    pl.ops->destroy(pl.impl);
+    return rc;
+}

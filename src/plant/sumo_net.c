@@ -1,0 +1,174 @@
+/*
+ * sumo_net.c - cavsim's freeway for any road length (see sumo_net.h).
+ */
+#include "plant/sumo_net.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdbool.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "util/safefile.h"
+#include "plant/sumo_spawn.h"
+
+extern char **environ;
+
+#define NET_PATH_MAX 1024
+#define DEFAULT_ROAD_M 5000.0 /* the network make builds */
+
+static int write_text(const char *path, const char *text, struct diag *d)
+{
+    FILE *f = safefile_fopen(path, SAFEFILE_TRUNCATE, d);
+    if (!f)
+        return CAV_EIO;
+    int bad = fputs(text, f) < 0;
+    if (fclose(f) != 0 || bad)
+        return diag_set(d, CAV_EIO, path, 0, NULL, "write failed");
+    return CAV_OK;
+}
+
+/* The last non-empty line of the log open at fd, into buf (a line is
+ * taken in pieces of 511 bytes, as fgets into 512 would). */
+static void log_last_line(int fd, char *buf, size_t size)
+{
+    buf[0] = '\0';
+    size_t len = 0;
+    char *text = sumo_spawn_log_text(fd, &len);
+    if (!text)
+        return;
+    for (size_t at = 0; at < len;) {
+        size_t n = strcspn(text + at, "\n");
+        if (n > 511)
+            n = 511;
+        size_t keep = strcspn(text + at, "\r\n");
+        if (keep > n)
+            keep = n;
+        if (keep > 0)
+            snprintf(buf, size, "%.*s", (int)keep, text + at);
+        at += n;
+        if (at < len && (text[at] == '\n' || n == 0))
+            at++; /* the newline, or a NUL byte */
+    }
+    free(text);
+}
+
+/* Run netconvert on the two files; its output goes to an unnamed log. */
+static int run_netconvert(const char *nod, const char *edg, const char *out, struct diag *d)
+{
+    int fd = sumo_spawn_log();
+    if (fd < 0)
+        return diag_set(d, CAV_EIO, out, 0, NULL, "cannot create a log file for netconvert: %s",
+                        strerror(-fd));
+    char *argv[] = {"netconvert",   "--node-files",     (char *)nod,
+                    "--edge-files", (char *)edg,        "--no-turnarounds",
+                    "true",         "--xml-validation", "never",
+                    "-o",           (char *)out,        NULL};
+    /* the environment, with SUMO_HOME if it is not set */
+    size_t n_env = 0;
+    bool has_home = false;
+    for (char **e = environ; e && *e; e++, n_env++)
+        if (strncmp(*e, "SUMO_HOME=", 10) == 0)
+            has_home = true;
+    char **envp = calloc(n_env + 2, sizeof *envp);
+    if (!envp) {
+        close(fd);
+        return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
+    }
+    for (size_t k = 0; k < n_env; k++)
+        envp[k] = environ[k];
+    if (!has_home)
+        envp[n_env] = "SUMO_HOME=/usr/share/sumo";
+    pid_t pid = sumo_spawn("netconvert", argv, envp, fd);
+    free(envp);
+    if (pid < 0) {
+        close(fd);
+        return diag_set(d, CAV_EPLANT, out, 0, NULL, "cannot start netconvert: %s",
+                        strerror((int)-pid));
+    }
+    int st = 0;
+    while (waitpid(pid, &st, 0) < 0 && errno == EINTR)
+        ;
+    if (WIFEXITED(st) && WEXITSTATUS(st) == 0) {
+        close(fd);
+        return CAV_OK;
+    }
+    char last[512];
+    log_last_line(fd, last, sizeof last);
+    close(fd);
+    return diag_set(d, CAV_EPLANT, out, 0, NULL, "netconvert failed (%s %d): %s",
+                    WIFEXITED(st) ? "status" : "signal",
+                    WIFEXITED(st) ? WEXITSTATUS(st) : WTERMSIG(st), last);
+}
+
+int sumo_net_build(double road_m, const char *net_path, struct diag *d)
+{
+    char nod[NET_PATH_MAX + 32], edg[NET_PATH_MAX + 32], tmp[NET_PATH_MAX + 32];
+    if (strlen(net_path) >= NET_PATH_MAX)
+        return diag_set(d, CAV_EINVAL, net_path, 0, NULL, "path too long");
+    long pid = (long)getpid();
+    snprintf(nod, sizeof nod, "%s.%ld.nod.xml", net_path, pid);
+    snprintf(edg, sizeof edg, "%s.%ld.edg.xml", net_path, pid);
+    snprintf(tmp, sizeof tmp, "%s.%ld.tmp", net_path, pid);
+    char nodes[1024], edges[1024];
+    snprintf(nodes, sizeof nodes,
+             "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+             "<!-- cavsim freeway for a %.1f m segment (src/sumo_net.c) -->\n"
+             "<nodes>\n"
+             "    <node id=\"n_entry\" x=\"%.1f\" y=\"0.0\"/>\n"
+             "    <node id=\"n_up\"    x=\"0.0\" y=\"0.0\"/>\n"
+             "    <node id=\"n_down\"  x=\"%.1f\" y=\"0.0\"/>\n"
+             "    <node id=\"n_gate\"  x=\"%.1f\" y=\"0.0\"/>\n"
+             "    <node id=\"n_end\"   x=\"%.1f\" y=\"0.0\"/>\n"
+             "</nodes>\n",
+             road_m, -SUMO_NET_ENTRY_M, road_m, road_m + SUMO_NET_GATE_M,
+             road_m + SUMO_NET_GATE_M + SUMO_NET_EXIT_M);
+    snprintf(edges, sizeof edges,
+             "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+             "<edges>\n"
+             "    <edge id=\"entry\" from=\"n_entry\" to=\"n_up\"   numLanes=\"2\" "
+             "speed=\"27.78\"/>\n"
+             "    <edge id=\"main\"  from=\"n_up\"    to=\"n_down\" numLanes=\"2\" "
+             "speed=\"27.78\"/>\n"
+             "    <edge id=\"gate\"  from=\"n_down\"  to=\"n_gate\" numLanes=\"2\" "
+             "speed=\"27.78\"/>\n"
+             "    <edge id=\"exit\"  from=\"n_gate\"  to=\"n_end\"  numLanes=\"2\" "
+             "speed=\"27.78\"/>\n"
+             "</edges>\n");
+    int rc = write_text(nod, nodes, d);
+    if (rc == CAV_OK)
+        rc = write_text(edg, edges, d);
+    if (rc == CAV_OK)
+        rc = run_netconvert(nod, edg, tmp, d);
+    if (rc == CAV_OK && rename(tmp, net_path) != 0)
+        rc = diag_set(d, CAV_EIO, net_path, 0, NULL, "cannot rename %s to it: %s", tmp,
+                      strerror(errno));
+    unlink(nod);
+    unlink(edg);
+    if (rc != CAV_OK)
+        unlink(tmp);
+    return rc;
+}
+
+int sumo_net_for_road(const char *default_net, double road_km, char *out, size_t size,
+                      struct diag *d)
+{
+    double road_m = road_km * 1000.0;
+    if (fabs(road_m - DEFAULT_ROAD_M) < 0.05) {
+        if (strlen(default_net) >= size)
+            return diag_set(d, CAV_EINVAL, default_net, 0, "sumo-net", "path too long");
+        snprintf(out, size, "%s", default_net);
+        return CAV_OK;
+    }
+    const char *slash = strrchr(default_net, '/');
+    int dir = slash ? (int)(slash - default_net + 1) : 0;
+    int n = snprintf(out, size, "%.*sfreeway_%.0fm.net.xml", dir, default_net, road_m);
+    if (n < 0 || (size_t)n >= size)
+        return diag_set(d, CAV_EINVAL, default_net, 0, "sumo-net", "path too long");
+    if (access(out, R_OK) == 0)
+        return CAV_OK;
+    return sumo_net_build(road_m, out, d);
+}

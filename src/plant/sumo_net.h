@@ -1,0 +1,46 @@
+/*
+ * sumo_net.h - the SUMO network of a scenario: cavsim's freeway built for
+ * the scenario's road length.
+ *
+ * The network has four edges, two lanes each, 100 km/h (docs/SUMO.md):
+ *     entry  -500 .. 0 m        run-in stretch (calibration only)
+ *     main   0 .. L             the observed segment, L = road_km
+ *     gate   L .. L + 100 m     where waves start
+ *     exit   L + 100 .. L + 2000 m
+ * sumo_net/freeway.{nod,edg}.xml are this network for L = 5 km, built by
+ * make into build/sumo/freeway.net.xml.  Any other L is built on first use
+ * by sumo_net_for_road() with netconvert and cached beside that network as
+ * freeway_<L>m.net.xml (written under a temporary name and renamed, so
+ * parallel workers never read half a file).
+ */
+#ifndef CAVSIM_SUMO_NET_H
+#define CAVSIM_SUMO_NET_H
+
+#include <stddef.h>
+
+#include "util/diag.h"
+
+/* Geometry around the segment, m (the same as sumo_net/freeway.nod.xml). */
+#define SUMO_NET_ENTRY_M 500.0 /* entry stretch upstream of x = 0     */
+#define SUMO_NET_GATE_M 100.0  /* gate edge after x = L              */
+#define SUMO_NET_EXIT_M 1900.0 /* exit edge after the gate           */
+
+/*
+ * Build the network for a segment of road_m metres at net_path: writes the
+ * node and edge files beside it, runs netconvert (SUMO_HOME defaults to
+ * /usr/share/sumo), removes them.  CAV_OK; CAV_EIO (a file cannot be
+ * written, named); CAV_EPLANT (netconvert failed: its last message).
+ */
+int sumo_net_build(double road_m, const char *net_path, struct diag *d);
+
+/*
+ * The network to use for a road of road_km: default_net itself when
+ * road_km is 5 (make builds it), else <dir of default_net>/freeway_<m>m.net.xml,
+ * built by sumo_net_build() if it is not there yet.  The path goes into
+ * out (size bytes).  Errors as sumo_net_build, CAV_EINVAL if the path does
+ * not fit.
+ */
+int sumo_net_for_road(const char *default_net, double road_km, char *out, size_t size,
+                      struct diag *d);
+
+#endif
