@@ -44,8 +44,10 @@ static void references_run_when_unknown(void **state)
     assert_int_equal(draw_make(&dr, &p, 7), CAV_OK);
     struct run_result unc, ctl;
     double tts_free;
-    assert_int_equal(experiment_run(&p, &dr, CASE_NONE, &plant_ctm_factory, NULL, &unc, &d), CAV_OK);
-    assert_int_equal(experiment_run(&p, &dr, CASE_FULL, &plant_ctm_factory, NULL, &ctl, &d), CAV_OK);
+    assert_int_equal(experiment_run(&p, &dr, CASE_NONE, &plant_ctm_factory, NULL, &unc, &d),
+                     CAV_OK);
+    assert_int_equal(experiment_run(&p, &dr, CASE_FULL, &plant_ctm_factory, NULL, &ctl, &d),
+                     CAV_OK);
     assert_int_equal(experiment_free_tts(&p, &dr, &plant_ctm_factory, &tts_free, &d), CAV_OK);
 
     struct experiment_refs refs = EXPERIMENT_REFS_UNKNOWN;
@@ -56,10 +58,9 @@ static void references_run_when_unknown(void **state)
     assert_true(m.res.tts_veh_h == ctl.tts_veh_h);
     assert_true(m.tts_unc_veh_h == unc.tts_veh_h);
     assert_true(m.tts_free_veh_h == tts_free);
-    assert_true(m.delay_ratio == (ctl.tts_veh_h - ctl.tts_min_veh_h) /
-                                     (unc.tts_veh_h - unc.tts_min_veh_h));
-    assert_true(m.removable_ratio ==
-                (ctl.tts_veh_h - tts_free) / (unc.tts_veh_h - tts_free));
+    assert_true(m.delay_ratio ==
+                (ctl.tts_veh_h - ctl.tts_min_veh_h) / (unc.tts_veh_h - unc.tts_min_veh_h));
+    assert_true(m.removable_ratio == (ctl.tts_veh_h - tts_free) / (unc.tts_veh_h - tts_free));
     assert_true(isnan(m.fuel_ratio) && isnan(m.co2_ratio)); /* no fuel on the CTM */
     assert_true(m.delay_ratio > 0.0 && m.delay_ratio < 1.0);
 

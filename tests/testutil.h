@@ -37,7 +37,7 @@
     do {                                                                                           \
         double a_ = (a), b_ = (b), tol_ = (tol);                                                   \
         if (!(fabs(a_ - b_) < tol_))                                                               \
-            fail_msg("%s = %.17g, expected %.17g: |difference| %.17g is not below %.17g", #a, a_, \
+            fail_msg("%s = %.17g, expected %.17g: |difference| %.17g is not below %.17g", #a, a_,  \
                      b_, fabs(a_ - b_), tol_);                                                     \
     } while (0)
 

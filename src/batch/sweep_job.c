@@ -97,8 +97,8 @@ int sweep_job_run(const struct scenario *s, const struct sweep_plan *js,
             m.res.wall_s = 0.0;
             experiment_refs_take_unc(&refs, &m.res);
             experiment_ratios(c, &refs, &m);
-        } else if ((rc = experiment_measure_labelled(&p, &dr, c, pf, NULL, prefix, &refs, &m,
-                                                     d)) != CAV_OK) {
+        } else if ((rc = experiment_measure_labelled(&p, &dr, c, pf, NULL, prefix, &refs, &m, d)) !=
+                   CAV_OK) {
             break;
         } else if (c == CASE_NONE && r) {
             r->have_none = true;

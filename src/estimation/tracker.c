@@ -141,7 +141,7 @@ static enum piece_kind wave_in_piece(const struct params *p, const struct piece 
                                      struct tracked_wave *w, int *head)
 {
     const double *rho_hat = pc->rho_hat;
-    int tail, last;
+    int tail = -1, last = -1; /* set by find_jam wherever they are read */
     double rho_c_prior;
     bool continued = false;
     if (old_w) {
@@ -221,6 +221,8 @@ void tracker_update(struct tracker *tr, const struct params *p, const double *rh
         w.head_cell = floor_to_int(w.z_km / p->cell_km);
         found[n_found++] = w;
     }
+    /* only the n_found entries written above are copied */
+    /* cppcheck-suppress uninitvar */
     memcpy(tr->w, found, (size_t)n_found * sizeof found[0]);
     tr->n = n_found;
 }

@@ -271,14 +271,14 @@ static int exp_bottleneck(struct cal *c, double u_kmh, int lane, double *q_pass,
         SHIM_OK)
         return cal_fail(c, "adding the actuator");
     bool held = false;
-    double y_prev = -1, y = -1;
+    double y = -1;
     int passed = 0;
     double ahead_sum = 0, win_t = 0;
     int ahead_n = 0;
     for (double t = CAL_READ_S; t <= 1500 + 1e-9; t += CAL_READ_S) {
         if ((rc = cal_step(c, t)) != CAV_OK)
             return rc;
-        y_prev = y;
+        double y_prev = y;
         y = -1;
         for (int k = 0; k < c->v.n; k++)
             if (c->v.kind[k] == 'c')
@@ -479,8 +479,7 @@ static int report_capacity_discharge(struct cal *c, const struct params *p, FILE
 }
 
 /* Experiment 3 at every speed in both lanes, and its rows. */
-static int report_pass(struct cal *c, const struct params *p, FILE *f,
-                       struct sumo_calibration *res)
+static int report_pass(struct cal *c, const struct params *p, FILE *f, struct sumo_calibration *res)
 {
     static const double u[CAL_PASS_POINTS] = {10, 20, 30, 50, 70};
     static const char *const lane_name[2] = {"right", "left"};

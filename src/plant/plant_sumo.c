@@ -613,8 +613,7 @@ static int session_run(struct plant_sumo *ps, const struct sumo_args *a, const c
                         "cannot use the SUMO at %s:%d: %s (a sumo or sumo-gui started "
                         "with --remote-port serves one cavsim command: start it again)",
                         s->opt.connect_host, s->opt.connect_port, err);
-    return diag_set(d, CAV_EPLANT, net, 0, NULL, "SUMO (%s) did not start: %s", s->ops->name,
-                    err);
+    return diag_set(d, CAV_EPLANT, net, 0, NULL, "SUMO (%s) did not start: %s", s->ops->name, err);
 }
 
 /* The loaded run: the read method, a check that the network is ours (main
@@ -718,8 +717,9 @@ static int plant_sumo_open(void *ctx, const struct params *p, const struct draw 
     }
     s->busy = true;
     if ((rc = sumo_args_build(&ra, &s->opt, p, dr, &f, d)) != CAV_OK ||
-        (rc = session_run(ps, &ra, f.net, d)) != CAV_OK || (rc = run_setup(ps, f.net, d)) != CAV_OK ||
-        (rc = place_initial(ps, d)) != CAV_OK || (rc = run_begin(ps, d)) != CAV_OK)
+        (rc = session_run(ps, &ra, f.net, d)) != CAV_OK ||
+        (rc = run_setup(ps, f.net, d)) != CAV_OK || (rc = place_initial(ps, d)) != CAV_OK ||
+        (rc = run_begin(ps, d)) != CAV_OK)
         goto fail;
     out->ops = &plant_sumo_ops;
     out->impl = ps;

@@ -54,7 +54,6 @@ int plant_sumo_factory_init(struct plant_factory *pf, const struct sumo_options 
                             struct diag *d);
 void plant_sumo_factory_release(struct plant_factory *pf);
 
-
 /* Wall-clock figures of one plant-only run (no estimation or control). */
 struct sumo_timing {
     double open_s;    /* start/load SUMO and place the initial vehicles   */

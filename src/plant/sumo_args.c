@@ -18,12 +18,13 @@ static int write_edgedata_def(const char *path, struct diag *d)
     FILE *f = safefile_fopen(path, SAFEFILE_TRUNCATE, d);
     if (!f)
         return CAV_EIO;
-    int bad = fputs("<additional>\n"
-          "    <edgeData id=\"traffic\" file=\"edgedata.xml\" period=\"60\"/>\n"
-          "    <edgeData id=\"emissions\" type=\"emissions\" file=\"edgedata_emissions.xml\" "
-          "period=\"60\"/>\n"
-          "</additional>\n",
-          f) < 0;
+    int bad =
+        fputs("<additional>\n"
+              "    <edgeData id=\"traffic\" file=\"edgedata.xml\" period=\"60\"/>\n"
+              "    <edgeData id=\"emissions\" type=\"emissions\" file=\"edgedata_emissions.xml\" "
+              "period=\"60\"/>\n"
+              "</additional>\n",
+              f) < 0;
     if (fclose(f) != 0 || bad)
         return diag_set(d, CAV_EIO, path, 0, NULL, "write failed");
     return CAV_OK;
@@ -167,8 +168,8 @@ int sumo_run_files(const struct sumo_options *o, double road_km, const char *lab
         return rc;
     if (o->outputs && !o->output_root[0])
         return diag_set(d, CAV_EINVAL, NULL, 0, "sumo-output", "no directory for SUMO's outputs");
-    if ((rc = run_files_dir(o->outputs ? o->output_root : "", label, f->out_dir,
-                            sizeof f->out_dir, d)) != CAV_OK)
+    if ((rc = run_files_dir(o->outputs ? o->output_root : "", label, f->out_dir, sizeof f->out_dir,
+                            d)) != CAV_OK)
         return rc;
     return run_files_dir(o->shots_root, label, f->shots_dir, sizeof f->shots_dir, d);
 }

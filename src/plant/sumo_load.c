@@ -44,9 +44,10 @@ int sumo_load_shim(enum sumo_backend b, const struct sumo_shim_ops **ops, struct
         /* kept loaded for the life of the process: SUMO cannot be unloaded */
         void *module = dlopen(paths[k], RTLD_NOW | RTLD_LOCAL);
         if (!module)
-            return diag_set(d, CAV_EPLANT, paths[k], 0, "sumo-backend",
-                            "cannot load the %s backend: %s (is the Debian package sumo installed?)",
-                            name, dlerror());
+            return diag_set(
+                d, CAV_EPLANT, paths[k], 0, "sumo-backend",
+                "cannot load the %s backend: %s (is the Debian package sumo installed?)", name,
+                dlerror());
         *ops = dlsym(module, symbol);
         if (!*ops)
             return diag_set(d, CAV_EPLANT, paths[k], 0, "sumo-backend",

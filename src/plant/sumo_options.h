@@ -38,7 +38,7 @@ enum {
     SUMO_OUT_SUMMARY = 1u << 4,
 };
 #define SUMO_OUTPUT_NAMES "fcd, tripinfo, emissions, edgedata, summary"
-#define SUMO_N_OUTPUTS 5 /* the SUMO_OUT_* bits */
+#define SUMO_N_OUTPUTS 5        /* the SUMO_OUT_* bits */
 #define SUMO_SHOTS_EVERY_S 60.0 /* default frame interval of --screenshots */
 
 struct sumo_options {

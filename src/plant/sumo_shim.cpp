@@ -363,7 +363,8 @@ int traci_spawn_and_connect(Impl *p, const struct sumo_shim_start *st)
     }
     p->log_fd = sumo_spawn_log();
     if (p->log_fd < 0) {
-        p->err = std::string("traci: cannot create a log file for sumo: ") + std::strerror(-p->log_fd);
+        p->err =
+            std::string("traci: cannot create a log file for sumo: ") + std::strerror(-p->log_fd);
         return SHIM_ECONN;
     }
 

@@ -70,7 +70,6 @@ void diag_escape(char *buf, size_t size, const char *src)
 void diag_format(const struct diag *d, char *buf, size_t size)
 {
     size_t n = 0;
-    char num[32];
     if (size == 0)
         return;
     buf[0] = '\0';
@@ -79,6 +78,7 @@ void diag_format(const struct diag *d, char *buf, size_t size)
         n = append_escaped(buf, n, size, ":");
     }
     if (d->line > 0) {
+        char num[32];
         snprintf(num, sizeof num, "%ld:", d->line);
         n = append_escaped(buf, n, size, num);
     }
