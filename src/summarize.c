@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "csvio.h"
+#include "decimal.h"
 #include "experiment.h"
 #include "params.h"
 #include "sweep_file.h"
@@ -36,6 +37,13 @@ struct group {
     double *co2;       /* [n_rows] CO2 ratios */
     double *rmse;      /* [n_rows] */
     double med_ratio, med_removable, med_messages, med_fuel, med_co2, med_rmse;
+    /* the tail against case none of the same draw (summarize.h) */
+    long n_paired;       /* draws with a none row, a TTS on both */
+    long n_worse;        /* of them, TTS - TTS_none > SUMMARIZE_WORSE_TOL_VEH_H */
+    double excess_bad;   /* sum of TTS - TTS_none over the worse ones, veh h */
+    double worst_excess; /* the largest TTS - TTS_none, veh h; NaN: no worst draw */
+    int worst_run;
+    char worst_seed[32]; /* as written in the file; "" without a seed column */
 };
 
 /* The values of one row of the sweep file. */
@@ -46,11 +54,14 @@ struct row {
     double messages;
     double fuel, co2; /* fuel and CO2 ratios; NaN if empty or no such column */
     double rmse;      /* NaN if empty */
+    int run;
+    double tts;       /* veh h; NaN if empty or no such column */
+    const char *seed; /* the cell, "" if no such column (owned by the table) */
 };
 
-static int group_cmp(const void *a, const void *b)
+/* The order of grid points (plant, p_a, channel point, G, p_p), case aside. */
+static int point_cmp(const struct group *x, const struct group *y)
 {
-    const struct group *x = a, *y = b;
     int s = strcmp(x->plant, y->plant);
     if (s)
         return s;
@@ -68,7 +79,22 @@ static int group_cmp(const void *a, const void *b)
         return x->gap_km < y->gap_km ? -1 : 1;
     if (x->p_probe != y->p_probe)
         return x->p_probe < y->p_probe ? -1 : 1;
-    return x->c - y->c;
+    return 0;
+}
+
+static int group_cmp(const void *a, const void *b)
+{
+    const struct group *x = a, *y = b;
+    int s = point_cmp(x, y);
+    return s ? s : x->c - y->c;
+}
+
+/* The order of draws: grid point, then run (for the none rows' index). */
+static int draw_cmp(const void *a, const void *b)
+{
+    const struct row *x = *(const struct row *const *)a, *y = *(const struct row *const *)b;
+    int s = point_cmp(&x->key, &y->key);
+    return s ? s : (x->run > y->run) - (x->run < y->run);
 }
 
 static bool near(double a, double b)
@@ -98,6 +124,24 @@ static double median(double *v, long n)
     return gsl_stats_median_from_sorted_data(v, 1, (size_t)n);
 }
 
+/* The tail columns of group x (summarize.h): empty where no draw is paired,
+ * the worst draw's empty for case none. */
+static void csv_tail_fields(struct csv_writer *w, const struct group *x)
+{
+    bool paired = x->n_paired > 0;
+    csv_field_num(w, paired ? (double)x->n_worse / (double)x->n_paired : NAN, 6);
+    if (isnan(x->worst_excess)) {
+        csv_field_str(w, "");
+        csv_field_str(w, "");
+    } else {
+        csv_field_int(w, x->worst_run);
+        csv_field_str(w, x->worst_seed);
+    }
+    csv_field_num(w, x->worst_excess, 6); /* NaN stays empty */
+    csv_field_num(w, paired ? x->excess_bad : NAN, 6);
+    csv_field_int(w, x->n_paired);
+}
+
 static void print_csv(FILE *out, const struct group *g, long n, bool channel)
 {
     struct csv_writer w;
@@ -123,6 +167,7 @@ static void print_csv(FILE *out, const struct group *g, long n, bool channel)
         csv_field_num(&w, g[i].med_fuel, 6); /* NaN (CTM) stays empty */
         csv_field_num(&w, g[i].med_co2, 6);
         csv_field_int(&w, g[i].n_ratio);
+        csv_tail_fields(&w, &g[i]);
         if (channel) {
             csv_field_num(&w, g[i].noise, 15);
             csv_field_num(&w, g[i].p_loss, 15);
@@ -134,15 +179,34 @@ static void print_csv(FILE *out, const struct group *g, long n, bool channel)
     }
 }
 
-/* The tables of summarize: delay ratios, removable ratios, (SUMO) fuel and
- * CO2 ratios, and (a channel sweep) the estimate's RMSE. */
-enum table_kind { TABLE_DELAY, TABLE_REMOVABLE, TABLE_FUEL, TABLE_RMSE };
+/* The tables of summarize: delay ratios, removable ratios, the tail against
+ * case none, (SUMO) fuel and CO2 ratios, and (a channel sweep) the
+ * estimate's RMSE. */
+enum table_kind { TABLE_DELAY, TABLE_REMOVABLE, TABLE_TAIL, TABLE_FUEL, TABLE_RMSE };
+
+/* The tail of group x as a cell: "40% +2.50 (run 1 +2.00)", the share of
+ * draws worse than none, their total excess TTS and the worst draw's run
+ * and excess (veh h); "n/a" where no draw has a none row. */
+static void format_tail(char *cell, size_t size, const struct group *x)
+{
+    if (x->n_paired == 0) {
+        snprintf(cell, size, "n/a");
+        return;
+    }
+    int used = snprintf(cell, size, "%.0f%% %+.2f",
+                        100.0 * (double)x->n_worse / (double)x->n_paired, x->excess_bad);
+    if (!isnan(x->worst_excess) && used >= 0 && (size_t)used < size)
+        snprintf(cell + used, size - (size_t)used, " (run %d %+.2f)", x->worst_run,
+                 x->worst_excess);
+}
 
 /* Text of the cell of group x (NULL: no such group) in a table of kind. */
 static void format_cell(char *cell, size_t size, const struct group *x, enum table_kind kind)
 {
     if (!x)
         snprintf(cell, size, "-");
+    else if (kind == TABLE_TAIL)
+        format_tail(cell, size, x);
     else if (kind == TABLE_FUEL)
         snprintf(cell, size, "%.3f / %.3f", x->med_fuel, x->med_co2);
     else if (kind == TABLE_RMSE)
@@ -172,32 +236,44 @@ static void format_paper(char *paper, size_t size, const struct group *g, long r
     }
 }
 
+/* The title of a block of kind whose first group is x. */
+static void print_title(FILE *out, const struct group *x, enum table_kind kind)
+{
+    if (x->observer[0])
+        fprintf(out, "observer %s, noise %g, p_loss %g, latency %g steps: ", x->observer, x->noise,
+                x->p_loss, x->latency_steps);
+    if (kind == TABLE_DELAY)
+        fprintf(out,
+                "plant %s, p_a = %g: median delay ratio (reduction %%) [median messages per run]\n",
+                x->plant, x->p_actuator);
+    else if (kind == TABLE_RMSE)
+        fprintf(out, "plant %s, p_a = %g: median RMSE of rho_hat against rho, veh/km\n", x->plant,
+                x->p_actuator);
+    else if (kind == TABLE_REMOVABLE)
+        fprintf(out,
+                "plant %s, p_a = %g: median removable ratio, the share of the waves' cost left "
+                "[runs whose waves cost >= %g veh h]\n",
+                x->plant, x->p_actuator, EXPERIMENT_REMOVABLE_MIN_VEH_H);
+    else if (kind == TABLE_TAIL)
+        fprintf(out,
+                "plant %s, p_a = %g: share of draws worse than case none of the same draw by "
+                "more than %g veh h, their total excess TTS, veh h (the worst draw: run, TTS - "
+                "TTS_none, veh h)\n",
+                x->plant, x->p_actuator, SUMMARIZE_WORSE_TOL_VEH_H);
+    else
+        fprintf(out,
+                "plant %s, p_a = %g: median fuel ratio / CO2 ratio, against case none of the "
+                "same draw\n",
+                x->plant, x->p_actuator);
+}
+
 /* The block of groups [b, i) (one plant and p_a): a line per (G, p_p), a
  * column per case present in the file. */
 static void print_block(FILE *out, const struct group *g, long b, long i, const bool *has_case,
                         enum table_kind kind)
 {
-    if (g[b].observer[0])
-        fprintf(out, "observer %s, noise %g, p_loss %g, latency %g steps: ", g[b].observer,
-                g[b].noise, g[b].p_loss, g[b].latency_steps);
-    if (kind == TABLE_DELAY)
-        fprintf(out,
-                "plant %s, p_a = %g: median delay ratio (reduction %%) [median messages per run]\n",
-                g[b].plant, g[b].p_actuator);
-    else if (kind == TABLE_RMSE)
-        fprintf(out, "plant %s, p_a = %g: median RMSE of rho_hat against rho, veh/km\n", g[b].plant,
-                g[b].p_actuator);
-    else if (kind == TABLE_REMOVABLE)
-        fprintf(out,
-                "plant %s, p_a = %g: median removable ratio, the share of the waves' cost left "
-                "[runs whose waves cost >= %g veh h]\n",
-                g[b].plant, g[b].p_actuator, EXPERIMENT_REMOVABLE_MIN_VEH_H);
-    else
-        fprintf(out,
-                "plant %s, p_a = %g: median fuel ratio / CO2 ratio, against case none of the "
-                "same draw\n",
-                g[b].plant, g[b].p_actuator);
-    int width = kind == TABLE_DELAY ? 27 : kind == TABLE_RMSE ? 10 : 16;
+    print_title(out, &g[b], kind);
+    int width = kind == TABLE_DELAY ? 27 : kind == TABLE_TAIL ? 26 : kind == TABLE_RMSE ? 10 : 16;
     fprintf(out, "%6s %5s %5s", "G_km", "p_p", "runs");
     for (int c = 0; c < CASE_COUNT; c++)
         if (has_case[c])
@@ -277,6 +353,8 @@ static void print_table(FILE *out, const struct group *g, long n, bool has_remov
             fprintf(out,
                     "(no removable_ratio column: a sweep file of an older cavsim; no removable "
                     "ratios)\n");
+        fputc('\n', out);
+        print_block(out, g, b, i, has_case, TABLE_TAIL);
         bool has_fuel = false;
         for (long k = b; k < i; k++)
             has_fuel = has_fuel || g[k].n_fuel > 0;
@@ -293,28 +371,42 @@ static void print_table(FILE *out, const struct group *g, long n, bool has_remov
     }
 }
 
-/* The values of row sr of the sweep file, for grouping. */
-static void row_of(const struct sweep_row *sr, bool channel, struct row *row)
+/* The columns of the sweep file the tail reads beside struct sweep_row's
+ * (-1: not in the file). */
+struct tail_columns {
+    int tts, seed;
+};
+
+/* The values of row r of the sweep file sr, for grouping. */
+static void row_of(const struct sweep_rows *sr, long r, const struct tail_columns *tc,
+                   struct row *row)
 {
+    const struct sweep_row *x = &sr->row[r];
     memset(row, 0, sizeof *row);
-    snprintf(row->key.plant, sizeof row->key.plant, "%s", sr->plant);
-    row->key.gap_km = sr->gap_km;
-    row->key.p_probe = sr->p_probe;
-    row->key.p_actuator = sr->p_actuator;
-    row->key.c = (int)sr->c;
-    if (channel) {
-        row->key.noise = sr->noise;
-        row->key.p_loss = sr->p_loss;
-        row->key.latency_steps = sr->latency_steps;
+    snprintf(row->key.plant, sizeof row->key.plant, "%s", x->plant);
+    row->key.gap_km = x->gap_km;
+    row->key.p_probe = x->p_probe;
+    row->key.p_actuator = x->p_actuator;
+    row->key.c = (int)x->c;
+    if (sr->has_channel) {
+        row->key.noise = x->noise;
+        row->key.p_loss = x->p_loss;
+        row->key.latency_steps = x->latency_steps;
         snprintf(row->key.observer, sizeof row->key.observer, "%s",
-                 observer_kind_name((enum observer_kind)sr->observer));
+                 observer_kind_name((enum observer_kind)x->observer));
     }
-    row->ratio = sr->delay_ratio;
-    row->removable = sr->removable_ratio;
-    row->messages = sr->messages;
-    row->fuel = sr->fuel_ratio;
-    row->co2 = sr->co2_ratio;
-    row->rmse = sr->rmse;
+    row->ratio = x->delay_ratio;
+    row->removable = x->removable_ratio;
+    row->messages = x->messages;
+    row->fuel = x->fuel_ratio;
+    row->co2 = x->co2_ratio;
+    row->rmse = x->rmse;
+    row->run = x->run;
+    /* the reader has checked the cell: a finite decimal, or empty */
+    row->tts = NAN;
+    if (tc->tts >= 0 && decimal_parse(csv_table_get(&sr->t, r, tc->tts), &row->tts) != DECIMAL_OK)
+        row->tts = NAN;
+    row->seed = tc->seed >= 0 ? csv_table_get(&sr->t, r, tc->seed) : "";
 }
 
 /* Index of the group of key in g[0..*n), added at *n if new. */
@@ -371,6 +463,54 @@ static int group_medians(struct group *g, long n, const struct row *rows, const 
     return CAV_OK;
 }
 
+/* Count row r, whose TTS exceeds that of its draw's none row by excess
+ * veh h, into the tail of its group x (summarize.h). */
+static void tail_add(struct group *x, const struct row *r, double excess)
+{
+    x->n_paired++;
+    if (r->key.c == CASE_NONE)
+        return; /* none against itself: 0, no worst draw */
+    if (excess > SUMMARIZE_WORSE_TOL_VEH_H) {
+        x->n_worse++;
+        x->excess_bad += excess;
+    }
+    if (isnan(x->worst_excess) || excess > x->worst_excess ||
+        (excess == x->worst_excess && r->run < x->worst_run)) {
+        x->worst_excess = excess;
+        x->worst_run = r->run;
+        snprintf(x->worst_seed, sizeof x->worst_seed, "%s", r->seed);
+    }
+}
+
+/* Pair every row of rows[0..n_rows) with the none row of its draw (same
+ * grid point, channel point and run; found by binary search in an index of
+ * the none rows) and fill the tails of the groups g[0..n).  A row whose draw
+ * has no none row, or without a TTS, is left out.  CAV_OK or CAV_ENOMEM. */
+static int group_tails(struct group *g, long n, const struct row *rows, const long *row_group,
+                       long n_rows)
+{
+    for (long k = 0; k < n; k++)
+        g[k].worst_excess = NAN;
+    const struct row **none = malloc((size_t)(n_rows > 0 ? n_rows : 1) * sizeof *none);
+    if (!none)
+        return CAV_ENOMEM;
+    size_t n_none = 0;
+    for (long r = 0; r < n_rows; r++)
+        if (rows[r].key.c == CASE_NONE && !isnan(rows[r].tts))
+            none[n_none++] = &rows[r];
+    qsort(none, n_none, sizeof *none, draw_cmp);
+    for (long r = 0; r < n_rows && n_none > 0; r++) {
+        const struct row *key = &rows[r];
+        if (isnan(key->tts))
+            continue;
+        const struct row *const *hit = bsearch(&key, none, n_none, sizeof *none, draw_cmp);
+        if (hit)
+            tail_add(&g[row_group[r]], key, key->tts - (*hit)->tts);
+    }
+    free(none);
+    return CAV_OK;
+}
+
 /* A file whose last row is cut short is not summarized (its group would
  * count one run less): CAV_EPARSE naming the line, and how to repair it,
  * or that a running sweep (it holds the file's lock) is writing it. */
@@ -386,6 +526,50 @@ static int torn_refuse(const char *path, long line, struct diag *d)
                     "the last row is cut short (a sweep killed while writing it): resume the "
                     "sweep with the same command, or `cavsim sweep --fill-in` after a merge, "
                     "to repair it");
+}
+
+/* The groups of the rows of sr into *g (n of them, sorted), with their
+ * medians and tails.  The caller frees with groups_free(*g, *n), also on
+ * error.  CAV_OK or CAV_ENOMEM. */
+static int groups_build(const struct sweep_rows *sr, struct group **g, long *n)
+{
+    const long n_rows = sr->n;
+    const struct tail_columns tc = {csv_table_column(&sr->t, "tts_veh_h"),
+                                    csv_table_column(&sr->t, "seed")};
+    size_t m = (size_t)(n_rows > 0 ? n_rows : 1);
+    *n = 0;
+    *g = calloc(m, sizeof **g);
+    struct row *rows = calloc(m, sizeof *rows);
+    long *row_group = calloc(m, sizeof *row_group);
+    int rc = CAV_ENOMEM;
+    if (!*g || !rows || !row_group)
+        goto out;
+    for (long r = 0; r < n_rows; r++) {
+        row_of(sr, r, &tc, &rows[r]);
+        row_group[r] = group_of(*g, n, &rows[r].key);
+        (*g)[row_group[r]].n_rows++;
+    }
+    if ((rc = group_medians(*g, *n, rows, row_group, n_rows)) != CAV_OK ||
+        (rc = group_tails(*g, *n, rows, row_group, n_rows)) != CAV_OK)
+        goto out;
+    qsort(*g, (size_t)*n, sizeof **g, group_cmp);
+out:
+    free(rows);
+    free(row_group);
+    return rc;
+}
+
+static void groups_free(struct group *g, long n)
+{
+    for (long k = 0; g && k < n; k++) {
+        free(g[k].ratio);
+        free(g[k].removable);
+        free(g[k].messages);
+        free(g[k].fuel);
+        free(g[k].co2);
+        free(g[k].rmse);
+    }
+    free(g);
 }
 
 int summarize_file(const char *path, bool csv, FILE *out, struct diag *d)
@@ -409,47 +593,21 @@ int summarize_file(const char *path, bool csv, FILE *out, struct diag *d)
         sweep_rows_free(&sr);
         return rc;
     }
-    const long n_rows = sr.n;
-    const bool channel = sr.has_channel;
-    size_t m = (size_t)(n_rows > 0 ? n_rows : 1);
-    struct group *g = calloc(m, sizeof *g);
-    struct row *rows = calloc(m, sizeof *rows);
-    long *row_group = calloc(m, sizeof *row_group);
+    struct group *g = NULL;
     long n = 0;
-    if (!g || !rows || !row_group) {
+    if (groups_build(&sr, &g, &n) != CAV_OK) {
         rc = diag_set(d, CAV_ENOMEM, path, 0, NULL, "out of memory");
-        goto out;
+    } else {
+        if (csv)
+            print_csv(out, g, n, sr.has_channel);
+        else if (n == 0)
+            fprintf(out, "%s: no rows\n", path);
+        else
+            print_table(out, g, n, sr.has_removable);
+        if (fflush(out) != 0 || ferror(out))
+            rc = diag_set(d, CAV_EIO, "stdout", 0, NULL, "write failed: %s", strerror(errno));
     }
-    for (long r = 0; r < n_rows; r++) {
-        row_of(&sr.row[r], channel, &rows[r]);
-        row_group[r] = group_of(g, &n, &rows[r].key);
-        g[row_group[r]].n_rows++;
-    }
-    if (group_medians(g, n, rows, row_group, n_rows) != CAV_OK) {
-        rc = diag_set(d, CAV_ENOMEM, path, 0, NULL, "out of memory");
-        goto out;
-    }
-    qsort(g, (size_t)n, sizeof *g, group_cmp);
-    if (csv)
-        print_csv(out, g, n, channel);
-    else if (n == 0)
-        fprintf(out, "%s: no rows\n", path);
-    else
-        print_table(out, g, n, sr.has_removable);
-    if (fflush(out) != 0 || ferror(out))
-        rc = diag_set(d, CAV_EIO, "stdout", 0, NULL, "write failed: %s", strerror(errno));
-out:
-    for (long k = 0; g && k < n; k++) {
-        free(g[k].ratio);
-        free(g[k].removable);
-        free(g[k].messages);
-        free(g[k].fuel);
-        free(g[k].co2);
-        free(g[k].rmse);
-    }
-    free(g);
-    free(rows);
-    free(row_group);
+    groups_free(g, n);
     sweep_rows_free(&sr);
     return rc;
 }

@@ -14,6 +14,19 @@
  * 0.3): full ~80 %, all ~72 % at every p_p; predefined ~60 % and adaptive
  * ~65 % at the paper's lowest p_p, 0.1.  Rows with fuel and CO2 ratios
  * (SUMO) give their medians too (empty for the CTM).
+ *
+ * The tail (issue 24): each row is paired with the case-none row of its draw
+ * (same plant, G, p_p, p_a, channel point and run; the run's seed is
+ * draw_run_seed(seed, run), the same for every case).  Per group, over the
+ * draws that have such a none row and a TTS on both (tail_runs of them; a
+ * draw without one is left out): worse_share, the share whose TTS - TTS_none
+ * exceeds SUMMARIZE_WORSE_TOL_VEH_H; excess_bad_veh_h, the sum of
+ * TTS - TTS_none over those (0 if none is worse); and the worst draw, the one
+ * of the largest TTS - TTS_none (negative when control never hurts; on a tie
+ * the lowest run): worst_run, worst_seed (the seed cell as written) and
+ * worst_excess_veh_h.  Case none's own group says 0 and 0, its worst draw
+ * empty.  A group with no paired draw (or a file without tts_veh_h) has
+ * empty tail fields and tail_runs 0.
  */
 #ifndef CAVSIM_SUMMARIZE_H
 #define CAVSIM_SUMMARIZE_H
@@ -27,9 +40,22 @@
 #define SUMMARIZE_CSV_HEADER                                                                       \
     "plant,G_km,p_p,p_a,case,runs,median_delay_ratio,reduction_pct,median_messages,"               \
     "paper_reduction_pct,median_removable_ratio,removable_runs,median_fuel_ratio,"                 \
-    "median_co2_ratio,delay_runs"
+    "median_co2_ratio,delay_runs,worse_share,worst_run,worst_seed,worst_excess_veh_h,"             \
+    "excess_bad_veh_h,tail_runs"
 
-/* The columns `summarize --csv` appends for a sweep over the channel. */
+/*
+ * A draw is worse than case none when its TTS exceeds none's by more than
+ * this, veh h.  TTS is written to 10 significant digits (1e-7 veh h at
+ * 200 veh h), and a case that never commands anything ties none exactly on
+ * the CTM; neither may count as worse.  0.01 veh h (36 veh s, one vehicle
+ * held half a minute, 5e-5 of a 200 veh h TTS) is far above that rounding
+ * and far below any harm worth reporting (issue 24's bad draws cost 1 to
+ * 90 veh h), so the share does not depend on its exact value.
+ */
+#define SUMMARIZE_WORSE_TOL_VEH_H 0.01
+
+/* The columns `summarize --csv` appends for a sweep over the channel (after
+ * the tail columns: they stay last). */
 #define SUMMARIZE_CHANNEL_COLUMNS "noise,p_loss,latency_steps,observer,median_rmse"
 
 /*
