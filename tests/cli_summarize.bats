@@ -53,13 +53,14 @@ setup_file() {
 }
 
 @test "summarize --csv: paper's full at G 0.5" {
-    run grep -E '^ctm,0.5,0.1,0.3,full,3,.*,80,[^,]*,[0-9]*,,,[0-9]+$' "$F/sumcsv.out"
+    # columns 1-15 (up to delay_runs): the tail columns follow them
+    run sh -c "cut -d, -f1-15 '$F/sumcsv.out' | grep -E '^ctm,0.5,0.1,0.3,full,3,.*,80,[^,]*,[0-9]*,,,[0-9]+\$'"
     assert_success
 }
 
 @test "summarize --csv header" {
     run head -1 "$F/sumcsv.out"
-    assert_output "plant,G_km,p_p,p_a,case,runs,median_delay_ratio,reduction_pct,median_messages,paper_reduction_pct,median_removable_ratio,removable_runs,median_fuel_ratio,median_co2_ratio,delay_runs"
+    assert_output "plant,G_km,p_p,p_a,case,runs,median_delay_ratio,reduction_pct,median_messages,paper_reduction_pct,median_removable_ratio,removable_runs,median_fuel_ratio,median_co2_ratio,delay_runs,worse_share,worst_run,worst_seed,worst_excess_veh_h,excess_bad_veh_h,tail_runs"
 }
 
 # removable_of G PP CASE: "WANT N_WANT GOT N_GOT": the middle of the group's
@@ -158,4 +159,89 @@ removable_of() {
 @test "a non-numeric removable_ratio exits 2 naming file:line: column" {
     assert_recorded_status mal2 2
     assert_one_line "$F/mal2.err" 'mal2.csv:4: removable_ratio'
+}
+
+# ---- the tail: draws worse than case none of the same draw (issue 24) ----
+
+# tail_csv FILE: summarize --csv FILE into $T/tail.csv
+# tail_cell PREFIX COLUMN: the cell of COLUMN (by header name) in the row of
+# $T/tail.csv that starts with PREFIX
+tail_cell() {
+    awk -F, -v p="$1" -v c="$2" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == c) k = i; next }
+        index($0, p) == 1 { print (k ? $k : "NO COLUMN") }' "$T/tail.csv"
+}
+
+# hand_tail FILE: a hand-made sweep file at G 1.5 (none on runs 0..4 at TTS
+# 200 210 205 220 215; adaptive 198, 212 (+2), 205.004 (a tie), 220.5 (+0.5),
+# 214, and run 5 at 400 without a none row), its sidecar-less twin at G 0.5
+# with a none row on run 5 (a decoy for pairing across grid points)
+hand_tail() {
+    local rest=",160,1,170,1,0,1,1,1,1,,,,,1"
+    {
+        echo "plant,G_km,p_p,p_a,run,seed,case,tts_veh_h,tts_min_veh_h,delay_ratio,tts_free_veh_h,removable_ratio,messages,rmse,veh_in,veh_out,queue_end_veh,fuel_kg,co2_kg,fuel_ratio,co2_ratio,wall_s"
+        r=0; for t in 200 210 205 220 215; do echo "ctm,1.5,0.1,0.3,$r,$((700 + r)),none,$t$rest"; r=$((r + 1)); done
+        r=0; for t in 198 212 205.004 220.5 214 400; do echo "ctm,1.5,0.1,0.3,$r,$((700 + r)),adaptive,$t$rest"; r=$((r + 1)); done
+        echo "ctm,0.5,0.1,0.3,5,705,none,100$rest"
+        echo "ctm,0.5,0.1,0.3,5,705,adaptive,99$rest"
+    } > "$1"
+}
+
+@test "summarize --csv of hand-made rows: adaptive worse on 2 of its 5 paired draws" {
+    hand_tail "$T/h.csv"
+    "$CAVSIM" summarize --csv "$T/h.csv" > "$T/tail.csv"
+    [ "$(tail_cell ctm,1.5,0.1,0.3,adaptive, worse_share)" = 0.4 ]
+    [ "$(tail_cell ctm,1.5,0.1,0.3,adaptive, tail_runs)" = 5 ]
+    [ "$(tail_cell ctm,1.5,0.1,0.3,adaptive, runs)" = 6 ]
+}
+
+@test "... its worst draw is run 1 with its seed, +2 veh h; the bad ones total 2.5" {
+    hand_tail "$T/h.csv"
+    "$CAVSIM" summarize --csv "$T/h.csv" > "$T/tail.csv"
+    [ "$(tail_cell ctm,1.5,0.1,0.3,adaptive, worst_run)" = 1 ]
+    [ "$(tail_cell ctm,1.5,0.1,0.3,adaptive, worst_seed)" = 701 ]
+    [ "$(tail_cell ctm,1.5,0.1,0.3,adaptive, worst_excess_veh_h)" = 2 ]
+    [ "$(tail_cell ctm,1.5,0.1,0.3,adaptive, excess_bad_veh_h)" = 2.5 ]
+}
+
+@test "... case none says 0 with an empty worst draw; G 0.5 pairs only its own none row" {
+    hand_tail "$T/h.csv"
+    "$CAVSIM" summarize --csv "$T/h.csv" > "$T/tail.csv"
+    run tail_cell ctm,1.5,0.1,0.3,none, worse_share
+    assert_output 0
+    run sh -c "grep '^ctm,1.5,0.1,0.3,none,' '$T/tail.csv' | cut -d, -f16-21"
+    assert_output "0,,,,0,5"
+    run sh -c "grep '^ctm,0.5,0.1,0.3,adaptive,' '$T/tail.csv' | cut -d, -f16-21"
+    assert_output "0,5,705,-1,0,1"
+}
+
+@test "... and the table has the tail block with adaptive's cell" {
+    hand_tail "$T/h.csv"
+    run "$CAVSIM" summarize "$T/h.csv"
+    assert_success
+    assert_output --partial "share of draws worse than case none of the same draw by more than 0.01 veh h"
+    run sh -c "'$CAVSIM' summarize '$T/h.csv' | grep -E '^ +1\.5 +0\.1 +6 \| 0% \+0\.00 +\| 40% \+2\.50 \(run 1 \+2\.00\)'"
+    assert_success
+}
+
+@test "summarize --csv's tail of the short sweep agrees with the rows (awk pairs them with none)" {
+    "$CAVSIM" summarize --csv "$F/full.csv" > "$T/tail.csv"
+    # from the rows: per (G, p_p, case) the share of runs whose TTS exceeds
+    # none's of the same run by more than 0.01, the sum of those excesses,
+    # and the largest excess with its run and seed
+    awk -F, 'NR == FNR { if (FNR > 1 && $7 == "none") none[$2 "," $3 "," $5] = $8; next }
+        FNR > 1 && $7 != "none" { k = $2 "," $3 "," $7; e = $8 - none[$2 "," $3 "," $5]; n[k]++
+            if (e > 0.01) { w[k]++; s[k] += e }
+            if (!(k in best) || e > best[k] || (e == best[k] && $5 < run[k])) { best[k] = e; run[k] = $5; seed[k] = $6 } }
+        END { for (k in n) printf "%s %.9g %s %s %.9g %.9g %d\n", k, w[k] / n[k], run[k], seed[k], best[k], s[k], n[k] }' \
+        "$F/full.csv" "$F/full.csv" | sort > "$T/want"
+    awk -F, 'NR > 1 && $5 != "none" { printf "%s,%s,%s %s %s %s %s %s %s\n", $2, $3, $5, $16, $17, $18, $19, $20, $21 }' \
+        "$T/tail.csv" | sort > "$T/got"
+    [ "$(wc -l < "$T/want")" -eq 16 ] # 4 grid points x 4 controlled cases
+    # the same keys, runs, seeds and counts; the numbers to summarize's 6 digits
+    run awk 'NR == FNR { w[$1] = $0; next }
+        { split(w[$1], a, " "); if (a[1] != $1 || a[3] != $3 || a[4] != $4 || a[7] != $7) { print "differ: " w[$1] " / " $0; next }
+          for (i = 2; i <= 6; i += (i == 2 ? 3 : 1)) { d = a[i] - $i; m = (a[i] < 0 ? -a[i] : a[i]); if (d < 0) d = -d
+              if (d > 1e-5 * (m > 1 ? m : 1)) print "differ: " w[$1] " / " $0 } }' "$T/want" "$T/got"
+    assert_output ""
+    [ "$(wc -l < "$T/got")" -eq 16 ]
 }
