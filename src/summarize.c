@@ -185,7 +185,8 @@ static void print_csv(FILE *out, const struct group *g, long n, bool channel)
 enum table_kind { TABLE_DELAY, TABLE_REMOVABLE, TABLE_TAIL, TABLE_FUEL, TABLE_RMSE };
 
 /* The tail of group x as a cell: "40% +2.50 (run 1 +2.00)", the share of
- * draws worse than none, their total excess TTS and the worst draw's run
+ * draws worse than none (in %, 3 digits: 0.25% of 400 draws is not 0%),
+ * their total excess TTS and the worst draw's run
  * and excess (veh h); "n/a" where no draw has a none row. */
 static void format_tail(char *cell, size_t size, const struct group *x)
 {
@@ -193,7 +194,7 @@ static void format_tail(char *cell, size_t size, const struct group *x)
         snprintf(cell, size, "n/a");
         return;
     }
-    int used = snprintf(cell, size, "%.0f%% %+.2f",
+    int used = snprintf(cell, size, "%.3g%% %+.2f",
                         100.0 * (double)x->n_worse / (double)x->n_paired, x->excess_bad);
     if (!isnan(x->worst_excess) && used >= 0 && (size_t)used < size)
         snprintf(cell + used, size - (size_t)used, " (run %d %+.2f)", x->worst_run,
