@@ -147,11 +147,11 @@ expect2() {
 
 # median_delay CASE: "WANT;N;GOT;N_GOT": the middle of the defined delay
 # ratios (an empty one: the waves cost under 1 veh h) and their count, and
-# what summarize --csv says (median_delay_ratio, delay_runs: the last column).
+# what summarize --csv says (median_delay_ratio, delay_runs: the 15th column).
 median_delay() {
     local vals
     vals=$(awk -F, -v c="$1" 'NR > 1 && $7 == c && $10 != "" { print $10 }' "$F/m.csv")
-    echo "$(echo "$vals" | median);$(echo "$vals" | grep -c . || true);$(awk -F, -v c="$1" 'NR > 1 && $5 == c { print $7 ";" $NF }' "$F/msum.out")"
+    echo "$(echo "$vals" | median);$(echo "$vals" | grep -c . || true);$(awk -F, -v c="$1" 'NR > 1 && $5 == c { print $7 ";" $15 }' "$F/msum.out")"
 }
 
 # median_removable CASE: "WANT;N;GOT;N_GOT": the middle of the defined removable ratios.

@@ -86,7 +86,13 @@ static const char summarize_intro[] =
     "headline reductions: full ~80 %, all ~72 %; predefined ~60 % and adaptive ~65 %\n"
     "at the paper's lowest p_p (0.1).  A file without removable_ratio (an older sweep)\n"
     "is still summarized: its removable medians are empty (--csv), or a note stands\n"
-    "in place of their table.\n"
+    "in place of their table.  The delay ratio is empty where case none's delay is\n"
+    "under 1 veh h.\n"
+    "\n"
+    "The tail: each row is paired with case none's row of the same draw (same G, p_p,\n"
+    "p_a, channel point and run).  Per group, over the draws that have one: the share\n"
+    "worse than none by more than 0.01 veh h, the total excess TTS of those, and the\n"
+    "worst draw (run, seed, TTS - TTS_none: negative when control never hurts).\n"
     "\n";
 
 static const char summarize_outro[] =

@@ -63,7 +63,11 @@ const struct cli_option cli_options[CLI_OPT_COUNT] = {
                      "machine-readable: plant,G_km,p_p,p_a,case,runs,median_delay_ratio,\n"
                      "reduction_pct,median_messages,paper_reduction_pct (empty where the\n"
                      "paper gives no number),median_removable_ratio,removable_runs (rows\n"
-                     "with a removable ratio)"},
+                     "with a removable ratio),median_fuel_ratio,median_co2_ratio,delay_runs\n"
+                     "(rows with a delay ratio),worse_share,worst_run,worst_seed,\n"
+                     "worst_excess_veh_h,excess_bad_veh_h,tail_runs (draws with a none\n"
+                     "row; empty where there is none); a channel sweep's noise,p_loss,\n"
+                     "latency_steps,observer,median_rmse come last"},
     [CLI_OPT_KEYS] = {"keys", NULL, NULL, RUN_LIKE, false, false,
                       "list every scenario key with default, range and meaning"},
     [CLI_OPT_HELP] = {"help", NULL, NULL, ALL_CMDS, false, false, "this help"},
