@@ -355,7 +355,7 @@ static void bottleneck(enum sumo_backend b)
     double speed = (y_last - y_first) / (t_last - t_first) * 3600.0;
     assert_true(fabs(speed - u) < 5.0);
     /* free flow ahead, carrying about V (sigma - sigma_b) with sigma_b = 20
-     * (MODEL_NOTES; the calibration measures ~1900 veh/h at 30-50 km/h) */
+     * (the first default; the calibration measures ~1900 veh/h at 30-50 km/h) */
     double q_ahead = p.v_kmh * ahead / n;
     print_message("  %s: actuator at %.1f km/h, %.0f veh/h ahead, %.1f veh/km behind\n",
                   b == SUMO_BACKEND_TRACI ? "traci" : "libsumo", speed, q_ahead, behind / n);

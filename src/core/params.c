@@ -3,7 +3,7 @@
  * derived quantities of the fundamental diagram (see params.h).
  *
  * params_default() is the single place where the numbers of the paper's
- * Table II and the defaults chosen in MODEL_NOTES live in C.  params_check()
+ * Table II and the defaults docs/MODEL.md gives live in C.  params_check()
  * is the gate every params passes before a run: it checks each value's range
  * and the relations between values (sigma < P, the CFL condition T*V <= L,
  * p_p + p_a <= 1, ...) and fills the derived grid sizes.  A failure names
@@ -51,7 +51,7 @@ int control_case_parse(const char *name)
 
 /*
  * Fill p with the paper's scenario: Table II (q0, sigma, alpha, V, W,
- * u_min; l = 5 km, 1 h) and the MODEL_NOTES defaults for what the paper
+ * u_min; l = 5 km, 1 h) and the docs/MODEL.md defaults for what the paper
  * leaves open (P, L, T, sigma_b, delta, the random draw, G, p_p, p_a).
  * The derived fields are left 0 until params_check().
  */

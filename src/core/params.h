@@ -135,7 +135,7 @@ struct params {
     int n_steps; /* t_sim / T                                    */
 };
 
-/* Fill p with the paper's values (Table II and MODEL_NOTES defaults). */
+/* Fill p with the paper's values (Table II and the defaults of docs/MODEL.md). */
 void params_default(struct params *p);
 
 /*
