@@ -19,6 +19,7 @@
 #include <unistd.h>
 
 #include "plant/plant_ctm.h"
+#include "util/stop_signal.h"
 #include "util/safefile.h"
 #include "batch/sweep_file.h"
 #include "batch/sweep_meta.h"
@@ -155,7 +156,7 @@ static int collect(struct sweep_pool *pool, const struct sweep_options *o, struc
     struct sweep_progress pg;
     sweep_progress_start(&pg, o->progress, st->n_todo);
     int rc = CAV_OK;
-    while (report->jobs_done < st->n_todo && rc == CAV_OK && !sweep_pool_signal()) {
+    while (report->jobs_done < st->n_todo && rc == CAV_OK && !stop_signal_caught()) {
         struct sweep_result res;
         rc = sweep_pool_wait(pool, &res, d);
         if (rc == CAV_OK && res.worker >= 0)
@@ -163,8 +164,8 @@ static int collect(struct sweep_pool *pool, const struct sweep_options *o, struc
         pg.done = report->jobs_done;
         sweep_progress_show(&pg, false);
     }
-    if (sweep_pool_signal()) {
-        report->signal = sweep_pool_signal();
+    if (stop_signal_caught()) {
+        report->signal = stop_signal_caught();
         rc = diag_set(d, CAV_EIO, o->out_path, 0, NULL,
                       "interrupted by signal %d after %ld jobs; run the same command to resume",
                       report->signal, report->jobs_done);
@@ -182,8 +183,8 @@ static int run_jobs(const struct scenario *s, const struct sweep_options *o,
     if (st->out_fd < 0)
         return CAV_EIO;
     /* signals: the parent stops cleanly; a closed pipe is an error, not death */
-    struct sweep_signals saved;
-    sweep_pool_signals_catch(&saved);
+    struct stop_signal_saved saved;
+    stop_signal_catch(&saved, true); /* a closed pipe: an error, not death */
     struct sweep_pool pool;
     int rc =
         sweep_pool_start(&pool, n_workers, s, &st->js, pf, st->todo, st->n_todo, st->out_fd, d);
@@ -194,7 +195,7 @@ static int run_jobs(const struct scenario *s, const struct sweep_options *o,
     if (close(st->out_fd) != 0 && rc == CAV_OK)
         rc = diag_set(d, CAV_EIO, o->out_path, 0, NULL, "write failed: %s", strerror(errno));
     st->out_fd = -1;
-    sweep_pool_signals_restore(&saved);
+    stop_signal_restore(&saved);
     return rc;
 }
 

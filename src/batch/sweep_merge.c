@@ -1,11 +1,10 @@
 /*
  * sweep_merge.c - merging sweep files (see sweep_merge.h).
  */
-#define _DEFAULT_SOURCE /* fsync, sigaction */
+#define _DEFAULT_SOURCE /* fsync */
 #include "batch/sweep_merge.h"
 
 #include <errno.h>
-#include <signal.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -15,6 +14,7 @@
 #include "util/csvio.h"
 #include "io/run_output.h"
 #include "util/safefile.h"
+#include "util/stop_signal.h"
 #include "batch/sweep_channel.h"
 #include "batch/sweep_file.h"
 #include "batch/sweep_meta.h"
@@ -128,16 +128,9 @@ static int merge_read_input(const char *path, int i, const struct sweep_plan *js
     return CAV_OK;
 }
 
-static volatile sig_atomic_t merge_signal;
-
-static void on_merge_signal(int sig)
-{
-    merge_signal = sig;
-}
-
 /* Write the rows of every table, inputs in order, with a header, to f (the
  * temporary tmp); flushed and synced, not closed.  A SIGINT or SIGTERM
- * (merge_signal) stops it: CAV_EIO. */
+ * (stop_signal_caught) stops it: CAV_EIO. */
 static int merge_write(FILE *f, const char *tmp, const struct sweep_rows *r, int n_in,
                        const struct sweep_grid *g, struct diag *d)
 {
@@ -146,16 +139,16 @@ static int merge_write(FILE *f, const char *tmp, const struct sweep_rows *r, int
     fputs(header, f);
     struct csv_writer w;
     csv_writer_wrap(&w, f, tmp);
-    for (int i = 0; i < n_in && !merge_signal; i++)
-        for (long q = 0; q < r[i].t.n_rows && !merge_signal; q++) {
+    for (int i = 0; i < n_in && !stop_signal_caught(); i++)
+        for (long q = 0; q < r[i].t.n_rows && !stop_signal_caught(); q++) {
             for (int c = 0; c < r[i].t.n_cols; c++)
                 csv_field_str(&w, csv_table_get(&r[i].t, q, c));
             csv_row_end(&w);
         }
-    if (merge_signal)
+    if (stop_signal_caught())
         return diag_set(d, CAV_EIO, NULL, 0, NULL,
                         "interrupted by signal %d: nothing written (run the same merge again)",
-                        (int)merge_signal);
+                        stop_signal_caught());
     if ((fflush(f) != 0 || ferror(f) || fsync(fileno(f)) != 0) && !w.failed) {
         w.failed = true;
         w.err = errno;
@@ -177,13 +170,8 @@ static int merge_write(FILE *f, const char *tmp, const struct sweep_rows *r, int
 static int merge_commit(const char *out, const struct sweep_rows *r, int n_in,
                         const struct sweep_grid *g, struct sweep_meta *meta, struct diag *d)
 {
-    struct sigaction sa, old_int, old_term;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_merge_signal;
-    sigemptyset(&sa.sa_mask);
-    merge_signal = 0;
-    sigaction(SIGINT, &sa, &old_int);
-    sigaction(SIGTERM, &sa, &old_term);
+    struct stop_signal_saved saved;
+    stop_signal_catch(&saved, false);
     char tmp[RUN_DIR_PATH_MAX + 32], mpath[RUN_DIR_PATH_MAX + 8];
     sweep_meta_path(mpath, sizeof mpath, out);
     int rc = CAV_EIO;
@@ -199,8 +187,7 @@ static int merge_commit(const char *out, const struct sweep_rows *r, int n_in,
         fclose(f);
         unlink(tmp);
     }
-    sigaction(SIGINT, &old_int, NULL);
-    sigaction(SIGTERM, &old_term, NULL);
+    stop_signal_restore(&saved);
     return rc;
 }
 

@@ -20,6 +20,7 @@
 #include "util/csvio.h"
 #include "batch/sweep_file.h"
 #include "batch/sweep_job.h"
+#include "util/stop_signal.h"
 
 struct msg_head {
     int32_t job;
@@ -195,7 +196,7 @@ static int worker_ended(struct sweep_pool *pool, int i, int r, struct diag *d)
         ;
     w->pid = 0;
     close_fd(&w->result_fd);
-    if (sweep_pool_signal() || (r == 1 && w->queued == 0 && w->job_fd < 0))
+    if (stop_signal_caught() || (r == 1 && w->queued == 0 && w->job_fd < 0))
         return CAV_OK; /* interrupted, or a worker that finished its share */
     if (WIFSIGNALED(st))
         return diag_set(d, CAV_EPLANT, NULL, 0, NULL, "sweep worker %d died of signal %d", i + 1,
@@ -284,38 +285,4 @@ void sweep_pool_kill(struct sweep_pool *pool)
     for (int k = 0; k < pool->n; k++)
         if (pool->ws[k].pid > 0)
             kill(pool->ws[k].pid, SIGKILL);
-}
-
-/* ---- signals ---------------------------------------------------------------- */
-
-static volatile sig_atomic_t stop_signal;
-
-static void on_stop_signal(int sig)
-{
-    stop_signal = sig;
-}
-
-void sweep_pool_signals_catch(struct sweep_signals *saved)
-{
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_stop_signal;
-    sigemptyset(&sa.sa_mask);
-    stop_signal = 0;
-    sigaction(SIGINT, &sa, &saved->old_int);
-    sigaction(SIGTERM, &sa, &saved->old_term);
-    sa.sa_handler = SIG_IGN;
-    sigaction(SIGPIPE, &sa, &saved->old_pipe);
-}
-
-void sweep_pool_signals_restore(const struct sweep_signals *saved)
-{
-    sigaction(SIGINT, &saved->old_int, NULL);
-    sigaction(SIGTERM, &saved->old_term, NULL);
-    sigaction(SIGPIPE, &saved->old_pipe, NULL);
-}
-
-int sweep_pool_signal(void)
-{
-    return (int)stop_signal;
 }

@@ -17,8 +17,8 @@
  *   }
  *   sweep_pool_stop(&pool, 0 or SIGTERM);
  *
- * Signals: sweep_pool_signals_catch() makes SIGINT and SIGTERM set a flag
- * (sweep_pool_signal()) instead of ending the parent, and a closed pipe an
+ * Signals: the sweep notes SIGINT and SIGTERM (util/stop_signal:
+ * stop_signal_caught()) instead of ending the parent, and a closed pipe an
  * error instead of SIGPIPE; the workers get the default actions back.
  */
 #ifndef CAVSIM_SWEEP_POOL_H
@@ -87,17 +87,5 @@ void sweep_pool_stop(struct sweep_pool *pool, int sig);
 
 /* SIGKILL every worker (the test hook that simulates a killed sweep). */
 void sweep_pool_kill(struct sweep_pool *pool);
-
-/* The signal actions a sweep replaces, to restore. */
-struct sweep_signals {
-    struct sigaction old_int, old_term, old_pipe;
-};
-
-/* Catch SIGINT and SIGTERM (into sweep_pool_signal()), ignore SIGPIPE. */
-void sweep_pool_signals_catch(struct sweep_signals *saved);
-void sweep_pool_signals_restore(const struct sweep_signals *saved);
-
-/* The SIGINT or SIGTERM caught since sweep_pool_signals_catch, or 0. */
-int sweep_pool_signal(void);
 
 #endif

@@ -288,7 +288,7 @@ static void note_stale(const struct run_out *ro)
  * noted) drop what it wrote; rc or the error of the swap. */
 static int run_out_end(struct run_out *ro, int rc, struct diag *d)
 {
-    if (rc == CAV_OK && cli_stop_signal())
+    if (rc == CAV_OK && stop_signal_caught())
         rc = cli_stop_diag(ro->dir, d);
     if (rc == CAV_OK)
         return run_out_commit(ro, d);
@@ -300,7 +300,7 @@ static int run_out_end(struct run_out *ro, int rc, struct diag *d)
 static int fail_or_signal(int rc, const struct diag *d)
 {
     int status = fail(rc, d);
-    return cli_stop_signal() ? 128 + cli_stop_signal() : status;
+    return stop_signal_caught() ? 128 + stop_signal_caught() : status;
 }
 
 /*

@@ -7,38 +7,19 @@
 #include <stdlib.h>
 #include <string.h>
 
-static volatile sig_atomic_t caught; /* the signal noted, 0 if none */
-
-static void on_signal(int sig)
-{
-    caught = sig;
-}
-
 void cli_stop_begin(struct cli_stop *cs)
 {
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    caught = 0;
-    sigaction(SIGINT, &sa, &cs->old_int);
-    sigaction(SIGTERM, &sa, &cs->old_term);
+    stop_signal_catch(&cs->saved, false);
 }
 
 void cli_stop_end(struct cli_stop *cs)
 {
-    sigaction(SIGINT, &cs->old_int, NULL);
-    sigaction(SIGTERM, &cs->old_term, NULL);
-}
-
-int cli_stop_signal(void)
-{
-    return (int)caught;
+    stop_signal_restore(&cs->saved);
 }
 
 int cli_stop_diag(const char *where, struct diag *d)
 {
-    return diag_set(d, CAV_EIO, where, 0, NULL, "interrupted by signal %d", (int)caught);
+    return diag_set(d, CAV_EIO, where, 0, NULL, "interrupted by signal %d", stop_signal_caught());
 }
 
 /* ---- the wrapped plant: inner's, with a check before each step ---- */
@@ -64,7 +45,7 @@ static int sp_command(void *impl, const struct plant_command *cmd, struct diag *
 static int sp_advance(void *impl, struct diag *d)
 {
     struct stopping_plant *sp = impl;
-    if (caught)
+    if (stop_signal_caught())
         return cli_stop_diag(sp->where, d);
     return sp->inner.ops->advance(sp->inner.impl, d);
 }
@@ -80,7 +61,7 @@ static int sf_open(void *ctx, const struct params *p, const struct draw *dr, str
                    struct diag *d)
 {
     const struct cli_stop_factory *sf = ctx;
-    if (caught) /* no plant (no SUMO) started after the signal */
+    if (stop_signal_caught()) /* no plant (no SUMO) started after the signal */
         return cli_stop_diag(sf->where, d);
     struct stopping_plant *sp = calloc(1, sizeof *sp);
     if (!sp)

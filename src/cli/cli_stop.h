@@ -11,19 +11,18 @@
  * signal that comes while the directory is being swapped in waits for the
  * swap.  cli_stop_end restores the handlers the process had.
  *
- * The caught signal is the one process-wide state of the program (a
- * signal handler can reach nothing else), as in sweep.c.
+ * The signal is noted by util/stop_signal (stop_signal_caught()), as for
+ * the sweep and the merge.
  */
 #ifndef CAVSIM_CLI_STOP_H
 #define CAVSIM_CLI_STOP_H
 
-#include <signal.h>
-
 #include "util/diag.h"
+#include "util/stop_signal.h"
 #include "experiment/experiment.h"
 
 struct cli_stop {
-    struct sigaction old_int, old_term; /* the handlers before cli_stop_begin */
+    struct stop_signal_saved saved; /* the handlers before cli_stop_begin */
 };
 
 /* Note SIGINT and SIGTERM from now on (no SA_RESTART: a blocking read of
@@ -32,9 +31,6 @@ void cli_stop_begin(struct cli_stop *cs);
 
 /* Restore the handlers cli_stop_begin replaced. */
 void cli_stop_end(struct cli_stop *cs);
-
-/* The signal noted since cli_stop_begin, or 0. */
-int cli_stop_signal(void);
 
 /* A factory of inner's plants whose runs stop at a noted signal, with a
  * diagnostic naming where (e.g. the output directory; copied). */
