@@ -18,16 +18,8 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include "testutil.h"
 #include "util/csvio.h"
-
-static void temp_path(char *path, size_t size)
-{
-    const char *dir = getenv("TMPDIR");
-    snprintf(path, size, "%s/cavsim_csv_XXXXXX", dir && dir[0] ? dir : "/tmp");
-    int fd = mkstemp(path);
-    assert_true(fd >= 0);
-    close(fd);
-}
 
 static void write_file(const char *path, const char *text)
 {

@@ -36,36 +36,15 @@
 #include "plant/plant_sumo.h"
 #include "io/scenario.h"
 #include "estimation/tracker.h"
+#include "testutil.h"
 
-#define MAX_CAVS 4
-
-/* A hand-made draw: uniform free flow, constant inflow, one wave, and up
- * to MAX_CAVS actuators on the road at t = 0. */
-struct test_draw {
-    struct draw dr;
-    double rho0[PARAMS_MAX_CELLS];
-    double inflow;
-    struct draw_cav cav[MAX_CAVS];
-};
-
-static void make_draw(struct test_draw *t, const struct params *p, const double *y0_km, int n)
+/* The draw of these tests: free flow at q0 (rho0 = q0/V, inflow q0), one
+ * jam-density wave at 60 s spilling 60 s, and n actuators at y0_km[0..n)
+ * (downstream first), on testutil's hand-made draw. */
+static void free_flow_draw(struct test_draw *t, const struct params *p, const double *y0_km, int n)
 {
-    memset(t, 0, sizeof *t);
-    t->dr.seed = 7;
-    t->dr.n_cells = p->n_cells;
-    for (int i = 0; i < p->n_cells; i++)
-        t->rho0[i] = p->q0_vehh / p->v_kmh;
-    t->dr.rho0 = t->rho0;
-    t->inflow = p->q0_vehh;
-    t->dr.inflow_vehh = &t->inflow;
-    t->dr.n_blocks = 1;
-    t->dr.block_s = p->duration_h * 3600.0;
-    t->dr.n_waves = 1;
-    t->dr.wave[0] = (struct draw_wave){60.0, 60.0, p->p_jam};
-    for (int k = 0; k < n; k++) /* downstream first */
-        t->cav[k] = (struct draw_cav){-1.0, y0_km[k], CAV_ACTUATOR};
-    t->dr.n_cavs = n;
-    t->dr.cav = t->cav;
+    const struct draw_wave wave = {60.0, 60.0, p->p_jam};
+    make_draw(t, p, 7, p->q0_vehh / p->v_kmh, p->q0_vehh, &wave, y0_km, n);
 }
 
 /* sumo_fit.ini for duration_h, with the SUMO network of the build. */
@@ -84,15 +63,15 @@ static void load(struct scenario *s, struct sumo_options *o, double hours)
 /* What a run shows, step by step. */
 struct trace {
     int steps;
-    int jam_tail_min;               /* upstream-most jammed cell over the run (n_cells: none) */
-    int jam_steps;                  /* steps with a jammed cell                       */
-    int jam_last_step;              /* last step with a jammed cell (-1: none)        */
-    double first_check_u[MAX_CAVS]; /* controller_speed when the CAV first focused on a
+    int jam_tail_min;  /* upstream-most jammed cell over the run (n_cells: none) */
+    int jam_steps;     /* steps with a jammed cell                       */
+    int jam_last_step; /* last step with a jammed cell (-1: none)        */
+    double first_check_u[TEST_DRAW_MAX_CAVS]; /* controller_speed when the CAV first focused on a
                                        tracked wave (NAN: never)                  */
-    int saturated[MAX_CAVS];        /* first step the check said it cannot (-1: never) */
-    int first_commanded[MAX_CAVS];  /* step it was first commanded (-1: never)   */
-    int met_tail[MAX_CAVS];         /* first step its cell was jammed (-1: never) */
-    double longest_command_s[MAX_CAVS];
+    int saturated[TEST_DRAW_MAX_CAVS];        /* first step the check said it cannot (-1: never) */
+    int first_commanded[TEST_DRAW_MAX_CAVS];  /* step it was first commanded (-1: never)   */
+    int met_tail[TEST_DRAW_MAX_CAVS];         /* first step its cell was jammed (-1: never) */
+    double longest_command_s[TEST_DRAW_MAX_CAVS];
 };
 
 /* Upstream-most cell of the plant's jam: cells at or above wave_detect_rho. */
@@ -119,13 +98,13 @@ static void run(const struct params *p, const struct sumo_options *o, const stru
     struct tracker tr;
     assert_int_equal(observer_init(&obs, p), CAV_OK);
     tracker_init(&tr);
-    struct controller_memory mem[MAX_CAVS];
-    controller_memory_init(mem, MAX_CAVS);
-    double last_u[MAX_CAVS], since[MAX_CAVS];
+    struct controller_memory mem[TEST_DRAW_MAX_CAVS];
+    controller_memory_init(mem, TEST_DRAW_MAX_CAVS);
+    double last_u[TEST_DRAW_MAX_CAVS], since[TEST_DRAW_MAX_CAVS];
     memset(tr_out, 0, sizeof *tr_out);
     tr_out->jam_tail_min = p->n_cells;
     tr_out->jam_last_step = -1;
-    for (int k = 0; k < MAX_CAVS; k++) {
+    for (int k = 0; k < TEST_DRAW_MAX_CAVS; k++) {
         last_u[k] = p->v_kmh;
         since[k] = -1.0;
         tr_out->first_check_u[k] = NAN;
@@ -146,17 +125,17 @@ static void run(const struct params *p, const struct sumo_options *o, const stru
         if (step < stop_step)
             for (int i = 0; i < v.n_cells; i++)
                 observer_measure(&obs, i, v.rho[i], v.speed[i]);
-        int bn[MAX_CAVS], n_bn = 0;
+        int bn[TEST_DRAW_MAX_CAVS], n_bn = 0;
         for (int k = 0; k < v.n_cavs; k++)
             if (controller_acts_as_bottleneck(p, last_u[v.cavs[k].id], v.cavs[k].v_kmh))
                 bn[n_bn++] = ctm_cell_of(p, v.cavs[k].y_km);
         tracker_update(&tr, p, obs.est.rho, obs.measured, obs.speed, bn, n_bn);
-        double u[MAX_CAVS];
-        int focus[MAX_CAVS], ids[MAX_CAVS];
-        bool sensing[MAX_CAVS];
+        double u[TEST_DRAW_MAX_CAVS];
+        int focus[TEST_DRAW_MAX_CAVS], ids[TEST_DRAW_MAX_CAVS];
+        bool sensing[TEST_DRAW_MAX_CAVS];
         struct controller_input in = {v.cavs, v.n_cavs, obs.est.rho, obs.measured, &tr, t_s, mem};
         controller_compute(p, &in, u, focus);
-        struct observer_bottleneck cmd_b[MAX_CAVS];
+        struct observer_bottleneck cmd_b[TEST_DRAW_MAX_CAVS];
         int n_cmd = 0;
         for (int k = 0; k < v.n_cavs; k++) {
             int id = v.cavs[k].id, cell = ctm_cell_of(p, v.cavs[k].y_km);
@@ -215,7 +194,7 @@ static void uncontrolled_jam_reaches_entry(void **state)
     struct sumo_options o;
     load(&s, &o, 0.25);
     struct test_draw t;
-    make_draw(&t, &s.p, NULL, 0);
+    free_flow_draw(&t, &s.p, NULL, 0);
     struct trace tr;
     run(&s.p, &o, &t.dr, s.p.n_steps, &tr);
     if (tr.jam_tail_min > 1)
@@ -231,7 +210,7 @@ static void feasible_actuator_dissolves_jam(void **state)
     load(&s, &o, 0.25);
     const double y0[] = {1.0};
     struct test_draw t;
-    make_draw(&t, &s.p, y0, 1);
+    free_flow_draw(&t, &s.p, y0, 1);
     struct trace tr;
     run(&s.p, &o, &t.dr, s.p.n_steps, &tr);
     if (!(tr.first_check_u[0] >= s.p.u_min_kmh))
@@ -256,7 +235,7 @@ static void infeasible_actuator_hands_over_early(void **state)
     load(&s, &o, 0.25);
     const double y0[] = {2.3, 0.5};
     struct test_draw t;
-    make_draw(&t, &s.p, y0, 2);
+    free_flow_draw(&t, &s.p, y0, 2);
     struct trace tr;
     run(&s.p, &o, &t.dr, s.p.n_steps, &tr);
     if (tr.saturated[0] < 0)
@@ -281,7 +260,7 @@ static void blind_actuators_released_by_timeout(void **state)
     s.p.release_timeout_s = 120.0; /* shorter than the run */
     const double y0[] = {2.5, 1.0};
     struct test_draw t;
-    make_draw(&t, &s.p, y0, 2);
+    free_flow_draw(&t, &s.p, y0, 2);
     struct trace tr;
     run(&s.p, &o, &t.dr, (int)(180.0 / s.p.step_s), &tr);
     int commanded = 0;

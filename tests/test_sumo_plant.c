@@ -27,6 +27,7 @@
 
 #include "plant/plant_sumo.h"
 #include "plant/sumo_shim.h"
+#include "testutil.h"
 
 static char net_path[400], vtypes_path[400];
 
@@ -53,37 +54,13 @@ static void short_params(struct params *p, double hours)
     assert_int_equal(params_check(p, &d), CAV_OK);
 }
 
-/* A hand-made draw: uniform rho0, constant inflow, optional wave and one
- * initial CAV.  Arrays point into the struct holding it. */
-struct test_draw {
-    struct draw dr;
-    double rho0[PARAMS_MAX_CELLS];
-    double inflow;
-    struct draw_cav cav[1];
-};
-
-static void make_draw(struct test_draw *t, const struct params *p, double rho0, double inflow,
+/* testutil's hand-made draw with, when n_waves is 1, a 115 veh/km wave at
+ * 60 s spilling 60 s, and n_cavs (0 or 1) actuators at cav_y0_km. */
+static void sumo_draw(struct test_draw *t, const struct params *p, double rho0, double inflow,
                       int n_waves, int n_cavs, double cav_y0_km)
 {
-    memset(t, 0, sizeof *t);
-    t->dr.seed = 99;
-    t->dr.n_cells = p->n_cells;
-    for (int i = 0; i < p->n_cells; i++)
-        t->rho0[i] = rho0;
-    t->dr.rho0 = t->rho0;
-    t->inflow = inflow;
-    t->dr.inflow_vehh = &t->inflow;
-    t->dr.n_blocks = 1;
-    t->dr.block_s = p->duration_h * 3600.0;
-    t->dr.n_waves = n_waves;
-    t->dr.wave[0].start_s = 60.0;
-    t->dr.wave[0].spill_s = 60.0;
-    t->dr.wave[0].rho_c = 115.0;
-    t->dr.n_cavs = n_cavs;
-    t->cav[0].time_s = -1.0;
-    t->cav[0].y0_km = cav_y0_km;
-    t->cav[0].type = CAV_ACTUATOR;
-    t->dr.cav = t->cav;
+    const struct draw_wave wave = {60.0, 60.0, 115.0};
+    make_draw(t, p, 99, rho0, inflow, n_waves ? &wave : NULL, &cav_y0_km, n_cavs);
 }
 
 static double vehicles_on(const struct plant_view *v, const struct params *p)
@@ -308,7 +285,7 @@ static void bottleneck(enum sumo_backend b)
     short_params(&p, 0.1);
     p.gap_km = 1e9; /* the humans are the whole demand */
     struct test_draw t;
-    make_draw(&t, &p, p.q0_vehh / p.v_kmh, 3800.0, 0, 1, 0.5);
+    sumo_draw(&t, &p, p.q0_vehh / p.v_kmh, 3800.0, 0, 1, 0.5);
     struct sumo_options o;
     options(&o, b);
     struct plant_factory pf;
@@ -396,7 +373,7 @@ static void wave(enum sumo_backend b)
     short_params(&p, 0.15);
     p.gap_km = 1e9;
     struct test_draw t;
-    make_draw(&t, &p, p.q0_vehh / p.v_kmh, p.q0_vehh, 1, 0, 0.0);
+    sumo_draw(&t, &p, p.q0_vehh / p.v_kmh, p.q0_vehh, 1, 0, 0.0);
     struct sumo_options o;
     options(&o, b);
     struct plant_factory pf;
