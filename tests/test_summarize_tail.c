@@ -194,7 +194,12 @@ static void test_csv_header_keeps_the_columns_and_appends_the_tail(void **state)
                         "median_messages,paper_reduction_pct,median_removable_ratio,"
                         "removable_runs,median_fuel_ratio,median_co2_ratio,delay_runs,"
                         "worse_share,worst_run,worst_seed,worst_excess_veh_h,excess_bad_veh_h,"
-                        "tail_runs\n";
+                        "tail_runs,"
+                        /* issue 20: the medians' intervals appended after the tail */
+                        "median_delay_ratio_lo,median_delay_ratio_hi,median_removable_ratio_lo,"
+                        "median_removable_ratio_hi,median_messages_lo,median_messages_hi,"
+                        "median_fuel_ratio_lo,median_fuel_ratio_hi,median_co2_ratio_lo,"
+                        "median_co2_ratio_hi\n";
     assert_memory_equal(out, want, strlen(want));
 }
 
@@ -305,7 +310,14 @@ static void test_channel_points_pair_apart_and_keep_their_columns_last(void **st
     summarize_text("ch.csv", SWEEP_HEADER_DOC "," SWEEP_CHANNEL_COLUMNS_DOC, rows, true, out,
                    sizeof out);
     const char tail_end[] = "delay_runs,worse_share,worst_run,worst_seed,worst_excess_veh_h,"
-                            "excess_bad_veh_h,tail_runs," SUMMARIZE_CHANNEL_COLUMNS "\n";
+                            "excess_bad_veh_h,tail_runs,"
+                            /* issue 20: the intervals after the tail, the channel's last */
+                            "median_delay_ratio_lo,median_delay_ratio_hi,"
+                            "median_removable_ratio_lo,median_removable_ratio_hi,"
+                            "median_messages_lo,median_messages_hi,median_fuel_ratio_lo,"
+                            "median_fuel_ratio_hi,median_co2_ratio_lo,median_co2_ratio_hi,"
+                            "noise,p_loss,latency_steps,observer,median_rmse,median_rmse_lo,"
+                            "median_rmse_hi\n";
     const char *nl = strchr(out, '\n');
     assert_non_null(nl);
     assert_memory_equal(nl + 1 - strlen(tail_end), tail_end, strlen(tail_end));

@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "batch/summarize_stats.h"
 #include "batch/sweep_file.h"
 #include "batch/sweep_meta.h"
 #include "batch/sweep_rows.h"
@@ -37,6 +38,8 @@ struct group {
     double *co2;       /* [n_rows] CO2 ratios */
     double *rmse;      /* [n_rows] */
     double med_ratio, med_removable, med_messages, med_fuel, med_co2, med_rmse;
+    /* the same medians with their 95 % bootstrap intervals (summarize_stats.h) */
+    struct stats_median s_ratio, s_removable, s_messages, s_fuel, s_co2, s_rmse;
     /* the tail against case none of the same draw (summarize.h) */
     long n_paired;       /* draws with a none row, a TTS on both */
     long n_worse;        /* of them, TTS - TTS_none > SUMMARIZE_WORSE_TOL_VEH_H */
@@ -44,6 +47,11 @@ struct group {
     double worst_excess; /* the largest TTS - TTS_none, veh h; NaN: no worst draw */
     int worst_run;
     char worst_seed[32]; /* as written in the file; "" without a seed column */
+    /* --against X: C - X of the same draw (summarize.h), NULL arrays without */
+    double *d_ratio, *d_removable, *d_tts; /* [n_rows] paired differences */
+    long n_beaten;                         /* draws of TTS_C < TTS_X - tolerance */
+    struct stats_median vs_ratio, vs_removable, vs_tts;
+    struct stats_wilcoxon vs_wilcoxon; /* of the TTS differences */
 };
 
 /* The values of one row of the sweep file. */
@@ -115,13 +123,13 @@ double summarize_paper_reduction(double gap_km, double p_probe, double p_actuato
     }
 }
 
-/* Median of the n values v (sorted in place), NaN if n == 0. */
-static double median(double *v, long n)
+/* Sort v[0..n) and put its median and 95 % bootstrap interval in *s (NaN
+ * if n == 0), reseeding rng first: each interval depends on its own sample
+ * only (summarize_stats.h).  CAV_OK or CAV_ENOMEM. */
+static int interval_of(double *v, long n, gsl_rng *rng, struct stats_median *s)
 {
-    if (n <= 0)
-        return NAN;
-    gsl_sort(v, 1, (size_t)n);
-    return gsl_stats_median_from_sorted_data(v, 1, (size_t)n);
+    gsl_rng_set(rng, SUMMARIZE_BOOT_SEED);
+    return stats_median_interval(v, (size_t)(n > 0 ? n : 0), rng, s);
 }
 
 /* The tail columns of group x (summarize.h): empty where no draw is paired,
@@ -140,6 +148,22 @@ static void csv_tail_fields(struct csv_writer *w, const struct group *x)
     csv_field_num(w, x->worst_excess, 6); /* NaN stays empty */
     csv_field_num(w, paired ? x->excess_bad : NAN, 6);
     csv_field_int(w, x->n_paired);
+}
+
+/* The two fields lo,hi of interval s, to digits (empty: no values). */
+static void csv_interval(struct csv_writer *w, const struct stats_median *s, int digits)
+{
+    csv_field_num(w, s->lo, digits);
+    csv_field_num(w, s->hi, digits);
+}
+
+/* The channel point of group x: noise,p_loss,latency_steps,observer. */
+static void csv_channel_fields(struct csv_writer *w, const struct group *x)
+{
+    csv_field_num(w, x->noise, 15);
+    csv_field_num(w, x->p_loss, 15);
+    csv_field_num(w, x->latency_steps, 15);
+    csv_field_str(w, x->observer);
 }
 
 static void print_csv(FILE *out, const struct group *g, long n, bool channel)
@@ -168,13 +192,53 @@ static void print_csv(FILE *out, const struct group *g, long n, bool channel)
         csv_field_num(&w, g[i].med_co2, 6);
         csv_field_int(&w, g[i].n_ratio);
         csv_tail_fields(&w, &g[i]);
+        csv_interval(&w, &g[i].s_ratio, 6);
+        csv_interval(&w, &g[i].s_removable, 6);
+        csv_interval(&w, &g[i].s_messages, 15);
+        csv_interval(&w, &g[i].s_fuel, 6);
+        csv_interval(&w, &g[i].s_co2, 6);
         if (channel) {
-            csv_field_num(&w, g[i].noise, 15);
-            csv_field_num(&w, g[i].p_loss, 15);
-            csv_field_num(&w, g[i].latency_steps, 15);
-            csv_field_str(&w, g[i].observer);
+            csv_channel_fields(&w, &g[i]);
             csv_field_num(&w, g[i].med_rmse, 6);
+            csv_interval(&w, &g[i].s_rmse, 6);
         }
+        csv_row_end(&w);
+    }
+}
+
+/* --against X --csv: a row per group of a case other than X
+ * (SUMMARIZE_AGAINST_HEADER). */
+static void print_against_csv(FILE *out, const struct group *g, long n, int against,
+                              bool channel)
+{
+    struct csv_writer w;
+    csv_writer_wrap(&w, out, "stdout");
+    fputs(channel ? SUMMARIZE_AGAINST_HEADER "," SUMMARIZE_AGAINST_CHANNEL_COLUMNS "\n"
+                  : SUMMARIZE_AGAINST_HEADER "\n",
+          out);
+    for (long i = 0; i < n; i++) {
+        const struct group *x = &g[i];
+        if (x->c == against)
+            continue;
+        csv_field_str(&w, x->plant);
+        csv_field_num(&w, x->gap_km, 15);
+        csv_field_num(&w, x->p_probe, 15);
+        csv_field_num(&w, x->p_actuator, 15);
+        csv_field_str(&w, control_case_name((enum control_case)x->c));
+        csv_field_str(&w, control_case_name((enum control_case)against));
+        const struct stats_median *m[] = {&x->vs_ratio, &x->vs_removable, &x->vs_tts};
+        for (int k = 0; k < 3; k++) {
+            csv_field_int(&w, m[k]->n);
+            csv_field_num(&w, m[k]->median, 6);
+            csv_interval(&w, m[k], 6);
+        }
+        csv_field_num(&w, x->vs_tts.n > 0 ? (double)x->n_beaten / (double)x->vs_tts.n : NAN, 6);
+        csv_field_int(&w, x->vs_wilcoxon.n);
+        csv_field_num(&w, x->vs_wilcoxon.v, 15);
+        csv_field_num(&w, x->vs_wilcoxon.p, 6);
+        csv_field_str(&w, x->vs_wilcoxon.n == 0 ? "" : x->vs_wilcoxon.exact ? "exact" : "normal");
+        if (channel)
+            csv_channel_fields(&w, x);
         csv_row_end(&w);
     }
 }
@@ -182,7 +246,51 @@ static void print_csv(FILE *out, const struct group *g, long n, bool channel)
 /* The tables of summarize: delay ratios, removable ratios, the tail against
  * case none, (SUMO) fuel and CO2 ratios, and (a channel sweep) the
  * estimate's RMSE. */
-enum table_kind { TABLE_DELAY, TABLE_REMOVABLE, TABLE_TAIL, TABLE_FUEL, TABLE_RMSE };
+enum table_kind {
+    TABLE_DELAY,
+    TABLE_REMOVABLE,
+    TABLE_TAIL,
+    TABLE_FUEL,
+    TABLE_RMSE,
+    TABLE_CI,      /* the intervals of the median delay and removable ratios */
+    TABLE_FUEL_CI, /* of the median fuel and CO2 ratios */
+    TABLE_RMSE_CI  /* of the median RMSE */
+};
+
+/* The width of a cell of a table of kind. */
+static int cell_width(enum table_kind kind)
+{
+    switch (kind) {
+    case TABLE_DELAY: return 27;
+    case TABLE_TAIL: return 26;
+    case TABLE_RMSE: return 10;
+    case TABLE_CI: return 29;
+    case TABLE_FUEL_CI: return 31;
+    default: return 16;
+    }
+}
+
+/* "[lo, hi]" of s to digits decimals, "[n/a]" without values. */
+static void format_interval(char *cell, size_t size, const struct stats_median *s, int digits)
+{
+    if (s->n == 0)
+        snprintf(cell, size, "[n/a]");
+    else
+        snprintf(cell, size, "[%.*f, %.*f]", digits, s->lo, digits, s->hi);
+}
+
+/* The cell of an interval table of kind for group x. */
+static void format_ci_cell(char *cell, size_t size, const struct group *x, enum table_kind kind)
+{
+    char a[48], b[48];
+    if (kind == TABLE_RMSE_CI) {
+        format_interval(cell, size, &x->s_rmse, 2);
+        return;
+    }
+    format_interval(a, sizeof a, kind == TABLE_CI ? &x->s_ratio : &x->s_fuel, 3);
+    format_interval(b, sizeof b, kind == TABLE_CI ? &x->s_removable : &x->s_co2, 3);
+    snprintf(cell, size, kind == TABLE_CI ? "%s %s" : "%s / %s", a, b);
+}
 
 /* The tail of group x as a cell: "40% +2.50 (run 1 +2.00)", the share of
  * draws worse than none (in %, 3 digits: 0.25% of 400 draws is not 0%),
@@ -206,6 +314,8 @@ static void format_cell(char *cell, size_t size, const struct group *x, enum tab
 {
     if (!x)
         snprintf(cell, size, "-");
+    else if (kind == TABLE_CI || kind == TABLE_FUEL_CI || kind == TABLE_RMSE_CI)
+        format_ci_cell(cell, size, x, kind);
     else if (kind == TABLE_TAIL)
         format_tail(cell, size, x);
     else if (kind == TABLE_FUEL)
@@ -255,6 +365,19 @@ static void print_title(FILE *out, const struct group *x, enum table_kind kind)
                 "plant %s, p_a = %g: median removable ratio, the share of the waves' cost left "
                 "[runs whose waves cost >= %g veh h]\n",
                 x->plant, x->p_actuator, EXPERIMENT_REMOVABLE_MIN_VEH_H);
+    else if (kind == TABLE_CI)
+        fprintf(out,
+                "plant %s, p_a = %g: 95%% bootstrap intervals of the median delay ratio and of "
+                "the median removable ratio\n",
+                x->plant, x->p_actuator);
+    else if (kind == TABLE_FUEL_CI)
+        fprintf(out,
+                "plant %s, p_a = %g: 95%% bootstrap intervals of the median fuel ratio / CO2 "
+                "ratio\n",
+                x->plant, x->p_actuator);
+    else if (kind == TABLE_RMSE_CI)
+        fprintf(out, "plant %s, p_a = %g: 95%% bootstrap interval of the median RMSE, veh/km\n",
+                x->plant, x->p_actuator);
     else if (kind == TABLE_TAIL)
         fprintf(out,
                 "plant %s, p_a = %g: share of draws worse than case none of the same draw by "
@@ -274,7 +397,7 @@ static void print_block(FILE *out, const struct group *g, long b, long i, const 
                         enum table_kind kind)
 {
     print_title(out, &g[b], kind);
-    int width = kind == TABLE_DELAY ? 27 : kind == TABLE_TAIL ? 26 : kind == TABLE_RMSE ? 10 : 16;
+    int width = cell_width(kind);
     fprintf(out, "%6s %5s %5s", "G_km", "p_p", "runs");
     for (int c = 0; c < CASE_COUNT; c++)
         if (has_case[c])
@@ -293,7 +416,7 @@ static void print_block(FILE *out, const struct group *g, long b, long i, const 
             for (long k = r; k < e; k++)
                 if (g[k].c == c)
                     x = &g[k];
-            char cell[64];
+            char cell[112];
             format_cell(cell, sizeof cell, x, kind);
             fprintf(out, " | %-*s", width, cell);
         }
@@ -306,10 +429,6 @@ static void print_block(FILE *out, const struct group *g, long b, long i, const 
     }
 }
 
-/*
- * Per (plant, p_a): the block of delay ratios, then that of removable
- * ratios (or, for a file without removable_ratio, one line saying so).
- */
 /* Whether groups a and b are of one block: plant, p_a and channel point. */
 static bool same_block(const struct group *a, const struct group *b)
 {
@@ -332,6 +451,78 @@ static void print_delay_empty(FILE *out, const struct group *g, long b, long i)
                 "(%ld of %ld rows without a delay ratio, their case none delayed under %g veh h: "
                 "left out of the medians)\n",
                 empty, rows, EXPERIMENT_REMOVABLE_MIN_VEH_H);
+}
+
+/* The blocks of the intervals of the medians of groups [b, i): delay and
+ * removable ratios, fuel and CO2 ratios (has_fuel), RMSE (a channel sweep). */
+static void print_interval_blocks(FILE *out, const struct group *g, long b, long i,
+                                  const bool *has_case, bool has_fuel)
+{
+    fputc('\n', out);
+    print_block(out, g, b, i, has_case, TABLE_CI);
+    if (has_fuel) {
+        fputc('\n', out);
+        print_block(out, g, b, i, has_case, TABLE_FUEL_CI);
+    }
+    if (g[b].observer[0]) {
+        fputc('\n', out);
+        print_block(out, g, b, i, has_case, TABLE_RMSE_CI);
+    }
+}
+
+/* "-0.412 [-0.450, -0.380] (100)": median m, interval, pairs; "n/a" without. */
+static void format_diff(char *cell, size_t size, const struct stats_median *m, int digits)
+{
+    if (m->n == 0)
+        snprintf(cell, size, "n/a (0)");
+    else
+        snprintf(cell, size, "%+.*f [%+.*f, %+.*f] (%ld)", digits, m->median, digits, m->lo,
+                 digits, m->hi, m->n);
+}
+
+/* The line of group x (case C) in the comparison with case against. */
+static void print_against_line(FILE *out, const struct group *x)
+{
+    char ratio[96], removable[96], tts[96], beaten[16], p[32];
+    format_diff(ratio, sizeof ratio, &x->vs_ratio, 3);
+    format_diff(removable, sizeof removable, &x->vs_removable, 3);
+    format_diff(tts, sizeof tts, &x->vs_tts, 2);
+    if (x->vs_tts.n > 0)
+        snprintf(beaten, sizeof beaten, "%.3g%%", 100.0 * (double)x->n_beaten / (double)x->vs_tts.n);
+    else
+        snprintf(beaten, sizeof beaten, "n/a");
+    if (x->vs_wilcoxon.n > 0)
+        snprintf(p, sizeof p, "%.3g %s", x->vs_wilcoxon.p, x->vs_wilcoxon.exact ? "exact" : "normal");
+    else
+        snprintf(p, sizeof p, "n/a");
+    fprintf(out, "%6g %5g %-10s | %-30s | %-30s | %-34s | %6s | %s\n", x->gap_km, x->p_probe,
+            control_case_name((enum control_case)x->c), ratio, removable, tts, beaten, p);
+}
+
+/* --against X: per block (plant, p_a, channel point) a line per (G, p_p)
+ * and case C other than X: the paired differences C - X and the test. */
+static void print_against(FILE *out, const struct group *g, long n, int against)
+{
+    const char *x = control_case_name((enum control_case)against);
+    for (long i = 0, b; i < n;) {
+        for (b = i; i < n && same_block(&g[i], &g[b]); i++)
+            ;
+        if (g[b].observer[0])
+            fprintf(out, "observer %s, noise %g, p_loss %g, latency %g steps: ", g[b].observer,
+                    g[b].noise, g[b].p_loss, g[b].latency_steps);
+        fprintf(out,
+                "plant %s, p_a = %g: each case C against %s on the same draws: median of C - %s "
+                "[95%% bootstrap interval] (draws); beaten: the share of draws whose TTS is below "
+                "%s's by more than %g veh h; Wilcoxon p of the TTS differences\n",
+                g[b].plant, g[b].p_actuator, x, x, x, SUMMARIZE_WORSE_TOL_VEH_H);
+        fprintf(out, "%6s %5s %-10s | %-30s | %-30s | %-34s | %6s | %s\n", "G_km", "p_p", "case",
+                "delay ratio", "removable ratio", "TTS, veh h", "beaten", "Wilcoxon p");
+        for (long k = b; k < i; k++)
+            if (g[k].c != against)
+                print_against_line(out, &g[k]);
+        fputc('\n', out);
+    }
+    fputs(SUMMARIZE_METHOD_LINE "\n" SUMMARIZE_WILCOXON_LINE "\n", out);
 }
 
 static void print_table(FILE *out, const struct group *g, long n, bool has_removable)
@@ -367,9 +558,11 @@ static void print_table(FILE *out, const struct group *g, long n, bool has_remov
             fputc('\n', out);
             print_block(out, g, b, i, has_case, TABLE_RMSE);
         }
+        print_interval_blocks(out, g, b, i, has_case, has_fuel);
         if (i < n)
             fputc('\n', out);
     }
+    fputs("\n" SUMMARIZE_METHOD_LINE "\n", out);
 }
 
 /* The columns of the sweep file the tail reads beside struct sweep_row's
@@ -453,13 +646,28 @@ static int group_medians(struct group *g, long n, const struct row *rows, const 
             x->co2[x->n_fuel++] = rows[r].co2;
         }
     }
+    return CAV_OK;
+}
+
+/* The medians of every group of g[0..n) and their intervals (values of
+ * group_medians, NaN ones left out).  CAV_OK or CAV_ENOMEM. */
+static int group_intervals(struct group *g, long n, gsl_rng *rng)
+{
     for (long k = 0; k < n; k++) {
-        g[k].med_ratio = median(g[k].ratio, g[k].n_ratio);
-        g[k].med_removable = median(g[k].removable, g[k].n_removable);
-        g[k].med_messages = median(g[k].messages, g[k].n_rows);
-        g[k].med_fuel = median(g[k].fuel, g[k].n_fuel);
-        g[k].med_co2 = median(g[k].co2, g[k].n_fuel);
-        g[k].med_rmse = median(g[k].rmse, g[k].n_rows);
+        struct group *x = &g[k];
+        if (interval_of(x->ratio, x->n_ratio, rng, &x->s_ratio) != CAV_OK ||
+            interval_of(x->removable, x->n_removable, rng, &x->s_removable) != CAV_OK ||
+            interval_of(x->messages, x->n_rows, rng, &x->s_messages) != CAV_OK ||
+            interval_of(x->fuel, x->n_fuel, rng, &x->s_fuel) != CAV_OK ||
+            interval_of(x->co2, x->n_fuel, rng, &x->s_co2) != CAV_OK ||
+            interval_of(x->rmse, x->n_rows, rng, &x->s_rmse) != CAV_OK)
+            return CAV_ENOMEM;
+        x->med_ratio = x->s_ratio.median;
+        x->med_removable = x->s_removable.median;
+        x->med_messages = x->s_messages.median;
+        x->med_fuel = x->s_fuel.median;
+        x->med_co2 = x->s_co2.median;
+        x->med_rmse = x->s_rmse.median;
     }
     return CAV_OK;
 }
@@ -483,33 +691,114 @@ static void tail_add(struct group *x, const struct row *r, double excess)
     }
 }
 
-/* Pair every row of rows[0..n_rows) with the none row of its draw (same
- * grid point, channel point and run; found by binary search in an index of
- * the none rows) and fill the tails of the groups g[0..n).  A row whose draw
- * has no none row, or without a TTS, is left out.  CAV_OK or CAV_ENOMEM. */
+/*
+ * The pairing of draws: an index of the rows of one reference case, sorted
+ * by draw (grid point, channel point, run: draw_cmp), in which the
+ * reference row of any row's draw is found by binary search.  The tail
+ * pairs with case none, --against with case X.  (A controller dimension
+ * would join the draw's key in point_cmp's caller and the reference
+ * become a (case, controller) pair; nothing else here changes.)
+ */
+struct pairing {
+    const struct row **ref; /* [n] the reference case's rows, by draw */
+    size_t n;
+};
+
+/* The index of the rows of case ref_case among rows[0..n_rows).  The
+ * caller frees p->ref.  CAV_OK or CAV_ENOMEM. */
+static int pairing_build(struct pairing *p, const struct row *rows, long n_rows, int ref_case)
+{
+    p->n = 0;
+    p->ref = malloc((size_t)(n_rows > 0 ? n_rows : 1) * sizeof *p->ref);
+    if (!p->ref)
+        return CAV_ENOMEM;
+    for (long r = 0; r < n_rows; r++)
+        if (rows[r].key.c == ref_case)
+            p->ref[p->n++] = &rows[r];
+    qsort(p->ref, p->n, sizeof *p->ref, draw_cmp);
+    return CAV_OK;
+}
+
+/* The reference row of row's draw, or NULL. */
+static const struct row *pairing_find(const struct pairing *p, const struct row *row)
+{
+    if (p->n == 0)
+        return NULL;
+    const struct row *const *hit = bsearch(&row, p->ref, p->n, sizeof *p->ref, draw_cmp);
+    return hit ? *hit : NULL;
+}
+
+/* Pair every row of rows[0..n_rows) with the none row of its draw and fill
+ * the tails of the groups g[0..n).  A row whose draw has no none row, or
+ * without a TTS on either, is left out.  CAV_OK or CAV_ENOMEM. */
 static int group_tails(struct group *g, long n, const struct row *rows, const long *row_group,
                        long n_rows)
 {
     for (long k = 0; k < n; k++)
         g[k].worst_excess = NAN;
-    const struct row **none = malloc((size_t)(n_rows > 0 ? n_rows : 1) * sizeof *none);
-    if (!none)
+    struct pairing p;
+    if (pairing_build(&p, rows, n_rows, CASE_NONE) != CAV_OK)
         return CAV_ENOMEM;
-    size_t n_none = 0;
-    for (long r = 0; r < n_rows; r++)
-        if (rows[r].key.c == CASE_NONE && !isnan(rows[r].tts))
-            none[n_none++] = &rows[r];
-    qsort(none, n_none, sizeof *none, draw_cmp);
-    for (long r = 0; r < n_rows && n_none > 0; r++) {
-        const struct row *key = &rows[r];
-        if (isnan(key->tts))
-            continue;
-        const struct row *const *hit = bsearch(&key, none, n_none, sizeof *none, draw_cmp);
-        if (hit)
-            tail_add(&g[row_group[r]], key, key->tts - (*hit)->tts);
+    for (long r = 0; r < n_rows; r++) {
+        const struct row *none = isnan(rows[r].tts) ? NULL : pairing_find(&p, &rows[r]);
+        if (none && !isnan(none->tts))
+            tail_add(&g[row_group[r]], &rows[r], rows[r].tts - none->tts);
     }
-    free(none);
+    free(p.ref);
     return CAV_OK;
+}
+
+/* Push a - b to v[*n] when both are defined. */
+static void push_diff(double *v, long *n, double a, double b)
+{
+    if (!isnan(a) && !isnan(b))
+        v[(*n)++] = a - b;
+}
+
+/* --against: pair every row of a case C != against with the row of case
+ * against of its draw and fill the groups' paired differences C - X (delay
+ * ratio, removable ratio, TTS: each over the draws defined on both), the
+ * draws where C's TTS is below X's by more than the tolerance, their
+ * medians with intervals and the Wilcoxon test of the TTS differences.
+ * CAV_OK or CAV_ENOMEM. */
+static int group_against(struct group *g, long n, const struct row *rows, const long *row_group,
+                         long n_rows, int against, gsl_rng *rng)
+{
+    long *n_d = calloc((size_t)(n > 0 ? n : 1) * 3, sizeof *n_d); /* per group: ratio, rem., tts */
+    struct pairing p = {NULL, 0};
+    int rc = CAV_ENOMEM;
+    for (long k = 0; n_d && k < n; k++) {
+        size_t size = (size_t)(g[k].n_rows > 0 ? g[k].n_rows : 1) * sizeof(double);
+        if (!(g[k].d_ratio = malloc(size)) || !(g[k].d_removable = malloc(size)) ||
+            !(g[k].d_tts = malloc(size)))
+            goto out;
+    }
+    if (!n_d || pairing_build(&p, rows, n_rows, against) != CAV_OK)
+        goto out;
+    for (long r = 0; r < n_rows; r++) {
+        const struct row *x = rows[r].key.c == against ? NULL : pairing_find(&p, &rows[r]);
+        struct group *c = &g[row_group[r]];
+        long *m = &n_d[3 * row_group[r]];
+        if (!x)
+            continue;
+        push_diff(c->d_ratio, &m[0], rows[r].ratio, x->ratio);
+        push_diff(c->d_removable, &m[1], rows[r].removable, x->removable);
+        push_diff(c->d_tts, &m[2], rows[r].tts, x->tts);
+        c->n_beaten += rows[r].tts < x->tts - SUMMARIZE_WORSE_TOL_VEH_H;
+    }
+    rc = CAV_OK;
+    for (long k = 0; k < n && rc == CAV_OK; k++) {
+        const long *m = &n_d[3 * k];
+        if (stats_wilcoxon(g[k].d_tts, (size_t)m[2], &g[k].vs_wilcoxon) != CAV_OK ||
+            interval_of(g[k].d_ratio, m[0], rng, &g[k].vs_ratio) != CAV_OK ||
+            interval_of(g[k].d_removable, m[1], rng, &g[k].vs_removable) != CAV_OK ||
+            interval_of(g[k].d_tts, m[2], rng, &g[k].vs_tts) != CAV_OK)
+            rc = CAV_ENOMEM;
+    }
+out:
+    free(n_d);
+    free(p.ref);
+    return rc;
 }
 
 /* A file whose last row is cut short is not summarized (its group would
@@ -530,9 +819,10 @@ static int torn_refuse(const char *path, long line, struct diag *d)
 }
 
 /* The groups of the rows of sr into *g (n of them, sorted), with their
- * medians and tails.  The caller frees with groups_free(*g, *n), also on
- * error.  CAV_OK or CAV_ENOMEM. */
-static int groups_build(const struct sweep_rows *sr, struct group **g, long *n)
+ * medians, intervals and tails, and with against >= 0 their differences
+ * from case against of the same draw.  The caller frees with
+ * groups_free(*g, *n), also on error.  CAV_OK or CAV_ENOMEM. */
+static int groups_build(const struct sweep_rows *sr, int against, struct group **g, long *n)
 {
     const long n_rows = sr->n;
     const struct tail_columns tc = {csv_table_column(&sr->t, "tts_veh_h"),
@@ -542,8 +832,9 @@ static int groups_build(const struct sweep_rows *sr, struct group **g, long *n)
     *g = calloc(m, sizeof **g);
     struct row *rows = calloc(m, sizeof *rows);
     long *row_group = calloc(m, sizeof *row_group);
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937); /* seeded per interval */
     int rc = CAV_ENOMEM;
-    if (!*g || !rows || !row_group)
+    if (!*g || !rows || !row_group || !rng)
         goto out;
     for (long r = 0; r < n_rows; r++) {
         row_of(sr, r, &tc, &rows[r]);
@@ -551,10 +842,15 @@ static int groups_build(const struct sweep_rows *sr, struct group **g, long *n)
         (*g)[row_group[r]].n_rows++;
     }
     if ((rc = group_medians(*g, *n, rows, row_group, n_rows)) != CAV_OK ||
-        (rc = group_tails(*g, *n, rows, row_group, n_rows)) != CAV_OK)
+        (rc = group_intervals(*g, *n, rng)) != CAV_OK ||
+        (rc = group_tails(*g, *n, rows, row_group, n_rows)) != CAV_OK ||
+        (against >= 0 &&
+         (rc = group_against(*g, *n, rows, row_group, n_rows, against, rng)) != CAV_OK))
         goto out;
     qsort(*g, (size_t)*n, sizeof **g, group_cmp);
 out:
+    if (rng)
+        gsl_rng_free(rng);
     free(rows);
     free(row_group);
     return rc;
@@ -569,11 +865,47 @@ static void groups_free(struct group *g, long n)
         free(g[k].fuel);
         free(g[k].co2);
         free(g[k].rmse);
+        free(g[k].d_ratio);
+        free(g[k].d_removable);
+        free(g[k].d_tts);
     }
     free(g);
 }
 
 int summarize_file(const char *path, bool csv, FILE *out, struct diag *d)
+{
+    const struct summarize_options o = {csv, -1};
+    return summarize_file_opts(path, &o, out, d);
+}
+
+/* Print the summary of the groups g[0..n) of the sweep file path (sr) as
+ * o asks. */
+static void summarize_print(FILE *out, const char *path, const struct sweep_rows *sr,
+                            const struct group *g, long n, const struct summarize_options *o)
+{
+    if (o->against >= 0 && o->csv)
+        print_against_csv(out, g, n, o->against, sr->has_channel);
+    else if (o->csv)
+        print_csv(out, g, n, sr->has_channel);
+    else if (n == 0)
+        fprintf(out, "%s: no rows\n", path);
+    else if (o->against >= 0)
+        print_against(out, g, n, o->against);
+    else
+        print_table(out, g, n, sr->has_removable);
+}
+
+/* Whether a group of g[0..n) is of case c. */
+static bool has_case(const struct group *g, long n, int c)
+{
+    for (long k = 0; k < n; k++)
+        if (g[k].c == c)
+            return true;
+    return false;
+}
+
+int summarize_file_opts(const char *path, const struct summarize_options *o, FILE *out,
+                        struct diag *d)
 {
     /* the rows resume and merge accept: on FILE.meta's grid when there is one */
     struct sweep_grid *grid = malloc(sizeof *grid);
@@ -596,15 +928,13 @@ int summarize_file(const char *path, bool csv, FILE *out, struct diag *d)
     }
     struct group *g = NULL;
     long n = 0;
-    if (groups_build(&sr, &g, &n) != CAV_OK) {
+    if (groups_build(&sr, o->against, &g, &n) != CAV_OK) {
         rc = diag_set(d, CAV_ENOMEM, path, 0, NULL, "out of memory");
+    } else if (o->against >= 0 && !has_case(g, n, o->against)) {
+        rc = diag_set(d, CAV_EPARSE, path, 0, "case", "no row of case %s to compare against",
+                      control_case_name((enum control_case)o->against));
     } else {
-        if (csv)
-            print_csv(out, g, n, sr.has_channel);
-        else if (n == 0)
-            fprintf(out, "%s: no rows\n", path);
-        else
-            print_table(out, g, n, sr.has_removable);
+        summarize_print(out, path, &sr, g, n, o);
         if (fflush(out) != 0 || ferror(out))
             rc = diag_set(d, CAV_EIO, "stdout", 0, NULL, "write failed: %s", strerror(errno));
     }

@@ -41,7 +41,9 @@
     "plant,G_km,p_p,p_a,case,runs,median_delay_ratio,reduction_pct,median_messages,"               \
     "paper_reduction_pct,median_removable_ratio,removable_runs,median_fuel_ratio,"                 \
     "median_co2_ratio,delay_runs,worse_share,worst_run,worst_seed,worst_excess_veh_h,"             \
-    "excess_bad_veh_h,tail_runs"
+    "excess_bad_veh_h,tail_runs,median_delay_ratio_lo,median_delay_ratio_hi,"                     \
+    "median_removable_ratio_lo,median_removable_ratio_hi,median_messages_lo,median_messages_hi,"   \
+    "median_fuel_ratio_lo,median_fuel_ratio_hi,median_co2_ratio_lo,median_co2_ratio_hi"
 
 /*
  * A draw is worse than case none when its TTS exceeds none's by more than
@@ -56,7 +58,44 @@
 
 /* The columns `summarize --csv` appends for a sweep over the channel (after
  * the tail columns: they stay last). */
-#define SUMMARIZE_CHANNEL_COLUMNS "noise,p_loss,latency_steps,observer,median_rmse"
+#define SUMMARIZE_CHANNEL_COLUMNS                                                                  \
+    "noise,p_loss,latency_steps,observer,median_rmse,median_rmse_lo,median_rmse_hi"
+
+/*
+ * The columns of `summarize --against X --csv`: a row per grid point and
+ * case C other than X, the differences C - X on the common draws (each
+ * over the draws where both have the value: delay_pairs, removable_pairs,
+ * tts_pairs), their medians with 95 % bootstrap intervals, beaten_share
+ * (the share of the tts_pairs where C's TTS is below X's by more than
+ * SUMMARIZE_WORSE_TOL_VEH_H), and the two-sided Wilcoxon signed-rank test
+ * of the TTS differences: wilcoxon_n (non-zero differences), wilcoxon_v
+ * (the sum of the positive ones' ranks, R's V), wilcoxon_p and
+ * wilcoxon_method (exact or normal, summarize_stats.h).  A channel sweep's
+ * noise,p_loss,latency_steps,observer come last.
+ */
+#define SUMMARIZE_AGAINST_HEADER                                                                   \
+    "plant,G_km,p_p,p_a,case,against,delay_pairs,median_delay_ratio_diff,"                         \
+    "median_delay_ratio_diff_lo,median_delay_ratio_diff_hi,removable_pairs,"                       \
+    "median_removable_ratio_diff,median_removable_ratio_diff_lo,median_removable_ratio_diff_hi,"   \
+    "tts_pairs,median_tts_diff_veh_h,median_tts_diff_lo_veh_h,median_tts_diff_hi_veh_h,"           \
+    "beaten_share,wilcoxon_n,wilcoxon_v,wilcoxon_p,wilcoxon_method"
+#define SUMMARIZE_AGAINST_CHANNEL_COLUMNS "noise,p_loss,latency_steps,observer"
+
+/* The lines under the table saying how the intervals and the test are made
+ * (the numbers of summarize_stats.h). */
+#define SUMMARIZE_METHOD_LINE                                                                      \
+    "95% intervals: bootstrap percentile of the median, 2000 resamples of the group's draws, "     \
+    "GSL mt19937 seed 20240520 for each interval (the messages' intervals in --csv)"
+#define SUMMARIZE_WILCOXON_LINE                                                                    \
+    "Wilcoxon signed-rank test of the paired TTS differences, two-sided, as R's wilcox.test: "     \
+    "zeros dropped, mid-ranks for ties; exact for n <= 25 without ties or zeros, else the "        \
+    "normal approximation with tie and continuity correction"
+
+/* What summarize prints. */
+struct summarize_options {
+    bool csv;    /* CSV instead of the aligned table */
+    int against; /* enum control_case X: each case paired with X; -1: no pairing */
+};
 
 /*
  * Read the sweep file at path and print the summary to out: an aligned
@@ -70,6 +109,12 @@
  * stands.
  */
 int summarize_file(const char *path, bool csv, FILE *out, struct diag *d);
+
+/* summarize_file as o asks: with o->against >= 0 the paired comparison
+ * with that case instead of the medians (SUMMARIZE_AGAINST_HEADER); a file
+ * without a row of that case is refused, CAV_EPARSE. */
+int summarize_file_opts(const char *path, const struct summarize_options *o, FILE *out,
+                        struct diag *d);
 
 /* The paper's reduction in % for a group, or NaN where it gives none. */
 double summarize_paper_reduction(double gap_km, double p_probe, double p_actuator,

@@ -702,18 +702,21 @@ static int cmd_summarize(const char *prog, int argc, char **argv)
     (void)prog;
     struct cli_parser cp;
     cli_parser_init(&cp, CLI_SUMMARIZE, argc, argv);
-    bool csv = false;
+    struct summarize_options o = {false, -1};
     const char *v;
     int id;
-    while ((id = cli_next(&cp, &v)) >= 0)
-        csv |= id == CLI_OPT_CSV;
+    while ((id = cli_next(&cp, &v)) >= 0) {
+        o.csv |= id == CLI_OPT_CSV;
+        if (id == CLI_OPT_AGAINST && (o.against = control_case_parse(v)) < 0)
+            return cli_usage_error(CLI_SUMMARIZE, "--against: not a case: %s", v);
+    }
     if (id != CLI_END)
         return id == CLI_HELP ? 0 : EXIT_INPUT;
     if (optind != argc - 1)
         return cli_usage_error(CLI_SUMMARIZE, "%s", "expected exactly one FILE.csv");
     struct diag d;
     diag_clear(&d);
-    int rc = summarize_file(argv[optind], csv, stdout, &d);
+    int rc = summarize_file_opts(argv[optind], &o, stdout, &d);
     return rc == CAV_OK ? 0 : fail(rc, &d);
 }
 

@@ -67,7 +67,24 @@ const struct cli_option cli_options[CLI_OPT_COUNT] = {
                      "(rows with a delay ratio),worse_share,worst_run,worst_seed,\n"
                      "worst_excess_veh_h,excess_bad_veh_h,tail_runs (draws with a none\n"
                      "row; empty where there is none); a channel sweep's noise,p_loss,\n"
-                     "latency_steps,observer,median_rmse come last"},
+                     "latency_steps,observer,median_rmse come last.  Then the 95 % bootstrap\n"
+                     "intervals of the medians: median_delay_ratio_lo,_hi,\n"
+                     "median_removable_ratio_lo,_hi, median_messages_lo,_hi,\n"
+                     "median_fuel_ratio_lo,_hi, median_co2_ratio_lo,_hi (after tail_runs),\n"
+                     "median_rmse_lo,_hi (after median_rmse).  With --against:\n"
+                     "plant,G_km,p_p,p_a,case,against,delay_pairs,median_delay_ratio_diff,\n"
+                     "_lo,_hi,removable_pairs,median_removable_ratio_diff,_lo,_hi,tts_pairs,\n"
+                     "median_tts_diff_veh_h,median_tts_diff_lo_veh_h,_hi_veh_h,beaten_share,\n"
+                     "wilcoxon_n,wilcoxon_v,wilcoxon_p,wilcoxon_method (exact or normal);\n"
+                     "a channel sweep's noise,p_loss,latency_steps,observer last"},
+    [CLI_OPT_AGAINST] = {"against", "X", NULL, CLI_BIT(CLI_SUMMARIZE), false, false,
+                         "a case (none, predefined, adaptive, all, full): instead of the\n"
+                         "medians, every other case C paired with X draw by draw (same\n"
+                         "plant, G, p_p, p_a, channel point, run): the median of C - X of the\n"
+                         "delay ratio, the removable ratio and TTS (veh h) with 95 %\n"
+                         "bootstrap intervals, the share of draws where C's TTS is below\n"
+                         "X's by more than 0.01 veh h (X beaten), and the two-sided Wilcoxon\n"
+                         "signed-rank p of the TTS differences"},
     [CLI_OPT_KEYS] = {"keys", NULL, NULL, RUN_LIKE, false, false,
                       "list every scenario key with default, range and meaning"},
     [CLI_OPT_HELP] = {"help", NULL, NULL, ALL_CMDS, false, false, "this help"},

@@ -50,6 +50,7 @@ enum cli_opt {
     CLI_OPT_FILL_IN,
     CLI_OPT_STOP_AFTER_JOBS,
     CLI_OPT_CSV,
+    CLI_OPT_AGAINST,
     CLI_OPT_KEYS,
     CLI_OPT_HELP,
     /* the SUMO plant's options: the rest of the table */
