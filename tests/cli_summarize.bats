@@ -245,3 +245,92 @@ hand_tail() {
     assert_output ""
     [ "$(wc -l < "$T/got")" -eq 16 ]
 }
+
+# ---- intervals and --against (issue 20 item 4) ----
+
+# against_cell PREFIX COLUMN: as tail_cell, in $T/vs.csv
+against_cell() {
+    awk -F, -v p="$1" -v c="$2" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == c) k = i; next }
+        index($0, p) == 1 { print (k ? $k : "NO COLUMN") }' "$T/vs.csv"
+}
+
+@test "summarize --against none of hand-made rows: adaptive beats none on 2 of 5 draws, its median TTS difference +0.004" {
+    # adaptive - none on runs 0..4: -2, +2, +0.004, +0.5, -1 (run 5 has no
+    # none row): median +0.004; below none's by more than 0.01 on runs 0, 4
+    hand_tail "$T/h.csv"
+    run "$CAVSIM" summarize --against none --csv "$T/h.csv"
+    assert_success
+    echo "$output" > "$T/vs.csv"
+    [ "$(against_cell ctm,1.5,0.1,0.3,adaptive,none, tts_pairs)" = 5 ]
+    [ "$(against_cell ctm,1.5,0.1,0.3,adaptive,none, beaten_share)" = 0.4 ]
+    [ "$(against_cell ctm,1.5,0.1,0.3,adaptive,none, median_tts_diff_veh_h)" = 0.004 ]
+    # every row's delay ratio is 1: the difference is 0 on all 5 draws
+    [ "$(against_cell ctm,1.5,0.1,0.3,adaptive,none, median_delay_ratio_diff)" = 0 ]
+    [ "$(against_cell ctm,1.5,0.1,0.3,adaptive,none, median_delay_ratio_diff_hi)" = 0 ]
+}
+
+@test "... its Wilcoxon test: V = 7.5 of 5 with a tie, normal, p = 1" {
+    # |d| 0.004 0.5 1 2 2 ranked 1 2 3 4.5 4.5; the positive ones 1 + 2 + 4.5
+    # = 7.5 = E V = 5*6/4: z = 0, p = 1
+    hand_tail "$T/h.csv"
+    "$CAVSIM" summarize --against none --csv "$T/h.csv" > "$T/vs.csv"
+    [ "$(against_cell ctm,1.5,0.1,0.3,adaptive,none, wilcoxon_n)" = 5 ]
+    [ "$(against_cell ctm,1.5,0.1,0.3,adaptive,none, wilcoxon_v)" = 7.5 ]
+    [ "$(against_cell ctm,1.5,0.1,0.3,adaptive,none, wilcoxon_p)" = 1 ]
+    [ "$(against_cell ctm,1.5,0.1,0.3,adaptive,none, wilcoxon_method)" = normal ]
+}
+
+@test "... and the other way round: none against adaptive, -0.004, beaten on runs 1 and 3" {
+    hand_tail "$T/h.csv"
+    "$CAVSIM" summarize --against adaptive --csv "$T/h.csv" > "$T/vs.csv"
+    [ "$(against_cell ctm,1.5,0.1,0.3,none,adaptive, median_tts_diff_veh_h)" = -0.004 ]
+    [ "$(against_cell ctm,1.5,0.1,0.3,none,adaptive, beaten_share)" = 0.4 ]
+    # G 0.5 pairs its own run 5 only: none 100 - adaptive 99 = +1
+    [ "$(against_cell ctm,0.5,0.1,0.3,none,adaptive, median_tts_diff_veh_h)" = 1 ]
+    [ "$(against_cell ctm,0.5,0.1,0.3,none,adaptive, tts_pairs)" = 1 ]
+    run grep -c ',adaptive,adaptive,' "$T/vs.csv"
+    assert_output 0
+}
+
+@test "... as a table: adaptive's line with the share and the method lines" {
+    hand_tail "$T/h.csv"
+    run "$CAVSIM" summarize --against none "$T/h.csv"
+    assert_success
+    assert_output --partial "each case C against none on the same draws"
+    run sh -c "'$CAVSIM' summarize --against none '$T/h.csv' | grep -E '^ +1\.5 +0\.1 adaptive +\| \+0\.000 .*\| \+0\.00 \[.*\] \(5\) +\| +40% \| 1 normal\$'"
+    assert_success
+    run sh -c "'$CAVSIM' summarize --against none '$T/h.csv' | grep -c '^Wilcoxon signed-rank test'"
+    assert_output 1
+}
+
+@test "summarize --against a case not in the file exits 2 naming it" {
+    hand_tail "$T/h.csv"
+    run "$CAVSIM" summarize --against full "$T/h.csv"
+    assert_failure 2
+    assert_output --partial "no row of case full"
+}
+
+@test "summarize --against a word that is no case exits 2" {
+    hand_tail "$T/h.csv"
+    run "$CAVSIM" summarize --against best "$T/h.csv"
+    assert_failure 2
+    assert_output --partial "not a case: best"
+}
+
+@test "summarize --csv: the delay ratio's interval holds its median, the same on a second run" {
+    "$CAVSIM" summarize --csv "$F/full.csv" > "$T/a.csv"
+    "$CAVSIM" summarize --csv "$F/full.csv" > "$T/b.csv"
+    assert_same "$T/a.csv" "$T/b.csv"
+    run awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+        $c["median_delay_ratio"] != "" && ($c["median_delay_ratio_lo"] > $c["median_delay_ratio"] ||
+            $c["median_delay_ratio"] > $c["median_delay_ratio_hi"]) { print "outside: " $0 }
+        $5 == "none" && ($c["median_delay_ratio_lo"] != 1 || $c["median_delay_ratio_hi"] != 1) { print "none: " $0 }' "$T/a.csv"
+    assert_output ""
+}
+
+@test "summarize's table ends with the method of the intervals" {
+    run tail -1 "$F/sum.out"
+    assert_output --partial "95% intervals: bootstrap percentile of the median, 2000 resamples"
+    run grep -c "95% bootstrap intervals of the median delay ratio" "$F/sum.out"
+    assert_output 1
+}

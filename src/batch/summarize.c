@@ -208,8 +208,7 @@ static void print_csv(FILE *out, const struct group *g, long n, bool channel)
 
 /* --against X --csv: a row per group of a case other than X
  * (SUMMARIZE_AGAINST_HEADER). */
-static void print_against_csv(FILE *out, const struct group *g, long n, int against,
-                              bool channel)
+static void print_against_csv(FILE *out, const struct group *g, long n, int against, bool channel)
 {
     struct csv_writer w;
     csv_writer_wrap(&w, out, "stdout");
@@ -476,8 +475,8 @@ static void format_diff(char *cell, size_t size, const struct stats_median *m, i
     if (m->n == 0)
         snprintf(cell, size, "n/a (0)");
     else
-        snprintf(cell, size, "%+.*f [%+.*f, %+.*f] (%ld)", digits, m->median, digits, m->lo,
-                 digits, m->hi, m->n);
+        snprintf(cell, size, "%+.*f [%+.*f, %+.*f] (%ld)", digits, m->median, digits, m->lo, digits,
+                 m->hi, m->n);
 }
 
 /* The line of group x (case C) in the comparison with case against. */
@@ -488,11 +487,13 @@ static void print_against_line(FILE *out, const struct group *x)
     format_diff(removable, sizeof removable, &x->vs_removable, 3);
     format_diff(tts, sizeof tts, &x->vs_tts, 2);
     if (x->vs_tts.n > 0)
-        snprintf(beaten, sizeof beaten, "%.3g%%", 100.0 * (double)x->n_beaten / (double)x->vs_tts.n);
+        snprintf(beaten, sizeof beaten, "%.3g%%",
+                 100.0 * (double)x->n_beaten / (double)x->vs_tts.n);
     else
         snprintf(beaten, sizeof beaten, "n/a");
     if (x->vs_wilcoxon.n > 0)
-        snprintf(p, sizeof p, "%.3g %s", x->vs_wilcoxon.p, x->vs_wilcoxon.exact ? "exact" : "normal");
+        snprintf(p, sizeof p, "%.3g %s", x->vs_wilcoxon.p,
+                 x->vs_wilcoxon.exact ? "exact" : "normal");
     else
         snprintf(p, sizeof p, "n/a");
     fprintf(out, "%6g %5g %-10s | %-30s | %-30s | %-34s | %6s | %s\n", x->gap_km, x->p_probe,
@@ -896,7 +897,7 @@ static void summarize_print(FILE *out, const char *path, const struct sweep_rows
 }
 
 /* Whether a group of g[0..n) is of case c. */
-static bool has_case(const struct group *g, long n, int c)
+static bool any_of_case(const struct group *g, long n, int c)
 {
     for (long k = 0; k < n; k++)
         if (g[k].c == c)
@@ -930,7 +931,7 @@ int summarize_file_opts(const char *path, const struct summarize_options *o, FIL
     long n = 0;
     if (groups_build(&sr, o->against, &g, &n) != CAV_OK) {
         rc = diag_set(d, CAV_ENOMEM, path, 0, NULL, "out of memory");
-    } else if (o->against >= 0 && !has_case(g, n, o->against)) {
+    } else if (o->against >= 0 && !any_of_case(g, n, o->against)) {
         rc = diag_set(d, CAV_EPARSE, path, 0, "case", "no row of case %s to compare against",
                       control_case_name((enum control_case)o->against));
     } else {

@@ -41,7 +41,7 @@
     "plant,G_km,p_p,p_a,case,runs,median_delay_ratio,reduction_pct,median_messages,"               \
     "paper_reduction_pct,median_removable_ratio,removable_runs,median_fuel_ratio,"                 \
     "median_co2_ratio,delay_runs,worse_share,worst_run,worst_seed,worst_excess_veh_h,"             \
-    "excess_bad_veh_h,tail_runs,median_delay_ratio_lo,median_delay_ratio_hi,"                     \
+    "excess_bad_veh_h,tail_runs,median_delay_ratio_lo,median_delay_ratio_hi,"                      \
     "median_removable_ratio_lo,median_removable_ratio_hi,median_messages_lo,median_messages_hi,"   \
     "median_fuel_ratio_lo,median_fuel_ratio_hi,median_co2_ratio_lo,median_co2_ratio_hi"
 

@@ -93,6 +93,21 @@ static const char summarize_intro[] =
     "p_a, channel point and run).  Per group, over the draws that have one: the share\n"
     "worse than none by more than 0.01 veh h, the total excess TTS of those, and the\n"
     "worst draw (run, seed, TTS - TTS_none: negative when control never hurts).\n"
+    "\n"
+    "Every median has a 95 % bootstrap percentile interval: 2000 resamples of the\n"
+    "group's draws with replacement, the 2.5 % and 97.5 % points of their medians,\n"
+    "GSL's mt19937 seeded with 20240520 for each interval (so the same file always\n"
+    "gives the same intervals); the table shows them in blocks of their own and says\n"
+    "the method on its last line.\n"
+    "\n"
+    "--against X pairs every other case C with X on the common draws (as the tail\n"
+    "pairs with none) and prints, instead of the medians, the median of C - X of the\n"
+    "delay ratio, the removable ratio and TTS with their intervals, the share of\n"
+    "draws where X is beaten (C's TTS below X's by more than 0.01 veh h) and the\n"
+    "two-sided Wilcoxon signed-rank p-value of the TTS differences, as R's\n"
+    "wilcox.test: zeros dropped, mid-ranks for ties, exact for n <= 25 without ties\n"
+    "or zeros, else the normal approximation with tie and continuity correction\n"
+    "(the method is printed with each p).\n"
     "\n";
 
 static const char summarize_outro[] =
