@@ -185,5 +185,5 @@ reproduce: deps
 clean:
 	rm -rf build build-san build-fuzz
 
--include $(LIB_OBJS:.o=.d) $(BUILD)/obj/cavsim.d $(TEST_BINS:=.d) $(BENCH_BINS:=.d) \
+-include $(LIB_OBJS:.o=.d) $(CLI_OBJS:.o=.d) $(TEST_BINS:=.d) $(BENCH_BINS:=.d) \
     $(wildcard $(BUILD)/fuzz/*.d)

@@ -317,6 +317,7 @@ static void print_keys_lists_every_key(void **state)
         {"control", "pass_u_kmh"},
         {"control", "pass_vehh"},
         {"control", "actuator_lane"},
+        {"control", "controller"},
         {"control", "model_plant"},
         {"control", "guard_entry_km"},
         {"control", "release_timeout_s"},

@@ -26,6 +26,9 @@ const struct cli_option cli_options[CLI_OPT_COUNT] = {
                     "p_actuator=p: probability a CAV is an actuator"},
     [CLI_OPT_OBSERVER] = {"observer", "O", "observer", SCENARIO_CMDS, false, false,
                           "observer=O: paper (default) or enkf, the ensemble Kalman filter"},
+    [CLI_OPT_CONTROLLER] = {"controller", "NAME", "controller", SCENARIO_CMDS, false, false,
+                            "controller=NAME: the controller that acts on the actuators:\n"
+                            "paper (default; the only one so far)"},
     [CLI_OPT_SET] = {"set", "key=value", "", SCENARIO_CMDS, false, false,
                      "any scenario key (bare name, e.g. sigma=40, or section.key); a\n"
                      "sweep's grid too (e.g. sweep.gap_km=0.5,1; sweep.noise,\n"

@@ -39,6 +39,7 @@ enum cli_opt {
     CLI_OPT_PP,
     CLI_OPT_PA,
     CLI_OPT_OBSERVER,
+    CLI_OPT_CONTROLLER,
     CLI_OPT_SET,
     CLI_OPT_CASE,
     CLI_OPT_PLANT,

@@ -25,7 +25,32 @@
  *     hold the road closed.  These need memory between steps: a
  *     controller_memory per CAV.
  *
- * Per step, owned by the caller:
+ * Controllers as plug-ins (the strategy tables of STYLE.md, like
+ * plant_ops): a controller is a struct controller_ops chosen by name (the
+ * scenario key `controller`, controller_find).  The loop owned by the
+ * caller (experiment.c) is, per run:
+ *     ops->open(p, dr, &state, d)                once, on the run's (p, dr)
+ *     ops->step(state, &in, u, focus)            every step under control
+ *     ops->close(state)                          at the end
+ * The paper's law above is the implementation "paper"
+ * (controller_paper.c: controller_compute and controller_remember, with the
+ * guards' memory in its state).  Adding a controller is one file defining
+ * its ops and one line in the registry (controller.c).
+ *
+ * What a step reads is struct controller_input: the observer's estimate
+ * (rho_hat, measured), the tracked waves (tr), the time, and the CAVs of
+ * the view (cavs, downstream first); the ones it may command are those of
+ * type CAV_ACTUATOR, the others it must leave at V.  A controller that
+ * acts from an actuator's local view (its gap to the vehicle ahead and that
+ * vehicle's speed, as FollowerStopper and PI with saturation do) reads it
+ * from the same cavs[]: struct plant_cav does not carry it today, so such a
+ * controller comes with two fields of struct plant_cav, filled by the
+ * plants that can measure them (SUMO): gap_m, the bumper-to-bumper distance
+ * to the leader in m (INFINITY: none ahead), and leader_v_kmh, the leader's
+ * speed in km/h (NaN: none); a plant that cannot (the CTM) gives the
+ * "none" values and such a controller is refused on it at open.
+ *
+ * Per step, owned by the paper's implementation (or a test):
  *     controller_compute(p, in, u, focus)       speeds and focus waves
  *     controller_remember(p, in, u, focus, mem) update the guards' memory
  */
@@ -33,9 +58,12 @@
 #define CAVSIM_CONTROLLER_H
 
 #include <stdbool.h>
+#include <stddef.h>
 
+#include "core/draw.h"
 #include "core/params.h"
 #include "plant/plant.h"
+#include "util/diag.h"
 #include "estimation/tracker.h"
 
 /* The target of one actuator. */
@@ -68,7 +96,9 @@ struct controller_input {
     const bool *measured;                /* [n_cells] measured this step (guards)   */
     const struct tracker *tr;            /* the tracked waves                       */
     double t_s;                          /* time, s                                 */
-    const struct controller_memory *mem; /* by draw id; NULL: no memory guards      */
+    const struct controller_memory *mem; /* by draw id; NULL: no memory guards
+                                            (the paper's own; through the ops its
+                                            state's, whatever is given here)   */
 };
 
 /*
@@ -109,5 +139,32 @@ bool controller_acts_as_bottleneck(const struct params *p, double u_kmh, double 
 /* After controller_compute: update mem (by draw id) for the next step. */
 void controller_remember(const struct params *p, const struct controller_input *in,
                          const double *u_kmh, const int *focus_wave, struct controller_memory *mem);
+
+/* ---- controllers as plug-ins ----------------------------------------- */
+
+/*
+ * One controller.  p and dr given to open outlive the state (the run's);
+ * open allocates the state (CAV_OK, or CAV_ENOMEM / CAV_EINVAL with d
+ * filled), close frees it (NULL is fine).  step writes, for every
+ * in->cavs[k], u_kmh[k] (>= V: not commanded) and focus_wave[k] (the id of
+ * the wave it acts on, as controller_compute's, or CONTROLLER_NO_FOCUS),
+ * both [in->n] owned by the caller; it returns the number of actuators
+ * commanded below V.  A step never allocates.
+ */
+struct controller_ops {
+    const char *name; /* the value of the scenario key controller */
+    int (*open)(const struct params *p, const struct draw *dr, void **state, struct diag *d);
+    int (*step)(void *state, const struct controller_input *in, double *u_kmh, int *focus_wave);
+    void (*close)(void *state);
+};
+
+/* The implementations (one file each) and the registry of them. */
+extern const struct controller_ops controller_paper_ops; /* controller_paper.c */
+
+/* The controller of that name, or NULL. */
+const struct controller_ops *controller_find(const char *name);
+
+/* The known names, comma-separated ("paper"), into buf (always terminated). */
+void controller_names(char *buf, size_t size);
 
 #endif

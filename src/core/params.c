@@ -96,6 +96,7 @@ void params_default(struct params *p)
 
     p->ge_loss_bad = 1.0;
     snprintf(p->observer, sizeof p->observer, "%s", "paper");
+    snprintf(p->controller, sizeof p->controller, "%s", "paper");
     p->enkf_members = 32;
     p->enkf_model_sd = 2.0;
     p->enkf_obs_sd = 2.0;

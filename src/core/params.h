@@ -122,6 +122,9 @@ struct params {
     double enkf_obs_rel;            /* ... plus this share of the reported value   */
     double enkf_loc_km;             /* localisation: Gaspari-Cohn half-width c, km  */
 
+    /* the controller (src/control/controller.h): the name of its ops */
+    char controller[PARAMS_NAME_MAX]; /* "paper" (Sec. III); checked by the scenario */
+
     /* run */
     uint64_t seed; /* base seed of the random draw                 */
     /* the most a run's per-step tables (density, estimate, cavs, waves) may

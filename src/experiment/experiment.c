@@ -32,7 +32,6 @@ struct loop_work {
     int *bottleneck_cell;                  /* [max CAVs] */
     struct observer_bottleneck *commanded; /* [max CAVs] */
     double *last_u;                        /* [draw CAVs] speed commanded at the last step, by id */
-    struct controller_memory *mem;         /* [draw CAVs] the controller's guards, by id */
     struct sensing *sn;                    /* a real channel or the EnKF; NULL: exact (sense) */
 };
 
@@ -45,7 +44,6 @@ static void work_free(struct loop_work *w)
     free(w->bottleneck_cell);
     free(w->commanded);
     free(w->last_u);
-    free(w->mem);
     sensing_free(w->sn);
 }
 
@@ -59,9 +57,8 @@ static int work_alloc(struct loop_work *w, int n_cavs)
     w->bottleneck_cell = calloc(m, sizeof *w->bottleneck_cell);
     w->commanded = calloc(m, sizeof *w->commanded);
     w->last_u = calloc(m, sizeof *w->last_u);
-    w->mem = calloc(m, sizeof *w->mem);
     if (!w->sensing || !w->u_kmh || !w->ids || !w->bottleneck_cell || !w->commanded || !w->last_u ||
-        !w->mem || !w->focus) {
+        !w->focus) {
         work_free(w);
         return CAV_ENOMEM;
     }
@@ -196,23 +193,44 @@ static int sense(enum control_case c, const struct params *p, const struct plant
     return reports;
 }
 
-/* What one run holds: the plant, the estimator, the tracker, the scratch arrays. */
+/* What one run holds: the plant, the estimator, the tracker, the
+ * controller, the scratch arrays. */
 struct loop {
     struct plant plant;
     struct observer o;
     struct tracker tr;
+    const struct controller_ops *ctl; /* p->controller's */
+    void *ctl_state;
     struct loop_work w;
     struct plant_view v;
 };
 
-/* The estimator, tracker and scratch arrays of a run on an opened plant;
- * on failure nothing of them is left allocated (the plant stays open). */
+/* The controller p->controller names, opened on (p, dr) into L. */
+static int controller_open(struct loop *L, const struct params *p, const struct draw *dr,
+                           struct diag *d)
+{
+    char known[256];
+    L->ctl = controller_find(p->controller);
+    if (L->ctl)
+        return L->ctl->open(p, dr, &L->ctl_state, d);
+    controller_names(known, sizeof known);
+    return diag_set(d, CAV_EINVAL, NULL, 0, "controller", "unknown controller '%s' (known: %s)",
+                    p->controller, known);
+}
+
+/* The estimator, tracker, controller and scratch arrays of a run on an
+ * opened plant; on failure nothing of them is left allocated (the plant
+ * stays open). */
 static int loop_init(struct loop *L, const struct params *p, const struct draw *dr,
                      const char *plant_name, struct diag *d)
 {
     int rc;
-    if (observer_init(&L->o, p) != CAV_OK)
-        return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory for the observer");
+    if ((rc = controller_open(L, p, dr, d)) != CAV_OK)
+        goto out_controller;
+    if (observer_init(&L->o, p) != CAV_OK) {
+        rc = diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory for the observer");
+        goto out_controller;
+    }
     if (work_alloc(&L->w, dr->n_cavs) != CAV_OK) {
         rc = diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory for the run");
         goto out_observer;
@@ -222,12 +240,14 @@ static int loop_init(struct loop *L, const struct params *p, const struct draw *
     tracker_init(&L->tr);
     for (int j = 0; j < dr->n_cavs; j++)
         L->w.last_u[j] = p->v_kmh;
-    controller_memory_init(L->w.mem, dr->n_cavs);
     return CAV_OK;
 out_work:
     work_free(&L->w);
 out_observer:
     observer_release(&L->o);
+out_controller:
+    if (L->ctl)
+        L->ctl->close(L->ctl_state);
     return rc;
 }
 
@@ -235,6 +255,7 @@ static void loop_release(struct loop *L)
 {
     work_free(&L->w);
     observer_release(&L->o);
+    L->ctl->close(L->ctl_state);
     L->plant.ops->destroy(L->plant.impl);
 }
 
@@ -257,7 +278,7 @@ static void track(bool control, const struct params *p, struct loop *L)
         tracker_update(&L->tr, p, L->o.est.rho, L->o.measured, L->o.speed, NULL, 0);
 }
 
-/* Step 5: the actuators' speeds (V for all without control); returns how
+/* Step 5: the controller's speeds (V for all without control); returns how
  * many of them are commanded below V (w->commanded, for the prediction). */
 static int control_speeds(bool control, const struct params *p, double t_s, struct loop *L)
 {
@@ -269,9 +290,8 @@ static int control_speeds(bool control, const struct params *p, double t_s, stru
         return 0; /* no actuator was ever commanded below V: none acts as a bottleneck */
     }
     struct controller_input in = {v->cavs, v->n_cavs, L->o.est.rho, L->o.measured,
-                                  &L->tr,  t_s,       w->mem};
-    controller_compute(p, &in, w->u_kmh, w->focus);
-    controller_remember(p, &in, w->u_kmh, w->focus, w->mem);
+                                  &L->tr,  t_s,       NULL};
+    L->ctl->step(L->ctl_state, &in, w->u_kmh, w->focus);
     int n = 0;
     for (int k = 0; k < v->n_cavs; k++) {
         w->last_u[w->ids[k]] = w->u_kmh[k];

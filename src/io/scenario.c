@@ -31,10 +31,11 @@
  * Trust (README, "Trust"): a scenario travels between people, so a key may
  * only describe the model and its numbers.  Every key here is a number, a
  * list of numbers or cases, or a name from a closed set (model_plant,
- * observer) or of plain characters (name, which no path is made of): none
- * starts a program, names a path or a host.  The one key that could hurt
- * the reader is max_output_mb, which bounds what a run writes: a file may
- * lower it but not raise it above the default (scenario_check_trust).
+ * observer, controller) or of plain characters (name, which no path is
+ * made of): none starts a program, names a path or a host.  The one key
+ * that could hurt the reader is max_output_mb, which bounds what a run
+ * writes: a file may lower it but not raise it above the default
+ * (scenario_check_trust).
  */
 #include "io/scenario.h"
 
@@ -49,17 +50,19 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "control/controller.h"
 #include "util/decimal.h"
 #include "util/safefile.h"
 
 enum key_type {
-    KT_DOUBLE, /* double                                        */
-    KT_INT,    /* int                                           */
-    KT_U64,    /* uint64_t                                      */
-    KT_STRING, /* char[PARAMS_NAME_MAX]                         */
-    KT_DLIST,  /* double[SWEEP_MAX_VALUES] with an int count     */
-    KT_CASES,  /* enum control_case[CASE_COUNT] with an int count */
-    KT_OBSLIST /* int[OBSERVER_COUNT] (enum observer_kind) with an int count */
+    KT_DOUBLE,     /* double                                        */
+    KT_INT,        /* int                                           */
+    KT_U64,        /* uint64_t                                      */
+    KT_STRING,     /* char[PARAMS_NAME_MAX]                         */
+    KT_CONTROLLER, /* char[PARAMS_NAME_MAX], a name controller_find knows */
+    KT_DLIST,      /* double[SWEEP_MAX_VALUES] with an int count     */
+    KT_CASES,      /* enum control_case[CASE_COUNT] with an int count */
+    KT_OBSLIST     /* int[OBSERVER_COUNT] (enum observer_kind) with an int count */
 };
 
 enum key_home { IN_PARAMS, IN_GRID };
@@ -134,6 +137,8 @@ static const struct key_def key_table[] = {
      "flow passing an actuator at each pass_u_kmh, in its frame, veh/h (cavsim calibrate)"},
     {"control", "actuator_lane", "actuator_lane", KT_INT, P_(actuator_lane), NULL, 0, 1, 0,
      "lane a commanded actuator holds on SUMO: 0 right, 1 left"},
+    {"control", "controller", "controller", KT_CONTROLLER, P_(controller), NULL, 1, 15,
+     OMIT_DEFAULT, "the controller that acts on the actuators: paper (Sec. III, eq. um)"},
     {"control", "model_plant", "model_plant", KT_STRING, P_(model_plant), NULL, 1, 15, 0,
      "plant the pass_* table and jam_speed_kmh apply to: any, ctm or sumo"},
     {"control", "guard_entry_km", "guard_entry_km", KT_DOUBLE, P_(guard_entry_km), NULL, 0, INF, 0,
@@ -299,6 +304,8 @@ static void range_text(const struct key_def *k, char *buf, size_t size)
         snprintf(buf, size, "0..2^64-1");
     } else if (k->type == KT_STRING) {
         snprintf(buf, size, "%g-%g chars", k->min, k->max);
+    } else if (k->type == KT_CONTROLLER) {
+        controller_names(buf, size);
     } else if (k->type == KT_CASES) {
         snprintf(buf, size, "case names");
     } else if (k->type == KT_OBSLIST) {
@@ -447,6 +454,19 @@ static int set_string(const struct key_def *k, struct scenario *s, const char *t
     return CAV_OK;
 }
 
+/* A controller's name: one the registry knows (controller_find). */
+static int set_controller(const struct key_def *k, struct scenario *s, const char *text,
+                          struct where w, struct diag *d)
+{
+    if (!controller_find(text)) {
+        char known[256];
+        controller_names(known, sizeof known);
+        return diag_set(d, CAV_EINVAL, w.file, w.line, k->id, "unknown controller '%s' (known: %s)",
+                        text, known);
+    }
+    return set_string(k, s, text, w, d);
+}
+
 static int set_observers(const struct key_def *k, struct scenario *s, const char *text,
                          struct where w, struct diag *d)
 {
@@ -574,6 +594,7 @@ static int set_value(const struct key_def *k, struct scenario *s, const char *te
     case KT_INT: return set_int(k, s, text, w, d);
     case KT_U64: return set_u64(k, s, text, w, d);
     case KT_STRING: return set_string(k, s, text, w, d);
+    case KT_CONTROLLER: return set_controller(k, s, text, w, d);
     case KT_OBSLIST: return set_observers(k, s, text, w, d);
     case KT_DLIST:
     case KT_CASES: return set_list(k, s, text, w, d);
@@ -600,7 +621,8 @@ static void format_value(const struct key_def *k, const struct scenario *s, char
     case KT_DOUBLE: format_double(*(const double *)ptr, buf, size); break;
     case KT_INT: snprintf(buf, size, "%d", *(const int *)ptr); break;
     case KT_U64: snprintf(buf, size, "%llu", (unsigned long long)*(const uint64_t *)ptr); break;
-    case KT_STRING: snprintf(buf, size, "%s", (const char *)ptr); break;
+    case KT_STRING:
+    case KT_CONTROLLER: snprintf(buf, size, "%s", (const char *)ptr); break;
     case KT_DLIST:
     case KT_CASES:
     case KT_OBSLIST: {
