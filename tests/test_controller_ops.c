@@ -243,7 +243,8 @@ static void scenario_key_controller(void **state)
 }
 
 /* A program that fills struct params itself, past the scenario's check,
- * gets the same refusal from the run, and no plant is left open. */
+ * gets the same refusal from the run (what it opened is closed again:
+ * the sanitizer build, make SANITIZER=address, would see a leak). */
 static void run_refuses_unknown_controller(void **state)
 {
     (void)state;
