@@ -145,7 +145,8 @@ void controller_remember(const struct params *p, const struct controller_input *
 /*
  * One controller.  p and dr given to open outlive the state (the run's);
  * open allocates the state (CAV_OK, or CAV_ENOMEM / CAV_EINVAL with d
- * filled), close frees it (NULL is fine).  step writes, for every
+ * filled, *state then NULL and nothing left allocated), close frees it
+ * (NULL is fine).  step writes, for every
  * in->cavs[k], u_kmh[k] (>= V: not commanded) and focus_wave[k] (the id of
  * the wave it acts on, as controller_compute's, or CONTROLLER_NO_FOCUS),
  * both [in->n] owned by the caller; it returns the number of actuators
