@@ -33,6 +33,7 @@
 #include "core/params.h"
 #include "plant/plant.h"
 #include "estimation/tracker.h"
+#include "controller_fixtures.h"
 
 #define N_CELLS 50
 
@@ -117,28 +118,6 @@ static int compute(const struct params *p, const struct plant_cav *cavs, int n, 
 {
     struct controller_input in = {cavs, n, rho, NULL, tr, 0.0, NULL};
     return controller_compute(p, &in, u, focus);
-}
-
-static struct plant_cav cav_in(int id, int cell, enum cav_type type)
-{
-    struct plant_cav c = {id, type, (cell + 0.5) * 0.1, 100.0};
-    return c;
-}
-
-/* One tracked wave, id 7, head at 3.05 km (cell 30), rho_c = 110. */
-static void one_wave(const struct params *p, struct tracker *tr)
-{
-    tracker_init(tr);
-    tr->n = 1;
-    tr->next_id = 8;
-    struct tracked_wave *w = &tr->w[0];
-    w->id = 7;
-    w->tail_cell = 26;
-    w->head_cell = 30;
-    w->z_km = 3.05;
-    w->rho_c = 110.0;
-    w->rho_d = params_rho_discharge(p, 110.0);
-    w->lambda_kmh = params_lambda_d(p);
 }
 
 /*

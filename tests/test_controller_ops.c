@@ -27,6 +27,7 @@
 #include "io/scenario.h"
 #include "plant/plant.h"
 #include "plant/plant_ctm.h"
+#include "controller_fixtures.h"
 
 #define N_CELLS 50
 
@@ -59,28 +60,6 @@ static void registry_finds_paper_only(void **state)
     char tiny[3];
     controller_names(tiny, sizeof tiny); /* cut, but terminated */
     assert_string_equal(tiny, "pa");
-}
-
-static struct plant_cav cav_in(int id, int cell, enum cav_type type)
-{
-    struct plant_cav c = {id, type, (cell + 0.5) * 0.1, 100.0};
-    return c;
-}
-
-/* One wave, id 7: tail cell 26, head cell 30 (z = 3.05 km), rho_c = 110. */
-static void one_wave(const struct params *p, struct tracker *tr)
-{
-    tracker_init(tr);
-    tr->n = 1;
-    tr->next_id = 8;
-    struct tracked_wave *w = &tr->w[0];
-    w->id = 7;
-    w->tail_cell = 26;
-    w->head_cell = 30;
-    w->z_km = 3.05;
-    w->rho_c = 110.0;
-    w->rho_d = params_rho_discharge(p, 110.0);
-    w->lambda_kmh = params_lambda_d(p);
 }
 
 /*

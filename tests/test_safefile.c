@@ -16,6 +16,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "testutil.h"
 #include "util/safefile.h"
 
 struct dirs {
@@ -27,9 +28,7 @@ struct dirs {
 static int setup(void **state)
 {
     static struct dirs t;
-    const char *tmp = getenv("TMPDIR");
-    snprintf(t.dir, sizeof t.dir, "%s/cavsim_safefile_XXXXXX", tmp && tmp[0] ? tmp : "/tmp");
-    if (!mkdtemp(t.dir))
+    if (temp_dir(t.dir, sizeof t.dir, "safefile") != 0)
         return -1;
     snprintf(t.path, sizeof t.path, "%s/out.csv", t.dir);
     snprintf(t.target, sizeof t.target, "%s/precious", t.dir);
@@ -40,9 +39,7 @@ static int setup(void **state)
 static int teardown(void **state)
 {
     struct dirs *t = *state;
-    char cmd[400];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", t->dir);
-    return system(cmd) == 0 ? 0 : -1;
+    return remove_tree(t->dir);
 }
 
 static void write_text(const char *path, const char *text)

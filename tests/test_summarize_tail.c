@@ -20,24 +20,22 @@
 #include <string.h>
 
 #include "formats.h"
+#include "testutil.h"
 #include "batch/summarize.h"
 #include "batch/sweep_format.h"
 
-static char dir[64];
+static char dir[256];
 
 static int setup(void **state)
 {
     (void)state;
-    snprintf(dir, sizeof dir, "/tmp/cavsim_tail_XXXXXX");
-    return mkdtemp(dir) ? 0 : -1;
+    return temp_dir(dir, sizeof dir, "tail");
 }
 
 static int teardown(void **state)
 {
     (void)state;
-    char cmd[128];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    return system(cmd) == 0 ? 0 : -1;
+    return remove_tree(dir);
 }
 
 /* Write header and rows to dir/name and summarize it (csv or table) into
@@ -45,7 +43,7 @@ static int teardown(void **state)
 static void summarize_text(const char *name, const char *header, const char *rows, bool csv,
                            char *out, size_t size)
 {
-    char path[128];
+    char path[400];
     snprintf(path, sizeof path, "%s/%s", dir, name);
     FILE *f = fopen(path, "wb");
     assert_non_null(f);

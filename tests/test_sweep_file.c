@@ -18,23 +18,21 @@
 
 #include "batch/sweep_file.h"
 #include "formats.h"
+#include "testutil.h"
 #include "batch/sweep_format.h"
 
-static char dir[64];
+static char dir[256];
 
 static int setup(void **state)
 {
     (void)state;
-    snprintf(dir, sizeof dir, "/tmp/cavsim_sweepfile_XXXXXX");
-    return mkdtemp(dir) ? 0 : -1;
+    return temp_dir(dir, sizeof dir, "sweepfile");
 }
 
 static int teardown(void **state)
 {
     (void)state;
-    char cmd[128];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    return system(cmd) == 0 ? 0 : -1;
+    return remove_tree(dir);
 }
 
 static void put(const char *name, const char *text, char *path, size_t size)
@@ -58,7 +56,7 @@ static void get(const char *path, char *buf, size_t size)
 /* cut `text`; expect `left` and the bytes cut */
 static void cut_case(const char *text, const char *left, long cut_want)
 {
-    char path[128], buf[256];
+    char path[400], buf[256];
     put("t.csv", text, path, sizeof path);
     long cut = -1;
     struct diag d;
@@ -101,7 +99,7 @@ static void header_kinds(void **state)
         {"a,b,c\n", SWEEP_HDR_FOREIGN},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
-        char path[128];
+        char path[400];
         put("h.csv", cases[i].text, path, sizeof path);
         enum sweep_header_kind k;
         struct diag d;
@@ -114,7 +112,7 @@ static void paths_refused(void **state)
 {
     (void)state;
     struct diag d;
-    char out[128], link[160], fifo[160];
+    char out[400], link[420], fifo[420];
     assert_int_equal(sweep_file_check_paths("", &d), CAV_EINVAL);
     snprintf(out, sizeof out, "%s/o.csv", dir);
     assert_int_equal(sweep_file_check_paths(out, &d), CAV_OK); /* nothing there yet */

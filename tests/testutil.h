@@ -79,6 +79,26 @@ static inline void temp_path(char *path, size_t size)
 }
 
 /*
+ * temp_dir(dir, size, tag): make a new directory $TMPDIR/cavsim_<tag>_XXXXXX
+ * (or under /tmp) and put its name in dir; 0, or -1 if it cannot be made
+ * (a cmocka setup's return).  remove_tree(dir): rm -rf dir; 0 or -1 (a
+ * teardown's return).
+ */
+static inline int temp_dir(char *dir, size_t size, const char *tag)
+{
+    const char *tmp = getenv("TMPDIR");
+    snprintf(dir, size, "%s/cavsim_%s_XXXXXX", tmp && tmp[0] ? tmp : "/tmp", tag);
+    return mkdtemp(dir) ? 0 : -1;
+}
+
+static inline int remove_tree(const char *dir)
+{
+    char cmd[600];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    return system(cmd) == 0 ? 0 : -1;
+}
+
+/*
  * A hand-made draw: uniform initial density, one constant inflow block over
  * the whole run, at most one wave, and up to TEST_DRAW_MAX_CAVS actuators on
  * the road at t = 0.  Its arrays point

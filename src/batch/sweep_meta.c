@@ -23,7 +23,7 @@ static void format_list(char *buf, size_t size, const double *v, int n)
     buf[0] = '\0';
     for (int i = 0; i < n && used < size; i++) {
         char num[64];
-        run_output_format_num(v[i], num, sizeof num);
+        decimal_format_shortest(v[i], num, sizeof num);
         used += (size_t)snprintf(buf + used, size - used, "%s%s", i ? "," : "", num);
     }
 }

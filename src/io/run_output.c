@@ -32,11 +32,6 @@ static const char *const waves_cols[] = {"t_s",     "wave",  "tail_cell", "head_
 static const char *const *const table_cols[4] = {density_cols, estimate_cols, cavs_cols,
                                                  waves_cols};
 
-void run_output_format_num(double v, char *buf, size_t size)
-{
-    decimal_format_shortest(v, buf, size);
-}
-
 static int join(char *out, size_t size, const char *dir, const char *name, struct diag *d)
 {
     int n = snprintf(out, size, "%s/%s", dir, name);

@@ -154,7 +154,4 @@ void run_out_rename_diag(const struct run_out *o, struct diag *d);
  */
 int run_output_check_size(const struct params *p, const char *dir, struct diag *d);
 
-/* Shortest %g text (15 or 17 digits) that reads back as v exactly. */
-void run_output_format_num(double v, char *buf, size_t size);
-
 #endif
