@@ -155,8 +155,19 @@ setup_file() {
     assert_recorded_status badcase 2
 }
 
-@test "... in one line listing the five cases" {
-    assert_one_line "$F/badcase.err" 'none, predefined, adaptive, all, full'
+@test "... in one line listing the six cases" {
+    assert_one_line "$F/badcase.err" 'none, predefined, adaptive, all, full, detectors'
+}
+
+# The help's list and the refusal's (made from the registry) are the same.
+@test "run --help lists every controller the registry knows and every case" {
+    run "$CAVSIM" run --help
+    assert_success
+    assert_output --partial 'of paper, jad, followerstopper, pi_sat, vsl (default paper;'
+    assert_output --partial 'one of none, predefined, adaptive, all, full, detectors'
+    run "$CAVSIM" run scenarios/paper.ini --controller nosuch --out "$T/x"
+    assert_failure 2
+    assert_output --partial '(known: paper, jad, followerstopper, pi_sat, vsl)'
 }
 
 @test "a bad option exits 2" {

@@ -76,6 +76,32 @@ rows_of() {
     assert_same "$T/b.csv.meta" "$F/both.csv.meta"
 }
 
+@test "a controller the plant cannot run is refused before any file, and a resumed file is unchanged" {
+    # pi_sat needs gaps, which the CTM has not: nothing made, not even paper's rows
+    run "$CAVSIM" sweep scenarios/short.ini --set sweep.controller=paper,pi_sat --jobs 1 \
+        --out "$T/new.csv"
+    assert_failure 2
+    assert_output "cavsim: controller: 'pi_sat' acts from each actuator's gap and its leader's speed, and this plant has neither (the CTM has cell densities, no gaps): use the SUMO plant"
+    run compgen -G "$T/new.csv*"
+    assert_failure
+    # a variant of it too, and an existing sweep's file and sidecar stay byte-identical
+    head -n 31 "$F/both.csv" > "$T/cut.csv"
+    cp "$F/both.csv.meta" "$T/cut.csv.meta"
+    cp "$T/cut.csv" "$T/cut.before"
+    run "$CAVSIM" sweep scenarios/short.ini --set 'sweep.controller=paper,followerstopper+u_min_kmh=10' \
+        --jobs 1 --out "$T/cut.csv"
+    assert_failure 2
+    assert_output --partial "'followerstopper' acts from each actuator's gap"
+    assert_same "$T/cut.csv" "$T/cut.before"
+    assert_same "$T/cut.csv.meta" "$F/both.csv.meta"
+    [ ! -e "$T/cut.csv.lock" ]
+    # compare runs the CTM first: refused before it, no directory
+    run "$CAVSIM" compare scenarios/short.ini --controller followerstopper --out "$T/cmp"
+    assert_failure 2
+    assert_output --partial "'followerstopper' acts from each actuator's gap"
+    [ ! -e "$T/cmp" ]
+}
+
 @test "shards over controllers merge to the uninterrupted sweep" {
     for k in 1 2; do
         "$CAVSIM" sweep scenarios/short.ini $SET --quiet --shard $k/2 --out "$T/s$k.csv"

@@ -192,6 +192,10 @@ static void case_names(void **state)
     assert_int_equal(control_case_parse(""), -1);
     assert_int_equal(control_case_parse(NULL), -1);
     assert_string_equal(control_case_name(CASE_COUNT), "?");
+    char list[128] = "";
+    for (int c = 0; c < CASE_COUNT; c++)
+        snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s", c ? ", " : "", names[c]);
+    assert_string_equal(list, CONTROL_CASES_LIST); /* what messages and help say */
 }
 
 /* The measured controller model applies on the plant it was measured on:

@@ -146,6 +146,15 @@ PY
     [ "${#lines[@]}" -eq 1 ]
     [ ! -e "$T/cmp" ]
     assert_equal "$(compgen -G 'build/sumo/corridor_*' || true)" "$before" # no network built
+    # a sweep too, vsl alone or one variant among others: no CSV, sidecar or lock
+    for c in vsl 'paper,vsl+u_min_kmh=10'; do
+        run "$CAVSIM" sweep scenarios/corridor_onramp.ini --plant sumo --set "sweep.controller=$c" \
+            --set cases=none,detectors --runs 1 --jobs 1 --out "$T/sw.csv"
+        assert_failure 2
+        assert_output --partial "cavsim: controller: 'vsl' shows speed-limit signs"
+        run compgen -G "$T/sw.csv*"
+        assert_failure
+    done
     run "$CAVSIM" run scenarios/corridor_onramp.ini --plant ctm --controller vsl \
         --case detectors --out "$T/corr_ctm"
     assert_success

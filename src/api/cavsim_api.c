@@ -201,14 +201,10 @@ int cavsim_set_plant(cavsim_sim *sim, const char *plant, const char *const *opti
                             plant ? plant : "(null)");
     if (strcmp(plant, "ctm") == 0 && n_options > 0)
         return api_fail_msg(sim, CAVSIM_EINVAL, "plant: SUMO options given with plant ctm");
-    /* a controller acting from the actuators' gaps needs a plant that has them */
-    if ((rc = controller_check_plant(sim->base.p.controller, strcmp(plant, "sumo") == 0, &d)) !=
+    /* a controller acting from the actuators' gaps needs a plant that has
+     * them; one with speed-limit signs a network SUMO can build them on */
+    if ((rc = controller_check_plant(&sim->base.p, plant, strcmp(plant, "sumo") == 0, &d)) !=
         CAV_OK)
-        return fail_with(sim, rc, &d);
-    /* one whose speed-limit signs the SUMO plant cannot build (a corridor) */
-    const struct controller_ops *ctl = controller_find(sim->base.p.controller);
-    if (strcmp(plant, "sumo") == 0 &&
-        (rc = plant_sumo_check_signs(&sim->base.p, ctl && ctl->signs, &d)) != CAV_OK)
         return fail_with(sim, rc, &d);
     for (int i = 0; i < sim->n_opts; i++)
         free(sim->opt_val[i]);
@@ -314,8 +310,7 @@ int cavsim_reset(cavsim_sim *sim, unsigned long long seed, const char *case_name
     end_run(sim);
     int k = control_case_parse(case_name ? case_name : "adaptive");
     if (k < 0)
-        return api_fail_msg(sim, CAVSIM_EINVAL,
-                            "case: unknown case '%s' (none, predefined, adaptive, full)",
+        return api_fail_msg(sim, CAVSIM_EINVAL, "case: unknown case '%s' (" CONTROL_CASES_LIST ")",
                             case_name);
     sim->c = (enum control_case)k;
     int rc = run_scenario(sim, seed, controller, &d);

@@ -18,6 +18,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "control/controller.h"
 #include "plant/plant_ctm.h"
 #include "util/stop_signal.h"
 #include "util/safefile.h"
@@ -75,6 +76,23 @@ static void state_release(struct sweep_state *st)
     free(st->m);
     free(st->have);
     free(st->todo);
+}
+
+/* Every controller of the sweep can run on pf's plant (before any file). */
+static int check_controllers(const struct scenario *s, const struct plant_factory *pf,
+                             struct diag *d)
+{
+    if (s->grid.n_controller == 0)
+        return controller_check_plant(&s->p, pf->name, pf->has_local_view, d);
+    struct params p;
+    for (int k = 0; k < s->grid.n_controller; k++) {
+        int rc = scenario_controller_params(s, s->grid.controller[k], &p, d);
+        if (rc == CAV_OK)
+            rc = controller_check_plant(&p, pf->name, pf->has_local_view, d);
+        if (rc != CAV_OK)
+            return rc;
+    }
+    return CAV_OK;
 }
 
 /* FILE ready to append to, under its lock: everything checked first (a
@@ -206,6 +224,8 @@ int sweep_run(const struct scenario *s, const struct sweep_options *o, struct sw
     const struct plant_factory *pf = o->pf ? o->pf : &plant_ctm_factory;
     struct sweep_state st;
     int rc = state_init(&st, s, o, pf->name, d);
+    if (rc == CAV_OK)
+        rc = check_controllers(s, pf, d);
     if (rc == CAV_OK)
         rc = open_output(o, pf->name, &st, d);
     if (rc == CAV_OK) {

@@ -104,7 +104,7 @@ static int cell_check(const struct csv_table *t, long row, int col, const char *
         if (control_case_parse(s) >= 0)
             return CAV_OK;
         return diag_set(d, CAV_EPARSE, path, line, name,
-                        "unknown case '%.60s' (none, predefined, adaptive, all, full)", s);
+                        "unknown case '%.60s' (" CONTROL_CASES_LIST ")", s);
     case R_OBSERVER:
         if (observer_kind_parse(s) >= 0)
             return CAV_OK;

@@ -28,12 +28,11 @@
 #include "cli/cli_ring.h"
 #include "cli/cli_plant.h"
 #include "cli/cli_stop.h"
-#include "plant/plant_sumo.h"
+#include "plant/plant_ctm.h"
 #include "io/run_output.h"
 #include "util/safefile.h"
 #include "io/scenario.h"
 #include "batch/summarize.h"
-#include "control/controller.h"
 #include "batch/sweep.h"
 #include "util/version.h"
 
@@ -223,9 +222,7 @@ static int parse_run_args(enum cli_command cmd, int argc, char **argv, struct ru
         case CLI_OPT_CASE: {
             int k = control_case_parse(v);
             if (k < 0)
-                return cli_usage_error(cmd,
-                                       "--case: unknown case '%s' (none, predefined, adaptive, "
-                                       "all, full)",
+                return cli_usage_error(cmd, "--case: unknown case '%s' (" CONTROL_CASES_LIST ")",
                                        v);
             a->cc = (enum control_case)k;
             a->all_cases = false;
@@ -580,9 +577,11 @@ static int cmd_compare(const char *prog, int argc, char **argv)
         rc = diag_set(&d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
     if (rc == CAV_OK)
         rc = run_output_check_size(&s->p, a.out_dir, &d);
-    const struct controller_ops *ctl = rc == CAV_OK ? controller_find(s->p.controller) : NULL;
-    if (rc == CAV_OK) /* SUMO runs too: signs it cannot build are refused before any file */
-        rc = plant_sumo_check_signs(&s->p, ctl && ctl->signs, &d);
+    if (rc == CAV_OK) /* it runs the CTM, then SUMO: checked on both before any file */
+        rc = controller_check_plant(&s->p, plant_ctm_factory.name, plant_ctm_factory.has_local_view,
+                                    &d);
+    if (rc == CAV_OK)
+        rc = controller_check_plant(&s->p, "sumo", true, &d);
     struct cli_stop cs;
     cli_stop_begin(&cs);
     if (rc == CAV_OK && (rc = run_out_begin(ro, a.out_dir, RUN_OUT_COMPARE, &d)) == CAV_OK) {

@@ -6,6 +6,8 @@
 
 #include <string.h>
 
+#include "control/controller.h"
+#include "core/params.h"
 #include "util/diag.h"
 
 #define RUN_LIKE (CLI_BIT(CLI_RUN) | CLI_BIT(CLI_COMPARE))
@@ -27,8 +29,9 @@ const struct cli_option cli_options[CLI_OPT_COUNT] = {
     [CLI_OPT_OBSERVER] = {"observer", "O", "observer", SCENARIO_CMDS, false, false,
                           "observer=O: paper (default) or enkf, the ensemble Kalman filter"},
     [CLI_OPT_CONTROLLER] = {"controller", "NAME", "controller", SCENARIO_CMDS, false, false,
-                            "controller=NAME: the controller that acts on the actuators:\n"
-                            "paper (default; the only one so far)"},
+                            "controller=NAME: the controller that acts on the actuators, one\n"
+                            "of " CONTROLLERS_LIST " (default paper;\n"
+                            "docs/MODEL.md; followerstopper and pi_sat on SUMO only)"},
     [CLI_OPT_SET] = {"set", "key=value", "", SCENARIO_CMDS, false, false,
                      "any scenario key (bare name, e.g. sigma=40, or section.key); a\n"
                      "sweep's grid too (e.g. sweep.gap_km=0.5,1; sweep.noise,\n"
@@ -36,8 +39,9 @@ const struct cli_option cli_options[CLI_OPT_COUNT] = {
                      "sensing channel and add the columns noise,p_loss,latency_steps,\n"
                      "observer to the rows)"},
     [CLI_OPT_CASE] = {"case", "C", NULL, RUN_LIKE, false, false,
-                      "none, predefined, adaptive, all or full (run: default none;\n"
-                      "compare: the case run beside none, default all five)"},
+                      "one of " CONTROL_CASES_LIST "\n"
+                      "(run: default none; compare: the case run beside none, default\n"
+                      "the five of the paper's Table I)"},
     [CLI_OPT_PLANT] = {"plant", "P", NULL, CLI_BIT(CLI_RUN) | CLI_BIT(CLI_SWEEP), false, false,
                        "ctm (default) or sumo (microscopic traffic, docs/SUMO.md; a sweep\n"
                        "runs one headless SUMO per worker process)"},

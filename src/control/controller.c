@@ -10,6 +10,8 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "plant/plant_sumo.h"
+
 /*
  * F(u) = q_pass(u) - (V - lambda_d) rho_d + rho_bar (u - lambda_d): the
  * rate at which the vehicles between actuator and head change, less
@@ -84,11 +86,14 @@ static int refuse_without_view(const struct controller_ops *ops, struct diag *d)
                     ops->name);
 }
 
-int controller_check_plant(const char *name, bool has_local_view, struct diag *d)
+int controller_check_plant(const struct params *p, const char *plant, bool has_local_view,
+                           struct diag *d)
 {
-    const struct controller_ops *ops = controller_find(name);
+    const struct controller_ops *ops = controller_find(p->controller);
     if (ops && ops->needs_local_view && !has_local_view)
         return refuse_without_view(ops, d);
+    if (strcmp(plant, "sumo") == 0)
+        return plant_sumo_check_signs(p, ops && ops->signs, d);
     return CAV_OK;
 }
 

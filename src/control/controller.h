@@ -212,10 +212,16 @@ extern const struct controller_ops controller_pi_sat_ops; /* controller_pi_sat.c
 int controller_open_on(const struct controller_ops *ops, const struct params *p,
                        const struct draw *dr, bool has_local_view, void **state, struct diag *d);
 
-/* The same refusal before anything runs (a command line checks the plant
- * it chose before it opens its outputs): CAV_OK, or CAV_EINVAL as above;
- * an unknown name passes (the scenario refuses it). */
-int controller_check_plant(const char *name, bool has_local_view, struct diag *d);
+/*
+ * Whether p's controller can run on plant (its factory's name) before
+ * anything runs (a front end checks before it opens its outputs): the
+ * refusal above on a plant without the local view, and on SUMO one whose
+ * speed-limit signs it cannot build (plant_sumo_check_signs: a corridor).
+ * CAV_OK, or CAV_EINVAL (field "controller"); an unknown name passes (the
+ * scenario refuses it).
+ */
+int controller_check_plant(const struct params *p, const char *plant, bool has_local_view,
+                           struct diag *d);
 extern const struct controller_ops controller_vsl_ops; /* controller_vsl.c   */
 
 /* The controller of that name, or NULL. */
@@ -231,7 +237,11 @@ const struct controller_ops *controller_find(const char *name);
 #define CONTROLLER_VARIANT_MAX 64 /* longest variant text, with its terminator */
 const struct controller_ops *controller_find_variant(const char *variant);
 
-/* The known names, comma-separated ("paper"), into buf (always terminated). */
+/* The known names, in the registry's order, as the help lists them. */
+#define CONTROLLERS_LIST "paper, jad, followerstopper, pi_sat, vsl"
+
+/* The known names, comma-separated (CONTROLLERS_LIST), into buf (always
+ * terminated). */
 void controller_names(char *buf, size_t size);
 
 #endif

@@ -32,6 +32,8 @@ enum control_case {
     CASE_COUNT
 };
 #define CASE_PAPER_COUNT CASE_DETECTORS /* the cases of Table I: [0, this) */
+/* Every case, in the enum's order, as messages and help list them. */
+#define CONTROL_CASES_LIST "none, predefined, adaptive, all, full, detectors"
 
 const char *control_case_name(enum control_case c);
 /* Returns the case for name, or -1 if name is not one of the cases. */

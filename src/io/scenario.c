@@ -648,7 +648,8 @@ static int set_cases(const struct key_def *k, struct scenario *s, char **items, 
     for (int i = 0; i < n; i++) {
         int ci = control_case_parse(items[i]);
         if (ci < 0)
-            return diag_set(d, CAV_EPARSE, w.file, w.line, k->id, "unknown case '%s'", items[i]);
+            return diag_set(d, CAV_EPARSE, w.file, w.line, k->id,
+                            "unknown case '%s' (" CONTROL_CASES_LIST ")", items[i]);
         for (int j = 0; j < i; j++)
             if ((int)c[j] == ci)
                 return diag_set(d, CAV_EINVAL, w.file, w.line, k->id, "case '%s' listed twice",
