@@ -608,6 +608,27 @@ static void lists_continue_on_indented_lines(void **state)
     expect_error("[fd]\nsigma = 35\n  40\n", CAV_EPARSE, 3, "sigma");
     /* a continued list is checked whole: a value twice */
     expect_error("[sweep]\ngap_km = 0.5,1\n  0.5\n", CAV_EINVAL, 3, "sweep.gap_km");
+    /* a line may end in the comma, and every list continues: cases,
+     * observers, controllers (with their variants) */
+    assert_int_equal(load_text("[sweep]\ngap_km = 0.5,\n    1,\n    1.5\ncases = none,\n  full\n"
+                               "observer = paper,\n  enkf\ncontroller = paper,\n  jad\n"
+                               "  paper+reserve_below=2\n",
+                               &s, &d),
+                     CAV_OK);
+    assert_int_equal(s.grid.n_gap, 3);
+    assert_true(s.grid.gap_km[1] == 1.0 && s.grid.gap_km[2] == 1.5);
+    assert_int_equal(s.grid.n_cases, 2);
+    assert_int_equal(s.grid.cases[1], CASE_FULL);
+    assert_int_equal(s.grid.n_observer, 2);
+    assert_int_equal(s.grid.n_controller, 3);
+    assert_string_equal(s.grid.controller[1], "jad");
+    assert_string_equal(s.grid.controller[2], "paper+reserve_below=2");
+    /* a comma that nothing continues: refused at its line, before the next
+     * key or at the end of the file */
+    expect_error("[sweep]\ncontroller = paper,\np_probe = 0.2\n", CAV_EPARSE, 2,
+                 "sweep.controller");
+    expect_error("[sweep]\ngap_km = 0.5,1\n  1.5,\n", CAV_EPARSE, 3, "sweep.gap_km");
+    expect_error("[sweep]\ncontroller = paper,\n  nosuch\n", CAV_EINVAL, 3, "sweep.controller");
 }
 
 /* A params.ini of a scenario with many overrides and a long sweep list: its

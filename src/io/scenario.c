@@ -911,6 +911,8 @@ struct load_ctx {
     bool continuation; /* that line is indented: inih continues the last key */
     int last_key;      /* key of the last key line, -1 if none */
     char list[4096];   /* a list key's text so far, over its continuation lines */
+    int pending;       /* key whose list ends in a comma, checked when it ends; -1 */
+    long pending_line; /* line of that comma */
     int rc;            /* first error, CAV_OK if none */
     struct diag err;
 };
@@ -981,7 +983,34 @@ static char *load_reader(char *str, int num, void *stream)
 
 static bool is_list(const struct key_def *k)
 {
-    return k->type == KT_DLIST || k->type == KT_CASES;
+    return k->type == KT_DLIST || k->type == KT_CASES || k->type == KT_OBSLIST ||
+           k->type == KT_CTLLIST;
+}
+
+/* Key i's list text so far (c->list) checked and set; if it ends in a
+ * comma ("paper," before an indented "jad"), only when the list ends. */
+static int take_list(struct load_ctx *c, int i)
+{
+    size_t len = strlen(c->list);
+    if (len > 0 && c->list[len - 1] == ',') {
+        c->pending = i;
+        c->pending_line = c->line;
+        return CAV_OK;
+    }
+    c->pending = -1;
+    struct where w = {c->path, c->line};
+    return set_value(&key_table[i], c->s, c->list, w, &c->err);
+}
+
+/* The list left open by a comma, now that it has ended: checked as it is. */
+static int end_pending_list(struct load_ctx *c)
+{
+    int i = c->pending;
+    if (i < 0)
+        return CAV_OK;
+    c->pending = -1;
+    struct where w = {c->path, c->pending_line};
+    return set_value(&key_table[i], c->s, c->list, w, &c->err);
 }
 
 /* "unknown key" naming where it was found and where it belongs, if anywhere. */
@@ -1020,9 +1049,9 @@ static int continue_key(struct load_ctx *c, int i, const char *value)
     size_t used = strlen(c->list);
     if (used + 1 + strlen(value) >= sizeof c->list)
         return diag_set(&c->err, CAV_EINVAL, c->path, c->line, k->id, "list too long");
-    snprintf(c->list + used, sizeof c->list - used, "%s%s", used ? "," : "", value);
-    struct where w = {c->path, c->line};
-    return set_value(k, c->s, c->list, w, &c->err);
+    bool comma = used == 0 || c->list[used - 1] == ',';
+    snprintf(c->list + used, sizeof c->list - used, "%s%s", comma ? "" : ",", value);
+    return take_list(c, i);
 }
 
 static int load_handler(void *user, const char *section, const char *name, const char *value)
@@ -1039,18 +1068,22 @@ static int load_handler(void *user, const char *section, const char *name, const
         c->rc = continue_key(c, i, value);
         return c->rc == CAV_OK;
     }
+    if ((c->rc = end_pending_list(c)) != CAV_OK)
+        return 0;
     if (c->s->set_at[i] != 0) {
         c->rc = diag_set(&c->err, CAV_EPARSE, c->path, c->line, key_table[i].id,
                          "repeated key (first set on line %ld)", c->s->set_at[i]);
         return 0;
     }
-    struct where w = {c->path, c->line};
-    c->rc = set_value(&key_table[i], c->s, value, w, &c->err);
+    snprintf(c->list, sizeof c->list, "%s", value);
+    if (is_list(&key_table[i]))
+        c->rc = take_list(c, i);
+    else
+        c->rc = set_value(&key_table[i], c->s, value, (struct where){c->path, c->line}, &c->err);
     if (c->rc != CAV_OK)
         return 0;
     c->s->set_at[i] = c->line;
     c->last_key = i;
-    snprintf(c->list, sizeof c->list, "%s", value);
     return 1;
 }
 
@@ -1069,7 +1102,10 @@ int scenario_load_stream(struct scenario *s, const char *path, FILE *f, struct d
     c->path = path;
     c->f = f;
     c->last_key = -1;
+    c->pending = -1;
     int ret = ini_parse_stream(load_reader, c, load_handler, c);
+    if (c->rc == CAV_OK)
+        c->rc = end_pending_list(c); /* a list ending in a comma at the end of the file */
     if (ferror(f)) {
         rc = diag_set(d, CAV_EIO, path, 0, NULL, "read error");
         goto out;
