@@ -132,8 +132,13 @@ PY
 }
 
 @test "vsl on a corridor: refused on SUMO before any file is made (no sign edges), runs on the CTM" {
-    local before
-    before=$(compgen -G 'build/sumo/corridor_*' || true)
+    # a netconvert that notes it was asked (other test files may build
+    # networks meanwhile, so build/sumo/ itself says nothing)
+    mkdir -p "$T/bin"
+    printf '#!/bin/sh\ntouch "%s/netconvert.ran"\nexec %s "$@"\n' "$T" "$(command -v netconvert)" \
+        > "$T/bin/netconvert"
+    chmod +x "$T/bin/netconvert"
+    local PATH="$T/bin:$PATH"
     run "$CAVSIM" run scenarios/corridor_onramp.ini --plant sumo --controller vsl \
         --case detectors --out "$T/corr"
     assert_failure 2
@@ -145,7 +150,7 @@ PY
     assert_output --partial "cavsim: controller: 'vsl' shows speed-limit signs"
     [ "${#lines[@]}" -eq 1 ]
     [ ! -e "$T/cmp" ]
-    assert_equal "$(compgen -G 'build/sumo/corridor_*' || true)" "$before" # no network built
+    [ ! -e "$T/netconvert.ran" ] # no network built
     # a sweep too, vsl alone or one variant among others: no CSV, sidecar or lock
     for c in vsl 'paper,vsl+u_min_kmh=10'; do
         run "$CAVSIM" sweep scenarios/corridor_onramp.ini --plant sumo --set "sweep.controller=$c" \
@@ -155,6 +160,7 @@ PY
         run compgen -G "$T/sw.csv*"
         assert_failure
     done
+    [ ! -e "$T/netconvert.ran" ]
     run "$CAVSIM" run scenarios/corridor_onramp.ini --plant ctm --controller vsl \
         --case detectors --out "$T/corr_ctm"
     assert_success
