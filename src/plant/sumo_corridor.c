@@ -16,7 +16,6 @@
 #define CUT_TOL_M 0.01
 #define SPEED_MS "27.78" /* as every edge of sumo_net/freeway.edg.xml */
 #define RAMP_Y_M 60.0    /* ramps' far ends sit this far beside the main line */
-#define CORR_PATH_MAX 1024
 #define LAYOUT_VERSION "corridor-net 1"
 
 static int sorted_add(double *cut, int n, double x)
@@ -238,39 +237,25 @@ static int write_file(const char *path, void (*fill)(FILE *, const struct sumo_c
 
 int sumo_corridor_build(const struct params *p, const char *net_path, struct diag *d)
 {
-    char nod[CORR_PATH_MAX + 32], edg[CORR_PATH_MAX + 32], cnn[CORR_PATH_MAX + 32],
-        tmp[CORR_PATH_MAX + 32];
-    if (strlen(net_path) >= CORR_PATH_MAX)
-        return diag_set(d, CAV_EINVAL, net_path, 0, NULL, "path too long");
-    long pid = (long)getpid();
-    snprintf(nod, sizeof nod, "%s.%ld.nod.xml", net_path, pid);
-    snprintf(edg, sizeof edg, "%s.%ld.edg.xml", net_path, pid);
-    snprintf(cnn, sizeof cnn, "%s.%ld.con.xml", net_path, pid);
-    snprintf(tmp, sizeof tmp, "%s.%ld.tmp", net_path, pid);
+    struct sumo_net_files f;
+    if (sumo_net_files_name(&f, net_path, d) != CAV_OK)
+        return CAV_EINVAL;
     struct sumo_corridor_layout *lay = malloc(sizeof *lay);
     if (!lay)
         return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
     sumo_corridor_layout(p, lay);
-    int rc = write_file(nod, write_nodes, lay, d);
+    int rc = write_file(f.nod, write_nodes, lay, d);
     if (rc == CAV_OK)
-        rc = write_file(edg, write_edges, lay, d);
+        rc = write_file(f.edg, write_edges, lay, d);
     if (rc == CAV_OK)
-        rc = write_file(cnn, write_connections, lay, d);
+        rc = write_file(f.con, write_connections, lay, d);
     free(lay);
     /* no internal lanes: a vehicle goes from one piece to the next, never
      * out of sight in a junction, and the main line stays L long */
-    const char *const extra[] = {"--connection-files", cnn, "--no-internal-links", "true", NULL};
+    const char *const extra[] = {"--connection-files", f.con, "--no-internal-links", "true", NULL};
     if (rc == CAV_OK)
-        rc = sumo_net_netconvert(nod, edg, extra, tmp, d);
-    if (rc == CAV_OK && rename(tmp, net_path) != 0)
-        rc = diag_set(d, CAV_EIO, net_path, 0, NULL, "cannot rename %s to it: %s", tmp,
-                      strerror(errno));
-    unlink(nod);
-    unlink(edg);
-    unlink(cnn);
-    if (rc != CAV_OK)
-        unlink(tmp);
-    return rc;
+        rc = sumo_net_netconvert(f.nod, f.edg, extra, f.tmp, d);
+    return sumo_net_files_finish(&f, rc, net_path, d);
 }
 
 int sumo_corridor_net_for(const char *default_net, const struct params *p, char *out, size_t size,

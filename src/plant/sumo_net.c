@@ -17,7 +17,6 @@
 
 extern char **environ;
 
-#define NET_PATH_MAX 1024
 #define DEFAULT_ROAD_M 5000.0 /* the network make builds */
 
 static int write_text(const char *path, const char *text, struct diag *d)
@@ -110,15 +109,37 @@ int sumo_net_netconvert(const char *nod, const char *edg, const char *const *ext
                     WIFEXITED(st) ? WEXITSTATUS(st) : WTERMSIG(st), last);
 }
 
-int sumo_net_build(double road_m, const char *net_path, struct diag *d)
+int sumo_net_files_name(struct sumo_net_files *f, const char *net_path, struct diag *d)
 {
-    char nod[NET_PATH_MAX + 32], edg[NET_PATH_MAX + 32], tmp[NET_PATH_MAX + 32];
-    if (strlen(net_path) >= NET_PATH_MAX)
+    if (strlen(net_path) >= SUMO_NET_PATH_MAX)
         return diag_set(d, CAV_EINVAL, net_path, 0, NULL, "path too long");
     long pid = (long)getpid();
-    snprintf(nod, sizeof nod, "%s.%ld.nod.xml", net_path, pid);
-    snprintf(edg, sizeof edg, "%s.%ld.edg.xml", net_path, pid);
-    snprintf(tmp, sizeof tmp, "%s.%ld.tmp", net_path, pid);
+    snprintf(f->nod, sizeof f->nod, "%s.%ld.nod.xml", net_path, pid);
+    snprintf(f->edg, sizeof f->edg, "%s.%ld.edg.xml", net_path, pid);
+    snprintf(f->con, sizeof f->con, "%s.%ld.con.xml", net_path, pid);
+    snprintf(f->tmp, sizeof f->tmp, "%s.%ld.tmp", net_path, pid);
+    return CAV_OK;
+}
+
+int sumo_net_files_finish(const struct sumo_net_files *f, int rc, const char *net_path,
+                          struct diag *d)
+{
+    if (rc == CAV_OK && rename(f->tmp, net_path) != 0)
+        rc = diag_set(d, CAV_EIO, net_path, 0, NULL, "cannot rename %s to it: %s", f->tmp,
+                      strerror(errno));
+    unlink(f->nod);
+    unlink(f->edg);
+    unlink(f->con);
+    if (rc != CAV_OK)
+        unlink(f->tmp);
+    return rc;
+}
+
+int sumo_net_build(double road_m, const char *net_path, struct diag *d)
+{
+    struct sumo_net_files f;
+    if (sumo_net_files_name(&f, net_path, d) != CAV_OK)
+        return CAV_EINVAL;
     char nodes[1024], edges[1024];
     snprintf(nodes, sizeof nodes,
              "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
@@ -144,19 +165,12 @@ int sumo_net_build(double road_m, const char *net_path, struct diag *d)
              "    <edge id=\"exit\"  from=\"n_gate\"  to=\"n_end\"  numLanes=\"2\" "
              "speed=\"27.78\"/>\n"
              "</edges>\n");
-    int rc = write_text(nod, nodes, d);
+    int rc = write_text(f.nod, nodes, d);
     if (rc == CAV_OK)
-        rc = write_text(edg, edges, d);
+        rc = write_text(f.edg, edges, d);
     if (rc == CAV_OK)
-        rc = sumo_net_netconvert(nod, edg, NULL, tmp, d);
-    if (rc == CAV_OK && rename(tmp, net_path) != 0)
-        rc = diag_set(d, CAV_EIO, net_path, 0, NULL, "cannot rename %s to it: %s", tmp,
-                      strerror(errno));
-    unlink(nod);
-    unlink(edg);
-    if (rc != CAV_OK)
-        unlink(tmp);
-    return rc;
+        rc = sumo_net_netconvert(f.nod, f.edg, NULL, f.tmp, d);
+    return sumo_net_files_finish(&f, rc, net_path, d);
 }
 
 int sumo_net_for_road(const char *default_net, double road_km, char *out, size_t size,
@@ -247,32 +261,21 @@ static int sign_files_text(double road_km, double sign_km, char **nodes, char **
 
 int sumo_net_build_signs(double road_km, double sign_km, const char *net_path, struct diag *d)
 {
-    char nod[NET_PATH_MAX + 32], edg[NET_PATH_MAX + 32], tmp[NET_PATH_MAX + 32];
-    if (strlen(net_path) >= NET_PATH_MAX)
-        return diag_set(d, CAV_EINVAL, net_path, 0, NULL, "path too long");
-    long pid = (long)getpid();
-    snprintf(nod, sizeof nod, "%s.%ld.nod.xml", net_path, pid);
-    snprintf(edg, sizeof edg, "%s.%ld.edg.xml", net_path, pid);
-    snprintf(tmp, sizeof tmp, "%s.%ld.tmp", net_path, pid);
+    struct sumo_net_files f;
+    if (sumo_net_files_name(&f, net_path, d) != CAV_OK)
+        return CAV_EINVAL;
     static const char *const no_internal[] = {"--no-internal-links", "true", NULL};
     char *nodes = NULL, *edges = NULL;
     if (sign_files_text(road_km, sign_km, &nodes, &edges) != CAV_OK)
         return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
-    int rc = write_text(nod, nodes, d);
+    int rc = write_text(f.nod, nodes, d);
     if (rc == CAV_OK)
-        rc = write_text(edg, edges, d);
+        rc = write_text(f.edg, edges, d);
     if (rc == CAV_OK)
-        rc = sumo_net_netconvert(nod, edg, no_internal, tmp, d);
-    if (rc == CAV_OK && rename(tmp, net_path) != 0)
-        rc = diag_set(d, CAV_EIO, net_path, 0, NULL, "cannot rename %s to it: %s", tmp,
-                      strerror(errno));
+        rc = sumo_net_netconvert(f.nod, f.edg, no_internal, f.tmp, d);
     free(nodes);
     free(edges);
-    unlink(nod);
-    unlink(edg);
-    if (rc != CAV_OK)
-        unlink(tmp);
-    return rc;
+    return sumo_net_files_finish(&f, rc, net_path, d);
 }
 
 int sumo_net_for_signs(const char *default_net, double road_km, double sign_km, char *out,

@@ -43,6 +43,23 @@
 int sumo_net_build(double road_m, const char *net_path, struct diag *d);
 
 /*
+ * The files a network is built from, beside it and named after it and this
+ * process (parallel workers never meet): node, edge and connection files,
+ * and the temporary output renamed to the network when it is whole.
+ */
+#define SUMO_NET_PATH_MAX 1024
+struct sumo_net_files {
+    char nod[SUMO_NET_PATH_MAX + 32], edg[SUMO_NET_PATH_MAX + 32], con[SUMO_NET_PATH_MAX + 32];
+    char tmp[SUMO_NET_PATH_MAX + 32];
+};
+/* The names for net_path; CAV_OK, or CAV_EINVAL if it is too long. */
+int sumo_net_files_name(struct sumo_net_files *f, const char *net_path, struct diag *d);
+/* After a build that returned rc: the output renamed to net_path if rc is
+ * CAV_OK, every other file removed; rc, or CAV_EIO if the rename failed. */
+int sumo_net_files_finish(const struct sumo_net_files *f, int rc, const char *net_path,
+                          struct diag *d);
+
+/*
  * Run netconvert on the node and edge files into out, with up to four more
  * arguments extra (NULL-terminated; NULL: none); its output goes to an
  * unnamed log.  CAV_OK; CAV_EPLANT (netconvert failed: its last message);
