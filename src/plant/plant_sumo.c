@@ -868,6 +868,19 @@ static int plant_alloc(struct plant_sumo *ps)
     return CAV_OK;
 }
 
+/* Fuel and CO2 metered on the road: a corridor's pieces and on-ramps, the
+ * paper's road ("main") or its sign edges.  A shim status. */
+static int meter(struct plant_sumo *ps)
+{
+    const struct sumo_session *s = ps->s;
+    if (!ps->corr)
+        return s->ops->meter_edges(s->h, ps->edge_ptr, ps->n_edges);
+    const char *ids[SUMO_CORRIDOR_METER_MAX];
+    for (int k = 0; k < ps->corr->n_meter; k++)
+        ids[k] = ps->corr->meter[k];
+    return s->ops->meter_edges(s->h, ids, ps->corr->n_meter);
+}
+
 /* The paper's road's segment edges: "main", or with signs main0 ..
  * main<n-1> from k s (sumo_net.h); then the route's gate and exit.  CAV_ENOMEM. */
 static int edges_alloc(struct plant_sumo *ps)
@@ -1095,11 +1108,7 @@ static int run_begin(struct plant_sumo *ps, struct diag *d)
         return plant_fail(ps, d, "the first step");
     if ((rc = read_main(ps, d)) != CAV_OK)
         return rc;
-    /* a corridor's pieces and on-ramps, the paper's road or its sign edges */
-    int metered = ps->corr           ? s->ops->meter_edge(s->h, ps->corr->meter)
-                  : ps->n_edges == 1 ? s->ops->meter_edge(s->h, MAIN_EDGE)
-                                     : s->ops->meter_edges(s->h, ps->edge_ptr, ps->n_edges);
-    if (metered != SHIM_OK)
+    if (meter(ps) != SHIM_OK)
         return plant_fail(ps, d, "metering fuel and CO2 on the main line");
     if ((rc = gui_prepare(ps, d)) != CAV_OK)
         return rc;

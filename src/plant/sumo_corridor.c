@@ -300,21 +300,22 @@ static int ramp_arrivals(const struct params *p, int r, double *t)
     return n;
 }
 
-void sumo_corridor_meter_list(const struct sumo_corridor_layout *lay, char *out, size_t size)
+int sumo_corridor_meter_list(const struct sumo_corridor_layout *lay,
+                             char ids[SUMO_CORRIDOR_METER_MAX][16])
 {
-    size_t n = 0;
-    out[0] = '\0';
-    for (int k = 0; k < lay->n && n < size; k++)
-        n += (size_t)snprintf(out + n, size - n, "%s%s", k ? " " : "", lay->piece[k].id);
-    for (int r = 0; r < lay->n_on && n < size; r++)
-        n += (size_t)snprintf(out + n, size - n, " on%d", r);
+    int n = 0;
+    for (int k = 0; k < lay->n; k++)
+        snprintf(ids[n++], sizeof ids[0], "%s", lay->piece[k].id);
+    for (int r = 0; r < lay->n_on; r++)
+        snprintf(ids[n++], sizeof ids[0], "on%d", r);
+    return n;
 }
 
 int sumo_corridor_run_init(struct sumo_corridor_run *run, const struct params *p)
 {
     memset(run, 0, sizeof *run);
     sumo_corridor_layout(p, &run->lay);
-    sumo_corridor_meter_list(&run->lay, run->meter, sizeof run->meter);
+    run->n_meter = sumo_corridor_meter_list(&run->lay, run->meter);
     int total = 0;
     for (int r = 0; r < run->lay.n_on; r++)
         total += ramp_arrivals(p, r, NULL);

@@ -87,13 +87,15 @@ int sumo_corridor_net_for(const char *default_net, const struct params *p, char 
  * floor(n beta), n counting the candidates so far: beta of them exactly,
  * up to one vehicle, in the order they are handed to SUMO.
  */
-#define SUMO_CORRIDOR_METER_MAX (8 * (SUMO_CORRIDOR_MAX_PIECES + CORRIDOR_MAX_RAMPS))
+#define SUMO_CORRIDOR_METER_MAX (SUMO_CORRIDOR_MAX_PIECES + CORRIDOR_MAX_RAMPS)
 struct sumo_corridor_run {
     struct sumo_corridor_layout lay;
-    /* the edges whose fuel and CO2 a run reports, for the shim's meter_edge:
-     * the main-line pieces and the on-ramps ("m0 m1 ... on0"), where the TTS
-     * counts its vehicles (off-ramps and gate/exit are off the road) */
-    char meter[SUMO_CORRIDOR_METER_MAX];
+    /* the edges whose fuel and CO2 a run reports, for the shim's
+     * meter_edges: the main-line pieces and the on-ramps (m0, m1, ..., on0),
+     * where the TTS counts its vehicles (off-ramps and gate/exit are off
+     * the road) */
+    int n_meter;
+    char meter[SUMO_CORRIDOR_METER_MAX][16];
     int n_ramp;     /* on-ramp vehicles of the run                      */
     double *ramp_t; /* [n_ramp] arrival, plant time s, increasing       */
     int *ramp_of;   /* [n_ramp] the on-ramp of each                     */
@@ -101,8 +103,9 @@ struct sumo_corridor_run {
     long off_seen[CORRIDOR_MAX_RAMPS];
 };
 
-/* The meter list of lay into out (size at least SUMO_CORRIDOR_METER_MAX). */
-void sumo_corridor_meter_list(const struct sumo_corridor_layout *lay, char *out, size_t size);
+/* The metered edges of lay into ids (SUMO_CORRIDOR_METER_MAX); how many. */
+int sumo_corridor_meter_list(const struct sumo_corridor_layout *lay,
+                             char ids[SUMO_CORRIDOR_METER_MAX][16]);
 
 /* Fill run for a checked corridor p; CAV_OK or CAV_ENOMEM. */
 int sumo_corridor_run_init(struct sumo_corridor_run *run, const struct params *p);

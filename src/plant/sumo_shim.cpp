@@ -101,8 +101,8 @@ struct Impl {
     std::string err;
     enum sumo_shim_read_method method = SHIM_READ_DEFAULT;
     std::map<std::string, EdgeRead> edges; /* edges read by context, since the load */
-    /* the edges whose fuel and CO2 every step adds up (meter_edge,
-       meter_edges), none: empty */
+    /* the edges whose fuel and CO2 every step adds up (meter_edges), none:
+       empty */
     std::vector<std::string> metered;
     double step_s = 0.0;                /* SUMO step length while metering, s */
     double now = 0.0;                   /* SUMO time of the last metered step, s */
@@ -720,24 +720,6 @@ int shim_step(struct sumo_shim *h, double t_s)
     SHIM_END
 }
 
-int shim_meter_edge(struct sumo_shim *h, const char *edge)
-{
-    SHIM_BEGIN(h, "meter_edge")
-    p->metered.clear();
-    for (const char *e = edge; *e;) { /* a space-separated list */
-        size_t n = std::strcspn(e, " ");
-        if (n > 0)
-            p->metered.emplace_back(e, n);
-        e += n;
-        if (*e == ' ')
-            e++;
-    }
-    p->fuel_mg = p->co2_mg = 0.0;
-    p->step_s = S::Simulation::getDeltaT();
-    p->now = S::Simulation::getTime();
-    SHIM_END
-}
-
 int shim_meter_edges(struct sumo_shim *h, const char *const *edges, int n_edges)
 {
     SHIM_BEGIN(h, "meter_edges")
@@ -1071,12 +1053,11 @@ extern "C" const struct sumo_shim_ops SHIM_OPS_NAME = {
     shim_edge_vehicle_count,
     shim_vtype_info,
     shim_lane_length,
-    shim_meter_edge,
+    shim_meter_edges,
     shim_emissions,
     shim_gui_is_running,
     shim_gui_screenshot,
     shim_gui_set_boundary,
     shim_leader,
     shim_read_all,
-    shim_meter_edges,
 };

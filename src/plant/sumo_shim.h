@@ -141,15 +141,16 @@ struct sumo_shim_ops {
     int (*vtype_info)(struct sumo_shim *h, const char *type_id, struct sumo_vtype_info *info);
     int (*lane_length)(struct sumo_shim *h, const char *lane_id, double *length_m);
 
-    /* Meter an edge, or several (their ids separated by spaces, "m0 m1 on0":
-     * the rates summed over them): from now on every step() adds the fuel
+    /* Meter n_edges edges (the paper's road "main", its sign edges, a
+     * corridor's pieces and on-ramps: the rates summed over them; two
+     * questions per edge and step under traci): from now on every step() adds the fuel
      * and CO2 rates of the vehicles on the edges at the step it reaches (SUMO's emission
      * model, the class of their vehicle type; mg/s), times the time it
      * advanced, to two totals, read with emissions() (mg) and reset here
      * and by load().  Sampled once per call, not every SUMO step: SUMO's
      * per-step getters double libsumo's run time, and sampling every T
      * moves the total by 0.1 % (docs/SUMO.md). */
-    int (*meter_edge)(struct sumo_shim *h, const char *edge);
+    int (*meter_edges)(struct sumo_shim *h, const char *const *edges, int n_edges);
     int (*emissions)(struct sumo_shim *h, double *fuel_mg, double *co2_mg);
     /* sumo-gui (traci only): *yes = 1 if the SUMO at the other end shows a
      * view (0 for the command-line sumo and for libsumo); a screenshot of
@@ -170,10 +171,6 @@ struct sumo_shim_ops {
                   double *leader_v_ms);
     /* Every vehicle in the network, with the last step's collisions. */
     int (*read_all)(struct sumo_shim *h, struct sumo_shim_fleet *out);
-    /* meter_edge for several edges at once (the segment split at its
-     * speed-limit signs, sumo_net.h): the rates are summed over them; two
-     * questions per edge and step under traci. */
-    int (*meter_edges)(struct sumo_shim *h, const char *const *edges, int n_edges);
 };
 
 extern const struct sumo_shim_ops sumo_shim_libsumo_ops;
