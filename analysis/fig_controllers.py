@@ -102,7 +102,7 @@ def main(argv):
             continue
         draw_panel(ax, panels[keys[k]], colours)
         ax.set_title(f"{keys[k][0]}, G = {keys[k][1]:g} km, p_p = {a.pp:g}", fontsize=10)
-        ax.legend(fontsize=7, loc="lower left")
+        ax.legend(fontsize=7, loc="best")
     for row in axes:
         row[0].set_ylabel("median removable ratio (95 % interval)")
     fig.suptitle("Controllers on the same draws (labels: draws worse than no control; "
