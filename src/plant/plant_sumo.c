@@ -925,17 +925,6 @@ static int signs_net(const struct sumo_options *o, const struct params *p, struc
                               sizeof f->net, d);
 }
 
-int plant_sumo_check_signs(const struct params *p, bool signs, struct diag *d)
-{
-    if (signs && corridor_active(p))
-        return diag_set(d, CAV_EINVAL, NULL, 0, "controller",
-                        "'%s' shows speed-limit signs, which the SUMO plant builds as one edge "
-                        "per sign on the paper's road only, not on a corridor's network "
-                        "(its pieces and ramps): run it on a corridor with --plant ctm",
-                        p->controller);
-    return CAV_OK;
-}
-
 /* A corridor's run: its layout, on-ramp arrivals, the CAVs' lane offsets. */
 static int corridor_alloc(struct plant_sumo *ps)
 {
