@@ -251,7 +251,13 @@ signal_mid_run() {
     shift
     catch_writing "$@"
     kill -"$sig" $pid
-    kill -CONT $pid
+    if [ "$sig" = KILL ]; then
+        # SIGKILL ends even a stopped process, and the shell may have reaped
+        # it already: then there is nothing left to continue
+        kill -CONT $pid 2> /dev/null || true
+    else
+        kill -CONT $pid # a stopped process holds TERM or INT until continued
+    fi
     stopped=0
     wait $pid || stopped=$?
 }

@@ -132,13 +132,18 @@ PY
 }
 
 @test "vsl on a corridor: refused on SUMO before any file is made (no sign edges), runs on the CTM" {
-    # a netconvert that notes it was asked (other test files may build
-    # networks meanwhile, so build/sumo/ itself says nothing)
-    mkdir -p "$T/bin"
+    # a netconvert that notes it was asked, and a build/sumo/ of this test's
+    # own with no corridor network cached (networks are found beside the
+    # default one, relative to the working directory), so that a run that
+    # went ahead would have to build one
+    mkdir -p "$T/bin" "$T/w/build/sumo"
     printf '#!/bin/sh\ntouch "%s/netconvert.ran"\nexec %s "$@"\n' "$T" "$(command -v netconvert)" \
         > "$T/bin/netconvert"
     chmod +x "$T/bin/netconvert"
+    ln -s "$ROOT/build/sumo/freeway.net.xml" "$ROOT/build/sumo/vtypes.add.xml" "$T/w/build/sumo/"
+    ln -s "$ROOT/scenarios" "$T/w/scenarios"
     local PATH="$T/bin:$PATH"
+    cd "$T/w"
     run "$CAVSIM" run scenarios/corridor_onramp.ini --plant sumo --controller vsl \
         --case detectors --out "$T/corr"
     assert_failure 2
@@ -161,6 +166,14 @@ PY
         assert_failure
     done
     [ ! -e "$T/netconvert.ran" ]
+    # the control: the paper's law on the same corridor builds its network there
+    run "$CAVSIM" run scenarios/corridor_onramp.ini --plant sumo --set duration_h=0.65 \
+        --set wave_start_max_h=0.3 --out "$T/corr_paper"
+    assert_success
+    [ -e "$T/netconvert.ran" ]
+    run compgen -G "$T/w/build/sumo/corridor_*.net.xml"
+    assert_success
+    cd "$ROOT"
     run "$CAVSIM" run scenarios/corridor_onramp.ini --plant ctm --controller vsl \
         --case detectors --out "$T/corr_ctm"
     assert_success
