@@ -164,6 +164,29 @@ static void bad_values_name_their_key(void **state)
     expect_bad(&p, "name");
 }
 
+/* The paper's road (5 km, V = 100 km/h, 1 h) expects 105 km / G CAVs a
+ * run: G = 1.06e-4 km gives 990566 (under the cap of 1e6), 1.04e-4 km
+ * 1009615 (over it), 1e-9 km 1.05e11 (the 24 GB of the report). */
+static void cav_count_capped(void **state)
+{
+    (void)state;
+    struct params p;
+    struct diag d;
+    params_default(&p);
+    p.gap_km = 1.06e-4;
+    assert_int_equal(params_check(&p, &d), CAV_OK);
+    assert_true(fabs(params_expected_cavs(&p) - 105.0 / 1.06e-4) < 1e-3);
+    p.gap_km = 1.04e-4;
+    expect_bad(&p, "gap_km");
+    p.gap_km = 1e-9;
+    diag_clear(&d);
+    assert_int_equal(params_check(&p, &d), CAV_EINVAL);
+    assert_non_null(strstr(d.reason, "1.05e+11 CAVs"));
+    params_default(&p);
+    p.duration_h = 20.0; /* (5 + 2000) km / 0.5 km = 4010 CAVs: a long run is no reason */
+    assert_int_equal(params_check(&p, &d), CAV_OK);
+}
+
 static void short_scenario_sizes(void **state)
 {
     (void)state;
@@ -236,9 +259,13 @@ static void model_applies_to_its_plant(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(model_applies_to_its_plant), cmocka_unit_test(defaults_check_and_derive),
-        cmocka_unit_test(derived_quantities),         cmocka_unit_test(bad_values_name_their_key),
-        cmocka_unit_test(short_scenario_sizes),       cmocka_unit_test(case_names),
+        cmocka_unit_test(model_applies_to_its_plant),
+        cmocka_unit_test(defaults_check_and_derive),
+        cmocka_unit_test(derived_quantities),
+        cmocka_unit_test(bad_values_name_their_key),
+        cmocka_unit_test(short_scenario_sizes),
+        cmocka_unit_test(cav_count_capped),
+        cmocka_unit_test(case_names),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

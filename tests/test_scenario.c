@@ -487,6 +487,28 @@ static void overrides_checked_together(void **state)
     assert_true(s.p.pass_u_kmh[0] == 0.0 && s.p.pass_vehh[1] == 0.0); /* cleared whole */
 }
 
+/* The CAV cap holds for [cavs] gap_km, each sweep.gap_km and --set alike;
+ * 2 km + 100 km/h * 0.2 h = 22 km, so G = 1e-5 km expects 2.2e6 CAVs. */
+static void cav_cap_everywhere(void **state)
+{
+    (void)state;
+    const char *road = "[road]\nroad_km = 2\nduration_h = 0.2\n[waves]\nwave_start_max_h = 0.1\n";
+    char text[256];
+    snprintf(text, sizeof text, "%s[cavs]\ngap_km = 1e-5\n", road);
+    expect_error(text, CAV_EINVAL, 7, "gap_km");
+    snprintf(text, sizeof text, "%s[sweep]\ngap_km = 0.5,\n  1e-5\n", road);
+    expect_error(text, CAV_EINVAL, 7, "sweep.gap_km"); /* the key's line */
+    struct scenario s, before;
+    struct diag d;
+    assert_int_equal(load_text(road, &s, &d), CAV_OK);
+    before = s;
+    const char *set[] = {"sweep.gap_km=1,1e-5"};
+    assert_int_equal(scenario_override_all(&s, set, 1, &d), CAV_EINVAL);
+    assert_string_equal(d.field, "sweep.gap_km");
+    assert_non_null(strstr(d.reason, "2.2e+06 CAVs"));
+    assert_memory_equal(&s, &before, sizeof s);
+}
+
 /* The reason of loading text must contain want. */
 static void expect_reason(const char *text, int code, long line, const char *want)
 {
@@ -700,6 +722,7 @@ int main(void)
         cmocka_unit_test(consistency_names_every_key),
         cmocka_unit_test(lists_continue_on_indented_lines),
         cmocka_unit_test(long_overrides_round_trip),
+        cmocka_unit_test(cav_cap_everywhere),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

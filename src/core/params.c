@@ -410,6 +410,10 @@ static int check_waves(const struct params *p, struct diag *d)
 static int check_cavs(const struct params *p, struct diag *d)
 {
     TRY(need_positive(d, "gap_km", p->gap_km, "mean CAV gap G"));
+    if (!(params_expected_cavs(p) <= PARAMS_MAX_CAVS))
+        return diag_set(d, CAV_EINVAL, NULL, 0, "gap_km",
+                        "G = %g km: a run expects (l + V t_sim)/G = %.3g CAVs, more than %d",
+                        p->gap_km, params_expected_cavs(p), PARAMS_MAX_CAVS);
     TRY(need_in(d, "p_probe", p->p_probe, 0.0, false, 1.0, false));
     TRY(need_in(d, "p_actuator", p->p_actuator, 0.0, false, 1.0, false));
     if (p->p_probe + p->p_actuator > 1.0 + PARAMS_INT_TOL)
@@ -523,6 +527,7 @@ const char *params_check_related(const char *key)
         {"wave_rho_c_max", "wave_rho_c_min,p_jam"},
         {"wave_spill_max_s", "wave_spill_min_s"},
         {"p_probe", "p_actuator"},
+        {"gap_km", "road_km,v_kmh,duration_h"},
         /* the corridor's checks (core/corridor.c) */
         {"section_km", "road_km,cell_km"},
         {"section_lanes", "section_km,lanes_ref"},
@@ -595,6 +600,11 @@ void params_for_plant(struct params *p, const char *plant)
 double params_tts_min(const struct params *p)
 {
     return p->q0_vehh / p->v_kmh * p->road_km * p->duration_h;
+}
+
+double params_expected_cavs(const struct params *p)
+{
+    return (p->road_km + p->v_kmh * p->duration_h) / p->gap_km;
 }
 
 int params_n_signs(const struct params *p)

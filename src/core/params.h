@@ -16,6 +16,12 @@
 #include "util/diag.h"
 
 #define PARAMS_MAX_CELLS 1000
+/* Most CAVs a run may be expected to draw (params_expected_cavs): a CAV
+ * costs about 150 bytes of memory while a run holds it, so a run at the cap
+ * takes ~150 MB; and a paper hour with every vehicle a CAV (5 km at jam
+ * density 120 veh/km, then capacity 4000 veh/h) draws ~4600 of them, so
+ * the cap is 200 times the densest traffic there is. */
+#define PARAMS_MAX_CAVS 1000000
 #define PARAMS_MAX_WAVES 16
 #define PARAMS_NAME_MAX 64
 #define PARAMS_MAX_PASS 16
@@ -246,6 +252,9 @@ double params_pass_flow(const struct params *p, double u_kmh);
  * "sumo"): without the measured model when it was measured on another. */
 void params_for_plant(struct params *p, const char *plant);
 double params_tts_min(const struct params *p); /* q0/V * l * t_sim */
+/* CAVs a run draws on average, (l + V t_sim)/G: those on the road at t = 0
+ * and those entering in free flow over the run. */
+double params_expected_cavs(const struct params *p);
 /* Signs of the vsl controller: ceil(l / vsl_sign_spacing_km), at most
  * PARAMS_MAX_CELLS. */
 int params_n_signs(const struct params *p);

@@ -879,6 +879,13 @@ static int scenario_check(struct scenario *s, struct diag *d)
             return check_failed(s, rc, "sweep.controller", "", pd.reason, d);
     }
     const struct sweep_grid *g = &s->grid;
+    for (int i = 0; i < g->n_gap; i++) {
+        struct params gp = s->p; /* each G of the grid must pass the CAV cap too */
+        gp.gap_km = g->gap_km[i];
+        if (params_check(&gp, &pd) != CAV_OK && strcmp(pd.field, "gap_km") == 0)
+            return check_failed(s, CAV_EINVAL, "sweep.gap_km", "road_km,v_kmh,duration_h",
+                                pd.reason, d);
+    }
     double pp = 0, pa = 0;
     for (int i = 0; i < g->n_probe; i++)
         pp = fmax(pp, g->p_probe[i]);
