@@ -60,6 +60,8 @@ print(a > b)' "$T/a/summary.csv" "$T/b/summary.csv"
         "observer=enkf:observer: observer enkf does not model a corridor"
         "sweep.observer=paper,enkf:sweep.observer: only the paper's observer models a corridor"
         "offramp_km=2.95:offramp_km: off-ramp 1 (2.95 km) and on-ramp 1 (3.05 km) meet at the same cell edge (3 km)"
+        "onramp_vehh=1.7e308,1800,1200:onramp_vehh: on-ramp 1's demand 1.7e+308 veh/h (value 1) exceeds the capacity of the road where it joins, V sigma lanes/lanes_ref = 6000 veh/h"
+        "offramp_km=0:offramp_km: off-ramp 1 at 0 km is outside the road: an off-ramp leaves a cell after the first"
     )
     for b in "${bad[@]}"; do
         local set=${b%%:*} want=${b#*:}
@@ -119,4 +121,44 @@ print(n > 0)' "$T/f"
 r = next(csv.DictReader(open(sys.argv[1])))
 print(float(r["tts_veh_h"]) < float(r["tts_unc_veh_h"]))' "$T/f/summary.csv"
     assert_output True
+}
+
+@test "an off-ramp in the first cell is refused before SUMO or netconvert starts, naming the file's line" {
+    # a netconvert that notes it was asked, in a build/sumo/ of this test's
+    # own (networks are found relative to the working directory)
+    mkdir -p "$T/bin" "$T/w/build/sumo"
+    printf '#!/bin/sh\ntouch "%s/netconvert.ran"\nexec %s "$@"\n' "$T" "$(command -v netconvert)" \
+        > "$T/bin/netconvert"
+    chmod +x "$T/bin/netconvert"
+    ln -s "$ROOT/build/sumo/freeway.net.xml" "$ROOT/build/sumo/vtypes.add.xml" "$T/w/build/sumo/"
+    sed 's/^offramp_km = 1.55/offramp_km = 0.05/' scenarios/corridor_onramp.ini > "$T/w/off0.ini"
+    local line
+    line=$(grep -n '^offramp_km' "$T/w/off0.ini" | cut -d: -f1)
+    local PATH="$T/bin:$PATH"
+    cd "$T/w"
+    run "$CAVSIM" run off0.ini --plant sumo --case none --out "$T/s"
+    assert_failure 2
+    assert_output --regexp "^cavsim: off0.ini:$line: offramp_km: off-ramp 1 at 0.05 km is outside the road"
+    assert_lines_count <(echo "$output") 1
+    [ ! -e "$T/s" ] && [ ! -e "$T/netconvert.ran" ]
+    [ -z "$(ls build/sumo | grep corridor_)" ]
+}
+
+@test "an off-ramp taking more than the on-ramps bring lowers tts_min to the corridor's free flow" {
+    # corridor_onramp, beta = 0.5 at 1.55 km (cell 15): 16 cells at q0/V =
+    # 48 veh/km, 34 at 24; the on-ramp's mean 1410 veh/h (1200 for 0.25 h,
+    # 1800 for 0.35, 1200 for 0.4) joins cell 30: 20 cells at 14.1 veh/km;
+    # 0.1 km and 1 h each: 76.8 + 81.6 + 28.2 = 186.6 veh*h (the paper's
+    # q0/V l t_sim = 240 would exceed the TTS of free flow)
+    "$CAVSIM" run scenarios/corridor_onramp.ini --case none --seed 1 --set offramp_share=0.5 \
+        --out "$T/half" > /dev/null
+    run "$PYTHON" -c 'import csv,sys
+r = next(csv.DictReader(open(sys.argv[1])))
+print(r["tts_min_veh_h"], float(r["tts_veh_h"]) >= float(r["tts_min_veh_h"]))' "$T/half/summary.csv"
+    assert_output "186.6 True"
+    # beta = 0.1 (shipped): the on-ramp brings more than the off-ramp takes, 240 stays
+    "$CAVSIM" run scenarios/corridor_onramp.ini --case none --seed 1 --out "$T/ten" > /dev/null
+    run "$PYTHON" -c 'import csv,sys
+print(next(csv.DictReader(open(sys.argv[1])))["tts_min_veh_h"])' "$T/ten/summary.csv"
+    assert_output 240
 }

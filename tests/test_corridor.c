@@ -309,7 +309,7 @@ static void checks_name_the_key(void **state)
         {"section_km", 0},    {"section_km", 1},     {"section_lanes", 2}, {"section_lanes", 3},
         {"onramp_km", 4},     {"onramp_vehh", 5},    {"onramp_t_h", 6},    {"offramp_km", 7},
         {"offramp_share", 8}, {"offramp_share", 9},  {"offramp_km", 10},   {"merge_priority", 11},
-        {"observer", 12},     {"section_lanes", 13},
+        {"observer", 12},     {"section_lanes", 13}, {"offramp_km", 14},   {"onramp_vehh", 15},
     };
     for (size_t k = 0; k < sizeof c / sizeof c[0]; k++) {
         struct params p = base;
@@ -353,12 +353,74 @@ static void checks_name_the_key(void **state)
         case 11: p.merge_priority = 1.2; break;
         case 12: snprintf(p.observer, sizeof p.observer, "enkf"); break;
         case 13: p.section_lanes[0] = 2.0; break; /* first != lanes_ref */
+        case 14:
+            p.n_offramp_km = p.n_offramp_share = 1;
+            p.offramp_km[0] = 0.05;
+            break; /* in the first cell */
+        case 15:
+            p.n_onramp_km = p.n_onramp_vehh = 1;
+            p.onramp_km[0] = 1.0;
+            p.onramp_vehh[0] = 1.7e308;
+            break; /* over the capacity where it joins */
         }
         struct diag d;
         memset(&d, 0, sizeof d);
         assert_int_equal(check_all(&p, &d), CAV_EINVAL);
         assert_string_equal(d.field, c[k].key);
     }
+}
+
+/* An on-ramp's demand may reach the capacity of the cell it joins, V sigma
+ * times its lanes / lanes_ref: 6000 veh/h before the drop at 2.5 km (3 of
+ * 3 lanes), 4000 after it (2 of 3), not more. */
+static void onramp_demand_capped_by_capacity(void **state)
+{
+    (void)state;
+    const double x[2] = {1.05, 3.05}, cap[2] = {6000.0, 4000.0};
+    for (int k = 0; k < 2; k++) {
+        struct params p;
+        lanedrop_params(&p, 2.5, 3000.0);
+        p.n_onramp_km = p.n_onramp_vehh = 1;
+        p.onramp_km[0] = x[k];
+        p.onramp_vehh[0] = cap[k];
+        check(&p);
+        p.onramp_vehh[0] = cap[k] * (1.0 + 1e-9);
+        struct diag d;
+        memset(&d, 0, sizeof d);
+        assert_int_equal(check_all(&p, &d), CAV_EINVAL);
+        assert_string_equal(d.field, "onramp_vehh");
+    }
+}
+
+/* tts_min by hand on 5 km of 50 cells, 1 h, V = 100 km/h, q0 = 3000 veh/h
+ * (30 veh/km): the paper's 150 veh*h; an off-ramp leaving cell 10 with
+ * beta = 0.5 leaves 11 cells at 30 and 39 at 15 veh/km, 33 + 58.5 = 91.5;
+ * an on-ramp joining cell 30 with 600 veh/h for 0.5 h then 1200 (mean
+ * 900, 9 veh/km over 20 cells) adds 18: 109.5.  With beta = 0.1 the
+ * corridor's 33 + 105.3 + 18 = 156.3 exceeds the paper's: 150 stays. */
+static void tts_min_with_offramps_by_hand(void **state)
+{
+    (void)state;
+    struct params p;
+    lanedrop_params(&p, 0.0, 3000.0);
+    assert_near(corridor_tts_min(&p), 150.0, 1e-9);
+    p.n_offramp_km = p.n_offramp_share = 1;
+    p.offramp_km[0] = 1.05;
+    p.offramp_share[0] = 0.5;
+    check(&p);
+    assert_near(corridor_tts_min(&p), 91.5, 1e-9);
+    p.n_onramp_km = 1;
+    p.onramp_km[0] = 3.05;
+    p.n_onramp_t_h = p.n_onramp_vehh = 2;
+    p.onramp_t_h[1] = 0.5;
+    p.onramp_vehh[0] = 600.0;
+    p.onramp_vehh[1] = 1200.0;
+    check(&p);
+    assert_near(corridor_tts_min(&p), 109.5, 1e-9);
+    p.offramp_share[0] = 0.1;
+    assert_true(corridor_tts_min(&p) == params_tts_min(&p));
+    p.n_offramp_km = p.n_offramp_share = 0; /* on-ramps only: the paper's, bit for bit */
+    assert_true(corridor_tts_min(&p) == params_tts_min(&p));
 }
 
 /* The lane-drop corridor with an on-ramp (demand over the merge's room
@@ -467,6 +529,8 @@ int main(void)
         cmocka_unit_test(uniform_corridor_is_the_papers_road),
         cmocka_unit_test(plan_places_lanes_and_ramps),
         cmocka_unit_test(checks_name_the_key),
+        cmocka_unit_test(onramp_demand_capped_by_capacity),
+        cmocka_unit_test(tts_min_with_offramps_by_hand),
         cmocka_unit_test(observer_predicts_on_the_plants_corridor),
         cmocka_unit_test(ramp_detector_noise_has_mean_one),
     };

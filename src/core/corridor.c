@@ -82,11 +82,21 @@ static int check_onramp_demand(const struct params *p, struct diag *d)
         return diag_set(d, CAV_EINVAL, NULL, 0, "onramp_vehh",
                         "onramp_vehh has %d values; %d on-ramps x %d demand blocks need %d",
                         p->n_onramp_vehh, p->n_onramp_km, blocks, want);
-    for (int k = 0; k < p->n_onramp_vehh; k++)
+    for (int k = 0; k < p->n_onramp_vehh; k++) {
         if (!(isfinite(p->onramp_vehh[k]) && p->onramp_vehh[k] >= 0.0))
             return diag_set(d, CAV_EINVAL, NULL, 0, "onramp_vehh",
                             "on-ramp demand must be >= 0 veh/h (value %d: %g)", k + 1,
                             p->onramp_vehh[k]);
+        /* at most the capacity of the cell the ramp joins, as q0 is below
+         * the road's: beyond it the demand could only queue on the ramp */
+        double cap =
+            params_capacity(p) * corridor_lanes_factor(p, cell_of(p, p->onramp_km[k / blocks]));
+        if (!(p->onramp_vehh[k] <= cap))
+            return diag_set(d, CAV_EINVAL, NULL, 0, "onramp_vehh",
+                            "on-ramp %d's demand %g veh/h (value %d) exceeds the capacity of the "
+                            "road where it joins, V sigma lanes/lanes_ref = %g veh/h",
+                            k / blocks + 1, p->onramp_vehh[k], k + 1, cap);
+    }
     return CAV_OK;
 }
 
@@ -114,11 +124,14 @@ static int check_offramps(const struct params *p, struct diag *d)
                         p->n_offramp_share, p->n_offramp_km);
     for (int r = 0; r < p->n_offramp_km; r++) {
         double x = p->offramp_km[r], beta = p->offramp_share[r];
-        if (!(x >= 0.0 && x < p->road_km - p->cell_km))
+        /* not the first cell either: on SUMO its vehicles enter at x = 0
+         * and cannot change lanes to it within one cell, and a scenario
+         * runs on both plants alike */
+        if (!(x >= p->cell_km && x < p->road_km - p->cell_km))
             return diag_set(d, CAV_EINVAL, NULL, 0, "offramp_km",
                             "off-ramp %d at %g km is outside the road: an off-ramp leaves a cell "
-                            "before the last, [0, %g) km",
-                            r + 1, x, p->road_km - p->cell_km);
+                            "after the first and before the last, [%g, %g) km",
+                            r + 1, x, p->cell_km, p->road_km - p->cell_km);
         if (r > 0 && cell_of(p, x) <= cell_of(p, p->offramp_km[r - 1]))
             return diag_set(d, CAV_EINVAL, NULL, 0, "offramp_km",
                             "off-ramps must increase, one a cell (off-ramp %d at %g km)", r + 1, x);
@@ -201,4 +214,36 @@ double corridor_onramp_demand(const struct params *p, int r, double t_h)
     while (b + 1 < p->n_onramp_t_h && p->onramp_t_h[b + 1] <= t_h)
         b++;
     return p->onramp_vehh[r * blocks + b];
+}
+
+/* Mean demand of on-ramp r over the run, veh/h: its blocks weighted by
+ * their lengths. */
+static double onramp_mean(const struct params *p, int r)
+{
+    int blocks = p->n_onramp_t_h > 0 ? p->n_onramp_t_h : 1;
+    double sum = 0.0;
+    for (int b = 0; b < blocks; b++) {
+        double t0 = p->n_onramp_t_h > 0 ? p->onramp_t_h[b] : 0.0;
+        double t1 = b + 1 < blocks ? p->onramp_t_h[b + 1] : p->duration_h;
+        sum += p->onramp_vehh[r * blocks + b] * (t1 - t0);
+    }
+    return sum / p->duration_h;
+}
+
+double corridor_tts_min(const struct params *p)
+{
+    double paper = params_tts_min(p);
+    if (p->n_offramp_km == 0)
+        return paper; /* on-ramps only add traffic: the paper's bound holds */
+    struct corridor c;
+    corridor_init(&c, p);
+    double q = p->q0_vehh, veh_km = 0.0; /* flow into cell i, veh/h; sum of q_i L / V */
+    for (int i = 0; i < c.n; i++) {
+        if (i > 0 && c.diverge_at[i - 1] >= 0)
+            q *= 1.0 - c.off_share[c.diverge_at[i - 1]];
+        if (c.merge_at[i] >= 0)
+            q += onramp_mean(p, c.merge_at[i]);
+        veh_km += q / p->v_kmh * p->cell_km;
+    }
+    return fmin(paper, veh_km * p->duration_h);
 }

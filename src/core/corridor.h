@@ -62,6 +62,18 @@ void corridor_init(struct corridor *c, const struct params *p);
  * list onramp_vehh over the blocks starting at onramp_t_h. */
 double corridor_onramp_demand(const struct params *p, int r, double t_h);
 
+/*
+ * The lower bound of TTS that the delay ratio subtracts, veh*h: the
+ * paper's q0/V * l * t_sim (params_tts_min), unless the off-ramps take
+ * more traffic than the on-ramps bring, where TTS can fall below it; then
+ * the TTS of free flow with the mean demands: q0 entering, thinned by each
+ * off-ramp's share beta downstream of it, plus each on-ramp's mean demand
+ * from the cell it joins, each cell's flow q_i counting q_i/V * L * t_sim.
+ * The smaller of the two, so the paper's road and a corridor whose ramps
+ * add traffic keep the paper's value.
+ */
+double corridor_tts_min(const struct params *p);
+
 /* Lanes of cell `cell` relative to lanes_ref (1 on the paper's road). */
 double corridor_lanes_factor(const struct params *p, int cell);
 

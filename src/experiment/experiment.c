@@ -18,6 +18,7 @@
 #include <time.h>
 
 #include "control/controller.h"
+#include "core/corridor.h"
 #include "estimation/observer.h"
 #include "estimation/sensing.h"
 #include "estimation/tracker.h"
@@ -356,7 +357,7 @@ static int finish(const struct params *p, double sq_err, struct loop *L, struct 
         return rc;
     const struct plant_view *v = &L->v;
     res->tts_veh_h = v->tts_veh_h;
-    res->tts_min_veh_h = params_tts_min(p);
+    res->tts_min_veh_h = corridor_tts_min(p);
     res->veh_in = v->entered_veh;
     res->veh_out = v->left_veh;
     res->queue_end_veh = v->queue_veh;
