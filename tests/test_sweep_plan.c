@@ -114,6 +114,30 @@ static void shards(void **state)
     assert_int_equal(sweep_parse_shard("1/", &k, &m, NULL), CAV_EPARSE);
 }
 
+/* The todo of shard 2/3 of 10 jobs is 1, 4, 7 less those whose slots are
+ * all in have (2 slots, all = 3): job 4 whole, job 7 half there. */
+static void todo_hands_out_the_shards_missing_jobs(void **state)
+{
+    (void)state;
+    assert_int_equal(sweep_plan_shard_jobs(10, 1, 3), 4);
+    assert_int_equal(sweep_plan_shard_jobs(10, 3, 3), 3);
+    assert_int_equal(sweep_plan_shard_jobs(2, 3, 3), 0);
+    assert_int_equal(sweep_plan_shard_jobs(1024000000L, 1, 1), 1024000000L);
+    unsigned have[10] = {0};
+    have[4] = 3u;
+    have[7] = 1u;
+    struct sweep_todo t;
+    sweep_todo_init(&t, have, 3u, 10, 2, 3);
+    assert_int_equal(sweep_todo_peek(&t), 1);
+    assert_int_equal(sweep_todo_next(&t), 1);
+    assert_int_equal(sweep_todo_next(&t), 7);
+    assert_int_equal(sweep_todo_peek(&t), -1);
+    assert_int_equal(sweep_todo_next(&t), -1);
+    have[1] = have[7] = 3u; /* nothing left */
+    sweep_todo_init(&t, have, 3u, 10, 2, 3);
+    assert_int_equal(sweep_todo_peek(&t), -1);
+}
+
 static void header_by_grid(void **state)
 {
     (void)state;
@@ -132,6 +156,7 @@ int main(void)
         cmocka_unit_test(index_by_hand),
         cmocka_unit_test(round_trip_and_more_runs),
         cmocka_unit_test(shards),
+        cmocka_unit_test(todo_hands_out_the_shards_missing_jobs),
         cmocka_unit_test(header_by_grid),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -16,6 +16,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "control/controller.h"
@@ -30,10 +31,11 @@
 /* What one call of sweep_run works with. */
 struct sweep_state {
     struct sweep_plan js;
-    struct sweep_meta *m; /* this call's sidecar                  */
-    unsigned *have;       /* [n_jobs]: case slots already in FILE */
-    int32_t *todo;        /* [n_jobs]: the jobs to run, n_todo     */
+    struct sweep_meta *m;   /* this call's sidecar                  */
+    unsigned *have;         /* [n_jobs]: case slots already in FILE */
+    struct sweep_todo todo; /* the jobs to run, n_todo of them     */
     long n_todo;
+    struct sweep_estimate est;
     int lock_fd, out_fd; /* -1: not open                          */
 };
 
@@ -44,6 +46,29 @@ void sweep_options_default(struct sweep_options *o)
     o->progress = true;
     o->stop_after_jobs = -1;
     o->pf = &plant_ctm_factory;
+}
+
+/* The size of this call of a sweep, and its refusal past o->max_mb
+ * (before anything is allocated): rows of the shard's jobs at
+ * SWEEP_ROW_BYTES each, and the memory of the job map and of FILE read. */
+static int estimate(struct sweep_state *st, const struct scenario *s, const struct sweep_options *o,
+                    struct diag *d)
+{
+    struct sweep_estimate *e = &st->est;
+    double max_mb = o->max_mb > 0.0 ? o->max_mb : SWEEP_MAX_MB;
+    e->jobs = sweep_plan_shard_jobs(st->js.n_jobs, o->shard_k, o->shard_m);
+    e->rows = (double)e->jobs * s->grid.n_cases;
+    e->disk_mb = e->rows * SWEEP_ROW_BYTES / 1e6;
+    struct stat sb;
+    double file_mb = o->out_path && stat(o->out_path, &sb) == 0 ? (double)sb.st_size / 1e6 : 0.0;
+    e->mem_mb = (double)st->js.n_jobs * sizeof *st->have / 1e6 + 3.0 * file_mb;
+    if (e->disk_mb <= max_mb && e->mem_mb <= max_mb && st->js.n_jobs <= INT32_MAX)
+        return CAV_OK;
+    return diag_set(d, CAV_EINVAL, s->path, 0, "runs",
+                    "%ld jobs x %d cases = %.3g rows, ~%.3g MB on disk and ~%.3g MB of memory "
+                    "before the first job: more than %g MB (--max-sweep-mb on the command line "
+                    "raises it; or fewer runs, grid values, or a --shard)",
+                    e->jobs, s->grid.n_cases, e->rows, e->disk_mb, e->mem_mb, max_mb);
 }
 
 /* Check the grid of s, plan its jobs and allocate st (which the caller
@@ -59,12 +84,12 @@ static int state_init(struct sweep_state *st, const struct scenario *s,
     if (s->grid.n_cases > 31)
         return diag_set(d, CAV_EINVAL, s->path, 0, "cases", "too many cases");
     sweep_plan_init(&st->js, &s->grid, runs);
-    if (st->js.n_jobs > INT32_MAX)
-        return diag_set(d, CAV_EINVAL, NULL, 0, "runs", "too many jobs (%ld)", st->js.n_jobs);
+    int rc = estimate(st, s, o, d);
+    if (rc != CAV_OK)
+        return rc;
     st->m = malloc(sizeof *st->m);
     st->have = calloc((size_t)st->js.n_jobs, sizeof *st->have);
-    st->todo = malloc((size_t)st->js.n_jobs * sizeof *st->todo);
-    if (!st->m || !st->have || !st->todo)
+    if (!st->m || !st->have)
         return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory for %ld jobs", st->js.n_jobs);
     sweep_meta_make(st->m, s, plant, runs, o->shard_k, o->shard_m, o->command_line);
     return CAV_OK;
@@ -75,7 +100,6 @@ static void state_release(struct sweep_state *st)
     sweep_file_unlock(st->lock_fd);
     free(st->m);
     free(st->have);
-    free(st->todo);
 }
 
 /* Every controller of the sweep can run on pf's plant (before any file). */
@@ -112,8 +136,11 @@ static int open_output(const struct sweep_options *o, const char *plant, struct 
     struct sweep_file_state fs;
     const char *path = o->out_path;
     if ((rc = sweep_file_check(path, &st->js, plant, st->m, st->have, &fs, d)) != CAV_OK ||
-        (rc = sweep_file_lock(path, &st->lock_fd, d)) != CAV_OK ||
-        (rc = sweep_file_check(path, &st->js, plant, st->m, st->have, &fs, d)) != CAV_OK)
+        (rc = sweep_file_lock(path, &st->lock_fd, d)) != CAV_OK)
+        return rc;
+    if (fs.existed) /* read once: again from nothing, under the lock */
+        memset(st->have, 0, (size_t)st->js.n_jobs * sizeof *st->have);
+    if ((rc = sweep_file_check(path, &st->js, plant, st->m, st->have, &fs, d)) != CAV_OK)
         return rc;
     return fs.existed ? sweep_file_finish(path, st->js.g, st->m, d)
                       : sweep_file_create(path, st->js.g, st->m, d);
@@ -125,15 +152,14 @@ static void plan_todo(const struct sweep_options *o, struct sweep_state *st,
 {
     const unsigned all = (1u << st->js.g->n_cases) - 1u;
     st->n_todo = 0;
-    for (long j = 0; j < st->js.n_jobs; j++) {
-        if (!sweep_plan_in_shard(j, o->shard_k, o->shard_m))
-            continue;
+    for (long j = o->shard_k - 1; j < st->js.n_jobs; j += o->shard_m) {
         report->jobs_total++;
         if ((st->have[j] & all) == all)
             report->jobs_skipped++;
         else
-            st->todo[st->n_todo++] = (int32_t)j;
+            st->n_todo++;
     }
+    sweep_todo_init(&st->todo, st->have, all, st->js.n_jobs, o->shard_k, o->shard_m);
 }
 
 /* Workers: o->jobs, or the online CPUs; no more than the jobs to run. */
@@ -204,8 +230,7 @@ static int run_jobs(const struct scenario *s, const struct sweep_options *o,
     struct stop_signal_saved saved;
     stop_signal_catch(&saved, true); /* a closed pipe: an error, not death */
     struct sweep_pool pool;
-    int rc =
-        sweep_pool_start(&pool, n_workers, s, &st->js, pf, st->todo, st->n_todo, st->out_fd, d);
+    int rc = sweep_pool_start(&pool, n_workers, s, &st->js, pf, &st->todo, st->out_fd, d);
     if (rc == CAV_OK) {
         rc = collect(&pool, o, st, report, d);
         sweep_pool_stop(&pool, rc == CAV_OK ? 0 : SIGTERM);
@@ -234,10 +259,10 @@ int sweep_run(const struct scenario *s, const struct sweep_options *o, struct sw
         if (o->progress)
             fprintf(stderr,
                     "sweep: %ld jobs x %d cases (shard %d/%d), %ld already in %s, %ld to run on "
-                    "%d worker%s\n",
+                    "%d worker%s; estimated %.3g rows, ~%.3g MB on disk, ~%.3g MB of memory\n",
                     report->jobs_total, s->grid.n_cases, o->shard_k, o->shard_m,
                     report->jobs_skipped, o->out_path, st.n_todo, n_workers,
-                    n_workers == 1 ? "" : "s");
+                    n_workers == 1 ? "" : "s", st.est.rows, st.est.disk_mb, st.est.mem_mb);
         if (st.n_todo > 0)
             rc = run_jobs(s, o, pf, &st, n_workers, report, d);
     }

@@ -65,6 +65,25 @@ struct sweep_options {
                                        refuse to start a sweep from nothing       */
     int stop_after_jobs;            /* testing: >= 0 writes this many jobs, then half
                                        of the next one, and _exit()s (a simulated kill) */
+    double max_mb;                  /* most MB the rows this call appends, or the
+                                       memory it takes before its first job, may be
+                                       estimated at (SWEEP_MAX_MB by default; only the
+                                       command line sets it, README "Trust")     */
+};
+
+/* The default of max_mb: 4 GB, 2.4 million times a paper run's row of
+ * ~180 bytes (a 32 x 32 grid of 10^6 runs would write ~900 GB). */
+#define SWEEP_MAX_MB 4096.0
+/* Bytes a sweep row is estimated at: a SUMO row with fuel is ~180. */
+#define SWEEP_ROW_BYTES 180.0
+
+/* What a sweep call is estimated to take before it starts. */
+struct sweep_estimate {
+    long jobs;      /* jobs of this shard (done or not)                         */
+    double rows;    /* rows of those jobs                                        */
+    double disk_mb; /* MB they take in FILE                                      */
+    double mem_mb;  /* MB held before the first job: the map of the jobs' rows in
+                       FILE (4 bytes a job of the whole sweep) and FILE read whole */
 };
 
 struct sweep_report {

@@ -281,7 +281,6 @@ int sweep_file_check(const char *path, const struct sweep_plan *js, const char *
                      struct sweep_meta *m, unsigned *have, struct sweep_file_state *st,
                      struct diag *d)
 {
-    memset(have, 0, (size_t)js->n_jobs * sizeof *have);
     st->kind = SWEEP_HDR_CURRENT;
     st->existed = safefile_exists(path);
     if (!st->existed)

@@ -51,7 +51,8 @@ int sweep_file_check_paths(const char *out, struct diag *d);
  * Read-only: if FILE (path) exists, its sidecar must agree with m, its
  * header be this sweep's (or torn/empty), and its rows be rows of plan js
  * and plant; each row present is marked in have[job] (a bit per case slot;
- * have is cleared first).  Rows of runs beyond js->runs are left alone; a
+ * have must be all zero on entry: the caller clears it, so a new FILE
+ * touches none of its n_jobs entries).  Rows of runs beyond js->runs are left alone; a
  * row seen twice is CAV_ECONFLICT.  Nothing is changed.
  */
 int sweep_file_check(const char *path, const struct sweep_plan *js, const char *plant,

@@ -45,6 +45,40 @@ int sweep_plan_in_shard(long index, int k, int m)
     return index % m == k - 1;
 }
 
+long sweep_plan_shard_jobs(long n_jobs, int k, int m)
+{
+    return n_jobs >= k ? (n_jobs - k) / m + 1 : 0;
+}
+
+/* Move t->next to the first job at or after it that is still to run. */
+static void todo_skip_done(struct sweep_todo *t)
+{
+    while (t->next < t->n_jobs && (t->have[t->next] & t->all) == t->all)
+        t->next += t->m;
+}
+
+void sweep_todo_init(struct sweep_todo *t, const unsigned *have, unsigned all, long n_jobs, int k,
+                     int m)
+{
+    *t = (struct sweep_todo){have, all, n_jobs, k - 1, m};
+    todo_skip_done(t);
+}
+
+long sweep_todo_peek(const struct sweep_todo *t)
+{
+    return t->next < t->n_jobs ? t->next : -1;
+}
+
+long sweep_todo_next(struct sweep_todo *t)
+{
+    long j = sweep_todo_peek(t);
+    if (j >= 0) {
+        t->next += t->m;
+        todo_skip_done(t);
+    }
+    return j;
+}
+
 int sweep_parse_shard(const char *text, int *k, int *m, struct diag *d)
 {
     char *end;

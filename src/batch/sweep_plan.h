@@ -41,6 +41,26 @@ long sweep_plan_index(const struct sweep_plan *js, struct sweep_job j);
 /* Whether job number index is in shard k of m (1-based). */
 int sweep_plan_in_shard(long index, int k, int m);
 
+/* Jobs of shard k of m (1-based) among n_jobs. */
+long sweep_plan_shard_jobs(long n_jobs, int k, int m);
+
+/*
+ * The jobs a sweep call still has to run, handed out in job order without
+ * a list (a sweep of 10^9 jobs needs none): those of shard k of m whose
+ * case slots are not all set in have[job] (all: every slot's bit).
+ * sweep_todo_next() returns the next such job and moves past it, or -1.
+ */
+struct sweep_todo {
+    const unsigned *have; /* [n_jobs], not owned */
+    unsigned all;
+    long n_jobs, next; /* next: the next job to look at */
+    int m;
+};
+void sweep_todo_init(struct sweep_todo *t, const unsigned *have, unsigned all, long n_jobs, int k,
+                     int m);
+long sweep_todo_peek(const struct sweep_todo *t); /* the next job, -1 if none: not taken */
+long sweep_todo_next(struct sweep_todo *t);
+
 /* Parse "K/M" (1 <= K <= M <= 10^6).  CAV_OK or CAV_EPARSE. */
 int sweep_parse_shard(const char *text, int *k, int *m, struct diag *d);
 

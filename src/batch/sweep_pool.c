@@ -121,10 +121,11 @@ static int send_job(struct sweep_worker *w, int32_t idx)
  * (sweep_job_group: they reuse its uncontrolled runs in that worker). */
 static void send_group(struct sweep_pool *pool, struct sweep_worker *w)
 {
-    long group = pool->todo[pool->next] / pool->group;
-    while (pool->next < pool->n_todo && pool->todo[pool->next] / pool->group == group &&
-           send_job(w, pool->todo[pool->next]) == 0)
-        pool->next++;
+    long group = sweep_todo_peek(pool->todo) / pool->group;
+    long j;
+    while ((j = sweep_todo_peek(pool->todo)) >= 0 && j / pool->group == group &&
+           send_job(w, (int32_t)j) == 0)
+        sweep_todo_next(pool->todo);
 }
 
 /* Fork worker i with its two pipes (close-on-exec: a sumo it starts
@@ -167,10 +168,9 @@ static int fork_worker(struct sweep_pool *pool, int i, const struct scenario *s,
 
 int sweep_pool_start(struct sweep_pool *pool, int n, const struct scenario *s,
                      const struct sweep_plan *js, const struct plant_factory *pf,
-                     const int32_t *todo, long n_todo, int close_in_child, struct diag *d)
+                     struct sweep_todo *todo, int close_in_child, struct diag *d)
 {
-    *pool = (struct sweep_pool){
-        .n = 0, .todo = todo, .n_todo = n_todo, .next = 0, .group = sweep_job_group(pf, js->g)};
+    *pool = (struct sweep_pool){.n = 0, .todo = todo, .group = sweep_job_group(pf, js->g)};
     pool->ws = calloc((size_t)n, sizeof *pool->ws);
     pool->pfd = calloc((size_t)n, sizeof *pool->pfd);
     if (!pool->ws || !pool->pfd) {
@@ -188,10 +188,10 @@ int sweep_pool_start(struct sweep_pool *pool, int n, const struct scenario *s,
     }
     /* the plants are opened in the workers; here we only hand out jobs */
     for (int ahead = 0; ahead < SWEEP_JOBS_AHEAD; ahead++)
-        for (int i = 0; i < n && pool->next < n_todo; i++)
+        for (int i = 0; i < n && sweep_todo_peek(todo) >= 0; i++)
             send_group(pool, &pool->ws[i]);
     for (int i = 0; i < n; i++)
-        if (pool->next >= n_todo)
+        if (sweep_todo_peek(todo) < 0)
             close_fd(&pool->ws[i].job_fd);
     return CAV_OK;
 }
@@ -263,10 +263,10 @@ void sweep_pool_feed(struct sweep_pool *pool, int i)
 {
     struct sweep_worker *w = &pool->ws[i];
     /* at most SWEEP_JOBS_AHEAD groups queued at a worker */
-    if (pool->next < pool->n_todo && w->job_fd >= 0 &&
+    if (sweep_todo_peek(pool->todo) >= 0 && w->job_fd >= 0 &&
         w->queued <= (SWEEP_JOBS_AHEAD - 1) * pool->group)
         send_group(pool, w);
-    if (pool->next >= pool->n_todo)
+    if (sweep_todo_peek(pool->todo) < 0)
         close_fd(&w->job_fd);
 }
 

@@ -48,9 +48,8 @@ struct sweep_pool {
     struct sweep_worker *ws; /* [n] */
     struct pollfd *pfd;      /* [n], for sweep_pool_wait */
     int n;
-    const int32_t *todo; /* job numbers to hand out, not owned */
-    long n_todo, next;   /* how many, and the next one to send  */
-    long group;          /* jobs sent together (sweep_job_group) */
+    struct sweep_todo *todo; /* the jobs to hand out, not owned */
+    long group;              /* jobs sent together (sweep_job_group) */
 };
 
 /* A finished job, from sweep_pool_wait. */
@@ -62,14 +61,14 @@ struct sweep_result {
 };
 
 /*
- * Fork n workers for jobs todo[0..n_todo) of plan js (scenario s, plants
+ * Fork n workers for the jobs of todo (plan js, scenario s, plants
  * from pf) and send each its first jobs.  close_fd (>= 0) is closed in
  * every worker (the output file).  CAV_OK, or CAV_EIO / CAV_ENOMEM with the
  * workers already started stopped again.
  */
 int sweep_pool_start(struct sweep_pool *pool, int n, const struct scenario *s,
                      const struct sweep_plan *js, const struct plant_factory *pf,
-                     const int32_t *todo, long n_todo, int close_fd, struct diag *d);
+                     struct sweep_todo *todo, int close_fd, struct diag *d);
 
 /*
  * Wait up to a second for a finished job: CAV_OK with *res filled

@@ -750,6 +750,7 @@ static int sweep_option(enum cli_opt id, const char *v, struct sweep_options *o,
     case CLI_OPT_PLANT: plant->name = v; return 0;
     case CLI_OPT_QUIET: o->progress = false; return 0;
     case CLI_OPT_FILL_IN: o->fill_in = true; return 0;
+    case CLI_OPT_MAX_SWEEP_MB: return cli_parse_mb("--max-sweep-mb", v, &o->max_mb);
     default: return EXIT_INPUT; /* defensive: an option of the table not handled */
     }
 }

@@ -4,6 +4,9 @@
  */
 #include "cli/cli_options.h"
 
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "control/controller.h"
@@ -64,6 +67,12 @@ const struct cli_option cli_options[CLI_OPT_COUNT] = {
     [CLI_OPT_FILL_IN] = {"fill-in", NULL, NULL, CLI_BIT(CLI_SWEEP), false, false,
                          "only complete FILE (e.g. after 'cavsim merge'): refuse, exit 2,\n"
                          "if FILE does not exist, rather than run the whole sweep"},
+    [CLI_OPT_MAX_SWEEP_MB] = {"max-sweep-mb", "MB", NULL, CLI_BIT(CLI_SWEEP), false, false,
+                              "refuse, exit 2, a sweep whose rows would be estimated at more\n"
+                              "than MB on disk (~180 bytes a row), or its memory before the\n"
+                              "first job (4 bytes a job, FILE read whole) at more (default\n"
+                              "4096; only the command line can raise it; the estimate is on\n"
+                              "the first progress line)"},
     [CLI_OPT_STOP_AFTER_JOBS] = {"stop-after-jobs", "N", NULL, CLI_BIT(CLI_SWEEP), false, false,
                                  "for testing: write N jobs and half of the next, then die"},
     [CLI_OPT_CSV] = {"csv", NULL, NULL, CLI_BIT(CLI_SUMMARIZE), false, false,
@@ -275,4 +284,17 @@ void cli_help_main(FILE *f)
           "columns; 'cavsim run --keys' lists every scenario key.\n"
           "Exit status: 0 ok, 2 bad input, 1 runtime failure, 128+N killed by signal N.\n",
           f);
+}
+
+int cli_parse_mb(const char *opt, const char *text, double *out)
+{
+    char *end;
+    double v = strtod(text, &end);
+    if (end == text || *end != '\0' || !isfinite(v) || !(v > 0.0)) {
+        fprintf(stderr, "cavsim: sweep: %s: expected a positive number of MB, got '%s'\n", opt,
+                text);
+        return 2;
+    }
+    *out = v;
+    return 0;
 }

@@ -50,6 +50,7 @@ enum cli_opt {
     CLI_OPT_SHARD,
     CLI_OPT_QUIET,
     CLI_OPT_FILL_IN,
+    CLI_OPT_MAX_SWEEP_MB,
     CLI_OPT_STOP_AFTER_JOBS,
     CLI_OPT_CSV,
     CLI_OPT_AGAINST,
@@ -91,6 +92,10 @@ const struct cli_option *cli_sumo_option(const char *name);
 /* Whether a file may set SUMO option name (cli_option.file_may_set);
  * false for a name that is no SUMO option. */
 bool cli_file_may_set(const char *name);
+
+/* A positive number of MB, the value of option opt ("--max-sweep-mb"):
+ * 0, or a usage line printed on stderr and EXIT_INPUT's 2. */
+int cli_parse_mb(const char *opt, const char *text, double *out);
 
 /* ---- commands ---- */
 
