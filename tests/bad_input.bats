@@ -387,7 +387,11 @@ concurrent_sweeps() {
     "$CAVSIM" sweep "$S" --runs 1000 --jobs 1 --quiet --out "$T/lk.csv" > /dev/null 2>&1 &
     first=$!
     i=0
-    while [ ! -s "$T/lk.csv.lock" ] && [ $i -lt 200 ]; do sleep 0.05; i=$((i + 1)); done
+    # the lock and the file the sweep creates under it (else the rm may come first)
+    while { [ ! -s "$T/lk.csv.lock" ] || [ ! -e "$T/lk.csv" ]; } && [ $i -lt 200 ]; do
+        sleep 0.05
+        i=$((i + 1))
+    done
     rm -f "$T/lk.csv" # the merge must not create it under the running sweep
     copy_sweep a
     run "$CAVSIM" merge "$T/lk.csv" "$T/a.csv"

@@ -13,7 +13,11 @@
 #  - Krauss even with sigma 0.9 forms no wave (why the ring uses EIDM);
 #  - the same seed gives the same steps.csv, byte for byte; the table's shape;
 #  - bad input exits 2 with one line, and leaves the output directory alone;
-#  - the freeway: followerstopper runs on the SUMO plant, is refused on the CTM.
+#  - the freeway: followerstopper runs on the SUMO plant, is refused on the CTM;
+#  - SIGINT or SIGTERM mid-run: exit 130 or 143, no temporary left, an earlier
+#    output as it was, the same command then runs; a SIGKILLed ring's
+#    temporaries are removed by the next ring into DIR; a second ring into a
+#    DIR one is running into is refused.
 load helper
 
 setup_file() {
@@ -150,4 +154,61 @@ field() {
     [ -s "$T/fig_ring.png" ]
     run "$PYTHON" analysis/fig_ring.py "$T/nothing" "$T/f.png"
     assert_failure 2
+}
+
+# ring_killed SIG DIR: a 1200 s ring into DIR (holding an earlier output)
+# sent SIG once its temporary steps file has grown; its exit status in $rc
+ring_killed() {
+    "$CAVSIM" ring --out "$2" > /dev/null 2> "$T/killed.err" &
+    local pid=$! i=0
+    while [ $i -lt 300 ]; do
+        local t
+        t=$(ls "$2" | grep '^steps\.csv\.tmp\.' || true)
+        [ -n "$t" ] && [ "$(stat -c %s "$2/$t")" -gt 100000 ] && break
+        sleep 0.1
+        i=$((i + 1))
+    done
+    kill "-$1" "$pid"
+    rc=0
+    wait "$pid" || rc=$?
+}
+
+@test "SIGINT and SIGTERM mid-run: 128 + N, no temporary left, the old output as it was, re-runnable" {
+    "$CAVSIM" ring --out "$T/r" --duration 20 > /dev/null
+    local before
+    before=$(cat "$T/r/steps.csv" "$T/r/summary.csv" | md5sum)
+    for sig in INT:130 TERM:143; do
+        ring_killed "${sig%%:*}" "$T/r"
+        [ "$rc" -eq "${sig#*:}" ] || fail "SIG${sig%%:*}: exit $rc: $(cat "$T/killed.err")"
+        assert_one_line "$T/killed.err" "^cavsim: $T/r: interrupted by signal [0-9]+ at [0-9.]+ s$"
+        run ls "$T/r"
+        assert_output "steps.csv
+summary.csv"
+        assert_equal "$(cat "$T/r/steps.csv" "$T/r/summary.csv" | md5sum)" "$before"
+    done
+    run "$CAVSIM" ring --out "$T/r" --duration 20
+    assert_success
+}
+
+@test "a SIGKILLed ring's temporaries go with the next ring into DIR; a running ring's DIR is refused" {
+    ring_killed KILL "$T/k"
+    run sh -c "ls '$T/k' | grep -c '\.tmp\.'"
+    assert_output 2 # steps and summary
+    local stale
+    stale=$(ls "$T/k" | grep '^summary\.csv\.tmp\.')
+    "$CAVSIM" ring --out "$T/k" --duration 60 > /dev/null &
+    local pid=$! i=0
+    # the running ring's own temporary (the killed one's removed)
+    while ! ls "$T/k" | grep '^summary\.csv\.tmp\.' | grep -qv "^$stale\$" && [ $i -lt 200 ]; do
+        sleep 0.05
+        i=$((i + 1))
+    done
+    [ ! -e "$T/k/$stale" ]
+    run "$CAVSIM" ring --out "$T/k" --duration 20
+    assert_failure 1
+    assert_output "cavsim: $T/k: out: in use by another cavsim ring"
+    wait "$pid"
+    run ls "$T/k"
+    assert_output "steps.csv
+summary.csv"
 }

@@ -3,21 +3,25 @@
  * the controllers' keys through the scenario (--set), then the run, its
  * rows into DIR/steps.csv and its summary into DIR/summary.csv, both
  * written under temporary names and renamed at the end, so a failed run
- * leaves an earlier output as it was.
+ * leaves an earlier output as it was; SIGINT or SIGTERM stops it the same
+ * way (its temporaries removed, exit 128 + N).
  */
 #include "cli/cli_ring.h"
 
 #include <dirent.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include "experiment/ring.h"
 #include "io/scenario.h"
 #include "util/safefile.h"
+#include "util/stop_signal.h"
 
 #define RING_PATH_MAX 4096
 
@@ -64,7 +68,56 @@ static int usage(const char *what, const char *arg)
     return 2;
 }
 
-/* DIR may be written: absent, empty, or holding only a ring's two files. */
+/* A temporary of a ring's file: "steps.csv.tmp.XXXXXX" or "summary.csv.tmp.XXXXXX". */
+static bool ring_temp_name(const char *name)
+{
+    static const char *const stem[2] = {"steps.csv.tmp.", "summary.csv.tmp."};
+    for (int k = 0; k < 2; k++)
+        if (strncmp(name, stem[k], strlen(stem[k])) == 0 && strlen(name) == strlen(stem[k]) + 6)
+            return true;
+    return false;
+}
+
+/* Remove the temporaries in DIR: a killed ring's (DIR is locked by us). */
+static void remove_temps(const char *dir)
+{
+    DIR *dp = opendir(dir);
+    struct dirent *e;
+    char path[RING_PATH_MAX + 300];
+    while (dp && (e = readdir(dp)))
+        if (ring_temp_name(e->d_name)) {
+            snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+            unlink(path);
+        }
+    if (dp)
+        closedir(dp);
+}
+
+/* DIR made and locked (flock on the directory itself, so it holds no file
+ * of its own) for this command into *fd: another ring into it is refused
+ * (CAV_ECONFLICT).  CAV_OK, or an error with d filled and *fd -1. */
+static int lock_dir(const char *dir, int *fd, struct diag *d)
+{
+    *fd = -1;
+    int rc = safefile_mkdirs(dir, d);
+    if (rc != CAV_OK)
+        return rc;
+    int f = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (f < 0)
+        return diag_set(d, CAV_EIO, dir, 0, "out", "cannot open: %s", strerror(errno));
+    if (flock(f, LOCK_EX | LOCK_NB) != 0) {
+        rc = errno == EWOULDBLOCK
+                 ? diag_set(d, CAV_ECONFLICT, dir, 0, "out", "in use by another cavsim ring")
+                 : diag_set(d, CAV_EIO, dir, 0, "out", "cannot lock: %s", strerror(errno));
+        close(f);
+        return rc;
+    }
+    *fd = f;
+    return CAV_OK;
+}
+
+/* DIR may be written: absent, empty, or holding only a ring's two files
+ * (and temporaries a killed ring left, removed once DIR is locked). */
 static int out_dir_ok(const char *dir, struct diag *d)
 {
     DIR *dp = opendir(dir);
@@ -78,7 +131,7 @@ static int out_dir_ok(const char *dir, struct diag *d)
     int rc = CAV_OK;
     while ((e = readdir(dp)) && rc == CAV_OK)
         if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..") && strcmp(e->d_name, "steps.csv") &&
-            strcmp(e->d_name, "summary.csv"))
+            strcmp(e->d_name, "summary.csv") && !ring_temp_name(e->d_name))
             rc = diag_set(d, CAV_EINVAL, dir, 0, "out",
                           "holds '%s': not a ring output (give a new or empty directory)",
                           e->d_name);
@@ -192,16 +245,12 @@ static int parse(int argc, char **argv, struct ring_setup *s, struct scenario *s
     return -1;
 }
 
-/* The two files under temporary names; committed (renamed) only if all went well. */
-static int run_into(const char *dir, const struct ring_setup *s, struct diag *d)
+/* The run into DIR (locked): both files under temporary names, renamed at the end. */
+static int run_files(const char *steps_path, const char *sum_path, const struct ring_setup *s,
+                     struct diag *d)
 {
-    char steps_path[RING_PATH_MAX], sum_path[RING_PATH_MAX], t1[RING_PATH_MAX + 32],
-        t2[RING_PATH_MAX + 32];
-    snprintf(steps_path, sizeof steps_path, "%s/steps.csv", dir);
-    snprintf(sum_path, sizeof sum_path, "%s/summary.csv", dir);
-    int rc = safefile_mkdirs(dir, d);
-    if (rc != CAV_OK)
-        return rc;
+    char t1[RING_PATH_MAX + 32], t2[RING_PATH_MAX + 32];
+    int rc;
     FILE *fs = safefile_temp_beside(steps_path, t1, sizeof t1, d);
     if (!fs)
         return CAV_EIO;
@@ -231,6 +280,23 @@ static int run_into(const char *dir, const struct ring_setup *s, struct diag *d)
     return rc;
 }
 
+/* DIR locked, checked again and cleared of a killed ring's temporaries, then the run. */
+static int run_into(const char *dir, const struct ring_setup *s, struct diag *d)
+{
+    char steps_path[RING_PATH_MAX], sum_path[RING_PATH_MAX];
+    snprintf(steps_path, sizeof steps_path, "%s/steps.csv", dir);
+    snprintf(sum_path, sizeof sum_path, "%s/summary.csv", dir);
+    int lock;
+    int rc = lock_dir(dir, &lock, d);
+    if (rc == CAV_OK && (rc = out_dir_ok(dir, d)) == CAV_OK) { /* again, under the lock */
+        remove_temps(dir);
+        rc = run_files(steps_path, sum_path, s, d);
+    }
+    if (lock >= 0)
+        close(lock);
+    return rc;
+}
+
 int cli_ring_main(const char *prog, int argc, char **argv)
 {
     (void)prog;
@@ -254,9 +320,19 @@ int cli_ring_main(const char *prog, int argc, char **argv)
         goto out;
     s->p = sc->p;
     ring_setup_resolve(s);
+    /* SIGINT, SIGTERM: the loop stops, the temporaries go, exit 128 + N */
+    struct stop_signal_saved saved;
+    stop_signal_catch(&saved, false);
+    s->stop = stop_signal_caught;
     if ((rc = out_dir_ok(dir, &d)) == CAV_OK)
         rc = run_into(dir, s, &d);
+    int sig = stop_signal_caught();
+    stop_signal_restore(&saved);
+    if (rc != CAV_OK && sig && !d.file[0])
+        snprintf(d.file, sizeof d.file, "%s", dir);
     status = rc == CAV_OK ? 0 : ring_fail(rc, &d);
+    if (rc != CAV_OK && sig)
+        status = 128 + sig;
 out:
     if (empty)
         fclose(empty);

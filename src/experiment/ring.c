@@ -130,7 +130,10 @@ static int ring_loop(const struct ring_setup *s, const struct params *p, struct 
         }
         if (steps)
             write_rows(steps, &st, u);
-        if (k < n_steps && (rc = sumo_ring_command(r, u, d)) == CAV_OK)
+        int sig = s->stop ? s->stop() : 0;
+        if (sig)
+            rc = diag_set(d, CAV_EIO, NULL, 0, NULL, "interrupted by signal %d at %g s", sig, t);
+        else if (k < n_steps && (rc = sumo_ring_command(r, u, d)) == CAV_OK)
             rc = sumo_ring_step(r, d);
     }
     if (rc == CAV_OK && steps && ferror(steps))

@@ -29,6 +29,8 @@ struct ring_setup {
     double control_from_s; /* the controller acts from here on (humans only before), s */
     double measure_from_s; /* statistics from here on, s                               */
     struct params p;       /* the controllers' keys (fs_*, pi_*); ring_run sets step_s and v_kmh */
+    int (*stop)(void);     /* non-zero (a signal number): stop before the next step, e.g.
+                              stop_signal_caught; NULL (the default): never            */
 };
 
 struct ring_result {
@@ -54,7 +56,8 @@ void ring_setup_resolve(struct ring_setup *s);
  * t_s,id,x_m,v_ms,a_ms2,fuel_mgs,u_ms (u_ms: vehicle 0's command, empty
  * when it drives itself).  CAV_OK, or CAV_EINVAL (setup: unknown
  * controller, one that does not act from a local view, bad times),
- * CAV_EPLANT, CAV_EIO (a failed write), with d filled.
+ * CAV_EPLANT, CAV_EIO (a failed write, or s->stop() said N: "interrupted
+ * by signal N"), with d filled.
  */
 int ring_run(const struct ring_setup *s, FILE *steps, struct ring_result *res, struct diag *d);
 
