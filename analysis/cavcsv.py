@@ -20,6 +20,7 @@ import configparser
 import csv
 import math
 import os
+import stat
 import sys
 
 import numpy as np
@@ -31,13 +32,16 @@ CONTROLLED = ("predefined", "adaptive", "all", "full")
 PLANTS = ("ctm", "sumo")
 CAV_TYPES = ("inactive", "probe", "actuator")
 
-# Column types: "f" number, "fn" number or empty (NaN), "i" integer, "s" text.
+# Column types: "f" number, "fn" number or empty (NaN), "i" integer, "s" text,
+# "u" a seed: 0 .. 2^64 - 1 written in digits, as cavsim writes it (a float
+# such as "6120290701404397629.0" cannot hold every 64-bit seed, so it is
+# refused, not rounded to another draw's seed).  Numbers must be finite.
 # tts_free_veh_h and removable_ratio (TTS of the draw without its waves, and
 # (TTS - TTS_free)/(TTS_unc - TTS_free), empty when the waves cost < 1 veh h)
 # are newer than the other columns: they are in OPTIONAL_COLS, so a file of an
 # older cavsim without them still reads, with those columns all NaN.
 SWEEP_COLS = {
-    "plant": "s", "G_km": "f", "p_p": "f", "p_a": "f", "run": "i", "seed": "i",
+    "plant": "s", "G_km": "f", "p_p": "f", "p_a": "f", "run": "i", "seed": "u",
     "case": "s", "tts_veh_h": "f", "tts_min_veh_h": "f", "delay_ratio": "fn",
     "tts_free_veh_h": "fn", "removable_ratio": "fn",
     "messages": "f", "rmse": "fn", "veh_in": "f", "veh_out": "f",
@@ -49,10 +53,10 @@ CAVS_COLS = {"t_s": "f", "id": "i", "type": "s", "y_km": "f", "v_kmh": "f",
              "u_kmh": "f", "sensing": "i"}
 WAVES_COLS = {"t_s": "f", "wave": "i", "tail_cell": "i", "head_cell": "i",
               "head_km": "f", "rho_c": "f"}
-COMPARE_COLS = {"plant": "s", "case": "s", "seed": "i", "tts_veh_h": "f",
+COMPARE_COLS = {"plant": "s", "case": "s", "seed": "u", "tts_veh_h": "f",
                 "tts_min_veh_h": "f", "delay_ratio": "fn", "tts_free_veh_h": "fn",
                 "removable_ratio": "fn", "messages": "f", "rmse": "fn"}
-SUMMARY_COLS = {"scenario": "s", "plant": "s", "case": "s", "seed": "i", "G_km": "f",
+SUMMARY_COLS = {"scenario": "s", "plant": "s", "case": "s", "seed": "u", "G_km": "f",
                 "p_p": "f", "p_a": "f", "overrides": "s", "tts_veh_h": "f",
                 "tts_min_veh_h": "f", "tts_unc_veh_h": "f", "delay_ratio": "fn",
                 "tts_free_veh_h": "fn", "removable_ratio": "fn", "messages": "f",
@@ -104,6 +108,10 @@ def _parse(value, kind, path, line, col):
     v = value.strip()
     if kind == "s":
         return v
+    if kind == "u":
+        if not (v.isascii() and v.isdigit()) or int(v) >= 2**64:
+            fail(path, f"column {col}: not a seed (digits, 0 to 2^64 - 1): {value!r}", line)
+        return int(v)
     if kind == "fn" and v == "":
         return math.nan
     if kind == "i":
@@ -124,7 +132,31 @@ def _parse(value, kind, path, line, col):
         fail(path, f"column {col}: not a number: {value!r}", line)
     if kind == "f" and math.isnan(f):
         fail(path, f"column {col}: not a number: {value!r}", line)
+    if math.isinf(f):
+        fail(path, f"column {col}: not a finite number: {value!r}", line)
     return f
+
+
+def read_text(path):
+    """The whole text of regular file path.  A FIFO, a device or a directory
+    is refused at once (opened without waiting for a writer, then checked),
+    as is a file that cannot be read or is not text: InputError."""
+    try:
+        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK)
+    except OSError as e:
+        fail(path, f"cannot read: {e.strerror or e}")
+    try:
+        if not stat.S_ISREG(os.fstat(fd).st_mode):
+            fail(path, "cannot read: not a regular file (a FIFO, device or directory)")
+        os.set_blocking(fd, True)
+        with open(fd, newline="", closefd=False) as f:
+            return f.read()
+    except OSError as e:
+        fail(path, f"cannot read: {e.strerror or e}")
+    except UnicodeDecodeError:
+        fail(path, "not a text file")
+    finally:
+        os.close(fd)
 
 
 def read_table(path, columns, allow_empty=False, allow_partial_tail=False):
@@ -137,13 +169,7 @@ def read_table(path, columns, allow_empty=False, allow_partial_tail=False):
     allow_partial_tail drops a short last row that has no final newline (a sweep
     interrupted mid-write) with a note on stderr.  Raises InputError otherwise.
     """
-    try:
-        with open(path, newline="") as f:
-            text = f.read()
-    except OSError as e:
-        fail(path, f"cannot read: {e.strerror or e}")
-    except UnicodeDecodeError:
-        fail(path, "not a text file")
+    text = read_text(path)
     try:
         rows = list(csv.reader(text.splitlines()))
     except csv.Error as e:
@@ -183,6 +209,8 @@ def read_table(path, columns, allow_empty=False, allow_partial_tail=False):
             out[name] = np.array(data[name], dtype=object)
         elif kind == "i":
             out[name] = np.array(data[name], dtype=np.int64)
+        elif kind == "u":
+            out[name] = np.array(data[name], dtype=np.uint64)
         else:
             out[name] = np.array(data[name], dtype=np.float64)
     for name in absent:
@@ -263,12 +291,7 @@ def read_params(path):
     """params.ini as a flat {key: text} over all sections."""
     cp = configparser.ConfigParser(interpolation=None, strict=False)
     try:
-        with open(path) as f:
-            cp.read_file(f)
-    except OSError as e:
-        fail(path, f"cannot read: {e.strerror or e}")
-    except UnicodeDecodeError:
-        fail(path, "not a text file")
+        cp.read_string(read_text(path), source=path)
     except configparser.Error as e:
         fail(path, f"not a valid INI file: {e}")
     flat = {}

@@ -16,9 +16,9 @@ one CSV line on stdout:
 
 with the differences A - B of column C (default tts_veh_h): their median and
 its 95 % bootstrap percentile interval (N resamples of the pairs, default
-2000, numpy's default generator seeded with S, default 1), the share of
-draws where A is below B by more than 0.01 (A beats B, as summarize counts
-it), and the exact two-sided sign test of the non-zero differences
+2000, at most 10^6; numpy's default generator seeded with S >= 0, default
+1), the share of draws where A is below B by more than 0.01 (A beats B, as
+summarize counts it), and the exact two-sided sign test of the non-zero differences
 (binomial with p = 1/2).  Rows of one selection without a partner are left
 out (pairs counts the rest).  Exit 2 with one line on bad input.
 """
@@ -35,23 +35,27 @@ import numpy as np  # noqa: E402
 
 KEY = ("plant", "G_km", "p_p", "p_a", "run", "seed")
 BEATEN_BY = 0.01  # veh h, as summarize's beaten share
+TEXT_COLUMNS = ("plant", "case", "controller", "observer")
+# At most this many resamples: the interval's ends move by less than 0.1 % of
+# its width past 10^5; more only costs memory (8 bytes each) and time.
+MAX_RESAMPLES = 1000000
+CHUNK = 1 << 22  # resampled values drawn at a time: 32 MB of indices
 
 
 def select(path, sel, column):
     """{key: value} of the rows of path that sel picks."""
     cols = dict(cavcsv.SWEEP_COLS)
     controller, _, case = sel.rpartition("/")
-    try:
-        with open(path, newline="") as f:
-            header = [h.strip() for h in f.readline().split(",")]
-    except (OSError, UnicodeDecodeError) as e:
-        cavcsv.fail(path, f"cannot read: {getattr(e, 'strerror', None) or e}")
+    header = [h.strip() for h in cavcsv.read_text(path).partition("\n")[0].split(",")]
     if controller:
         if "controller" not in header:
             cavcsv.fail(path, f"no controller column, so select a case only, not '{sel}'")
         cols["controller"] = "s"
     if column not in header:
         cavcsv.fail(path, f"no column {column}")
+    if column in TEXT_COLUMNS or column in KEY:
+        raise cavcsv.InputError(f"arguments: --column {column}: not a measured value "
+                                "(a number such as tts_veh_h, messages, fuel_kg)")
     cols.setdefault(column, "fn")
     t = cavcsv.read_table(path, cols)
     pick = t["case"] == case
@@ -82,7 +86,10 @@ def sign_test_p(d):
 def compare(d, resamples, seed):
     """median, lo, hi, beaten share, sign-test p of the differences d."""
     rng = np.random.default_rng(seed)
-    boot = np.median(d[rng.integers(0, d.size, size=(resamples, d.size))], axis=1)
+    rows = max(1, CHUNK // d.size)  # one draw as before up to CHUNK values, then in chunks
+    boot = np.concatenate([
+        np.median(d[rng.integers(0, d.size, size=(min(rows, resamples - k), d.size))], axis=1)
+        for k in range(0, resamples, rows)])
     lo, hi = np.percentile(boot, [2.5, 97.5])
     return np.median(d), lo, hi, float((d < -BEATEN_BY).mean()), sign_test_p(d)
 
@@ -99,6 +106,11 @@ def main(argv):
     a = ap.parse_args(argv)
     if a.resamples < 1:
         raise cavcsv.InputError("arguments: --resamples must be at least 1")
+    if a.resamples > MAX_RESAMPLES:
+        raise cavcsv.InputError(f"arguments: --resamples {a.resamples}: at most {MAX_RESAMPLES} "
+                                "(the interval no longer moves; each costs 8 bytes)")
+    if a.seed < 0:
+        raise cavcsv.InputError(f"arguments: --seed {a.seed}: must be 0 or more")
     va = select(a.a, a.sel_a, a.column)
     vb = select(a.b, a.sel_b, a.column)
     points = {}
