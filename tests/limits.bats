@@ -7,7 +7,8 @@
 #  - a sweep is estimated before anything is allocated or written (rows, MB
 #    on disk, MB of memory; on its first progress line) and refused past
 #    --max-sweep-mb (default 4096), which only the command line sets: a
-#    sweep of 10^9 jobs is refused at once under a 200 MB memory limit.
+#    sweep of 10^9 jobs is refused at once under a 200 MB memory limit;
+#  - --seed 2^64 - 1, which the library reserves, is refused.
 load helper
 
 S=scenarios/short.ini
@@ -102,4 +103,20 @@ BIG_GRID=(--set "sweep.gap_km=$(seq -s, 0.5 0.1 3.6)" --set "sweep.p_probe=$(seq
     assert_failure 2
     assert_output --regexp "k.ini:[0-9]+: max_sweep_mb: unknown key"
     [ ! -e "$T/s.csv" ]
+}
+
+@test "limits: --seed 2^64 - 1 is refused (the library reserves it), 2^64 - 2 runs" {
+    for cmd in run sweep; do
+        run "$CAVSIM" "$cmd" "$S" --seed 18446744073709551615 --out "$T/$cmd"
+        assert_failure 2
+        assert_output "cavsim: --set: seed: seed (18446744073709551615) must be at most 2^64 - 2 (2^64 - 1 is reserved)"
+        [ ! -e "$T/$cmd" ]
+    done
+    sed 's/^seed = 7$/seed = 18446744073709551615/' "$S" > "$T/s.ini"
+    run "$CAVSIM" run "$T/s.ini" --out "$T/f"
+    assert_failure 2
+    assert_output --regexp "^cavsim: $T/s.ini:[0-9]+: seed: seed \(18446744073709551615\) must be at most"
+    run "$CAVSIM" run "$S" --seed 18446744073709551614 --out "$T/ok"
+    assert_success
+    grep -q '^seed = 18446744073709551614' "$T/ok/params.ini"
 }

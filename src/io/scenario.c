@@ -522,9 +522,9 @@ static int set_u64(const struct key_def *k, struct scenario *s, const char *text
     if (*t == '-' || *t == '+' || end == t || *end != '\0')
         return diag_set(d, CAV_EPARSE, w.file, w.line, k->id, "not an unsigned integer: '%s'",
                         text);
-    if (errno == ERANGE)
-        return diag_set(d, CAV_EINVAL, w.file, w.line, k->id, "%s (%s) must be below 2^64", k->id,
-                        text);
+    if (errno == ERANGE || v == UINT64_MAX) /* ~0: the library's CAVSIM_SEED_SCENARIO */
+        return diag_set(d, CAV_EINVAL, w.file, w.line, k->id,
+                        "%s (%s) must be at most 2^64 - 2 (2^64 - 1 is reserved)", k->id, text);
     *(uint64_t *)key_ptr(k, s) = (uint64_t)v;
     return CAV_OK;
 }
