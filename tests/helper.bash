@@ -106,3 +106,15 @@ old_format() {
     cut -d, -f1-10,13-17,22- "$1" > "$2"
     cp "$1.meta" "$2.meta"
 }
+
+# own_sumo_dir: cd into $T/w, a working directory whose build/sumo/ holds
+# only links to the default network and vehicle types (networks are found
+# and built beside the default one, relative to the working directory), so
+# that a test building or removing networks there cannot race with another
+# test or another `make test` in the same checkout; scenarios/ linked too.
+own_sumo_dir() {
+    mkdir -p "$T/w/build/sumo"
+    ln -sf "$ROOT/build/sumo/freeway.net.xml" "$ROOT/build/sumo/vtypes.add.xml" "$T/w/build/sumo/"
+    ln -sfn "$ROOT/scenarios" "$T/w/scenarios"
+    cd "$T/w"
+}

@@ -87,7 +87,7 @@ col() { # col FILE NAME: the value of column NAME in the one row of FILE
 }
 
 @test "the SUMO network follows road_km: a 3 km road is built, cached and run" {
-    rm -f build/sumo/freeway_3000m.net.xml
+    own_sumo_dir # its build/sumo/ has no 3 km network yet
     run "$CAVSIM" run scenarios/short.ini --plant sumo --set road_km=3 --out "$T/n"
     assert_success
     grep -q '<lane id="main_0" index="0" speed="27.78" length="3000.00"' build/sumo/freeway_3000m.net.xml

@@ -104,8 +104,8 @@ PY
 }
 
 @test "the network with signs: ceil(l / s) edges, s long but the last, no internal lanes" {
+    own_sumo_dir # no signs network cached there yet
     net=build/sumo/freeway_5000m_signs300m.net.xml
-    rm -f "$net"
     run "$CAVSIM" run scenarios/sumo_fit.ini --plant sumo --controller vsl --case detectors \
         --set vsl_sign_spacing_km=0.3 --set duration_h=0.01 --set wave_start_max_h=0 --out "$T/n"
     assert_success
@@ -119,9 +119,8 @@ PY
 }
 
 @test "without vsl the default network is used and no signs network is built" {
-    # a 4 km road, so that no other run's cached networks are touched
+    own_sumo_dir # a build/sumo/ of its own: no 4 km network, no signs network yet
     sum=$(md5sum < build/sumo/freeway.net.xml)
-    rm -f build/sumo/freeway_4000m.net.xml build/sumo/freeway_4000m_signs*.net.xml
     run "$CAVSIM" run scenarios/sumo_fit.ini --plant sumo --case adaptive --set road_km=4 \
         --set duration_h=0.01 --set wave_start_max_h=0 --out "$T/p"
     assert_success
