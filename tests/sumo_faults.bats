@@ -181,3 +181,43 @@ EOF
     assert_output ""
     assert_resumes
 }
+
+# ---- the network cache (issue 31, finding 17) ----
+
+# corridor_run OUT: a short SUMO run of the on-ramp corridor into OUT
+corridor_run() {
+    "$CAVSIM" run scenarios/corridor_onramp.ini --plant sumo --set duration_h=0.05 \
+        --set wave_start_max_h=0.01 --set onramp_t_h=0 --set onramp_vehh=1200 --out "$1"
+}
+
+@test "a cached network is trusted by its record, not its name: swapped refused, FIFO refused at once" {
+    own_sumo_dir
+    run corridor_run "$T/a"
+    assert_success
+    local net
+    net=$(ls build/sumo/corridor_*.net.xml)
+    run cat "$net.sum"
+    assert_line --index 0 "cavsim network record"
+    assert_line --index 2 --regexp '^net [0-9a-f]{16}$'
+    # the same edge ids, another speed: refused in one line, not run
+    cp "$net" "$T/net.bak"
+    sed -i 's/speed="27.78"/speed="20.00"/' "$net"
+    run corridor_run "$T/b"
+    assert_failure 2
+    assert_output "cavsim: $net: sumo-net: not the network cavsim built here (its bytes differ from those recorded in $net.sum): not using it; remove both to have it built again"
+    [ ! -s "$T/b/summary.csv" ]
+    # a FIFO at the name: refused at once, never opened (SUMO would wait for a writer)
+    rm "$net"
+    mkfifo "$net"
+    run timeout 30 bash -c "$(declare -f corridor_run); CAVSIM='$CAVSIM' corridor_run '$T/c'"
+    assert_failure 1
+    assert_output "cavsim: $net: sumo-net: a cached network that is not a regular file (a FIFO, device or directory): not using it; remove it to have it built again"
+    # a network without its record (an older cavsim's cache) is built again, and used
+    rm "$net" "$net.sum"
+    cp "$T/net.bak" "$net"
+    run corridor_run "$T/d"
+    assert_success
+    [ -s "$net.sum" ]
+    run corridor_run "$T/e"
+    assert_success
+}

@@ -267,9 +267,13 @@ int sumo_corridor_net_for(const char *default_net, const struct params *p, char 
                      sumo_corridor_hash(p));
     if (n < 0 || (size_t)n >= size)
         return diag_set(d, CAV_EINVAL, default_net, 0, "sumo-net", "path too long");
-    if (access(out, R_OK) == 0)
-        return CAV_OK;
-    return sumo_corridor_build(p, out, d);
+    int lock = sumo_net_lock(out, d);
+    if (lock < 0)
+        return CAV_EIO;
+    int rc = sumo_net_cached(out, d);
+    rc = rc != 0 ? (rc > 0 ? CAV_OK : rc) : sumo_corridor_build(p, out, d);
+    sumo_net_unlock(lock);
+    return rc;
 }
 
 /* ---- a run: on-ramp arrivals, off-ramp choice, routes -------------------- */

@@ -9,6 +9,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -121,9 +124,120 @@ int sumo_net_files_name(struct sumo_net_files *f, const char *net_path, struct d
     return CAV_OK;
 }
 
+/* FNV-1a 64 of the bytes of path, folded into h; -1 if it cannot be read
+ * (not a regular file included: safefile_open_read refuses those). */
+static int hash_file(const char *path, unsigned long long *h)
+{
+    struct diag quiet;
+    int fd = safefile_open_read(path, &quiet);
+    if (fd < 0)
+        return -1;
+    unsigned char buf[65536];
+    ssize_t n;
+    while ((n = read(fd, buf, sizeof buf)) > 0)
+        for (ssize_t k = 0; k < n; k++)
+            *h = (*h ^ buf[k]) * 1099511628211ULL;
+    close(fd);
+    return n < 0 ? -1 : 0;
+}
+
+#define FNV_BASIS 14695981039346656037ULL
+#define RECORD_HEAD "cavsim network record"
+
+/* The record of net_path: its name with ".sum". */
+static void record_path(const char *net_path, char *out, size_t size)
+{
+    snprintf(out, size, "%s.sum", net_path);
+}
+
+/* Write the record of the network f->tmp (to be renamed to net_path):
+ * the hash of its inputs (node, edge, connection files) and its own. */
+static int write_record(const struct sumo_net_files *f, const char *net_path, struct diag *d)
+{
+    unsigned long long in = FNV_BASIS, net = FNV_BASIS;
+    if (hash_file(f->nod, &in) != 0 || hash_file(f->edg, &in) != 0 ||
+        (access(f->con, F_OK) == 0 && hash_file(f->con, &in) != 0) || hash_file(f->tmp, &net) != 0)
+        return diag_set(d, CAV_EIO, net_path, 0, NULL, "cannot read the network just built");
+    char rec[SUMO_NET_PATH_MAX + 8], tmp[SUMO_NET_PATH_MAX + 64];
+    record_path(net_path, rec, sizeof rec);
+    snprintf(tmp, sizeof tmp, "%s.%ld.tmp", rec, (long)getpid());
+    char text[128];
+    snprintf(text, sizeof text, RECORD_HEAD "\ninputs %016llx\nnet %016llx\n", in, net);
+    int rc = write_text(tmp, text, d);
+    if (rc == CAV_OK && rename(tmp, rec) != 0)
+        rc = diag_set(d, CAV_EIO, rec, 0, NULL, "cannot rename %s to it: %s", tmp, strerror(errno));
+    if (rc != CAV_OK)
+        unlink(tmp);
+    return rc;
+}
+
+int sumo_net_cached(const char *net_path, struct diag *d)
+{
+    struct stat st;
+    if (stat(net_path, &st) != 0)
+        return errno == ENOENT ? 0
+                               : diag_set(d, CAV_EIO, net_path, 0, "sumo-net", "cannot use: %s",
+                                          strerror(errno));
+    if (!S_ISREG(st.st_mode))
+        return diag_set(d, CAV_EIO, net_path, 0, "sumo-net",
+                        "a cached network that is not a regular file (a FIFO, device or "
+                        "directory): not using it; remove it to have it built again");
+    char rec[SUMO_NET_PATH_MAX + 8], text[160] = "";
+    record_path(net_path, rec, sizeof rec);
+    struct diag quiet;
+    int fd = safefile_open_read(rec, &quiet);
+    if (fd < 0)
+        return 0; /* no record (an older cavsim's cache): built again */
+    ssize_t n = read(fd, text, sizeof text - 1);
+    close(fd);
+    text[n > 0 ? n : 0] = '\0';
+    unsigned long long in = 0, want = 0, got = FNV_BASIS;
+    if (sscanf(text, RECORD_HEAD "\ninputs %llx\nnet %llx", &in, &want) != 2)
+        return 0; /* a torn record: built again */
+    if (hash_file(net_path, &got) != 0 || got != want)
+        return diag_set(d, CAV_ECONFLICT, net_path, 0, "sumo-net",
+                        "not the network cavsim built here (its bytes differ from those "
+                        "recorded in %s): not using it; remove both to have it built again",
+                        rec);
+    return 1;
+}
+
+int sumo_net_lock(const char *net_path, struct diag *d)
+{
+    char dir[SUMO_NET_PATH_MAX];
+    const char *slash = strrchr(net_path, '/');
+    if (!slash)
+        snprintf(dir, sizeof dir, ".");
+    else if (slash == net_path)
+        snprintf(dir, sizeof dir, "/");
+    else
+        snprintf(dir, sizeof dir, "%.*s", (int)(slash - net_path), net_path);
+    int fd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd < 0) {
+        diag_set(d, CAV_EIO, dir, 0, NULL, "cannot open the networks' directory: %s",
+                 strerror(errno));
+        return -1;
+    }
+    if (flock(fd, LOCK_EX) != 0) { /* EINTR: a signal, the command is stopping */
+        diag_set(d, CAV_EIO, dir, 0, NULL, "cannot lock the networks' directory: %s",
+                 strerror(errno));
+        close(fd);
+        return -1;
+    }
+    return fd;
+}
+
+void sumo_net_unlock(int fd)
+{
+    if (fd >= 0)
+        close(fd); /* the lock goes with it */
+}
+
 int sumo_net_files_finish(const struct sumo_net_files *f, int rc, const char *net_path,
                           struct diag *d)
 {
+    if (rc == CAV_OK) /* the record first: a network at the name always has its own */
+        rc = write_record(f, net_path, d);
     if (rc == CAV_OK && rename(f->tmp, net_path) != 0)
         rc = diag_set(d, CAV_EIO, net_path, 0, NULL, "cannot rename %s to it: %s", f->tmp,
                       strerror(errno));
@@ -188,9 +302,13 @@ int sumo_net_for_road(const char *default_net, double road_km, char *out, size_t
     int n = snprintf(out, size, "%.*sfreeway_%.0fm.net.xml", dir, default_net, road_m);
     if (n < 0 || (size_t)n >= size)
         return diag_set(d, CAV_EINVAL, default_net, 0, "sumo-net", "path too long");
-    if (access(out, R_OK) == 0)
-        return CAV_OK;
-    return sumo_net_build(road_m, out, d);
+    int lock = sumo_net_lock(out, d);
+    if (lock < 0)
+        return CAV_EIO;
+    int rc = sumo_net_cached(out, d);
+    rc = rc != 0 ? (rc > 0 ? CAV_OK : rc) : sumo_net_build(road_m, out, d);
+    sumo_net_unlock(lock);
+    return rc;
 }
 /* Sign k's edge of a network with signs (sumo_net.h). */
 void sumo_net_sign_edge(int k, char *out, size_t size)
@@ -288,7 +406,11 @@ int sumo_net_for_signs(const char *default_net, double road_km, double sign_km, 
         snprintf(out, size, "%.*sfreeway_%.0fm_signs%gm.net.xml", dir, default_net, road_m, sign_m);
     if (n < 0 || (size_t)n >= size)
         return diag_set(d, CAV_EINVAL, default_net, 0, "sumo-net", "path too long");
-    if (access(out, R_OK) == 0)
-        return CAV_OK;
-    return sumo_net_build_signs(road_km, sign_km, out, d);
+    int lock = sumo_net_lock(out, d);
+    if (lock < 0)
+        return CAV_EIO;
+    int rc = sumo_net_cached(out, d);
+    rc = rc != 0 ? (rc > 0 ? CAV_OK : rc) : sumo_net_build_signs(road_km, sign_km, out, d);
+    sumo_net_unlock(lock);
+    return rc;
 }

@@ -11,7 +11,8 @@
  * make into build/sumo/freeway.net.xml.  Any other L is built on first use
  * by sumo_net_for_road() with netconvert and cached beside that network as
  * freeway_<L>m.net.xml (written under a temporary name and renamed, so
- * parallel workers never read half a file).
+ * parallel workers never read half a file; checked against its record,
+ * sumo_net_cached()).
  *
  * A run whose controller shows speed-limit signs (controller vsl,
  * params.use_signs) gets a variant: `main` split into one edge per sign,
@@ -58,6 +59,27 @@ int sumo_net_files_name(struct sumo_net_files *f, const char *net_path, struct d
  * CAV_OK, every other file removed; rc, or CAV_EIO if the rename failed. */
 int sumo_net_files_finish(const struct sumo_net_files *f, int rc, const char *net_path,
                           struct diag *d);
+
+/*
+ * A cached network is trusted by what it holds, not by its name: each one
+ * built gets a record beside it, NET.sum ("cavsim network record", the
+ * FNV-1a hash of its node, edge and connection files, the hash of the
+ * network), written before the network is renamed into place.
+ * sumo_net_cached(net_path): 1 if net_path is a regular file whose bytes
+ * hash to its record's (use it); 0 if it is absent, or has no record (an
+ * older cavsim's cache: build it again, replacing it); else an error with
+ * d naming it: CAV_EIO for a FIFO, device or directory at the name (never
+ * opened: SUMO would wait on a FIFO for ever), CAV_ECONFLICT for a network
+ * whose bytes differ from its record (swapped or edited).
+ */
+int sumo_net_cached(const char *net_path, struct diag *d);
+
+/* The directory of net_path locked (flock, waiting) while a network is
+ * checked and built, so that parallel workers build it once and every
+ * record is its network's: the descriptor to give sumo_net_unlock(), or -1
+ * with d filled. */
+int sumo_net_lock(const char *net_path, struct diag *d);
+void sumo_net_unlock(int fd);
 
 /*
  * Run netconvert on the node and edge files into out, with up to four more
