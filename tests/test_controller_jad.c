@@ -50,6 +50,7 @@
 #include "plant/plant_ctm.h"
 #include "util/csvio.h"
 #include "controller_fixtures.h"
+#include "io/run_output.h"
 
 static void paper_fd(struct params *p)
 {
@@ -212,10 +213,11 @@ static void run_isolated(uint64_t seed, struct run_tables *rt)
     csv_header(&cw, ch);
     csv_header(&ww, wh);
     struct run_outputs out = {NULL, NULL, &cw, &ww};
+    struct step_sink sink = run_outputs_sink(&out);
     struct draw dr;
     assert_int_equal(draw_make(&dr, &p, seed), CAV_OK);
     struct run_result res;
-    assert_int_equal(experiment_run(&p, &dr, CASE_FULL, &plant_ctm_factory, &out, &res, &d),
+    assert_int_equal(experiment_run(&p, &dr, CASE_FULL, &plant_ctm_factory, &sink, &res, &d),
                      CAV_OK);
     draw_release(&dr);
     assert_int_equal(csv_writer_close(&cw, &d), CAV_OK);

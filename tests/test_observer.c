@@ -35,6 +35,7 @@
 #include "plant/plant_ctm.h"
 #include "estimation/tracker.h"
 #include "estimation/trigger.h"
+#include "io/run_output.h"
 
 static void checked(struct params *p)
 {
@@ -429,9 +430,10 @@ static void one_wave_one_tracker_id(void **state)
                                            "head_km", "rho_c", "source",    NULL};
         csv_header(&w, cols);
         struct run_outputs out = {NULL, NULL, NULL, &w};
+        struct step_sink sink = run_outputs_sink(&out);
         struct run_result res;
         assert_int_equal(
-            experiment_run(&p, &dr, CASE_PREDEFINED, &plant_ctm_factory, &out, &res, &d), CAV_OK);
+            experiment_run(&p, &dr, CASE_PREDEFINED, &plant_ctm_factory, &sink, &res, &d), CAV_OK);
         assert_int_equal(csv_writer_close(&w, &d), CAV_OK);
         int n = tracker_ids(path);
         if (n > 2)

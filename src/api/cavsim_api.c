@@ -324,7 +324,7 @@ int cavsim_reset(cavsim_sim *sim, unsigned long long seed, const char *case_name
         rc = experiment_label_run(&sim->stop_factory, NULL, sim->c, &d);
     if (rc == CAV_OK)
         rc = experiment_session_open(&sim->run.p, &sim->dr, sim->c, &sim->stop_factory,
-                                     sim->rd_open ? &sim->rd->out : NULL, &sim->s, &d);
+                                     sim->rd_open ? &sim->rd->sink : NULL, &sim->s, &d);
     if (rc != CAV_OK) {
         end_run(sim);
         return fail_with(sim, rc, &d);

@@ -37,7 +37,7 @@ static int run_to_dir(const struct scenario *s, const struct draw *dr, enum cont
         return rc;
     }
     struct experiment_measurement m;
-    rc = experiment_measure(&s->p, dr, cc, pf, &rd->out, refs, &m, d);
+    rc = experiment_measure(&s->p, dr, cc, pf, &rd->sink, refs, &m, d);
     struct diag d2;
     diag_clear(&d2);
     int rc2 = run_dir_close(rd, &d2);

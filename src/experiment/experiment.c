@@ -1,5 +1,7 @@
 /*
- * experiment.c - the closed loop of one run (see experiment.h).
+ * experiment.c - the closed loop of one run, stepped by its caller (the
+ * session of experiment.h); experiment_measure.c runs it with its
+ * references and takes the ratios.
  *
  * Per step t:
  *   1. observe the plant (truth rho(t), CAVs);
@@ -7,8 +9,14 @@
  *   3. adaptive case: CAVs near estimated congestion switch on and report;
  *   4. the tracker re-finds the waves on rho_hat(t);
  *   5. the controller sets actuator speeds;
- *   6. rows are written, the plant is commanded and advanced;
+ *   6. the step goes to the sink (the per-step tables: io/run_output.c),
+ *      the plant is commanded and advanced;
  *   7. the observer predicts rho_hat(t + T), the tracker moves its heads.
+ *
+ * The file: the scratch arrays; stages 2-3 (sense); the loop (struct loop:
+ * plant, observer, tracker, controller) and stages 4-7; the session (the
+ * loop between steps, with the caller's overrides) and its accessors;
+ * experiment_run.
  */
 #include "experiment/experiment.h"
 
@@ -63,97 +71,6 @@ static int work_alloc(struct loop_work *w, int n_cavs)
         return CAV_ENOMEM;
     }
     return CAV_OK;
-}
-
-double experiment_plain_ratio(double x, double x_unc)
-{
-    return x_unc > 0.0 ? x / x_unc : NAN; /* NaN inputs give NaN */
-}
-
-double experiment_delay_ratio(double tts, double tts_unc, double tts_min)
-{
-    double denom = tts_unc - tts_min;
-    if (!(denom >= EXPERIMENT_REMOVABLE_MIN_VEH_H)) /* also NaN inputs */
-        return NAN;
-    return (tts - tts_min) / denom;
-}
-
-static void write_cells(struct csv_writer *w, double t_s, const double *rho, int n)
-{
-    for (int i = 0; i < n; i++) {
-        csv_field_num(w, t_s, 10);
-        csv_field_int(w, i);
-        csv_field_num(w, rho[i], 10);
-        csv_row_end(w);
-    }
-}
-
-static void write_cavs(struct csv_writer *w, double t_s, const struct plant_view *v,
-                       const double *u, const bool *sensing)
-{
-    for (int k = 0; k < v->n_cavs; k++) {
-        csv_field_num(w, t_s, 10);
-        csv_field_int(w, v->cavs[k].id);
-        csv_field_str(w, cav_type_name(v->cavs[k].type));
-        csv_field_num(w, v->cavs[k].y_km, 10);
-        csv_field_num(w, v->cavs[k].v_kmh, 10);
-        csv_field_num(w, u[k], 10);
-        csv_field_int(w, sensing[k]);
-        csv_row_end(w);
-    }
-}
-
-static void write_wave(struct csv_writer *w, double t_s, int id, int tail, int head, double z_km,
-                       double rho_c, const char *source)
-{
-    csv_field_num(w, t_s, 10);
-    csv_field_int(w, id);
-    csv_field_int(w, tail);
-    csv_field_int(w, head);
-    csv_field_num(w, z_km, 10);
-    csv_field_num(w, rho_c, 10);
-    csv_field_str(w, source);
-    csv_row_end(w);
-}
-
-static void write_waves(struct csv_writer *w, double t_s, const struct plant_view *v,
-                        const struct tracker *tr)
-{
-    for (int k = 0; k < v->n_waves; k++)
-        write_wave(w, t_s, v->waves[k].id, v->waves[k].tail_cell, v->waves[k].head_cell,
-                   v->waves[k].head_km, v->waves[k].rho_c, "plant");
-    for (int k = 0; k < tr->n; k++)
-        write_wave(w, t_s, tr->w[k].id, tr->w[k].tail_cell, tr->w[k].head_cell, tr->w[k].z_km,
-                   tr->w[k].rho_c, "tracker");
-}
-
-/* The second guard of max_output_mb (the first, run_output_check_size,
- * refuses a run whose size must pass it): after a step's rows, the tables
- * together against the limit.  Only whole rows are ever written, so a run
- * stopped here leaves whole rows.  CAV_OK, or CAV_EIO naming the largest
- * table. */
-static int output_guard(const struct run_outputs *out, const struct params *p, double t_s,
-                        struct diag *d)
-{
-    struct csv_writer *const w[4] = {out->density, out->estimate, out->cavs, out->waves};
-    double total = 0.0, most = -1.0;
-    const char *largest = NULL;
-    for (int k = 0; k < 4; k++) {
-        long pos = w[k] && w[k]->f ? ftell(w[k]->f) : -1;
-        if (pos < 0)
-            continue;
-        total += (double)pos;
-        if ((double)pos > most) {
-            most = (double)pos;
-            largest = w[k]->path;
-        }
-    }
-    if (total <= p->max_output_mb * 1e6)
-        return CAV_OK;
-    return diag_set(d, CAV_EIO, largest, 0, "max_output_mb",
-                    "the run's tables passed the output limit of %g MB at t = %g s: stopped, "
-                    "whole rows kept (--set max_output_mb=N to allow more)",
-                    p->max_output_mb, t_s);
 }
 
 /* Each sensing CAV's cells go to o (a cell two CAVs cover twice). */
@@ -312,21 +229,14 @@ static int control_speeds(bool control, const struct params *p, double t_s, stru
     return n;
 }
 
-/* Step 6: this step's rows of the tables asked for, then the size limit. */
-static int write_rows(const struct run_outputs *out, const struct params *p, double t_s,
+/* Step 6: this step's state to the sink (the tables' rows, io/run_output.h). */
+static int write_rows(const struct step_sink *out, const struct params *p, double t_s,
                       const struct loop *L, struct diag *d)
 {
     if (!out)
         return CAV_OK;
-    if (out->density)
-        write_cells(out->density, t_s, L->v.rho, L->v.n_cells);
-    if (out->estimate)
-        write_cells(out->estimate, t_s, L->o.est.rho, L->v.n_cells);
-    if (out->cavs)
-        write_cavs(out->cavs, t_s, &L->v, L->w.u_kmh, L->w.sensing);
-    if (out->waves)
-        write_waves(out->waves, t_s, &L->v, &L->tr);
-    return output_guard(out, p, t_s, d);
+    const struct step_record r = {t_s, &L->v, L->o.est.rho, L->w.u_kmh, L->w.sensing, &L->tr};
+    return out->step(out->ctx, p, &r, d);
 }
 
 /* The speeds and sensing flags go to the plant (through the channel's uplink, if any). */
@@ -383,7 +293,7 @@ struct experiment_session {
                               acting from the actuators' gaps */
     enum control_case c;
     bool control;
-    const struct run_outputs *out;
+    const struct step_sink *out;
     int step;      /* the step the state is at, 0..n_steps */
     bool failed;   /* a stage failed: only finish (refused) and close remain */
     double sq_err; /* sum of squared estimation errors so far */
@@ -407,7 +317,7 @@ static int session_sense(struct experiment_session *s, struct diag *d)
 }
 
 int experiment_session_open(const struct params *p, const struct draw *dr, enum control_case c,
-                            const struct plant_factory *pf, const struct run_outputs *out,
+                            const struct plant_factory *pf, const struct step_sink *out,
                             struct experiment_session **sp, struct diag *d)
 {
     struct experiment_session *s = calloc(1, sizeof *s);
@@ -598,7 +508,7 @@ const struct tracker *experiment_session_tracker(const struct experiment_session
 }
 
 int experiment_run(const struct params *p, const struct draw *dr, enum control_case c,
-                   const struct plant_factory *pf, const struct run_outputs *out,
+                   const struct plant_factory *pf, const struct step_sink *out,
                    struct run_result *res, struct diag *d)
 {
     struct experiment_session *s;
@@ -610,133 +520,4 @@ int experiment_run(const struct params *p, const struct draw *dr, enum control_c
         rc = experiment_session_finish(s, res, d);
     experiment_session_close(s);
     return rc;
-}
-
-double experiment_removable_ratio(double tts, double tts_unc, double tts_free)
-{
-    double denom = tts_unc - tts_free;
-    if (!(denom >= EXPERIMENT_REMOVABLE_MIN_VEH_H)) /* also NaN inputs */
-        return NAN;
-    return (tts - tts_free) / denom;
-}
-
-/* The plant alone, nobody commanded: TTS is all the no-control case
- * yields when nothing else is wanted (no observer, tracker or outputs). */
-static int run_plant_only(const struct params *p, const struct draw *dr,
-                          const struct plant_factory *pf, double *tts, struct diag *d)
-{
-    struct plant plant = {0};
-    struct plant_view v = {0};
-    const struct plant_command nobody = {0, NULL, NULL, NULL, 0, NULL};
-    int rc = pf->open(pf->ctx, p, dr, &plant, d);
-    if (rc != CAV_OK)
-        return rc;
-    for (int step = 0; step < p->n_steps && rc == CAV_OK; step++) {
-        if ((rc = plant.ops->observe(plant.impl, &v, d)) == CAV_OK &&
-            (rc = plant.ops->command(plant.impl, &nobody, d)) == CAV_OK)
-            rc = plant.ops->advance(plant.impl, d);
-    }
-    if (rc == CAV_OK && (rc = plant.ops->observe(plant.impl, &v, d)) == CAV_OK)
-        *tts = v.tts_veh_h;
-    plant.ops->destroy(plant.impl);
-    return rc;
-}
-
-int experiment_free_tts(const struct params *p, const struct draw *dr,
-                        const struct plant_factory *pf, double *tts, struct diag *d)
-{
-    struct draw free_dr; /* shares dr's arrays: never released */
-    draw_without_waves(dr, &free_dr);
-    *tts = 0.0;
-    /* on the network the controlled runs have (SUMO: one edge per sign for
-       a controller with signs), nobody commanded, no limit shown */
-    struct params fp = *p;
-    const struct controller_ops *ctl = controller_find(p->controller);
-    fp.use_signs = ctl && ctl->signs;
-    return run_plant_only(&fp, &free_dr, pf, tts, d);
-}
-
-void experiment_ratios(enum control_case c, const struct experiment_refs *refs,
-                       struct experiment_measurement *m)
-{
-    m->tts_unc_veh_h = refs->tts_unc_veh_h;
-    m->tts_free_veh_h = refs->tts_free_veh_h;
-    m->delay_ratio = c == CASE_NONE ? 1.0
-                                    : experiment_delay_ratio(m->res.tts_veh_h, refs->tts_unc_veh_h,
-                                                             m->res.tts_min_veh_h);
-    /* case none: tts == tts_unc, so exactly 1 where defined */
-    m->removable_ratio =
-        experiment_removable_ratio(m->res.tts_veh_h, refs->tts_unc_veh_h, refs->tts_free_veh_h);
-    m->fuel_ratio = experiment_plain_ratio(m->res.fuel_kg, refs->fuel_unc_kg);
-    m->co2_ratio = experiment_plain_ratio(m->res.co2_kg, refs->co2_unc_kg);
-}
-
-void experiment_refs_take_unc(struct experiment_refs *refs, const struct run_result *res)
-{
-    refs->have_unc = true;
-    refs->tts_unc_veh_h = res->tts_veh_h;
-    refs->fuel_unc_kg = res->fuel_kg;
-    refs->co2_unc_kg = res->co2_kg;
-}
-
-/* Label the next run of pf "prefix/what", or "what" without a prefix. */
-static int label_next(const struct plant_factory *pf, const char *prefix, const char *what,
-                      struct diag *d)
-{
-    if (!prefix)
-        return plant_factory_label(pf, what, d);
-    char label[256];
-    snprintf(label, sizeof label, "%s/%s", prefix, what);
-    return plant_factory_label(pf, label, d);
-}
-
-int experiment_measure_refs(const struct params *p, const struct draw *dr, enum control_case c,
-                            const struct plant_factory *pf, const char *label_prefix,
-                            struct experiment_refs *refs, struct experiment_measurement *m,
-                            struct diag *d)
-{
-    int rc = CAV_OK;
-    if (c == CASE_NONE)
-        experiment_refs_take_unc(refs, &m->res);
-    if (!refs->have_unc) {
-        struct run_result unc;
-        if ((rc = label_next(pf, label_prefix, "none", d)) == CAV_OK &&
-            (rc = experiment_run(p, dr, CASE_NONE, pf, NULL, &unc, d)) == CAV_OK)
-            experiment_refs_take_unc(refs, &unc);
-    }
-    if (rc == CAV_OK && !refs->have_free) {
-        if ((rc = label_next(pf, label_prefix, "nowaves", d)) == CAV_OK &&
-            (rc = experiment_free_tts(p, dr, pf, &refs->tts_free_veh_h, d)) == CAV_OK)
-            refs->have_free = true;
-    }
-    if (rc == CAV_OK)
-        experiment_ratios(c, refs, m);
-    return rc;
-}
-
-int experiment_label_run(const struct plant_factory *pf, const char *label_prefix,
-                         enum control_case c, struct diag *d)
-{
-    return label_next(pf, label_prefix, control_case_name(c), d);
-}
-
-int experiment_measure_labelled(const struct params *p, const struct draw *dr, enum control_case c,
-                                const struct plant_factory *pf, const struct run_outputs *out,
-                                const char *label_prefix, struct experiment_refs *refs,
-                                struct experiment_measurement *m, struct diag *d)
-{
-    int rc = label_next(pf, label_prefix, control_case_name(c), d);
-    if (rc == CAV_OK)
-        rc = experiment_run(p, dr, c, pf, out, &m->res, d);
-    if (rc == CAV_OK)
-        rc = experiment_measure_refs(p, dr, c, pf, label_prefix, refs, m, d);
-    return rc;
-}
-
-int experiment_measure(const struct params *p, const struct draw *dr, enum control_case c,
-                       const struct plant_factory *pf, const struct run_outputs *out,
-                       struct experiment_refs *refs, struct experiment_measurement *m,
-                       struct diag *d)
-{
-    return experiment_measure_labelled(p, dr, c, pf, out, NULL, refs, m, d);
 }

@@ -4,9 +4,10 @@
  *
  * experiment_run() owns the loop of plant.h: observe, measure, estimate,
  * trigger, control, command, advance; it accumulates TTS, messages and the
- * reconstruction error, and optionally streams the per-step tables
- * (density, estimate, cavs, waves) to CSV.  It knows nothing about which
- * plant it drives: a plant_factory opens one for a (params, draw) pair.
+ * reconstruction error, and optionally hands each step to a sink (the
+ * per-step tables density, estimate, cavs, waves: io/run_output.h).  It
+ * knows nothing about which plant it drives: a plant_factory opens one for
+ * a (params, draw) pair.
  */
 #ifndef CAVSIM_EXPERIMENT_H
 #define CAVSIM_EXPERIMENT_H
@@ -20,13 +21,28 @@
 #include "core/params.h"
 #include "plant/plant.h"
 
-/* Per-step CSV outputs; any may be NULL. */
-struct run_outputs {
-    struct csv_writer *density;  /* t_s,cell,rho_veh_per_km           */
-    struct csv_writer *estimate; /* t_s,cell,rho_hat                  */
-    struct csv_writer *cavs;     /* t_s,id,type,y_km,v_kmh,u_kmh,sensing */
-    struct csv_writer *waves;    /* t_s,wave,tail_cell,head_cell,head_km,rho_c,source
-                                    (source: plant = ground truth, tracker = estimated) */
+struct tracker;
+
+/* One step's state as the per-step tables see it, at t_s after the control
+ * (stage 5): the pointers are the run's, valid during the call. */
+struct step_record {
+    double t_s;                 /* s                                        */
+    const struct plant_view *v; /* truth, CAVs, the plant's waves           */
+    const double *rho_hat;      /* [v->n_cells] the estimate, veh/km        */
+    const double *u_kmh;        /* [v->n_cavs] the speeds commanded         */
+    const bool *sensing;        /* [v->n_cavs] each CAV reporting at t      */
+    const struct tracker *tr;   /* the tracked waves                        */
+};
+
+/*
+ * Where a run's steps go (the per-step tables: io/run_output.h's
+ * run_outputs_sink writes their rows).  step is called once per step, with
+ * the run's parameters; an error it returns stops the run (e.g. the output
+ * limit).  A NULL sink: nothing written.
+ */
+struct step_sink {
+    int (*step)(void *ctx, const struct params *p, const struct step_record *r, struct diag *d);
+    void *ctx;
 };
 
 struct run_result {
@@ -47,7 +63,7 @@ struct run_result {
  * already written stay written.
  */
 int experiment_run(const struct params *p, const struct draw *dr, enum control_case c,
-                   const struct plant_factory *pf, const struct run_outputs *out,
+                   const struct plant_factory *pf, const struct step_sink *out,
                    struct run_result *res, struct diag *d);
 
 /*
@@ -68,13 +84,12 @@ int experiment_run(const struct params *p, const struct draw *dr, enum control_c
  * the next step or close.
  */
 struct experiment_session;
-struct tracker;
 
 /* Open the plant pf makes for (p, dr) and the estimator and controller on
  * it; *s is NULL on error (nothing left open).  p, dr, pf and out must
  * outlive the session. */
 int experiment_session_open(const struct params *p, const struct draw *dr, enum control_case c,
-                            const struct plant_factory *pf, const struct run_outputs *out,
+                            const struct plant_factory *pf, const struct step_sink *out,
                             struct experiment_session **s, struct diag *d);
 /* One T; CAV_EINVAL at the end or after an error. */
 int experiment_session_step(struct experiment_session *s, struct diag *d);
@@ -184,7 +199,7 @@ struct experiment_measurement {
  * code; rows already written stay written.
  */
 int experiment_measure(const struct params *p, const struct draw *dr, enum control_case c,
-                       const struct plant_factory *pf, const struct run_outputs *out,
+                       const struct plant_factory *pf, const struct step_sink *out,
                        struct experiment_refs *refs, struct experiment_measurement *m,
                        struct diag *d);
 
@@ -192,7 +207,7 @@ int experiment_measure(const struct params *p, const struct draw *dr, enum contr
  * "none" and "nowaves" for the references): a sweep names its runs by grid
  * point and draw.  NULL: the case name alone, as experiment_measure. */
 int experiment_measure_labelled(const struct params *p, const struct draw *dr, enum control_case c,
-                                const struct plant_factory *pf, const struct run_outputs *out,
+                                const struct plant_factory *pf, const struct step_sink *out,
                                 const char *label_prefix, struct experiment_refs *refs,
                                 struct experiment_measurement *m, struct diag *d);
 

@@ -1,5 +1,13 @@
 /*
  * run_output.c - the files of one run directory (see run_output.h).
+ *
+ * Its divisions, in order:
+ *   the per-step tables   their headers and the rows the step sink
+ *                         (experiment.h) hands over, with the output limit
+ *   the run directory     the four tables opened and closed
+ *   the run record        params.ini's #@run lines, written and read back
+ *   the output directory  DIR written into a temporary and swapped in whole
+ *   the temporaries' locks
  */
 #define _DEFAULT_SOURCE   /* mkdir modes on older libcs */
 #define _XOPEN_SOURCE 700 /* nftw */
@@ -21,6 +29,7 @@
 #include "util/diag.h"
 #include "util/safefile.h"
 #include "util/version.h"
+#include "estimation/tracker.h"
 
 static const char *const table_name[4] = {"density.csv", "estimate.csv", "cavs.csv", "waves.csv"};
 static const char *const density_cols[] = {"t_s", "cell", "rho_veh_per_km", NULL};
@@ -39,6 +48,110 @@ static int join(char *out, size_t size, const char *dir, const char *name, struc
         return diag_set(d, CAV_EIO, dir, 0, NULL, "path too long");
     return CAV_OK;
 }
+
+/* ---- the per-step tables: their rows, from the step sink ---- */
+
+static void write_cells(struct csv_writer *w, double t_s, const double *rho, int n)
+{
+    for (int i = 0; i < n; i++) {
+        csv_field_num(w, t_s, 10);
+        csv_field_int(w, i);
+        csv_field_num(w, rho[i], 10);
+        csv_row_end(w);
+    }
+}
+
+static void write_cavs(struct csv_writer *w, double t_s, const struct plant_view *v,
+                       const double *u, const bool *sensing)
+{
+    for (int k = 0; k < v->n_cavs; k++) {
+        csv_field_num(w, t_s, 10);
+        csv_field_int(w, v->cavs[k].id);
+        csv_field_str(w, cav_type_name(v->cavs[k].type));
+        csv_field_num(w, v->cavs[k].y_km, 10);
+        csv_field_num(w, v->cavs[k].v_kmh, 10);
+        csv_field_num(w, u[k], 10);
+        csv_field_int(w, sensing[k]);
+        csv_row_end(w);
+    }
+}
+
+static void write_wave(struct csv_writer *w, double t_s, int id, int tail, int head, double z_km,
+                       double rho_c, const char *source)
+{
+    csv_field_num(w, t_s, 10);
+    csv_field_int(w, id);
+    csv_field_int(w, tail);
+    csv_field_int(w, head);
+    csv_field_num(w, z_km, 10);
+    csv_field_num(w, rho_c, 10);
+    csv_field_str(w, source);
+    csv_row_end(w);
+}
+
+static void write_waves(struct csv_writer *w, double t_s, const struct plant_view *v,
+                        const struct tracker *tr)
+{
+    for (int k = 0; k < v->n_waves; k++)
+        write_wave(w, t_s, v->waves[k].id, v->waves[k].tail_cell, v->waves[k].head_cell,
+                   v->waves[k].head_km, v->waves[k].rho_c, "plant");
+    for (int k = 0; k < tr->n; k++)
+        write_wave(w, t_s, tr->w[k].id, tr->w[k].tail_cell, tr->w[k].head_cell, tr->w[k].z_km,
+                   tr->w[k].rho_c, "tracker");
+}
+
+/* The second guard of max_output_mb (the first, run_output_check_size,
+ * refuses a run whose size must pass it): after a step's rows, the tables
+ * together against the limit.  Only whole rows are ever written, so a run
+ * stopped here leaves whole rows.  CAV_OK, or CAV_EIO naming the largest
+ * table. */
+static int output_guard(const struct run_outputs *out, const struct params *p, double t_s,
+                        struct diag *d)
+{
+    struct csv_writer *const w[4] = {out->density, out->estimate, out->cavs, out->waves};
+    double total = 0.0, most = -1.0;
+    const char *largest = NULL;
+    for (int k = 0; k < 4; k++) {
+        long pos = w[k] && w[k]->f ? ftell(w[k]->f) : -1;
+        if (pos < 0)
+            continue;
+        total += (double)pos;
+        if ((double)pos > most) {
+            most = (double)pos;
+            largest = w[k]->path;
+        }
+    }
+    if (total <= p->max_output_mb * 1e6)
+        return CAV_OK;
+    return diag_set(d, CAV_EIO, largest, 0, "max_output_mb",
+                    "the run's tables passed the output limit of %g MB at t = %g s: stopped, "
+                    "whole rows kept (--set max_output_mb=N to allow more)",
+                    p->max_output_mb, t_s);
+}
+
+/* The sink of run_outputs_sink: the step's rows of the tables asked for,
+ * then the size limit. */
+static int outputs_step(void *ctx, const struct params *p, const struct step_record *r,
+                        struct diag *d)
+{
+    const struct run_outputs *out = ctx;
+    if (out->density)
+        write_cells(out->density, r->t_s, r->v->rho, r->v->n_cells);
+    if (out->estimate)
+        write_cells(out->estimate, r->t_s, r->rho_hat, r->v->n_cells);
+    if (out->cavs)
+        write_cavs(out->cavs, r->t_s, r->v, r->u_kmh, r->sensing);
+    if (out->waves)
+        write_waves(out->waves, r->t_s, r->v, r->tr);
+    return output_guard(out, p, r->t_s, d);
+}
+
+struct step_sink run_outputs_sink(struct run_outputs *o)
+{
+    return (struct step_sink){outputs_step, o};
+}
+
+/* ---- the run directory ---- */
 
 int run_dir_open(struct run_dir *rd, const char *dir, struct diag *d)
 {
@@ -72,6 +185,7 @@ int run_dir_open(struct run_dir *rd, const char *dir, struct diag *d)
     rd->out.estimate = &rd->w[1];
     rd->out.cavs = &rd->w[2];
     rd->out.waves = &rd->w[3];
+    rd->sink = run_outputs_sink(&rd->out);
     return CAV_OK;
 fail:
     for (int k = 0; k < rd->n_open; k++)

@@ -4,7 +4,8 @@
  *
  * run_dir_open() makes DIR (like mkdir -p), creates density.csv,
  * estimate.csv, cavs.csv and waves.csv with their headers and fills a
- * struct run_outputs whose writers experiment_run() streams rows into.
+ * struct run_outputs with its step sink (run_outputs_sink), through which
+ * experiment_run() hands over each step and the rows are written.
  * A table whose writes fail (a full disk) is cut to its whole rows when
  * closed, and the error names it with strerror.  summary.csv is written
  * last, only by a run that finished (an old one is removed when the tables
@@ -28,14 +29,32 @@
 
 #define RUN_DIR_PATH_MAX 4096
 
-/* An open run directory.  The struct must not move while open: out points
- * into it. */
+/* The per-step tables of a run; any may be NULL. */
+struct run_outputs {
+    struct csv_writer *density;  /* t_s,cell,rho_veh_per_km           */
+    struct csv_writer *estimate; /* t_s,cell,rho_hat                  */
+    struct csv_writer *cavs;     /* t_s,id,type,y_km,v_kmh,u_kmh,sensing */
+    struct csv_writer *waves;    /* t_s,wave,tail_cell,head_cell,head_km,rho_c,source
+                                    (source: plant = ground truth, tracker = estimated) */
+};
+
+/*
+ * The sink (experiment.h) that writes each step's rows into o's tables,
+ * then checks the tables together against p->max_output_mb (CAV_EIO naming
+ * the largest past it: only whole rows are ever written).  o must outlive
+ * the runs it is given to.
+ */
+struct step_sink run_outputs_sink(struct run_outputs *o);
+
+/* An open run directory.  The struct must not move while open: out and
+ * sink point into it. */
 struct run_dir {
     char dir[RUN_DIR_PATH_MAX];
     char path[4][RUN_DIR_PATH_MAX]; /* density, estimate, cavs, waves */
     struct csv_writer w[4];
     int n_open;             /* writers opened so far          */
     struct run_outputs out; /* points at w[]                  */
+    struct step_sink sink;  /* writes into out: pass &sink to a run */
 };
 
 /*
