@@ -48,7 +48,7 @@ static int job_draw(const struct scenario *s, const struct sweep_grid *g, struct
 
 /* Run job idx and write its rows (one per grid case) to w.  The draw
  * without waves runs first (case none, no row of its own), then the grid's
- * cases, none first (scenario.c requires it), each measured against the
+ * cases, none first (the scenario reader requires it), each measured against the
  * draw's references (experiment_measure).  With a reuse slot (NULL: none),
  * the runs it holds for this draw are not run again; their rows say
  * wall_s 0. */

@@ -3,7 +3,7 @@
  *
  * Every number the model, the random draw, the estimator and the
  * controller use lives here, in the units given beside it.  A params is
- * filled by the scenario reader (scenario.c), checked once by
+ * filled by the scenario reader (src/io/scenario_load.c), checked once by
  * params_check(), and then shared read-only by every run that uses it.
  * Densities are per km over both lanes, flows veh/h over both lanes.
  */

@@ -18,7 +18,7 @@ FUZZ_CC      ?= clang
 FUZZ_SECONDS ?= 60
 FUZZ_BUILD   ?= build-fuzz
 FUZZ_TARGETS  = scenario override csv sweep_rows
-FUZZ_SRCS     = src/io/scenario.c src/core/params.c src/util/diag.c src/util/decimal.c \
+FUZZ_SRCS     = $(wildcard src/io/scenario*.c) src/core/params.c src/util/diag.c src/util/decimal.c \
                 src/util/safefile.c src/util/csvio.c src/batch/sweep_rows.c \
                 src/batch/sweep_channel.c src/io/result_columns.c \
                 src/core/corridor.c $(wildcard src/control/controller*.c) \
