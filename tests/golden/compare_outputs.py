@@ -4,11 +4,13 @@
 
 Every file must exist in both and be byte-identical once the fields that
 name the build or the wall clock are set aside: the CSV columns wall_s and
-cavsim_version (and *.meta's), the version/commit in params.ini's first
-line, and stderr.txt (timings, progress).  Prints each difference and
+cavsim_version, a sweep's row order (rows arrive as jobs finish), *.meta's
+command line and build, the version/commit in params.ini's first line,
+*.lock (a pid) and stderr.txt (timings, progress).  Prints each difference and
 exits 1 if there is any, else prints how many files matched."""
 import csv, os, re, sys
 
+VOLATILE_META = ("command=", "cavsim_commit=", "cavsim_version=")
 VOLATILE_COLUMNS = {"wall_s", "cavsim_version", "version", "commit"}
 BUILD_TEXT = re.compile(r"cavsim [0-9.]+ \(commit [0-9a-f]+(-dirty)?\)|[0-9]+\.[0-9]+ [0-9a-f]{12}(-dirty)?")
 
@@ -19,7 +21,10 @@ def normalised(path):
     if path.endswith(".csv") and text and not text.startswith("#"):
         rows = list(csv.reader(text.splitlines()))
         keep = [i for i, h in enumerate(rows[0]) if h not in VOLATILE_COLUMNS]
-        return "\n".join(",".join(r[i] for i in keep if i < len(r)) for r in rows)
+        body = sorted(",".join(r[i] for i in keep if i < len(r)) for r in rows[1:])
+        return "\n".join([",".join(rows[0][i] for i in keep)] + body)  # a sweep's rows come in finishing order
+    if path.endswith(".meta"):
+        return "\n".join(l for l in text.splitlines() if not l.startswith(VOLATILE_META))
     return BUILD_TEXT.sub("BUILD", text)
 
 
@@ -28,7 +33,7 @@ def files(top):
     for d, _, names in os.walk(top):
         for n in names:
             rel = os.path.relpath(os.path.join(d, n), top)
-            if rel != "stderr.txt":
+            if rel != "stderr.txt" and not rel.endswith(".lock"):
                 found.add(rel)
     return found
 
