@@ -10,6 +10,10 @@
 #include "core/params.h"
 #include "util/diag.h"
 
+/* In a help text: the names of the registered controllers (the registry,
+ * built-in ones and plug-ins), put in when the help is printed. */
+#define CLI_HELP_CONTROLLERS "@controllers@"
+
 #define RUN_LIKE (CLI_BIT(CLI_RUN) | CLI_BIT(CLI_COMPARE))
 #define SCENARIO_CMDS (RUN_LIKE | CLI_BIT(CLI_SWEEP))
 #define PLANT_CMDS (SCENARIO_CMDS | CLI_BIT(CLI_CALIBRATE))
@@ -30,7 +34,7 @@ const struct cli_option cli_options[CLI_OPT_COUNT] = {
                           "observer=O: paper (default) or enkf, the ensemble Kalman filter"},
     [CLI_OPT_CONTROLLER] = {"controller", "NAME", "controller", SCENARIO_CMDS, false, false,
                             "controller=NAME: the controller that acts on the actuators, one\n"
-                            "of " CONTROLLERS_LIST " (default paper;\n"
+                            "of " CLI_HELP_CONTROLLERS " (default paper;\n"
                             "docs/MODEL.md; followerstopper and pi_sat on SUMO only)"},
     [CLI_OPT_SET] = {"set", "key=value", "", SCENARIO_CMDS, false, false,
                      "any scenario key (bare name, e.g. sigma=40, or section.key); a\n"
@@ -201,14 +205,27 @@ int cli_usage_error(enum cli_command cmd, const char *fmt, const char *arg)
 
 #define HELP_COLUMN 24 /* where an option's help begins */
 
+/* o's help with CLI_HELP_CONTROLLERS replaced by the registered names. */
+static const char *help_text(const struct cli_option *o, char *buf, size_t size)
+{
+    const char *at = strstr(o->help, CLI_HELP_CONTROLLERS);
+    if (!at)
+        return o->help;
+    char names[512];
+    controller_names(names, sizeof names);
+    snprintf(buf, size, "%.*s%s%s", (int)(at - o->help), o->help, names,
+             at + strlen(CLI_HELP_CONTROLLERS));
+    return buf;
+}
+
 /* "  --name VALUE   help", continuation lines under the help. */
 static void help_option(FILE *f, const struct cli_option *o)
 {
-    char head[64];
+    char head[64], text[2048];
     snprintf(head, sizeof head, "--%s%s%s", o->name, o->value ? " " : "", o->value ? o->value : "");
     int used = fprintf(f, "  %s", head);
     fprintf(f, "%*s", used < HELP_COLUMN - 1 ? HELP_COLUMN - used : 1, "");
-    for (const char *p = o->help; *p; p++) {
+    for (const char *p = help_text(o, text, sizeof text); *p; p++) {
         fputc(*p, f);
         if (*p == '\n')
             fprintf(f, "%*s", HELP_COLUMN, "");

@@ -1,7 +1,8 @@
 /*
  * controller.c - what every controller shares (see controller.h): the
  * speed of eq. (um), rho_bar, when an actuator acts as a bottleneck, and
- * the registry of the controllers by name.
+ * the opening of a controller on a plant (the registry by name is
+ * controller_registry.c).
  */
 #include "control/controller.h"
 
@@ -68,14 +69,6 @@ bool controller_acts_as_bottleneck(const struct params *p, double u_kmh, double 
     return u_kmh < p->v_kmh && v_kmh >= u_kmh - 1.0;
 }
 
-/* The registry: one line per controller. */
-static const struct controller_ops *const registry[] = {
-    &controller_paper_ops,  &controller_jad_ops, &controller_followerstopper_ops,
-    &controller_pi_sat_ops, &controller_vsl_ops,
-};
-
-#define N_CONTROLLERS ((int)(sizeof registry / sizeof registry[0]))
-
 /* ops refused on a plant without the actuators' local view. */
 static int refuse_without_view(const struct controller_ops *ops, struct diag *d)
 {
@@ -103,45 +96,11 @@ int controller_open_on(const struct controller_ops *ops, const struct params *p,
     *state = NULL;
     if (ops->needs_local_view && !has_local_view)
         return refuse_without_view(ops, d);
-    return ops->open(p, dr, state, d);
-}
-
-const struct controller_ops *controller_find(const char *name)
-{
-    for (int k = 0; k < N_CONTROLLERS; k++)
-        if (name && strcmp(registry[k]->name, name) == 0)
-            return registry[k];
-    return NULL;
-}
-
-const struct controller_ops *controller_find_variant(const char *variant)
-{
-    if (!variant || strlen(variant) >= CONTROLLER_VARIANT_MAX)
-        return NULL;
-    char name[CONTROLLER_VARIANT_MAX];
-    size_t n = strcspn(variant, "+");
-    memcpy(name, variant, n);
-    name[n] = '\0';
-    for (const char *part = variant + n; *part == '+'; part += n) {
-        part++;
-        n = strcspn(part, "+");
-        const char *eq = memchr(part, '=', n);
-        if (!eq || eq == part || eq == part + n - 1)
-            return NULL;
-    }
-    return controller_find(name);
-}
-
-void controller_names(char *buf, size_t size)
-{
-    size_t used = 0;
-    if (size == 0)
-        return;
-    buf[0] = '\0';
-    for (int k = 0; k < N_CONTROLLERS && used < size; k++) {
-        int n = snprintf(buf + used, size - used, "%s%s", k ? ", " : "", registry[k]->name);
-        if (n < 0)
-            break;
-        used += (size_t)n;
-    }
+    const void *block = controller_block(p, ops);
+    if (!block)
+        return diag_set(d, CAV_EINVAL, NULL, 0, "controller",
+                        "the parameters were made before controller '%s' was registered "
+                        "(register it before loading the scenario)",
+                        ops->name);
+    return ops->open(ops, p, block, dr, state, d);
 }

@@ -25,17 +25,18 @@
  *     hold the road closed.  These need memory between steps: a
  *     controller_memory per CAV.
  *
- * Controllers as plug-ins (the strategy tables of STYLE.md, like
+ * Controllers as plug-ins (a small table of function pointers, like
  * plant_ops): a controller is a struct controller_ops chosen by name (the
- * scenario key `controller`, controller_find).  The loop owned by the
+ * scenario key `controller`, controller_find), with its own keys and
+ * parameter block ("controllers as plug-ins" below).  The loop owned by the
  * caller (experiment.c) is, per run:
- *     ops->open(p, dr, &state, d)                once, on the run's (p, dr)
+ *     ops->open(ops, p, block, dr, &state, d)    once, on the run's (p, dr)
  *     ops->step(state, &in, u, focus)            every step under control
  *     ops->close(state)                          at the end
  * The paper's law above is the implementation "paper"
  * (controller_paper.c: controller_compute and controller_remember, with the
- * guards' memory in its state).  Adding a controller is one file defining
- * its ops and one line in the registry (controller.c).
+ * guards' memory in its state); its keys are the scenario's [control]
+ * section, shared with the trigger and tracker, so its own table is empty.
  *
  * What a step reads is struct controller_input: the observer's estimate
  * (rho_hat, measured), the tracked waves (tr), the time, and the CAVs of
@@ -43,12 +44,10 @@
  * type CAV_ACTUATOR, the others it must leave at V.  A controller that
  * acts from an actuator's local view (its gap to the vehicle ahead and that
  * vehicle's speed, as FollowerStopper and PI with saturation do) reads it
- * from the same cavs[]: struct plant_cav does not carry it today, so such a
- * controller comes with two fields of struct plant_cav, filled by the
- * plants that can measure them (SUMO): gap_m, the bumper-to-bumper distance
- * to the leader in m (INFINITY: none ahead), and leader_v_kmh, the leader's
- * speed in km/h (NaN: none); a plant that cannot (the CTM) gives the
- * "none" values and such a controller is refused on it at open.
+ * from the same cavs[]: plant_cav.gap_m and leader_v_kmh, filled by a plant
+ * that can measure them (SUMO); a plant that cannot (the CTM) gives the
+ * "none" values (INFINITY, NaN), and such a controller
+ * (needs_local_view) is refused on it at open.
  *
  * Per step, owned by the paper's implementation (or a test):
  *     controller_compute(p, in, u, focus)       speeds and focus waves
@@ -143,18 +142,76 @@ void controller_remember(const struct params *p, const struct controller_input *
 /* ---- controllers as plug-ins ----------------------------------------- */
 
 /*
- * One controller.  p and dr given to open outlive the state (the run's);
- * open allocates the state (CAV_OK, or CAV_ENOMEM / CAV_EINVAL with d
- * filled, *state then NULL and nothing left allocated), close frees it
- * (NULL is fine).  step writes, for every
- * in->cavs[k], u_kmh[k] (>= V: not commanded) and focus_wave[k] (the id of
- * the wave it acts on, as controller_compute's, or CONTROLLER_NO_FOCUS),
- * both [in->n] owned by the caller; it returns the number of actuators
- * commanded below V.  A step never allocates.
+ * A controller describes itself (as SUMO's devices register their own
+ * options and GSL's step types carry their own parameters): its name, its
+ * keys, the size of its own parameter block, a check, and open / step /
+ * close.  Adding a controller is one file defining a struct controller_ops
+ * (a built-in one: and one line in controller_registry.c; a plug-in: one
+ * call, cavsim_register_controller in include/cavsim.h).
+ *
+ * Its keys: a scenario file sets them as "[NAME] key = value" (NAME the
+ * controller's name), an override as "id=value", a sweep variant as
+ * "NAME+id=value".  Each is a double or an int at an offset of the
+ * controller's own block (a struct of its own, private to its file); the
+ * block of every registered controller lives in struct params
+ * (params.controller_blocks, opaque there), so that a params copied is a
+ * whole run's parameters, and open is handed a pointer to its own.  The
+ * scenario reader (src/io/scenario_*.c) checks each value against the key's
+ * range and calls check for the relations among them; --keys, params.ini
+ * and --help list them from here.  A key at its default is not written to
+ * params.ini.
+ */
+enum controller_key_type {
+    CONTROLLER_KEY_DOUBLE, /* double at off */
+    CONTROLLER_KEY_INT     /* int at off    */
+};
+#define CONTROLLER_KEY_MIN_OPEN 1u /* the range excludes min */
+#define CONTROLLER_KEY_MAX_OPEN 2u /* the range excludes max */
+
+struct controller_key {
+    const char *key; /* its name in [NAME] of a file                          */
+    const char *id;  /* in --set, variants and diagnostics, unique among every
+                        scenario key ("fs_u_ms" for [followerstopper] u_ms); NULL: key */
+    enum controller_key_type type;
+    size_t off;       /* offset of the value in the block (offsetof)           */
+    double def;       /* its default (an int key: a whole number)              */
+    double min, max;  /* its range; INFINITY: no upper end                     */
+    unsigned flags;   /* CONTROLLER_KEY_MIN_OPEN, CONTROLLER_KEY_MAX_OPEN      */
+    const char *unit; /* "m/s", "km/h", ... or "" (a ratio, a count)           */
+    const char *help; /* one line, as --keys and params.ini print it, with its unit */
+};
+
+/*
+ * One controller.  The contract of each function:
+ *   check(p, block, d)   optional (NULL: none): the relations among its keys
+ *                        (each key's own range is the reader's) on the run's
+ *                        p; CAV_OK, or CAV_EINVAL with d->field its key's id
+ *                        and d->reason one line (keys of its own named by id
+ *                        in the reason are pointed at too, where they were set);
+ *   open(self, p, block, dr, state, d)   once per run: p, block (its own, in
+ *                        p) and dr outlive the state; allocates the state
+ *                        (CAV_OK; CAV_ENOMEM or CAV_EINVAL with d filled,
+ *                        *state then NULL and nothing left allocated).  self
+ *                        is this table (a plug-in's adapter reads app_data);
+ *   step(state, in, u_kmh, focus_wave)   every step under control: writes,
+ *                        for every in->cavs[k], u_kmh[k] (>= V: not commanded)
+ *                        and focus_wave[k] (may be NULL; the id of the wave it
+ *                        acts on, as controller_compute's, or
+ *                        CONTROLLER_NO_FOCUS), both [in->n] owned by the
+ *                        caller; returns the number of actuators commanded
+ *                        below V.  A step never allocates;
+ *   close(state)         at the end; frees the state (NULL is fine).
+ * The loop owned by the caller (experiment.c) is open once, step every
+ * step, close at the end; nothing is looked up by name inside it.
  */
 struct controller_ops {
-    const char *name; /* the value of the scenario key controller */
-    int (*open)(const struct params *p, const struct draw *dr, void **state, struct diag *d);
+    const char *name; /* the value of the scenario key controller, and its [section] */
+    const struct controller_key *keys; /* [n_keys], its own keys (NULL if none) */
+    int n_keys;
+    size_t block_size; /* bytes of its parameter block (<= CONTROLLER_BLOCK_MAX) */
+    int (*check)(const struct params *p, const void *block, struct diag *d);
+    int (*open)(const struct controller_ops *self, const struct params *p, const void *block,
+                const struct draw *dr, void **state, struct diag *d);
     int (*step)(void *state, const struct controller_input *in, double *u_kmh, int *focus_wave);
     void (*close)(void *state);
     /* it acts from the actuators' local view (plant_cav.gap_m,
@@ -166,7 +223,73 @@ struct controller_ops {
      * before any step: no limit anywhere.  experiment.c hands it to the
      * plant in struct plant_command. */
     const double *(*signs)(void *state, int *n_signs);
+    const void *app_data; /* the implementation's own (NULL for the built-in ones) */
 };
+
+/* ---- the registry (controller_registry.c) ------------------------------
+ *
+ * One registry per process, the deliberate exception to "no globals" that
+ * SQLite also makes for its VFS list (sqlite3_vfs_register): a controller
+ * is code, and code is process-wide.  The built-in controllers are in it
+ * from the start, in a fixed order (paper, jad, followerstopper, pi_sat,
+ * vsl); controller_register appends, under a mutex, and entries are never
+ * removed or moved, so readers need no lock.  Register before loading the
+ * scenarios that use a controller: a struct params made earlier holds no
+ * block for it (its open is then refused, naming it).
+ */
+#define CONTROLLER_MAX 32        /* controllers, built-in ones included   */
+#define CONTROLLER_KEYS_MAX 96   /* keys of every controller together     */
+#define CONTROLLER_BLOCK_MAX 512 /* bytes of one controller's block       */
+#define CONTROLLER_NAME_MAX 32   /* a name, with its terminator           */
+
+/*
+ * Add ops (not copied: it, its keys and their strings must outlive the
+ * process) to the registry.  CAV_OK; CAV_EINVAL (d->field "controller")
+ * for a name already taken or not [a-z0-9_] of 1..31, a key id taken
+ * (by the scenario or another controller) or not a name, a default out of
+ * its range, a key outside block_size or misaligned, a block over
+ * CONTROLLER_BLOCK_MAX, no open/step/close; CAV_ENOMEM past CONTROLLER_MAX,
+ * CONTROLLER_KEYS_MAX or the blocks' room in struct params.  taken(id)
+ * (may be NULL) says whether a key id is the scenario's own.
+ */
+int controller_register(const struct controller_ops *ops, bool (*taken)(const char *id),
+                        struct diag *d);
+
+int controller_count(void);                        /* registered, built-in ones included */
+const struct controller_ops *controller_at(int i); /* 0 <= i < count, registry order   */
+/* The controller of that name, or NULL. */
+const struct controller_ops *controller_find(const char *name);
+/* Its index in the registry, or -1. */
+int controller_index(const struct controller_ops *ops);
+
+/* Its block in p (const and not), or NULL if p was made before ops was
+ * registered (controller_params_default did not give it one). */
+const void *controller_block(const struct params *p, const struct controller_ops *ops);
+void *controller_block_mut(struct params *p, const struct controller_ops *ops);
+
+/* Every registered controller's block in p at its keys' defaults (after
+ * params_default, which leaves the blocks zero). */
+void controller_params_default(struct params *p);
+
+/* Every registered controller's check on its block in p (the reader has
+ * checked each key's range): CAV_OK or the first failure. */
+int controller_params_check(const struct params *p, struct diag *d);
+
+/* Key k of ops in p as a double (an int key converted), and set (by a
+ * test or a tool; the scenario reader sets them through their offsets). */
+double controller_key_get(const struct params *p, const struct controller_ops *ops, int k);
+void controller_key_set(struct params *p, const struct controller_ops *ops, int k, double v);
+/* The key of that id among every controller's: *ops and *k, or false. */
+bool controller_key_find(const char *id, const struct controller_ops **ops, int *k);
+/* Every controller's keys as one list, in the registry's order (the
+ * scenario reader's index of them): how many, key `flat` of it (its
+ * controller, its index k in that table, the offset of its value in
+ * struct params), and the place of ops's first key in it (-1: unknown). */
+int controller_key_total(void);
+bool controller_key_at(int flat, const struct controller_ops **ops, int *k, size_t *params_off);
+int controller_key_first(const struct controller_ops *ops);
+/* A key's id (its key when the table gives none). */
+const char *controller_key_id(const struct controller_key *key);
 
 /* ---- vsl: SPECIALIST (Hegyi et al. 2008; docs/MODEL.md section 15) ---- */
 
@@ -192,22 +315,24 @@ struct vsl_fronts {
     double zone_km;     /* the least zone that lasts that long: t_resolve (v_lim - s_tail) */
 };
 
-/* The fronts of a jam of jam_km between states rho1 and rho2 (see above). */
-void controller_vsl_fronts(const struct params *p, double rho1, double rho2, double jam_km,
-                           struct vsl_fronts *f);
+/* The fronts of a jam of jam_km between states rho1 and rho2 (see above)
+ * under a limit of v_lim_kmh (vsl's key vsl_speed_kmh). */
+void controller_vsl_fronts(const struct params *p, double v_lim_kmh, double rho1, double rho2,
+                           double jam_km, struct vsl_fronts *f);
 
-/* The implementations (one file each) and the registry of them. */
+/* The built-in implementations (one file each; the registry lists them). */
 extern const struct controller_ops controller_paper_ops; /* controller_paper.c */
 extern const struct controller_ops controller_jad_ops;   /* controller_jad.c   */
 extern const struct controller_ops
     controller_followerstopper_ops;                       /* controller_followerstopper.c */
 extern const struct controller_ops controller_pi_sat_ops; /* controller_pi_sat.c */
+extern const struct controller_ops controller_vsl_ops;    /* controller_vsl.c   */
 
 /*
- * ops->open on (p, dr) for a run on a plant that has (has_local_view) or
- * has not the actuators' local view: a controller that needs it is
- * refused on a plant without (CAV_EINVAL, field "controller", one line
- * saying why), else as ops->open.
+ * ops->open on (p, its block, dr) for a run on a plant that has
+ * (has_local_view) or has not the actuators' local view: a controller that
+ * needs it is refused on a plant without (CAV_EINVAL, field "controller",
+ * one line saying why), one without a block in p too, else as ops->open.
  */
 int controller_open_on(const struct controller_ops *ops, const struct params *p,
                        const struct draw *dr, bool has_local_view, void **state, struct diag *d);
@@ -222,25 +347,19 @@ int controller_open_on(const struct controller_ops *ops, const struct params *p,
  */
 int controller_check_plant(const struct params *p, const char *plant, bool has_local_view,
                            struct diag *d);
-extern const struct controller_ops controller_vsl_ops; /* controller_vsl.c   */
-
-/* The controller of that name, or NULL. */
-const struct controller_ops *controller_find(const char *name);
 
 /*
  * A controller variant, as a sweep lists it (sweep.controller): a name, or a
  * name and settings of its keys, "NAME+KEY=VALUE+KEY=VALUE"
- * ("paper+reserve_below=2").  The ops of NAME, or NULL if NAME is unknown
- * or a setting is not KEY=VALUE with both sides non-empty (the scenario
- * checks the keys and values themselves).
+ * ("paper+reserve_below=2", "followerstopper+fs_u_ms=5").  The ops of
+ * NAME, or NULL if NAME is unknown or a setting is not KEY=VALUE with both
+ * sides non-empty (the scenario checks the keys and values themselves).
  */
 #define CONTROLLER_VARIANT_MAX 64 /* longest variant text, with its terminator */
 const struct controller_ops *controller_find_variant(const char *variant);
 
-/* The known names, in the registry's order, as the help lists them. */
-#define CONTROLLERS_LIST "paper, jad, followerstopper, pi_sat, vsl"
-
-/* The known names, comma-separated (CONTROLLERS_LIST), into buf (always
+/* The registered names, comma-separated in the registry's order ("paper,
+ * jad, ..."), as help and messages list them, into buf (always
  * terminated). */
 void controller_names(char *buf, size_t size);
 

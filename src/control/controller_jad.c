@@ -64,19 +64,20 @@ static struct jad_plan plan_with(const struct params *p, const struct jad_jam *j
     return pl;
 }
 
-struct jad_plan jad_meeting(const struct params *p, const struct jad_jam *j, double y_km)
+struct jad_plan jad_meeting(const struct params *p, const struct jad_params *jp,
+                            const struct jad_jam *j, double y_km)
 {
     if (p->n_pass == 0) /* the CTM's q_pass = (V - u)(sigma - sigma_b): rho_p whatever u */
         return plan_with(p, j, y_km, p->sigma - p->sigma_b);
     /* a measured table: rho_p(u) = q_pass(u) / (V - u), u its fixed point */
-    double u = p->jad_u_min_kmh < p->v_kmh ? p->jad_u_min_kmh : 0.5 * p->v_kmh;
+    double u = jp->u_min_kmh < p->v_kmh ? jp->u_min_kmh : 0.5 * p->v_kmh;
     struct jad_plan pl = {INFINITY, NAN, NAN, NAN, false};
     for (int it = 0; it < 12; it++) {
         double rho_p = params_pass_flow(p, u) / (p->v_kmh - u);
         pl = plan_with(p, j, y_km, rho_p);
         if (!(pl.u_kmh == pl.u_kmh))
             break;
-        double next = fmin(fmax(pl.u_kmh, p->jad_u_min_kmh), p->v_kmh - 0.1);
+        double next = fmin(fmax(pl.u_kmh, jp->u_min_kmh), p->v_kmh - 0.1);
         if (fabs(next - u) < 1e-6)
             break;
         u = next;
@@ -93,6 +94,7 @@ struct jad_memo {
 
 struct jad_state {
     const struct params *p;
+    const struct jad_params *jp; /* its block in p */
     int n_memo;
     bool *taken;            /* [n_memo] by draw id: this step's absorbers */
     struct jad_memo memo[]; /* [n_memo] by draw id */
@@ -103,10 +105,10 @@ struct jad_state {
  * jad_inflow_km behind the cell upstream of the tail (the CTM smears the
  * shock over it) and ahead of the actuator (behind it is its own queue);
  * with none free, of all of them; with none, the cell behind the tail's. */
-static struct jad_jam jam_of(const struct params *p, const struct tracked_wave *tw,
-                             const double *rho_hat, int from)
+static struct jad_jam jam_of(const struct params *p, const struct jad_params *jp,
+                             const struct tracked_wave *tw, const double *rho_hat, int from)
 {
-    int cells = (int)lround(p->jad_inflow_km / p->cell_km);
+    int cells = (int)lround(jp->inflow_km / p->cell_km);
     int last = tw->tail_cell - 2;
     int first = last - (cells > 1 ? cells : 1) + 1;
     first = first > from ? first : from + 1;
@@ -126,10 +128,10 @@ static struct jad_jam jam_of(const struct params *p, const struct tracked_wave *
 /* A held plan of actuator cav for wave id at time t, or NaN. */
 static double held_speed(const struct jad_state *st, const struct plant_cav *cav, int id, double t)
 {
-    if (cav->id < 0 || cav->id >= st->n_memo || st->p->jad_replan_s <= 0.0)
+    if (cav->id < 0 || cav->id >= st->n_memo || st->jp->replan_s <= 0.0)
         return NAN;
     const struct jad_memo *m = &st->memo[cav->id];
-    return m->wave == id && t - m->at_s < st->p->jad_replan_s ? m->u : NAN;
+    return m->wave == id && t - m->at_s < st->jp->replan_s ? m->u : NAN;
 }
 
 /* The candidate (index into in->cavs) that absorbs wave w, with its speed
@@ -137,6 +139,7 @@ static double held_speed(const struct jad_state *st, const struct plant_cav *cav
 static int absorber(const struct jad_state *st, const struct controller_input *in, int w, double *u)
 {
     const struct params *p = st->p;
+    const struct jad_params *jp = st->jp;
     const struct tracked_wave *tw = &in->tr->w[w];
     double tail_km = tw->tail_cell * p->cell_km;
     double upstream_end = w + 1 < in->tr->n ? in->tr->w[w + 1].z_km : -INFINITY;
@@ -153,21 +156,23 @@ static int absorber(const struct jad_state *st, const struct controller_input *i
             *u = held;
             return k;
         }
-        struct jad_jam j = jam_of(p, tw, in->rho_hat, ctm_cell_of(p, cav->y_km));
-        struct jad_plan pl = jad_meeting(p, &j, cav->y_km);
+        struct jad_jam j = jam_of(p, jp, tw, in->rho_hat, ctm_cell_of(p, cav->y_km));
+        struct jad_plan pl = jad_meeting(p, jp, &j, cav->y_km);
         nearest = nearest < 0 ? k : nearest;
-        if (!isfinite(pl.t_h) || pl.u_kmh >= p->jad_u_min_kmh) {
+        if (!isfinite(pl.t_h) || pl.u_kmh >= jp->u_min_kmh) {
             /* a growing jam: the most it can do is thin its inflow */
-            *u = !isfinite(pl.t_h) ? p->jad_u_min_kmh : fmin(pl.u_kmh, p->v_kmh);
+            *u = !isfinite(pl.t_h) ? jp->u_min_kmh : fmin(pl.u_kmh, p->v_kmh);
             return k;
         }
     }
-    *u = p->jad_u_min_kmh; /* every one too early: the nearest thins as long as it can */
+    *u = jp->u_min_kmh; /* every one too early: the nearest thins as long as it can */
     return nearest;
 }
 
-static int jad_open(const struct params *p, const struct draw *dr, void **state, struct diag *d)
+static int jad_open(const struct controller_ops *self, const struct params *p, const void *block,
+                    const struct draw *dr, void **state, struct diag *d)
 {
+    (void)self;
     int n = dr->n_cavs > 0 ? dr->n_cavs : 1;
     struct jad_state *st = malloc(sizeof *st + (size_t)n * sizeof st->memo[0]);
     bool *taken = calloc((size_t)n, sizeof *taken);
@@ -178,6 +183,7 @@ static int jad_open(const struct params *p, const struct draw *dr, void **state,
         return diag_set(d, CAV_ENOMEM, NULL, 0, "controller", "out of memory for the controller");
     }
     st->p = p;
+    st->jp = block;
     st->taken = taken;
     st->n_memo = n;
     for (int k = 0; k < n; k++)
@@ -193,7 +199,7 @@ static void remember(struct jad_state *st, const struct plant_cav *cav, int wave
     if (cav->id < 0 || cav->id >= st->n_memo)
         return;
     struct jad_memo *m = &st->memo[cav->id];
-    if (wave == CONTROLLER_NO_FOCUS || m->wave != wave || !(t - m->at_s < st->p->jad_replan_s))
+    if (wave == CONTROLLER_NO_FOCUS || m->wave != wave || !(t - m->at_s < st->jp->replan_s))
         *m = (struct jad_memo){wave, u, t};
 }
 
@@ -234,8 +240,22 @@ static void jad_close(void *state)
     free(st);
 }
 
+#define JAD_KEY(field) CONTROLLER_KEY_DOUBLE, offsetof(struct jad_params, field)
+
+static const struct controller_key jad_keys[] = {
+    {"jad_u_min_kmh", NULL, JAD_KEY(u_min_kmh), 10.0, 0, INFINITY, CONTROLLER_KEY_MIN_OPEN, "km/h",
+     "jad: lowest absorbing speed, km/h; slower is handed upstream"},
+    {"jad_replan_s", NULL, JAD_KEY(replan_s), 0.0, 0, INFINITY, 0, "s",
+     "jad: a planned speed is kept this long, s; 0: planned every step"},
+    {"jad_inflow_km", NULL, JAD_KEY(inflow_km), 0.3, 0, INFINITY, CONTROLLER_KEY_MIN_OPEN, "km",
+     "jad: rho_in is the mean rho_hat this far behind the tail, km"},
+};
+
 const struct controller_ops controller_jad_ops = {
     .name = "jad",
+    .keys = jad_keys,
+    .n_keys = (int)(sizeof jad_keys / sizeof jad_keys[0]),
+    .block_size = sizeof(struct jad_params),
     .open = jad_open,
     .step = jad_step,
     .close = jad_close,

@@ -24,6 +24,16 @@
 #include "core/params.h"
 
 /* The jam seen now (t = 0): head z, tail, densities. */
+/* jad's own parameter block (its keys, controller_jad.c; the registry
+ * keeps it in struct params: controller_block(p, &controller_jad_ops)). */
+struct jad_params {
+    double u_min_kmh; /* jad_u_min_kmh: lowest absorbing speed, km/h            */
+    double replan_s;  /* jad_replan_s: a planned speed is kept this long, s; 0:
+                         planned every step                                 */
+    double inflow_km; /* jad_inflow_km: rho_in is the mean rho_hat this far
+                         behind the tail, km (at least one cell)             */
+};
+
 struct jad_jam {
     double z_km;       /* head, km                                   */
     double tail_km;    /* upstream end of the jam, km (< z_km)       */
@@ -56,6 +66,7 @@ double jad_shock_kmh(const struct params *p, double rho_a, double q_a, double rh
  * on u: u is then the fixed point of a few iterations from u_min.  t_h is
  * INFINITY (and u NaN) when even the thinned inflow lets the jam grow.
  */
-struct jad_plan jad_meeting(const struct params *p, const struct jad_jam *j, double y_km);
+struct jad_plan jad_meeting(const struct params *p, const struct jad_params *jp,
+                            const struct jad_jam *j, double y_km);
 
 #endif

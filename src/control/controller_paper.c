@@ -264,8 +264,10 @@ static double meter_speed(const struct params *p)
     return hi;
 }
 
-static int paper_open(const struct params *p, const struct draw *dr, void **state, struct diag *d)
+static int paper_open(const struct controller_ops *self, const struct params *p, const void *block,
+                      const struct draw *dr, void **state, struct diag *d)
 {
+    (void)self, (void)block; /* its keys are the scenario's [control] */
     int n = dr->n_cavs > 0 ? dr->n_cavs : 1;
     struct paper_state *st = malloc(sizeof *st + (size_t)n * sizeof st->mem[0]);
     *state = st;

@@ -20,6 +20,7 @@
 #include "control/controller.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <stdlib.h>
 
 #include "core/ctm.h"
@@ -40,10 +41,10 @@ static double front(double qi, double ri, double qj, double rj)
     return (qi - qj) / (ri - rj);
 }
 
-void controller_vsl_fronts(const struct params *p, double rho1, double rho2, double jam_km,
-                           struct vsl_fronts *f)
+void controller_vsl_fronts(const struct params *p, double v_lim_kmh, double rho1, double rho2,
+                           double jam_km, struct vsl_fronts *f)
 {
-    const double V = p->v_kmh, v_lim = p->vsl_speed_kmh;
+    const double V = p->v_kmh, v_lim = v_lim_kmh;
     f->rho1 = rho1, f->q1 = fd_flow(p, rho1);
     f->rho2 = rho2, f->q2 = fd_flow(p, rho2);
     f->rho3 = rho1, f->q3 = v_lim * rho1;
@@ -67,8 +68,15 @@ struct vsl_plan {
     double head_kmh;      /* its speed, s24 */
 };
 
+/* Its own parameter block (its key below; where the signs stand is the
+ * road's: params.vsl_sign_spacing_km). */
+struct vsl_params {
+    double speed_kmh; /* the limit a sign shows (state 3's speed), km/h */
+};
+
 struct vsl_state {
     const struct params *p;
+    double v_lim_kmh; /* its block's speed_kmh */
     int n_signs;
     struct vsl_plan plan;
     double *limit; /* [n_signs] km/h */
@@ -87,8 +95,8 @@ static double mean_over(const struct params *p, const double *rho_hat, double fr
 }
 
 /* A plan for wave w at t_s, or false when it is not resolvable in the road. */
-static bool plan_for(const struct params *p, const double *rho_hat, const struct tracked_wave *w,
-                     double t_s, struct vsl_plan *out)
+static bool plan_for(const struct params *p, double v_lim, const double *rho_hat,
+                     const struct tracked_wave *w, double t_s, struct vsl_plan *out)
 {
     const double s = p->vsl_sign_spacing_km, V = p->v_kmh;
     double tail_km = w->tail_cell * p->cell_km;
@@ -96,7 +104,7 @@ static bool plan_for(const struct params *p, const double *rho_hat, const struct
         return false;
     double rho1 = mean_over(p, rho_hat, fmax(0.0, tail_km - VSL_UPSTREAM_KM), tail_km);
     struct vsl_fronts f;
-    controller_vsl_fronts(p, rho1, w->rho_c, w->z_km - tail_km, &f);
+    controller_vsl_fronts(p, v_lim, rho1, w->rho_c, w->z_km - tail_km, &f);
     if (!f.resolvable)
         return false;
     /* the state-1 traffic between the zone's end and the tail still joins
@@ -109,7 +117,7 @@ static bool plan_for(const struct params *p, const double *rho_hat, const struct
     /* the 3' front (arrivals at q1) enters at up and runs at v_lim: it must
        not reach the tail, at tail_km + s12 t_gap + s_tail (t - t_gap), before t_r */
     double tail_end = tail_km + f.s12 * t_gap + f.s_tail * (t_r - t_gap);
-    double need = p->vsl_speed_kmh * t_r - (tail_end - dn);
+    double need = v_lim * t_r - (tail_end - dn);
     double up = dn - ceil(fmax(need, s) / s - VSL_EPS_KM) * s;
     if (up < -VSL_EPS_KM)
         return false; /* the zone does not fit upstream of the jam */
@@ -117,9 +125,10 @@ static bool plan_for(const struct params *p, const double *rho_hat, const struct
     return true;
 }
 
-static int vsl_open(const struct params *p, const struct draw *dr, void **state, struct diag *d)
+static int vsl_open(const struct controller_ops *self, const struct params *p, const void *block,
+                    const struct draw *dr, void **state, struct diag *d)
 {
-    (void)dr;
+    (void)self, (void)dr;
     int n = params_n_signs(p);
     struct vsl_state *st = calloc(1, sizeof *st);
     double *limit = calloc((size_t)n, sizeof *limit);
@@ -130,6 +139,7 @@ static int vsl_open(const struct params *p, const struct draw *dr, void **state,
         return diag_set(d, CAV_ENOMEM, NULL, 0, "controller", "out of memory for the controller");
     }
     st->p = p;
+    st->v_lim_kmh = ((const struct vsl_params *)block)->speed_kmh;
     st->n_signs = n;
     st->limit = limit;
     for (int k = 0; k < n; k++)
@@ -148,7 +158,7 @@ static void show(struct vsl_state *st, double t_s)
         double a = k * p->vsl_sign_spacing_km, b = a + p->vsl_sign_spacing_km;
         bool on = pl->on && a >= pl->up_km - VSL_EPS_KM && b <= pl->dn_km + VSL_EPS_KM &&
                   b <= head + VSL_EPS_KM;
-        st->limit[k] = on ? p->vsl_speed_kmh : p->v_kmh;
+        st->limit[k] = on ? st->v_lim_kmh : p->v_kmh;
     }
 }
 
@@ -163,7 +173,7 @@ static int vsl_step(void *state, const struct controller_input *in, double *u_km
     if (st->plan.on && in->t_s >= st->plan.t_end_s)
         st->plan.on = false;
     for (int w = 0; !st->plan.on && w < in->tr->n; w++) /* downstream first */
-        plan_for(p, in->rho_hat, &in->tr->w[w], in->t_s, &st->plan);
+        plan_for(p, st->v_lim_kmh, in->rho_hat, &in->tr->w[w], in->t_s, &st->plan);
     show(st, in->t_s);
     return 0;
 }
@@ -184,8 +194,28 @@ static void vsl_close(void *state)
     free(st);
 }
 
+/* The limit in (0, V] (its key's range holds > 0). */
+static int vsl_check(const struct params *p, const void *block, struct diag *d)
+{
+    double v = ((const struct vsl_params *)block)->speed_kmh;
+    if (!(v > 0.0 && v <= p->v_kmh))
+        return diag_set(d, CAV_EINVAL, NULL, 0, "vsl_speed_kmh",
+                        "vsl_speed_kmh (%g) must be in (0, %g]", v, p->v_kmh);
+    return CAV_OK;
+}
+
+static const struct controller_key vsl_keys[] = {
+    {"vsl_speed_kmh", NULL, CONTROLLER_KEY_DOUBLE, offsetof(struct vsl_params, speed_kmh), 60.0, 0,
+     INFINITY, CONTROLLER_KEY_MIN_OPEN, "km/h",
+     "controller vsl: the limit a sign shows, km/h (SPECIALIST: 60); <= V"},
+};
+
 const struct controller_ops controller_vsl_ops = {
     .name = "vsl",
+    .keys = vsl_keys,
+    .n_keys = 1,
+    .block_size = sizeof(struct vsl_params),
+    .check = vsl_check,
     .open = vsl_open,
     .step = vsl_step,
     .close = vsl_close,

@@ -103,30 +103,13 @@ void params_default(struct params *p)
     p->ge_loss_bad = 1.0;
     snprintf(p->observer, sizeof p->observer, "%s", "paper");
     snprintf(p->controller, sizeof p->controller, "%s", "paper");
-    /* jam-absorption driving (controller jad) */
-    p->jad_u_min_kmh = 10.0;
-    p->jad_replan_s = 0.0;
-    p->jad_inflow_km = 0.3;
     p->detector_spacing_km = 0.5;
     p->vsl_sign_spacing_km = 0.5;
-    p->vsl_speed_kmh = 60.0; /* SPECIALIST's limit (Hegyi et al. 2008) */
     p->vsl_compliance = 1.0;
     p->enkf_members = 32;
     p->enkf_model_sd = 2.0;
     p->enkf_obs_sd = 2.0;
     p->enkf_loc_km = 0.3;
-
-    /* Stern et al. 2018, Sec. 3.1-3.2 (docs/MODEL.md section 14) */
-    p->fs_u_ms = 7.0;
-    p->fs_dx0_m[0] = 4.5, p->fs_dx0_m[1] = 5.25, p->fs_dx0_m[2] = 6.0;
-    p->fs_d_ms2[0] = 1.5, p->fs_d_ms2[1] = 1.0, p->fs_d_ms2[2] = 0.5;
-    p->pi_history_s = 38.0;
-    p->pi_g_l_m = 7.0;
-    p->pi_g_u_m = 30.0;
-    p->pi_v_catch_ms = 1.0;
-    p->pi_gamma_m = 2.0;
-    p->pi_dxs_min_m = 4.0;
-    p->pi_dxs_time_s = 2.0;
 
     p->seed = 1;
     p->max_output_mb = PARAMS_MAX_OUTPUT_MB;
@@ -420,31 +403,14 @@ static int check_cavs(const struct params *p, struct diag *d)
     return CAV_OK;
 }
 
-/* The windows of FollowerStopper and the gap window of PI with saturation
- * must increase (Stern et al. 2018; the ranges of their keys hold the rest). */
-static int check_local_controllers(const struct params *p, struct diag *d)
-{
-    static const char *const dx_key[3] = {"fs_dx1_m", "fs_dx2_m", "fs_dx3_m"};
-    for (int k = 1; k < 3; k++)
-        if (!(p->fs_dx0_m[k] > p->fs_dx0_m[k - 1]))
-            return diag_set(d, CAV_EINVAL, NULL, 0, dx_key[k], "%s (%g) must exceed %s (%g)",
-                            dx_key[k], p->fs_dx0_m[k], dx_key[k - 1], p->fs_dx0_m[k - 1]);
-    if (!(p->pi_g_u_m > p->pi_g_l_m))
-        return diag_set(d, CAV_EINVAL, NULL, 0, "pi_g_u_m",
-                        "pi_g_u_m (%g) must exceed pi_g_l_m (%g)", p->pi_g_u_m, p->pi_g_l_m);
-    return CAV_OK;
-}
-
-/* The detectors case and the vsl controller: spacings positive, the
- * limit in (0, V], compliance in [0, 1]. */
+/* The detectors case and the road's speed-limit signs: spacings positive,
+ * compliance in [0, 1] (the limit shown is the vsl controller's check). */
 static int check_vsl(const struct params *p, struct diag *d)
 {
     int rc;
     if ((rc = need_positive(d, "detector_spacing_km", p->detector_spacing_km,
                             "detector spacing")) != CAV_OK ||
         (rc = need_positive(d, "vsl_sign_spacing_km", p->vsl_sign_spacing_km, "sign spacing")) !=
-            CAV_OK ||
-        (rc = need_in(d, "vsl_speed_kmh", p->vsl_speed_kmh, 0.0, true, p->v_kmh, false)) !=
             CAV_OK ||
         (rc = need_in(d, "vsl_compliance", p->vsl_compliance, 0.0, false, 1.0, false)) != CAV_OK)
         return rc;
@@ -475,7 +441,6 @@ int params_check(struct params *p, struct diag *d)
     TRY(check_demand(p, d));
     TRY(check_waves(p, d));
     TRY(check_cavs(p, d));
-    TRY(check_local_controllers(p, d));
     TRY(check_vsl(p, d));
     p->n_cells = (int)cells;
     p->n_steps = (int)steps;
@@ -503,9 +468,6 @@ const char *params_check_related(const char *key)
         const char *key, *related;
     } rel[] = {
         {"sigma", "p_jam"},
-        {"fs_dx2_m", "fs_dx1_m"},
-        {"fs_dx3_m", "fs_dx2_m"},
-        {"pi_g_u_m", "pi_g_l_m"},
         {"cell_km", "road_km"},
         {"step_s", "v_kmh,w_kmh,cell_km"},
         {"duration_h", "step_s"},

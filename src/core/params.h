@@ -17,6 +17,8 @@
 
 #define PARAMS_MAX_CELLS 1000
 #define PARAMS_MAX_WAVES 16
+/* Room for the controllers' own parameter blocks (controller.h), bytes. */
+#define PARAMS_CONTROLLER_BYTES 2048
 #define PARAMS_NAME_MAX 64
 #define PARAMS_MAX_PASS 16
 
@@ -140,14 +142,14 @@ struct params {
 
     /* the controller (src/control/controller.h): the name of its ops */
     char controller[PARAMS_NAME_MAX]; /* "paper" (Sec. III); checked by the scenario */
+    /* every registered controller's own parameter block, opaque here: each
+       at the offset its registry entry gives (controller_block), filled by
+       controller_params_default, set by the scenario reader through the
+       controllers' key tables.  n_controller_blocks: how many registered
+       controllers have theirs (0 after params_default). */
+    int n_controller_blocks;
+    _Alignas(16) unsigned char controller_blocks[PARAMS_CONTROLLER_BYTES];
 
-    /* jam-absorption driving, controller "jad" (controller_jad.c, docs/MODEL.md
-       section 7b; Nishi et al. 2013) */
-    double jad_u_min_kmh; /* lowest absorbing speed, km/h                        */
-    double jad_replan_s;  /* an absorbing speed is kept this long before it is
-                             planned again, s; 0: planned every step           */
-    double jad_inflow_km; /* rho_in: mean rho_hat over this stretch upstream of
-                             the jam's tail, km (at least one cell)             */
     /* the corridor (src/core/corridor.h, docs/CORRIDOR.md): sections, ramps,
        lane drops.  Every list empty: the paper's uniform road, no ramps.
        Lists hold at most PARAMS_MAX_PASS values (the scenario's list size). */
@@ -173,29 +175,18 @@ struct params {
     int ramp_measured;                     /* 1: the observer reads the ramp flows from
                                               detectors (through the channel's noise);
                                               0: it assumes demand means and shares    */
-    /* the per-actuator baselines of Stern et al. (TR-C 2018; docs/MODEL.md
-       section 14): FollowerStopper (controller_followerstopper.c) and PI
-       with saturation (controller_pi_sat.c), in the paper's SI units */
-    double fs_u_ms;       /* FollowerStopper: desired speed U, m/s                  */
-    double fs_dx0_m[3];   /* window offsets dx_k^0, k = 1..3, increasing, m         */
-    double fs_d_ms2[3];   /* window curvatures d_k, m/s^2 (> 0)                      */
-    double pi_history_s;  /* PI: U is the actuator's mean speed over this past, s   */
-    double pi_g_l_m;      /* gap where the catch-up term starts, m                  */
-    double pi_g_u_m;      /* gap where it reaches v_catch, m (> g_l)                */
-    double pi_v_catch_ms; /* catch-up speed added to U at large gaps, m/s           */
-    double pi_gamma_m;    /* width of the alpha ramp above the safe gap, m          */
-    double pi_dxs_min_m;  /* safe gap dx_s = max(pi_dxs_time_s dv, this), m         */
-    double pi_dxs_time_s; /* s                                                      */
     /* not a key: set by the runner (experiment_run) for a controller that
        acts from the actuators' local view; a plant that can (SUMO) then
        reads each actuator's gap and leader speed every step */
     int read_local_view;
-    /* the detectors case and the vsl controller (SPECIALIST, Hegyi et al.
-       2008; docs/MODEL.md section 15) */
+    /* the detectors of case detectors, and the road's speed-limit signs that
+       a controller with signs (vsl: SPECIALIST, Hegyi et al. 2008;
+       docs/MODEL.md section 15) drives: where they stand and how drivers
+       follow them are the road's, which the plant builds; the limit shown
+       is the controller's (its own key, vsl_speed_kmh) */
     double detector_spacing_km; /* a loop detector every this, at (k + 1/2) of it, km      */
     double vsl_sign_spacing_km; /* a speed-limit sign every this; sign k rules
                                    [k s, (k + 1) s), km                                  */
-    double vsl_speed_kmh;       /* the limit a sign shows (state 3's speed), km/h          */
     double vsl_compliance;      /* SUMO: share of the limit's reduction drivers follow     */
     /* not a key: set by the runner (experiment_run) for a controller that
        shows speed-limit signs (controller_ops.signs, vsl); the SUMO plant

@@ -19,6 +19,7 @@ void ring_setup_default(struct ring_setup *s)
     s->control_from_s = NAN; /* ring_run: a quarter of the duration */
     s->measure_from_s = NAN; /* ring_run: half of it                */
     params_default(&s->p);
+    controller_params_default(&s->p);
 }
 
 /* Running sums of the statistics. */
@@ -194,11 +195,10 @@ void ring_write_summary(FILE *f, const struct ring_setup *s, const struct ring_r
             res->fuel_l_100km, res->collisions, res->emergency_stops);
     if (isfinite(res->min_gap0_m))
         fprintf(f, "%.4f", res->min_gap0_m);
-    fprintf(f,
-            ",%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%"
-            "s,%s\n",
-            p->fs_u_ms, p->fs_dx0_m[0], p->fs_dx0_m[1], p->fs_dx0_m[2], p->fs_d_ms2[0],
-            p->fs_d_ms2[1], p->fs_d_ms2[2], p->pi_history_s, p->pi_g_l_m, p->pi_g_u_m,
-            p->pi_v_catch_ms, p->pi_gamma_m, p->pi_dxs_min_m, p->pi_dxs_time_s, cavsim_version(),
-            cavsim_commit());
+    /* the keys of both controllers the ring runs, as the header names them */
+    const struct controller_ops *own[2] = {&controller_followerstopper_ops, &controller_pi_sat_ops};
+    for (int c = 0; c < 2; c++)
+        for (int k = 0; k < own[c]->n_keys; k++)
+            fprintf(f, ",%.17g", controller_key_get(p, own[c], k));
+    fprintf(f, ",%s,%s\n", cavsim_version(), cavsim_commit());
 }

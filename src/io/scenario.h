@@ -24,7 +24,7 @@
 #define SWEEP_MAX_CONTROLLERS 8
 #define SWEEP_CONTROLLER_NAME CONTROLLER_VARIANT_MAX
 #define SCENARIO_OVERRIDES_MAX 1024
-#define SCENARIO_KEYS_MAX 160
+#define SCENARIO_KEYS_MAX 224
 #define SCENARIO_SET_BY_OPTION (-1L) /* set_at[] of a key an override set */
 
 /* The [sweep] grid: every combination of gap x p_probe x p_actuator (x the
@@ -105,6 +105,15 @@ int scenario_override_all(struct scenario *s, const char *const *key_values, int
  */
 int scenario_controller_params(const struct scenario *s, const char *variant, struct params *out,
                                struct diag *d);
+
+/*
+ * Make controller variant `variant` ("jad", "paper+reserve_below=2",
+ * "followerstopper+fs_u_ms=5": what sweep.controller accepts) s's
+ * controller, its settings applied as overrides (recorded in s->overrides)
+ * and the whole scenario checked.  CAV_OK, or the reason naming
+ * "controller"; on error s is unchanged.
+ */
+int scenario_apply_variant(struct scenario *s, const char *variant, struct diag *d);
 
 /* Write every resolved parameter as an INI file that scenario_load reads
  * back to the same values (for DIR/params.ini).  Returns CAV_OK/CAV_EIO. */

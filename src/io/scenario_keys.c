@@ -49,8 +49,16 @@
 #define G_(field, count)                                                                           \
     IN_GRID, offsetof(struct sweep_grid, field), offsetof(struct sweep_grid, count)
 #define INF INFINITY
+/* Where the keys of controller NAME (its key table, controller.h) go in a
+ * written file and in --keys: the built-in ones where they were before
+ * they were the controllers' own, so params.ini stays byte-identical;
+ * NULL: every controller no marker names, at the end. */
+#define CONTROLLER_KEYS(name)                                                                      \
+    {                                                                                              \
+        name, NULL, NULL, KT_CKEYS, IN_PARAMS, 0, 0, NULL, 0, 0, 0, NULL                           \
+    }
 
-const struct key_def skey_table[] = {
+static const struct key_def skey_table[] = {
     {"scenario", "name", "name", KT_STRING, P_(name), NULL, 1, PARAMS_NAME_MAX - 1, 0,
      "scenario name, written to the outputs (letters, digits, _ . + -)"},
 
@@ -119,12 +127,7 @@ const struct key_def skey_table[] = {
      "lane a commanded actuator holds on SUMO: 0 right, 1 left"},
     {"control", "controller", "controller", KT_CONTROLLER, P_(controller), NULL, 1, 15,
      OMIT_DEFAULT, "the controller that acts on the actuators: paper (Sec. III, eq. um)"},
-    {"jad", "jad_u_min_kmh", "jad_u_min_kmh", KT_DOUBLE, P_(jad_u_min_kmh), NULL, 0, INF,
-     MIN_OPEN | OMIT_DEFAULT, "jad: lowest absorbing speed, km/h; slower is handed upstream"},
-    {"jad", "jad_replan_s", "jad_replan_s", KT_DOUBLE, P_(jad_replan_s), NULL, 0, INF, OMIT_DEFAULT,
-     "jad: a planned speed is kept this long, s; 0: planned every step"},
-    {"jad", "jad_inflow_km", "jad_inflow_km", KT_DOUBLE, P_(jad_inflow_km), NULL, 0, INF,
-     MIN_OPEN | OMIT_DEFAULT, "jad: rho_in is the mean rho_hat this far behind the tail, km"},
+    CONTROLLER_KEYS("jad"),
     {"control", "model_plant", "model_plant", KT_STRING, P_(model_plant), NULL, 1, 15, 0,
      "plant the pass_* table and jam_speed_kmh apply to: any, ctm or sumo"},
     {"control", "guard_entry_km", "guard_entry_km", KT_DOUBLE, P_(guard_entry_km), NULL, 0, INF, 0,
@@ -148,36 +151,8 @@ const struct key_def skey_table[] = {
     {"control", "trigger_steps", "trigger_steps", KT_INT, P_(trigger_steps), NULL, 0, 1000,
      OMIT_DEFAULT, "robust adaptive trigger: ... for this many steps in a row; 0, 1: at once"},
     /* the per-actuator baselines of Stern et al. 2018 (docs/MODEL.md section 14) */
-    {"followerstopper", "u_ms", "fs_u_ms", KT_DOUBLE, P_(fs_u_ms), NULL, 0, INF,
-     MIN_OPEN | OMIT_DEFAULT, "FollowerStopper: desired speed U, m/s"},
-    {"followerstopper", "dx1_m", "fs_dx1_m", KT_DOUBLE, P_(fs_dx0_m[0]), NULL, 0, INF, OMIT_DEFAULT,
-     "FollowerStopper: window offset dx_1^0 (below dx_1: stop), m"},
-    {"followerstopper", "dx2_m", "fs_dx2_m", KT_DOUBLE, P_(fs_dx0_m[1]), NULL, 0, INF, OMIT_DEFAULT,
-     "FollowerStopper: window offset dx_2^0 (> dx_1^0; up to dx_2: follow the leader), m"},
-    {"followerstopper", "dx3_m", "fs_dx3_m", KT_DOUBLE, P_(fs_dx0_m[2]), NULL, 0, INF, OMIT_DEFAULT,
-     "FollowerStopper: window offset dx_3^0 (> dx_2^0; beyond dx_3: U), m"},
-    {"followerstopper", "d1_ms2", "fs_d1_ms2", KT_DOUBLE, P_(fs_d_ms2[0]), NULL, 0, INF,
-     MIN_OPEN | OMIT_DEFAULT, "FollowerStopper: curvature d_1 of window 1, m/s^2"},
-    {"followerstopper", "d2_ms2", "fs_d2_ms2", KT_DOUBLE, P_(fs_d_ms2[1]), NULL, 0, INF,
-     MIN_OPEN | OMIT_DEFAULT, "FollowerStopper: curvature d_2 of window 2, m/s^2"},
-    {"followerstopper", "d3_ms2", "fs_d3_ms2", KT_DOUBLE, P_(fs_d_ms2[2]), NULL, 0, INF,
-     MIN_OPEN | OMIT_DEFAULT, "FollowerStopper: curvature d_3 of window 3, m/s^2"},
-    {"pi_sat", "history_s", "pi_history_s", KT_DOUBLE, P_(pi_history_s), NULL, 0, 3600,
-     MIN_OPEN | OMIT_DEFAULT,
-     "PI with saturation: U is the actuator's own mean speed over this past, s"},
-    {"pi_sat", "g_l_m", "pi_g_l_m", KT_DOUBLE, P_(pi_g_l_m), NULL, 0, INF, OMIT_DEFAULT,
-     "PI with saturation: gap g_l where the catch-up term starts, m"},
-    {"pi_sat", "g_u_m", "pi_g_u_m", KT_DOUBLE, P_(pi_g_u_m), NULL, 0, INF, OMIT_DEFAULT,
-     "PI with saturation: gap g_u (> g_l) where it reaches v_catch, m"},
-    {"pi_sat", "v_catch_ms", "pi_v_catch_ms", KT_DOUBLE, P_(pi_v_catch_ms), NULL, 0, INF,
-     OMIT_DEFAULT, "PI with saturation: catch-up speed v_catch added to U, m/s"},
-    {"pi_sat", "gamma_m", "pi_gamma_m", KT_DOUBLE, P_(pi_gamma_m), NULL, 0, INF,
-     MIN_OPEN | OMIT_DEFAULT,
-     "PI with saturation: width gamma of the alpha ramp above the safe gap, m"},
-    {"pi_sat", "dxs_min_m", "pi_dxs_min_m", KT_DOUBLE, P_(pi_dxs_min_m), NULL, 0, INF, OMIT_DEFAULT,
-     "PI with saturation: safe gap dx_s = max(dxs_time_s * dv, this), m"},
-    {"pi_sat", "dxs_time_s", "pi_dxs_time_s", KT_DOUBLE, P_(pi_dxs_time_s), NULL, 0, INF,
-     OMIT_DEFAULT, "PI with saturation: the time factor of dx_s, s"},
+    CONTROLLER_KEYS("followerstopper"),
+    CONTROLLER_KEYS("pi_sat"),
 
     {"demand", "q0_vehh", "q0_vehh", KT_DOUBLE, P_(q0_vehh), NULL, 0, INF, MIN_OPEN,
      "mean inflow q0, veh/h (Table II); below V*sigma"},
@@ -236,9 +211,7 @@ const struct key_def skey_table[] = {
     {"vsl", "vsl_sign_spacing_km", "vsl_sign_spacing_km", KT_DOUBLE, P_(vsl_sign_spacing_km), NULL,
      0, INF, MIN_OPEN | OMIT_DEFAULT,
      "controller vsl: a speed-limit sign every this; sign k rules [k s, (k + 1) s), km"},
-    {"vsl", "vsl_speed_kmh", "vsl_speed_kmh", KT_DOUBLE, P_(vsl_speed_kmh), NULL, 0, INF,
-     MIN_OPEN | OMIT_DEFAULT,
-     "controller vsl: the limit a sign shows, km/h (SPECIALIST: 60); <= V"},
+    CONTROLLER_KEYS("vsl"),
     {"vsl", "vsl_compliance", "vsl_compliance", KT_DOUBLE, P_(vsl_compliance), NULL, 0, 1,
      OMIT_DEFAULT, "controller vsl on SUMO: share of the limit's speed reduction drivers follow"},
 
@@ -284,26 +257,118 @@ const struct key_def skey_table[] = {
      OMIT_DEFAULT,
      "controllers to sweep, or variants NAME+KEY=VALUE+... of [control] keys (adds the controller "
      "column)"},
+    /* every other registered controller's keys (a plug-in's), in the registry's order */
+    CONTROLLER_KEYS(NULL),
 };
 
-const int skey_n = (int)(sizeof skey_table / sizeof skey_table[0]);
-_Static_assert(sizeof skey_table / sizeof skey_table[0] <= SCENARIO_KEYS_MAX,
-               "struct scenario's set_at[] holds every key");
+#define N_CORE ((int)(sizeof skey_table / sizeof skey_table[0]))
+_Static_assert(sizeof skey_table / sizeof skey_table[0] + CONTROLLER_KEYS_MAX <= SCENARIO_KEYS_MAX,
+               "struct scenario's set_at[] holds every key, the controllers' too");
+
+/* ---- every key: the table's and the controllers' ----------------------- */
+
+int skey_total(void)
+{
+    return N_CORE + controller_key_total();
+}
+
+const struct key_def *skey_get(int i, struct key_def *buf)
+{
+    if (i >= 0 && i < N_CORE)
+        return skey_table[i].type == KT_CKEYS ? NULL : &skey_table[i];
+    const struct controller_ops *ops;
+    int k;
+    size_t off;
+    if (!controller_key_at(i - N_CORE, &ops, &k, &off))
+        return NULL;
+    const struct controller_key *ck = &ops->keys[k];
+    unsigned flags = OMIT_DEFAULT; /* a controller's key is written only when set */
+    if (ck->flags & CONTROLLER_KEY_MIN_OPEN)
+        flags |= MIN_OPEN;
+    if (ck->flags & CONTROLLER_KEY_MAX_OPEN)
+        flags |= MAX_OPEN;
+    *buf = (struct key_def){ops->name,
+                            ck->key,
+                            controller_key_id(ck),
+                            ck->type == CONTROLLER_KEY_INT ? KT_INT : KT_DOUBLE,
+                            IN_PARAMS,
+                            off,
+                            0,
+                            NULL,
+                            ck->min,
+                            ck->max,
+                            flags,
+                            ck->help};
+    return buf;
+}
+
+/* Whether a marker of the table names ops. */
+static bool placed_by_marker(const struct controller_ops *ops)
+{
+    for (int i = 0; i < N_CORE; i++)
+        if (skey_table[i].type == KT_CKEYS && skey_table[i].section &&
+            strcmp(skey_table[i].section, ops->name) == 0)
+            return true;
+    return false;
+}
+
+/* The keys of controller ops, in its table's order, appended to order[n..]. */
+static int add_controller_keys(const struct controller_ops *ops, int *order, int n, int max)
+{
+    int first = controller_key_first(ops);
+    for (int k = 0; first >= 0 && k < ops->n_keys && n < max; k++)
+        order[n++] = N_CORE + first + k;
+    return n;
+}
+
+int skey_file_order(int *order, int max)
+{
+    int n = 0;
+    for (int i = 0; i < N_CORE && n < max; i++) {
+        const struct key_def *k = &skey_table[i];
+        if (k->type != KT_CKEYS) {
+            order[n++] = i;
+        } else if (k->section) {
+            const struct controller_ops *ops = controller_find(k->section);
+            if (ops)
+                n = add_controller_keys(ops, order, n, max);
+        } else {
+            for (int c = 0; c < controller_count(); c++)
+                if (!placed_by_marker(controller_at(c)))
+                    n = add_controller_keys(controller_at(c), order, n, max);
+        }
+    }
+    return n;
+}
 
 int skey_find(const char *section, const char *key)
 {
-    for (int i = 0; i < skey_n; i++)
-        if (strcmp(skey_table[i].section, section) == 0 && strcmp(skey_table[i].key, key) == 0)
+    struct key_def b;
+    for (int i = 0; i < skey_total(); i++) {
+        const struct key_def *k = skey_get(i, &b);
+        if (k && strcmp(k->section, section) == 0 && strcmp(k->key, key) == 0)
             return i;
+    }
     return -1;
 }
 
 int skey_find_id(const char *id)
 {
-    for (int i = 0; i < skey_n; i++)
-        if (strcmp(skey_table[i].id, id) == 0)
+    struct key_def b;
+    for (int i = 0; i < skey_total(); i++) {
+        const struct key_def *k = skey_get(i, &b);
+        if (k && strcmp(k->id, id) == 0)
             return i;
+    }
     return -1;
+}
+
+bool skey_is_core_id(const char *id)
+{
+    for (int i = 0; i < N_CORE; i++)
+        if (skey_table[i].type != KT_CKEYS && strcmp(skey_table[i].id, id) == 0)
+            return true;
+    return false;
 }
 
 /* Describe k's range in buf: "> 0", "[0, 1)", ">= 0", "any". */

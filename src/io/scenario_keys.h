@@ -33,7 +33,8 @@ enum key_type {
     KT_DLIST,      /* double[SWEEP_MAX_VALUES] with an int count     */
     KT_CASES,      /* enum control_case[CASE_COUNT] with an int count */
     KT_OBSLIST,    /* int[OBSERVER_COUNT] (enum observer_kind) with an int count */
-    KT_CTLLIST     /* char[SWEEP_MAX_CONTROLLERS][SWEEP_CONTROLLER_NAME] with an int count */
+    KT_CTLLIST,    /* char[SWEEP_MAX_CONTROLLERS][SWEEP_CONTROLLER_NAME] with an int count */
+    KT_CKEYS       /* no key: where the keys of controller `section` go (NULL: the others) */
 };
 
 enum key_home { IN_PARAMS, IN_GRID };
@@ -60,9 +61,6 @@ struct key_def {
     const char *meaning; /* one line, with units                         */
 };
 
-extern const struct key_def skey_table[];
-extern const int skey_n; /* keys in skey_table */
-
 /* Where an error is reported: file and line of the value being set. */
 struct where {
     const char *file;
@@ -70,8 +68,22 @@ struct where {
 };
 
 /* ---- scenario_keys.c ---- */
+/*
+ * Every key: the table's (scenario_keys.c), then every registered
+ * controller's own (controller.h), as one index 0..skey_total() - 1 (the
+ * index of struct scenario's set_at[]).  skey_get gives key i (the table's
+ * entry, or a controller's key described in *buf), NULL for an index
+ * that is no key (a marker of where controllers' keys go).
+ */
+int skey_total(void);
+const struct key_def *skey_get(int i, struct key_def *buf);
+/* The indices of every key in the order a written file and --keys list
+ * them, into order[max]; returns their count. */
+int skey_file_order(int *order, int max);
 int skey_find(const char *section, const char *key); /* index, or -1 */
 int skey_find_id(const char *id);                    /* index, or -1 */
+/* Whether id is a key of the table (not a controller's): for the registry. */
+bool skey_is_core_id(const char *id);
 /* Describe k's range in buf: "> 0", "[0, 1)", ">= 0", "any". */
 void skey_range_text(const struct key_def *k, char *buf, size_t size);
 bool skey_is_list(const struct key_def *k);
@@ -104,6 +116,11 @@ void scenario_defaults(struct scenario *s);
 int scenario_check(struct scenario *s, struct diag *d);
 
 /* ---- scenario_override.c ---- */
+/* s under controller variant `variant` into *out (the whole scenario,
+ * checked, its grid without controllers); the failure's reason says which
+ * setting is wrong. */
+int scenario_variant_scenario(const struct scenario *s, const char *variant, struct scenario *out,
+                              struct diag *d);
 /* s's parameters under controller variant `variant`, the whole set
  * checked; the failure's reason says which setting is wrong. */
 int scenario_variant_params(const struct scenario *s, const char *variant, struct params *out,

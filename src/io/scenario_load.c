@@ -20,6 +20,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "control/controller.h"
 #include "core/corridor.h"
 #include "util/safefile.h"
 
@@ -66,11 +67,12 @@ static int check_failed(const struct scenario *s, int rc, const char *field, con
     size_t used = 0;
     long line = 0;
     bool by_option = false;
+    struct key_def kb;
     for (int k = 0; k < n && used < sizeof where; k++) {
         char w[300];
         where_text(s, keys[k], w, sizeof w);
         used += (size_t)snprintf(where + used, sizeof where - used, "%s%s: %s", k ? ", " : "",
-                                 skey_table[keys[k]].id, w);
+                                 skey_get(keys[k], &kb)->id, w);
         if (s->set_at[keys[k]] == SCENARIO_SET_BY_OPTION)
             by_option = true;
         else if (s->set_at[keys[k]] > line)
@@ -78,6 +80,76 @@ static int check_failed(const struct scenario *s, int rc, const char *field, con
     }
     const char *file = by_option ? "--set" : s->path;
     return diag_set(d, rc, file, by_option ? 0 : line, field, "%s (set: %s)", reason, where);
+}
+
+/* The keys of field's controller other than field that reason names (a
+ * controller's check names the keys it compares), comma-separated. */
+static void related_in_reason(const char *field, const char *reason, char *buf, size_t size)
+{
+    const struct controller_ops *ops;
+    int k;
+    size_t used = 0;
+    buf[0] = '\0';
+    if (!controller_key_find(field, &ops, &k))
+        return;
+    for (int j = 0; j < ops->n_keys && used < size; j++) {
+        const char *id = controller_key_id(&ops->keys[j]);
+        if (j != k && strstr(reason, id))
+            used += (size_t)snprintf(buf + used, size - used, "%s%s", used ? "," : "", id);
+    }
+}
+
+/* Whether a and b hold the same value of every parameter (IN_PARAMS key). */
+static bool same_params(const struct scenario *a, const struct scenario *b)
+{
+    char va[1024], vb[1024];
+    struct key_def kb;
+    for (int i = 0; i < skey_total(); i++) {
+        const struct key_def *k = skey_get(i, &kb);
+        if (!k || k->home != IN_PARAMS)
+            continue;
+        skey_format_value(k, a, va, sizeof va);
+        skey_format_value(k, b, vb, sizeof vb);
+        if (strcmp(va, vb) != 0)
+            return false;
+    }
+    return true;
+}
+
+/*
+ * Every controller variant of the sweep valid, and no two of them the same
+ * arm: compared by their resolved parameters ("paper" and
+ * "paper+reserve_below=0" at its default, "=2" and "=2.0" are one arm),
+ * a duplicate refused, naming both.
+ */
+static int check_variants(const struct scenario *s, struct diag *d)
+{
+    int n = s->grid.n_controller, rc = CAV_OK;
+    if (n == 0)
+        return CAV_OK;
+    struct scenario *v = malloc((size_t)n * sizeof *v);
+    struct diag pd;
+    diag_clear(&pd);
+    if (!v)
+        return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
+    for (int i = 0; i < n && rc == CAV_OK; i++) {
+        rc = scenario_variant_scenario(s, s->grid.controller[i], &v[i], &pd);
+        if (rc != CAV_OK) {
+            rc = check_failed(s, rc, "sweep.controller", "", pd.reason, d);
+            break;
+        }
+        for (int j = 0; j < i && rc == CAV_OK; j++)
+            if (same_params(&v[i], &v[j])) {
+                char reason[256];
+                snprintf(reason, sizeof reason,
+                         "variants '%s' and '%s' are the same arm (every parameter equal): list it "
+                         "once",
+                         s->grid.controller[j], s->grid.controller[i]);
+                rc = check_failed(s, CAV_EINVAL, "sweep.controller", "", reason, d);
+            }
+    }
+    free(v);
+    return rc;
 }
 
 /*
@@ -94,17 +166,18 @@ int scenario_check(struct scenario *s, struct diag *d)
         rc = corridor_check(&s->p, s->p.n_cells, &pd);
     if (rc != CAV_OK)
         return check_failed(s, rc, pd.field, params_check_related(pd.field), pd.reason, d);
+    if ((rc = controller_params_check(&s->p, &pd)) != CAV_OK) {
+        char related[256];
+        related_in_reason(pd.field, pd.reason, related, sizeof related);
+        return check_failed(s, rc, pd.field, related, pd.reason, d);
+    }
     for (int i = 0; corridor_active(&s->p) && i < s->grid.n_observer; i++)
         if (s->grid.observer[i] != OBSERVER_PAPER)
             return check_failed(s, CAV_EINVAL, "sweep.observer", "",
                                 "only the paper's observer models a corridor (its ramps and lanes)",
                                 d);
-    for (int i = 0; i < s->grid.n_controller; i++) {
-        struct params vp;
-        rc = scenario_variant_params(s, s->grid.controller[i], &vp, &pd);
-        if (rc != CAV_OK)
-            return check_failed(s, rc, "sweep.controller", "", pd.reason, d);
-    }
+    if ((rc = check_variants(s, d)) != CAV_OK)
+        return rc;
     const struct sweep_grid *g = &s->grid;
     double pp = 0, pa = 0;
     for (int i = 0; i < g->n_probe; i++)
@@ -220,7 +293,8 @@ static int take_list(struct load_ctx *c, int i)
     }
     c->pending = -1;
     struct where w = {c->path, c->line};
-    return skey_set_value(&skey_table[i], c->s, c->list, w, &c->err);
+    struct key_def kb;
+    return skey_set_value(skey_get(i, &kb), c->s, c->list, w, &c->err);
 }
 
 /* The list left open by a comma, now that it has ended: checked as it is. */
@@ -231,7 +305,8 @@ static int end_pending_list(struct load_ctx *c)
         return CAV_OK;
     c->pending = -1;
     struct where w = {c->path, c->pending_line};
-    return skey_set_value(&skey_table[i], c->s, c->list, w, &c->err);
+    struct key_def kb;
+    return skey_set_value(skey_get(i, &kb), c->s, c->list, w, &c->err);
 }
 
 /* "unknown key" naming where it was found and where it belongs, if anywhere. */
@@ -239,11 +314,13 @@ static int unknown_key(struct load_ctx *c, const char *section, const char *name
 {
     bool section_known = false;
     const char *home = NULL;
-    for (int j = 0; j < skey_n; j++) {
-        if (strcmp(skey_table[j].section, section) == 0)
+    struct key_def kb;
+    for (int j = 0; j < skey_total(); j++) {
+        const struct key_def *k = skey_get(j, &kb);
+        if (k && strcmp(k->section, section) == 0)
             section_known = true;
-        if (strcmp(skey_table[j].key, name) == 0 && !home)
-            home = skey_table[j].section;
+        if (k && strcmp(k->key, name) == 0 && !home)
+            home = k->section;
     }
     char where[96];
     if (section[0] == '\0')
@@ -261,7 +338,8 @@ static int unknown_key(struct load_ctx *c, const char *section, const char *name
 /* An indented line after key i: more values of a list, else an error. */
 static int continue_key(struct load_ctx *c, int i, const char *value)
 {
-    const struct key_def *k = &skey_table[i];
+    struct key_def kb;
+    const struct key_def *k = skey_get(i, &kb);
     if (!skey_is_list(k) || c->last_key != i)
         return diag_set(&c->err, CAV_EPARSE, c->path, c->line, k->id,
                         "an indented line continues a list, and %s is not one (to set another "
@@ -285,6 +363,8 @@ static int load_handler(void *user, const char *section, const char *name, const
         c->rc = unknown_key(c, section, name);
         return 0;
     }
+    struct key_def kb;
+    const struct key_def *k = skey_get(i, &kb);
     if (c->continuation && c->s->set_at[i] != 0) {
         c->rc = continue_key(c, i, value);
         return c->rc == CAV_OK;
@@ -292,16 +372,15 @@ static int load_handler(void *user, const char *section, const char *name, const
     if ((c->rc = end_pending_list(c)) != CAV_OK)
         return 0;
     if (c->s->set_at[i] != 0) {
-        c->rc = diag_set(&c->err, CAV_EPARSE, c->path, c->line, skey_table[i].id,
+        c->rc = diag_set(&c->err, CAV_EPARSE, c->path, c->line, k->id,
                          "repeated key (first set on line %ld)", c->s->set_at[i]);
         return 0;
     }
     snprintf(c->list, sizeof c->list, "%s", value);
-    if (skey_is_list(&skey_table[i]))
+    if (skey_is_list(k))
         c->rc = take_list(c, i);
     else
-        c->rc =
-            skey_set_value(&skey_table[i], c->s, value, (struct where){c->path, c->line}, &c->err);
+        c->rc = skey_set_value(k, c->s, value, (struct where){c->path, c->line}, &c->err);
     if (c->rc != CAV_OK)
         return 0;
     c->s->set_at[i] = c->line;

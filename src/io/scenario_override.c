@@ -59,7 +59,8 @@ static int apply_override(struct scenario *s, const char *key_value, int *key_in
 
     struct scenario tmp = *s;
     struct where w = {file, 0};
-    int rc = skey_set_value(&skey_table[i], &tmp, value, w, d);
+    struct key_def kd;
+    int rc = skey_set_value(skey_get(i, &kd), &tmp, value, w, d);
     if (rc != CAV_OK)
         return rc;
     *key_index = i;
@@ -99,29 +100,60 @@ int scenario_override_all(struct scenario *s, const char *const *key_values, int
     return rc;
 }
 
+/* Whether key k may be set by a variant of controller `name`: a [control]
+ * key other than controller itself, or one of that controller's own. */
+static bool variant_may_set(const struct key_def *k, const char *name)
+{
+    if (strcmp(k->section, "control") == 0)
+        return strcmp(k->id, "controller") != 0;
+    const struct controller_ops *ops = controller_find(name);
+    return ops && strcmp(k->section, ops->name) == 0;
+}
+
 /* The settings of a controller variant (controller.h) into tmp, each a
- * [control] key other than controller itself, checked as an override is. */
+ * key variant_may_set allows, at most once, checked as an override is. */
 static int apply_variant(struct scenario *tmp, const char *variant, struct diag *d)
 {
     char buf[SWEEP_CONTROLLER_NAME], name[SWEEP_CONTROLLER_NAME + 16];
     snprintf(buf, sizeof buf, "%s", variant);
     char *save = NULL;
     char *part = strtok_r(buf, "+", &save);
-    snprintf(name, sizeof name, "controller=%s", part ? part : "");
-    int i = -1;
+    const char *ctl = part ? part : "";
+    snprintf(name, sizeof name, "controller=%s", ctl);
+    int i = -1, set[SWEEP_CONTROLLER_NAME], n_set = 0;
     int rc = apply_override(tmp, name, &i, d);
     while (rc == CAV_OK && (part = strtok_r(NULL, "+", &save))) {
         size_t klen = strcspn(part, "=");
-        int j = -1;
-        for (int k = 0; k < skey_n && j < 0; k++)
-            if (strlen(skey_table[k].id) == klen && strncmp(skey_table[k].id, part, klen) == 0)
-                j = k;
-        if (j < 0 || strcmp(skey_table[j].section, "control") != 0 ||
-            strcmp(skey_table[j].id, "controller") == 0)
+        char id[SWEEP_CONTROLLER_NAME];
+        snprintf(id, sizeof id, "%.*s", (int)klen, part);
+        int j = skey_find_id(id);
+        struct key_def kb;
+        const struct key_def *k = j >= 0 ? skey_get(j, &kb) : NULL;
+        if (!k || !variant_may_set(k, ctl))
             return diag_set(d, CAV_EINVAL, NULL, 0, NULL,
-                            "'%.*s' is not a key of [control] a variant may set", (int)klen, part);
+                            "'%s' is not a key of [control] or of [%s] a variant may set", id, ctl);
+        for (int m = 0; m < n_set; m++)
+            if (set[m] == j)
+                return diag_set(d, CAV_EINVAL, NULL, 0, NULL, "'%s' set twice", id);
+        set[n_set++] = j;
         rc = apply_override(tmp, part, &i, d);
     }
+    return rc;
+}
+
+int scenario_variant_scenario(const struct scenario *s, const char *variant, struct scenario *out,
+                              struct diag *d)
+{
+    *out = *s;
+    out->grid.n_controller = 0; /* its check below does not come back here */
+    struct diag vd;
+    diag_clear(&vd);
+    int rc = apply_variant(out, variant, &vd);
+    if (rc == CAV_OK)
+        rc = scenario_check(out, &vd);
+    if (rc != CAV_OK)
+        diag_set(d, rc, NULL, 0, NULL, "variant '%s': %s%s%s", variant, vd.field,
+                 vd.field[0] ? ": " : "", vd.reason);
     return rc;
 }
 
@@ -133,17 +165,30 @@ int scenario_variant_params(const struct scenario *s, const char *variant, struc
     struct scenario *tmp = malloc(sizeof *tmp);
     if (!tmp)
         return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
+    int rc = scenario_variant_scenario(s, variant, tmp, d);
+    if (rc == CAV_OK)
+        *out = tmp->p;
+    free(tmp);
+    return rc;
+}
+
+int scenario_apply_variant(struct scenario *s, const char *variant, struct diag *d)
+{
+    struct scenario *tmp = malloc(sizeof *tmp);
+    if (!tmp)
+        return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
     *tmp = *s;
-    tmp->grid.n_controller = 0; /* its check below does not come back here */
     struct diag vd;
     diag_clear(&vd);
-    int rc = apply_variant(tmp, variant, &vd);
+    int rc = controller_find_variant(variant)
+                 ? apply_variant(tmp, variant, &vd)
+                 : diag_set(&vd, CAV_EINVAL, NULL, 0, NULL, "unknown controller or variant");
     if (rc == CAV_OK)
         rc = scenario_check(tmp, &vd);
     if (rc == CAV_OK)
-        *out = tmp->p;
+        *s = *tmp;
     else
-        diag_set(d, rc, NULL, 0, NULL, "variant '%s': %s%s%s", variant, vd.field,
+        diag_set(d, rc, NULL, 0, "controller", "'%.60s': %s%s%s", variant, vd.field,
                  vd.field[0] ? ": " : "", vd.reason);
     free(tmp);
     return rc;

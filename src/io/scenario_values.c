@@ -366,6 +366,7 @@ int skey_set_value(const struct key_def *k, struct scenario *s, const char *text
     case KT_CTLLIST: return set_controllers(k, s, text, w, d);
     case KT_DLIST:
     case KT_CASES: return set_list(k, s, text, w, d);
+    case KT_CKEYS: break; /* defensive: a marker is no key (skey_get) */
     }
     return diag_set(d, CAV_EINVAL, w.file, w.line, k->id, "bad key type"); /* defensive */
 }
@@ -386,6 +387,7 @@ void skey_format_value(const struct key_def *k, const struct scenario *s, char *
     const void *ptr = skey_cptr(k, s);
     buf[0] = '\0';
     switch (k->type) {
+    case KT_CKEYS: break; /* defensive: a marker is no key (skey_get) */
     case KT_DOUBLE: format_double(*(const double *)ptr, buf, size); break;
     case KT_INT: snprintf(buf, size, "%d", *(const int *)ptr); break;
     case KT_U64: snprintf(buf, size, "%llu", (unsigned long long)*(const uint64_t *)ptr); break;
@@ -422,11 +424,14 @@ void scenario_defaults(struct scenario *s)
 {
     memset(s, 0, sizeof *s);
     params_default(&s->p);
-    for (int i = 0; i < skey_n; i++) {
-        if (skey_table[i].home == IN_PARAMS)
+    controller_params_default(&s->p);
+    struct key_def kb;
+    for (int i = 0; i < skey_total(); i++) {
+        const struct key_def *k = skey_get(i, &kb);
+        if (!k || k->home == IN_PARAMS)
             continue;
         struct where w = {"(defaults)", 0};
-        int rc = skey_set_value(&skey_table[i], s, skey_table[i].def, w, NULL);
+        int rc = skey_set_value(k, s, k->def, w, NULL);
         assert(rc == CAV_OK); /* the table's defaults are valid */
         (void)rc;
     }

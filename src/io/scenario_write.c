@@ -52,8 +52,11 @@ static void scenario_emit(const struct scenario *s, emit_fn emit, void *ctx)
         emit(ctx, NULL, true, line);
     }
     const char *section = "";
-    for (int i = 0; i < skey_n; i++) {
-        const struct key_def *k = &skey_table[i];
+    int order[SCENARIO_KEYS_MAX];
+    int n = skey_file_order(order, SCENARIO_KEYS_MAX);
+    struct key_def kb;
+    for (int i = 0; i < n; i++) {
+        const struct key_def *k = skey_get(order[i], &kb);
         if (omitted(k, s, defaults))
             continue; /* also its section's header, if no other key of it is written */
         if (strcmp(k->section, section) != 0) {
@@ -185,8 +188,11 @@ void scenario_print_keys(FILE *f)
     if (!defaults)
         return; /* defensive: help text only */
     scenario_defaults(defaults);
-    for (int i = 0; i < skey_n; i++) {
-        const struct key_def *k = &skey_table[i];
+    int order[SCENARIO_KEYS_MAX];
+    int n = skey_file_order(order, SCENARIO_KEYS_MAX);
+    struct key_def kb;
+    for (int i = 0; i < n; i++) {
+        const struct key_def *k = skey_get(order[i], &kb);
         char sec[32], r[64], v[256];
         snprintf(sec, sizeof sec, "[%s]", k->section);
         skey_range_text(k, r, sizeof r);
