@@ -25,6 +25,7 @@
 #include <cmocka.h>
 
 #include "testutil.h"
+#include "fixtures.h"
 
 #include <math.h>
 #include <string.h>
@@ -36,18 +37,6 @@
 #include "controller_fixtures.h"
 
 #define N_CELLS 50
-
-static void setup_params(struct params *p)
-{
-    struct diag d;
-    params_default(p);
-    p->sigma = 40.0;
-    p->sigma_b = 25.0;
-    p->v_kmh = 100.0;
-    p->u_min_kmh = 30.0;
-    assert_int_equal(params_check(p, &d), CAV_OK);
-    assert_int_equal(p->n_cells, N_CELLS);
-}
 
 /* Eq. (um) as derived above, for the expected values below. */
 static double um(const struct params *p, double rho_d, double lambda, double rho_bar)
@@ -68,7 +57,7 @@ static void speed_law_by_hand(void **state)
 {
     (void)state;
     struct params p;
-    setup_params(&p);
+    setup_params_control(&p);
     double rho_d = params_rho_discharge(&p, 110.0);
     double lambda = params_lambda_d(&p);
     assert_double_equal(rho_d, 31.25, 1e-12);
@@ -100,7 +89,7 @@ static void mean_density(void **state)
 {
     (void)state;
     struct params p;
-    setup_params(&p);
+    setup_params_control(&p);
     const double rho[] = {10.0, 20.0, 30.0, 40.0, 50.0};
     assert_double_equal(controller_mean_density(&p, rho, 1, 3), 30.0, 1e-12);
     assert_double_equal(controller_mean_density(&p, rho, 4, 4), 50.0, 1e-12);
@@ -146,7 +135,7 @@ static void downstream_controls_upstream_follows_its_queue(void **state)
     (void)state;
     struct params p;
     struct tracker tr;
-    setup_params(&p);
+    setup_params_control(&p);
     one_wave(&p, &tr);
     double rho[N_CELLS];
     for (int i = 0; i < N_CELLS; i++)
@@ -205,7 +194,7 @@ static void saturated_actuator_hands_wave_upstream(void **state)
     (void)state;
     struct params p;
     struct tracker tr;
-    setup_params(&p);
+    setup_params_control(&p);
     one_wave(&p, &tr);
     double rho[N_CELLS];
     for (int i = 0; i < N_CELLS; i++)
@@ -246,7 +235,7 @@ static void no_wave_everyone_at_v(void **state)
     (void)state;
     struct params p;
     struct tracker tr;
-    setup_params(&p);
+    setup_params_control(&p);
     tracker_init(&tr);
     double rho[N_CELLS];
     for (int i = 0; i < N_CELLS; i++)
@@ -277,7 +266,7 @@ static void table_law_reduces_to_um(void **state)
 {
     (void)state;
     struct params p, q;
-    setup_params(&p);
+    setup_params_control(&p);
     q = p;
     const double us[] = {10.0, 30.0, 60.0, 100.0};
     q.n_pass = q.n_pass_flows = 4;
@@ -317,7 +306,7 @@ static void table_law_by_hand(void **state)
 {
     (void)state;
     struct params q;
-    setup_params(&q);
+    setup_params_control(&q);
     const double us[] = {10.0, 20.0, 30.0, 50.0, 70.0}, qs[] = {1245.0, 989.0, 712.0, 201.0, 0.0};
     q.n_pass = q.n_pass_flows = 5;
     for (int k = 0; k < 5; k++)
@@ -353,7 +342,7 @@ static void guards_tail_and_entry(void **state)
     (void)state;
     struct params p;
     struct tracker tr;
-    setup_params(&p);
+    setup_params_control(&p);
     one_wave(&p, &tr);
     double rho[N_CELLS];
     for (int i = 0; i < N_CELLS; i++)
@@ -394,7 +383,7 @@ static void guards_timeout_and_free_road(void **state)
     (void)state;
     struct params p;
     struct tracker tr;
-    setup_params(&p);
+    setup_params_control(&p);
     one_wave(&p, &tr);
     double rho[N_CELLS];
     bool measured[N_CELLS];
@@ -459,7 +448,7 @@ static void bottleneck_rule(void **state)
 {
     (void)state;
     struct params p;
-    setup_params(&p);
+    setup_params_control(&p);
     assert_true(controller_acts_as_bottleneck(&p, 30.0, 30.0));
     assert_true(controller_acts_as_bottleneck(&p, 30.0, 29.5));
     assert_false(controller_acts_as_bottleneck(&p, 30.0, 20.0));

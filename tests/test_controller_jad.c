@@ -35,6 +35,7 @@
 #include <cmocka.h>
 
 #include "testutil.h"
+#include "fixtures.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -51,11 +52,15 @@
 #include "util/csvio.h"
 #include "controller_fixtures.h"
 
+/* jad's own block in p. */
+static const struct jad_params *jad_of(const struct params *p)
+{
+    return controller_block(p, &controller_jad_ops);
+}
+
 static void paper_fd(struct params *p)
 {
-    struct diag d;
-    params_default(p);
-    assert_int_equal(params_check(p, &d), CAV_OK);
+    setup_params(p);
     assert_near(p->v_kmh, 100.0, 1e-12);
     assert_near(p->sigma_b, 21.0, 1e-12);
 }
@@ -85,14 +90,14 @@ static void meeting_by_hand(void **state)
     struct params p;
     paper_fd(&p);
     struct jad_jam j = hand_jam(30.0);
-    struct jad_plan a = jad_meeting(&p, &j, 0.5);
+    struct jad_plan a = jad_meeting(&p, jad_of(&p), &j, 0.5);
     assert_false(a.by_itself);
     assert_near(a.tf_h, 0.016, 1e-12);
     assert_near(a.t_h, 0.0392142857, 1e-9);
     assert_near(a.t_h * 3600.0, 141.1714, 1e-3);
     assert_near(a.x_km, 1.742857143, 1e-8);
     assert_near(a.u_kmh, 31.693989, 1e-5);
-    struct jad_plan b = jad_meeting(&p, &j, 1.0);
+    struct jad_plan b = jad_meeting(&p, jad_of(&p), &j, 1.0);
     assert_near(b.tf_h, 1.6 / 131.25, 1e-12);
     assert_near(b.t_h, 0.0358469388, 1e-9);
     assert_near(b.x_km, 1.855102041, 1e-8);
@@ -110,7 +115,7 @@ static void vanishing_by_itself_needs_no_one(void **state)
     struct params p;
     paper_fd(&p);
     struct jad_jam j = hand_jam(10.0);
-    struct jad_plan a = jad_meeting(&p, &j, 0.5);
+    struct jad_plan a = jad_meeting(&p, jad_of(&p), &j, 0.5);
     assert_true(a.by_itself);
     assert_near(a.t_h, 0.45 / (85.0 / 3.0), 1e-12);
     assert_near(a.x_km, 2.520588235, 1e-8);
@@ -124,7 +129,7 @@ static void growing_jam_never_vanishes(void **state)
     paper_fd(&p);
     p.sigma_b = 0.0; /* rho_p = 40, q_p = 4000: s2 = -3500/70 = -50 < lambda */
     struct jad_jam j = hand_jam(32.0);
-    struct jad_plan a = jad_meeting(&p, &j, 0.5);
+    struct jad_plan a = jad_meeting(&p, jad_of(&p), &j, 0.5);
     assert_true(isinf(a.t_h));
     assert_true(isnan(a.u_kmh));
 }
@@ -147,7 +152,7 @@ static int step_once(const struct params *p, double *u, int *focus)
     dr.n_cavs = 3;
     void *st = NULL;
     struct diag d;
-    assert_int_equal(controller_jad_ops.open(p, &dr, &st, &d), CAV_OK);
+    assert_int_equal(fixture_open(&controller_jad_ops, p, &dr, &st, &d), CAV_OK);
     int n = controller_jad_ops.step(st, &in, u, focus);
     controller_jad_ops.close(st);
     return n;
@@ -170,14 +175,14 @@ static void step_takes_the_nearest_that_can_arrive(void **state)
     assert_int_equal(focus[1], 7);
     assert_int_equal(focus[2], CONTROLLER_NO_FOCUS);
     /* jad_u_min_kmh 30: it would arrive too early; the next (cell 5) at 30.971 */
-    p.jad_u_min_kmh = 30.0;
+    set_controller_key(&p, "jad_u_min_kmh", 30.0);
     assert_int_equal(step_once(&p, u, focus), 1);
     assert_near(u[1], 100.0, 1e-12);
     assert_near(u[2], 30.971129, 1e-5);
     assert_int_equal(focus[1], CONTROLLER_NO_FOCUS);
     assert_int_equal(focus[2], 7);
     /* 35: both too early: the nearest thins at 35 */
-    p.jad_u_min_kmh = 35.0;
+    set_controller_key(&p, "jad_u_min_kmh", 35.0);
     assert_int_equal(step_once(&p, u, focus), 1);
     assert_near(u[1], 35.0, 1e-12);
     assert_near(u[2], 100.0, 1e-12);

@@ -16,6 +16,7 @@
 #include <cmocka.h>
 
 #include "testutil.h"
+#include "fixtures.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -28,13 +29,6 @@
 #include "plant/plant_ctm.h"
 
 #define TOL 1e-9
-
-static void setup_params(struct params *p)
-{
-    struct diag d;
-    params_default(p);
-    assert_int_equal(params_check(p, &d), CAV_OK);
-}
 
 /* An actuator (draw id 0) at speed v with a leader gap_m ahead at v_lead (m/s). */
 static struct plant_cav actuator(double gap_m, double v_ms, double v_lead_ms)
@@ -76,7 +70,7 @@ static void fs_branches_without_closing(void **state)
     assert_true(ops->needs_local_view);
     void *st = NULL;
     struct diag d;
-    assert_int_equal(ops->open(&p, &dr, &st, &d), CAV_OK);
+    assert_int_equal(fixture_open(ops, &p, &dr, &st, &d), CAV_OK);
     assert_near(one_step(ops, st, actuator(4.0, 5.0, 5.0)), 0.0, TOL); /* <= dx_1: stop */
     assert_near(one_step(ops, st, actuator(4.5, 5.0, 5.0)), 0.0, TOL); /* at dx_1 */
     assert_near(one_step(ops, st, actuator(5.0, 5.0, 5.0)), 5.0 * 0.5 / 0.75, TOL); /* 3.333 */
@@ -99,7 +93,7 @@ static void fs_windows_grow_with_closing_speed(void **state)
     const struct controller_ops *ops = controller_find("followerstopper");
     void *st = NULL;
     struct diag d;
-    assert_int_equal(ops->open(&p, &dr, &st, &d), CAV_OK);
+    assert_int_equal(fixture_open(ops, &p, &dr, &st, &d), CAV_OK);
     /* 5.8 m was window 3 without closing; now below dx_1 = 5.8333: stop */
     assert_near(one_step(ops, st, actuator(5.8, 8.0, 6.0)), 0.0, TOL);
     /* 6.5 m: 6 * (6.5 - 35/6) / (7.25 - 35/6) = 6 * 8/17 = 48/17 */
@@ -121,7 +115,7 @@ static void fs_commands_actuators_only(void **state)
     const struct controller_ops *ops = controller_find("followerstopper");
     void *st = NULL;
     struct diag d;
-    assert_int_equal(ops->open(&p, &dr, &st, &d), CAV_OK);
+    assert_int_equal(fixture_open(ops, &p, &dr, &st, &d), CAV_OK);
     struct plant_cav cavs[3] = {actuator(5.0, 5.0, 5.0), actuator(5.0, 5.0, 5.0),
                                 actuator(5.0, 5.0, 5.0)};
     cavs[1].type = CAV_PROBE;
@@ -132,7 +126,7 @@ static void fs_commands_actuators_only(void **state)
     assert_int_equal(ops->step(st, &in, u, focus), 1);
     assert_near(u[0], 3.6 * 5.0 * 0.5 / 0.75, TOL);
     assert_true(u[1] == p.v_kmh && u[2] == p.v_kmh);
-    p.fs_u_ms = 30.0; /* 108 km/h > V = 100: capped, uncommanded */
+    set_controller_key(&p, "fs_u_ms", 30.0); /* 108 km/h > V = 100: capped, uncommanded */
     cavs[0] = actuator(50.0, 25.0, 25.0);
     assert_int_equal(ops->step(st, &in, u, focus), 0);
     assert_true(u[0] == p.v_kmh);
@@ -161,7 +155,7 @@ static void pi_blending_saturation_and_history(void **state)
     assert_true(ops->needs_local_view);
     void *st = NULL;
     struct diag d;
-    assert_int_equal(ops->open(&p, &dr, &st, &d), CAV_OK);
+    assert_int_equal(fixture_open(ops, &p, &dr, &st, &d), CAV_OK);
     assert_near(one_step(ops, st, actuator(5.0, 10.0, 8.0)), 9.25, TOL);
     assert_near(one_step(ops, st, actuator(18.5, 6.0, 9.0)), 8.875, TOL);
     assert_near(one_step(ops, st, actuator(40.0, 2.0, 2.0)), 6.9375, TOL);
@@ -182,7 +176,7 @@ static void pi_mean_over_38_s(void **state)
     const struct controller_ops *ops = controller_find("pi_sat");
     void *st = NULL;
     struct diag d;
-    assert_int_equal(ops->open(&p, &dr, &st, &d), CAV_OK);
+    assert_int_equal(fixture_open(ops, &p, &dr, &st, &d), CAV_OK);
     double v_cmd = 5.0;
     for (int k = 0; k < 380; k++) {
         v_cmd = 0.5 * (5.0 + 1.0) + 0.5 * v_cmd;
@@ -209,8 +203,8 @@ static void pi_state_is_per_open(void **state)
     const struct controller_ops *ops = controller_find("pi_sat");
     void *a = NULL, *b = NULL;
     struct diag d;
-    assert_int_equal(ops->open(&p, &dr, &a, &d), CAV_OK);
-    assert_int_equal(ops->open(&p, &dr, &b, &d), CAV_OK);
+    assert_int_equal(fixture_open(ops, &p, &dr, &a, &d), CAV_OK);
+    assert_int_equal(fixture_open(ops, &p, &dr, &b, &d), CAV_OK);
     assert_near(one_step(ops, a, actuator(5.0, 10.0, 8.0)), 9.25, TOL);
     assert_near(one_step(ops, a, actuator(18.5, 6.0, 9.0)), 8.875, TOL);
     /* b first sees step 2's inputs: U = 6, target 6.5, v_cmd0 = 6: 6.25 */
@@ -281,19 +275,20 @@ static void run_on_ctm_refused_and_view_is_none(void **state)
 }
 
 /* The windows must increase, and g_u exceed g_l: a scenario that breaks
- * this is refused by the check, naming the key. */
+ * this is refused by the controllers' checks, naming the key. */
 static void windows_must_increase(void **state)
 {
     (void)state;
     struct params p;
     struct diag d;
     setup_params(&p);
-    p.fs_dx0_m[1] = 4.5;
-    assert_int_equal(params_check(&p, &d), CAV_EINVAL);
+    assert_int_equal(controller_params_check(&p, &d), CAV_OK);
+    set_controller_key(&p, "fs_dx2_m", 4.5);
+    assert_int_equal(controller_params_check(&p, &d), CAV_EINVAL);
     assert_string_equal(d.field, "fs_dx2_m");
     setup_params(&p);
-    p.pi_g_u_m = 7.0;
-    assert_int_equal(params_check(&p, &d), CAV_EINVAL);
+    set_controller_key(&p, "pi_g_u_m", 7.0);
+    assert_int_equal(controller_params_check(&p, &d), CAV_EINVAL);
     assert_string_equal(d.field, "pi_g_u_m");
 }
 

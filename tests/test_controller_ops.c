@@ -15,6 +15,7 @@
 #include <cmocka.h>
 
 #include "testutil.h"
+#include "fixtures.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -30,18 +31,6 @@
 #include "controller_fixtures.h"
 
 #define N_CELLS 50
-
-static void setup_params(struct params *p)
-{
-    struct diag d;
-    params_default(p);
-    p->sigma = 40.0;
-    p->sigma_b = 25.0;
-    p->v_kmh = 100.0;
-    p->u_min_kmh = 30.0;
-    assert_int_equal(params_check(p, &d), CAV_OK);
-    assert_int_equal(p->n_cells, N_CELLS);
-}
 
 static void registry_finds_paper_only(void **state)
 {
@@ -59,7 +48,7 @@ static void registry_finds_paper_only(void **state)
     controller_names(names, sizeof names);
     assert_string_equal(names,
                         "paper, jad, followerstopper, pi_sat, vsl"); /* the registry's order */
-    assert_string_equal(names, CONTROLLERS_LIST);                    /* what the help says */
+    assert_int_equal(controller_count(), 5); /* nothing else registered here */
     char tiny[3];
     controller_names(tiny, sizeof tiny); /* cut, but terminated */
     assert_string_equal(tiny, "pa");
@@ -78,7 +67,7 @@ static void paper_ops_match_direct_calls(void **state)
     (void)state;
     struct params p;
     struct tracker tr;
-    setup_params(&p);
+    setup_params_control(&p);
     p.release_timeout_s = 36.0;
     one_wave(&p, &tr);
     double rho[N_CELLS];
@@ -100,7 +89,7 @@ static void paper_ops_match_direct_calls(void **state)
     void *st = NULL;
     struct diag d;
     diag_clear(&d);
-    assert_int_equal(ops->open(&p, &td.dr, &st, &d), CAV_OK);
+    assert_int_equal(fixture_open(ops, &p, &td.dr, &st, &d), CAV_OK);
     assert_non_null(st);
 
     struct controller_memory mem[3];
@@ -138,7 +127,7 @@ static void paper_ops_state_is_per_open(void **state)
     (void)state;
     struct params p;
     struct tracker tr;
-    setup_params(&p);
+    setup_params_control(&p);
     p.release_timeout_s = 3.6;
     one_wave(&p, &tr);
     double rho[N_CELLS];
@@ -151,7 +140,7 @@ static void paper_ops_state_is_per_open(void **state)
     make_draw(&td, &p, 1, 20.0, 1000.0, NULL, y0, 1);
     struct diag d;
     void *a = NULL, *b = NULL;
-    assert_int_equal(controller_paper_ops.open(&p, &td.dr, &a, &d), CAV_OK);
+    assert_int_equal(fixture_open(&controller_paper_ops, &p, &td.dr, &a, &d), CAV_OK);
     double u[1];
     int focus[1];
     /* commanded from t = 0; at t = 3.6 it has been for release_timeout_s:
@@ -164,7 +153,7 @@ static void paper_ops_state_is_per_open(void **state)
     assert_int_equal(controller_paper_ops.step(a, &in2, u, focus), 0); /* released */
     assert_double_equal(u[0], p.v_kmh, 0.0);
     assert_int_equal(focus[0], 7); /* still its focus, held back by the guard */
-    assert_int_equal(controller_paper_ops.open(&p, &td.dr, &b, &d), CAV_OK);
+    assert_int_equal(fixture_open(&controller_paper_ops, &p, &td.dr, &b, &d), CAV_OK);
     assert_int_equal(controller_paper_ops.step(b, &in2, u, focus), 1); /* fresh memory */
     assert_true(u[0] < p.v_kmh);
     controller_paper_ops.close(a);

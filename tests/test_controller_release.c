@@ -17,6 +17,7 @@
 #include <cmocka.h>
 
 #include "testutil.h"
+#include "fixtures.h"
 
 #include <math.h>
 
@@ -28,17 +29,16 @@
 
 #define N_CELLS 50
 
-static void setup_params(struct params *p)
+/* The fixture's FD with the release cases' own: sigma_b 21, W 50, P 120,
+ * alpha 0.25, q0 3200 veh/h. */
+static void setup_release_params(struct params *p)
 {
     struct diag d;
-    params_default(p);
-    p->sigma = 40.0;
+    setup_params_control(p);
     p->sigma_b = 21.0;
-    p->v_kmh = 100.0;
     p->w_kmh = 50.0;
     p->p_jam = 120.0;
     p->alpha = 0.25;
-    p->u_min_kmh = 30.0;
     p->q0_vehh = 3200.0;
     assert_int_equal(params_check(p, &d), CAV_OK);
     assert_int_equal(p->n_cells, N_CELLS);
@@ -60,7 +60,7 @@ static void *open_paper(const struct params *p, struct test_draw *td, int n)
     void *st = NULL;
     struct diag d;
     diag_clear(&d);
-    assert_int_equal(controller_paper_ops.open(p, &td->dr, &st, &d), CAV_OK);
+    assert_int_equal(fixture_open(&controller_paper_ops, p, &td->dr, &st, &d), CAV_OK);
     return st;
 }
 
@@ -78,7 +78,7 @@ static void meter_holds_until_timeout(void **state)
     (void)state;
     struct params p;
     struct tracker tr, none;
-    setup_params(&p);
+    setup_release_params(&p);
     p.release_meter_s = 10.0;
     one_wave(&p, &tr);
     tracker_init(&none);
@@ -120,7 +120,7 @@ static void meter_stops_on_thin_platoon(void **state)
     (void)state;
     struct params p;
     struct tracker tr, none;
-    setup_params(&p);
+    setup_release_params(&p);
     one_wave(&p, &tr);
     tracker_init(&none);
     double rho[N_CELLS];
@@ -162,7 +162,7 @@ static void meter_leaves_the_tail_guard_alone(void **state)
     (void)state;
     struct params p;
     struct tracker tr;
-    setup_params(&p);
+    setup_release_params(&p);
     p.release_meter_s = 100.0;
     p.release_at_tail = 1;
     one_wave(&p, &tr);
@@ -196,7 +196,7 @@ static void meter_speed_with_a_pass_table(void **state)
     (void)state;
     struct params p;
     struct tracker tr, none;
-    setup_params(&p);
+    setup_release_params(&p);
     p.w_kmh = 48.6;
     p.sigma = 39.2;
     p.sigma_b = 20.1;
@@ -242,7 +242,7 @@ static void reserve_keeps_the_downstream_one(void **state)
     (void)state;
     struct params p;
     struct tracker tr;
-    setup_params(&p);
+    setup_release_params(&p);
     p.reserve_below = 2.0;
     p.gap_km = 1.5;
     p.p_actuator = 0.3;
@@ -300,7 +300,7 @@ static void abreast_releases_the_upstream_one(void **state)
     (void)state;
     struct params p;
     struct tracker tr;
-    setup_params(&p);
+    setup_release_params(&p);
     one_wave(&p, &tr);
     double rho[N_CELLS];
     bool measured[N_CELLS];

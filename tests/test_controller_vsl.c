@@ -11,6 +11,7 @@
 #include <cmocka.h>
 
 #include "testutil.h"
+#include "fixtures.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -31,7 +32,7 @@
 static void plain_params(struct params *p)
 {
     struct diag d;
-    params_default(p);
+    setup_params(p);
     p->inflow_spread = 0.0;
     p->rho0_spread = 0.0;
     assert_int_equal(params_check(p, &d), CAV_OK);
@@ -53,7 +54,9 @@ static void fronts_by_hand(void **state)
     struct params p;
     plain_params(&p);
     struct vsl_fronts f;
-    controller_vsl_fronts(&p, 32.0, 110.0, 0.5, &f);
+    const struct controller_ops *ops = &controller_vsl_ops;
+    assert_near(controller_key_get(&p, ops, 0), 60.0, 1e-12); /* vsl_speed_kmh's default */
+    controller_vsl_fronts(&p, controller_key_get(&p, ops, 0), 32.0, 110.0, 0.5, &f);
     assert_near(f.q1, 3200.0, 1e-9);
     assert_near(f.q2, 500.0, 1e-9);
     assert_near(f.rho4, 31.25, 1e-9);
@@ -72,13 +75,11 @@ static void fronts_by_hand(void **state)
     assert_near(f.t_resolve_h * 3600.0, 118.98, 0.01);
     assert_near(f.zone_km, 2.5848, 1e-3);
     /* no limit (v_lim = V): state 3 is state 1, the tail outruns the head */
-    p.vsl_speed_kmh = p.v_kmh;
-    controller_vsl_fronts(&p, 32.0, 110.0, 0.5, &f);
+    controller_vsl_fronts(&p, p.v_kmh, 32.0, 110.0, 0.5, &f);
     assert_false(f.resolvable);
     assert_true(isinf(f.t_resolve_h));
     /* congested upstream (rho1 > sigma): not SPECIALIST's case */
-    p.vsl_speed_kmh = 60.0;
-    controller_vsl_fronts(&p, 45.0, 110.0, 0.5, &f);
+    controller_vsl_fronts(&p, 60.0, 45.0, 110.0, 0.5, &f);
     assert_false(f.resolvable);
 }
 
@@ -111,7 +112,7 @@ static void run_wave(const struct params *p, bool control, struct wave_run *r)
     struct plant_ctm *pc = plant.impl;
     double start_veh = ctm_vehicles(&pc->road, p);
     void *st = NULL;
-    assert_int_equal(controller_vsl_ops.open(p, &t.dr, &st, &d), CAV_OK);
+    assert_int_equal(fixture_open(&controller_vsl_ops, p, &t.dr, &st, &d), CAV_OK);
     static bool measured[PARAMS_MAX_CELLS];
     for (int i = 0; i < p->n_cells; i++)
         measured[i] = true;

@@ -18,6 +18,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "control/controller.h"
 #include "core/params.h"
 #include "io/scenario.h"
 
@@ -62,6 +63,7 @@ static void empty_file_gives_paper_defaults(void **state)
     assert_int_equal(load_text("", &s, &d), CAV_OK);
     struct params p;
     params_default(&p);
+    controller_params_default(&p); /* every controller's own keys at their defaults */
     assert_int_equal(params_check(&p, &d), CAV_OK);
     assert_memory_equal(&s.p, &p, sizeof p);
     assert_string_equal(s.overrides, "");

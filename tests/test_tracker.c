@@ -22,6 +22,7 @@
 #include <cmocka.h>
 
 #include "testutil.h"
+#include "fixtures.h"
 
 #include <math.h>
 #include <stdbool.h>
@@ -34,14 +35,6 @@
 
 static const double Z0 = (25.0 + 11.0 / 27.0) * 0.1; /* head of the basic run, km */
 static const double STEP_KM = -1.0 / 30.0;           /* lambda_d T, km */
-
-static void setup_params(struct params *p)
-{
-    struct diag d;
-    params_default(p);
-    assert_int_equal(params_check(p, &d), CAV_OK);
-    assert_int_equal(p->n_cells, N_CELLS);
-}
 
 /* The basic run, with its tail at cell `tail` (20 for the run above). */
 static void run_at(double *rho, int tail)

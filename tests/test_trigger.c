@@ -15,6 +15,8 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include "fixtures.h"
+
 #include <stdbool.h>
 #include <string.h>
 
@@ -23,14 +25,6 @@
 #include "estimation/trigger.h"
 
 #define N_CELLS 50
-
-static void setup_params(struct params *p)
-{
-    struct diag d;
-    params_default(p);
-    assert_int_equal(params_check(p, &d), CAV_OK);
-    assert_int_equal(p->n_cells, N_CELLS);
-}
 
 /* rho_hat: 30 everywhere, 100 in cells 20..22. */
 static void setup_rho(double *rho)

@@ -262,8 +262,10 @@ const struct controller_ops *controller_find(const char *name);
 /* Its index in the registry, or -1. */
 int controller_index(const struct controller_ops *ops);
 
-/* Its block in p (const and not), or NULL if p was made before ops was
- * registered (controller_params_default did not give it one). */
+/* Its block in p (const and not), or NULL if p holds none for it: p was
+ * made before ops was registered, or by params_default alone (which leaves
+ * the blocks to controller_params_default).  A controller without keys
+ * (block_size 0, "paper") is given one whatever p holds. */
 const void *controller_block(const struct params *p, const struct controller_ops *ops);
 void *controller_block_mut(struct params *p, const struct controller_ops *ops);
 

@@ -217,8 +217,8 @@ int controller_register(const struct controller_ops *ops, bool (*taken)(const ch
 const void *controller_block(const struct params *p, const struct controller_ops *ops)
 {
     int i = controller_index(ops);
-    if (i < 0 || i >= p->n_controller_blocks)
-        return NULL;
+    if (i < 0 || (i >= p->n_controller_blocks && ops->block_size > 0))
+        return NULL; /* a controller without keys needs no block filled */
     return p->controller_blocks + entries[i].off;
 }
 
