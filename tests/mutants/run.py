@@ -225,12 +225,24 @@ def main():
     ap.add_argument("--state", help="state directory (default BUILD_DIR/mutant-state)")
     ap.add_argument("--timeout", type=float, default=900.0, help="per test program, s")
     ap.add_argument("--only", help="comma-separated list-file line numbers to run")
+    ap.add_argument("--check", action="store_true",
+                    help="only say where each mutant applies (nothing built or changed)")
     a = ap.parse_args()
     root = os.path.abspath(a.root)
     mutants = parse_list(a.list)
     if a.only:
         keep = {int(x) for x in a.only.split(",")}
         mutants = [m for m in mutants if m[0] in keep]
+    if a.check:
+        bad = 0
+        for no, where, text, _ in mutants:
+            hits = find(root, where, text)
+            total = sum(n for _, n in hits)
+            bad += total != 1
+            print(f"{where}:{no}: " + (hits[0][0] if total == 1 else
+                                        "n/a (not found)" if total == 0 else
+                                        f"n/a (found {total} times)"))
+        return 1 if bad else 0
     state_dir = a.state or os.path.join(root, a.build_dir, "mutant-state")
     state = State(root, state_dir)
     os.makedirs(state_dir, exist_ok=True)
