@@ -158,7 +158,11 @@ check:
 #    includes only from itself and below, no include cycle);
 #  - cppcheck (warning, style, performance, portability);
 #  - clang-tidy's readability-function-size: no function over 80 lines;
-#  - clang-format 14 against .clang-format (the layout, without rewriting).
+#  - clang-format 14 against .clang-format (the layout, without rewriting);
+#  - every src/ path named in docs/*.md, README.md and src/'s comments
+#    exists (tests/lint/check_paths.py);
+#  - tests/MAP.md lists every file under tests/ against what it tests, and
+#    every path it names exists (tests/lint/check_map.py).
 LINT_C    = $(wildcard src/*.c src/*/*.c)
 LINT_CPP  = $(wildcard src/*.cpp src/*/*.cpp)
 LINT_ALL  = $(LINT_C) $(LINT_CPP) $(wildcard src/*.h src/*/*.h include/*.h tests/*.c tests/*.h)
@@ -174,7 +178,19 @@ lint: $(VERSION_H)
 	clang-tidy --quiet $(LINT_SIZE) $(LINT_C) -- -std=c11 $(LINT_DEFS) 2> /dev/null
 	clang-tidy --quiet $(LINT_SIZE) $(LINT_CPP) -- -std=c++17 -DSHIM_LIBSUMO $(LINT_DEFS) 2> /dev/null
 	clang-format --dry-run -Werror $(LINT_ALL)
+	$(PYTHON) tests/lint/check_paths.py docs/*.md README.md src
+	$(PYTHON) tests/lint/check_map.py
 	@echo "make lint: clean"
+
+# make mutants: the mutation check (tests/mutants/run.py, issue 35): each
+# one-line bug of tests/mutants/mutants.txt in turn, built into
+# build-mutants/ and run against the C unit tests and pytest; prints each
+# mutant's verdict (killed and by what, survived, n/a) and the score.  Not
+# part of make check (about 40 minutes); run it before calling done an
+# issue that touches the model core, estimation, control or reporting.
+.PHONY: mutants
+mutants:
+	$(PYTHON) tests/mutants/run.py tests/mutants/mutants.txt
 
 # make bench: about a minute; make bench FULL=1: the long measurements
 # (whole paper sweep, SUMO hours, both read methods per backend).

@@ -1,7 +1,7 @@
 /*
  * formats.h - the documented header of a sweep file (docs/OUTPUTS.md), spelt
  * out for the tests: the writer and the reader make theirs from the
- * result-column table (src/result_columns.c), and the tests hold that table
+ * result-column table (src/io/result_columns.c), and the tests hold that table
  * to this text, which files already written rely on.
  */
 #ifndef CAVSIM_TEST_FORMATS_H

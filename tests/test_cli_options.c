@@ -1,6 +1,6 @@
 /*
  * test_cli_options.c - the invariants of the command line's option table
- * (src/cli_options.h):
+ * (src/cli/cli_options.h):
  *  - every long option name is unique, and only letters, digits and '-';
  *  - each command's getopt table holds exactly its options, a value
  *    required exactly where the help names one;

@@ -116,7 +116,7 @@ struct params {
     double p_probe;    /* p_p                                          */
     double p_actuator; /* p_a                                          */
 
-    /* the sensing channel between plant and estimator (src/channel.c,
+    /* the sensing channel between plant and estimator (src/estimation/channel.c,
        docs/MODEL.md section 10); every key at 0: exact messages, at once */
     double noise;           /* relative sd of the log-normal noise on a reported density */
     double noise_abs_vehkm; /* sd of the additive Gaussian noise on it, veh/km       */

@@ -25,7 +25,7 @@
  * same with and without the channel, and noise, loss and command loss do
  * not shift one another.
  *
- * Per step, owned by the caller (src/sensing.c):
+ * Per step, owned by the caller (src/estimation/sensing.c):
  *     channel_begin_step(ch, step)            links move, a slot is freed
  *     channel_send(ch, sender, cells, ...)    per message sent at this step
  *     channel_receive(ch, &reports)           the reports due now

@@ -12,7 +12,7 @@
  * estimate: the caller copies it to the paper's observer struct, whose
  * est.rho the tracker, trigger and controller read unchanged.
  *
- * Per step, owned by the caller (src/sensing.c):
+ * Per step, owned by the caller (src/estimation/sensing.c):
  *     enkf_assimilate(kf, p, cell, y, n_reports)   per arriving report
  *     enkf_mean(kf, rho)                           the estimate
  *     enkf_predict(kf, p, tr, bottlenecks, t_s)    to t + T

@@ -163,9 +163,15 @@ class Runner:
 
 
 def default_build(build):
+    """make into build/ (a shell command): the program, the library, every
+    C test; and the SUMO networks where the program looks for them by
+    default (build/sumo/, made from sumo_net/ only, no C source)."""
     tests = sorted(glob.glob("tests/test_*.c"))
-    bins = [f"{build}/tests/{os.path.basename(t)[:-2]}" for t in tests]
-    return ["make", "-s", "-j2", f"BUILD={build}", "all", f"{build}/libcavsim.so"] + bins
+    bins = " ".join(f"{build}/tests/{os.path.basename(t)[:-2]}" for t in tests)
+    nets = " ".join(f"build/sumo/{f}" for f in ("freeway.net.xml", "vtypes.add.xml",
+                                                  "gui.view.xml", "ring.net.xml", "ring.rou.xml"))
+    return (f"make -s -j2 {nets} && "
+            f"make -s -j2 BUILD={build} all {build}/libcavsim.so {bins}")
 
 
 def default_tests(runner, root, build, timeout):
@@ -259,7 +265,7 @@ def main():
         def build():
             if a.build:
                 return runner.run(a.build, shell=True)
-            return runner.run(default_build(a.build_dir))
+            return runner.run(default_build(a.build_dir), shell=True)
 
         def test():
             if a.test:
