@@ -3,7 +3,7 @@
  * (stats_median_interval, summarize_stats.h) against numbers made without
  * it, so that the interval's level is checked, not only its shape:
  *
- *   1. an independent percentile bootstrap written here: the same
+ *   1. an independent percentile bootstrap (stats_replay.h): the same
  *      generator stream (mt19937 at SUMMARIZE_BOOT_SEED, n calls of
  *      gsl_rng_uniform_int(rng, n) per resample, indices into the sorted
  *      sample, as summarize_stats.h says), but each resample's median taken
@@ -30,20 +30,13 @@
 #include <string.h>
 
 #include "batch/summarize_stats.h"
+#include "stats_replay.h"
 #include "util/diag.h"
-
-#define MAX_N 64
-
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
 
 /* stats_median_interval on a copy of v[0..n), mt19937 at the summary's seed. */
 static struct stats_median code_interval(const double *v, size_t n)
 {
-    double copy[MAX_N];
+    double copy[REPLAY_MAX_N];
     memcpy(copy, v, n * sizeof *v);
     gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
     assert_non_null(r);
@@ -52,40 +45,6 @@ static struct stats_median code_interval(const double *v, size_t n)
     assert_int_equal(stats_median_interval(copy, n, r, &s), CAV_OK);
     gsl_rng_free(r);
     return s;
-}
-
-/* The median of x[0..n) by sorting it (x is changed). */
-static double median_by_sorting(double *x, size_t n)
-{
-    qsort(x, n, sizeof *x, cmp_double);
-    return (x[(n - 1) / 2] + x[n / 2]) / 2.0;
-}
-
-/* The percentile bootstrap of the median, written out: resample the sorted
- * sample with the same draws, sort each resample, take its median; the
- * interval is the (b/40)-th smallest and the (b/40)-th largest median. */
-static void independent_interval(const double *v, size_t n, double *lo, double *hi)
-{
-    enum { B = SUMMARIZE_BOOT_RESAMPLES };
-    double sorted[MAX_N], res[MAX_N];
-    static double med[B];
-    memcpy(sorted, v, n * sizeof *v);
-    qsort(sorted, n, sizeof *sorted, cmp_double);
-    gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
-    assert_non_null(r);
-    gsl_rng_set(r, SUMMARIZE_BOOT_SEED);
-    for (int k = 0; k < B; k++) {
-        for (size_t i = 0; i < n; i++)
-            res[i] = sorted[gsl_rng_uniform_int(r, (unsigned long)n)];
-        med[k] = median_by_sorting(res, n);
-    }
-    gsl_rng_free(r);
-    qsort(med, B, sizeof *med, cmp_double);
-    /* 2.5 % of 2000 is 50: the 50th smallest (index 49) and the 50th
-     * largest (index 1950) */
-    assert_int_equal(B, 2000);
-    *lo = med[49];
-    *hi = med[B - 50];
 }
 
 static const double odd_sample[] = {0.41, 0.38, 0.52, 0.29, 0.45, 0.61,
@@ -97,7 +56,7 @@ static void bootstrap_odd_n_matches_an_independent_bootstrap(void **state)
 {
     (void)state;
     double lo, hi;
-    independent_interval(odd_sample, 11, &lo, &hi);
+    replay_interval(odd_sample, 11, &lo, &hi);
     struct stats_median s = code_interval(odd_sample, 11);
     assert_double_equal(s.lo, lo, 0.0);
     assert_double_equal(s.hi, hi, 0.0);
@@ -108,7 +67,7 @@ static void bootstrap_even_n_matches_an_independent_bootstrap(void **state)
 {
     (void)state;
     double lo, hi;
-    independent_interval(even_sample, 14, &lo, &hi);
+    replay_interval(even_sample, 14, &lo, &hi);
     struct stats_median s = code_interval(even_sample, 14);
     assert_double_equal(s.lo, lo, 0.0);
     assert_double_equal(s.hi, hi, 0.0);
