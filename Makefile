@@ -233,7 +233,7 @@ reproduce: deps
 	@$(MAKE) --no-print-directory figures RESULTS=$(RESULTS)
 
 clean:
-	rm -rf build build-san build-fuzz
+	rm -rf build build-san build-fuzz build-mutants
 
 -include $(LIB_OBJS:.o=.d) $(PIC_OBJS:.o=.d) $(CLI_OBJS:.o=.d) $(TEST_BINS:=.d) $(BENCH_BINS:=.d) \
     $(wildcard $(BUILD)/fuzz/*.d)
