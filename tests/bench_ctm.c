@@ -43,7 +43,7 @@ int main(void)
     double advance_s = 0.0, sink = 0.0;
     for (int r = 0; r < reps; r++) {
         struct plant pl;
-        if (plant_ctm_open(NULL, &p, &dr, &pl, &d) != CAV_OK) {
+        if (plant_ctm_open(NULL, &p, &dr, NULL, &pl, &d) != CAV_OK) {
             fprintf(stderr, "bench_ctm: cannot open the CTM plant\n");
             return 1;
         }

@@ -268,7 +268,7 @@ static void run_on_ctm_refused_and_view_is_none(void **state)
     assert_non_null(strstr(d.reason, "'pi_sat'"));
 
     struct plant pl;
-    assert_int_equal(plant_ctm_factory.open(NULL, &p, &dr, &pl, &d), CAV_OK);
+    assert_int_equal(plant_ctm_factory.open(NULL, &p, &dr, NULL, &pl, &d), CAV_OK);
     struct plant_view v;
     assert_int_equal(pl.ops->observe(pl.impl, &v, &d), CAV_OK);
     assert_true(v.n_cavs > 0);

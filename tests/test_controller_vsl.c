@@ -107,7 +107,7 @@ static void run_wave(const struct params *p, bool control, struct wave_run *r)
     isolated_draw(&t, p);
     struct plant plant;
     struct diag d;
-    assert_int_equal(plant_ctm_open(NULL, p, &t.dr, &plant, &d), CAV_OK);
+    assert_int_equal(plant_ctm_open(NULL, p, &t.dr, NULL, &plant, &d), CAV_OK);
     struct plant_ctm *pc = plant.impl;
     double start_veh = ctm_vehicles(&pc->road, p);
     void *st = NULL;

@@ -167,7 +167,7 @@ static void corridor_conserves_vehicles(void **state)
         struct draw dr;
         assert_int_equal(draw_make(&dr, &p, seed), CAV_OK);
         struct plant pl;
-        assert_int_equal(plant_ctm_open(NULL, &p, &dr, &pl, NULL), CAV_OK);
+        assert_int_equal(plant_ctm_open(NULL, &p, &dr, NULL, &pl, NULL), CAV_OK);
         const struct plant_ctm *pc = pl.impl;
         assert_non_null(pc->corridor);
         double road0 = ctm_corridor_vehicles(&pc->road, pc->corridor, &p);
@@ -214,7 +214,7 @@ static void lanedrop_discharges_downstream_capacity(void **state)
         struct draw dr;
         quiet(&dr, &p);
         struct plant pl;
-        assert_int_equal(plant_ctm_open(NULL, &p, &dr, &pl, NULL), CAV_OK);
+        assert_int_equal(plant_ctm_open(NULL, &p, &dr, NULL, &pl, NULL), CAV_OK);
         const struct plant_ctm *pc = pl.impl;
         for (int step = 0; step < p.n_steps; step++)
             assert_int_equal(pl.ops->advance(pl.impl, NULL), CAV_OK);
@@ -396,7 +396,7 @@ static void observer_predicts_on_the_plants_corridor(void **state)
         struct draw dr;
         quiet(&dr, &p);
         struct plant pl;
-        assert_int_equal(plant_ctm_open(NULL, &p, &dr, &pl, NULL), CAV_OK);
+        assert_int_equal(plant_ctm_open(NULL, &p, &dr, NULL, &pl, NULL), CAV_OK);
         const struct plant_ctm *pc = pl.impl;
         struct observer o;
         assert_int_equal(observer_init(&o, &p), CAV_OK);

@@ -68,7 +68,7 @@ static void conserves_vehicles_and_bounds(void **state)
         struct draw dr;
         assert_int_equal(draw_make(&dr, &p, seed), CAV_OK);
         struct plant pl;
-        assert_int_equal(plant_ctm_open(NULL, &p, &dr, &pl, NULL), CAV_OK);
+        assert_int_equal(plant_ctm_open(NULL, &p, &dr, NULL, &pl, NULL), CAV_OK);
         const struct plant_ctm *pc = pl.impl;
         struct plant_view v;
         double road0 = ctm_vehicles(&pc->road, &p), queue0 = 0.0, arrived = 0.0;
@@ -115,7 +115,7 @@ static void wave_head_moves_at_lambda_and_discharges_rho_d(void **state)
         double lambda = params_lambda_d(&p), rho_d = params_rho_discharge(&p, rho_c);
         double threshold = waves_jam_threshold(&p, rho_c);
         struct plant pl;
-        assert_int_equal(plant_ctm_open(NULL, &p, &dr, &pl, NULL), CAV_OK);
+        assert_int_equal(plant_ctm_open(NULL, &p, &dr, NULL, &pl, NULL), CAV_OK);
         const struct plant_ctm *pc = pl.impl;
         int checked = 0;
         for (int step = 0; step < p.n_steps; step++) {
@@ -165,7 +165,7 @@ static void wave_fed_below_discharge_dissipates_on_time(void **state)
         double expect_s = t0 + tau + (-s * tau) / (s - lambda);
         double tol_s = p.cell_km / (s - lambda) * 3600.0 + 2.0 * p.step_s;
         struct plant pl;
-        assert_int_equal(plant_ctm_open(NULL, &p, &dr, &pl, NULL), CAV_OK);
+        assert_int_equal(plant_ctm_open(NULL, &p, &dr, NULL, &pl, NULL), CAV_OK);
         const struct plant_ctm *pc = pl.impl;
         for (int step = 0; step < p.n_steps && pc->waves.w[0].phase != WAVE_GONE; step++)
             assert_int_equal(pl.ops->advance(pl.impl, NULL), CAV_OK);
@@ -193,7 +193,7 @@ static void actuator_at_u_is_a_moving_bottleneck(void **state)
         dr.cav[0] = (struct draw_cav){-1.0, 0.5, CAV_ACTUATOR};
         const double u = speeds[c];
         struct plant pl;
-        assert_int_equal(plant_ctm_open(NULL, &p, &dr, &pl, NULL), CAV_OK);
+        assert_int_equal(plant_ctm_open(NULL, &p, &dr, NULL, &pl, NULL), CAV_OK);
         const struct plant_ctm *pc = pl.impl;
         struct plant_view v = {.n_cavs = 1};
         int checked = 0;
@@ -267,7 +267,7 @@ static void hand_made_free_flow_stays_steady(void **state)
     struct test_draw t;
     make_draw(&t, &p, 5, rho, q, NULL, &y0, 1);
     struct plant pl;
-    assert_int_equal(plant_ctm_open(NULL, &p, &t.dr, &pl, NULL), CAV_OK);
+    assert_int_equal(plant_ctm_open(NULL, &p, &t.dr, NULL, &pl, NULL), CAV_OK);
     const struct plant_ctm *pc = pl.impl;
     struct plant_view v = {.n_cavs = 0};
     for (int step = 0; step < p.n_steps; step++) {

@@ -46,7 +46,7 @@ static void checked(struct params *p)
 static void open_plant(const struct params *p, const struct draw *dr, struct plant *pl)
 {
     struct diag d;
-    assert_int_equal(plant_ctm_open(NULL, p, dr, pl, &d), CAV_OK);
+    assert_int_equal(plant_ctm_open(NULL, p, dr, NULL, pl, &d), CAV_OK);
 }
 
 static void observe(struct plant *pl, struct plant_view *v)

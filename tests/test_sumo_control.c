@@ -92,7 +92,7 @@ static void run(const struct params *p, const struct sumo_options *o, const stru
     struct plant pl;
     struct diag d;
     assert_int_equal(plant_sumo_factory_init(&pf, o, &d), CAV_OK);
-    if (pf.open(pf.ctx, p, dr, &pl, &d) != CAV_OK)
+    if (pf.open(pf.ctx, p, dr, NULL, &pl, &d) != CAV_OK)
         fail_msg("SUMO: %s", d.reason);
     struct observer obs;
     struct tracker tr;

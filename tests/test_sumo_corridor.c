@@ -214,7 +214,7 @@ static void sumo_accounting_closes(void **state)
     struct plant_factory pf;
     assert_int_equal(plant_sumo_factory_init(&pf, &o, &d), CAV_OK);
     struct plant pl;
-    if (pf.open(pf.ctx, &p, &t.dr, &pl, &d) != CAV_OK)
+    if (pf.open(pf.ctx, &p, &t.dr, NULL, &pl, &d) != CAV_OK)
         fail_msg("open: %s", d.reason);
     struct plant_view v;
     assert_int_equal(pl.ops->observe(pl.impl, &v, &d), CAV_OK);

@@ -99,7 +99,7 @@ static void run_views(enum sumo_backend b, int method, const char *net, const st
     struct diag d;
     assert_int_equal(plant_sumo_factory_init(&pf, &o, &d), CAV_OK);
     struct plant pl;
-    if (pf.open(pf.ctx, p, dr, &pl, &d) != CAV_OK)
+    if (pf.open(pf.ctx, p, dr, NULL, &pl, &d) != CAV_OK)
         fail_msg("open: %s", d.reason);
     struct plant_view v;
     for (int k = 0; k < p->n_steps; k++) {
@@ -203,7 +203,7 @@ static void conservation(enum sumo_backend b)
     struct diag d;
     assert_int_equal(plant_sumo_factory_init(&pf, &o, &d), CAV_OK);
     struct plant pl;
-    int rc = pf.open(pf.ctx, &p, &dr, &pl, &d);
+    int rc = pf.open(pf.ctx, &p, &dr, NULL, &pl, &d);
     if (rc != CAV_OK)
         fail_msg("open: %s", d.reason);
 
@@ -292,7 +292,7 @@ static void bottleneck(enum sumo_backend b)
     struct diag d;
     assert_int_equal(plant_sumo_factory_init(&pf, &o, &d), CAV_OK);
     struct plant pl;
-    if (pf.open(pf.ctx, &p, &t.dr, &pl, &d) != CAV_OK)
+    if (pf.open(pf.ctx, &p, &t.dr, NULL, &pl, &d) != CAV_OK)
         fail_msg("open: %s", d.reason);
     const double u = 50.0;
     int id = 0;
@@ -380,7 +380,7 @@ static void wave(enum sumo_backend b)
     struct diag d;
     assert_int_equal(plant_sumo_factory_init(&pf, &o, &d), CAV_OK);
     struct plant pl;
-    if (pf.open(pf.ctx, &p, &t.dr, &pl, &d) != CAV_OK)
+    if (pf.open(pf.ctx, &p, &t.dr, NULL, &pl, &d) != CAV_OK)
         fail_msg("open: %s", d.reason);
     double thr = 0.5 * (p.sigma + p.p_jam);
     double release = t.dr.wave[0].start_s + t.dr.wave[0].spill_s;
@@ -446,7 +446,7 @@ static void bad_net(enum sumo_backend b)
     snprintf(o.net_path, sizeof o.net_path, "/nonexistent/dir/freeway.net.xml");
     assert_int_equal(plant_sumo_factory_init(&pf, &o, &d), CAV_OK);
     diag_clear(&d);
-    assert_int_equal(pf.open(pf.ctx, &p, &dr, &pl, &d), CAV_EIO);
+    assert_int_equal(pf.open(pf.ctx, &p, &dr, NULL, &pl, &d), CAV_EIO);
     assert_string_equal(d.file, "/nonexistent/dir/freeway.net.xml");
     plant_sumo_factory_release(&pf);
 
@@ -465,7 +465,7 @@ static void bad_net(enum sumo_backend b)
     snprintf(o.net_path, sizeof o.net_path, "%s", bad);
     assert_int_equal(plant_sumo_factory_init(&pf, &o, &d), CAV_OK);
     diag_clear(&d);
-    assert_int_equal(pf.open(pf.ctx, &p, &dr, &pl, &d), CAV_EPLANT);
+    assert_int_equal(pf.open(pf.ctx, &p, &dr, NULL, &pl, &d), CAV_EPLANT);
     print_message("  %s\n", d.reason);
     assert_non_null(strstr(d.reason, bad));
     assert_null(strchr(d.reason, '\n'));
@@ -503,7 +503,7 @@ static void test_traci_killed(void **state)
     struct diag d;
     assert_int_equal(plant_sumo_factory_init(&pf, &o, &d), CAV_OK);
     struct plant pl;
-    assert_int_equal(pf.open(pf.ctx, &p, &dr, &pl, &d), CAV_OK);
+    assert_int_equal(pf.open(pf.ctx, &p, &dr, NULL, &pl, &d), CAV_OK);
     for (int k = 0; k < 10; k++)
         assert_int_equal(pl.ops->advance(pl.impl, &d), CAV_OK);
     long pid = plant_sumo_server_pid(&pf);
@@ -521,7 +521,7 @@ static void test_traci_killed(void **state)
     pl.ops->observe(pl.impl, &v, &d);
     pl.ops->destroy(pl.impl);
     /* a new run starts a new SUMO */
-    assert_int_equal(pf.open(pf.ctx, &p, &dr, &pl, &d), CAV_OK);
+    assert_int_equal(pf.open(pf.ctx, &p, &dr, NULL, &pl, &d), CAV_OK);
     assert_int_equal(pl.ops->advance(pl.impl, &d), CAV_OK);
     assert_true(plant_sumo_server_pid(&pf) != pid);
     pl.ops->destroy(pl.impl);
@@ -545,7 +545,7 @@ static void test_reload_repeats(void **state)
     double tts[2], left[2];
     for (int r = 0; r < 2; r++) {
         struct plant pl;
-        assert_int_equal(pf.open(pf.ctx, &p, &dr, &pl, &d), CAV_OK);
+        assert_int_equal(pf.open(pf.ctx, &p, &dr, NULL, &pl, &d), CAV_OK);
         struct plant_view v;
         for (int k = 0; k < p.n_steps; k++)
             assert_int_equal(pl.ops->advance(pl.impl, &d), CAV_OK);

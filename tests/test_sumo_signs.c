@@ -111,11 +111,11 @@ static void corridor_with_signs_refused(void **state)
     options(&o, dir);
     struct plant_factory pf;
     assert_int_equal(plant_sumo_factory_init(&pf, &o, &d), CAV_OK);
-    p.use_signs = 1;
+    const struct plant_needs signs = {false, true}; /* the run of a controller with signs */
     struct test_draw t;
     make_draw(&t, &p, 1, 20.0, 3000.0, NULL, NULL, 0);
     struct plant pl;
-    assert_int_equal(pf.open(pf.ctx, &p, &t.dr, &pl, &d), CAV_EINVAL);
+    assert_int_equal(pf.open(pf.ctx, &p, &t.dr, &signs, &pl, &d), CAV_EINVAL);
     assert_string_equal(d.field, "controller");
     snprintf(cmd, sizeof cmd, "test \"$(ls -A '%s')\" = freeway.net.xml", dir);
     assert_int_equal(system(cmd), 0); /* nothing built beside it */
@@ -158,7 +158,7 @@ static void signs_run(double compliance, double *limited_kmh, double *free_kmh)
     params_default(&p);
     p.duration_h = 0.15;
     p.wave_start_max_h = 0.1;
-    p.use_signs = 1;
+    const struct plant_needs signs = {false, true}; /* the run of a controller with signs */
     p.vsl_compliance = compliance;
     snprintf(p.controller, sizeof p.controller, "vsl");
     struct diag d;
@@ -172,7 +172,7 @@ static void signs_run(double compliance, double *limited_kmh, double *free_kmh)
     struct plant_factory pf;
     assert_int_equal(plant_sumo_factory_init(&pf, &o, &d), CAV_OK);
     struct plant pl;
-    if (pf.open(pf.ctx, &p, &t.dr, &pl, &d) != CAV_OK)
+    if (pf.open(pf.ctx, &p, &t.dr, &signs, &pl, &d) != CAV_OK)
         fail_msg("open: %s", d.reason);
     double limit[10];
     for (int k = 0; k < n_signs; k++)

@@ -15,14 +15,8 @@
 #include "io/run_output.h"
 #include "io/scenario.h"
 #include "plant/plant.h"
+#include "plant/plant_stop.h"
 #include "plant/sumo_options.h"
-
-/* The wrapped plant of a handle's factory: the stop check before each step. */
-struct api_stopping_plant {
-    struct plant_ops ops; /* inner's name, the checking functions */
-    struct plant inner;
-    const struct cavsim_sim *sim;
-};
 
 struct cavsim_sim {
     struct scenario base; /* as opened: the file or text and the overrides */
@@ -30,20 +24,20 @@ struct cavsim_sim {
     struct draw dr;       /* the current run's */
     enum control_case c;
 
-    char plant[8]; /* "ctm" or "sumo" */
+    char plant[8]; /* a plant_kind's name (plant_registry.h) */
     struct sumo_options sumo;
     int n_opts; /* the SUMO options as given, for params.ini */
     char opt_key[RUN_RECORD_OPTS_MAX][32];
     char *opt_val[RUN_RECORD_OPTS_MAX]; /* owned */
-    struct plant_factory sumo_factory;
+    struct plant_factory sumo_factory;  /* the plant with options (made once) */
+    struct plant_factory plain_factory; /* a plant without options */
     bool sumo_made;
     bool holds_libsumo; /* this handle holds the process's libsumo */
 
     int (*stop)(void *ctx); /* cavsim_set_stop */
     void *stop_ctx;
     char stop_where[512];
-    struct plant_factory stop_factory; /* the plant's factory, wrapped */
-    const struct plant_factory *inner;
+    struct plant_stop_factory stopper; /* the plant's factory, wrapped (stopper.f) */
 
     char out_dir[RUN_DIR_PATH_MAX]; /* "" : no files */
     struct run_dir *rd;             /* the tables of the run (allocated once) */
@@ -63,7 +57,7 @@ struct cavsim_sim {
     char err[1200]; /* the last failure's message */
 };
 
-/* sim->stop_factory opens inner's plants with the stop check. */
+/* sim->stopper.f opens inner's plants with the stop check (plant_stop.h). */
 void api_stop_wrap(cavsim_sim *sim, const struct plant_factory *inner);
 
 /* Open sim->out_dir's tables for the next run (sim->rd). */

@@ -26,7 +26,8 @@
 #include "core/params.h"
 #include "estimation/tracker.h"
 #include "experiment/experiment.h"
-#include "plant/plant_ctm.h"
+#include "plant/plant_factory.h"
+#include "plant/plant_registry.h"
 #include "plant/plant_sumo.h"
 #include "io/result_columns.h"
 #include "io/run_output.h"
@@ -121,7 +122,7 @@ int cavsim_open(const char *path, const char *text, const char *const *overrides
         free(sim);
         return rc;
     }
-    snprintf(sim->plant, sizeof sim->plant, "ctm");
+    snprintf(sim->plant, sizeof sim->plant, "%s", plant_default()->name);
     sumo_options_default(&sim->sumo);
     if (errbuf && errsize > 0)
         errbuf[0] = '\0';
@@ -151,7 +152,8 @@ void cavsim_close(cavsim_sim *sim)
         return;
     end_run(sim);
     if (sim->sumo_made)
-        plant_sumo_factory_release(&sim->sumo_factory);
+        plant_factory_release(&sim->sumo_factory);
+    plant_factory_release(&sim->plain_factory);
     if (sim->holds_libsumo)
         atomic_flag_clear(&libsumo_taken);
     for (int i = 0; i < sim->n_opts; i++)
@@ -196,15 +198,12 @@ int cavsim_set_plant(cavsim_sim *sim, const char *plant, const char *const *opti
     int rc = plant_settable(sim);
     if (rc != CAVSIM_OK)
         return rc;
-    if (!plant || (strcmp(plant, "ctm") != 0 && strcmp(plant, "sumo") != 0))
-        return api_fail_msg(sim, CAVSIM_EINVAL, "plant: unknown plant '%s' (ctm or sumo)",
-                            plant ? plant : "(null)");
-    if (strcmp(plant, "ctm") == 0 && n_options > 0)
-        return api_fail_msg(sim, CAVSIM_EINVAL, "plant: SUMO options given with plant ctm");
+    const struct plant_kind *k; /* the rule of every front end */
+    if ((rc = plant_resolve(plant ? plant : "(null)", n_options > 0, "plant", &k, &d)) != CAV_OK)
+        return fail_with(sim, rc, &d);
     /* a controller acting from the actuators' gaps needs a plant that has
      * them; one with speed-limit signs a network SUMO can build them on */
-    if ((rc = controller_check_plant(&sim->base.p, plant, strcmp(plant, "sumo") == 0, &d)) !=
-        CAV_OK)
+    if ((rc = controller_check_plant(&sim->base.p, plant, k->caps.local_view, &d)) != CAV_OK)
         return fail_with(sim, rc, &d);
     for (int i = 0; i < sim->n_opts; i++)
         free(sim->opt_val[i]);
@@ -251,8 +250,14 @@ int cavsim_set_stop(cavsim_sim *sim, int (*stop)(void *ctx), void *ctx, const ch
  * on first use), wrapped in the stop check. */
 static int plant_factory(cavsim_sim *sim, struct diag *d)
 {
-    const struct plant_factory *inner = &plant_ctm_factory;
-    if (strcmp(sim->plant, "sumo") == 0) {
+    const struct plant_kind *k = plant_find(sim->plant);
+    const struct plant_factory *inner = &sim->plain_factory;
+    if (!k->caps.options) { /* a plant without options: its factory made again */
+        plant_factory_release(&sim->plain_factory);
+        int rc = plant_factory_make(k, NULL, &sim->plain_factory, d);
+        if (rc != CAV_OK)
+            return rc;
+    } else { /* SUMO: made once, with its options */
         if (!sim->sumo_made) {
             bool libsumo = sim->sumo.backend == SUMO_BACKEND_LIBSUMO;
             if (libsumo && atomic_flag_test_and_set(&libsumo_taken))
@@ -267,7 +272,7 @@ static int plant_factory(cavsim_sim *sim, struct diag *d)
                 memcpy(sim->sumo.output_root, sim->out_dir, strlen(sim->out_dir));
                 memcpy(sim->sumo.output_root + strlen(sim->out_dir), "/sumo", 6);
             }
-            int rc = plant_sumo_factory_init(&sim->sumo_factory, &sim->sumo, d);
+            int rc = plant_factory_make(k, &sim->sumo, &sim->sumo_factory, d);
             if (rc != CAV_OK) {
                 if (libsumo)
                     atomic_flag_clear(&libsumo_taken);
@@ -321,9 +326,9 @@ int cavsim_reset(cavsim_sim *sim, unsigned long long seed, const char *case_name
     if (rc == CAV_OK && sim->out_dir[0])
         rc = api_tables_open(sim, &d);
     if (rc == CAV_OK)
-        rc = experiment_label_run(&sim->stop_factory, NULL, sim->c, &d);
+        rc = experiment_label_run(&sim->stopper.f, NULL, sim->c, &d);
     if (rc == CAV_OK)
-        rc = experiment_session_open(&sim->run.p, &sim->dr, sim->c, &sim->stop_factory,
+        rc = experiment_session_open(&sim->run.p, &sim->dr, sim->c, &sim->stopper.f,
                                      sim->rd_open ? &sim->rd->sink : NULL, &sim->s, &d);
     if (rc != CAV_OK) {
         end_run(sim);

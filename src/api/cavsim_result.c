@@ -10,84 +10,21 @@
 #include <string.h>
 
 #include "api/api_state.h"
+#include "plant/plant_registry.h"
 #include "util/version.h"
 
-/* ---- the plant with the stop check (the command line's SIGINT) ---- */
+/* ---- the plant with the stop check (plant/plant_stop.h) ---- */
 
-static int stop_check(const struct cavsim_sim *sim, struct diag *d)
-{
-    int n = sim->stop ? sim->stop(sim->stop_ctx) : 0;
-    if (n == 0)
-        return CAV_OK;
-    return diag_set(d, CAV_EIO, sim->stop_where[0] ? sim->stop_where : NULL, 0, NULL,
-                    "interrupted by signal %d", n);
-}
-
-static int sp_observe(void *impl, struct plant_view *view, struct diag *d)
-{
-    struct api_stopping_plant *sp = impl;
-    return sp->inner.ops->observe(sp->inner.impl, view, d);
-}
-
-static int sp_command(void *impl, const struct plant_command *cmd, struct diag *d)
-{
-    struct api_stopping_plant *sp = impl;
-    return sp->inner.ops->command(sp->inner.impl, cmd, d);
-}
-
-static int sp_advance(void *impl, struct diag *d)
-{
-    struct api_stopping_plant *sp = impl;
-    int rc = stop_check(sp->sim, d);
-    return rc != CAV_OK ? rc : sp->inner.ops->advance(sp->inner.impl, d);
-}
-
-static void sp_destroy(void *impl)
-{
-    struct api_stopping_plant *sp = impl;
-    sp->inner.ops->destroy(sp->inner.impl);
-    free(sp);
-}
-
-static int sf_open(void *ctx, const struct params *p, const struct draw *dr, struct plant *out,
-                   struct diag *d)
+/* The stop check of cavsim_set_stop, read when it is asked. */
+static int stop_now(void *ctx)
 {
     const struct cavsim_sim *sim = ctx;
-    int rc = stop_check(sim, d); /* no plant (no SUMO) started after a stop */
-    if (rc != CAV_OK)
-        return rc;
-    if (!sim->stop)
-        return sim->inner->open(sim->inner->ctx, p, dr, out, d);
-    struct api_stopping_plant *sp = calloc(1, sizeof *sp);
-    if (!sp)
-        return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
-    if ((rc = sim->inner->open(sim->inner->ctx, p, dr, &sp->inner, d)) != CAV_OK) {
-        free(sp);
-        return rc;
-    }
-    sp->ops =
-        (struct plant_ops){sp->inner.ops->name, sp_observe, sp_command, sp_advance, sp_destroy};
-    sp->sim = sim;
-    out->ops = &sp->ops;
-    out->impl = sp;
-    return CAV_OK;
-}
-
-static int sf_label(void *ctx, const char *label, struct diag *d)
-{
-    const struct cavsim_sim *sim = ctx;
-    return sim->inner->label(sim->inner->ctx, label, d);
+    return sim->stop ? sim->stop(sim->stop_ctx) : 0;
 }
 
 void api_stop_wrap(cavsim_sim *sim, const struct plant_factory *inner)
 {
-    sim->inner = inner;
-    sim->stop_factory = (struct plant_factory){inner->name,
-                                               sf_open,
-                                               sim,
-                                               inner->label ? sf_label : NULL,
-                                               inner->uncontrolled_ignores_cavs,
-                                               inner->has_local_view};
+    plant_stop_wrap(&sim->stopper, inner, sim->stop ? stop_now : NULL, sim, sim->stop_where);
 }
 
 int api_tables_open(cavsim_sim *sim, struct diag *d)
@@ -114,7 +51,7 @@ static void record_make(const cavsim_sim *sim, struct run_record *rec)
     memset(rec, 0, sizeof *rec);
     snprintf(rec->case_name, sizeof rec->case_name, "%s", control_case_name(sim->c));
     snprintf(rec->plant, sizeof rec->plant, "%s", sim->plant);
-    if (strcmp(sim->plant, "sumo") != 0)
+    if (!plant_find(sim->plant)->caps.options)
         return;
     for (int i = 0; i < sim->n_opts; i++) {
         snprintf(rec->opt_key[i], sizeof rec->opt_key[i], "%s", sim->opt_key[i]);
@@ -128,7 +65,7 @@ static void summary_make(cavsim_sim *sim)
 {
     const struct params *p = &sim->run.p;
     const struct experiment_measurement *m = &sim->m;
-    sim->sum = run_summary_of(p, sim->stop_factory.name, sim->c, m);
+    sim->sum = run_summary_of(p, sim->stopper.f.name, sim->c, m);
     sim->sum.scenario = p->name;
     sim->sum.overrides = sim->run.overrides;
     sim->sum.version = cavsim_version_string();
@@ -197,7 +134,7 @@ int cavsim_finish(cavsim_sim *sim)
     sim->s = NULL;
     sim->refs = (struct experiment_refs)EXPERIMENT_REFS_UNKNOWN;
     if (rc == CAV_OK)
-        rc = experiment_measure_refs(&sim->run.p, &sim->dr, sim->c, &sim->stop_factory, NULL,
+        rc = experiment_measure_refs(&sim->run.p, &sim->dr, sim->c, &sim->stopper.f, NULL,
                                      &sim->refs, &sim->m, &d);
     summary_make(sim);
     rc = write_files(sim, rc, &d);

@@ -16,6 +16,7 @@
 #include "io/run_output.h"
 #include "util/safefile.h"
 #include "batch/sweep_plan.h"
+#include "plant/plant_registry.h"
 #include "util/version.h"
 
 static void format_list(char *buf, size_t size, const double *v, int n)
@@ -305,7 +306,7 @@ int sweep_meta_validate(const struct sweep_meta *m, const char *path, struct swe
         BAD(fingerprint);
     else if (!m->seed[0] || strspn(m->seed, "0123456789") != strlen(m->seed))
         BAD(seed);
-    else if (strcmp(m->plant, "ctm") != 0 && strcmp(m->plant, "sumo") != 0)
+    else if (!plant_find(m->plant))
         BAD(plant);
     else if (!meta_list(m->gap_km, g->gap_km, &g->n_gap))
         BAD(gap_km);

@@ -14,10 +14,7 @@
 #include "control/controller.h"
 #include "batch/sweep_channel.h"
 #include "batch/sweep_format.h"
-
-/* The plants a sweep row may name: those of plant_ctm_factory and the
- * SUMO factory. */
-static const char *const known_plants[] = {"ctm", "sumo"};
+#include "plant/plant_registry.h"
 
 /* Whether the header of t is, name by name, the comma-separated list. */
 static bool header_is(const struct csv_table *t, const char *list)
@@ -95,11 +92,13 @@ static int cell_check(const struct csv_table *t, long row, int col, const char *
     long line = t->line[row];
     *v = NAN;
     switch (rule_of(name)) {
-    case R_PLANT:
-        for (size_t i = 0; i < sizeof known_plants / sizeof known_plants[0]; i++)
-            if (strcmp(s, known_plants[i]) == 0)
-                return CAV_OK;
-        return diag_set(d, CAV_EPARSE, path, line, name, "unknown plant '%.60s' (ctm or sumo)", s);
+    case R_PLANT: { /* a plant of the registry */
+        char names[128];
+        if (plant_find(s))
+            return CAV_OK;
+        plant_names(names, sizeof names);
+        return diag_set(d, CAV_EPARSE, path, line, name, "unknown plant '%.60s' (%s)", s, names);
+    }
     case R_CASE:
         if (control_case_parse(s) >= 0)
             return CAV_OK;
@@ -218,7 +217,7 @@ static int row_read(const struct csv_table *t, long r, const int *col, const str
     memset(row, 0, sizeof *row);
     row->line = t->line[r];
     const char *plant = csv_table_get(t, r, col[0]);
-    row->plant = strcmp(plant, "ctm") == 0 ? known_plants[0] : known_plants[1];
+    row->plant = plant_find(plant)->name; /* checked above: a plant of the registry */
     if (e && e->plant && strcmp(plant, e->plant) != 0)
         return diag_set(d, CAV_EPARSE, path, row->line, "plant",
                         "row of plant '%s' in a sweep of plant '%s'", plant, e->plant);

@@ -6,7 +6,8 @@
 
 #include <string.h>
 
-#include "plant/plant_ctm.h"
+#include "plant/plant_factory.h"
+#include "plant/plant_registry.h"
 
 int cli_plant_option(struct plant_choice *pc, const struct cli_option *o, const char *value,
                      struct diag *d)
@@ -28,39 +29,33 @@ void plant_choice_init(struct plant_choice *pc)
     sumo_options_default(&pc->sumo);
 }
 
-/* Open the factory of plant `name` ("ctm" or "sumo", the latter with pc's options). */
+/* Open the factory of plant `name` (with pc's options if it takes them). */
 int plant_open(struct plant_choice *pc, const char *name, const struct plant_factory **pf,
                struct diag *d)
 {
-    if (strcmp(name, "ctm") == 0) {
-        *pf = &plant_ctm_factory;
-        return CAV_OK;
-    }
-    if (strcmp(name, "sumo") == 0) {
-        int rc = plant_sumo_factory_init(&pc->sumo_factory, &pc->sumo, d);
-        if (rc != CAV_OK)
-            return rc;
-        pc->sumo_factory_made = true;
-        *pf = &pc->sumo_factory;
-        return CAV_OK;
-    }
-    return diag_set(d, CAV_EINVAL, "--plant", 0, NULL, "unknown plant '%s' (ctm or sumo)", name);
+    const struct plant_kind *k;
+    int rc = plant_resolve(name, false, "--plant", &k, d);
+    if (rc == CAV_OK)
+        rc = plant_factory_make(k, k->caps.options ? &pc->sumo : NULL, &pc->factory, d);
+    pc->factory_made = true; /* released either way */
+    if (rc == CAV_OK)
+        *pf = &pc->factory;
+    return rc;
 }
 
-/* The plant the command line asks for: --plant, else sumo if a SUMO option was given. */
+/* The plant the command line asks for (plant_resolve's rule). */
 int plant_choose(struct plant_choice *pc, const struct plant_factory **pf, struct diag *d)
 {
-    const char *name = pc->name ? pc->name : pc->sumo_option_seen ? "sumo" : "ctm";
-    if (strcmp(name, "ctm") == 0 && pc->sumo_option_seen)
-        return diag_set(d, CAV_EINVAL, "--plant", 0, NULL, "SUMO options given with --plant ctm");
-    return plant_open(pc, name, pf, d);
+    const struct plant_kind *k;
+    int rc = plant_resolve(pc->name, pc->sumo_option_seen, "--plant", &k, d);
+    return rc == CAV_OK ? plant_open(pc, k->name, pf, d) : rc;
 }
 
 void plant_choice_release(struct plant_choice *pc)
 {
-    if (pc->sumo_factory_made)
-        plant_sumo_factory_release(&pc->sumo_factory);
-    pc->sumo_factory_made = false;
+    if (pc->factory_made)
+        plant_factory_release(&pc->factory);
+    pc->factory_made = false;
 }
 
 /* Whether the command line gave SUMO option key (pc's first n_typed options). */
@@ -88,9 +83,11 @@ int plant_choice_take_record(struct plant_choice *pc, const struct run_record *r
         return CAV_OK;
     if (!pc->name && !pc->sumo_option_seen)
         pc->name = rec->plant;
-    const char *name = pc->name ? pc->name : "sumo";
-    if (strcmp(name, "sumo") != 0 || strcmp(rec->plant, "sumo") != 0)
-        return CAV_OK;
+    const struct plant_kind *k = plant_find(pc->name), *opt = plant_with_options();
+    if (!pc->name) /* SUMO options typed, no --plant: the plant that takes them */
+        k = opt;
+    if (!k || !k->caps.options || k != plant_find(rec->plant))
+        return CAV_OK; /* options apply to the recorded plant only, if it takes them */
     int n_typed = pc->n_opts, n_file = 0;
     const char *key[RUN_RECORD_OPTS_MAX], *val[RUN_RECORD_OPTS_MAX];
     for (int i = 0; i < rec->n_opts; i++) {
@@ -192,7 +189,8 @@ void run_record_make(struct run_record *rec, enum control_case cc, const char *p
     memset(rec, 0, sizeof *rec);
     snprintf(rec->case_name, sizeof rec->case_name, "%s", control_case_name(cc));
     snprintf(rec->plant, sizeof rec->plant, "%s", pf_name);
-    if (strcmp(pf_name, "sumo") != 0)
+    const struct plant_kind *k = plant_find(pf_name);
+    if (!k || !k->caps.options)
         return;
     for (int i = 0; i < pc->n_opts; i++) {
         snprintf(rec->opt_key[i], sizeof rec->opt_key[i], "%s", pc->opt_key[i]);

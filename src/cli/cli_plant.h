@@ -30,8 +30,8 @@ struct plant_choice {
     const char *name;      /* "ctm" (default) or "sumo"            */
     bool sumo_option_seen; /* a --sumo-* or --gui option was given */
     struct sumo_options sumo;
-    struct plant_factory sumo_factory;
-    bool sumo_factory_made;
+    struct plant_factory factory; /* plant_open's */
+    bool factory_made;
     /* the SUMO options applied to sumo, in order (for params.ini); the
      * strings belong to argv or to a run_record that outlives pc */
     int n_opts;
@@ -41,12 +41,14 @@ struct plant_choice {
 
 void plant_choice_init(struct plant_choice *pc);
 
-/* Open the factory of plant `name` ("ctm" or "sumo", the latter with pc's
- * options); CAV_OK or CAV_EINVAL naming --plant. */
+/* Open the factory of plant `name` (plant_registry.h; with pc's options if
+ * it takes them); CAV_OK or CAV_EINVAL naming --plant.  Release with
+ * plant_choice_release before the next plant_open. */
 int plant_open(struct plant_choice *pc, const char *name, const struct plant_factory **pf,
                struct diag *d);
 
-/* The plant the command line asks for: --plant, else sumo if a SUMO option was given. */
+/* The plant the command line asks for (plant_resolve): --plant, else the
+ * plant that takes options if one was given, else the default. */
 int plant_choose(struct plant_choice *pc, const struct plant_factory **pf, struct diag *d);
 
 void plant_choice_release(struct plant_choice *pc);

@@ -3,13 +3,15 @@
  * SIGTERM.
  *
  * A command that writes a run directory (run, compare) installs the
- * handlers (cli_stop_begin) and opens its plants through a wrapping
- * factory (cli_stop_wrap).  The handler only notes the signal; the wrapped
- * plant's next advance (or open) then fails with CAV_EIO, "interrupted by
- * signal N", so the run unwinds through its ordinary error path: its
- * temporary directory is removed and an old DIR stays as it was.  A
- * signal that comes while the directory is being swapped in waits for the
- * swap.  cli_stop_end restores the handlers the process had.
+ * handlers (cli_stop_begin) and opens its plants through the one stop
+ * wrapper (plant/plant_stop.h, with cli_stop_check; `run` through the
+ * library's cavsim_set_stop, which uses the same wrapper).  The handler
+ * only notes the signal; the wrapped plant's next advance (or open) then
+ * fails with CAV_EIO, "interrupted by signal N", so the run unwinds through
+ * its ordinary error path: its temporary directory is removed and an old
+ * DIR stays as it was.  A signal that comes while the directory is being
+ * swapped in waits for the swap.  cli_stop_end restores the handlers the
+ * process had.
  *
  * The signal is noted by util/stop_signal (stop_signal_caught()), as for
  * the sweep and the merge.
@@ -19,7 +21,6 @@
 
 #include "util/diag.h"
 #include "util/stop_signal.h"
-#include "experiment/experiment.h"
 
 struct cli_stop {
     struct stop_signal_saved saved; /* the handlers before cli_stop_begin */
@@ -32,15 +33,9 @@ void cli_stop_begin(struct cli_stop *cs);
 /* Restore the handlers cli_stop_begin replaced. */
 void cli_stop_end(struct cli_stop *cs);
 
-/* A factory of inner's plants whose runs stop at a noted signal, with a
- * diagnostic naming where (e.g. the output directory; copied). */
-struct cli_stop_factory {
-    struct plant_factory f; /* pass &f where a factory is wanted */
-    const struct plant_factory *inner;
-    char where[512];
-};
-void cli_stop_wrap(struct cli_stop_factory *sf, const struct plant_factory *inner,
-                   const char *where);
+/* The stop check of plant_stop_wrap and cavsim_set_stop: the signal noted
+ * (0: none); ctx unused. */
+int cli_stop_check(void *ctx);
 
 /* CAV_EIO "interrupted by signal N" naming where (the signal noted). */
 int cli_stop_diag(const char *where, struct diag *d);

@@ -14,7 +14,8 @@
 #include "core/draw.h"
 #include "experiment/experiment.h"
 #include "io/result_columns.h"
-#include "plant/plant_ctm.h"
+#include "plant/plant_registry.h"
+#include "plant/plant_stop.h"
 
 /*
  * Run case cc of s on the draw dr and plant pf into dir: every per-step
@@ -104,11 +105,11 @@ static int compare_plant(const struct scenario *s, const struct draw *dr, struct
 {
     const struct plant_factory *pf = NULL;
     int rc = plant_open(&a->plant, plant, &pf, d);
-    struct cli_stop_factory *sf = rc == CAV_OK ? malloc(sizeof *sf) : NULL;
+    struct plant_stop_factory *sf = rc == CAV_OK ? malloc(sizeof *sf) : NULL;
     if (rc == CAV_OK && !sf)
         rc = diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
     if (rc == CAV_OK) {
-        cli_stop_wrap(sf, pf, ro->dir);
+        plant_stop_wrap(sf, pf, cli_stop_check, NULL, ro->dir);
         pf = &sf->f;
     }
     struct experiment_refs refs = EXPERIMENT_REFS_UNKNOWN; /* run once per plant */
@@ -143,9 +144,8 @@ static int compare_into(const struct scenario *s, const struct draw *dr, struct 
         return rc;
     w.flush_each_row = true;
     result_columns_write_header(&w, RESULT_COMPARE);
-    const char *const plants[] = {"ctm", "sumo"};
-    for (int k = 0; rc == CAV_OK && k < 2; k++)
-        rc = compare_plant(s, dr, a, plants[k], ro, &w, d);
+    for (int k = 0; rc == CAV_OK && k < plant_count(); k++) /* every plant, in order */
+        rc = compare_plant(s, dr, a, plant_at(k)->name, ro, &w, d);
     struct diag d2;
     int rc2 = csv_writer_close(&w, &d2);
     if (rc == CAV_OK && rc2 != CAV_OK) {
@@ -176,11 +176,8 @@ int cmd_compare(const char *prog, int argc, char **argv)
         rc = diag_set(&d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
     if (rc == CAV_OK)
         rc = run_output_check_size(&s->p, a.out_dir, &d);
-    if (rc == CAV_OK) /* it runs the CTM, then SUMO: checked on both before any file */
-        rc = controller_check_plant(&s->p, plant_ctm_factory.name, plant_ctm_factory.has_local_view,
-                                    &d);
-    if (rc == CAV_OK)
-        rc = controller_check_plant(&s->p, "sumo", true, &d);
+    for (int k = 0; rc == CAV_OK && k < plant_count(); k++) /* all checked before any file */
+        rc = controller_check_plant(&s->p, plant_at(k)->name, plant_at(k)->caps.local_view, &d);
     struct cli_stop cs;
     cli_stop_begin(&cs);
     if (rc == CAV_OK && (rc = run_out_begin(ro, a.out_dir, RUN_OUT_COMPARE, &d)) == CAV_OK) {

@@ -13,19 +13,17 @@
 
 #include "cli/cli_common.h"
 #include "cli/cli_stop.h"
+#include "plant/plant_registry.h"
 
 #include <cavsim.h>
 
-/* The plant cavsim run asks for (plant_choose's rule), checked as there. */
+/* The plant cavsim run asks for (plant_resolve's rule, as every command). */
 static int run_plant_name(const struct plant_choice *pc, const char **name, struct diag *d)
 {
-    *name = pc->name ? pc->name : pc->sumo_option_seen ? "sumo" : "ctm";
-    if (strcmp(*name, "ctm") == 0 && pc->sumo_option_seen)
-        return diag_set(d, CAV_EINVAL, "--plant", 0, NULL, "SUMO options given with --plant ctm");
-    if (strcmp(*name, "ctm") != 0 && strcmp(*name, "sumo") != 0)
-        return diag_set(d, CAV_EINVAL, "--plant", 0, NULL, "unknown plant '%s' (ctm or sumo)",
-                        *name);
-    return CAV_OK;
+    const struct plant_kind *k = NULL;
+    int rc = plant_resolve(pc->name, pc->sumo_option_seen, "--plant", &k, d);
+    *name = k ? k->name : NULL;
+    return rc;
 }
 
 /* sim's plant: pc's, its SUMO options as "key=value" in the order applied. */
@@ -45,12 +43,6 @@ static int run_set_plant(cavsim_sim *sim, const char *name, const struct plant_c
     for (int i = 0; i < n; i++)
         free(kv[i]);
     return rc;
-}
-
-static int run_stop_check(void *ctx)
-{
-    (void)ctx;
-    return stop_signal_caught();
 }
 
 /* The line cavsim run prints of sim's finished run into line. */
@@ -105,7 +97,7 @@ static int run_into(cavsim_sim *sim, const struct run_args *a, struct run_out *r
     char *line = malloc(2 * RUN_DIR_PATH_MAX);
     int rc = line ? cavsim_set_output_dir(sim, ro->tmp) : CAVSIM_ENOMEM;
     if (rc == CAVSIM_OK)
-        rc = cavsim_set_stop(sim, run_stop_check, NULL, ro->dir);
+        rc = cavsim_set_stop(sim, cli_stop_check, NULL, ro->dir);
     if (rc == CAVSIM_OK)
         rc = cavsim_reset(sim, CAVSIM_SEED_SCENARIO, control_case_name(a->cc), NULL);
     if (rc == CAVSIM_OK && (rc = cavsim_run(sim)) == CAVSIM_OK)

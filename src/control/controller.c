@@ -10,7 +10,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "plant/plant_sumo.h"
+#include "plant/plant_registry.h"
 
 /*
  * F(u) = q_pass(u) - (V - lambda_d) rho_d + rho_bar (u - lambda_d): the
@@ -92,9 +92,9 @@ int controller_check_plant(const struct params *p, const char *plant, bool has_l
     const struct controller_ops *ops = controller_find(p->controller);
     if (ops && ops->needs_local_view && !has_local_view)
         return refuse_without_view(ops, d);
-    if (strcmp(plant, "sumo") == 0)
-        return plant_sumo_check_signs(p, ops && ops->signs, d);
-    return CAV_OK;
+    const struct plant_kind *k = plant_find(plant); /* its own check of the needs */
+    const struct plant_needs needs = {ops && ops->needs_local_view, ops && ops->signs};
+    return k && k->check ? k->check(p, &needs, d) : CAV_OK;
 }
 
 int controller_open_on(const struct controller_ops *ops, const struct params *p,

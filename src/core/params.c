@@ -330,8 +330,11 @@ static int check_control(const struct params *p, struct diag *d)
                         "jam_speed_kmh (%g) must be in [0, V = %g] (0: off)", p->jam_speed_kmh,
                         p->v_kmh);
     TRY(check_pass_table(p, d));
-    if (strcmp(p->model_plant, "any") != 0 && strcmp(p->model_plant, "ctm") != 0 &&
-        strcmp(p->model_plant, "sumo") != 0)
+    /* core is below the plant registry (plant/plant_registry.h): the names
+     * are its plants', which test_plant_registry checks */
+    if (strcmp(p->model_plant, "any") != 0 &&
+        strcmp(p->model_plant, "ctm") != 0 && /* lint: plant name */
+        strcmp(p->model_plant, "sumo") != 0)  /* lint: plant name */
         return diag_set(d, CAV_EINVAL, NULL, 0, "model_plant",
                         "model_plant '%s' must be any, ctm or sumo", p->model_plant);
     if (p->actuator_lane < 0 || p->actuator_lane > 1)

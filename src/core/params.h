@@ -186,10 +186,6 @@ struct params {
     double pi_gamma_m;    /* width of the alpha ramp above the safe gap, m          */
     double pi_dxs_min_m;  /* safe gap dx_s = max(pi_dxs_time_s dv, this), m         */
     double pi_dxs_time_s; /* s                                                      */
-    /* not a key: set by the runner (experiment_run) for a controller that
-       acts from the actuators' local view; a plant that can (SUMO) then
-       reads each actuator's gap and leader speed every step */
-    int read_local_view;
     /* the detectors case and the vsl controller (SPECIALIST, Hegyi et al.
        2008; docs/MODEL.md section 15) */
     double detector_spacing_km; /* a loop detector every this, at (k + 1/2) of it, km      */
@@ -197,10 +193,6 @@ struct params {
                                    [k s, (k + 1) s), km                                  */
     double vsl_speed_kmh;       /* the limit a sign shows (state 3's speed), km/h          */
     double vsl_compliance;      /* SUMO: share of the limit's reduction drivers follow     */
-    /* not a key: set by the runner (experiment_run) for a controller that
-       shows speed-limit signs (controller_ops.signs, vsl); the SUMO plant
-       then runs on the network with one edge per sign (sumo_net.h) */
-    int use_signs;
 
     /* run */
     uint64_t seed; /* base seed of the random draw                 */

@@ -9,13 +9,15 @@
 #include <string.h>
 
 #include "core/draw.h"
+#include "plant/plant_registry.h"
 
 /* The channel's generator streams (draw.h: 16 and up). */
 enum { STREAM_NOISE = 16, STREAM_LOSS = 17, STREAM_COMMAND = 18 };
 
 bool channel_active(const struct params *p, const char *plant)
 {
-    bool counts = p->count_noise && strcmp(plant, "ctm") == 0;
+    const struct plant_kind *k = plant_find(plant);
+    bool counts = p->count_noise && k && !k->caps.counts; /* not where they are counts already */
     return p->noise > 0.0 || p->noise_abs_vehkm > 0.0 || counts || p->p_loss > 0.0 ||
            p->ge_p_gb > 0.0 || p->latency_steps > 0;
 }

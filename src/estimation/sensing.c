@@ -16,6 +16,7 @@
 
 #include "core/ctm.h"
 #include "estimation/trigger.h"
+#include "plant/plant_registry.h"
 
 bool sensing_needed(const struct params *p, const char *plant)
 {
@@ -52,7 +53,8 @@ int sensing_open(struct sensing **out, const struct params *p, const struct draw
     if (!sn)
         return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory for the sensing channel");
     const size_t n = (size_t)p->n_cells, m = (size_t)(dr->n_cavs > 0 ? dr->n_cavs : 1);
-    bool counts = p->count_noise && strcmp(plant, "ctm") == 0;
+    const struct plant_kind *k = plant_find(plant);
+    bool counts = p->count_noise && k && !k->caps.counts; /* not where they are counts already */
     int rc = channel_init(&sn->ch, p, dr->n_cavs, counts, dr->seed);
     sn->robust = p->trigger_margin > 0.0 || p->trigger_steps > 1;
     sn->above = calloc(n, sizeof *sn->above);

@@ -289,8 +289,7 @@ struct experiment_session {
     struct loop L;
     struct params p;       /* what estimator and controller know of this plant */
     struct params plant_p; /* what the plant was opened on (it keeps a pointer):
-                              the run's, with read_local_view for a controller
-                              acting from the actuators' gaps */
+                              the run's */
     enum control_case c;
     bool control;
     const struct step_sink *out;
@@ -334,12 +333,11 @@ int experiment_session_open(const struct params *p, const struct draw *dr, enum 
     s->override_u = malloc((size_t)(dr->n_cavs > 0 ? dr->n_cavs : 1) * sizeof *s->override_u);
     int rc = s->override_u ? CAV_OK
                            : diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory for the run");
-    const struct controller_ops *ctl = controller_find(p->controller);
+    const struct plant_needs needs = experiment_plant_needs(p);
     s->plant_p = *p;
-    s->plant_p.read_local_view = ctl && ctl->needs_local_view;
-    s->plant_p.use_signs = ctl && ctl->signs; /* SUMO: the network with one edge per sign */
     s->L.local_view = pf->has_local_view;
-    if (rc == CAV_OK && (rc = pf->open(pf->ctx, &s->plant_p, dr, &s->L.plant, d)) == CAV_OK &&
+    if (rc == CAV_OK &&
+        (rc = pf->open(pf->ctx, &s->plant_p, dr, &needs, &s->L.plant, d)) == CAV_OK &&
         (rc = loop_init(&s->L, &s->p, dr, pf->name, d)) != CAV_OK)
         s->L.plant.ops->destroy(s->L.plant.impl);
     if (rc != CAV_OK) {

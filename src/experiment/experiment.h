@@ -119,6 +119,10 @@ const double *experiment_session_last_command(const struct experiment_session *s
 const bool *experiment_session_sensing(const struct experiment_session *s);
 const struct tracker *experiment_session_tracker(const struct experiment_session *s);
 
+/* What p's controller asks of the plant: the actuators' local view
+ * (controller_ops.needs_local_view), speed-limit signs (controller_ops.signs). */
+struct plant_needs experiment_plant_needs(const struct params *p);
+
 /* x / x_unc, e.g. fuel against case none of the same draw; NaN if either
  * is NaN (a plant without emissions) or x_unc is not positive. */
 double experiment_plain_ratio(double x, double x_unc);

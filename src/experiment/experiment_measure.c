@@ -12,6 +12,12 @@
 
 #include "control/controller.h"
 
+struct plant_needs experiment_plant_needs(const struct params *p)
+{
+    const struct controller_ops *ctl = controller_find(p->controller);
+    return (struct plant_needs){ctl && ctl->needs_local_view, ctl && ctl->signs};
+}
+
 double experiment_plain_ratio(double x, double x_unc)
 {
     return x_unc > 0.0 ? x / x_unc : NAN; /* NaN inputs give NaN */
@@ -36,12 +42,13 @@ double experiment_removable_ratio(double tts, double tts_unc, double tts_free)
 /* The plant alone, nobody commanded: TTS is all the no-control case
  * yields when nothing else is wanted (no observer, tracker or outputs). */
 static int run_plant_only(const struct params *p, const struct draw *dr,
-                          const struct plant_factory *pf, double *tts, struct diag *d)
+                          const struct plant_factory *pf, const struct plant_needs *needs,
+                          double *tts, struct diag *d)
 {
     struct plant plant = {0};
     struct plant_view v = {0};
     const struct plant_command nobody = {0, NULL, NULL, NULL, 0, NULL};
-    int rc = pf->open(pf->ctx, p, dr, &plant, d);
+    int rc = pf->open(pf->ctx, p, dr, needs, &plant, d);
     if (rc != CAV_OK)
         return rc;
     for (int step = 0; step < p->n_steps && rc == CAV_OK; step++) {
@@ -63,10 +70,8 @@ int experiment_free_tts(const struct params *p, const struct draw *dr,
     *tts = 0.0;
     /* on the network the controlled runs have (SUMO: one edge per sign for
        a controller with signs), nobody commanded, no limit shown */
-    struct params fp = *p;
-    const struct controller_ops *ctl = controller_find(p->controller);
-    fp.use_signs = ctl && ctl->signs;
-    return run_plant_only(&fp, &free_dr, pf, tts, d);
+    const struct plant_needs needs = {false, experiment_plant_needs(p).signs};
+    return run_plant_only(p, &free_dr, pf, &needs, tts, d);
 }
 
 void experiment_ratios(enum control_case c, const struct experiment_refs *refs,

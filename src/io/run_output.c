@@ -30,6 +30,7 @@
 #include "util/safefile.h"
 #include "util/version.h"
 #include "estimation/tracker.h"
+#include "plant/plant_registry.h"
 
 static const char *const table_name[4] = {"density.csv", "estimate.csv", "cavs.csv", "waves.csv"};
 static const char *const density_cols[] = {"t_s", "cell", "rho_veh_per_km", NULL};
@@ -348,8 +349,16 @@ int run_output_write_summary(const char *dir, const struct run_summary *s, struc
 /* ---- the output directory, replaced whole ---- */
 
 static const char *const run_names[] = {"density.csv", "estimate.csv", "cavs.csv", "waves.csv",
-                                        "params.ini",  "summary.csv",  "sumo",     NULL};
-static const char *const compare_names[] = {"compare.csv", "ctm", "sumo", NULL};
+                                        "params.ini",  "summary.csv",  NULL};
+static const char *const compare_names[] = {"compare.csv", NULL};
+
+/* A subdirectory a kind's directory may hold: a run's, the files of a
+ * plant that writes its own (DIR/sumo); a compare's, each plant's runs. */
+static bool own_subdir(enum run_out_kind kind, const char *name)
+{
+    const struct plant_kind *k = plant_find(name);
+    return k && (kind != RUN_OUT_RUN || k->caps.outputs);
+}
 
 static int name_index(const char *const *names, const char *name)
 {
@@ -365,7 +374,6 @@ static int dir_is_kind(const char *dir, enum run_out_kind kind, bool *ok, bool *
                        char *stranger, size_t size, struct diag *d)
 {
     const char *const *names = kind == RUN_OUT_RUN ? run_names : compare_names;
-    int n_files = kind == RUN_OUT_RUN ? 6 : 1; /* the names before the subdirectories */
     DIR *dp = opendir(dir);
     if (!dp)
         return diag_set(d, CAV_EIO, dir, 0, NULL, "cannot read the directory: %s", strerror(errno));
@@ -377,11 +385,11 @@ static int dir_is_kind(const char *dir, enum run_out_kind kind, bool *ok, bool *
             continue;
         *empty = false;
         int i = name_index(names, e->d_name);
-        if (i < 0 && !other) {
+        if (i < 0 && !own_subdir(kind, e->d_name) && !other) {
             other = true;
             diag_escape(stranger, size, e->d_name);
         }
-        own_file |= i >= 0 && i < n_files;
+        own_file |= i >= 0;
     }
     closedir(dp);
     *ok = !other && own_file;

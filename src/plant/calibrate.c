@@ -240,7 +240,7 @@ static int exp_plant_wave(const struct sumo_options *opt, const struct params *p
     if (rc != CAV_OK)
         return rc;
     struct plant pl;
-    if ((rc = pf.open(pf.ctx, &p, &dr, &pl, d)) != CAV_OK) {
+    if ((rc = pf.open(pf.ctx, &p, &dr, NULL, &pl, d)) != CAV_OK) {
         plant_sumo_factory_release(&pf);
         return rc;
     }

@@ -114,11 +114,23 @@ struct plant {
  * factories (the CTM's below in plant_ctm.h, SUMO's from plant_sumo.h) and
  * never a plant's type.
  */
-/* Opens a plant on (p, dr); the caller destroys it. */
+/*
+ * What a run asks of its plant beyond the parameters: its controller's
+ * needs (experiment.c takes them from the controller's ops), an argument of
+ * the plant's open.  NULL where one is taken: nothing asked.
+ */
+struct plant_needs {
+    bool local_view; /* each actuator's gap and leader speed every step
+                        (plant_cav.gap_m, leader_v_kmh; plant_caps.local_view) */
+    bool signs;      /* speed-limit signs (plant_command.limit_kmh): SUMO runs
+                        on the network with one edge per sign (sumo_net.h) */
+};
+
+/* Opens a plant on (p, dr) for needs (NULL: none); the caller destroys it. */
 struct plant_factory {
-    const char *name; /* "ctm" or "sumo", written to the plant column */
-    int (*open)(void *ctx, const struct params *p, const struct draw *dr, struct plant *out,
-                struct diag *d);
+    const char *name; /* its plant_kind's (plant_registry.h), written to the plant column */
+    int (*open)(void *ctx, const struct params *p, const struct draw *dr,
+                const struct plant_needs *needs, struct plant *out, struct diag *d);
     void *ctx;
     /* Name the plant's own files of the runs opened next (SUMO: the
      * directory <label>/ under its output and screenshot roots); NULL for

@@ -97,10 +97,11 @@ static const struct plant_ops plant_ctm_ops = {
     "ctm", ctm_observe, ctm_command, ctm_advance, ctm_destroy,
 };
 
-int plant_ctm_open(void *ctx, const struct params *p, const struct draw *dr, struct plant *out,
-                   struct diag *d)
+int plant_ctm_open(void *ctx, const struct params *p, const struct draw *dr,
+                   const struct plant_needs *needs, struct plant *out, struct diag *d)
 {
     (void)ctx;
+    (void)needs; /* signs it always shows; the local view it does not have */
     struct plant_ctm *pc = calloc(1, sizeof *pc);
     if (!pc)
         return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory opening the CTM plant");

@@ -34,8 +34,9 @@ struct plant_ctm {
 /* The CTM plant's factory (ctx unused). */
 extern const struct plant_factory plant_ctm_factory;
 
-/* Open a CTM plant on (p, dr); both must outlive it.  CAV_OK/CAV_ENOMEM. */
-int plant_ctm_open(void *ctx, const struct params *p, const struct draw *dr, struct plant *out,
-                   struct diag *d);
+/* Open a CTM plant on (p, dr); both must outlive it.  needs: nothing
+ * changes (it shows signs always and has no local view).  CAV_OK/CAV_ENOMEM. */
+int plant_ctm_open(void *ctx, const struct params *p, const struct draw *dr,
+                   const struct plant_needs *needs, struct plant *out, struct diag *d);
 
 #endif

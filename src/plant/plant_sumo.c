@@ -89,12 +89,12 @@ static int show_signs(struct plant_sumo *ps, const struct plant_command *cmd, st
     const struct params *p = ps->p;
     if (!cmd->limit_kmh)
         return CAV_OK;
-    if (!p->use_signs) { /* a limit is never ignored */
+    if (!ps->needs.signs) { /* a limit is never ignored */
         for (int k = 0; k < cmd->n_signs; k++)
             if (cmd->limit_kmh[k] < p->v_kmh)
                 return diag_set(d, CAV_EINVAL, NULL, 0, "controller",
                                 "speed-limit signs need the SUMO plant opened for them "
-                                "(params.use_signs: the network with one edge per sign)");
+                                "(plant_needs.signs: the network with one edge per sign)");
         return CAV_OK;
     }
     if (cmd->n_signs != ps->n_edges)
@@ -311,7 +311,7 @@ int plant_sumo_time_run(const struct plant_factory *pf, const struct params *p,
     memset(out, 0, sizeof *out);
     struct plant pl;
     double t_a = wall_now();
-    int rc = pf->open(pf->ctx, p, dr, &pl, d);
+    int rc = pf->open(pf->ctx, p, dr, NULL, &pl, d);
     if (rc != CAV_OK)
         return rc;
     double t_b = wall_now();

@@ -95,7 +95,7 @@ int plant_sumo_counts(void *impl, struct plant_sumo_counts *c, struct diag *d);
 
 /*
  * Whether a run of p whose controller shows speed-limit signs (signs:
- * controller_ops.signs; the runner sets params.use_signs) can run on the
+ * controller_ops.signs; the run asks plant_needs.signs) can run on the
  * SUMO plant: the network with one edge per sign (sumo_net.h) is built
  * for the paper's road only, so a corridor is refused (CAV_EINVAL, field
  * "controller").  The plant's open checks it; a front end checks it

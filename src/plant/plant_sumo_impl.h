@@ -75,8 +75,9 @@ struct plant_sumo {
     struct sumo_session *s;
     const struct params *p;
     const struct draw *dr;
-    double dt; /* SUMO step, s                               */
-    double t0; /* SUMO time of plant time 0                  */
+    struct plant_needs needs; /* what the run asked for (its controller's) */
+    double dt;                /* SUMO step, s                               */
+    double t0;                /* SUMO time of plant time 0                  */
     int step;
     double cell_m;
     double *rho;            /* [n_cells] veh/km                           */
@@ -103,7 +104,7 @@ struct plant_sumo {
     int n_ev, next_ev;
     double gate_now; /* current gate speed limit, m/s               */
     /* the paper's road's segment: "main", or one edge per sign
-     * (params.use_signs, sumo_net.h); a corridor reads corr's pieces */
+     * (needs.signs, sumo_net.h); a corridor reads corr's pieces */
     int n_edges;
     char (*edge)[EDGE_ID_MAX]; /* [n_edges] ids, upstream first              */
     const char **edge_ptr;     /* [n_edges + 2] the ids, then gate and exit (the route) */

@@ -18,7 +18,7 @@ static int cav_by_y_desc(const void *a, const void *b)
 }
 
 /* An actuator's gap to its leader and the leader's speed (plant_cav's
- * local view) when the run asked for it (params.read_local_view: its
+ * local view) when the run asked for it (plant_needs.local_view: its
  * controller acts from it); else, and for the other CAVs, INFINITY and
  * NaN, unread.  getLeader costs 0.2-0.3 % of a libsumo run but 10-12 % of
  * a traci one (docs/SUMO.md), hence only on request. */
@@ -27,7 +27,7 @@ static int local_view(struct plant_sumo *ps, struct plant_cav *c)
     struct sumo_session *s = ps->s;
     c->gap_m = INFINITY;
     c->leader_v_kmh = NAN;
-    if (c->type != CAV_ACTUATOR || !ps->p->read_local_view)
+    if (c->type != CAV_ACTUATOR || !ps->needs.local_view)
         return CAV_OK;
     double gap = INFINITY, v_lead = NAN;
     if (s->ops->leader(s->h, psumo_cav_id(ps, c->id), LEADER_LOOKAHEAD_M, &gap, &v_lead) != SHIM_OK)

@@ -63,7 +63,7 @@ static int meter(struct plant_sumo *ps)
 static int edges_alloc(struct plant_sumo *ps)
 {
     const struct params *p = ps->p;
-    int n = p->use_signs ? params_n_signs(p) : 1;
+    int n = ps->needs.signs ? params_n_signs(p) : 1;
     ps->n_edges = n;
     ps->edge = calloc((size_t)n, sizeof *ps->edge);
     ps->edge_ptr = calloc((size_t)n + 2, sizeof *ps->edge_ptr);
@@ -72,7 +72,7 @@ static int edges_alloc(struct plant_sumo *ps)
     if (!ps->edge || !ps->edge_ptr || !ps->edge_x0_m || !ps->edge_ms)
         return CAV_ENOMEM;
     for (int k = 0; k < n; k++) {
-        if (p->use_signs)
+        if (ps->needs.signs)
             sumo_net_sign_edge(k, ps->edge[k], sizeof ps->edge[k]);
         else
             snprintf(ps->edge[k], sizeof ps->edge[k], "%s", MAIN_EDGE);
@@ -278,8 +278,9 @@ static int run_begin(struct plant_sumo *ps, struct diag *d)
 }
 
 static int plant_sumo_open(void *ctx, const struct params *p, const struct draw *dr,
-                           struct plant *out, struct diag *d)
+                           const struct plant_needs *needs, struct plant *out, struct diag *d)
 {
+    const struct plant_needs asked = needs ? *needs : (struct plant_needs){false, false};
     struct sumo_session *s = ctx;
     if (s->busy)
         return diag_set(d, CAV_EINVAL, NULL, 0, NULL,
@@ -290,12 +291,12 @@ static int plant_sumo_open(void *ctx, const struct params *p, const struct draw 
                         "T = %g s is not a multiple of the SUMO step %g s", p->step_s,
                         s->opt.step_length_s);
     struct sumo_run_files f;
-    int rc = plant_sumo_check_signs(p, p->use_signs != 0, d); /* before any file is made */
+    int rc = plant_sumo_check_signs(p, asked.signs, d); /* before any file is made */
     if (rc == CAV_OK)
         rc = sumo_run_files(&s->opt, p->road_km, s->label, &f, d);
     if (rc == CAV_OK && corridor_active(p) && !s->opt.net_given) /* the corridor's own network */
         rc = sumo_corridor_net_for(s->opt.net_path, p, f.net, sizeof f.net, d);
-    if (rc == CAV_OK && p->use_signs)
+    if (rc == CAV_OK && asked.signs)
         rc = signs_net(&s->opt, p, &f, d);
     if (rc != CAV_OK)
         return rc;
@@ -305,6 +306,7 @@ static int plant_sumo_open(void *ctx, const struct params *p, const struct draw 
     ps->s = s;
     ps->p = p;
     ps->dr = dr;
+    ps->needs = asked;
     ps->dt = s->opt.step_length_s;
     ps->t0 = ps->dt;
     ps->cell_m = p->cell_km * 1000.0;

@@ -14,7 +14,7 @@
  * parallel workers never read half a file).
  *
  * A run whose controller shows speed-limit signs (controller vsl,
- * params.use_signs) gets a variant: `main` split into one edge per sign,
+ * plant_needs.signs) gets a variant: `main` split into one edge per sign,
  * main0 .. main<n-1>, edge k from k s to min((k + 1) s, L) (s the sign
  * spacing, n = ceil(L / s)), built without internal lanes (a vehicle is
  * always on an edge, so the plant's reading of the segment misses none at

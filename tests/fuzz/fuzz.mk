@@ -22,7 +22,7 @@ FUZZ_SRCS     = src/io/scenario.c src/core/params.c src/util/diag.c src/util/dec
                 src/util/safefile.c src/util/csvio.c src/batch/sweep_rows.c \
                 src/batch/sweep_channel.c src/io/result_columns.c \
                 src/core/corridor.c $(wildcard src/control/controller*.c) \
-                src/plant/plant_sumo_check.c
+                src/plant/plant_sumo_check.c src/plant/plant_registry.c
 FUZZ_CFLAGS   = -g -O1 -std=c11 -D_POSIX_C_SOURCE=200809L -Isrc -Itests/fuzz \
                 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
 FUZZ_BINS     = $(FUZZ_TARGETS:%=$(FUZZ_BUILD)/fuzz_%)
