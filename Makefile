@@ -158,7 +158,11 @@ check:
 #    includes only from itself and below, no include cycle);
 #  - cppcheck (warning, style, performance, portability);
 #  - clang-tidy's readability-function-size: no function over 80 lines;
-#  - clang-format 14 against .clang-format (the layout, without rewriting).
+#  - clang-format 14 against .clang-format (the layout, without rewriting);
+#  - the plug-in contracts (tests/lint/check_contracts.py): no .c file in
+#    src/ over 700 lines (a table of data between "lint: data table begin"
+#    and "lint: data table end" comments aside), no plant name compared
+#    outside src/plant/.
 LINT_C    = $(wildcard src/*.c src/*/*.c)
 LINT_CPP  = $(wildcard src/*.cpp src/*/*.cpp)
 LINT_ALL  = $(LINT_C) $(LINT_CPP) $(wildcard src/*.h src/*/*.h include/*.h tests/*.c tests/*.h)
@@ -169,6 +173,7 @@ lint: $(VERSION_H)
 	@for t in cppcheck clang-tidy clang-format; do command -v $$t > /dev/null || \
 	    { echo "make lint: $$t is missing (Debian: apt-get install $$t)" >&2; exit 1; }; done
 	$(PYTHON) tests/lint/check_layers.py src
+	$(PYTHON) tests/lint/check_contracts.py src
 	cppcheck --error-exitcode=1 --enable=warning,style,performance,portability --std=c11 \
 	    --inline-suppr -q --template='{file}:{line}: {id}: {message}' $(LINT_DEFS) $(LINT_C)
 	clang-tidy --quiet $(LINT_SIZE) $(LINT_C) -- -std=c11 $(LINT_DEFS) 2> /dev/null

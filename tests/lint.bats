@@ -64,3 +64,55 @@ tree() {
     assert_failure 1
     assert_line "$T/src/core/b.c:3: #include \"util/gone.h\": no such file"
 }
+
+# contracts: the registry's table and a small src/ beside it.
+contracts() {
+    mkdir -p "$T/src/plant" "$T/src/control"
+    printf 'static const struct plant_kind kinds[] = {\n    {"ctm", NULL},\n    {"sumo", "SUMO"},\n};\n' \
+        > "$T/src/plant/plant_registry.c"
+    printf 'int f(const char *p) { return strcmp(p, "sumo") == 0; }\n' > "$T/src/plant/x.c"
+    printf 'int g(void) { return 1; }\n' > "$T/src/control/c.c"
+}
+CONTRACTS="$ROOT/tests/lint/check_contracts.py"
+
+@test "contracts: a tree that keeps them passes (a plant name compared inside src/plant is fine)" {
+    contracts
+    run "$PYTHON" "$CONTRACTS" "$T/src"
+    assert_success
+    assert_output --partial "no plant name (ctm, sumo) compared outside src/plant/"
+}
+
+@test "contracts: a plant's name compared outside src/plant is named with its line" {
+    contracts
+    printf 'int g(const char *p)\n{\n    return strcmp(p, "ctm") == 0;\n}\n' > "$T/src/control/c.c"
+    printf 'bool s(const char *n) { return n && *n; }\nbool t(const char *n) { return !strcmp("sumo", n); }\n' \
+        > "$T/src/control/d.h"
+    run "$PYTHON" "$CONTRACTS" "$T/src"
+    assert_failure 1
+    assert_line --partial "$T/src/control/c.c:3: a plant's name compared outside src/plant/"
+    assert_line --partial "$T/src/control/d.h:2: a plant's name compared outside src/plant/"
+}
+
+@test "contracts: a line marked 'lint: plant name' passes; a name not compared passes" {
+    contracts
+    printf 'int g(const char *p) { return strcmp(p, "ctm") == 0; /* lint: plant name */ }\nconst char *h = "sumo";\n' \
+        > "$T/src/control/c.c"
+    run "$PYTHON" "$CONTRACTS" "$T/src"
+    assert_success
+}
+
+@test "contracts: a .c over 700 lines is named; a marked table of data is not counted" {
+    contracts
+    for i in $(seq 701); do echo "int v$i;"; done > "$T/src/control/big.c"
+    run "$PYTHON" "$CONTRACTS" "$T/src"
+    assert_failure 1
+    assert_line --partial "$T/src/control/big.c:701: 701 lines, over 700"
+    { echo "/* lint: data table begin */"; for i in $(seq 100); do echo "int t$i;"; done
+      echo "/* lint: data table end */"; for i in $(seq 690); do echo "int v$i;"; done; } \
+        > "$T/src/control/big.c"
+    run "$PYTHON" "$CONTRACTS" "$T/src"
+    assert_success
+    for i in $(seq 701); do echo "int v$i;"; done > "$T/src/control/big.h" # headers are not counted
+    run "$PYTHON" "$CONTRACTS" "$T/src"
+    assert_success
+}

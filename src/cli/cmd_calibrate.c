@@ -2,78 +2,25 @@
  * cmd_calibrate.c - `cavsim calibrate`: SUMO's measured capacity,
  * discharge, jam density and q_pass(u) for the paper's segment, or a
  * corridor's bottlenecks, into FILE.csv, with the scenario lines that use
- * them printed (plant/calibrate.h measures).
+ * them printed (plant/calibrate.h measures and formats: calibrate_run).
+ *
+ * FILE is written as run, sweep and merge write theirs: a FILE that is not
+ * a calibration (its first line CAL_CSV_HEADER) or empty is refused before
+ * anything runs; the rows go to a temporary beside FILE, renamed over it
+ * at the end; SIGINT or SIGTERM stops the experiments, removes the
+ * temporary and leaves FILE as it was (exit 128 + N).
  */
 #include <errno.h>
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cli/cli_common.h"
+#include "cli/cli_stop.h"
 #include "core/corridor.h"
 #include "plant/calibrate.h"
 #include "util/safefile.h"
-
-/* The measured q_pass(u) as the scenario lines that use it, per lane. */
-static void print_pass_table(const struct sumo_calibration *cal)
-{
-    for (int lane = 0; lane < 2; lane++) {
-        printf("; actuator_lane = %d (%s):\npass_u_kmh =", lane, lane ? "left" : "right");
-        for (int k = 0; k < CAL_PASS_POINTS; k++)
-            printf("%s %.0f", k ? "," : "", cal->pass_u_kmh[k]);
-        printf("\npass_vehh =");
-        for (int k = 0; k < CAL_PASS_POINTS; k++)
-            printf("%s %.0f", k ? "," : "", cal->pass_vehh[lane][k]);
-        printf("\n");
-    }
-}
-
-/* A corridor's measured bottlenecks as the scenario lines that use them. */
-static void print_corridor_lines(const char *out_path, const struct sumo_corridor_calibration *cal)
-{
-    printf("calibration written to %s\n", out_path);
-    if (cal->has_merge)
-        printf("; on-ramp 1's merge at %.2f km on SUMO: capacity %.0f veh/h, discharge %.0f "
-               "veh/h (drop %.3f), ramp %.0f veh/h\nmerge_priority = %.3f\n",
-               cal->merge.x_km, cal->merge.capacity_vehh, cal->merge.discharge_vehh,
-               1.0 - cal->merge.discharge_vehh / cal->merge.capacity_vehh, cal->merge.ramp_vehh,
-               cal->merge.main_share);
-    if (cal->has_drop) {
-        printf("; the %d -> %d lane drop at %.2f km on SUMO: capacity %.0f veh/h, discharge "
-               "%.0f veh/h (drop %.3f)\n",
-               cal->drop.lanes_up, cal->drop.lanes_down, cal->drop.x_km, cal->drop.capacity_vehh,
-               cal->drop.discharge_vehh, 1.0 - cal->drop.discharge_vehh / cal->drop.capacity_vehh);
-        if (isnan(cal->alpha_fit))
-            printf("; no alpha in [0, 1] gives that drop on the CTM\n");
-        else
-            printf("alpha = %.3f\n", cal->alpha_fit);
-    }
-    if (!cal->has_merge && !cal->has_drop)
-        printf("; the corridor has no on-ramp and no lane drop: nothing measured\n");
-}
-
-/* Calibrate a corridor (its bottlenecks) or the paper's segment into f. */
-static int calibrate_into(const struct plant_choice *pc, const struct params *p, FILE *f,
-                          const char *out_path, struct diag *d)
-{
-    if (corridor_active(p)) {
-        struct sumo_corridor_calibration cc;
-        int rc = sumo_calibrate_corridor(&pc->sumo, p, f, &cc, d);
-        if (rc == CAV_OK)
-            print_corridor_lines(out_path, &cc);
-        return rc;
-    }
-    struct sumo_calibration cal;
-    int rc = sumo_calibrate(&pc->sumo, p, f, &cal, d);
-    if (rc != CAV_OK)
-        return rc;
-    printf("calibration written to %s (capacity %.0f veh/h, discharge %.0f veh/h, jam %.0f "
-           "veh/km, head %.1f km/h)\n",
-           out_path, cal.capacity_vehh, cal.discharge_vehh, cal.jam_density, cal.head_speed_kmh);
-    print_pass_table(&cal);
-    return CAV_OK;
-}
 
 /* Parse calibrate's options into pc and *out_path; -1 to go on, else an exit status. */
 static int parse_calibrate_args(int argc, char **argv, struct plant_choice *pc,
@@ -102,6 +49,58 @@ static int parse_calibrate_args(int argc, char **argv, struct plant_choice *pc,
     return -1;
 }
 
+/* FILE may be replaced: absent, empty, or a calibration (its first line
+ * CAL_CSV_HEADER); a symlink, FIFO, directory or device is refused by
+ * safefile.  CAV_OK, or CAV_EINVAL (field --out) with nothing changed. */
+static int calibrate_out_check(const char *path, struct diag *d)
+{
+    if (!safefile_exists(path))
+        return CAV_OK;
+    int fd = safefile_open(path, SAFEFILE_EXISTING, d); /* checks, writes nothing */
+    FILE *f = fd >= 0 ? fdopen(fd, "r") : NULL;
+    if (!f) {
+        if (fd >= 0)
+            close(fd);
+        return fd < 0 ? fd
+                      : diag_set(d, CAV_EIO, path, 0, NULL, "cannot read: %s", strerror(errno));
+    }
+    char line[64] = "";
+    bool empty = !fgets(line, sizeof line, f);
+    fclose(f);
+    if (empty || strcmp(line, CAL_CSV_HEADER "\n") == 0)
+        return CAV_OK;
+    return diag_set(d, CAV_EINVAL, path, 0, "--out",
+                    "not a file of cavsim calibrate (nothing written; calibrate replaces only "
+                    "a calibration, first line " CAL_CSV_HEADER ", or an empty file)");
+}
+
+/* The measurement of pc's SUMO on p into a temporary beside out_path,
+ * renamed over it at the end; the scenario lines into *lines (the caller
+ * frees).  On error or a signal the temporary is gone and FILE as it was. */
+static int calibrate_to(const struct plant_choice *pc, const struct params *p, const char *out_path,
+                        char **lines, struct diag *d)
+{
+    char tmp[4096 + 32];
+    size_t len = 0;
+    FILE *text = open_memstream(lines, &len);
+    FILE *f = text ? safefile_temp_beside(out_path, tmp, sizeof tmp, d) : NULL;
+    int rc =
+        text ? (f ? CAV_OK : CAV_EIO) : diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
+    if (rc == CAV_OK)
+        rc = calibrate_run(&pc->sumo, p, f, text, out_path, d);
+    if (rc == CAV_OK && stop_signal_caught())
+        rc = cli_stop_diag(out_path, d);
+    if (rc == CAV_OK)
+        rc = safefile_commit(f, tmp, out_path, d); /* closes f, unlinks tmp on failure */
+    else if (f) {
+        fclose(f);
+        unlink(tmp);
+    }
+    if (text)
+        fclose(text);
+    return rc;
+}
+
 int cmd_calibrate(const char *prog, int argc, char **argv)
 {
     (void)prog;
@@ -121,15 +120,19 @@ int cmd_calibrate(const char *prog, int argc, char **argv)
         rc = diag_set(&d, CAV_EINVAL, pc.sumo.net_path, 0, "sumo-net",
                       "calibrate on a corridor runs the corridor's own network: leave out "
                       "--sumo-net");
-    FILE *f = NULL;
-    if (rc == CAV_OK && !(f = safefile_fopen(out_path, SAFEFILE_TRUNCATE, &d)))
-        rc = CAV_EIO;
     if (rc == CAV_OK)
-        rc = calibrate_into(&pc, &s->p, f, out_path, &d);
-    if (f && fclose(f) != 0 && rc == CAV_OK)
-        rc = diag_set(&d, CAV_EIO, out_path, 0, NULL, "write failed: %s", strerror(errno));
+        rc = calibrate_out_check(out_path, &d);
+    char *lines = NULL;
+    struct cli_stop cs;
+    cli_stop_begin(&cs);
+    if (rc == CAV_OK)
+        rc = calibrate_to(&pc, &s->p, out_path, &lines, &d);
+    cli_stop_end(&cs);
     free(s);
-    if (rc != CAV_OK)
-        return cli_fail(rc, &d);
-    return 0;
+    if (rc == CAV_OK && lines) { /* printed once FILE is there */
+        fputs(lines, stdout);
+        fflush(stdout);
+    }
+    free(lines);
+    return rc == CAV_OK ? 0 : cli_fail_or_signal(rc, &d);
 }

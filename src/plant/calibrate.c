@@ -16,6 +16,7 @@
 
 #include "plant/calibrate_cal.h"
 #include "plant/plant_sumo.h"
+#include "util/stop_signal.h"
 
 /* Least-squares slope of y over x; NaN with fewer than 3 points. */
 static double slope(const double *x, const double *y, int n)
@@ -251,6 +252,11 @@ static int exp_plant_wave(const struct sumo_options *opt, const struct params *p
     int head_prev = p.n_cells;
     struct plant_view v;
     for (int k = 0; k <= p.n_steps && rc == CAV_OK; k++) {
+        if (stop_signal_caught()) { /* SIGINT or SIGTERM noted: stop here */
+            rc = diag_set(d, CAV_EIO, NULL, 0, NULL, "interrupted by signal %d",
+                          stop_signal_caught());
+            break;
+        }
         if ((rc = pl.ops->observe(pl.impl, &v, d)) != CAV_OK)
             break;
         double t = k * p.step_s;

@@ -96,4 +96,19 @@ int sumo_calibrate_corridor(const struct sumo_options *opt, const struct params 
 int sumo_calibrate(const struct sumo_options *opt, const struct params *p, FILE *report_csv,
                    struct sumo_calibration *out, struct diag *d);
 
+/* The first line of every calibration file (calibrate_cal.c writes it). */
+#define CAL_CSV_HEADER "quantity,value,unit,ctm,comment"
+
+/*
+ * `cavsim calibrate`'s measurement (calibrate_report.c): a corridor's
+ * bottlenecks (sumo_calibrate_corridor) or the paper's segment
+ * (sumo_calibrate), rows into csv, then the scenario lines that use the
+ * results printed to lines ("calibration written to <shown>", the q_pass
+ * table, merge_priority, alpha).  A signal noted by util/stop_signal stops
+ * the experiments at their next SUMO step: CAV_EIO "interrupted by signal
+ * N".  CAV_OK or the experiments' error; nothing is printed on error.
+ */
+int calibrate_run(const struct sumo_options *opt, const struct params *p, FILE *csv, FILE *lines,
+                  const char *shown, struct diag *d);
+
 #endif

@@ -10,6 +10,7 @@
 
 #include "plant/sumo_args.h"
 #include "plant/sumo_load.h"
+#include "util/stop_signal.h"
 #include "util/csvio.h"
 
 int cal_fail(struct cal *c, const char *what)
@@ -112,6 +113,9 @@ static int cal_read(struct cal *c, const char *edge, double x0)
 
 int cal_step(struct cal *c, double t)
 {
+    if (stop_signal_caught()) /* SIGINT or SIGTERM noted: stop here */
+        return diag_set(c->d, CAV_EIO, NULL, 0, NULL, "interrupted by signal %d",
+                        stop_signal_caught());
     if (c->ops->step(c->h, t) != SHIM_OK)
         return cal_fail(c, "step");
     c->t = t;
