@@ -10,7 +10,6 @@
 #include <string.h>
 
 #include "api/api_state.h"
-#include "plant/plant_registry.h"
 #include "util/version.h"
 
 /* ---- the plant with the stop check (plant/plant_stop.h) ---- */
@@ -48,19 +47,15 @@ void api_result_clear(cavsim_sim *sim)
 /* The record of params.ini: the case, the plant and its SUMO options. */
 static void record_make(const cavsim_sim *sim, struct run_record *rec)
 {
-    memset(rec, 0, sizeof *rec);
-    snprintf(rec->case_name, sizeof rec->case_name, "%s", control_case_name(sim->c));
-    snprintf(rec->plant, sizeof rec->plant, "%s", sim->plant);
-    if (!plant_find(sim->plant)->caps.options)
-        return;
+    const char *keys[RUN_RECORD_OPTS_MAX], *values[RUN_RECORD_OPTS_MAX];
     for (int i = 0; i < sim->n_opts; i++) {
-        snprintf(rec->opt_key[i], sizeof rec->opt_key[i], "%s", sim->opt_key[i]);
-        snprintf(rec->opt_val[i], sizeof rec->opt_val[i], "%s", sim->opt_val[i]);
+        keys[i] = sim->opt_key[i];
+        values[i] = sim->opt_val[i];
     }
-    rec->n_opts = sim->n_opts;
+    run_record_fill(rec, control_case_name(sim->c), sim->plant, sim->n_opts, keys, values);
 }
 
-/* The run's summary (as run_to_dir of the command line made it). */
+/* The run's summary (as compare's runs make theirs). */
 static void summary_make(cavsim_sim *sim)
 {
     const struct params *p = &sim->run.p;
@@ -93,24 +88,15 @@ static int row_make(cavsim_sim *sim, struct diag *d)
 /* The files of a finished run: tables closed, params.ini, summary.csv. */
 static int write_files(cavsim_sim *sim, int rc, struct diag *d)
 {
-    struct diag d2;
-    diag_clear(&d2);
-    int rc2 = sim->rd_open ? run_dir_close(sim->rd, &d2) : CAV_OK;
-    sim->rd_open = false;
-    if (rc == CAV_OK && rc2 != CAV_OK) {
-        rc = rc2;
-        *d = d2;
-    }
-    if (rc != CAV_OK || !sim->out_dir[0])
-        return rc;
     struct run_record *rec = malloc(sizeof *rec);
-    if (!rec)
-        return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
-    record_make(sim, rec);
-    rc = run_output_write_params(sim->out_dir, &sim->run, rec, d);
+    if (!rec && rc == CAV_OK)
+        rc = diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
+    if (rec)
+        record_make(sim, rec);
+    rc = run_output_finish(sim->rd_open ? sim->rd : NULL, rc, sim->out_dir[0] ? sim->out_dir : NULL,
+                           &sim->run, rec, &sim->sum, d);
+    sim->rd_open = false;
     free(rec);
-    if (rc == CAV_OK)
-        rc = run_output_write_summary(sim->out_dir, &sim->sum, d);
     return rc;
 }
 

@@ -5,6 +5,7 @@
  */
 #include "cli/cli_common.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -166,4 +167,28 @@ int cli_fail_or_signal(int rc, const struct diag *d)
 {
     int status = cli_fail(rc, d);
     return stop_signal_caught() ? 128 + stop_signal_caught() : status;
+}
+
+void cli_run_line_format(char *buf, size_t size, const struct cli_run_line *l, const char *dir)
+{
+    const double *v = l->v;
+    char removable[32] = "n/a";
+    if (!isnan(v[5]))
+        snprintf(removable, sizeof removable, "%.4f", v[5]);
+    char fuel[96] = "";
+    if (!isnan(v[7]))
+        snprintf(fuel, sizeof fuel, ", fuel %.1f kg (ratio %.4f), CO2 %.1f kg", v[7], v[8], v[9]);
+    snprintf(buf, size,
+             "%s %s case=%s seed=%s: tts %.3f veh*h (min %.3f, uncontrolled %.3f, no waves "
+             "%.3f), delay ratio %.4f, removable ratio %s, messages %lld%s -> %s\n",
+             l->scenario, l->plant, l->case_name, l->seed, v[0], v[1], v[2], v[3], v[4], removable,
+             (long long)v[6], fuel, dir);
+}
+
+void cli_run_line_print(FILE *f, const struct cli_run_line *l, const char *dir)
+{
+    char line[2 * RUN_DIR_PATH_MAX];
+    cli_run_line_format(line, sizeof line, l, dir);
+    fputs(line, f);
+    fflush(f);
 }

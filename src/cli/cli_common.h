@@ -15,6 +15,7 @@
 
 #include <stdbool.h>
 #include <stddef.h>
+#include <stdio.h>
 
 #include "util/diag.h"
 #include "control/controller.h"
@@ -80,6 +81,22 @@ void cli_note_stale(const struct run_out *ro);
 /* Swap a finished command's directory in, or (rc an error, or a signal
  * noted) drop what it wrote; rc or the error of the swap. */
 int cli_run_out_end(struct run_out *ro, int rc, struct diag *d);
+
+/* The line a run-like command prints of each run (run, compare): its
+ * values, as the result columns name them (v: tts_veh_h, tts_min_veh_h,
+ * tts_unc_veh_h, tts_free_veh_h, delay_ratio, removable_ratio, messages,
+ * fuel_kg, fuel_ratio, co2_kg; NaN: empty). */
+#define CLI_RUN_LINE_VALUES 10
+struct cli_run_line {
+    const char *scenario, *plant, *case_name, *seed;
+    double v[CLI_RUN_LINE_VALUES];
+};
+
+/* The one run line into buf: "SCENARIO PLANT case=C seed=S: tts ... -> DIR\n". */
+void cli_run_line_format(char *buf, size_t size, const struct cli_run_line *l, const char *dir);
+
+/* The same on f, flushed. */
+void cli_run_line_print(FILE *f, const struct cli_run_line *l, const char *dir);
 
 /* The commands (cmd_*.c); each sees argv[0] = its name, prog the program's,
  * and returns the exit status with its line printed. */

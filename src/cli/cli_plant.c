@@ -182,19 +182,10 @@ int plant_choice_output_root(struct plant_choice *pc, const char *dir, struct di
     return CAV_OK;
 }
 
-/* The record of a run of case cc on plant pf_name with pc's SUMO options. */
+/* The record of a run of case cc on plant pf_name with pc's SUMO options
+ * (run_record_fill, the one maker). */
 void run_record_make(struct run_record *rec, enum control_case cc, const char *pf_name,
                      const struct plant_choice *pc)
 {
-    memset(rec, 0, sizeof *rec);
-    snprintf(rec->case_name, sizeof rec->case_name, "%s", control_case_name(cc));
-    snprintf(rec->plant, sizeof rec->plant, "%s", pf_name);
-    const struct plant_kind *k = plant_find(pf_name);
-    if (!k || !k->caps.options)
-        return;
-    for (int i = 0; i < pc->n_opts; i++) {
-        snprintf(rec->opt_key[i], sizeof rec->opt_key[i], "%s", pc->opt_key[i]);
-        snprintf(rec->opt_val[i], sizeof rec->opt_val[i], "%s", pc->opt_val[i]);
-    }
-    rec->n_opts = pc->n_opts;
+    run_record_fill(rec, control_case_name(cc), pf_name, pc->n_opts, pc->opt_key, pc->opt_val);
 }

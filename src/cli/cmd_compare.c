@@ -19,10 +19,11 @@
 
 /*
  * Run case cc of s on the draw dr and plant pf into dir: every per-step
- * table, params.ini and summary.csv.  refs: the references of dr on pf,
- * run here (without output) where not yet known and kept for the next
- * case (experiment_measure).  Fills *sum; the caller prints.  Rows already
- * written stay written on error.
+ * table, params.ini and summary.csv (run_output_finish, as the library's
+ * runs end).  refs: the references of dr on pf, run here (without output)
+ * where not yet known and kept for the next case (experiment_measure).
+ * Fills *sum; the caller prints.  Rows already written stay written on
+ * error.
  */
 static int run_to_dir(const struct scenario *s, const struct draw *dr, enum control_case cc,
                       const struct plant_factory *pf, const struct plant_choice *pc,
@@ -30,54 +31,43 @@ static int run_to_dir(const struct scenario *s, const struct draw *dr, enum cont
                       struct diag *d)
 {
     struct run_dir *rd = malloc(sizeof *rd);
-    if (!rd)
-        return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
-    int rc = run_dir_open(rd, dir, d);
+    struct run_record *rec = malloc(sizeof *rec);
+    int rc = rd && rec ? run_dir_open(rd, dir, d)
+                       : diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
     if (rc != CAV_OK) {
         free(rd);
+        free(rec);
         return rc;
     }
     struct experiment_measurement m;
     rc = experiment_measure(&s->p, dr, cc, pf, &rd->sink, refs, &m, d);
-    struct diag d2;
-    diag_clear(&d2);
-    int rc2 = run_dir_close(rd, &d2);
-    free(rd);
-    if (rc == CAV_OK && rc2 != CAV_OK) {
-        rc = rc2;
-        *d = d2;
-    }
+    memset(sum, 0, sizeof *sum);
     if (rc == CAV_OK) {
-        struct run_record *rec = malloc(sizeof *rec);
-        if (!rec)
-            return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
         run_record_make(rec, cc, pf->name, pc);
-        rc = run_output_write_params(dir, s, rec, d);
-        free(rec);
+        *sum = run_summary_of(&s->p, pf->name, cc, &m);
+        sum->scenario = s->p.name;
+        sum->overrides = s->overrides;
     }
-    if (rc != CAV_OK)
-        return rc;
-    *sum = run_summary_of(&s->p, pf->name, cc, &m);
-    sum->scenario = s->p.name;
-    sum->overrides = s->overrides;
-    return run_output_write_summary(dir, sum, d);
+    rc = run_output_finish(rd, rc, dir, s, rec, sum, d);
+    free(rd);
+    free(rec);
+    return rc;
 }
 
+/* The run line of a compare's run (cli_run_line_print, as `cavsim run`'s). */
 static void print_run(const struct scenario *s, const struct run_summary *sum, const char *dir)
 {
-    char removable[32] = "n/a";
-    if (!isnan(sum->removable_ratio))
-        snprintf(removable, sizeof removable, "%.4f", sum->removable_ratio);
-    char fuel[96] = "";
-    if (!isnan(sum->res.fuel_kg))
-        snprintf(fuel, sizeof fuel, ", fuel %.1f kg (ratio %.4f), CO2 %.1f kg", sum->res.fuel_kg,
-                 sum->fuel_ratio, sum->res.co2_kg);
-    printf("%s %s case=%s seed=%llu: tts %.3f veh*h (min %.3f, uncontrolled %.3f, no waves "
-           "%.3f), delay ratio %.4f, removable ratio %s, messages %lld%s -> %s\n",
-           s->p.name, sum->plant, control_case_name(sum->c), (unsigned long long)s->p.seed,
-           sum->res.tts_veh_h, sum->res.tts_min_veh_h, sum->tts_unc_veh_h, sum->tts_free_veh_h,
-           sum->delay_ratio, removable, sum->res.messages, fuel, dir);
-    fflush(stdout);
+    char seed[32];
+    snprintf(seed, sizeof seed, "%llu", (unsigned long long)s->p.seed);
+    const struct cli_run_line l = {s->p.name,
+                                   sum->plant,
+                                   control_case_name(sum->c),
+                                   seed,
+                                   {sum->res.tts_veh_h, sum->res.tts_min_veh_h, sum->tts_unc_veh_h,
+                                    sum->tts_free_veh_h, sum->delay_ratio, sum->removable_ratio,
+                                    (double)sum->res.messages, sum->res.fuel_kg, sum->fuel_ratio,
+                                    sum->res.co2_kg}};
+    cli_run_line_print(stdout, &l, dir);
 }
 
 /* Load the scenario of a run-like command with its overrides, and its draw.

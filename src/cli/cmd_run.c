@@ -45,34 +45,24 @@ static int run_set_plant(cavsim_sim *sim, const char *name, const struct plant_c
     return rc;
 }
 
-/* The line cavsim run prints of sim's finished run into line. */
-static void run_line(cavsim_sim *sim, const char *dir, char *line, size_t size)
+/* The line cavsim run prints of sim's finished run (cli_run_line_print),
+ * its values read through the public interface. */
+static void run_line(cavsim_sim *sim, struct cli_run_line *l, char text[4][256])
 {
-    char text[4][256];
     const char *tname[4] = {"scenario", "plant", "case", "seed"};
-    const char *vname[9] = {"tts_veh_h",      "tts_min_veh_h", "tts_unc_veh_h",
-                            "tts_free_veh_h", "delay_ratio",   "removable_ratio",
-                            "messages",       "fuel_kg",       "fuel_ratio"};
-    double v[10];
+    const char *vname[CLI_RUN_LINE_VALUES] = {
+        "tts_veh_h",       "tts_min_veh_h", "tts_unc_veh_h", "tts_free_veh_h", "delay_ratio",
+        "removable_ratio", "messages",      "fuel_kg",       "fuel_ratio",     "co2_kg"};
     for (int k = 0; k < 4; k++)
         if (cavsim_result_text(sim, cavsim_result_index(tname[k]), text[k], sizeof text[k]) != 0)
             text[k][0] = '\0';
-    for (int k = 0; k < 9; k++)
-        if (cavsim_result_value(sim, cavsim_result_index(vname[k]), &v[k]) != 0)
-            v[k] = NAN;
-    if (cavsim_result_value(sim, cavsim_result_index("co2_kg"), &v[9]) != 0)
-        v[9] = NAN;
-    char removable[32] = "n/a";
-    if (!isnan(v[5]))
-        snprintf(removable, sizeof removable, "%.4f", v[5]);
-    char fuel[96] = "";
-    if (!isnan(v[7]))
-        snprintf(fuel, sizeof fuel, ", fuel %.1f kg (ratio %.4f), CO2 %.1f kg", v[7], v[8], v[9]);
-    snprintf(line, size,
-             "%s %s case=%s seed=%s: tts %.3f veh*h (min %.3f, uncontrolled %.3f, no waves "
-             "%.3f), delay ratio %.4f, removable ratio %s, messages %lld%s -> %s\n",
-             text[0], text[1], text[2], text[3], v[0], v[1], v[2], v[3], v[4], removable,
-             (long long)v[6], fuel, dir);
+    for (int k = 0; k < CLI_RUN_LINE_VALUES; k++)
+        if (cavsim_result_value(sim, cavsim_result_index(vname[k]), &l->v[k]) != 0)
+            l->v[k] = NAN;
+    l->scenario = text[0];
+    l->plant = text[1];
+    l->case_name = text[2];
+    l->seed = text[3];
 }
 
 /* A failed run: its directory dropped (run_out_abort), sim's message
@@ -100,8 +90,12 @@ static int run_into(cavsim_sim *sim, const struct run_args *a, struct run_out *r
         rc = cavsim_set_stop(sim, cli_stop_check, NULL, ro->dir);
     if (rc == CAVSIM_OK)
         rc = cavsim_reset(sim, CAVSIM_SEED_SCENARIO, control_case_name(a->cc), NULL);
-    if (rc == CAVSIM_OK && (rc = cavsim_run(sim)) == CAVSIM_OK)
-        run_line(sim, ro->dir, line, 2 * RUN_DIR_PATH_MAX);
+    if (rc == CAVSIM_OK && (rc = cavsim_run(sim)) == CAVSIM_OK) {
+        struct cli_run_line l;
+        char text[4][256];
+        run_line(sim, &l, text);
+        cli_run_line_format(line, 2 * RUN_DIR_PATH_MAX, &l, ro->dir);
+    }
     char msg[1200];
     snprintf(msg, sizeof msg, "%s",
              rc == CAVSIM_ENOMEM && !line ? "out of memory" : cavsim_errmsg(sim));

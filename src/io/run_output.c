@@ -346,6 +346,38 @@ int run_output_write_summary(const char *dir, const struct run_summary *s, struc
     return csv_writer_close(&w, d);
 }
 
+void run_record_fill(struct run_record *rec, const char *case_name, const char *plant, int n,
+                     const char *const *keys, const char *const *values)
+{
+    memset(rec, 0, sizeof *rec);
+    snprintf(rec->case_name, sizeof rec->case_name, "%s", case_name);
+    snprintf(rec->plant, sizeof rec->plant, "%s", plant);
+    const struct plant_kind *k = plant_find(plant);
+    if (!k || !k->caps.options)
+        return;
+    for (int i = 0; i < n && i < RUN_RECORD_OPTS_MAX; i++) {
+        snprintf(rec->opt_key[i], sizeof rec->opt_key[i], "%s", keys[i]);
+        snprintf(rec->opt_val[i], sizeof rec->opt_val[i], "%s", values[i]);
+    }
+    rec->n_opts = n < RUN_RECORD_OPTS_MAX ? n : RUN_RECORD_OPTS_MAX;
+}
+
+int run_output_finish(struct run_dir *rd, int rc, const char *dir, const struct scenario *s,
+                      const struct run_record *rec, const struct run_summary *sum, struct diag *d)
+{
+    struct diag d2;
+    diag_clear(&d2);
+    int rc2 = rd ? run_dir_close(rd, &d2) : CAV_OK;
+    if (rc == CAV_OK && rc2 != CAV_OK) {
+        rc = rc2;
+        *d = d2;
+    }
+    if (rc != CAV_OK || !dir)
+        return rc;
+    rc = run_output_write_params(dir, s, rec, d);
+    return rc == CAV_OK ? run_output_write_summary(dir, sum, d) : rc;
+}
+
 /* ---- the output directory, replaced whole ---- */
 
 static const char *const run_names[] = {"density.csv", "estimate.csv", "cavs.csv", "waves.csv",

@@ -111,6 +111,24 @@ int run_output_read_record(const char *path, struct run_record *rec, struct diag
 int run_output_write_summary(const char *dir, const struct run_summary *s, struct diag *d);
 
 /*
+ * The record of a run of case case_name on plant (its name), with its
+ * options as n key/value pairs, recorded only for a plant that takes
+ * options (plant_caps.options).  The one maker of every front end.
+ */
+void run_record_fill(struct run_record *rec, const char *case_name, const char *plant, int n,
+                     const char *const *keys, const char *const *values);
+
+/*
+ * The end of a run into dir, for every front end (the command line's
+ * compare, the library's cavsim_finish, so `cavsim run` too): rd's tables
+ * closed (rd NULL: none open), then, when the run succeeded (rc CAV_OK)
+ * and dir is not NULL, dir/params.ini (s, rec) and dir/summary.csv (sum),
+ * in that order.  Returns rc, or the first error of closing or writing.
+ */
+int run_output_finish(struct run_dir *rd, int rc, const char *dir, const struct scenario *s,
+                      const struct run_record *rec, const struct run_summary *sum, struct diag *d);
+
+/*
  * The output directory of a command, replaced whole (README, "Outputs").
  * DIR may be absent or empty (the command writes in it, as it goes), or
  * hold what the same kind of command writes (only cavsim's own names:
