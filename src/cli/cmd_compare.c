@@ -14,14 +14,16 @@
 #include "core/draw.h"
 #include "experiment/experiment.h"
 #include "io/result_columns.h"
-#include "plant/plant_ctm.h"
+#include "plant/plant_registry.h"
+#include "plant/plant_stop.h"
 
 /*
  * Run case cc of s on the draw dr and plant pf into dir: every per-step
- * table, params.ini and summary.csv.  refs: the references of dr on pf,
- * run here (without output) where not yet known and kept for the next
- * case (experiment_measure).  Fills *sum; the caller prints.  Rows already
- * written stay written on error.
+ * table, params.ini and summary.csv (run_output_finish, as the library's
+ * runs end).  refs: the references of dr on pf, run here (without output)
+ * where not yet known and kept for the next case (experiment_measure).
+ * Fills *sum; the caller prints.  Rows already written stay written on
+ * error.
  */
 static int run_to_dir(const struct scenario *s, const struct draw *dr, enum control_case cc,
                       const struct plant_factory *pf, const struct plant_choice *pc,
@@ -29,54 +31,43 @@ static int run_to_dir(const struct scenario *s, const struct draw *dr, enum cont
                       struct diag *d)
 {
     struct run_dir *rd = malloc(sizeof *rd);
-    if (!rd)
-        return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
-    int rc = run_dir_open(rd, dir, d);
+    struct run_record *rec = malloc(sizeof *rec);
+    int rc = rd && rec ? run_dir_open(rd, dir, d)
+                       : diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
     if (rc != CAV_OK) {
         free(rd);
+        free(rec);
         return rc;
     }
     struct experiment_measurement m;
     rc = experiment_measure(&s->p, dr, cc, pf, &rd->sink, refs, &m, d);
-    struct diag d2;
-    diag_clear(&d2);
-    int rc2 = run_dir_close(rd, &d2);
-    free(rd);
-    if (rc == CAV_OK && rc2 != CAV_OK) {
-        rc = rc2;
-        *d = d2;
-    }
+    memset(sum, 0, sizeof *sum);
     if (rc == CAV_OK) {
-        struct run_record *rec = malloc(sizeof *rec);
-        if (!rec)
-            return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
         run_record_make(rec, cc, pf->name, pc);
-        rc = run_output_write_params(dir, s, rec, d);
-        free(rec);
+        *sum = run_summary_of(&s->p, pf->name, cc, &m);
+        sum->scenario = s->p.name;
+        sum->overrides = s->overrides;
     }
-    if (rc != CAV_OK)
-        return rc;
-    *sum = run_summary_of(&s->p, pf->name, cc, &m);
-    sum->scenario = s->p.name;
-    sum->overrides = s->overrides;
-    return run_output_write_summary(dir, sum, d);
+    rc = run_output_finish(rd, rc, dir, s, rec, sum, d);
+    free(rd);
+    free(rec);
+    return rc;
 }
 
+/* The run line of a compare's run (cli_run_line_print, as `cavsim run`'s). */
 static void print_run(const struct scenario *s, const struct run_summary *sum, const char *dir)
 {
-    char removable[32] = "n/a";
-    if (!isnan(sum->removable_ratio))
-        snprintf(removable, sizeof removable, "%.4f", sum->removable_ratio);
-    char fuel[96] = "";
-    if (!isnan(sum->res.fuel_kg))
-        snprintf(fuel, sizeof fuel, ", fuel %.1f kg (ratio %.4f), CO2 %.1f kg", sum->res.fuel_kg,
-                 sum->fuel_ratio, sum->res.co2_kg);
-    printf("%s %s case=%s seed=%llu: tts %.3f veh*h (min %.3f, uncontrolled %.3f, no waves "
-           "%.3f), delay ratio %.4f, removable ratio %s, messages %lld%s -> %s\n",
-           s->p.name, sum->plant, control_case_name(sum->c), (unsigned long long)s->p.seed,
-           sum->res.tts_veh_h, sum->res.tts_min_veh_h, sum->tts_unc_veh_h, sum->tts_free_veh_h,
-           sum->delay_ratio, removable, sum->res.messages, fuel, dir);
-    fflush(stdout);
+    char seed[32];
+    snprintf(seed, sizeof seed, "%llu", (unsigned long long)s->p.seed);
+    const struct cli_run_line l = {s->p.name,
+                                   sum->plant,
+                                   control_case_name(sum->c),
+                                   seed,
+                                   {sum->res.tts_veh_h, sum->res.tts_min_veh_h, sum->tts_unc_veh_h,
+                                    sum->tts_free_veh_h, sum->delay_ratio, sum->removable_ratio,
+                                    (double)sum->res.messages, sum->res.fuel_kg, sum->fuel_ratio,
+                                    sum->res.co2_kg}};
+    cli_run_line_print(stdout, &l, dir);
 }
 
 /* Load the scenario of a run-like command with its overrides, and its draw.
@@ -104,11 +95,11 @@ static int compare_plant(const struct scenario *s, const struct draw *dr, struct
 {
     const struct plant_factory *pf = NULL;
     int rc = plant_open(&a->plant, plant, &pf, d);
-    struct cli_stop_factory *sf = rc == CAV_OK ? malloc(sizeof *sf) : NULL;
+    struct plant_stop_factory *sf = rc == CAV_OK ? malloc(sizeof *sf) : NULL;
     if (rc == CAV_OK && !sf)
         rc = diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
     if (rc == CAV_OK) {
-        cli_stop_wrap(sf, pf, ro->dir);
+        plant_stop_wrap(sf, pf, cli_stop_check, NULL, ro->dir);
         pf = &sf->f;
     }
     struct experiment_refs refs = EXPERIMENT_REFS_UNKNOWN; /* run once per plant */
@@ -143,9 +134,8 @@ static int compare_into(const struct scenario *s, const struct draw *dr, struct 
         return rc;
     w.flush_each_row = true;
     result_columns_write_header(&w, RESULT_COMPARE);
-    const char *const plants[] = {"ctm", "sumo"};
-    for (int k = 0; rc == CAV_OK && k < 2; k++)
-        rc = compare_plant(s, dr, a, plants[k], ro, &w, d);
+    for (int k = 0; rc == CAV_OK && k < plant_count(); k++) /* every plant, in order */
+        rc = compare_plant(s, dr, a, plant_at(k)->name, ro, &w, d);
     struct diag d2;
     int rc2 = csv_writer_close(&w, &d2);
     if (rc == CAV_OK && rc2 != CAV_OK) {
@@ -176,11 +166,8 @@ int cmd_compare(const char *prog, int argc, char **argv)
         rc = diag_set(&d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
     if (rc == CAV_OK)
         rc = run_output_check_size(&s->p, a.out_dir, &d);
-    if (rc == CAV_OK) /* it runs the CTM, then SUMO: checked on both before any file */
-        rc = controller_check_plant(&s->p, plant_ctm_factory.name, plant_ctm_factory.has_local_view,
-                                    &d);
-    if (rc == CAV_OK)
-        rc = controller_check_plant(&s->p, "sumo", true, &d);
+    for (int k = 0; rc == CAV_OK && k < plant_count(); k++) /* all checked before any file */
+        rc = controller_check_plant(&s->p, plant_at(k)->name, plant_at(k)->caps.local_view, &d);
     struct cli_stop cs;
     cli_stop_begin(&cs);
     if (rc == CAV_OK && (rc = run_out_begin(ro, a.out_dir, RUN_OUT_COMPARE, &d)) == CAV_OK) {

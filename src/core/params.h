@@ -175,10 +175,6 @@ struct params {
     int ramp_measured;                     /* 1: the observer reads the ramp flows from
                                               detectors (through the channel's noise);
                                               0: it assumes demand means and shares    */
-    /* not a key: set by the runner (experiment_run) for a controller that
-       acts from the actuators' local view; a plant that can (SUMO) then
-       reads each actuator's gap and leader speed every step */
-    int read_local_view;
     /* the detectors of case detectors, and the road's speed-limit signs that
        a controller with signs (vsl: SPECIALIST, Hegyi et al. 2008;
        docs/MODEL.md section 15) drives: where they stand and how drivers
@@ -188,10 +184,6 @@ struct params {
     double vsl_sign_spacing_km; /* a speed-limit sign every this; sign k rules
                                    [k s, (k + 1) s), km                                  */
     double vsl_compliance;      /* SUMO: share of the limit's reduction drivers follow     */
-    /* not a key: set by the runner (experiment_run) for a controller that
-       shows speed-limit signs (controller_ops.signs, vsl); the SUMO plant
-       then runs on the network with one edge per sign (sumo_net.h) */
-    int use_signs;
 
     /* run */
     uint64_t seed; /* base seed of the random draw                 */

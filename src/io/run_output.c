@@ -30,6 +30,7 @@
 #include "util/safefile.h"
 #include "util/version.h"
 #include "estimation/tracker.h"
+#include "plant/plant_registry.h"
 
 static const char *const table_name[4] = {"density.csv", "estimate.csv", "cavs.csv", "waves.csv"};
 static const char *const density_cols[] = {"t_s", "cell", "rho_veh_per_km", NULL};
@@ -345,11 +346,51 @@ int run_output_write_summary(const char *dir, const struct run_summary *s, struc
     return csv_writer_close(&w, d);
 }
 
+void run_record_fill(struct run_record *rec, const char *case_name, const char *plant, int n,
+                     const char *const *keys, const char *const *values)
+{
+    memset(rec, 0, sizeof *rec);
+    snprintf(rec->case_name, sizeof rec->case_name, "%s", case_name);
+    snprintf(rec->plant, sizeof rec->plant, "%s", plant);
+    const struct plant_kind *k = plant_find(plant);
+    if (!k || !k->caps.options)
+        return;
+    for (int i = 0; i < n && i < RUN_RECORD_OPTS_MAX; i++) {
+        snprintf(rec->opt_key[i], sizeof rec->opt_key[i], "%s", keys[i]);
+        snprintf(rec->opt_val[i], sizeof rec->opt_val[i], "%s", values[i]);
+    }
+    rec->n_opts = n < RUN_RECORD_OPTS_MAX ? n : RUN_RECORD_OPTS_MAX;
+}
+
+int run_output_finish(struct run_dir *rd, int rc, const char *dir, const struct scenario *s,
+                      const struct run_record *rec, const struct run_summary *sum, struct diag *d)
+{
+    struct diag d2;
+    diag_clear(&d2);
+    int rc2 = rd ? run_dir_close(rd, &d2) : CAV_OK;
+    if (rc == CAV_OK && rc2 != CAV_OK) {
+        rc = rc2;
+        *d = d2;
+    }
+    if (rc != CAV_OK || !dir)
+        return rc;
+    rc = run_output_write_params(dir, s, rec, d);
+    return rc == CAV_OK ? run_output_write_summary(dir, sum, d) : rc;
+}
+
 /* ---- the output directory, replaced whole ---- */
 
 static const char *const run_names[] = {"density.csv", "estimate.csv", "cavs.csv", "waves.csv",
-                                        "params.ini",  "summary.csv",  "sumo",     NULL};
-static const char *const compare_names[] = {"compare.csv", "ctm", "sumo", NULL};
+                                        "params.ini",  "summary.csv",  NULL};
+static const char *const compare_names[] = {"compare.csv", NULL};
+
+/* A subdirectory a kind's directory may hold: a run's, the files of a
+ * plant that writes its own (DIR/sumo); a compare's, each plant's runs. */
+static bool own_subdir(enum run_out_kind kind, const char *name)
+{
+    const struct plant_kind *k = plant_find(name);
+    return k && (kind != RUN_OUT_RUN || k->caps.outputs);
+}
 
 static int name_index(const char *const *names, const char *name)
 {
@@ -365,7 +406,6 @@ static int dir_is_kind(const char *dir, enum run_out_kind kind, bool *ok, bool *
                        char *stranger, size_t size, struct diag *d)
 {
     const char *const *names = kind == RUN_OUT_RUN ? run_names : compare_names;
-    int n_files = kind == RUN_OUT_RUN ? 6 : 1; /* the names before the subdirectories */
     DIR *dp = opendir(dir);
     if (!dp)
         return diag_set(d, CAV_EIO, dir, 0, NULL, "cannot read the directory: %s", strerror(errno));
@@ -377,11 +417,11 @@ static int dir_is_kind(const char *dir, enum run_out_kind kind, bool *ok, bool *
             continue;
         *empty = false;
         int i = name_index(names, e->d_name);
-        if (i < 0 && !other) {
+        if (i < 0 && !own_subdir(kind, e->d_name) && !other) {
             other = true;
             diag_escape(stranger, size, e->d_name);
         }
-        own_file |= i >= 0 && i < n_files;
+        own_file |= i >= 0;
     }
     closedir(dp);
     *ok = !other && own_file;
