@@ -131,6 +131,15 @@ $(BUILD)/tests/%.o: tests/%.c
 $(BUILD)/tests/%: $(BUILD)/tests/%.o $(BUILD)/libcavsim-cli.a $(BUILD)/libcavsim.a
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) -lcmocka
 
+# Controller plug-ins built only for the tests: each tests/plugins/NAME.c, on
+# include/cavsim.h alone, becomes $(BUILD)/tests/plugins/NAME.so, loaded with
+# `cavsim --plugin`, cavsim_load_plugin or cavsim.load_plugin (Python).
+PLUGIN_SRCS = $(wildcard tests/plugins/*.c)
+PLUGIN_SOS  = $(PLUGIN_SRCS:tests/plugins/%.c=$(BUILD)/tests/plugins/%.so)
+$(BUILD)/tests/plugins/%.so: tests/plugins/%.c include/cavsim.h
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -fPIC -shared -o $@ $< $(LDFLAGS)
+
 # The Python package's tests (tests/python, Debian's python3-pytest) run on
 # $(BUILD)/libcavsim.so; under SAN=1 the interpreter preloads the sanitizer.
 PYTEST_ENV = CAVSIM=$(CURDIR)/$(BUILD)/cavsim BUILD=$(BUILD) \
@@ -140,7 +149,8 @@ PYTEST_ENV += LD_PRELOAD="$$($(CC) -print-file-name=libasan.so) $$($(CC) -print-
               ASAN_OPTIONS=detect_leaks=0
 endif
 
-test: $(BUILD)/cavsim $(BUILD)/libcavsim.so $(SUMO_MODULES) $(TEST_BINS) $(NET_FILES) $(REPLAY_BINS)
+test: $(BUILD)/cavsim $(BUILD)/libcavsim.so $(SUMO_MODULES) $(TEST_BINS) $(NET_FILES) $(REPLAY_BINS) \
+      $(PLUGIN_SOS)
 	@fail=0; $(MAKE) --no-print-directory -s fuzz-replay || fail=1; \
 	CAVSIM=$(CURDIR)/$(BUILD)/cavsim BUILD=$(BUILD) PYTHON=$(PYTHON) \
 	    tests/run_tests.sh $(TEST_BINS) || fail=1; \

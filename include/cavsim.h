@@ -135,8 +135,10 @@ CAVSIM_EXPORT int cavsim_set_stop(cavsim_sim *sim, int (*stop)(void *ctx), void 
  * Start a run (ending any run in progress without its result): the draw of
  * seed (CAVSIM_SEED_SCENARIO: the scenario's; another value acts as the
  * override seed=N), case_name "none", "predefined", "adaptive" or "full"
- * (NULL: "adaptive"), controller a registered controller's name (NULL: the
- * scenario's, "paper").  The state is then that of t = 0.
+ * (NULL: "adaptive"), controller a registered controller's name or a
+ * variant as sweep.controller takes it ("paper+reserve_below=2",
+ * "hold+hold_kmh=30"; NULL: the scenario's, "paper").  The state is then
+ * that of t = 0.
  */
 CAVSIM_EXPORT int cavsim_reset(cavsim_sim *sim, unsigned long long seed, const char *case_name,
                                const char *controller);
@@ -219,6 +221,139 @@ CAVSIM_EXPORT int cavsim_result_value(cavsim_sim *sim, int k, double *value);
 
 /* End sim: its run, its plant (SUMO), its memory.  NULL is fine. */
 CAVSIM_EXPORT void cavsim_close(cavsim_sim *sim);
+
+/* ---- controllers as plug-ins ------------------------------------------ */
+
+/*
+ * A C program adds a controller without rebuilding cavsim, as
+ * sqlite3_vfs_register adds a VFS: it describes the controller in a
+ * cavsim_controller (plain C types) and registers it; from then on the
+ * name is a controller like the built-in ones, in this process: the
+ * scenario key `controller`, cavsim_reset's controller, a sweep's
+ * `sweep.controller` (with variants NAME+ID=VALUE), its keys in
+ * `cavsim run --keys`, params.ini, --set and cavsim_param.
+ *
+ * Its keys live in a parameter block of block_size bytes (a struct of the
+ * plug-in's own), each a double or an int at `offset` (offsetof); the
+ * scenario reader checks each value against its range, calls check for
+ * the relations among them, and hands open a pointer to the block of the
+ * run.  A file sets them as "[NAME] key = value", --set and variants by id.
+ *
+ * The registry is one per process (the one deliberate global of the
+ * library, as SQLite's VFS list): registering takes a lock, so it is safe
+ * from any thread, but register before opening the scenarios that use the
+ * controller.  A registration is never undone: c, its keys and every
+ * string they point to must stay valid until the process ends.
+ *
+ * The per-run calls, on what the controller sees:
+ *   open(app_data, block, run, &state, err)   once per run; CAVSIM_OK, or
+ *       a negative code with err filled (*state then owns nothing);
+ *   step(state, view, u_kmh)   every step under control: u_kmh[k] for
+ *       view->cav_id[k], k < view->n_cavs (>= V: not commanded; only
+ *       actuators, type 2, are commanded: the others are left at V
+ *       whatever is written); returns how many it commanded below V;
+ *   close(state)   at the end (state may be NULL).
+ * The view's arrays are the library's, valid during the call; a step
+ * should not allocate (the loop does not).
+ */
+#define CAVSIM_CONTROLLER_ABI 1 /* the layout of the structs below */
+
+#define CAVSIM_KEY_DOUBLE 0    /* a double at offset */
+#define CAVSIM_KEY_INT 1       /* an int at offset   */
+#define CAVSIM_KEY_MIN_OPEN 1u /* the range excludes min */
+#define CAVSIM_KEY_MAX_OPEN 2u /* the range excludes max */
+
+typedef struct cavsim_controller_key {
+    const char *key;  /* its name in [NAME] of a scenario file                 */
+    const char *id;   /* in --set, variants, messages; unique among every key;
+                         NULL: key                                             */
+    int type;         /* CAVSIM_KEY_DOUBLE or CAVSIM_KEY_INT                    */
+    size_t offset;    /* of its value in the block                              */
+    double def;       /* its default                                            */
+    double min, max;  /* its range (max INFINITY: none)                         */
+    unsigned flags;   /* CAVSIM_KEY_MIN_OPEN, CAVSIM_KEY_MAX_OPEN               */
+    const char *unit; /* "km/h", ... or ""                                      */
+    const char *help; /* one line, as --keys and params.ini print it            */
+} cavsim_controller_key;
+
+/* The run a controller is opened on (and, n_cavs 0, checked on). */
+typedef struct cavsim_controller_run {
+    double road_km, cell_km, step_s; /* l, L, T                              */
+    double v_kmh, u_min_kmh;         /* V, the lowest actuator command        */
+    int n_cells;                     /* l / L                                 */
+    int n_cavs;                      /* CAVs of the draw: ids 0..n_cavs - 1   */
+    unsigned long long seed;         /* the draw's seed                       */
+} cavsim_controller_run;
+
+/* What a step sees (the state cavsim_estimate, cavsim_cavs and
+ * cavsim_waves give at that t). */
+typedef struct cavsim_controller_view {
+    double t_s;
+    int n_cells;
+    const double *estimate;     /* [n_cells] veh/km                              */
+    const int *measured;        /* [n_cells] 1: measured this step                */
+    int n_cavs;                 /* on the road, downstream first                 */
+    const int *cav_id;          /* [n_cavs]                                      */
+    const int *cav_type;        /* [n_cavs] 0 inactive, 1 probe, 2 actuator      */
+    const double *y_km;         /* [n_cavs] from the upstream end                */
+    const double *v_kmh;        /* [n_cavs] its speed                            */
+    const double *gap_m;        /* [n_cavs] to its leader, m (INFINITY: none or
+                                   not measured: the CTM)                       */
+    const double *leader_v_kmh; /* [n_cavs] NaN: none or not measured        */
+    int n_waves;                /* tracked on the estimate, downstream first */
+    const int *wave_id, *wave_tail_cell, *wave_head_cell;                /* [n_waves]        */
+    const double *wave_z_km, *wave_rho_c, *wave_rho_d, *wave_lambda_kmh; /* [n_waves] */
+} cavsim_controller_view;
+
+/* A failure's field (the key, or "" ) and one line of reason. */
+typedef struct cavsim_controller_error {
+    char field[64];
+    char reason[256];
+} cavsim_controller_error;
+
+typedef struct cavsim_controller {
+    int abi;                           /* CAVSIM_CONTROLLER_ABI                                  */
+    const char *name;                  /* [a-z0-9_], 1..31 characters, not taken                 */
+    const cavsim_controller_key *keys; /* [n_keys] (NULL if none)               */
+    int n_keys;
+    size_t block_size;    /* bytes of its parameter block (at most 512)         */
+    int needs_local_view; /* 1: it reads gap_m / leader_v_kmh (refused on the CTM) */
+    void *app_data;       /* handed to check and open                            */
+    /* optional (NULL: none): the relations among its keys, on the block
+     * and the run (n_cavs 0); CAVSIM_OK or CAVSIM_EINVAL with err filled */
+    int (*check)(void *app_data, const void *block, const cavsim_controller_run *run,
+                 cavsim_controller_error *err);
+    int (*open)(void *app_data, const void *block, const cavsim_controller_run *run, void **state,
+                cavsim_controller_error *err);
+    int (*step)(void *state, const cavsim_controller_view *view, double *u_kmh);
+    void (*close)(void *state);
+} cavsim_controller;
+
+/*
+ * Register c (see above).  CAVSIM_OK; CAVSIM_EINVAL for another ABI, a name
+ * taken or not plain, a key id taken by the scenario or another controller,
+ * a key outside the block, a default outside its range, no open, step or
+ * close; CAVSIM_ENOMEM when the registry is full (32 controllers, 96 keys).
+ * errbuf (errsize bytes, may be NULL) gets the message.
+ */
+CAVSIM_EXPORT int cavsim_register_controller(const cavsim_controller *c, char *errbuf,
+                                             size_t errsize);
+
+/* What a plug-in shared object defines, under the name CAVSIM_PLUGIN_INIT:
+ * it registers its controllers through reg (cavsim_register_controller of
+ * the library that loads it, so the plug-in needs not link libcavsim). */
+typedef int (*cavsim_register_fn)(const cavsim_controller *c, char *errbuf, size_t errsize);
+typedef int (*cavsim_plugin_init_fn)(cavsim_register_fn reg, char *errbuf, size_t errsize);
+#define CAVSIM_PLUGIN_INIT "cavsim_plugin_init"
+
+/*
+ * Load the plug-in shared object at path (dlopen; never unloaded) and call
+ * its CAVSIM_PLUGIN_INIT.  CAVSIM_OK, CAVSIM_EIO if it cannot be loaded or
+ * has no such function, or what its init returns.  Loading runs the
+ * object's code: give it only paths you trust (the command line's
+ * --plugin; never a scenario file).
+ */
+CAVSIM_EXPORT int cavsim_load_plugin(const char *path, char *errbuf, size_t errsize);
 
 #ifdef __cplusplus
 }

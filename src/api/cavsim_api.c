@@ -294,10 +294,9 @@ static int run_scenario(cavsim_sim *sim, unsigned long long seed, const char *co
         rc = scenario_override(&sim->run, kv, d);
     }
     if (rc == CAV_OK && controller) {
-        if (strlen(controller) > 64)
+        if (strlen(controller) >= CONTROLLER_VARIANT_MAX)
             return diag_set(d, CAV_EINVAL, NULL, 0, "controller", "name too long");
-        snprintf(kv, sizeof kv, "controller=%s", controller);
-        rc = scenario_override(&sim->run, kv, d);
+        rc = scenario_apply_variant(&sim->run, controller, d); /* a name or a sweep's variant */
     }
     return rc;
 }

@@ -2,7 +2,7 @@
  * cavsim_state.c - the state of a run at its current t through
  * include/cavsim.h: copies of the session's arrays into the caller's
  * buffers (experiment_session_* accessors), and the run's parameters by
- * scenario key.
+ * scenario key (read from the scenario's key table, scenario_param).
  */
 #include <math.h>
 #include <stdio.h>
@@ -42,48 +42,24 @@ double cavsim_tts_veh_h(const cavsim_sim *sim)
     return experiment_session_view(sim->s)->tts_veh_h;
 }
 
-/* The value of key in INI text (its first line "key = value" outside [sweep]). */
-static bool ini_value(const char *text, const char *key, double *v)
-{
-    size_t klen = strlen(key);
-    bool sweep = false;
-    for (const char *line = text; line && *line;
-         line = strchr(line, '\n'), line = line ? line + 1 : NULL) {
-        if (line[0] == '[')
-            sweep = strncmp(line, "[sweep]", 7) == 0;
-        if (sweep || strncmp(line, key, klen) != 0 || strncmp(line + klen, " = ", 3) != 0)
-            continue;
-        char *end;
-        *v = strtod(line + klen + 3, &end);
-        return end != line + klen + 3 && (*end == '\n' || *end == '\0');
-    }
-    return false;
-}
-
 int cavsim_param(cavsim_sim *sim, const char *key, double *value)
 {
     if (!sim)
         return CAVSIM_EMISUSE;
     struct scenario *s = malloc(sizeof *s);
-    char *buf = NULL;
-    size_t len = 0;
-    FILE *f = s ? open_memstream(&buf, &len) : NULL;
-    if (!f) {
-        free(s);
+    if (!s)
         return api_fail_msg(sim, CAVSIM_ENOMEM, "out of memory");
-    }
     *s = sim->have_run ? sim->run : sim->base;
     if (sim->s)
         s->p = *experiment_session_params(sim->s); /* as the estimator knows the plant */
-    int rc = scenario_write(s, f);
-    fclose(f);
-    bool found = rc == CAV_OK && key && ini_value(buf, key, value);
-    free(buf);
+    double v = 0.0;
+    int rc = key && value ? scenario_param(s, key, &v) : CAV_EINVAL;
     free(s);
-    if (!found)
+    if (rc != CAV_OK)
         return api_fail_msg(sim, CAVSIM_EINVAL,
                             "%s: not a numeric scenario key (cavsim run --keys)",
                             key ? key : "(null)");
+    *value = v;
     return CAVSIM_OK;
 }
 

@@ -911,8 +911,43 @@ static int (*const command_handler[CLI_COMMAND_COUNT])(const char *prog, int arg
 };
 
 /* The subcommand of argv[1], or the help/version of cavsim itself. */
+/*
+ * The leading "--plugin FILE" options (before the command, any number):
+ * each shared object is loaded and registers its controllers
+ * (cavsim_load_plugin) before the command runs.  Only the command line
+ * loads code: a scenario or params.ini never names a plug-in (README,
+ * "Trust").  Returns how many arguments they took, or -1 after the one
+ * line saying why one failed.
+ */
+static int load_plugins(int argc, char **argv)
+{
+    int k = 1;
+    while (k < argc && strncmp(argv[k], "--plugin", 8) == 0 &&
+           (argv[k][8] == '\0' || argv[k][8] == '=')) {
+        const char *path = argv[k][8] == '=' ? argv[k] + 9 : k + 1 < argc ? argv[k + 1] : NULL;
+        char err[512], safe[600];
+        if (!path || !path[0]) {
+            fprintf(stderr, "cavsim: --plugin: expected a shared object (--plugin FILE.so)\n");
+            return -1;
+        }
+        if (cavsim_load_plugin(path, err, sizeof err) != CAVSIM_OK) {
+            diag_escape(safe, sizeof safe, err);
+            fprintf(stderr, "cavsim: --plugin: %s\n", safe);
+            return -1;
+        }
+        k += argv[k][8] == '=' ? 1 : 2;
+    }
+    return k - 1;
+}
+
 static int dispatch(int argc, char **argv)
 {
+    int skip = load_plugins(argc, argv);
+    if (skip < 0)
+        return EXIT_INPUT;
+    argv[skip] = argv[0];
+    argc -= skip;
+    argv += skip;
     if (argc < 2) {
         cli_help_main(stderr);
         return EXIT_INPUT;

@@ -287,6 +287,8 @@ void cli_help_main(FILE *f)
         fprintf(f, "  %-33s%s\n", head, cli_commands[i].summary);
     }
     fprintf(f, "  %-33s%s\n", "--version", "the version and git commit of this build");
+    fprintf(f, "  %-33s%s\n", "--plugin FILE.so COMMAND ...",
+            "first load a controller plug-in (include/cavsim.h)");
     fputs("\n"
           "'cavsim COMMAND --help' describes each command, its options and its output\n"
           "columns; 'cavsim run --keys' lists every scenario key.\n"

@@ -183,7 +183,7 @@ struct controller_key {
 
 /*
  * One controller.  The contract of each function:
- *   check(p, block, d)   optional (NULL: none): the relations among its keys
+ *   check(self, p, block, d)   optional (NULL: none): the relations among its keys
  *                        (each key's own range is the reader's) on the run's
  *                        p; CAV_OK, or CAV_EINVAL with d->field its key's id
  *                        and d->reason one line (keys of its own named by id
@@ -209,7 +209,8 @@ struct controller_ops {
     const struct controller_key *keys; /* [n_keys], its own keys (NULL if none) */
     int n_keys;
     size_t block_size; /* bytes of its parameter block (<= CONTROLLER_BLOCK_MAX) */
-    int (*check)(const struct params *p, const void *block, struct diag *d);
+    int (*check)(const struct controller_ops *self, const struct params *p, const void *block,
+                 struct diag *d);
     int (*open)(const struct controller_ops *self, const struct params *p, const void *block,
                 const struct draw *dr, void **state, struct diag *d);
     int (*step)(void *state, const struct controller_input *in, double *u_kmh, int *focus_wave);

@@ -95,8 +95,10 @@ static void fs_close(void *state)
 
 /* The windows must increase (Stern et al. 2018; the ranges of the keys
  * hold the rest). */
-static int fs_check(const struct params *p, const void *block, struct diag *d)
+static int fs_check(const struct controller_ops *self, const struct params *p, const void *block,
+                    struct diag *d)
 {
+    (void)self;
     static const char *const dx_key[3] = {"fs_dx1_m", "fs_dx2_m", "fs_dx3_m"};
     const struct fs_params *q = block;
     (void)p;

@@ -149,8 +149,10 @@ static int pi_step(void *state, const struct controller_input *in, double *u_kmh
 }
 
 /* The gap window must open upwards (the ranges of the keys hold the rest). */
-static int pi_check(const struct params *p, const void *block, struct diag *d)
+static int pi_check(const struct controller_ops *self, const struct params *p, const void *block,
+                    struct diag *d)
 {
+    (void)self;
     const struct pi_params *q = block;
     (void)p;
     if (!(q->g_u_m > q->g_l_m))

@@ -272,7 +272,7 @@ int controller_params_check(const struct params *p, struct diag *d)
     int n = count();
     for (int i = 0; i < n && i < p->n_controller_blocks; i++) {
         const struct controller_ops *ops = entries[i].ops;
-        int rc = ops->check ? ops->check(p, p->controller_blocks + entries[i].off, d) : CAV_OK;
+        int rc = ops->check ? ops->check(ops, p, p->controller_blocks + entries[i].off, d) : CAV_OK;
         if (rc != CAV_OK)
             return rc;
     }

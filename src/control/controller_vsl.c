@@ -195,8 +195,10 @@ static void vsl_close(void *state)
 }
 
 /* The limit in (0, V] (its key's range holds > 0). */
-static int vsl_check(const struct params *p, const void *block, struct diag *d)
+static int vsl_check(const struct controller_ops *self, const struct params *p, const void *block,
+                     struct diag *d)
 {
+    (void)self;
     double v = ((const struct vsl_params *)block)->speed_kmh;
     if (!(v > 0.0 && v <= p->v_kmh))
         return diag_set(d, CAV_EINVAL, NULL, 0, "vsl_speed_kmh",

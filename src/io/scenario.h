@@ -14,6 +14,7 @@
 #ifndef CAVSIM_SCENARIO_H
 #define CAVSIM_SCENARIO_H
 
+#include <stdbool.h>
 #include <stdio.h>
 
 #include "util/diag.h"
@@ -133,6 +134,18 @@ unsigned long long scenario_fingerprint(const struct scenario *s);
  * overrides are applied.
  */
 int scenario_check_trust(const struct scenario *s, struct diag *d);
+
+/*
+ * The value of numeric key `key` of s's parameters (not [sweep]'s): its id
+ * as --set names it ("sigma", "gap_km", "fs_u_ms", a plug-in's), or
+ * "section.key"; an int or the seed as a double.  CAV_OK, or CAV_EINVAL
+ * for an unknown key, a list or a name.  Read from the key table: no text.
+ */
+int scenario_param(const struct scenario *s, const char *key, double *value);
+
+/* Whether id is one of the scenario's own keys (not a controller's): a
+ * controller registered later may not take it. */
+bool scenario_key_taken(const char *id);
 
 /* List every key: section, name, default, range, meaning (for --help). */
 void scenario_print_keys(FILE *f);

@@ -401,3 +401,8 @@ bool skey_is_list(const struct key_def *k)
     return k->type == KT_DLIST || k->type == KT_CASES || k->type == KT_OBSLIST ||
            k->type == KT_CTLLIST;
 }
+
+bool scenario_key_taken(const char *id)
+{
+    return skey_is_core_id(id);
+}

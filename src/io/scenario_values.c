@@ -436,3 +436,27 @@ void scenario_defaults(struct scenario *s)
         (void)rc;
     }
 }
+
+/* ---- reading one value --------------------------------------------- */
+
+int scenario_param(const struct scenario *s, const char *key, double *value)
+{
+    int i = key ? skey_find_id(key) : -1;
+    const char *dot = key ? strchr(key, '.') : NULL;
+    if (i < 0 && dot && (size_t)(dot - key) < 64) {
+        char section[64];
+        snprintf(section, sizeof section, "%.*s", (int)(dot - key), key);
+        i = skey_find(section, dot + 1);
+    }
+    struct key_def kb;
+    const struct key_def *k = i >= 0 ? skey_get(i, &kb) : NULL;
+    if (!k || k->home != IN_PARAMS)
+        return CAV_EINVAL;
+    const void *ptr = skey_cptr(k, s);
+    switch (k->type) {
+    case KT_DOUBLE: *value = *(const double *)ptr; return CAV_OK;
+    case KT_INT: *value = *(const int *)ptr; return CAV_OK;
+    case KT_U64: *value = (double)*(const uint64_t *)ptr; return CAV_OK;
+    default: return CAV_EINVAL; /* a name, a list */
+    }
+}
