@@ -65,6 +65,7 @@ for r in csv.DictReader(open(sys.argv[1])):
     for v in 'paper+gap_km=1:not a key of \[control\]' \
              'paper+controller=jad:not a key of \[control\]' \
              'paper+nosuch=1:not a key of \[control\]' \
+             'paper+fs_u_ms=5:not a key of \[control\] or of \[paper\]' \
              'paper+reserve_below=-1:reserve_below \(-1\) must be >= 0' \
              'paper+reserve_below:unknown controller' \
              'nosuch+reserve_below=1:unknown controller'; do
@@ -75,6 +76,51 @@ for r in csv.DictReader(open(sys.argv[1])):
         assert_output --regexp "^cavsim: --set: sweep.controller: .*${v#*:}"
         [ ! -e "$T/bad.csv" ] && [ ! -e "$T/bad.csv.meta" ]
     done
+}
+
+@test "a key set twice in a variant is refused, not the last one taken" {
+    run "$CAVSIM" sweep scenarios/paper.ini --runs 2 \
+        --set "sweep.controller=paper+reserve_below=2+reserve_below=3" --out "$T/twice.csv"
+    assert_failure 2
+    assert_output "cavsim: --set: sweep.controller: variant 'paper+reserve_below=2+reserve_below=3': 'reserve_below' set twice (set: sweep.controller: --set)"
+    [ ! -e "$T/twice.csv" ]
+}
+
+@test "variants are compared by their resolved values: one arm listed twice is refused" {
+    for pair in 'paper,paper+reserve_below=0' \
+                'paper+reserve_below=2,paper+reserve_below=2.0' \
+                'jad,jad+jad_u_min_kmh=10' \
+                'paper+reserve_below=2+skip_saturated=1,paper+skip_saturated=1+reserve_below=2'; do
+        run "$CAVSIM" sweep scenarios/paper.ini --runs 2 --set "sweep.controller=$pair" \
+            --out "$T/dup.csv"
+        assert_failure 2
+        assert_equal "${#lines[@]}" 1
+        assert_output "cavsim: --set: sweep.controller: variants '${pair%%,*}' and '${pair#*,}' are the same arm (every parameter equal): list it once (set: sweep.controller: --set)"
+        [ ! -e "$T/dup.csv" ] && [ ! -e "$T/dup.csv.meta" ]
+    done
+    # a scenario that sets the key makes the default spelt out another arm
+    printf '[control]\nreserve_below = 2\n' > "$T/r2.ini"
+    run "$CAVSIM" sweep "$T/r2.ini" --runs 1 --jobs 1 --quiet --set sweep.gap_km=1 \
+        --set sweep.p_probe=0.1 --set cases=none --set "sweep.controller=paper,paper+reserve_below=0" \
+        --out "$T/two.csv"
+    assert_success
+}
+
+@test "a controller's own keys vary in a variant (jad+jad_u_min_kmh=30), as --set gives them" {
+    run "$CAVSIM" sweep scenarios/paper.ini --runs 2 --jobs 1 --quiet --set sweep.gap_km=1.5 \
+        --set sweep.p_probe=0.1 --set cases=none,full --set "sweep.controller=jad+jad_u_min_kmh=30" \
+        --out "$T/v.csv"
+    assert_success
+    run "$CAVSIM" sweep scenarios/paper.ini --runs 2 --jobs 1 --quiet --set sweep.gap_km=1.5 \
+        --set sweep.p_probe=0.1 --set cases=none,full --set controller=jad \
+        --set jad_u_min_kmh=30 --out "$T/s.csv"
+    assert_success
+    diff <(rows_of "$T/v.csv" "jad+jad_u_min_kmh=30") <(rows_of "$T/s.csv" "")
+    # and its value is checked as the key's own
+    run "$CAVSIM" sweep scenarios/paper.ini --runs 2 --set "sweep.controller=jad+jad_u_min_kmh=0" \
+        --out "$T/bad.csv"
+    assert_failure 2
+    assert_output --partial "jad_u_min_kmh (0) must be > 0"
 }
 
 @test "a bad variant in a file names the file and its line" {
