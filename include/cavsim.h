@@ -242,8 +242,9 @@ CAVSIM_EXPORT void cavsim_close(cavsim_sim *sim);
  * The registry is one per process (the one deliberate global of the
  * library, as SQLite's VFS list): registering takes a lock, so it is safe
  * from any thread, but register before opening the scenarios that use the
- * controller.  A registration is never undone: c, its keys and every
- * string they point to must stay valid until the process ends.
+ * controller.  A registration is never undone: c and its key table are
+ * copied, but every string they point to (name, key names, help), the
+ * functions and app_data must stay valid until the process ends.
  *
  * The per-run calls, on what the controller sees:
  *   open(app_data, block, run, &state, err)   once per run; CAVSIM_OK, or

@@ -24,7 +24,7 @@ import numpy as np
 
 from ._lib import lib, SEED_SCENARIO, EMISUSE
 
-__all__ = ["CavsimError", "Simulation", "run", "read_sweep", "version"]
+__all__ = ["CavsimError", "Simulation", "run", "read_sweep", "version", "load_plugin"]
 
 CAV_DTYPE = np.dtype([("id", np.int32), ("type", np.int32), ("y_km", np.float64),
                       ("v_kmh", np.float64), ("u_kmh", np.float64), ("lane", np.int32),
@@ -45,6 +45,23 @@ class CavsimError(Exception):
 
 def version():
     return lib.cavsim_version().decode()
+
+
+def load_plugin(path):
+    """Load a controller plug-in (a shared object defining cavsim_plugin_init,
+    include/cavsim.h) into this process: its controllers are then names like
+    the built-in ones (the scenario key controller, reset(controller=...),
+    sweep variants) and their keys scenario keys.  It runs the object's
+    code: load only files you trust.  A registration is never undone."""
+    if not isinstance(path, (str, bytes, os.PathLike)):
+        raise CavsimError("load_plugin: a path", -1)
+    raw = os.fsencode(path)
+    if b"\0" in raw:
+        raise CavsimError("load_plugin: a NUL byte in the path", -1)
+    err = ctypes.create_string_buffer(512)
+    rc = lib.cavsim_load_plugin(raw, err, len(err))
+    if rc != 0:
+        raise CavsimError(err.value.decode(errors="replace"), rc)
 
 
 def _setting(key, value):

@@ -63,6 +63,7 @@ def _load():
         "cavsim_result_text": (c_int, [c_void_p, c_int, c_char_p, ctypes.c_size_t]),
         "cavsim_result_value": (c_int, [c_void_p, c_int, P(c_double)]),
         "cavsim_close": (None, [c_void_p]),
+        "cavsim_load_plugin": (c_int, [c_char_p, c_char_p, ctypes.c_size_t]),
     }
     for name, (res, args) in sig.items():
         f = getattr(lib, name)

@@ -8,8 +8,9 @@
  * The adapter's state holds the plug-in's own state and the arrays of its
  * view (cavsim_controller_view), allocated at open to the draw's CAV count
  * and the tracker's capacity, so that a step fills them and allocates
- * nothing.  What a registration allocates (its ops and key table) is kept
- * for the life of the process, as the registry keeps the pointers.
+ * nothing.  What a registration allocates (its ops, a copy of the
+ * caller's cavsim_controller, its key table) is kept for the life of the
+ * process, as the registry keeps the pointers.
  */
 #include "cavsim.h"
 
@@ -159,6 +160,7 @@ static int plugin_step_on(struct plugin_state *s, const struct params *p,
 struct plugin_ops {
     struct controller_ops ops; /* the registry holds &ops */
     struct controller_key *keys;
+    cavsim_controller desc; /* a copy of the caller's; ops.app_data points here */
 };
 
 static int plugin_step(void *state, const struct controller_input *in, double *u_kmh,
@@ -222,6 +224,8 @@ int cavsim_register_controller(const cavsim_controller *c, char *errbuf, size_t 
                        "out of memory");
     }
     po->keys = keys;
+    po->desc = *c;
+    c = &po->desc;
     po->ops = (struct controller_ops){.name = c->name,
                                       .keys = keys,
                                       .n_keys = c->n_keys,

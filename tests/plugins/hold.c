@@ -33,8 +33,8 @@ static int hold_check(void *app_data, const void *block, const cavsim_controller
     if (q->hold_kmh < run->v_kmh)
         return CAVSIM_OK;
     snprintf(err->field, sizeof err->field, "hold_kmh");
-    snprintf(err->reason, sizeof err->reason, "hold_kmh (%g) must be below v_kmh (%g)",
-             q->hold_kmh, run->v_kmh);
+    snprintf(err->reason, sizeof err->reason, "hold_kmh (%g) must be below v_kmh (%g)", q->hold_kmh,
+             run->v_kmh);
     return CAVSIM_EINVAL;
 }
 
