@@ -21,6 +21,7 @@
 #include "batch/sweep_plan.h"
 #include "batch/sweep_rows.h"
 #include "io/result_columns.h"
+#include "control/controller.h"
 #include "io/scenario.h"
 
 static void load(struct scenario *s, const char *set)
@@ -49,6 +50,42 @@ static void key_parses_and_refuses(void **state)
     assert_int_equal(s.grid.n_controller, 2); /* a refused override leaves s as it was */
     assert_int_equal(scenario_override(&s, "sweep.controller=", &d), CAV_OK);
     assert_int_equal(s.grid.n_controller, 0);
+}
+
+/* A variant sets the controller's own keys (issue 31 #14): FollowerStopper's
+ * U, checked as the key itself (its range, its windows' order); the same
+ * key twice is refused; two spellings of one arm are one arm. */
+static void variants_set_own_keys(void **state)
+{
+    (void)state;
+    struct scenario s;
+    struct params p;
+    struct diag d;
+    load(&s, NULL);
+    const struct controller_ops *fs = controller_find("followerstopper");
+    assert_non_null(fs);
+    assert_int_equal(scenario_controller_params(&s, "followerstopper+fs_u_ms=5", &p, &d), CAV_OK);
+    assert_string_equal(p.controller, "followerstopper");
+    assert_true(controller_key_get(&p, fs, 0) == 5.0);
+    assert_true(controller_key_get(&s.p, fs, 0) == 7.0); /* the scenario's own is left as it was */
+    assert_int_equal(scenario_controller_params(&s, "followerstopper+fs_u_ms=0", &p, &d),
+                     CAV_EINVAL);
+    assert_non_null(strstr(d.reason, "fs_u_ms (0) must be > 0"));
+    assert_int_equal(scenario_controller_params(&s, "followerstopper+fs_dx2_m=4", &p, &d),
+                     CAV_EINVAL);
+    assert_non_null(strstr(d.reason, "fs_dx2_m (4) must exceed fs_dx1_m (4.5)"));
+    assert_int_equal(scenario_controller_params(&s, "followerstopper+fs_u_ms=5+fs_u_ms=6", &p, &d),
+                     CAV_EINVAL);
+    assert_non_null(strstr(d.reason, "'fs_u_ms' set twice"));
+    assert_int_equal(scenario_controller_params(&s, "jad+fs_u_ms=5", &p, &d), CAV_EINVAL);
+    assert_non_null(strstr(d.reason, "not a key of [control] or of [jad]"));
+    assert_int_equal(
+        scenario_override(&s, "sweep.controller=followerstopper,followerstopper+fs_u_ms=7", &d),
+        CAV_EINVAL);
+    assert_non_null(strstr(d.reason, "are the same arm"));
+    assert_int_equal(
+        scenario_override(&s, "sweep.controller=followerstopper,followerstopper+fs_u_ms=7.5", &d),
+        CAV_OK);
 }
 
 /* The controller column is last: 23rd without the channel, 27th with it. */
@@ -191,6 +228,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(key_parses_and_refuses),
+        cmocka_unit_test(variants_set_own_keys),
         cmocka_unit_test(column_places),
         cmocka_unit_test(points_by_hand),
         cmocka_unit_test(reader_checks_the_column),
