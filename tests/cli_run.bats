@@ -161,13 +161,15 @@ setup_file() {
 
 # The help's list and the refusal's (made from the registry) are the same.
 @test "run --help lists every controller the registry knows and every case" {
+    known=$(builtin_controllers)
+    [[ "$known" == "paper, jad, followerstopper, pi_sat, vsl"* ]] # the first ones keep their places
     run "$CAVSIM" run --help
     assert_success
-    assert_output --partial 'of paper, jad, followerstopper, pi_sat, vsl (default paper;'
+    assert_output --partial "of $known (default paper;"
     assert_output --partial 'one of none, predefined, adaptive, all, full, detectors'
     run "$CAVSIM" run scenarios/paper.ini --controller nosuch --out "$T/x"
     assert_failure 2
-    assert_output --partial '(known: paper, jad, followerstopper, pi_sat, vsl)'
+    assert_output --partial "(known: $known)"
 }
 
 @test "a bad option exits 2" {

@@ -106,3 +106,18 @@ old_format() {
     cut -d, -f1-10,13-17,22- "$1" > "$2"
     cp "$1.meta" "$2.meta"
 }
+
+# builtin_controllers: the built-in controllers' names, in the registry's
+# order, as the sources give them (controller_registry.c's list of tables,
+# each table's .name in its own file), comma-separated as messages list them:
+# so that a test of a list of names need not change when one is added.
+builtin_controllers() {
+    local names="" t
+    for t in $(sed -n '/^static const struct controller_ops \*const builtin\[\] = {/,/^};/p' \
+                   src/control/controller_registry.c | grep -o 'controller_[a-z_]*_ops'); do
+        names="$names${names:+, }$(grep -h -A1 "^const struct controller_ops $t = {" src/control/*.c |
+            sed -n 's/^ *\.name = "\(.*\)",$/\1/p')"
+    done
+    [ -n "$names" ] || fail "builtin_controllers: no names found in src/control"
+    echo "$names"
+}

@@ -27,14 +27,14 @@ for r in csv.DictReader(open(sys.argv[1])):
     run "$CAVSIM" --plugin "$HOLD" run --keys
     assert_success
     assert_line --regexp '^\[hold\] +hold_kmh +50 +\(0, 250\] +hold: the speed every actuator is held at'
-    assert_line --regexp '^\[control\] +controller +paper .*vsl, hold '
+    assert_line --regexp "^\[control\] +controller +paper +$(builtin_controllers), hold "
     run "$CAVSIM" --plugin "$HOLD" run --help
-    assert_output --partial 'of paper, jad, followerstopper, pi_sat, vsl, hold (default paper;'
+    assert_output --partial "of $(builtin_controllers), hold (default paper;"
     run "$CAVSIM" run --keys
     refute_output --partial 'hold_kmh'
     run "$CAVSIM" run "$S" --set controller=hold --out "$T/o"
     assert_failure 2
-    assert_output --partial "unknown controller 'hold' (known: paper, jad, followerstopper, pi_sat, vsl)"
+    assert_output --partial "unknown controller 'hold' (known: $(builtin_controllers))"
 }
 
 @test "a bad value of its key is refused naming the file and line, nothing written" {

@@ -44,11 +44,16 @@ static void registry_finds_paper_only(void **state)
     assert_null(controller_find(""));
     assert_null(controller_find(NULL));
     assert_ptr_equal(controller_find("vsl"), &controller_vsl_ops); /* SPECIALIST */
-    char names[64];
+    char names[256];
     controller_names(names, sizeof names);
-    assert_string_equal(names,
-                        "paper, jad, followerstopper, pi_sat, vsl"); /* the registry's order */
-    assert_int_equal(controller_count(), 5); /* nothing else registered here */
+    /* the registry's order: the first five keep their places (a built-in
+     * controller added later comes after them, so their blocks and keys
+     * stay where they were) */
+    const char first[] = "paper, jad, followerstopper, pi_sat, vsl";
+    assert_memory_equal(names, first, sizeof first - 1);
+    assert_true(names[sizeof first - 1] == '\0' || names[sizeof first - 1] == ',');
+    for (int i = 0; i < controller_count(); i++) /* each found by its own name */
+        assert_ptr_equal(controller_find(controller_at(i)->name), controller_at(i));
     char tiny[3];
     controller_names(tiny, sizeof tiny); /* cut, but terminated */
     assert_string_equal(tiny, "pa");

@@ -287,6 +287,19 @@ static void fingerprint(void **state)
     assert_true(scenario_fingerprint(&b) != fa);
 }
 
+/* Whether [sec] key is a key of a controller registered after the five
+ * built-in ones this file lists (their keys are listed like theirs). */
+static bool later_controller_key(const char *sec, const char *key)
+{
+    const struct controller_ops *ops = controller_find(sec);
+    if (!ops || controller_index(ops) < 5)
+        return false;
+    for (int k = 0; k < ops->n_keys; k++)
+        if (strcmp(ops->keys[k].key, key) == 0)
+            return true;
+    return false;
+}
+
 static void print_keys_lists_every_key(void **state)
 {
     (void)state;
@@ -406,7 +419,7 @@ static void print_keys_lists_every_key(void **state)
         {"sweep", "controller"},
     };
     const int n_keys = (int)(sizeof keys / sizeof keys[0]);
-    int rows = 0;
+    int rows = 0, later = 0;
     bool seen[sizeof keys / sizeof keys[0]] = {false};
     for (const char *line = buf; *line; line = strchr(line, '\n') ? strchr(line, '\n') + 1 : "") {
         char sec[32], key[64];
@@ -416,6 +429,10 @@ static void print_keys_lists_every_key(void **state)
         int i = 0;
         while (i < n_keys && !(strcmp(keys[i][0], sec) == 0 && strcmp(keys[i][1], key) == 0))
             i++;
+        if (i == n_keys && later_controller_key(sec, key)) {
+            later++; /* a key of a controller registered after the five above */
+            continue;
+        }
         if (i == n_keys)
             fail_msg("scenario_print_keys lists [%s] %s, which is not a key", sec, key);
         if (seen[i])
@@ -423,7 +440,11 @@ static void print_keys_lists_every_key(void **state)
         seen[i] = true;
     }
     /* each listed key is known and listed once, so equal counts: all are listed */
-    assert_int_equal(rows, n_keys);
+    assert_int_equal(rows, n_keys + later);
+    int later_keys = 0;
+    for (int c = 5; c < controller_count(); c++)
+        later_keys += controller_at(c)->n_keys;
+    assert_int_equal(later, later_keys);
 }
 
 /*
