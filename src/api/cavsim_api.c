@@ -286,10 +286,10 @@ static int plant_factory(cavsim_sim *sim, struct diag *d)
 static int run_scenario(cavsim_sim *sim, unsigned long long seed, const char *controller,
                         struct diag *d)
 {
-    char kv[96];
     sim->run = sim->base;
     int rc = CAV_OK;
     if (seed != CAVSIM_SEED_SCENARIO) {
+        char kv[96];
         snprintf(kv, sizeof kv, "seed=%llu", seed);
         rc = scenario_override(&sim->run, kv, d);
     }

@@ -12,13 +12,13 @@
  * caller's cavsim_controller, its key table) is kept for the life of the
  * process, as the registry keeps the pointers.
  */
-#include "cavsim.h"
-
 #include <dlfcn.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include <cavsim.h>
 
 #include "control/controller.h"
 #include "io/scenario.h"

@@ -925,12 +925,13 @@ static int load_plugins(int argc, char **argv)
     while (k < argc && strncmp(argv[k], "--plugin", 8) == 0 &&
            (argv[k][8] == '\0' || argv[k][8] == '=')) {
         const char *path = argv[k][8] == '=' ? argv[k] + 9 : k + 1 < argc ? argv[k + 1] : NULL;
-        char err[512], safe[600];
+        char err[512];
         if (!path || !path[0]) {
             fprintf(stderr, "cavsim: --plugin: expected a shared object (--plugin FILE.so)\n");
             return -1;
         }
         if (cavsim_load_plugin(path, err, sizeof err) != CAVSIM_OK) {
+            char safe[600];
             diag_escape(safe, sizeof safe, err);
             fprintf(stderr, "cavsim: --plugin: %s\n", safe);
             return -1;

@@ -145,9 +145,11 @@ void controller_remember(const struct params *p, const struct controller_input *
  * A controller describes itself (as SUMO's devices register their own
  * options and GSL's step types carry their own parameters): its name, its
  * keys, the size of its own parameter block, a check, and open / step /
- * close.  Adding a controller is one file defining a struct controller_ops
- * (a built-in one: and one line in controller_registry.c; a plug-in: one
- * call, cavsim_register_controller in include/cavsim.h).
+ * close.  Adding a controller is one file defining a struct controller_ops:
+ * a built-in one also takes its extern line below and one line in
+ * controller_registry.c's list (after the others: their blocks keep their
+ * places); a plug-in takes one call, cavsim_register_controller in
+ * include/cavsim.h, and changes no file of cavsim.
  *
  * Its keys: a scenario file sets them as "[NAME] key = value" (NAME the
  * controller's name), an override as "id=value", a sweep variant as
