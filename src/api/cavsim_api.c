@@ -291,18 +291,17 @@ static int plant_factory(cavsim_sim *sim, struct diag *d)
 static int run_scenario(cavsim_sim *sim, unsigned long long seed, const char *controller,
                         struct diag *d)
 {
-    char kv[96];
     sim->run = sim->base;
     int rc = CAV_OK;
     if (seed != CAVSIM_SEED_SCENARIO) {
+        char kv[96];
         snprintf(kv, sizeof kv, "seed=%llu", seed);
         rc = scenario_override(&sim->run, kv, d);
     }
     if (rc == CAV_OK && controller) {
-        if (strlen(controller) > 64)
+        if (strlen(controller) >= CONTROLLER_VARIANT_MAX)
             return diag_set(d, CAV_EINVAL, NULL, 0, "controller", "name too long");
-        snprintf(kv, sizeof kv, "controller=%s", controller);
-        rc = scenario_override(&sim->run, kv, d);
+        rc = scenario_apply_variant(&sim->run, controller, d); /* a name or a sweep's variant */
     }
     return rc;
 }

@@ -145,9 +145,11 @@ void controller_remember(const struct params *p, const struct controller_input *
  * A controller describes itself (as SUMO's devices register their own
  * options and GSL's step types carry their own parameters): its name, its
  * keys, the size of its own parameter block, a check, and open / step /
- * close.  Adding a controller is one file defining a struct controller_ops
- * (a built-in one: and one line in controller_registry.c; a plug-in: one
- * call, cavsim_register_controller in include/cavsim.h).
+ * close.  Adding a controller is one file defining a struct controller_ops:
+ * a built-in one also takes its extern line below and one line in
+ * controller_registry.c's list (after the others: their blocks keep their
+ * places); a plug-in takes one call, cavsim_register_controller in
+ * include/cavsim.h, and changes no file of cavsim.
  *
  * Its keys: a scenario file sets them as "[NAME] key = value" (NAME the
  * controller's name), an override as "id=value", a sweep variant as
@@ -183,7 +185,7 @@ struct controller_key {
 
 /*
  * One controller.  The contract of each function:
- *   check(p, block, d)   optional (NULL: none): the relations among its keys
+ *   check(self, p, block, d)   optional (NULL: none): the relations among its keys
  *                        (each key's own range is the reader's) on the run's
  *                        p; CAV_OK, or CAV_EINVAL with d->field its key's id
  *                        and d->reason one line (keys of its own named by id
@@ -209,7 +211,8 @@ struct controller_ops {
     const struct controller_key *keys; /* [n_keys], its own keys (NULL if none) */
     int n_keys;
     size_t block_size; /* bytes of its parameter block (<= CONTROLLER_BLOCK_MAX) */
-    int (*check)(const struct params *p, const void *block, struct diag *d);
+    int (*check)(const struct controller_ops *self, const struct params *p, const void *block,
+                 struct diag *d);
     int (*open)(const struct controller_ops *self, const struct params *p, const void *block,
                 const struct draw *dr, void **state, struct diag *d);
     int (*step)(void *state, const struct controller_input *in, double *u_kmh, int *focus_wave);
