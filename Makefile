@@ -131,6 +131,15 @@ $(BUILD)/tests/%.o: tests/%.c
 $(BUILD)/tests/%: $(BUILD)/tests/%.o $(BUILD)/libcavsim-cli.a $(BUILD)/libcavsim.a
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) -lcmocka
 
+# Controller plug-ins built only for the tests: each tests/plugins/NAME.c, on
+# include/cavsim.h alone, becomes $(BUILD)/tests/plugins/NAME.so, loaded with
+# `cavsim --plugin`, cavsim_load_plugin or cavsim.load_plugin (Python).
+PLUGIN_SRCS = $(wildcard tests/plugins/*.c)
+PLUGIN_SOS  = $(PLUGIN_SRCS:tests/plugins/%.c=$(BUILD)/tests/plugins/%.so)
+$(BUILD)/tests/plugins/%.so: tests/plugins/%.c include/cavsim.h
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -fPIC -shared -o $@ $< $(LDFLAGS)
+
 # The Python package's tests (tests/python, Debian's python3-pytest) run on
 # $(BUILD)/libcavsim.so; under SAN=1 the interpreter preloads the sanitizer.
 PYTEST_ENV = CAVSIM=$(CURDIR)/$(BUILD)/cavsim BUILD=$(BUILD) \
@@ -140,7 +149,8 @@ PYTEST_ENV += LD_PRELOAD="$$($(CC) -print-file-name=libasan.so) $$($(CC) -print-
               ASAN_OPTIONS=detect_leaks=0
 endif
 
-test: $(BUILD)/cavsim $(BUILD)/libcavsim.so $(SUMO_MODULES) $(TEST_BINS) $(NET_FILES) $(REPLAY_BINS)
+test: $(BUILD)/cavsim $(BUILD)/libcavsim.so $(SUMO_MODULES) $(TEST_BINS) $(NET_FILES) $(REPLAY_BINS) \
+      $(PLUGIN_SOS)
 	@fail=0; $(MAKE) --no-print-directory -s fuzz-replay || fail=1; \
 	CAVSIM=$(CURDIR)/$(BUILD)/cavsim BUILD=$(BUILD) PYTHON=$(PYTHON) \
 	    tests/run_tests.sh $(TEST_BINS) || fail=1; \
@@ -158,7 +168,15 @@ check:
 #    includes only from itself and below, no include cycle);
 #  - cppcheck (warning, style, performance, portability);
 #  - clang-tidy's readability-function-size: no function over 80 lines;
-#  - clang-format 14 against .clang-format (the layout, without rewriting).
+#  - clang-format 14 against .clang-format (the layout, without rewriting);
+#  - every src/ path named in docs/*.md, README.md and src/'s comments
+#    exists (tests/lint/check_paths.py);
+#  - tests/MAP.md lists every file under tests/ against what it tests, and
+#    every path it names exists (tests/lint/check_map.py).
+#  - the plug-in contracts (tests/lint/check_contracts.py): no .c file in
+#    src/ over 700 lines (a table of data between "lint: data table begin"
+#    and "lint: data table end" comments aside), no plant name compared
+#    outside src/plant/.
 LINT_C    = $(wildcard src/*.c src/*/*.c)
 LINT_CPP  = $(wildcard src/*.cpp src/*/*.cpp)
 LINT_ALL  = $(LINT_C) $(LINT_CPP) $(wildcard src/*.h src/*/*.h include/*.h tests/*.c tests/*.h)
@@ -169,12 +187,25 @@ lint: $(VERSION_H)
 	@for t in cppcheck clang-tidy clang-format; do command -v $$t > /dev/null || \
 	    { echo "make lint: $$t is missing (Debian: apt-get install $$t)" >&2; exit 1; }; done
 	$(PYTHON) tests/lint/check_layers.py src
+	$(PYTHON) tests/lint/check_contracts.py src
 	cppcheck --error-exitcode=1 --enable=warning,style,performance,portability --std=c11 \
 	    --inline-suppr -q --template='{file}:{line}: {id}: {message}' $(LINT_DEFS) $(LINT_C)
 	clang-tidy --quiet $(LINT_SIZE) $(LINT_C) -- -std=c11 $(LINT_DEFS) 2> /dev/null
 	clang-tidy --quiet $(LINT_SIZE) $(LINT_CPP) -- -std=c++17 -DSHIM_LIBSUMO $(LINT_DEFS) 2> /dev/null
 	clang-format --dry-run -Werror $(LINT_ALL)
+	$(PYTHON) tests/lint/check_paths.py docs/*.md README.md src
+	$(PYTHON) tests/lint/check_map.py
 	@echo "make lint: clean"
+
+# make mutants: the mutation check (tests/mutants/run.py, issue 35): each
+# one-line bug of tests/mutants/mutants.txt in turn, built into
+# build-mutants/ and run against the C unit tests and pytest; prints each
+# mutant's verdict (killed and by what, survived, n/a) and the score.  Not
+# part of make check (about 40 minutes); run it before calling done an
+# issue that touches the model core, estimation, control or reporting.
+.PHONY: mutants
+mutants:
+	$(PYTHON) tests/mutants/run.py tests/mutants/mutants.txt
 
 # make bench: about a minute; make bench FULL=1: the long measurements
 # (whole paper sweep, SUMO hours, both read methods per backend).
@@ -217,7 +248,7 @@ reproduce: deps
 	@$(MAKE) --no-print-directory figures RESULTS=$(RESULTS)
 
 clean:
-	rm -rf build build-san build-fuzz
+	rm -rf build build-san build-fuzz build-mutants
 
 -include $(LIB_OBJS:.o=.d) $(PIC_OBJS:.o=.d) $(CLI_OBJS:.o=.d) $(TEST_BINS:=.d) $(BENCH_BINS:=.d) \
     $(wildcard $(BUILD)/fuzz/*.d)

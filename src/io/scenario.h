@@ -14,6 +14,7 @@
 #ifndef CAVSIM_SCENARIO_H
 #define CAVSIM_SCENARIO_H
 
+#include <stdbool.h>
 #include <stdio.h>
 
 #include "util/diag.h"
@@ -24,7 +25,7 @@
 #define SWEEP_MAX_CONTROLLERS 8
 #define SWEEP_CONTROLLER_NAME CONTROLLER_VARIANT_MAX
 #define SCENARIO_OVERRIDES_MAX 1024
-#define SCENARIO_KEYS_MAX 160
+#define SCENARIO_KEYS_MAX 224
 #define SCENARIO_SET_BY_OPTION (-1L) /* set_at[] of a key an override set */
 
 /* The [sweep] grid: every combination of gap x p_probe x p_actuator (x the
@@ -106,6 +107,15 @@ int scenario_override_all(struct scenario *s, const char *const *key_values, int
 int scenario_controller_params(const struct scenario *s, const char *variant, struct params *out,
                                struct diag *d);
 
+/*
+ * Make controller variant `variant` ("jad", "paper+reserve_below=2",
+ * "followerstopper+fs_u_ms=5": what sweep.controller accepts) s's
+ * controller, its settings applied as overrides (recorded in s->overrides)
+ * and the whole scenario checked.  CAV_OK, or the reason naming
+ * "controller"; on error s is unchanged.
+ */
+int scenario_apply_variant(struct scenario *s, const char *variant, struct diag *d);
+
 /* Write every resolved parameter as an INI file that scenario_load reads
  * back to the same values (for DIR/params.ini).  Returns CAV_OK/CAV_EIO. */
 int scenario_write(const struct scenario *s, FILE *f);
@@ -124,6 +134,18 @@ unsigned long long scenario_fingerprint(const struct scenario *s);
  * overrides are applied.
  */
 int scenario_check_trust(const struct scenario *s, struct diag *d);
+
+/*
+ * The value of numeric key `key` of s's parameters (not [sweep]'s): its id
+ * as --set names it ("sigma", "gap_km", "fs_u_ms", a plug-in's), or
+ * "section.key"; an int or the seed as a double.  CAV_OK, or CAV_EINVAL
+ * for an unknown key, a list or a name.  Read from the key table: no text.
+ */
+int scenario_param(const struct scenario *s, const char *key, double *value);
+
+/* Whether id is one of the scenario's own keys (not a controller's): a
+ * controller registered later may not take it. */
+bool scenario_key_taken(const char *id);
 
 /* List every key: section, name, default, range, meaning (for --help). */
 void scenario_print_keys(FILE *f);
