@@ -18,6 +18,8 @@
 #include <string.h>
 #include <unistd.h>
 
+#include <cavsim.h>
+
 #include "cli/cli_common.h"
 #include "cli/cli_ring.h"
 #include "util/version.h"
@@ -30,7 +32,6 @@ static int (*const command_handler[CLI_COMMAND_COUNT])(const char *prog, int arg
     [CLI_RING] = cli_ring_main,
 };
 
-/* The subcommand of argv[1], or the help/version of cavsim itself. */
 /*
  * The leading "--plugin FILE" options (before the command, any number):
  * each shared object is loaded and registers its controllers
@@ -61,6 +62,7 @@ static int load_plugins(int argc, char **argv)
     return k - 1;
 }
 
+/* The subcommand of argv[1], or the help/version of cavsim itself. */
 static int dispatch(int argc, char **argv)
 {
     int skip = load_plugins(argc, argv);
