@@ -119,7 +119,7 @@ static void values_and_lines(void **state)
                        "gap_km = 2\n"
                        "runs = 7\n"
                        "[run]\n"
-                       "seed = 18446744073709551615\n";
+                       "seed = 18446744073709551614\n"; /* the largest: 2^64 - 1 is reserved */
     assert_int_equal(load_text(text, &s, &d), CAV_OK);
     assert_true(s.p.sigma == 35.0);
     assert_int_equal(s.grid.n_cases, 2);
@@ -129,7 +129,8 @@ static void values_and_lines(void **state)
     assert_true(s.grid.gap_km[0] == 2.0);
     assert_true(s.p.gap_km == 0.5); /* [cavs] gap_km untouched */
     assert_int_equal(s.grid.runs, 7);
-    assert_true(s.p.seed == UINT64_MAX);
+    assert_true(s.p.seed == UINT64_MAX - 1);
+    expect_error("[run]\nseed = 18446744073709551615\n", CAV_EINVAL, 2, "seed");
 }
 
 static void bad_files(void **state)
