@@ -40,7 +40,7 @@ static double plant_tts(const struct params *p, const struct draw *dr)
 {
     struct plant pl;
     struct diag d;
-    assert_int_equal(plant_ctm_open(NULL, p, dr, &pl, &d), CAV_OK);
+    assert_int_equal(plant_ctm_open(NULL, p, dr, NULL, &pl, &d), CAV_OK);
     for (int t = 0; t < p->n_steps; t++)
         assert_int_equal(pl.ops->advance(pl.impl, &d), CAV_OK);
     struct plant_view v;

@@ -42,7 +42,7 @@ static void one_vehicle(enum sumo_backend b)
     struct plant_factory pf;
     assert_int_equal(plant_sumo_factory_init(&pf, &o, &d), CAV_OK);
     struct plant pl;
-    if (pf.open(pf.ctx, &p, &t.dr, &pl, &d) != CAV_OK)
+    if (pf.open(pf.ctx, &p, &t.dr, NULL, &pl, &d) != CAV_OK)
         fail_msg("open: %s", d.reason);
     int checked = 0;
     for (int k = 0; k <= p.n_steps; k++) {
