@@ -3,6 +3,7 @@
  * (SUMMARIZE_CSV_HEADER), or with --against a row per group other than the
  * reference (SUMMARIZE_AGAINST_HEADER), channel and controller columns last.
  */
+#include "batch/summarize.h"
 #include "batch/summarize_group.h"
 
 #include <math.h>

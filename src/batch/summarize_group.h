@@ -20,7 +20,6 @@
 #include <stdbool.h>
 #include <stdio.h>
 
-#include "batch/summarize.h"
 #include "batch/summarize_stats.h"
 #include "batch/sweep_rows.h"
 #include "control/controller.h"

@@ -4,6 +4,7 @@
  * draw), and with the row of --against's case or controller, for the paired
  * differences, their intervals and the Wilcoxon test.
  */
+#include "batch/summarize.h"
 #include "batch/summarize_group.h"
 
 #include <math.h>

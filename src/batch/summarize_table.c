@@ -4,6 +4,7 @@
  * cases; delay ratios (with the paper's reductions), removable ratios, the
  * tail, fuel and CO2, RMSE; the intervals below; --against's table.
  */
+#include "batch/summarize.h"
 #include "batch/summarize_group.h"
 
 #include <math.h>

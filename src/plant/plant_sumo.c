@@ -5,6 +5,7 @@
  * and destroy; the counts; the timed run.  How time and counting work, and
  * which file holds which part: plant_sumo_impl.h.
  */
+#include "plant/plant_sumo.h"
 #include "plant/plant_sumo_impl.h"
 
 #include <math.h>

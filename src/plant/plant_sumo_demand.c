@@ -4,6 +4,7 @@
  * with their off-ramps), the demand due by t for the queue, and the waves'
  * gate: its speed while a wave spills back and the times it changes.
  */
+#include "plant/plant_sumo.h"
 #include "plant/plant_sumo_impl.h"
 
 #include <math.h>

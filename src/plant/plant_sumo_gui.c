@@ -3,6 +3,7 @@
  * the other end shows a view, its framing, the screenshots, and the CAVs'
  * colours (docs/SUMO.md), set only for someone watching.
  */
+#include "plant/plant_sumo.h"
 #include "plant/plant_sumo_impl.h"
 
 #include <stdio.h>

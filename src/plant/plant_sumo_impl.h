@@ -36,7 +36,8 @@
 #include <stddef.h>
 
 #include "core/corridor.h"
-#include "plant/plant_sumo.h"
+#include "plant/plant.h"
+#include "plant/sumo_options.h"
 #include "plant/sumo_corridor.h"
 #include "plant/sumo_shim.h"
 

@@ -3,6 +3,7 @@
  * them (draw_initial_places), on the edge and lane that holds them, at a
  * speed their gap allows.
  */
+#include "plant/plant_sumo.h"
 #include "plant/plant_sumo_impl.h"
 
 #include <math.h>

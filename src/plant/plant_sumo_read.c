@@ -4,6 +4,7 @@
  * CAVs listed downstream first with their actuators' leaders when asked,
  * entered and left counted by slot.
  */
+#include "plant/plant_sumo.h"
 #include "plant/plant_sumo_impl.h"
 
 #include <math.h>

@@ -6,6 +6,7 @@
  * edges checked, the routes, the vehicles of t = 0 (plant_sumo_place.c),
  * plant time 0.  The factory (plant_sumo_factory_init) ends the file.
  */
+#include "plant/plant_sumo.h"
 #include "plant/plant_sumo_impl.h"
 
 #include <math.h>
