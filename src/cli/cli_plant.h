@@ -27,7 +27,7 @@
  * so one SUMO runs per worker process.
  */
 struct plant_choice {
-    const char *name;      /* "ctm" (default) or "sumo"            */
+    const char *name;      /* --plant (plant_registry.h); NULL: plant_resolve's rule */
     bool sumo_option_seen; /* a --sumo-* or --gui option was given */
     struct sumo_options sumo;
     struct plant_factory factory; /* plant_open's */
