@@ -18,7 +18,7 @@
 #define PARAMS_MAX_CELLS 1000
 #define PARAMS_MAX_WAVES 16
 /* Room for the controllers' own parameter blocks (controller.h), bytes. */
-#define PARAMS_CONTROLLER_BYTES 2048
+#define PARAMS_CONTROLLER_BYTES 1024
 #define PARAMS_NAME_MAX 64
 #define PARAMS_MAX_PASS 16
 

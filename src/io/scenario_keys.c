@@ -344,7 +344,7 @@ int skey_file_order(int *order, int max)
 int skey_find(const char *section, const char *key)
 {
     struct key_def b;
-    for (int i = 0; i < skey_total(); i++) {
+    for (int i = 0, n_all = skey_total(); i < n_all; i++) {
         const struct key_def *k = skey_get(i, &b);
         if (k && strcmp(k->section, section) == 0 && strcmp(k->key, key) == 0)
             return i;
@@ -355,7 +355,7 @@ int skey_find(const char *section, const char *key)
 int skey_find_id(const char *id)
 {
     struct key_def b;
-    for (int i = 0; i < skey_total(); i++) {
+    for (int i = 0, n_all = skey_total(); i < n_all; i++) {
         const struct key_def *k = skey_get(i, &b);
         if (k && strcmp(k->id, id) == 0)
             return i;

@@ -104,7 +104,7 @@ static bool same_params(const struct scenario *a, const struct scenario *b)
 {
     char va[1024], vb[1024];
     struct key_def kb;
-    for (int i = 0; i < skey_total(); i++) {
+    for (int i = 0, n_all = skey_total(); i < n_all; i++) {
         const struct key_def *k = skey_get(i, &kb);
         if (!k || k->home != IN_PARAMS)
             continue;
@@ -315,7 +315,7 @@ static int unknown_key(struct load_ctx *c, const char *section, const char *name
     bool section_known = false;
     const char *home = NULL;
     struct key_def kb;
-    for (int j = 0; j < skey_total(); j++) {
+    for (int j = 0, n_all = skey_total(); j < n_all; j++) {
         const struct key_def *k = skey_get(j, &kb);
         if (k && strcmp(k->section, section) == 0)
             section_known = true;

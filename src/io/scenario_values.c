@@ -426,7 +426,7 @@ void scenario_defaults(struct scenario *s)
     params_default(&s->p);
     controller_params_default(&s->p);
     struct key_def kb;
-    for (int i = 0; i < skey_total(); i++) {
+    for (int i = 0, n_all = skey_total(); i < n_all; i++) {
         const struct key_def *k = skey_get(i, &kb);
         if (!k || k->home == IN_PARAMS)
             continue;
