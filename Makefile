@@ -186,7 +186,8 @@ lint: $(VERSION_H)
 # one-line bug of tests/mutants/mutants.txt in turn, built into
 # build-mutants/ and run against the C unit tests and pytest; prints each
 # mutant's verdict (killed and by what, survived, n/a) and the score.  Not
-# part of make check (about 40 minutes); run it before calling done an
+# part of make check (about 20 minutes on two loaded cores: ~3 min to build
+# and test the tree once, then 10-60 s a mutant); run it before calling done an
 # issue that touches the model core, estimation, control or reporting.
 .PHONY: mutants
 mutants:
