@@ -392,6 +392,8 @@ static int meter_released(struct paper_state *st, const struct controller_input 
 {
     const struct params *p = st->p;
     int metered = 0;
+    if (!(p->release_meter_s > 0.0))
+        return 0; /* off: st->rel is read only when it is on */
     for (int k = 0; k < in->n; k++) {
         if (orig[k].type != CAV_ACTUATOR)
             continue;

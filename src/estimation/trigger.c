@@ -8,15 +8,22 @@
 
 void trigger_base(enum control_case c, const struct plant_cav *cavs, int n, bool *sensing)
 {
-    for (int k = 0; k < n; k++) {
-        switch (c) {
-        case CASE_NONE:
-        case CASE_DETECTORS: sensing[k] = false; break;
-        case CASE_PREDEFINED:
-        case CASE_ADAPTIVE:
-        case CASE_FULL: sensing[k] = cavs[k].type != CAV_INACTIVE; break;
-        default: sensing[k] = true; break;
-        }
+    switch (c) { /* once per step, each case's loop on its own */
+    case CASE_NONE:
+    case CASE_DETECTORS:
+        for (int k = 0; k < n; k++)
+            sensing[k] = false;
+        break;
+    case CASE_PREDEFINED:
+    case CASE_ADAPTIVE:
+    case CASE_FULL:
+        for (int k = 0; k < n; k++)
+            sensing[k] = cavs[k].type != CAV_INACTIVE;
+        break;
+    default:
+        for (int k = 0; k < n; k++)
+            sensing[k] = true;
+        break;
     }
 }
 

@@ -38,8 +38,13 @@ static int ctm_command(void *impl, const struct plant_command *cmd, struct diag 
     (void)d;
     struct plant_ctm *pc = impl;
     fleet_command(&pc->fleet, pc->p, cmd);
-    for (int k = 0; cmd->limit_kmh && k < cmd->n_signs && k < pc->n_signs; k++)
+    if (!cmd->limit_kmh)
+        return CAV_OK;
+    pc->limited = false;
+    for (int k = 0; k < cmd->n_signs && k < pc->n_signs; k++)
         pc->limit_kmh[k] = cmd->limit_kmh[k];
+    for (int k = 0; k < pc->n_signs; k++)
+        pc->limited = pc->limited || pc->limit_kmh[k] < pc->p->v_kmh;
     return CAV_OK;
 }
 
@@ -63,7 +68,8 @@ static int ctm_advance(void *impl, struct diag *d)
     ctm_reset_speeds(&pc->road, p);
     waves_impose(&pc->waves, p, &pc->road, pc->ref);
     fleet_impose(&pc->fleet, p, &pc->road, pc->ref);
-    ctm_limit_speeds(&pc->road, p, pc->n_signs, pc->limit_kmh);
+    if (pc->limited) /* a limit >= V changes nothing: every U_i <= V here */
+        ctm_limit_speeds(&pc->road, p, pc->n_signs, pc->limit_kmh);
     if (pc->corridor)
         corridor_step(pc, t_s, supply);
     else

@@ -29,6 +29,7 @@ struct plant_ctm {
     double onramp_vehh[CORRIDOR_MAX_RAMPS]; /* this step's on-ramp demand, veh/h */
     int n_signs;
     double *limit_kmh; /* [n_signs] the signs' limits last commanded (V: none) */
+    bool limited;      /* one of them is below V (else the step skips them: U_i <= V) */
 };
 
 /* The CTM plant's factory (ctx unused). */
