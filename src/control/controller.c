@@ -63,11 +63,6 @@ double controller_mean_density(const struct params *p, const double *rho_hat, in
     return sum / (last - first + 1);
 }
 
-bool controller_acts_as_bottleneck(const struct params *p, double u_kmh, double v_kmh)
-{
-    return u_kmh < p->v_kmh && v_kmh >= u_kmh - 1.0;
-}
-
 /* The registry: one line per controller. */
 static const struct controller_ops *const registry[] = {
     &controller_paper_ops,  &controller_jad_ops, &controller_followerstopper_ops,

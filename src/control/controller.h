@@ -134,7 +134,10 @@ int controller_compute(const struct params *p, const struct controller_input *in
  * traffic ahead (inside a jam) does not: the jam behind it is still the jam.
  * The 1 km/h margin takes SUMO's speed noise.
  */
-bool controller_acts_as_bottleneck(const struct params *p, double u_kmh, double v_kmh);
+static inline bool controller_acts_as_bottleneck(const struct params *p, double u_kmh, double v_kmh)
+{
+    return u_kmh < p->v_kmh && v_kmh >= u_kmh - 1.0;
+}
 
 /* After controller_compute: update mem (by draw id) for the next step. */
 void controller_remember(const struct params *p, const struct controller_input *in,

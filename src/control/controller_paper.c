@@ -428,9 +428,10 @@ static int paper_step(void *state, const struct controller_input *in, double *u_
     own.mem = st->mem;
     take_reserve(st, &own);
     int controlled = compute_apart(st, &own, u_kmh, focus_wave);
-    struct controller_input orig = own;
-    orig.cavs = in->cavs;
-    controller_remember(st->p, &orig, u_kmh, focus_wave, st->mem);
+    const struct plant_cav *view = own.cavs; /* remember sees the types as given */
+    own.cavs = in->cavs;
+    controller_remember(st->p, &own, u_kmh, focus_wave, st->mem);
+    own.cavs = view;
     return controlled + meter_released(st, &own, in->cavs, u_kmh);
 }
 

@@ -29,7 +29,7 @@ static int ctm_observe(void *impl, struct plant_view *v, struct diag *d)
     v->fuel_g = v->co2_g = NAN; /* the CTM has no emission model */
     v->n_onramps = pc->ramps.n_on;
     v->onramp_vehh = pc->ramps.on_flow;
-    v->ramp_queue_veh = ctm_ramps_queued(&pc->ramps);
+    v->ramp_queue_veh = pc->corridor ? ctm_ramps_queued(&pc->ramps) : 0.0;
     return CAV_OK;
 }
 
