@@ -203,6 +203,40 @@ static void ctm_limit_caps_cells(void **state)
     ctm_release(&s);
 }
 
+/*
+ * Through the CTM plant: a limit commanded caps U_i in its sign's cells at
+ * the next step (and only there), a command without limits keeps them, all
+ * limits back at V lift the cap, a later limit on another sign caps again.
+ * Before the wave enters (600 s) and with no CAV, every U_i is V otherwise.
+ */
+static void plant_limits_follow_commands(void **state)
+{
+    (void)state;
+    struct params p;
+    plain_params(&p);
+    struct test_draw t;
+    isolated_draw(&t, &p);
+    struct plant plant;
+    struct diag d;
+    assert_int_equal(plant_ctm_open(NULL, &p, &t.dr, &plant, &d), CAV_OK);
+    const struct plant_ctm *pc = plant.impl;
+    double lim[10];
+    /* per step: the sign limited (-1: none), whether the command carries limits */
+    const int sign[] = {3, 3, -1, 7, -1};
+    const bool carries[] = {true, false, true, true, true};
+    for (int step = 0; step < 5; step++) {
+        for (int k = 0; k < 10; k++)
+            lim[k] = k == sign[step] ? 60.0 : p.v_kmh;
+        struct plant_command cmd = {0, NULL, NULL, NULL, 10, carries[step] ? lim : NULL};
+        assert_int_equal(plant.ops->command(plant.impl, &cmd, &d), CAV_OK);
+        assert_int_equal(plant.ops->advance(plant.impl, &d), CAV_OK);
+        int capped = carries[step] ? sign[step] : sign[step - 1];
+        for (int i = 0; i < p.n_cells; i++)
+            assert_near(pc->road.u_free[i], capped >= 0 && i / 5 == capped ? 60.0 : p.v_kmh, 1e-12);
+    }
+    plant.ops->destroy(plant.impl);
+}
+
 /* Detectors at (k + 1/2) s: s = 0.5 km on 0.1 km cells gives cells 2, 7, ...,
  * 47; s = 0.3 km gives x = 0.15 .. 4.95, 17 of them. */
 static void detector_cells(void **state)
@@ -286,6 +320,7 @@ int main(void)
         cmocka_unit_test(fronts_by_hand),
         cmocka_unit_test(ctm_isolated_wave_resolved),
         cmocka_unit_test(ctm_limit_caps_cells),
+        cmocka_unit_test(plant_limits_follow_commands),
         cmocka_unit_test(detector_cells),
         cmocka_unit_test(detectors_through_channel),
         cmocka_unit_test(detectors_vsl_in_the_loop),

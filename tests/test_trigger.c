@@ -73,11 +73,14 @@ static void base_sets_per_case(void **state)
     bool sensing[N_CAVS];
     setup_cavs(cavs);
 
-    /* none: nobody senses */
-    memset(sensing, 1, sizeof sensing);
-    trigger_base(CASE_NONE, cavs, N_CAVS, sensing);
-    for (int k = 0; k < N_CAVS; k++)
-        assert_false(sensing[k]);
+    /* none and detectors (the loop detectors report, no CAV): nobody senses */
+    enum control_case no_cases[] = {CASE_NONE, CASE_DETECTORS};
+    for (size_t c = 0; c < sizeof no_cases / sizeof no_cases[0]; c++) {
+        memset(sensing, 1, sizeof sensing);
+        trigger_base(no_cases[c], cavs, N_CAVS, sensing);
+        for (int k = 0; k < N_CAVS; k++)
+            assert_false(sensing[k]);
+    }
 
     /* predefined, adaptive and full (the road is measured by other means;
      * the connected CAVs still report): exactly the probes and actuators */
