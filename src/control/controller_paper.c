@@ -234,7 +234,8 @@ struct paper_state {
     int waves_seen;     /* distinct waves seen so far (reserve_below) */
     int last_id;        /* highest wave id looked at, -1 none         */
     int n_mem;
-    struct plant_cav *view;         /* [n_mem] the step's CAVs with some taken out */
+    bool rules;             /* a release rule is on (reserve_below, abreast_m, release_meter_s) */
+    struct plant_cav *view; /* [n_mem] the step's CAVs with some taken out */
     struct release_memory *rel;     /* [n_mem] by draw id                        */
     struct controller_memory mem[]; /* [n_mem] by draw id */
 };
@@ -283,6 +284,7 @@ static int paper_open(const struct params *p, const struct draw *dr, void **stat
     st->p = p;
     st->n_mem = n;
     st->u_meter_kmh = meter_speed(p);
+    st->rules = p->reserve_below > 0.0 || p->abreast_m > 0.0 || p->release_meter_s > 0.0;
     st->waves_seen = 0;
     st->last_id = -1;
     controller_memory_init(st->mem, n);
@@ -426,6 +428,11 @@ static int paper_step(void *state, const struct controller_input *in, double *u_
     struct paper_state *st = state;
     struct controller_input own = *in;
     own.mem = st->mem;
+    if (!st->rules) { /* the paper's law alone */
+        int controlled = controller_compute(st->p, &own, u_kmh, focus_wave);
+        controller_remember(st->p, &own, u_kmh, focus_wave, st->mem);
+        return controlled;
+    }
     take_reserve(st, &own);
     int controlled = compute_apart(st, &own, u_kmh, focus_wave);
     const struct plant_cav *view = own.cavs; /* remember sees the types as given */
