@@ -394,8 +394,9 @@ struct experiment_session {
     struct timespec t0;
 };
 
-/* Stages 1-4 of the session's current step. */
-static int session_sense(struct experiment_session *s, struct diag *d)
+/* Stages 1-4 of the session's current step (inline: every step, from
+ * three places once the step is inlined into experiment_run). */
+static inline int session_sense(struct experiment_session *s, struct diag *d)
 {
     struct loop *L = &s->L;
     int rc = L->plant.ops->observe(L->plant.impl, &L->v, d);
