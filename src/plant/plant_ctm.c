@@ -33,18 +33,23 @@ static int ctm_observe(void *impl, struct plant_view *v, struct diag *d)
     return CAV_OK;
 }
 
-static int ctm_command(void *impl, const struct plant_command *cmd, struct diag *d)
+/* The signs' limits of a command, and whether one of them is below V. */
+static void take_limits(struct plant_ctm *pc, const struct plant_command *cmd)
 {
-    (void)d;
-    struct plant_ctm *pc = impl;
-    fleet_command(&pc->fleet, pc->p, cmd);
-    if (!cmd->limit_kmh)
-        return CAV_OK;
     pc->limited = false;
     for (int k = 0; k < cmd->n_signs && k < pc->n_signs; k++)
         pc->limit_kmh[k] = cmd->limit_kmh[k];
     for (int k = 0; k < pc->n_signs; k++)
         pc->limited = pc->limited || pc->limit_kmh[k] < pc->p->v_kmh;
+}
+
+static int ctm_command(void *impl, const struct plant_command *cmd, struct diag *d)
+{
+    (void)d;
+    struct plant_ctm *pc = impl;
+    if (cmd->limit_kmh)
+        take_limits(pc, cmd);
+    fleet_command(&pc->fleet, pc->p, cmd);
     return CAV_OK;
 }
 
