@@ -64,11 +64,6 @@ double controller_mean_density(const struct params *p, const double *rho_hat, in
     return sum / (last - first + 1);
 }
 
-bool controller_acts_as_bottleneck(const struct params *p, double u_kmh, double v_kmh)
-{
-    return u_kmh < p->v_kmh && v_kmh >= u_kmh - 1.0;
-}
-
 /* ops refused on a plant without the actuators' local view. */
 static int refuse_without_view(const struct controller_ops *ops, struct diag *d)
 {

@@ -234,7 +234,8 @@ struct paper_state {
     int waves_seen;     /* distinct waves seen so far (reserve_below) */
     int last_id;        /* highest wave id looked at, -1 none         */
     int n_mem;
-    struct plant_cav *view;         /* [n_mem] the step's CAVs with some taken out */
+    bool rules;             /* a release rule is on (reserve_below, abreast_m, release_meter_s) */
+    struct plant_cav *view; /* [n_mem] the step's CAVs with some taken out */
     struct release_memory *rel;     /* [n_mem] by draw id                        */
     struct controller_memory mem[]; /* [n_mem] by draw id */
 };
@@ -285,6 +286,7 @@ static int paper_open(const struct controller_ops *self, const struct params *p,
     st->p = p;
     st->n_mem = n;
     st->u_meter_kmh = meter_speed(p);
+    st->rules = p->reserve_below > 0.0 || p->abreast_m > 0.0 || p->release_meter_s > 0.0;
     st->waves_seen = 0;
     st->last_id = -1;
     controller_memory_init(st->mem, n);
@@ -394,6 +396,8 @@ static int meter_released(struct paper_state *st, const struct controller_input 
 {
     const struct params *p = st->p;
     int metered = 0;
+    if (!(p->release_meter_s > 0.0))
+        return 0; /* off: st->rel is read only when it is on */
     for (int k = 0; k < in->n; k++) {
         if (orig[k].type != CAV_ACTUATOR)
             continue;
@@ -426,11 +430,17 @@ static int paper_step(void *state, const struct controller_input *in, double *u_
     struct paper_state *st = state;
     struct controller_input own = *in;
     own.mem = st->mem;
+    if (!st->rules) { /* the paper's law alone */
+        int controlled = controller_compute(st->p, &own, u_kmh, focus_wave);
+        controller_remember(st->p, &own, u_kmh, focus_wave, st->mem);
+        return controlled;
+    }
     take_reserve(st, &own);
     int controlled = compute_apart(st, &own, u_kmh, focus_wave);
-    struct controller_input orig = own;
-    orig.cavs = in->cavs;
-    controller_remember(st->p, &orig, u_kmh, focus_wave, st->mem);
+    const struct plant_cav *view = own.cavs; /* remember sees the types as given */
+    own.cavs = in->cavs;
+    controller_remember(st->p, &own, u_kmh, focus_wave, st->mem);
+    own.cavs = view;
     return controlled + meter_released(st, &own, in->cavs, u_kmh);
 }
 

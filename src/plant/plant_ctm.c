@@ -29,17 +29,27 @@ static int ctm_observe(void *impl, struct plant_view *v, struct diag *d)
     v->fuel_g = v->co2_g = NAN; /* the CTM has no emission model */
     v->n_onramps = pc->ramps.n_on;
     v->onramp_vehh = pc->ramps.on_flow;
-    v->ramp_queue_veh = ctm_ramps_queued(&pc->ramps);
+    v->ramp_queue_veh = pc->corridor ? ctm_ramps_queued(&pc->ramps) : 0.0;
     return CAV_OK;
+}
+
+/* The signs' limits of a command, and whether one of them is below V. */
+static void take_limits(struct plant_ctm *pc, const struct plant_command *cmd)
+{
+    pc->limited = false;
+    for (int k = 0; k < cmd->n_signs && k < pc->n_signs; k++)
+        pc->limit_kmh[k] = cmd->limit_kmh[k];
+    for (int k = 0; k < pc->n_signs; k++)
+        pc->limited = pc->limited || pc->limit_kmh[k] < pc->p->v_kmh;
 }
 
 static int ctm_command(void *impl, const struct plant_command *cmd, struct diag *d)
 {
     (void)d;
     struct plant_ctm *pc = impl;
+    if (cmd->limit_kmh)
+        take_limits(pc, cmd);
     fleet_command(&pc->fleet, pc->p, cmd);
-    for (int k = 0; cmd->limit_kmh && k < cmd->n_signs && k < pc->n_signs; k++)
-        pc->limit_kmh[k] = cmd->limit_kmh[k];
     return CAV_OK;
 }
 
@@ -63,7 +73,8 @@ static int ctm_advance(void *impl, struct diag *d)
     ctm_reset_speeds(&pc->road, p);
     waves_impose(&pc->waves, p, &pc->road, pc->ref);
     fleet_impose(&pc->fleet, p, &pc->road, pc->ref);
-    ctm_limit_speeds(&pc->road, p, pc->n_signs, pc->limit_kmh);
+    if (pc->limited) /* a limit >= V changes nothing: every U_i <= V here */
+        ctm_limit_speeds(&pc->road, p, pc->n_signs, pc->limit_kmh);
     if (pc->corridor)
         corridor_step(pc, t_s, supply);
     else
