@@ -219,7 +219,7 @@ static void plant_limits_follow_commands(void **state)
     isolated_draw(&t, &p);
     struct plant plant;
     struct diag d;
-    assert_int_equal(plant_ctm_open(NULL, &p, &t.dr, &plant, &d), CAV_OK);
+    assert_int_equal(plant_ctm_open(NULL, &p, &t.dr, NULL, &plant, &d), CAV_OK);
     const struct plant_ctm *pc = plant.impl;
     double lim[10];
     /* per step: the sign limited (-1: none), whether the command carries limits */
