@@ -5,6 +5,7 @@
 
 #include <math.h>
 #include <stdbool.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 #include "util/numeric.h"
@@ -68,26 +69,38 @@ void ctm_reset_speeds(struct ctm_state *s, const struct params *p)
 void ctm_impose_profile(struct ctm_state *s, const struct params *p, int first, int count,
                         const double *ref)
 {
+    const struct ctm_column c = {s->rho, s->u_free, s->n, 1};
+    ctm_impose_profile_column(&c, p, first, count, ref);
+}
+
+void ctm_impose_profile_column(const struct ctm_column *c, const struct params *p, int first,
+                               int count, const double *ref)
+{
     const double V = p->v_kmh;
+    const int n = c->n, stride = c->stride;
+    const double *rho = c->rho;
+    double *u_free = c->u_free;
     double u_next = V; /* U_{i+1} of the recursion; V above the head (eq. Uhead) */
     for (int i = first + count - 2; i >= first - 1; i--) {
         int j = i + 1; /* the cell whose density is steered */
         if (i < 0)
             break;
-        if (i >= s->n) {
+        if (i >= n) {
             u_next = V;
             continue;
         }
-        double rho_next = j < s->n ? s->rho[j] : 0.0;
+        double rho_i = rho[(ptrdiff_t)i * stride];
+        double rho_next = j < n ? rho[(ptrdiff_t)j * stride] : 0.0;
         double u = V;
-        if (j < s->n && s->rho[i] > 0.0) {
+        if (j < n && rho_i > 0.0) {
             /* eq. (Ubody), with the target of the cell being filled (i+1):
              * what i must send so that i+1 holds ref after sending on. */
-            double frac = (ref[j - first] - (V - u_next) / V * rho_next) / s->rho[i];
+            double frac = (ref[j - first] - (V - u_next) / V * rho_next) / rho_i;
             u = V * min_of(1.0, max_of(0.0, frac));
         }
-        if (u < s->u_free[i])
-            s->u_free[i] = u;
+        double *ui = &u_free[(ptrdiff_t)i * stride];
+        if (u < *ui)
+            *ui = u;
         u_next = u;
     }
 }
@@ -104,18 +117,6 @@ void ctm_limit_speeds(struct ctm_state *s, const struct params *p, int n_signs,
     }
 }
 
-/* What a cell can send: min(U_i rho_i, Q(rho_i)), Q as in ctm_capacity
- * with its cell-independent terms computed once per step. */
-struct send_terms {
-    double w, drop_base, alpha, cap_free;
-};
-
-static inline double cell_send(const struct send_terms *st, double rho, double u_free)
-{
-    double capacity = min_of(st->w * (st->drop_base - st->alpha * rho), st->cap_free);
-    return min_of(u_free * rho, capacity);
-}
-
 VECTOR_CLONES void ctm_step(struct ctm_state *s, const struct params *p, double demand_vehh,
                             double supply_out_vehh)
 {
@@ -123,9 +124,7 @@ VECTOR_CLONES void ctm_step(struct ctm_state *s, const struct params *p, double 
     const double T_h = p->step_s / 3600.0;
     const double dt_dx = T_h / p->cell_km;
     const double W = p->w_kmh, P = p->p_jam;
-    /* ctm_capacity's terms that do not depend on the cell */
     const double cap_free = p->v_kmh * p->sigma;
-    const double drop_base = P - (1.0 - p->alpha) * p->sigma;
     double *rho = s->rho, *f = s->flow;
 
     /* entry from the queue: demand + n_0/T, capacity, supply of cell 0 */
@@ -136,11 +135,11 @@ VECTOR_CLONES void ctm_step(struct ctm_state *s, const struct params *p, double 
     /* Flows first (cell i's outflow needs rho[i] and rho[i+1] of time t),
      * then speeds and densities: loops without branches, which the
      * compiler vectorises. */
-    const struct send_terms st = {W, drop_base, p->alpha, cap_free};
+    const struct ctm_send_terms st = ctm_send_terms_of(p);
     const double *u_free = s->u_free;
     for (int i = 0; i + 1 < n; i++)
-        f[i + 1] = max_of(min_of(cell_send(&st, rho[i], u_free[i]), W * (P - rho[i + 1])), 0.0);
-    f[n] = max_of(min_of(cell_send(&st, rho[n - 1], u_free[n - 1]), supply_out_vehh), 0.0);
+        f[i + 1] = max_of(min_of(ctm_cell_send(&st, rho[i], u_free[i]), W * (P - rho[i + 1])), 0.0);
+    f[n] = max_of(min_of(ctm_cell_send(&st, rho[n - 1], u_free[n - 1]), supply_out_vehh), 0.0);
     double *speed = s->speed;
     for (int i = 0; i < n; i++) {
         double r = rho[i], u = u_free[i];
@@ -160,4 +159,61 @@ VECTOR_CLONES void ctm_step(struct ctm_state *s, const struct params *p, double 
 double ctm_vehicles(const struct ctm_state *s, const struct params *p)
 {
     return sum_of(s->rho, s->n) * p->cell_km;
+}
+
+/* The entry flows of every road of b into flow[0 .. R-1] (ctm_step's). */
+static void batch_entry(struct ctm_batch *b, const struct params *p, double demand_vehh)
+{
+    const int R = b->R;
+    const double T_h = p->step_s / 3600.0;
+    const double cap_free = p->v_kmh * p->sigma, W = p->w_kmh, P = p->p_jam;
+    for (int r = 0; r < R; r++) {
+        double entry = demand_vehh + b->queue[r] / T_h;
+        entry = min_of(entry, cap_free);
+        entry = min_of(entry, W * (P - b->rho[r]));
+        b->flow[r] = max_of(entry, 0.0);
+    }
+}
+
+VECTOR_CLONES void ctm_step_batch(struct ctm_batch *b, const struct params *p, double demand_vehh,
+                                  const double *supply_out_vehh)
+{
+    const int n = b->n, R = b->R;
+    const double T_h = p->step_s / 3600.0;
+    const double dt_dx = T_h / p->cell_km;
+    const double W = p->w_kmh, P = p->p_jam;
+    const struct ctm_send_terms st = ctm_send_terms_of(p);
+    double *rho = b->rho, *f = b->flow, *speed = b->speed;
+    const double *u_free = b->u_free;
+    batch_entry(b, p, demand_vehh);
+    for (int i = 0; i + 1 < n; i++) {
+        const double *ri = rho + (ptrdiff_t)i * R, *ui = u_free + (ptrdiff_t)i * R;
+        const double *rn = ri + R;
+        double *fo = f + (ptrdiff_t)(i + 1) * R;
+        for (int r = 0; r < R; r++)
+            fo[r] = max_of(min_of(ctm_cell_send(&st, ri[r], ui[r]), W * (P - rn[r])), 0.0);
+    }
+    {
+        const double *ri = rho + (ptrdiff_t)(n - 1) * R, *ui = u_free + (ptrdiff_t)(n - 1) * R;
+        double *fo = f + (ptrdiff_t)n * R;
+        for (int r = 0; r < R; r++)
+            fo[r] = max_of(min_of(ctm_cell_send(&st, ri[r], ui[r]), supply_out_vehh[r]), 0.0);
+    }
+    for (int i = 0; i < n; i++) {
+        double *ri = rho + (ptrdiff_t)i * R, *si = speed + (ptrdiff_t)i * R;
+        const double *ui = u_free + (ptrdiff_t)i * R;
+        const double *fi = f + (ptrdiff_t)i * R, *fo = fi + R;
+        for (int r = 0; r < R; r++) {
+            double rr = ri[r];
+            bool occupied = rr > 0.0;
+            double v = fo[r] / (occupied ? rr : 1.0);
+            si[r] = occupied ? v : ui[r];
+            ri[r] = rr + dt_dx * (fi[r] - fo[r]);
+        }
+    }
+    for (int r = 0; r < R; r++) {
+        b->queue[r] += (demand_vehh - f[r]) * T_h;
+        if (b->queue[r] < 0.0)
+            b->queue[r] = 0.0;
+    }
 }

@@ -16,6 +16,7 @@
 #define CAVSIM_CTM_H
 
 #include "core/params.h"
+#include "util/numeric.h"
 
 struct ctm_state {
     int n;          /* cells                                          */
@@ -52,6 +53,59 @@ void ctm_reset_speeds(struct ctm_state *s, const struct params *p);
  */
 void ctm_impose_profile(struct ctm_state *s, const struct params *p, int first, int count,
                         const double *ref);
+
+/*
+ * One road's cells inside a batch of roads side by side (ctm_step_batch):
+ * cell i of this road at rho[i * stride], u_free[i * stride].  A plain
+ * ctm_state is the column of stride 1.
+ */
+struct ctm_column {
+    const double *rho;
+    double *u_free;
+    int n, stride;
+};
+
+/* ctm_impose_profile on one column of a batch (the same recursion). */
+void ctm_impose_profile_column(const struct ctm_column *c, const struct params *p, int first,
+                               int count, const double *ref);
+
+/*
+ * The sending and receiving functions of every step (ctm_step and
+ * ctm_step_batch share them): a cell sends min(U_i rho_i, Q(rho_i)), Q as
+ * in ctm_capacity, with its cell-independent terms computed once per step;
+ * it receives W (P - rho).
+ */
+struct ctm_send_terms {
+    double w, drop_base, alpha, cap_free;
+};
+
+static inline struct ctm_send_terms ctm_send_terms_of(const struct params *p)
+{
+    return (struct ctm_send_terms){p->w_kmh, p->p_jam - (1.0 - p->alpha) * p->sigma, p->alpha,
+                                   p->v_kmh * p->sigma};
+}
+
+static inline double ctm_cell_send(const struct ctm_send_terms *st, double rho, double u_free)
+{
+    double capacity = min_of(st->w * (st->drop_base - st->alpha * rho), st->cap_free);
+    return min_of(u_free * rho, capacity);
+}
+
+/*
+ * R roads of n cells side by side, the road index innermost: cell i of
+ * road r at [i * R + r] of rho, u_free, speed ([n * R]) and flow
+ * ([(n + 1) * R]); queue[R].  One step of ctm_step for every road, with
+ * the same demand for all and supply_out[r] beyond each one's x = l; the
+ * same arithmetic as ctm_step (the counters entered, left and demand are
+ * not kept).  No allocation.
+ */
+struct ctm_batch {
+    int n, R;
+    double *rho, *u_free, *flow, *speed, *queue;
+};
+
+void ctm_step_batch(struct ctm_batch *b, const struct params *p, double demand_vehh,
+                    const double *supply_out_vehh);
 
 /*
  * The speed limits of the signs: every cell whose centre lies in sign k's

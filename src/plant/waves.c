@@ -4,6 +4,7 @@
 #include "plant/waves.h"
 
 #include <math.h>
+#include <stddef.h>
 
 #include "core/profile.h"
 #include "util/numeric.h"
@@ -34,14 +35,26 @@ double waves_jam_threshold(const struct params *p, double rho_c)
 
 int waves_find_tail(const double *rho, int n, double threshold, int head_cell)
 {
+    return waves_find_tail_column(rho, 1, n, threshold, head_cell);
+}
+
+int waves_find_tail_column(const double *rho, int stride, int n, double threshold, int head_cell)
+{
     int i = head_cell < n ? head_cell : n;
-    while (i > 0 && rho[i - 1] > threshold)
+    while (i > 0 && rho[(ptrdiff_t)(i - 1) * stride] > threshold)
         i--;
     return i;
 }
 
 double waves_begin_step(struct wave_set *ws, const struct params *p, const struct ctm_state *s,
                         double t_s)
+{
+    const struct ctm_column c = {s->rho, NULL, s->n, 1};
+    return waves_begin_step_column(ws, p, &c, t_s);
+}
+
+double waves_begin_step_column(struct wave_set *ws, const struct params *p,
+                               const struct ctm_column *s, double t_s)
 {
     double supply = p->v_kmh * p->sigma;
     for (int k = 0; k < ws->n; k++) {
@@ -54,7 +67,8 @@ double waves_begin_step(struct wave_set *ws, const struct params *p, const struc
         }
         if (w->phase == WAVE_SPILLING) {
             supply = min_of(supply, p->w_kmh * (p->p_jam - w->rho_c));
-            w->tail_cell = waves_find_tail(s->rho, s->n, waves_jam_threshold(p, w->rho_c), s->n);
+            w->tail_cell = waves_find_tail_column(s->rho, s->stride, s->n,
+                                                  waves_jam_threshold(p, w->rho_c), s->n);
         }
     }
     return supply;
@@ -62,6 +76,13 @@ double waves_begin_step(struct wave_set *ws, const struct params *p, const struc
 
 void waves_impose(const struct wave_set *ws, const struct params *p, struct ctm_state *s,
                   double *ref)
+{
+    const struct ctm_column c = {s->rho, s->u_free, s->n, 1};
+    waves_impose_column(ws, p, &c, ref);
+}
+
+void waves_impose_column(const struct wave_set *ws, const struct params *p,
+                         const struct ctm_column *s, double *ref)
 {
     double step_km = ws->head_step_km;
     for (int k = 0; k < ws->n; k++) {
@@ -71,12 +92,19 @@ void waves_impose(const struct wave_set *ws, const struct params *p, struct ctm_
         int first;
         int count =
             profile_wave(p, w->z_km + step_km, w->tail_cell, w->rho_c, w->rho_d, ref, &first);
-        ctm_impose_profile(s, p, first, count, ref);
+        ctm_impose_profile_column(s, p, first, count, ref);
     }
 }
 
 void waves_end_step(struct wave_set *ws, const struct params *p, const struct ctm_state *s,
                     double t_next_s)
+{
+    const struct ctm_column c = {s->rho, NULL, s->n, 1};
+    waves_end_step_column(ws, p, &c, t_next_s);
+}
+
+void waves_end_step_column(struct wave_set *ws, const struct params *p, const struct ctm_column *s,
+                           double t_next_s)
 {
     double step_km = ws->head_step_km;
     for (int k = 0; k < ws->n; k++) {
@@ -90,8 +118,8 @@ void waves_end_step(struct wave_set *ws, const struct params *p, const struct ct
             w->end_s = t_next_s;
             continue;
         }
-        w->tail_cell =
-            waves_find_tail(s->rho, s->n, waves_jam_threshold(p, w->rho_c), w->head_cell);
+        w->tail_cell = waves_find_tail_column(s->rho, s->stride, s->n,
+                                              waves_jam_threshold(p, w->rho_c), w->head_cell);
         if (w->tail_cell >= w->head_cell) {
             w->phase = WAVE_GONE;
             w->end_s = t_next_s;

@@ -67,6 +67,20 @@ double waves_jam_threshold(const struct params *p, double rho_c);
  * behind head_cell (head_cell itself if there is none). */
 int waves_find_tail(const double *rho, int n, double threshold, int head_cell);
 
+/*
+ * The same steps on one column of a batch of roads (struct ctm_column,
+ * ctm_step_batch): what a rollout of a predictive controller runs, so that
+ * its waves follow this file's rules.  waves_begin_step_column and
+ * waves_end_step_column only read s (u_free may be NULL).
+ */
+double waves_begin_step_column(struct wave_set *ws, const struct params *p,
+                               const struct ctm_column *s, double t_s);
+void waves_impose_column(const struct wave_set *ws, const struct params *p,
+                         const struct ctm_column *s, double *ref);
+void waves_end_step_column(struct wave_set *ws, const struct params *p, const struct ctm_column *s,
+                           double t_next_s);
+int waves_find_tail_column(const double *rho, int stride, int n, double threshold, int head_cell);
+
 /* Fill out[] with the spilling and inside waves; returns their count. */
 int waves_list(const struct wave_set *ws, struct plant_wave *out);
 
