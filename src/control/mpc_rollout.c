@@ -1,0 +1,260 @@
+/*
+ * mpc_rollout.c - the observer's CTM run ahead, rollouts side by side
+ * (see mpc_rollout.h).
+ */
+#include "control/mpc_rollout.h"
+
+#include <math.h>
+#include <stddef.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/profile.h"
+#include "util/numeric.h"
+
+int mpc_rollouts_open(struct mpc_rollouts *ro, const struct params *p, int R_max, int A_max)
+{
+    memset(ro, 0, sizeof *ro);
+    ro->p = p;
+    ro->R_max = R_max > 0 ? R_max : 1;
+    ro->A_max = A_max > 0 ? A_max : 1;
+    ro->n = p->n_cells;
+    ro->jam_rho = waves_jam_threshold(p, p->wave_rho_c_min);
+    size_t nr = (size_t)ro->n * (size_t)ro->R_max, R = (size_t)ro->R_max;
+    size_t ar = (size_t)ro->A_max * R;
+    ro->b.rho = malloc(nr * sizeof(double));
+    ro->b.u_free = malloc(nr * sizeof(double));
+    ro->b.speed = malloc(nr * sizeof(double));
+    ro->b.flow = malloc((nr + R) * sizeof(double));
+    ro->b.queue = malloc(R * sizeof(double));
+    ro->supply = malloc(R * sizeof(double));
+    ro->veh = malloc(R * sizeof(double));
+    ro->tts = malloc(R * sizeof(double));
+    ro->terminal = malloc(R * sizeof(double));
+    ro->ws = malloc(R * sizeof *ro->ws);
+    ro->y_km = malloc(ar * sizeof(double));
+    ro->u_kmh = malloc(ar * sizeof(double));
+    ro->hold_s = malloc(ar * sizeof(double));
+    ro->bottleneck = malloc(ar * sizeof(bool));
+    ro->ref = malloc(PROFILE_MAX * sizeof(double));
+    if (!ro->b.rho || !ro->b.u_free || !ro->b.speed || !ro->b.flow || !ro->b.queue || !ro->supply ||
+        !ro->veh || !ro->tts || !ro->terminal || !ro->ws || !ro->y_km || !ro->u_kmh ||
+        !ro->hold_s || !ro->bottleneck || !ro->ref) {
+        mpc_rollouts_close(ro);
+        return CAV_ENOMEM;
+    }
+    return CAV_OK;
+}
+
+void mpc_rollouts_close(struct mpc_rollouts *ro)
+{
+    free(ro->b.rho);
+    free(ro->b.u_free);
+    free(ro->b.speed);
+    free(ro->b.flow);
+    free(ro->b.queue);
+    free(ro->supply);
+    free(ro->veh);
+    free(ro->tts);
+    free(ro->terminal);
+    free(ro->ws);
+    free(ro->y_km);
+    free(ro->u_kmh);
+    free(ro->hold_s);
+    free(ro->bottleneck);
+    free(ro->ref);
+    memset(ro, 0, sizeof *ro);
+}
+
+/* The speed of the triangular FD at rho, km/h (V on an empty cell). */
+static double fd_speed(const struct params *p, double rho)
+{
+    if (!(rho > 0.0))
+        return p->v_kmh;
+    return min_of(p->v_kmh, p->w_kmh * (p->p_jam - rho) / rho);
+}
+
+/* The tracked waves of tr as waves inside, into ws. */
+static void tracked_waves(struct wave_set *ws, const struct params *p, const struct tracker *tr,
+                          double t0_s)
+{
+    ws->n = 0;
+    ws->head_step_km = params_lambda_d(p) * p->step_s / 3600.0;
+    for (int k = 0; tr && k < tr->n && ws->n < PARAMS_MAX_WAVES; k++) {
+        const struct tracked_wave *tw = &tr->w[k];
+        ws->w[ws->n++] =
+            (struct wave_truth){WAVE_INSIDE, t0_s,          t0_s,          tw->rho_c, tw->rho_d,
+                                tw->z_km,    tw->tail_cell, tw->head_cell, -1.0,      false};
+    }
+}
+
+void mpc_rollouts_begin(struct mpc_rollouts *ro, int R, int A, const double *rho_hat,
+                        double queue_veh, const struct tracker *tr, double t0_s)
+{
+    const struct params *p = ro->p;
+    ro->R = R < ro->R_max ? R : ro->R_max;
+    ro->A = A < ro->A_max ? A : ro->A_max;
+    ro->b.R = ro->R;
+    ro->b.n = ro->n;
+    ro->t0_s = t0_s;
+    R = ro->R;
+    for (int i = 0; i < ro->n; i++) {
+        double v = fd_speed(p, rho_hat[i]);
+        for (int r = 0; r < R; r++) {
+            ro->b.rho[(ptrdiff_t)i * R + r] = rho_hat[i];
+            ro->b.speed[(ptrdiff_t)i * R + r] = v;
+        }
+    }
+    for (int r = 0; r < R; r++) {
+        ro->b.queue[r] = queue_veh;
+        ro->tts[r] = ro->terminal[r] = 0.0;
+    }
+    tracked_waves(&ro->ws[0], p, tr, t0_s);
+    for (int r = 1; r < R; r++)
+        ro->ws[r] = ro->ws[0];
+    for (int k = 0; k < ro->A * R; k++) {
+        ro->y_km[k] = 0.0;
+        ro->u_kmh[k] = p->v_kmh;
+        ro->hold_s[k] = 0.0;
+        ro->bottleneck[k] = false;
+    }
+}
+
+void mpc_rollouts_add_wave(struct mpc_rollouts *ro, int r, double start_s, double spill_s,
+                           double rho_c)
+{
+    const struct params *p = ro->p;
+    struct wave_set *ws = &ro->ws[r];
+    if (ws->n >= PARAMS_MAX_WAVES)
+        return;
+    ws->w[ws->n++] = (struct wave_truth){
+        WAVE_PENDING, start_s,    start_s + spill_s, rho_c, params_rho_discharge(p, rho_c),
+        p->road_km,   p->n_cells, p->n_cells,        -1.0,  false};
+}
+
+void mpc_rollouts_hold(struct mpc_rollouts *ro, int r, int a, double y_km, double u_kmh,
+                       double hold_s)
+{
+    ptrdiff_t k = (ptrdiff_t)a * ro->R + r;
+    ro->y_km[k] = y_km;
+    ro->u_kmh[k] = u_kmh < ro->p->v_kmh ? u_kmh : ro->p->v_kmh;
+    ro->hold_s[k] = hold_s;
+}
+
+/* Rollout r's column of the batch. */
+static struct ctm_column column(const struct mpc_rollouts *ro, int r)
+{
+    return (struct ctm_column){ro->b.rho + r, ro->b.u_free + r, ro->n, ro->R};
+}
+
+/* The held actuators of rollout r impose their bottlenecks (fleet_impose). */
+static void impose_actuators(struct mpc_rollouts *ro, int r, const struct ctm_column *c)
+{
+    const struct params *p = ro->p;
+    const double T_h = p->step_s / 3600.0;
+    for (int a = 0; a < ro->A; a++) {
+        ptrdiff_t k = (ptrdiff_t)a * ro->R + r;
+        double u = ro->u_kmh[k];
+        int cell = ctm_cell_of(p, ro->y_km[k]);
+        ro->bottleneck[k] = u < p->v_kmh && u < ro->b.speed[(ptrdiff_t)cell * ro->R + r];
+        if (!ro->bottleneck[k])
+            continue;
+        int first;
+        int count = profile_bottleneck(p, ro->y_km[k] + u * T_h, u, ro->ref, &first);
+        ctm_impose_profile_column(c, p, first, count, ro->ref);
+    }
+}
+
+/* Move rollout r's actuators after the step (fleet_move) and release the
+ * ones whose hold is over or that met a jam; elapsed_s since t0. */
+static void move_actuators(struct mpc_rollouts *ro, int r, double elapsed_s)
+{
+    const struct params *p = ro->p;
+    const double T_h = p->step_s / 3600.0;
+    const int R = ro->R, n = ro->n;
+    double lead_y = INFINITY;
+    for (int a = 0; a < ro->A; a++) {
+        ptrdiff_t k = (ptrdiff_t)a * R + r;
+        int cell = ctm_cell_of(p, ro->y_km[k]);
+        double v = ro->b.speed[(ptrdiff_t)cell * R + r];
+        if (ro->bottleneck[k] && cell + 1 < n)
+            v = ro->b.speed[(ptrdiff_t)(cell + 1) * R + r];
+        v = min_of(v, ro->u_kmh[k]);
+        double y = min_of(ro->y_km[k] + v * T_h, lead_y);
+        lead_y = y;
+        ro->y_km[k] = y;
+        if (ro->u_kmh[k] >= p->v_kmh)
+            continue;
+        int ahead = ctm_cell_of(p, y) + 1;
+        if (elapsed_s >= ro->hold_s[k] ||
+            (ahead < n && ro->b.rho[(ptrdiff_t)ahead * R + r] > ro->jam_rho))
+            ro->u_kmh[k] = p->v_kmh;
+    }
+}
+
+/* Vehicles on each rollout's road into ro->veh (cells outer, rollouts inner). */
+static void count_vehicles(struct mpc_rollouts *ro)
+{
+    const int R = ro->R;
+    for (int r = 0; r < R; r++)
+        ro->veh[r] = 0.0;
+    for (int i = 0; i < ro->n; i++) {
+        const double *ri = ro->b.rho + (ptrdiff_t)i * R;
+        for (int r = 0; r < R; r++)
+            ro->veh[r] += ri[r];
+    }
+    for (int r = 0; r < R; r++)
+        ro->veh[r] *= ro->p->cell_km;
+}
+
+/* One step of every rollout from t_s. */
+static void rollouts_step(struct mpc_rollouts *ro, double t_s, double demand_vehh)
+{
+    const struct params *p = ro->p;
+    const int R = ro->R;
+    for (int r = 0; r < R; r++) {
+        struct ctm_column c = column(ro, r);
+        ro->supply[r] = waves_begin_step_column(&ro->ws[r], p, &c, t_s);
+    }
+    for (ptrdiff_t k = 0; k < (ptrdiff_t)ro->n * R; k++)
+        ro->b.u_free[k] = p->v_kmh;
+    for (int r = 0; r < R; r++) {
+        struct ctm_column c = column(ro, r);
+        waves_impose_column(&ro->ws[r], p, &c, ro->ref);
+        impose_actuators(ro, r, &c);
+    }
+    ctm_step_batch(&ro->b, p, demand_vehh, ro->supply);
+    double t_next = t_s + p->step_s;
+    for (int r = 0; r < R; r++) {
+        struct ctm_column c = column(ro, r);
+        move_actuators(ro, r, t_next - ro->t0_s);
+        waves_end_step_column(&ro->ws[r], p, &c, t_next);
+    }
+    count_vehicles(ro);
+    const double T_h = p->step_s / 3600.0;
+    for (int r = 0; r < R; r++)
+        ro->tts[r] += T_h * (ro->b.queue[r] + ro->veh[r]);
+}
+
+/* terminal[r]: the free-flow time to x = l of every vehicle left, veh h. */
+static void terminal_terms(struct mpc_rollouts *ro)
+{
+    const struct params *p = ro->p;
+    const int R = ro->R;
+    for (int r = 0; r < R; r++)
+        ro->terminal[r] = ro->b.queue[r] * p->road_km / p->v_kmh;
+    for (int i = 0; i < ro->n; i++) {
+        double left_km = p->road_km - (i + 0.5) * p->cell_km;
+        double w = p->cell_km * left_km / p->v_kmh;
+        const double *ri = ro->b.rho + (ptrdiff_t)i * R;
+        for (int r = 0; r < R; r++)
+            ro->terminal[r] += w * ri[r];
+    }
+}
+
+void mpc_rollouts_run(struct mpc_rollouts *ro, int steps, double demand_vehh)
+{
+    for (int s = 0; s < steps; s++)
+        rollouts_step(ro, ro->t0_s + s * ro->p->step_s, demand_vehh);
+    terminal_terms(ro);
+}

@@ -1,0 +1,112 @@
+/*
+ * mpc_rollout.h - the observer's CTM run ahead for many (plan, future)
+ * pairs side by side: the rollouts of the predictive controller (mpc,
+ * oracle) and of the forecast.
+ *
+ * Every rollout starts from the same estimate at t0 (densities, queue, the
+ * tracked waves) and differs in two things: its future (the waves that are
+ * still to come from downstream, pending with their start, spill-back time
+ * and rho_c) and its plan (for each of A actuators, a speed held from t0
+ * until a time has passed or the actuator meets a jam).  The model is the
+ * extended CTM of ctm.c and the waves of waves.c, on the columns of a
+ * struct ctm_batch (the rollout index innermost), with the actuators moving
+ * and acting as in fleet.c:
+ *   - a held actuator slower than the traffic of its cell imposes the
+ *     moving bottleneck's profile (profile_bottleneck), as the observer and
+ *     the CTM plant do;
+ *   - it moves at the speed of its cell (of the cell ahead while it is a
+ *     bottleneck), at most its held speed, and never passes the actuator
+ *     ahead of it;
+ *   - it is released (drives with the traffic, acts no more) when its hold
+ *     time is over or the cell ahead of it is denser than jam_rho (it has
+ *     reached a jam: waves_jam_threshold of the lowest rho_c of the
+ *     scenario's wave process); released, it stays released.
+ * Inflow: demand_vehh at x = 0 for every rollout (the observer's q0-bar).
+ * Each rollout's downstream end accepts V sigma, or less while one of its
+ * waves spills back (waves_begin_step).
+ *
+ * Score of rollout r: tts[r], the vehicle-hours on the road and in the
+ * queue over the horizon, and terminal[r], a lower bound of the time the
+ * vehicles left at the end still need: each vehicle of cell i needs at
+ * least (l - x_i) / V to leave (x_i the cell's centre), each one queued
+ * l / V.  Without it a plan that holds vehicles back until the horizon's
+ * end looks free of cost; with it a plan pays at least for the free-flow
+ * trip of what it leaves on the road, and the same inflow enters every
+ * rollout, so the difference between two rollouts' terminal terms is the
+ * position of the vehicles at the end.
+ *
+ * Owned by the caller, per decision:
+ *     mpc_rollouts_begin(ro, R, A, rho_hat, queue, tr, t0)
+ *     mpc_rollouts_add_wave(ro, r, ...)            per future wave
+ *     mpc_rollouts_hold(ro, r, a, y, u, hold_s)    per held actuator
+ *     mpc_rollouts_run(ro, steps, demand)
+ * Everything is allocated at open; nothing after.
+ */
+#ifndef CAVSIM_MPC_ROLLOUT_H
+#define CAVSIM_MPC_ROLLOUT_H
+
+#include <stdbool.h>
+
+#include "core/ctm.h"
+#include "core/params.h"
+#include "estimation/tracker.h"
+#include "plant/waves.h"
+
+struct mpc_rollouts {
+    const struct params *p;
+    int R_max, A_max, n;
+    int R, A;       /* this decision's rollouts and actuators       */
+    double t0_s;    /* the time the rollouts start from             */
+    double jam_rho; /* a held actuator meets a jam above this       */
+    struct ctm_batch b;
+    double *supply;      /* [R_max] beyond x = l this step          */
+    double *veh;         /* [R_max] scratch: vehicles on the road   */
+    double *tts;         /* [R_max] veh h over the horizon          */
+    double *terminal;    /* [R_max] veh h, see above                */
+    struct wave_set *ws; /* [R_max] each rollout's waves            */
+    double *y_km;        /* [A_max * R_max] actuator a of r at [a * R + r] */
+    double *u_kmh;       /* [A_max * R_max] held speed (>= V: not held) */
+    double *hold_s;      /* [A_max * R_max] held until t0 + hold_s  */
+    bool *bottleneck;    /* [A_max * R_max] this step               */
+    double *ref;         /* [PROFILE_MAX] scratch                   */
+};
+
+/* Room for R_max rollouts of A_max actuators on p's road.  CAV_OK or
+ * CAV_ENOMEM (nothing left allocated); mpc_rollouts_close frees. */
+int mpc_rollouts_open(struct mpc_rollouts *ro, const struct params *p, int R_max, int A_max);
+void mpc_rollouts_close(struct mpc_rollouts *ro);
+
+/*
+ * Start R <= R_max rollouts of A <= A_max actuators (all released) from
+ * the estimate at t0_s: densities rho_hat[n], queue n_0 (veh), and the
+ * waves of tr (tr may be NULL), inside with their head, tail, rho_c and
+ * rho_d (at most PARAMS_MAX_WAVES, downstream first).  The first step's
+ * bottleneck test uses the speed of the triangular FD at each cell's
+ * density.
+ */
+void mpc_rollouts_begin(struct mpc_rollouts *ro, int R, int A, const double *rho_hat,
+                        double queue_veh, const struct tracker *tr, double t0_s);
+
+/* A future wave of rollout r: it starts to spill back at start_s (absolute
+ * time, s), its head enters spill_s later; jam density rho_c.  Ignored
+ * when the rollout already holds PARAMS_MAX_WAVES waves. */
+void mpc_rollouts_add_wave(struct mpc_rollouts *ro, int r, double start_s, double spill_s,
+                           double rho_c);
+
+/* Actuator a of rollout r at y_km holds u_kmh from t0 until t0 + hold_s
+ * (or a jam); u_kmh >= V: it is not held.  Actuators are given downstream
+ * first (a = 0 the downstream-most). */
+void mpc_rollouts_hold(struct mpc_rollouts *ro, int r, int a, double y_km, double u_kmh,
+                       double hold_s);
+
+/* Run every rollout `steps` steps with inflow demand_vehh; fills tts and
+ * terminal. */
+void mpc_rollouts_run(struct mpc_rollouts *ro, int steps, double demand_vehh);
+
+/* Rollout r's density in cell i (after run). */
+static inline double mpc_rollouts_rho(const struct mpc_rollouts *ro, int r, int i)
+{
+    return ro->b.rho[(ptrdiff_t)i * ro->R + r];
+}
+
+#endif
