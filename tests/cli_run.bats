@@ -163,11 +163,11 @@ setup_file() {
 @test "run --help lists every controller the registry knows and every case" {
     run "$CAVSIM" run --help
     assert_success
-    assert_output --partial 'of paper, jad, followerstopper, pi_sat, vsl (default paper;'
+    assert_output --partial 'of paper, jad, followerstopper, pi_sat, vsl, mpc, oracle (default paper;'
     assert_output --partial 'one of none, predefined, adaptive, all, full, detectors'
     run "$CAVSIM" run scenarios/paper.ini --controller nosuch --out "$T/x"
     assert_failure 2
-    assert_output --partial '(known: paper, jad, followerstopper, pi_sat, vsl)'
+    assert_output --partial '(known: paper, jad, followerstopper, pi_sat, vsl, mpc, oracle)'
 }
 
 @test "a bad option exits 2" {

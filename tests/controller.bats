@@ -55,7 +55,7 @@ for r in csv.DictReader(open(sys.argv[1])):
 @test "--controller nosuch exits 2 with one line naming the key and the known names" {
     run "$CAVSIM" run scenarios/short.ini --case all --controller nosuch --out "$T/bad"
     assert_failure 2
-    assert_output "cavsim: --set: controller: unknown controller 'nosuch' (known: paper, jad, followerstopper, pi_sat, vsl)"
+    assert_output "cavsim: --set: controller: unknown controller 'nosuch' (known: paper, jad, followerstopper, pi_sat, vsl, mpc, oracle)"
     [ ! -e "$T/bad" ]
 }
 
@@ -65,6 +65,6 @@ for r in csv.DictReader(open(sys.argv[1])):
     line=$(grep -n '^controller = nosuch' "$T/s.ini" | cut -d: -f1)
     run "$CAVSIM" run "$T/s.ini" --out "$T/bad"
     assert_failure 2
-    assert_output "cavsim: $T/s.ini:$line: controller: unknown controller 'nosuch' (known: paper, jad, followerstopper, pi_sat, vsl)"
+    assert_output "cavsim: $T/s.ini:$line: controller: unknown controller 'nosuch' (known: paper, jad, followerstopper, pi_sat, vsl, mpc, oracle)"
     [ ! -e "$T/bad" ]
 }

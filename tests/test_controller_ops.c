@@ -58,7 +58,7 @@ static void registry_finds_paper_only(void **state)
     char names[64];
     controller_names(names, sizeof names);
     assert_string_equal(names,
-                        "paper, jad, followerstopper, pi_sat, vsl"); /* the registry's order */
+                        "paper, jad, followerstopper, pi_sat, vsl, mpc, oracle"); /* the registry's order */
     assert_string_equal(names, CONTROLLERS_LIST);                    /* what the help says */
     char tiny[3];
     controller_names(tiny, sizeof tiny); /* cut, but terminated */

@@ -71,7 +71,8 @@ bool controller_acts_as_bottleneck(const struct params *p, double u_kmh, double 
 /* The registry: one line per controller. */
 static const struct controller_ops *const registry[] = {
     &controller_paper_ops,  &controller_jad_ops, &controller_followerstopper_ops,
-    &controller_pi_sat_ops, &controller_vsl_ops,
+    &controller_pi_sat_ops, &controller_vsl_ops, &controller_mpc_ops,
+    &controller_oracle_ops,
 };
 
 #define N_CONTROLLERS ((int)(sizeof registry / sizeof registry[0]))

@@ -222,7 +222,9 @@ int controller_open_on(const struct controller_ops *ops, const struct params *p,
  */
 int controller_check_plant(const struct params *p, const char *plant, bool has_local_view,
                            struct diag *d);
-extern const struct controller_ops controller_vsl_ops; /* controller_vsl.c   */
+extern const struct controller_ops controller_vsl_ops;    /* controller_vsl.c   */
+extern const struct controller_ops controller_mpc_ops;    /* controller_mpc.c: predictive */
+extern const struct controller_ops controller_oracle_ops; /* controller_mpc.c: hindsight */
 
 /* The controller of that name, or NULL. */
 const struct controller_ops *controller_find(const char *name);
@@ -238,7 +240,7 @@ const struct controller_ops *controller_find(const char *name);
 const struct controller_ops *controller_find_variant(const char *variant);
 
 /* The known names, in the registry's order, as the help lists them. */
-#define CONTROLLERS_LIST "paper, jad, followerstopper, pi_sat, vsl"
+#define CONTROLLERS_LIST "paper, jad, followerstopper, pi_sat, vsl, mpc, oracle"
 
 /* The known names, comma-separated (CONTROLLERS_LIST), into buf (always
  * terminated). */

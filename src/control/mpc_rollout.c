@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "control/controller.h"
 #include "core/profile.h"
 #include "util/numeric.h"
 
@@ -33,13 +34,22 @@ int mpc_rollouts_open(struct mpc_rollouts *ro, const struct params *p, int R_max
     ro->terminal = malloc(R * sizeof(double));
     ro->ws = malloc(R * sizeof *ro->ws);
     ro->y_km = malloc(ar * sizeof(double));
+    ro->v_kmh = malloc(ar * sizeof(double));
+    ro->enter_s = malloc(ar * sizeof(double));
     ro->u_kmh = malloc(ar * sizeof(double));
-    ro->hold_s = malloc(ar * sizeof(double));
+    ro->plan = malloc(ar * sizeof *ro->plan);
     ro->bottleneck = malloc(ar * sizeof(bool));
     ro->ref = malloc(PROFILE_MAX * sizeof(double));
+    ro->law_rho = malloc((size_t)ro->n * sizeof(double));
+    ro->law_cav = malloc((size_t)ro->A_max * sizeof *ro->law_cav);
+    ro->law_index = malloc((size_t)ro->A_max * sizeof(int));
+    ro->law_u = malloc((size_t)ro->A_max * sizeof(double));
+    ro->law_focus = malloc((size_t)ro->A_max * sizeof(int));
+    ro->law_tr = malloc(sizeof *ro->law_tr);
     if (!ro->b.rho || !ro->b.u_free || !ro->b.speed || !ro->b.flow || !ro->b.queue || !ro->supply ||
-        !ro->veh || !ro->tts || !ro->terminal || !ro->ws || !ro->y_km || !ro->u_kmh ||
-        !ro->hold_s || !ro->bottleneck || !ro->ref) {
+        !ro->veh || !ro->tts || !ro->terminal || !ro->ws || !ro->y_km || !ro->v_kmh ||
+        !ro->enter_s || !ro->u_kmh || !ro->plan || !ro->bottleneck || !ro->ref || !ro->law_rho ||
+        !ro->law_cav || !ro->law_index || !ro->law_u || !ro->law_focus || !ro->law_tr) {
         mpc_rollouts_close(ro);
         return CAV_ENOMEM;
     }
@@ -59,10 +69,18 @@ void mpc_rollouts_close(struct mpc_rollouts *ro)
     free(ro->terminal);
     free(ro->ws);
     free(ro->y_km);
+    free(ro->v_kmh);
+    free(ro->enter_s);
     free(ro->u_kmh);
-    free(ro->hold_s);
+    free(ro->plan);
     free(ro->bottleneck);
     free(ro->ref);
+    free(ro->law_rho);
+    free(ro->law_cav);
+    free(ro->law_index);
+    free(ro->law_u);
+    free(ro->law_focus);
+    free(ro->law_tr);
     memset(ro, 0, sizeof *ro);
 }
 
@@ -114,8 +132,9 @@ void mpc_rollouts_begin(struct mpc_rollouts *ro, int R, int A, const double *rho
         ro->ws[r] = ro->ws[0];
     for (int k = 0; k < ro->A * R; k++) {
         ro->y_km[k] = 0.0;
-        ro->u_kmh[k] = p->v_kmh;
-        ro->hold_s[k] = 0.0;
+        ro->v_kmh[k] = ro->u_kmh[k] = p->v_kmh;
+        ro->enter_s[k] = -INFINITY;
+        ro->plan[k] = (struct mpc_act_plan){MPC_ACT_FREE, p->v_kmh, INFINITY, MPC_ACT_FREE};
         ro->bottleneck[k] = false;
     }
 }
@@ -132,13 +151,30 @@ void mpc_rollouts_add_wave(struct mpc_rollouts *ro, int r, double start_s, doubl
         p->road_km,   p->n_cells, p->n_cells,        -1.0,  false};
 }
 
-void mpc_rollouts_hold(struct mpc_rollouts *ro, int r, int a, double y_km, double u_kmh,
-                       double hold_s)
+void mpc_rollouts_plan(struct mpc_rollouts *ro, int r, int a, double y_km, double v_kmh,
+                       const struct mpc_act_plan *plan)
 {
     ptrdiff_t k = (ptrdiff_t)a * ro->R + r;
     ro->y_km[k] = y_km;
-    ro->u_kmh[k] = u_kmh < ro->p->v_kmh ? u_kmh : ro->p->v_kmh;
-    ro->hold_s[k] = hold_s;
+    ro->v_kmh[k] = v_kmh;
+    ro->enter_s[k] = -INFINITY;
+    ro->plan[k] = *plan;
+}
+
+void mpc_rollouts_arrive(struct mpc_rollouts *ro, int r, int a, double enter_s,
+                         const struct mpc_act_plan *plan)
+{
+    mpc_rollouts_plan(ro, r, a, 0.0, ro->p->v_kmh, plan);
+    ro->enter_s[(ptrdiff_t)a * ro->R + r] = enter_s;
+}
+
+void mpc_rollouts_hold(struct mpc_rollouts *ro, int r, int a, double y_km, double u_kmh,
+                       double hold_s)
+{
+    const double V = ro->p->v_kmh;
+    struct mpc_act_plan pl = {u_kmh < V ? MPC_ACT_HOLD : MPC_ACT_FREE, u_kmh < V ? u_kmh : V,
+                              hold_s, MPC_ACT_FREE};
+    mpc_rollouts_plan(ro, r, a, y_km, V, &pl);
 }
 
 /* Rollout r's column of the batch. */
@@ -147,7 +183,72 @@ static struct ctm_column column(const struct mpc_rollouts *ro, int r)
     return (struct ctm_column){ro->b.rho + r, ro->b.u_free + r, ro->n, ro->R};
 }
 
-/* The held actuators of rollout r impose their bottlenecks (fleet_impose). */
+/* The law's speeds for rollout r's actuators on MPC_ACT_LAW into
+ * ro->law_u (by their index in ro->law_index); their count. */
+static int law_speeds(struct mpc_rollouts *ro, int r)
+{
+    const struct params *p = ro->p;
+    const int R = ro->R;
+    int m = 0;
+    for (int a = 0; a < ro->A; a++) {
+        ptrdiff_t k = (ptrdiff_t)a * R + r;
+        if (ro->plan[k].mode != MPC_ACT_LAW || ro->enter_s[k] > ro->t_s)
+            continue;
+        ro->law_cav[m] =
+            (struct plant_cav){a, CAV_ACTUATOR, ro->y_km[k], ro->v_kmh[k], INFINITY, NAN};
+        ro->law_index[m++] = a;
+    }
+    if (m == 0)
+        return 0;
+    for (int i = 0; i < ro->n; i++)
+        ro->law_rho[i] = ro->b.rho[(ptrdiff_t)i * R + r];
+    const struct wave_set *ws = &ro->ws[r];
+    struct tracker *tr = ro->law_tr;
+    tr->n = 0;
+    for (int w = 0; w < ws->n && tr->n < TRACKER_MAX; w++) {
+        const struct wave_truth *wt = &ws->w[w];
+        if (wt->phase == WAVE_INSIDE)
+            tr->w[tr->n++] =
+                (struct tracked_wave){w,         wt->tail_cell, wt->head_cell,      wt->z_km,
+                                      wt->rho_c, wt->rho_d,     params_lambda_d(p), true};
+    }
+    struct controller_input in = {ro->law_cav, m, ro->law_rho, NULL, tr, 0.0, NULL};
+    controller_compute(p, &in, ro->law_u, ro->law_focus);
+    ro->law_calls++;
+    return m;
+}
+
+/* Each actuator's command of the step into ro->u_kmh (its plan; HOLDs
+ * that are over move on to their `then`). */
+static void commands(struct mpc_rollouts *ro, int r, double elapsed_s)
+{
+    const struct params *p = ro->p;
+    const int R = ro->R, n = ro->n;
+    for (int a = 0; a < ro->A; a++) {
+        struct mpc_act_plan *pl = &ro->plan[(ptrdiff_t)a * R + r];
+        if (ro->enter_s[(ptrdiff_t)a * R + r] > ro->t_s) {
+            ro->u_kmh[(ptrdiff_t)a * R + r] = p->v_kmh; /* not on the road yet */
+            continue;
+        }
+        if (pl->mode == MPC_ACT_HOLD) {
+            int ahead = ctm_cell_of(p, ro->y_km[(ptrdiff_t)a * R + r]) + 1;
+            if (ahead < n && ro->b.rho[(ptrdiff_t)ahead * R + r] > ro->jam_rho)
+                pl->until_s = elapsed_s;
+        }
+        if (elapsed_s >= pl->until_s - 1e-9) {
+            pl->mode = pl->then;
+            pl->until_s = INFINITY;
+        }
+        ro->u_kmh[(ptrdiff_t)a * R + r] = pl->mode == MPC_ACT_HOLD ? pl->u_kmh : p->v_kmh;
+    }
+    int m = law_speeds(ro, r);
+    for (int j = 0; j < m; j++) {
+        double u = ro->law_u[j];
+        ro->u_kmh[(ptrdiff_t)ro->law_index[j] * R + r] = u < p->v_kmh ? u : p->v_kmh;
+    }
+}
+
+/* The commanded actuators of rollout r impose their bottlenecks (fleet_impose). */
 static void impose_actuators(struct mpc_rollouts *ro, int r, const struct ctm_column *c)
 {
     const struct params *p = ro->p;
@@ -156,6 +257,7 @@ static void impose_actuators(struct mpc_rollouts *ro, int r, const struct ctm_co
         ptrdiff_t k = (ptrdiff_t)a * ro->R + r;
         double u = ro->u_kmh[k];
         int cell = ctm_cell_of(p, ro->y_km[k]);
+        /* as the observer: a command at or above the traffic's speed is none */
         ro->bottleneck[k] = u < p->v_kmh && u < ro->b.speed[(ptrdiff_t)cell * ro->R + r];
         if (!ro->bottleneck[k])
             continue;
@@ -165,9 +267,8 @@ static void impose_actuators(struct mpc_rollouts *ro, int r, const struct ctm_co
     }
 }
 
-/* Move rollout r's actuators after the step (fleet_move) and release the
- * ones whose hold is over or that met a jam; elapsed_s since t0. */
-static void move_actuators(struct mpc_rollouts *ro, int r, double elapsed_s)
+/* Move rollout r's actuators after the step (fleet_move). */
+static void move_actuators(struct mpc_rollouts *ro, int r)
 {
     const struct params *p = ro->p;
     const double T_h = p->step_s / 3600.0;
@@ -175,6 +276,11 @@ static void move_actuators(struct mpc_rollouts *ro, int r, double elapsed_s)
     double lead_y = INFINITY;
     for (int a = 0; a < ro->A; a++) {
         ptrdiff_t k = (ptrdiff_t)a * R + r;
+        if (ro->enter_s[k] > ro->t_s) { /* enters at x = 0 during this step */
+            if (ro->enter_s[k] <= ro->t_s + p->step_s)
+                ro->enter_s[k] = ro->t_s;
+            continue;
+        }
         int cell = ctm_cell_of(p, ro->y_km[k]);
         double v = ro->b.speed[(ptrdiff_t)cell * R + r];
         if (ro->bottleneck[k] && cell + 1 < n)
@@ -182,13 +288,8 @@ static void move_actuators(struct mpc_rollouts *ro, int r, double elapsed_s)
         v = min_of(v, ro->u_kmh[k]);
         double y = min_of(ro->y_km[k] + v * T_h, lead_y);
         lead_y = y;
+        ro->v_kmh[k] = (y - ro->y_km[k]) / T_h;
         ro->y_km[k] = y;
-        if (ro->u_kmh[k] >= p->v_kmh)
-            continue;
-        int ahead = ctm_cell_of(p, y) + 1;
-        if (elapsed_s >= ro->hold_s[k] ||
-            (ahead < n && ro->b.rho[(ptrdiff_t)ahead * R + r] > ro->jam_rho))
-            ro->u_kmh[k] = p->v_kmh;
     }
 }
 
@@ -212,6 +313,7 @@ static void rollouts_step(struct mpc_rollouts *ro, double t_s, double demand_veh
 {
     const struct params *p = ro->p;
     const int R = ro->R;
+    ro->t_s = t_s;
     for (int r = 0; r < R; r++) {
         struct ctm_column c = column(ro, r);
         ro->supply[r] = waves_begin_step_column(&ro->ws[r], p, &c, t_s);
@@ -221,13 +323,14 @@ static void rollouts_step(struct mpc_rollouts *ro, double t_s, double demand_veh
     for (int r = 0; r < R; r++) {
         struct ctm_column c = column(ro, r);
         waves_impose_column(&ro->ws[r], p, &c, ro->ref);
+        commands(ro, r, t_s - ro->t0_s);
         impose_actuators(ro, r, &c);
     }
     ctm_step_batch(&ro->b, p, demand_vehh, ro->supply);
     double t_next = t_s + p->step_s;
     for (int r = 0; r < R; r++) {
         struct ctm_column c = column(ro, r);
-        move_actuators(ro, r, t_next - ro->t0_s);
+        move_actuators(ro, r);
         waves_end_step_column(&ro->ws[r], p, &c, t_next);
     }
     count_vehicles(ro);

@@ -6,21 +6,24 @@
  * Every rollout starts from the same estimate at t0 (densities, queue, the
  * tracked waves) and differs in two things: its future (the waves that are
  * still to come from downstream, pending with their start, spill-back time
- * and rho_c) and its plan (for each of A actuators, a speed held from t0
- * until a time has passed or the actuator meets a jam).  The model is the
- * extended CTM of ctm.c and the waves of waves.c, on the columns of a
- * struct ctm_batch (the rollout index innermost), with the actuators moving
- * and acting as in fleet.c:
- *   - a held actuator slower than the traffic of its cell imposes the
+ * and rho_c) and its plan (for each of A actuators, what it does: see
+ * struct mpc_act_plan).  The model is the extended CTM of ctm.c and the
+ * waves of waves.c, on the columns of a struct ctm_batch (the rollout index
+ * innermost), with the actuators moving and acting as in fleet.c:
+ *   - a commanded actuator slower than the traffic of its cell imposes the
  *     moving bottleneck's profile (profile_bottleneck), as the observer and
  *     the CTM plant do;
  *   - it moves at the speed of its cell (of the cell ahead while it is a
- *     bottleneck), at most its held speed, and never passes the actuator
+ *     bottleneck), at most its command, and never passes the actuator
  *     ahead of it;
- *   - it is released (drives with the traffic, acts no more) when its hold
- *     time is over or the cell ahead of it is denser than jam_rho (it has
+ *   - an actuator on MPC_ACT_LAW gets the paper's law's speed of the step
+ *     (controller_compute on the rollout's own densities, its waves inside
+ *     as the tracked waves, and the actuators on the law as the CAVs; no
+ *     memory guards);
+ *   - a HOLD ends (the actuator goes on to its `then` mode) when its time
+ *     is over or the cell ahead of it is denser than jam_rho (it has
  *     reached a jam: waves_jam_threshold of the lowest rho_c of the
- *     scenario's wave process); released, it stays released.
+ *     scenario's wave process).
  * Inflow: demand_vehh at x = 0 for every rollout (the observer's q0-bar).
  * Each rollout's downstream end accepts V sigma, or less while one of its
  * waves spills back (waves_begin_step).
@@ -50,25 +53,47 @@
 #include "core/ctm.h"
 #include "core/params.h"
 #include "estimation/tracker.h"
+#include "plant/plant.h"
 #include "plant/waves.h"
+
+/* What one actuator does in a rollout. */
+enum mpc_act_mode { MPC_ACT_FREE, MPC_ACT_LAW, MPC_ACT_HOLD };
+
+struct mpc_act_plan {
+    enum mpc_act_mode mode; /* from t0                                      */
+    double u_kmh;           /* HOLD: the speed held                         */
+    double until_s;         /* mode lasts until t0 + until_s (INFINITY: all) */
+    enum mpc_act_mode then; /* after that (FREE or LAW)                     */
+};
 
 struct mpc_rollouts {
     const struct params *p;
     int R_max, A_max, n;
     int R, A;       /* this decision's rollouts and actuators       */
     double t0_s;    /* the time the rollouts start from             */
+    double t_s;     /* the time of the step being run               */
     double jam_rho; /* a held actuator meets a jam above this       */
     struct ctm_batch b;
-    double *supply;      /* [R_max] beyond x = l this step          */
-    double *veh;         /* [R_max] scratch: vehicles on the road   */
-    double *tts;         /* [R_max] veh h over the horizon          */
-    double *terminal;    /* [R_max] veh h, see above                */
-    struct wave_set *ws; /* [R_max] each rollout's waves            */
-    double *y_km;        /* [A_max * R_max] actuator a of r at [a * R + r] */
-    double *u_kmh;       /* [A_max * R_max] held speed (>= V: not held) */
-    double *hold_s;      /* [A_max * R_max] held until t0 + hold_s  */
-    bool *bottleneck;    /* [A_max * R_max] this step               */
-    double *ref;         /* [PROFILE_MAX] scratch                   */
+    double *supply;            /* [R_max] beyond x = l this step          */
+    double *veh;               /* [R_max] scratch: vehicles on the road   */
+    double *tts;               /* [R_max] veh h over the horizon          */
+    double *terminal;          /* [R_max] veh h, see above                */
+    struct wave_set *ws;       /* [R_max] each rollout's waves            */
+    double *y_km;              /* [A_max * R_max] actuator a of r at [a * R + r] */
+    double *v_kmh;             /* [A_max * R_max] its speed of the last step */
+    double *enter_s;           /* [A_max * R_max] enters at x = 0 then (-INFINITY: on the road) */
+    double *u_kmh;             /* [A_max * R_max] its command this step (>= V: none) */
+    struct mpc_act_plan *plan; /* [A_max * R_max]                   */
+    bool *bottleneck;          /* [A_max * R_max] this step               */
+    double *ref;               /* [PROFILE_MAX] scratch                   */
+    /* the law's scratch: one rollout at a time */
+    double *law_rho;           /* [n] the rollout's densities       */
+    struct plant_cav *law_cav; /* [A_max]                           */
+    int *law_index;            /* [A_max] the actuator of each      */
+    double *law_u;             /* [A_max]                           */
+    int *law_focus;            /* [A_max]                           */
+    struct tracker *law_tr;
+    int law_calls; /* controller_compute calls, all runs */
 };
 
 /* Room for R_max rollouts of A_max actuators on p's road.  CAV_OK or
@@ -93,9 +118,19 @@ void mpc_rollouts_begin(struct mpc_rollouts *ro, int R, int A, const double *rho
 void mpc_rollouts_add_wave(struct mpc_rollouts *ro, int r, double start_s, double spill_s,
                            double rho_c);
 
-/* Actuator a of rollout r at y_km holds u_kmh from t0 until t0 + hold_s
- * (or a jam); u_kmh >= V: it is not held.  Actuators are given downstream
- * first (a = 0 the downstream-most). */
+/* Actuator a of rollout r at y_km (speed v_kmh) follows plan.  Actuators
+ * are given downstream first (a = 0 the downstream-most); one not given
+ * is FREE. */
+void mpc_rollouts_plan(struct mpc_rollouts *ro, int r, int a, double y_km, double v_kmh,
+                       const struct mpc_act_plan *plan);
+
+/* Actuator a of rollout r enters at x = 0 at enter_s (absolute) and then
+ * follows plan (a future CAV: after every actuator on the road, in the
+ * order of arrival). */
+void mpc_rollouts_arrive(struct mpc_rollouts *ro, int r, int a, double enter_s,
+                         const struct mpc_act_plan *plan);
+
+/* Shorthand: a HOLD of u_kmh for hold_s, then FREE (u_kmh >= V: FREE). */
 void mpc_rollouts_hold(struct mpc_rollouts *ro, int r, int a, double y_km, double u_kmh,
                        double hold_s);
 

@@ -1,0 +1,347 @@
+/*
+ * mpc_plan.c - futures, plans and the harm rule of the predictive
+ * controller (see mpc_plan.h).
+ */
+#include "control/mpc_plan.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "util/numeric.h"
+
+/* A plan "beats" nobody by more than rounding: d < -MPC_TIE_VEH_H. */
+#define MPC_TIE_VEH_H 1e-6
+
+enum { STREAM_MPC = 21 };
+
+void mpc_config_default(struct mpc_config *c, const struct params *p)
+{
+    memset(c, 0, sizeof *c);
+    c->period_s = 10.0 * p->step_s;
+    c->horizon_s = 900.0;
+    c->futures = 16;
+    c->harm_rule = MPC_HARM_QUANTILE;
+    c->harm_level = 0.9;
+    c->n_hold = 3;
+    c->hold_kmh[0] = p->u_min_kmh;
+    c->hold_kmh[1] = p->u_min_kmh + (0.7 * p->v_kmh - p->u_min_kmh) / 2.0;
+    c->hold_kmh[2] = 0.7 * p->v_kmh;
+    c->n_later = 2;
+    c->later_s[0] = 120.0;
+    c->later_s[1] = 300.0;
+    c->max_actuators = 2;
+}
+
+uint64_t mpc_plan_rng_seed(uint64_t draw_seed)
+{
+    return draw_stream_seed(draw_seed, STREAM_MPC);
+}
+
+/* Insertion sort of x[0..n-1], ascending (n is small: the futures). */
+static void sort_small(double *x, int n)
+{
+    for (int i = 1; i < n; i++) {
+        double v = x[i];
+        int j = i;
+        while (j > 0 && x[j - 1] > v) {
+            x[j] = x[j - 1];
+            j--;
+        }
+        x[j] = v;
+    }
+}
+
+bool mpc_harm_ok(const double *d, int F, enum mpc_harm_rule rule, double level, double *scratch)
+{
+    if (F <= 0)
+        return false;
+    double sum = 0.0;
+    for (int f = 0; f < F; f++) {
+        scratch[f] = d[f];
+        sum += d[f];
+    }
+    if (rule == MPC_HARM_MEAN)
+        return sum / F < -MPC_TIE_VEH_H;
+    sort_small(scratch, F);
+    if (rule == MPC_HARM_QUANTILE) {
+        int k = (int)ceil(level * F - 1e-9);
+        k = k < 1 ? 1 : (k > F ? F : k);
+        return scratch[k - 1] < -MPC_TIE_VEH_H;
+    }
+    int m = (int)ceil((1.0 - level) * F - 1e-9); /* cvar: the worst m */
+    m = m < 1 ? 1 : (m > F ? F : m);
+    double worst = 0.0;
+    for (int f = F - m; f < F; f++)
+        worst += scratch[f];
+    return worst / m < -MPC_TIE_VEH_H;
+}
+
+/* C(n, m) a^m (1 - a)^(n - m). */
+static double seen_weight(int n, int m, double a)
+{
+    double c = 1.0;
+    for (int k = 1; k <= m; k++)
+        c *= (double)(n - m + k) / k;
+    return c * pow(a, m) * pow(1.0 - a, n - m);
+}
+
+/* The number of waves in all, given m seen by the fraction a of the start window. */
+static int sample_count(gsl_rng *rng, const struct params *p, int m, double a)
+{
+    int lo = m > p->waves_min ? m : p->waves_min;
+    if (lo > p->waves_max || a >= 1.0)
+        return m;
+    double w[PARAMS_MAX_WAVES + 1], total = 0.0;
+    for (int n = lo; n <= p->waves_max; n++)
+        total += w[n - lo] = seen_weight(n, m, a);
+    if (!(total > 0.0))
+        return m;
+    double u = gsl_rng_uniform(rng) * total;
+    for (int n = lo; n <= p->waves_max; n++) {
+        u -= w[n - lo];
+        if (u < 0.0)
+            return n;
+    }
+    return p->waves_max;
+}
+
+/* The actuators arriving in (t_s, t_s + horizon_s] (Poisson, rate p_a V / G). */
+static void sample_arrivals(gsl_rng *rng, const struct params *p, double t_s, double horizon_s,
+                            struct mpc_future *out)
+{
+    out->n_arr = 0;
+    if (!(p->gap_km > 0.0) || !(p->p_actuator > 0.0))
+        return;
+    double mean_gap_s = p->gap_km / (p->v_kmh * p->p_actuator) * 3600.0;
+    double t = t_s;
+    while (out->n_arr < MPC_MAX_ARRIVALS) {
+        t += -mean_gap_s * log(1.0 - gsl_rng_uniform(rng));
+        if (t > t_s + horizon_s)
+            break;
+        out->arr_s[out->n_arr++] = t;
+    }
+}
+
+void mpc_sample_future(gsl_rng *rng, const struct params *p, double t_s, int m_seen,
+                       double horizon_s, struct mpc_future *out)
+{
+    double window_s = p->wave_start_max_h * 3600.0;
+    double a = window_s > 0.0 ? min_of(1.0, max_of(0.0, t_s / window_s)) : 1.0;
+    int n = sample_count(rng, p, m_seen, a);
+    out->n = 0;
+    for (int k = m_seen; k < n && out->n < PARAMS_MAX_WAVES; k++) {
+        struct draw_wave *w = &out->w[out->n++];
+        w->start_s = t_s + (window_s - t_s) * gsl_rng_uniform(rng);
+        w->rho_c =
+            p->wave_rho_c_min + (p->wave_rho_c_max - p->wave_rho_c_min) * gsl_rng_uniform(rng);
+        w->spill_s = p->wave_spill_min_s +
+                     (p->wave_spill_max_s - p->wave_spill_min_s) * gsl_rng_uniform(rng);
+    }
+    sample_arrivals(rng, p, t_s, horizon_s, out);
+}
+
+void mpc_true_future(const struct draw *dr, double t_s, double horizon_s, struct mpc_future *out)
+{
+    out->n = 0;
+    for (int k = 0; k < dr->n_waves && out->n < PARAMS_MAX_WAVES; k++)
+        if (dr->wave[k].start_s + dr->wave[k].spill_s > t_s)
+            out->w[out->n++] = dr->wave[k];
+    out->n_arr = 0;
+    for (int j = 0; j < dr->n_cavs && out->n_arr < MPC_MAX_ARRIVALS; j++)
+        if (dr->cav[j].type == CAV_ACTUATOR && dr->cav[j].time_s > t_s &&
+            dr->cav[j].time_s <= t_s + horizon_s)
+            out->arr_s[out->n_arr++] = dr->cav[j].time_s;
+}
+
+int mpc_search_open(struct mpc_search *s, const struct params *p, const struct mpc_config *cfg)
+{
+    memset(s, 0, sizeof *s);
+    s->cfg = *cfg;
+    int F = cfg->futures > 0 ? cfg->futures : 1;
+    s->cfg.futures = F;
+    s->steps = (int)ceil(cfg->horizon_s / p->step_s - 1e-9);
+    int R = MPC_MAX_OPTIONS * F;
+    if (mpc_rollouts_open(&s->ro, p, R, MPC_MAX_ACTUATORS) != CAV_OK)
+        return CAV_ENOMEM;
+    s->none_score = malloc((size_t)F * sizeof(double));
+    s->score = malloc((size_t)R * sizeof(double));
+    s->diff = malloc((size_t)F * sizeof(double));
+    s->sorted = malloc((size_t)F * sizeof(double));
+    if (!s->none_score || !s->score || !s->diff || !s->sorted) {
+        mpc_search_close(s);
+        return CAV_ENOMEM;
+    }
+    return CAV_OK;
+}
+
+void mpc_search_close(struct mpc_search *s)
+{
+    mpc_rollouts_close(&s->ro);
+    free(s->none_score);
+    free(s->score);
+    free(s->diff);
+    free(s->sorted);
+    memset(s, 0, sizeof *s);
+}
+
+/* The options of one candidate into opt[]; their count. */
+static int options_of(const struct mpc_config *c, const struct params *p,
+                      const struct mpc_candidate *cand, struct mpc_act_plan *opt)
+{
+    const double V = p->v_kmh;
+    int K = 0;
+    opt[K++] = (struct mpc_act_plan){MPC_ACT_FREE, V, INFINITY, MPC_ACT_FREE};
+    opt[K++] = (struct mpc_act_plan){MPC_ACT_LAW, V, INFINITY, MPC_ACT_LAW};
+    for (int k = 0; k < c->n_hold; k++)
+        opt[K++] = (struct mpc_act_plan){MPC_ACT_HOLD, c->hold_kmh[k], INFINITY, MPC_ACT_LAW};
+    for (int j = 0; cand->u_law_kmh < V && j < c->n_later; j++)
+        opt[K++] =
+            (struct mpc_act_plan){MPC_ACT_HOLD, cand->u_law_kmh, c->later_s[j], MPC_ACT_FREE};
+    for (int j = 0; j < c->n_later; j++)
+        opt[K++] = (struct mpc_act_plan){MPC_ACT_FREE, V, c->later_s[j], MPC_ACT_LAW};
+    return K;
+}
+
+/* The futures' waves into rollouts base .. base + F - 1. */
+static void add_futures(struct mpc_rollouts *ro, int base, const struct mpc_future *fut, int F)
+{
+    for (int f = 0; f < F; f++)
+        for (int k = 0; k < fut[f].n; k++)
+            mpc_rollouts_add_wave(ro, base + f, fut[f].w[k].start_s, fut[f].w[k].spill_s,
+                                  fut[f].w[k].rho_c);
+}
+
+/* Score every rollout: tts + terminal into s->score. */
+static void take_scores(struct mpc_search *s, int R)
+{
+    for (int r = 0; r < R; r++)
+        s->score[r] = s->ro.tts[r] + s->ro.terminal[r];
+}
+
+static double mean_of(const double *x, int n)
+{
+    return n > 0 ? sum_of(x, n) / n : 0.0;
+}
+
+/* What a decision carries from one candidate's batch to the next. */
+struct decision {
+    const double *rho_hat;
+    const struct tracker *tr;
+    double t_s;
+    const struct mpc_candidate *act;
+    int A;
+    const struct mpc_future *fut;
+    int F;
+    struct mpc_act_plan cur[MPC_MAX_ACTUATORS];  /* the coordinate descent's plan */
+    struct mpc_act_plan best[MPC_MAX_ACTUATORS]; /* the best allowed plan so far  */
+    double best_mean;
+    bool arrivals_law; /* the actuators to come follow the law (not in nobody) */
+};
+
+static const struct mpc_act_plan law_plan = {MPC_ACT_LAW, 0.0, INFINITY, MPC_ACT_LAW};
+static const struct mpc_act_plan nobody_plan = {MPC_ACT_FREE, 0.0, INFINITY, MPC_ACT_FREE};
+
+/* The batch of actuator a's K options, the others at dc->cur (a < 0: the
+ * single plan dc->cur): K x F rollouts. */
+static void run_batch(struct mpc_search *s, struct decision *dc, int a,
+                      const struct mpc_act_plan *opt, int K)
+{
+    struct mpc_rollouts *ro = &s->ro;
+    int F = dc->F, n_arr = 0;
+    for (int f = 0; f < F; f++)
+        n_arr = dc->fut[f].n_arr > n_arr ? dc->fut[f].n_arr : n_arr;
+    if (dc->A + n_arr > MPC_MAX_ACTUATORS)
+        n_arr = MPC_MAX_ACTUATORS - dc->A;
+    mpc_rollouts_begin(ro, K * F, dc->A + n_arr, dc->rho_hat, 0.0, dc->tr, dc->t_s);
+    for (int k = 0; k < K; k++) {
+        add_futures(ro, k * F, dc->fut, F);
+        for (int f = 0; f < F; f++) {
+            int r = k * F + f;
+            for (int b = 0; b < dc->A; b++)
+                mpc_rollouts_plan(ro, r, b, dc->act[b].y_km, dc->act[b].v_kmh,
+                                  b == a ? &opt[k] : &dc->cur[b]);
+            for (int j = 0; j < dc->fut[f].n_arr && j < n_arr; j++)
+                mpc_rollouts_arrive(ro, r, dc->A + j, dc->fut[f].arr_s[j],
+                                    dc->arrivals_law ? &law_plan : &nobody_plan);
+        }
+    }
+    mpc_rollouts_run(ro, s->steps, ro->p->q0_vehh);
+    take_scores(s, K * F);
+}
+
+/* Candidate a's turn: score its options, keep the best allowed plan, move
+ * cur[a] to the option of least mean score.  Every plan but nobody
+ * commands someone (the law's actuators), so each is checked. */
+static void actuator_turn(struct mpc_search *s, struct decision *dc, int a)
+{
+    const struct params *p = s->ro.p;
+    struct mpc_act_plan opt[MPC_MAX_OPTIONS];
+    int K = options_of(&s->cfg, p, &dc->act[a], opt), F = dc->F;
+    run_batch(s, dc, a, opt, K);
+    int argmin = 0;
+    double min_mean = INFINITY;
+    for (int k = 0; k < K; k++) {
+        const double *sc = s->score + (ptrdiff_t)k * F;
+        double mean = mean_of(sc, F);
+        if (mean < min_mean)
+            min_mean = mean, argmin = k;
+        if (!(mean < dc->best_mean))
+            continue;
+        for (int f = 0; f < F; f++)
+            s->diff[f] = sc[f] - s->none_score[f];
+        if (!mpc_harm_ok(s->diff, F, s->cfg.harm_rule, s->cfg.harm_level, s->sorted))
+            continue;
+        dc->best_mean = mean;
+        for (int b = 0; b < dc->A; b++)
+            dc->best[b] = b == a ? opt[k] : dc->cur[b];
+    }
+    dc->cur[a] = opt[argmin];
+}
+
+double mpc_decide(struct mpc_search *s, const double *rho_hat, const struct tracker *tr, double t_s,
+                  const struct mpc_candidate *act, int A, const struct mpc_future *fut, int F,
+                  struct mpc_act_plan *choice)
+{
+    const struct params *p = s->ro.p;
+    const struct mpc_act_plan nobody = {MPC_ACT_FREE, p->v_kmh, INFINITY, MPC_ACT_FREE};
+    const struct mpc_act_plan law = {MPC_ACT_LAW, p->v_kmh, INFINITY, MPC_ACT_LAW};
+    A = A < MPC_MAX_ACTUATORS ? A : MPC_MAX_ACTUATORS;
+    F = F < s->cfg.futures ? F : s->cfg.futures;
+    for (int a = 0; a < A; a++)
+        choice[a] = nobody;
+    if (A <= 0 || F <= 0)
+        return 0.0;
+    struct decision dc = {rho_hat, tr, t_s, act, A, fut, F, {{0}}, {{0}}, 0.0, false};
+    for (int a = 0; a < A; a++)
+        dc.cur[a] = nobody;
+    run_batch(s, &dc, -1, NULL, 1); /* nobody commanded, per future */
+    for (int f = 0; f < F; f++)
+        s->none_score[f] = s->score[f];
+    dc.best_mean = mean_of(s->none_score, F);
+    double none_mean = dc.best_mean;
+    for (int a = 0; a < A; a++) {
+        dc.best[a] = nobody;
+        dc.cur[a] = law;
+    }
+    dc.arrivals_law = true;
+    int turns = 0;
+    for (int a = 0; a < A && turns < s->cfg.max_actuators; a++)
+        if (act[a].candidate) {
+            actuator_turn(s, &dc, a);
+            turns++;
+        }
+    if (turns == 0) { /* no candidate: the law alone, if it passes */
+        run_batch(s, &dc, -1, NULL, 1);
+        for (int f = 0; f < F; f++)
+            s->diff[f] = s->score[f] - s->none_score[f];
+        if (mean_of(s->score, F) < dc.best_mean &&
+            mpc_harm_ok(s->diff, F, s->cfg.harm_rule, s->cfg.harm_level, s->sorted))
+            for (int a = 0; a < A; a++)
+                dc.best[a] = law;
+    }
+    for (int a = 0; a < A; a++)
+        choice[a] = dc.best[a];
+    return none_mean - dc.best_mean;
+}

@@ -1,0 +1,150 @@
+/*
+ * mpc_plan.h - the decision of the predictive controller (controller_mpc.c):
+ * the futures it samples, the plans it tries, the harm rule.
+ *
+ * Futures.  A future is the set of waves still to come from downstream.
+ * mpc samples them from the scenario's own wave process (draw.c: the number
+ * of waves uniform in waves_min..waves_max, each start uniform in
+ * [0, wave_start_max_h], rho_c and the spill-back time uniform in their
+ * ranges), conditioned on what it has seen: with m waves seen by time t
+ * and a = t / wave_start_max_h, the number n >= m has the weight
+ * C(n, m) a^m (1 - a)^(n - m) (m of n uniform starts before t), and the
+ * n - m waves to come start uniform in [t, wave_start_max_h].  The
+ * actuators to come arrive as the draw's CAVs do: a Poisson process of
+ * rate V / G, each an actuator with probability p_a.  Its
+ * generator is its own (mpc_plan_rng_seed), never the draw's.  The oracle
+ * has one future instead: the draw's waves that have not entered yet and
+ * its actuators that arrive within the horizon.
+ *
+ * Plans.  Every actuator on the road is in the rollouts; those of the law
+ * run the paper's law inside each rollout (mpc_rollout.h).  For each of
+ * the candidate actuators (downstream first, at most max_actuators) an
+ * option:
+ *   NONE    released now, for the whole horizon;
+ *   LAW     the paper's law;
+ *   HOLD k  hold_kmh[k] until it meets a jam, then the law;
+ *   LATER j the law's command of the step held for later_s[j], then
+ *           released (it is the law's release, delayed);
+ *   WAIT j  released for later_s[j], then the law (control, delayed).
+ * The other actuators follow the law.  "Nobody" is every actuator released
+ * for the whole horizon.  The family grows with actuators one actuator at
+ * a time (coordinate descent): starting from every candidate on LAW, each
+ * candidate in turn, downstream first, gets the option of least mean score
+ * with the others at their current choice, all options scored on all
+ * futures at once (one batch of K x F rollouts, K options).  A decision
+ * costs one batch for "nobody" (F rollouts) and one per candidate.
+ *
+ * The harm rule ("does no harm by construction").  Each future f gives the
+ * paired difference d_f = S(plan, f) - S(nobody, f) of the scores (TTS over
+ * the horizon plus the terminal term, mpc_rollout.h), common random
+ * numbers: the same futures for every plan.  A plan that commands anyone
+ * is allowed only if
+ *   quantile: the level-quantile of d, d_(ceil(level F)) of the sorted
+ *             differences, is below 0 (it beats nobody on at least
+ *             ceil(level F) of the F futures);
+ *   cvar:     the mean of the worst ceil((1 - level) F) differences is
+ *             below 0 (it wins even on average over its worst futures);
+ *   mean:     the mean difference is below 0.
+ * Of the plans scored in a decision, the allowed one of least mean score
+ * is applied; "nobody" is always allowed.
+ */
+#ifndef CAVSIM_MPC_PLAN_H
+#define CAVSIM_MPC_PLAN_H
+
+#include <gsl/gsl_rng.h>
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "control/mpc_rollout.h"
+#include "core/draw.h"
+#include "core/params.h"
+
+#define MPC_MAX_HOLDS 4
+#define MPC_MAX_LATER 4
+#define MPC_MAX_OPTIONS (2 + MPC_MAX_HOLDS + 2 * MPC_MAX_LATER)
+#define MPC_MAX_ACTUATORS 32 /* on the road in a rollout; more downstream are left out */
+#define MPC_MAX_FUTURES 256
+
+enum mpc_harm_rule { MPC_HARM_QUANTILE, MPC_HARM_CVAR, MPC_HARM_MEAN };
+
+/* What a decision is made with (the controller's keys). */
+struct mpc_config {
+    double period_s;  /* decide every period_s (and when the law takes a new actuator) */
+    double horizon_s; /* rollouts run this far ahead                              */
+    int futures;      /* F sampled futures per decision (the oracle: 1)            */
+    enum mpc_harm_rule harm_rule;
+    double harm_level; /* in (0, 1]                                              */
+    int n_hold;
+    double hold_kmh[MPC_MAX_HOLDS];
+    int n_later;
+    double later_s[MPC_MAX_LATER];
+    int max_actuators; /* candidates per decision, downstream first (<= 8)      */
+};
+
+/* The defaults (docs/MODEL.md section 16 gives the reasons). */
+void mpc_config_default(struct mpc_config *c, const struct params *p);
+
+/* Whether the plan with paired differences d[0..F-1] is allowed (see
+ * above); scratch holds F doubles (sorted there). */
+bool mpc_harm_ok(const double *d, int F, enum mpc_harm_rule rule, double level, double *scratch);
+
+/* One future: the waves to come and the actuators that will enter at
+ * x = 0 within the horizon (they follow the law in every plan but
+ * nobody), absolute times. */
+#define MPC_MAX_ARRIVALS 24
+struct mpc_future {
+    int n;
+    struct draw_wave w[PARAMS_MAX_WAVES];
+    int n_arr;
+    double arr_s[MPC_MAX_ARRIVALS];
+};
+
+/* The seed of mpc's own generator for the draw made from seed: the draw's
+ * stream 21 (draw.h: the modules' streams are 16 on; 16-18 the channel,
+ * 19 the EnKF, 20 the ramp detectors). */
+uint64_t mpc_plan_rng_seed(uint64_t draw_seed);
+
+/* A future sampled from p's processes given m waves seen by t_s, with the
+ * arrivals over horizon_s. */
+void mpc_sample_future(gsl_rng *rng, const struct params *p, double t_s, int m_seen,
+                       double horizon_s, struct mpc_future *out);
+
+/* The oracle's future: dr's waves that have not entered by t_s, its
+ * actuators arriving in (t_s, t_s + horizon_s]. */
+void mpc_true_future(const struct draw *dr, double t_s, double horizon_s, struct mpc_future *out);
+
+/* An actuator on the road at a decision (downstream first). */
+struct mpc_candidate {
+    double y_km, v_kmh;
+    double u_law_kmh; /* the law's command this step (>= V: none)   */
+    bool candidate;   /* its options are tried; else it follows LAW */
+};
+
+/* The search's memory, allocated once (mpc_search_open). */
+struct mpc_search {
+    struct mpc_config cfg;
+    struct mpc_rollouts ro;
+    double *none_score; /* [F] nobody commanded, per future     */
+    double *score;      /* [K F] this batch's                    */
+    double *diff;       /* [F] scratch                           */
+    double *sorted;     /* [F] scratch                           */
+    int steps;          /* horizon in steps                      */
+    double decision_s;  /* wall time of the last decision, s     */
+};
+
+int mpc_search_open(struct mpc_search *s, const struct params *p, const struct mpc_config *cfg);
+void mpc_search_close(struct mpc_search *s);
+
+/*
+ * One decision at t_s from the estimate rho_hat and the tracked waves tr:
+ * the actuators act[0..A-1] (downstream first, A <= MPC_MAX_ACTUATORS),
+ * the options of the candidates among them scored on fut[0..F-1]; the plan
+ * of each (until_s relative to t_s) into choice[A]: every one FREE when no
+ * plan that commands anyone passes the harm rule.  Returns the mean score
+ * advantage of the applied plan over nobody, veh h (0 for nobody).
+ */
+double mpc_decide(struct mpc_search *s, const double *rho_hat, const struct tracker *tr, double t_s,
+                  const struct mpc_candidate *act, int A, const struct mpc_future *fut, int F,
+                  struct mpc_act_plan *choice);
+
+#endif
