@@ -5,7 +5,6 @@
 #include "control/mpc_plan.h"
 
 #include <math.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
