@@ -24,6 +24,7 @@
  */
 #include <gsl/gsl_rng.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -75,9 +76,42 @@ static void mpc_close(void *state)
     free(st);
 }
 
-static int open_as(const struct params *p, const struct draw *dr, bool oracle, void **state,
-                   struct diag *d)
+/* The block of mpc's keys (the oracle reads mpc's: the same search). */
+struct mpc_params {
+    double period_s, horizon_s;
+    int futures, harm_rule;
+    double harm_level;
+    double hold_kmh[3];
+    double later_s[2];
+    int max_actuators;
+};
+
+/* The decision's configuration from the block: a hold or a delay of 0 is
+ * left out of the family. */
+static void config_of(const struct mpc_params *q, bool oracle, struct mpc_config *c)
 {
+    memset(c, 0, sizeof *c);
+    c->period_s = q->period_s;
+    c->horizon_s = q->horizon_s;
+    c->futures = oracle ? 1 : q->futures;
+    c->harm_rule = (enum mpc_harm_rule)q->harm_rule;
+    c->harm_level = q->harm_level;
+    for (int k = 0; k < 3; k++)
+        if (q->hold_kmh[k] > 0.0)
+            c->hold_kmh[c->n_hold++] = q->hold_kmh[k];
+    for (int k = 0; k < 2; k++)
+        if (q->later_s[k] > 0.0)
+            c->later_s[c->n_later++] = q->later_s[k];
+    c->max_actuators = q->max_actuators;
+}
+
+static int open_as(const struct params *p, const void *block, const struct draw *dr, bool oracle,
+                   void **state, struct diag *d)
+{
+    if (!block)
+        return diag_set(d, CAV_EINVAL, NULL, 0, "controller",
+                        "controller '%s': the parameters hold no block for mpc's keys",
+                        oracle ? "oracle" : "mpc");
     int n = dr->n_cavs > 0 ? dr->n_cavs : 1;
     struct mpc_state *st = calloc(1, sizeof *st + (size_t)n * sizeof st->ex[0]);
     *state = NULL;
@@ -90,10 +124,8 @@ static int open_as(const struct params *p, const struct draw *dr, bool oracle, v
     st->last_id = -1;
     st->jam_rho = waves_jam_threshold(p, p->wave_rho_c_min);
     struct mpc_config cfg;
-    mpc_config_default(&cfg, p);
-    if (oracle)
-        cfg.futures = 1;
-    int rc = controller_paper_ops.open(p, dr, &st->law, d);
+    config_of(block, oracle, &cfg);
+    int rc = controller_paper_ops.open(&controller_paper_ops, p, NULL, dr, &st->law, d);
     if (rc != CAV_OK) {
         free(st);
         return rc;
@@ -115,14 +147,18 @@ static int open_as(const struct params *p, const struct draw *dr, bool oracle, v
     return CAV_OK;
 }
 
-static int mpc_open(const struct params *p, const struct draw *dr, void **state, struct diag *d)
+static int mpc_open(const struct controller_ops *self, const struct params *p, const void *block,
+                    const struct draw *dr, void **state, struct diag *d)
 {
-    return open_as(p, dr, false, state, d);
+    (void)self;
+    return open_as(p, block, dr, false, state, d);
 }
 
-static int oracle_open(const struct params *p, const struct draw *dr, void **state, struct diag *d)
+static int oracle_open(const struct controller_ops *self, const struct params *p, const void *block,
+                       const struct draw *dr, void **state, struct diag *d)
 {
-    return open_as(p, dr, true, state, d);
+    (void)self, (void)block; /* no keys of its own: mpc's */
+    return open_as(p, controller_block(p, &controller_mpc_ops), dr, true, state, d);
 }
 
 /* The tracked waves first seen this step that are waves of their own. */
@@ -259,8 +295,56 @@ static int mpc_step(void *state, const struct controller_input *in, double *u_km
     return commanded;
 }
 
+/* A hold speed must be below V (0: none). */
+static int mpc_check(const struct controller_ops *self, const struct params *p, const void *block,
+                     struct diag *d)
+{
+    (void)self;
+    static const char *const hold_key[3] = {"mpc_hold1_kmh", "mpc_hold2_kmh", "mpc_hold3_kmh"};
+    const struct mpc_params *q = block;
+    for (int k = 0; k < 3; k++)
+        if (!(q->hold_kmh[k] < p->v_kmh))
+            return diag_set(d, CAV_EINVAL, NULL, 0, hold_key[k],
+                            "%s (%g) must be below V (%g km/h; 0: no such hold)", hold_key[k],
+                            q->hold_kmh[k], p->v_kmh);
+    return CAV_OK;
+}
+
+#define MPC_D(field) CONTROLLER_KEY_DOUBLE, offsetof(struct mpc_params, field)
+#define MPC_I(field) CONTROLLER_KEY_INT, offsetof(struct mpc_params, field)
+
+/* docs/MODEL.md section 16 gives the reasons for the defaults */
+static const struct controller_key mpc_keys[] = {
+    {"period_s", "mpc_period_s", MPC_D(period_s), 36.0, 0, 3600, CONTROLLER_KEY_MIN_OPEN, "s",
+     "mpc: time between decisions (and at once when the law's set changes), s"},
+    {"horizon_s", "mpc_horizon_s", MPC_D(horizon_s), 900.0, 0, 7200, CONTROLLER_KEY_MIN_OPEN, "s",
+     "mpc: how far each rollout runs the CTM ahead, s"},
+    {"futures", "mpc_futures", MPC_I(futures), 16, 1, MPC_MAX_FUTURES, 0, "",
+     "mpc: futures of the wave process sampled per decision (the oracle: 1, the draw's)"},
+    {"harm_rule", "mpc_harm_rule", MPC_I(harm_rule), 0, 0, 2, 0, "",
+     "mpc: the harm rule against nobody: 0 quantile, 1 cvar, 2 mean of the paired differences"},
+    {"harm_level", "mpc_harm_level", MPC_D(harm_level), 0.9, 0, 1, CONTROLLER_KEY_MIN_OPEN, "",
+     "mpc: the harm rule's level (quantile: the share of futures a plan must win)"},
+    {"hold1_kmh", "mpc_hold1_kmh", MPC_D(hold_kmh[0]), 30.0, 0, INFINITY, 0, "km/h",
+     "mpc: first hold speed of the plan family, km/h (0: none)"},
+    {"hold2_kmh", "mpc_hold2_kmh", MPC_D(hold_kmh[1]), 50.0, 0, INFINITY, 0, "km/h",
+     "mpc: second hold speed, km/h (0: none)"},
+    {"hold3_kmh", "mpc_hold3_kmh", MPC_D(hold_kmh[2]), 70.0, 0, INFINITY, 0, "km/h",
+     "mpc: third hold speed, km/h (0: none)"},
+    {"later1_s", "mpc_later1_s", MPC_D(later_s[0]), 120.0, 0, 3600, 0, "s",
+     "mpc: first delay of the release-later and control-later options, s (0: none)"},
+    {"later2_s", "mpc_later2_s", MPC_D(later_s[1]), 300.0, 0, 3600, 0, "s",
+     "mpc: second delay, s (0: none)"},
+    {"max_actuators", "mpc_max_actuators", MPC_I(max_actuators), 2, 1, 8, 0, "",
+     "mpc: candidate actuators whose options are tried per decision, downstream first"},
+};
+
 const struct controller_ops controller_mpc_ops = {
     .name = "mpc",
+    .keys = mpc_keys,
+    .n_keys = (int)(sizeof mpc_keys / sizeof mpc_keys[0]),
+    .block_size = sizeof(struct mpc_params),
+    .check = mpc_check,
     .open = mpc_open,
     .step = mpc_step,
     .close = mpc_close,

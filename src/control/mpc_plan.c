@@ -15,24 +15,6 @@
 
 enum { STREAM_MPC = 21 };
 
-void mpc_config_default(struct mpc_config *c, const struct params *p)
-{
-    memset(c, 0, sizeof *c);
-    c->period_s = 10.0 * p->step_s;
-    c->horizon_s = 900.0;
-    c->futures = 16;
-    c->harm_rule = MPC_HARM_QUANTILE;
-    c->harm_level = 0.9;
-    c->n_hold = 3;
-    c->hold_kmh[0] = p->u_min_kmh;
-    c->hold_kmh[1] = p->u_min_kmh + (0.7 * p->v_kmh - p->u_min_kmh) / 2.0;
-    c->hold_kmh[2] = 0.7 * p->v_kmh;
-    c->n_later = 2;
-    c->later_s[0] = 120.0;
-    c->later_s[1] = 300.0;
-    c->max_actuators = 2;
-}
-
 uint64_t mpc_plan_rng_seed(uint64_t draw_seed)
 {
     return draw_stream_seed(draw_seed, STREAM_MPC);

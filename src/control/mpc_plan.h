@@ -81,9 +81,6 @@ struct mpc_config {
     int max_actuators; /* candidates per decision, downstream first (<= 8)      */
 };
 
-/* The defaults (docs/MODEL.md section 16 gives the reasons). */
-void mpc_config_default(struct mpc_config *c, const struct params *p);
-
 /* Whether the plan with paired differences d[0..F-1] is allowed (see
  * above); scratch holds F doubles (sorted there). */
 bool mpc_harm_ok(const double *d, int F, enum mpc_harm_rule rule, double level, double *scratch);
