@@ -1,0 +1,208 @@
+/*
+ * test_mpc_plan.c - the predictive controller's decision: the harm rule on
+ * differences made by hand, the futures against the scenario's wave
+ * process, and decisions whose best plan is known by hand (on a free road
+ * free flow is the least TTS: nobody, whatever the plan family).
+ */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "testutil.h"
+
+#include "control/mpc_plan.h"
+
+static void quiet_params(struct params *p, double q)
+{
+    params_default(p);
+    p->inflow_spread = 0.0;
+    p->rho0_spread = 0.0;
+    p->q0_vehh = q;
+    struct diag d;
+    assert_int_equal(params_check(p, &d), CAV_OK);
+}
+
+static void config(struct mpc_config *c, int futures, enum mpc_harm_rule rule, double level)
+{
+    memset(c, 0, sizeof *c);
+    c->period_s = 36.0;
+    c->horizon_s = 600.0;
+    c->futures = futures;
+    c->harm_rule = rule;
+    c->harm_level = level;
+    c->n_hold = 3;
+    c->hold_kmh[0] = 30.0, c->hold_kmh[1] = 50.0, c->hold_kmh[2] = 70.0;
+    c->n_later = 2;
+    c->later_s[0] = 120.0, c->later_s[1] = 300.0;
+    c->max_actuators = 2;
+}
+
+/* d = (-1, -1, -1, +2): it wins on 3 of 4 futures, loses 2 on one.
+ *   quantile 0.9: d_(ceil 3.6 = 4) = +2: refused; 0.75: d_(3) = -1: allowed;
+ *   mean -0.25: allowed;
+ *   cvar 0.75: the worst ceil(0.25 * 4) = 1: +2: refused; cvar 0.5: the
+ *   worst 2: (-1 + 2) / 2 = 0.5: refused; all -1: allowed. */
+static void harm_rule_by_hand(void **state)
+{
+    (void)state;
+    const double d[4] = {-1.0, 2.0, -1.0, -1.0}, win[4] = {-1.0, -1.0, -1.0, -1.0};
+    double scratch[4];
+    assert_false(mpc_harm_ok(d, 4, MPC_HARM_QUANTILE, 0.9, scratch));
+    assert_true(mpc_harm_ok(d, 4, MPC_HARM_QUANTILE, 0.75, scratch));
+    assert_true(mpc_harm_ok(d, 4, MPC_HARM_MEAN, 0.9, scratch));
+    assert_false(mpc_harm_ok(d, 4, MPC_HARM_CVAR, 0.75, scratch));
+    assert_false(mpc_harm_ok(d, 4, MPC_HARM_CVAR, 0.5, scratch));
+    assert_true(mpc_harm_ok(win, 4, MPC_HARM_CVAR, 0.75, scratch));
+    const double tie[2] = {0.0, -1.0}; /* a plan equal to nobody on one future */
+    assert_false(mpc_harm_ok(tie, 2, MPC_HARM_QUANTILE, 1.0, scratch));
+    assert_true(mpc_harm_ok(tie, 2, MPC_HARM_QUANTILE, 0.5, scratch));
+}
+
+/* The futures follow the process: with the start window over (a = 1) or m
+ * >= waves_max nothing more comes; otherwise every wave to come starts in
+ * [t, wave_start_max_h], with rho_c and the spill-back in their ranges, at
+ * most waves_max - m of them; the same seed gives the same futures. */
+static void futures_follow_the_process(void **state)
+{
+    (void)state;
+    struct params p;
+    quiet_params(&p, 3000.0);
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937), *again = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, (unsigned long)mpc_plan_rng_seed(7));
+    gsl_rng_set(again, (unsigned long)mpc_plan_rng_seed(7));
+    double window = p.wave_start_max_h * 3600.0;
+    struct mpc_future f, g;
+    mpc_sample_future(rng, &p, window + 1.0, 0, 900.0, &f);
+    assert_int_equal(f.n, 0);
+    mpc_sample_future(rng, &p, 100.0, p.waves_max, 900.0, &f);
+    assert_int_equal(f.n, 0);
+    mpc_sample_future(again, &p, window + 1.0, 0, 900.0, &g); /* keep in step */
+    mpc_sample_future(again, &p, 100.0, p.waves_max, 900.0, &g);
+    int some = 0;
+    for (int k = 0; k < 200; k++) {
+        double t = 10.0 * k;
+        mpc_sample_future(rng, &p, t, 1, 900.0, &f);
+        mpc_sample_future(again, &p, t, 1, 900.0, &g);
+        assert_true(f.n <= p.waves_max - 1);
+        some += f.n;
+        for (int w = 0; w < f.n; w++) {
+            assert_true(f.w[w].start_s >= t && f.w[w].start_s <= window);
+            assert_true(f.w[w].rho_c >= p.wave_rho_c_min && f.w[w].rho_c <= p.wave_rho_c_max);
+            assert_true(f.w[w].spill_s >= p.wave_spill_min_s &&
+                        f.w[w].spill_s <= p.wave_spill_max_s);
+        }
+        for (int j = 0; j < f.n_arr; j++)
+            assert_true(f.arr_s[j] > t && f.arr_s[j] <= t + 900.0);
+        assert_int_equal(f.n, g.n);
+        assert_int_equal(f.n_arr, g.n_arr);
+    }
+    assert_true(some > 0);
+    gsl_rng_free(rng);
+    gsl_rng_free(again);
+}
+
+/* The oracle's future of a draw with one wave: the wave while it has not
+ * entered (start + spill > t), nothing after; its actuators arriving within
+ * the horizon. */
+static void oracle_future_of_one_wave(void **state)
+{
+    (void)state;
+    struct params p;
+    quiet_params(&p, 3000.0);
+    struct draw dr;
+    assert_int_equal(draw_make(&dr, &p, 3), CAV_OK);
+    dr.n_waves = 1;
+    dr.wave[0] = (struct draw_wave){600.0, 40.0, 110.0};
+    struct mpc_future f;
+    mpc_true_future(&dr, 100.0, 900.0, &f);
+    assert_int_equal(f.n, 1);
+    assert_near(f.w[0].start_s, 600.0, 1e-12);
+    mpc_true_future(&dr, 639.0, 900.0, &f); /* spilling: still to come */
+    assert_int_equal(f.n, 1);
+    mpc_true_future(&dr, 640.0, 900.0, &f); /* entered: the tracker's now */
+    assert_int_equal(f.n, 0);
+    int expect = 0;
+    for (int j = 0; j < dr.n_cavs; j++)
+        expect += dr.cav[j].type == CAV_ACTUATOR && dr.cav[j].time_s > 640.0 &&
+                  dr.cav[j].time_s <= 1540.0;
+    assert_int_equal(f.n_arr, expect);
+    assert_true(expect > 0);
+    draw_release(&dr);
+}
+
+/* A free road (rho = q/V, inflow q < V sigma, no wave tracked): every
+ * vehicle already drives at V, so nobody is the least TTS of any plan and
+ * every plan that holds someone loses on every future.  The decision is
+ * nobody for each actuator, with no advantage, whatever the rule; with the
+ * mean rule too, since a hold loses on average. */
+static void free_road_decides_nobody(void **state)
+{
+    (void)state;
+    struct params p;
+    quiet_params(&p, 2800.0);
+    double rho[PARAMS_MAX_CELLS];
+    for (int i = 0; i < p.n_cells; i++)
+        rho[i] = p.q0_vehh / p.v_kmh;
+    const enum mpc_harm_rule rules[3] = {MPC_HARM_QUANTILE, MPC_HARM_CVAR, MPC_HARM_MEAN};
+    for (int c = 0; c < 3; c++) {
+        struct mpc_config cfg;
+        config(&cfg, 2, rules[c], 0.9);
+        struct mpc_search s;
+        assert_int_equal(mpc_search_open(&s, &p, &cfg), CAV_OK);
+        struct mpc_future fut[2] = {{0}, {0}}; /* no wave in either */
+        struct mpc_candidate act[2] = {{3.0, p.v_kmh, 40.0, true}, {1.0, p.v_kmh, 35.0, true}};
+        struct mpc_act_plan choice[2];
+        double gain = mpc_decide(&s, rho, NULL, 100.0, act, 2, fut, 2, choice);
+        assert_near(gain, 0.0, 1e-12);
+        for (int a = 0; a < 2; a++)
+            assert_int_equal(choice[a].mode, MPC_ACT_FREE);
+        assert_int_equal(choice[0].then, MPC_ACT_FREE);
+        mpc_search_close(&s);
+    }
+}
+
+/* A plan that wins big on one constructed future and loses on another is
+ * refused by the quantile rule: future 0 has no wave (any hold loses:
+ * free flow is least), so max_f d_f > 0 for every commanding plan and
+ * d_(ceil(0.9 * 2)) = d_(2) > 0; nobody is applied whatever future 1 holds
+ * (a wave entering at once, rho_c 120: control could pay there). */
+static void harm_rule_refuses_a_plan_that_loses_on_a_future(void **state)
+{
+    (void)state;
+    struct params p;
+    quiet_params(&p, 3400.0);
+    double rho[PARAMS_MAX_CELLS];
+    for (int i = 0; i < p.n_cells; i++)
+        rho[i] = p.q0_vehh / p.v_kmh;
+    struct mpc_config cfg;
+    config(&cfg, 2, MPC_HARM_QUANTILE, 0.9);
+    struct mpc_search s;
+    assert_int_equal(mpc_search_open(&s, &p, &cfg), CAV_OK);
+    struct mpc_future fut[2] = {{0}, {0}};
+    fut[1].n = 1;
+    fut[1].w[0] = (struct draw_wave){100.0, 60.0, 120.0};
+    struct mpc_candidate act[1] = {{2.5, p.v_kmh, 40.0, true}};
+    struct mpc_act_plan choice[1];
+    mpc_decide(&s, rho, NULL, 100.0, act, 1, fut, 2, choice);
+    assert_int_equal(choice[0].mode, MPC_ACT_FREE);
+    assert_int_equal(choice[0].then, MPC_ACT_FREE);
+    mpc_search_close(&s);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(harm_rule_by_hand),
+        cmocka_unit_test(futures_follow_the_process),
+        cmocka_unit_test(oracle_future_of_one_wave),
+        cmocka_unit_test(free_road_decides_nobody),
+        cmocka_unit_test(harm_rule_refuses_a_plan_that_loses_on_a_future),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
