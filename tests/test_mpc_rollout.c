@@ -77,7 +77,7 @@ static void rollout_is_the_plant(void **state)
     const int horizons[] = {20, 150, 400};
     for (int h = 0; h < 3; h++) {
         struct plant pl;
-        assert_int_equal(plant_ctm_open(NULL, &p, &dr, &pl, NULL), CAV_OK);
+        assert_int_equal(plant_ctm_open(NULL, &p, &dr, NULL, &pl, NULL), CAV_OK);
         const struct plant_ctm *pc = pl.impl;
         mpc_rollouts_begin(&ro, 3, 0, dr.rho0, 0.0, NULL, 0.0);
         for (int r = 0; r < 3; r++)

@@ -1,5 +1,13 @@
 /*
  * run_output.c - the files of one run directory (see run_output.h).
+ *
+ * Its divisions, in order:
+ *   the per-step tables   their headers and the rows the step sink
+ *                         (experiment.h) hands over, with the output limit
+ *   the run directory     the four tables opened and closed
+ *   the run record        params.ini's #@run lines, written and read back
+ *   the output directory  DIR written into a temporary and swapped in whole
+ *   the temporaries' locks
  */
 #define _DEFAULT_SOURCE   /* mkdir modes on older libcs */
 #define _XOPEN_SOURCE 700 /* nftw */
@@ -21,6 +29,8 @@
 #include "util/diag.h"
 #include "util/safefile.h"
 #include "util/version.h"
+#include "estimation/tracker.h"
+#include "plant/plant_registry.h"
 
 static const char *const table_name[4] = {"density.csv", "estimate.csv", "cavs.csv", "waves.csv"};
 static const char *const density_cols[] = {"t_s", "cell", "rho_veh_per_km", NULL};
@@ -39,6 +49,110 @@ static int join(char *out, size_t size, const char *dir, const char *name, struc
         return diag_set(d, CAV_EIO, dir, 0, NULL, "path too long");
     return CAV_OK;
 }
+
+/* ---- the per-step tables: their rows, from the step sink ---- */
+
+static void write_cells(struct csv_writer *w, double t_s, const double *rho, int n)
+{
+    for (int i = 0; i < n; i++) {
+        csv_field_num(w, t_s, 10);
+        csv_field_int(w, i);
+        csv_field_num(w, rho[i], 10);
+        csv_row_end(w);
+    }
+}
+
+static void write_cavs(struct csv_writer *w, double t_s, const struct plant_view *v,
+                       const double *u, const bool *sensing)
+{
+    for (int k = 0; k < v->n_cavs; k++) {
+        csv_field_num(w, t_s, 10);
+        csv_field_int(w, v->cavs[k].id);
+        csv_field_str(w, cav_type_name(v->cavs[k].type));
+        csv_field_num(w, v->cavs[k].y_km, 10);
+        csv_field_num(w, v->cavs[k].v_kmh, 10);
+        csv_field_num(w, u[k], 10);
+        csv_field_int(w, sensing[k]);
+        csv_row_end(w);
+    }
+}
+
+static void write_wave(struct csv_writer *w, double t_s, int id, int tail, int head, double z_km,
+                       double rho_c, const char *source)
+{
+    csv_field_num(w, t_s, 10);
+    csv_field_int(w, id);
+    csv_field_int(w, tail);
+    csv_field_int(w, head);
+    csv_field_num(w, z_km, 10);
+    csv_field_num(w, rho_c, 10);
+    csv_field_str(w, source);
+    csv_row_end(w);
+}
+
+static void write_waves(struct csv_writer *w, double t_s, const struct plant_view *v,
+                        const struct tracker *tr)
+{
+    for (int k = 0; k < v->n_waves; k++)
+        write_wave(w, t_s, v->waves[k].id, v->waves[k].tail_cell, v->waves[k].head_cell,
+                   v->waves[k].head_km, v->waves[k].rho_c, "plant");
+    for (int k = 0; k < tr->n; k++)
+        write_wave(w, t_s, tr->w[k].id, tr->w[k].tail_cell, tr->w[k].head_cell, tr->w[k].z_km,
+                   tr->w[k].rho_c, "tracker");
+}
+
+/* The second guard of max_output_mb (the first, run_output_check_size,
+ * refuses a run whose size must pass it): after a step's rows, the tables
+ * together against the limit.  Only whole rows are ever written, so a run
+ * stopped here leaves whole rows.  CAV_OK, or CAV_EIO naming the largest
+ * table. */
+static int output_guard(const struct run_outputs *out, const struct params *p, double t_s,
+                        struct diag *d)
+{
+    struct csv_writer *const w[4] = {out->density, out->estimate, out->cavs, out->waves};
+    double total = 0.0, most = -1.0;
+    const char *largest = NULL;
+    for (int k = 0; k < 4; k++) {
+        long pos = w[k] && w[k]->f ? ftell(w[k]->f) : -1;
+        if (pos < 0)
+            continue;
+        total += (double)pos;
+        if ((double)pos > most) {
+            most = (double)pos;
+            largest = w[k]->path;
+        }
+    }
+    if (total <= p->max_output_mb * 1e6)
+        return CAV_OK;
+    return diag_set(d, CAV_EIO, largest, 0, "max_output_mb",
+                    "the run's tables passed the output limit of %g MB at t = %g s: stopped, "
+                    "whole rows kept (--set max_output_mb=N to allow more)",
+                    p->max_output_mb, t_s);
+}
+
+/* The sink of run_outputs_sink: the step's rows of the tables asked for,
+ * then the size limit. */
+static int outputs_step(void *ctx, const struct params *p, const struct step_record *r,
+                        struct diag *d)
+{
+    const struct run_outputs *out = ctx;
+    if (out->density)
+        write_cells(out->density, r->t_s, r->v->rho, r->v->n_cells);
+    if (out->estimate)
+        write_cells(out->estimate, r->t_s, r->rho_hat, r->v->n_cells);
+    if (out->cavs)
+        write_cavs(out->cavs, r->t_s, r->v, r->u_kmh, r->sensing);
+    if (out->waves)
+        write_waves(out->waves, r->t_s, r->v, r->tr);
+    return output_guard(out, p, r->t_s, d);
+}
+
+struct step_sink run_outputs_sink(struct run_outputs *o)
+{
+    return (struct step_sink){outputs_step, o};
+}
+
+/* ---- the run directory ---- */
 
 int run_dir_open(struct run_dir *rd, const char *dir, struct diag *d)
 {
@@ -72,6 +186,7 @@ int run_dir_open(struct run_dir *rd, const char *dir, struct diag *d)
     rd->out.estimate = &rd->w[1];
     rd->out.cavs = &rd->w[2];
     rd->out.waves = &rd->w[3];
+    rd->sink = run_outputs_sink(&rd->out);
     return CAV_OK;
 fail:
     for (int k = 0; k < rd->n_open; k++)
@@ -231,11 +346,51 @@ int run_output_write_summary(const char *dir, const struct run_summary *s, struc
     return csv_writer_close(&w, d);
 }
 
+void run_record_fill(struct run_record *rec, const char *case_name, const char *plant, int n,
+                     const char *const *keys, const char *const *values)
+{
+    memset(rec, 0, sizeof *rec);
+    snprintf(rec->case_name, sizeof rec->case_name, "%s", case_name);
+    snprintf(rec->plant, sizeof rec->plant, "%s", plant);
+    const struct plant_kind *k = plant_find(plant);
+    if (!k || !k->caps.options)
+        return;
+    for (int i = 0; i < n && i < RUN_RECORD_OPTS_MAX; i++) {
+        snprintf(rec->opt_key[i], sizeof rec->opt_key[i], "%s", keys[i]);
+        snprintf(rec->opt_val[i], sizeof rec->opt_val[i], "%s", values[i]);
+    }
+    rec->n_opts = n < RUN_RECORD_OPTS_MAX ? n : RUN_RECORD_OPTS_MAX;
+}
+
+int run_output_finish(struct run_dir *rd, int rc, const char *dir, const struct scenario *s,
+                      const struct run_record *rec, const struct run_summary *sum, struct diag *d)
+{
+    struct diag d2;
+    diag_clear(&d2);
+    int rc2 = rd ? run_dir_close(rd, &d2) : CAV_OK;
+    if (rc == CAV_OK && rc2 != CAV_OK) {
+        rc = rc2;
+        *d = d2;
+    }
+    if (rc != CAV_OK || !dir)
+        return rc;
+    rc = run_output_write_params(dir, s, rec, d);
+    return rc == CAV_OK ? run_output_write_summary(dir, sum, d) : rc;
+}
+
 /* ---- the output directory, replaced whole ---- */
 
 static const char *const run_names[] = {"density.csv", "estimate.csv", "cavs.csv", "waves.csv",
-                                        "params.ini",  "summary.csv",  "sumo",     NULL};
-static const char *const compare_names[] = {"compare.csv", "ctm", "sumo", NULL};
+                                        "params.ini",  "summary.csv",  NULL};
+static const char *const compare_names[] = {"compare.csv", NULL};
+
+/* A subdirectory a kind's directory may hold: a run's, the files of a
+ * plant that writes its own (DIR/sumo); a compare's, each plant's runs. */
+static bool own_subdir(enum run_out_kind kind, const char *name)
+{
+    const struct plant_kind *k = plant_find(name);
+    return k && (kind != RUN_OUT_RUN || k->caps.outputs);
+}
 
 static int name_index(const char *const *names, const char *name)
 {
@@ -251,7 +406,6 @@ static int dir_is_kind(const char *dir, enum run_out_kind kind, bool *ok, bool *
                        char *stranger, size_t size, struct diag *d)
 {
     const char *const *names = kind == RUN_OUT_RUN ? run_names : compare_names;
-    int n_files = kind == RUN_OUT_RUN ? 6 : 1; /* the names before the subdirectories */
     DIR *dp = opendir(dir);
     if (!dp)
         return diag_set(d, CAV_EIO, dir, 0, NULL, "cannot read the directory: %s", strerror(errno));
@@ -263,11 +417,11 @@ static int dir_is_kind(const char *dir, enum run_out_kind kind, bool *ok, bool *
             continue;
         *empty = false;
         int i = name_index(names, e->d_name);
-        if (i < 0 && !other) {
+        if (i < 0 && !own_subdir(kind, e->d_name) && !other) {
             other = true;
             diag_escape(stranger, size, e->d_name);
         }
-        own_file |= i >= 0 && i < n_files;
+        own_file |= i >= 0;
     }
     closedir(dp);
     *ok = !other && own_file;

@@ -4,7 +4,8 @@
  *
  * run_dir_open() makes DIR (like mkdir -p), creates density.csv,
  * estimate.csv, cavs.csv and waves.csv with their headers and fills a
- * struct run_outputs whose writers experiment_run() streams rows into.
+ * struct run_outputs with its step sink (run_outputs_sink), through which
+ * experiment_run() hands over each step and the rows are written.
  * A table whose writes fail (a full disk) is cut to its whole rows when
  * closed, and the error names it with strerror.  summary.csv is written
  * last, only by a run that finished (an old one is removed when the tables
@@ -28,14 +29,32 @@
 
 #define RUN_DIR_PATH_MAX 4096
 
-/* An open run directory.  The struct must not move while open: out points
- * into it. */
+/* The per-step tables of a run; any may be NULL. */
+struct run_outputs {
+    struct csv_writer *density;  /* t_s,cell,rho_veh_per_km           */
+    struct csv_writer *estimate; /* t_s,cell,rho_hat                  */
+    struct csv_writer *cavs;     /* t_s,id,type,y_km,v_kmh,u_kmh,sensing */
+    struct csv_writer *waves;    /* t_s,wave,tail_cell,head_cell,head_km,rho_c,source
+                                    (source: plant = ground truth, tracker = estimated) */
+};
+
+/*
+ * The sink (experiment.h) that writes each step's rows into o's tables,
+ * then checks the tables together against p->max_output_mb (CAV_EIO naming
+ * the largest past it: only whole rows are ever written).  o must outlive
+ * the runs it is given to.
+ */
+struct step_sink run_outputs_sink(struct run_outputs *o);
+
+/* An open run directory.  The struct must not move while open: out and
+ * sink point into it. */
 struct run_dir {
     char dir[RUN_DIR_PATH_MAX];
     char path[4][RUN_DIR_PATH_MAX]; /* density, estimate, cavs, waves */
     struct csv_writer w[4];
     int n_open;             /* writers opened so far          */
     struct run_outputs out; /* points at w[]                  */
+    struct step_sink sink;  /* writes into out: pass &sink to a run */
 };
 
 /*
@@ -90,6 +109,24 @@ int run_output_read_record(const char *path, struct run_record *rec, struct diag
 /* Write dir/summary.csv (header + one row; a NaN is an empty field).
  * CAV_OK or CAV_EIO. */
 int run_output_write_summary(const char *dir, const struct run_summary *s, struct diag *d);
+
+/*
+ * The record of a run of case case_name on plant (its name), with its
+ * options as n key/value pairs, recorded only for a plant that takes
+ * options (plant_caps.options).  The one maker of every front end.
+ */
+void run_record_fill(struct run_record *rec, const char *case_name, const char *plant, int n,
+                     const char *const *keys, const char *const *values);
+
+/*
+ * The end of a run into dir, for every front end (the command line's
+ * compare, the library's cavsim_finish, so `cavsim run` too): rd's tables
+ * closed (rd NULL: none open), then, when the run succeeded (rc CAV_OK)
+ * and dir is not NULL, dir/params.ini (s, rec) and dir/summary.csv (sum),
+ * in that order.  Returns rc, or the first error of closing or writing.
+ */
+int run_output_finish(struct run_dir *rd, int rc, const char *dir, const struct scenario *s,
+                      const struct run_record *rec, const struct run_summary *sum, struct diag *d);
 
 /*
  * The output directory of a command, replaced whole (README, "Outputs").
