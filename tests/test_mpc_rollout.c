@@ -18,6 +18,7 @@
 
 #include "control/mpc_rollout.h"
 #include "core/draw.h"
+#include "experiment/forecast.h"
 #include "plant/plant_ctm.h"
 
 static void quiet_params(struct params *p, double q)
@@ -168,6 +169,35 @@ static void held_actuator_drives_at_u(void **state)
     mpc_rollouts_close(&ro);
 }
 
+/* `cavsim forecast` on a free road (no wave, no CAV, rho = q/V, inflow q,
+ * case full): the forecast is the plant's steady state at every lead, so
+ * the RMSE is 0 and the predicted TTS over lead L is the plant's, L q/V l
+ * per origin (L in whole steps: 1 min is 17 steps of 3.6 s). */
+static void forecast_of_a_free_road(void **state)
+{
+    (void)state;
+    struct params p;
+    const double q = 2600.0;
+    quiet_params(&p, q);
+    struct draw dr;
+    assert_int_equal(draw_make(&dr, &p, 2), CAV_OK);
+    dr.n_cavs = 0;
+    dr.n_waves = 0;
+    struct forecast_result fr;
+    assert_int_equal(experiment_forecast(&p, &dr, CASE_FULL, &plant_ctm_factory, 300.0, &fr, NULL),
+                     CAV_OK);
+    for (int l = 0; l < FORECAST_N_LEADS; l++) {
+        const struct forecast_lead *fl = &fr.lead[l];
+        assert_true(fl->origins >= 7); /* every 300 s while t + 20 min < 1 h */
+        assert_near(sqrt(fl->sq_err / fl->cells), 0.0, 1e-9);
+        double lead_h = (double)lround(forecast_leads_s[l] / p.step_s) * p.step_s / 3600.0;
+        double expect = fl->origins * lead_h * q / p.v_kmh * p.road_km; /* whole steps */
+        assert_near(fl->tts_pred_veh_h, expect, 1e-7);
+        assert_near(fl->tts_plant_veh_h, expect, 1e-7);
+    }
+    draw_release(&dr);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -175,6 +205,7 @@ int main(void)
         cmocka_unit_test(rollout_is_the_plant),
         cmocka_unit_test(tracked_wave_moves_at_lambda),
         cmocka_unit_test(held_actuator_drives_at_u),
+        cmocka_unit_test(forecast_of_a_free_road),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -27,9 +27,9 @@
 /* The commands, in the order of enum cli_command (their names and help: cli_commands[]);
  * each sees argv[0] = its name, prog the program's. */
 static int (*const command_handler[CLI_COMMAND_COUNT])(const char *prog, int argc, char **argv) = {
-    [CLI_RUN] = cmd_run,        [CLI_SWEEP] = cmd_sweep,     [CLI_SUMMARIZE] = cmd_summarize,
-    [CLI_MERGE] = cmd_merge,    [CLI_COMPARE] = cmd_compare, [CLI_CALIBRATE] = cmd_calibrate,
-    [CLI_RING] = cli_ring_main,
+    [CLI_RUN] = cmd_run,        [CLI_SWEEP] = cmd_sweep,       [CLI_SUMMARIZE] = cmd_summarize,
+    [CLI_MERGE] = cmd_merge,    [CLI_COMPARE] = cmd_compare,   [CLI_CALIBRATE] = cmd_calibrate,
+    [CLI_RING] = cli_ring_main, [CLI_FORECAST] = cmd_forecast,
 };
 
 /* The subcommand of argv[1], or the help/version of cavsim itself. */

@@ -106,5 +106,6 @@ int cmd_summarize(const char *prog, int argc, char **argv);
 int cmd_merge(const char *prog, int argc, char **argv);
 int cmd_compare(const char *prog, int argc, char **argv);
 int cmd_calibrate(const char *prog, int argc, char **argv);
+int cmd_forecast(const char *prog, int argc, char **argv); /* cmd_forecast.c */
 
 #endif

@@ -153,6 +153,15 @@ static const char calibrate_intro[] =
     "discusses the figures.\n"
     "\n";
 
+static const char forecast_intro[] =
+    "How far the observer's CTM sees: for --runs draws (seeds as a sweep's) and\n"
+    "the cases none, adaptive, full (or --case C), one run each with, every 300 s,\n"
+    "the CTM run ahead from the estimate (tracked waves, commanded actuators held)\n"
+    "by 1, 5, 10, 20 min and compared with the plant: a row per lead, plant,run,\n"
+    "seed,case,lead_min,origins,rmse_vehkm,tts_pred_veh_h,tts_plant_veh_h,\n"
+    "tts_abs_err_veh_h.  FILE must not exist.\n"
+    "\n";
+
 const struct cli_command_doc cli_commands[CLI_COMMAND_COUNT] = {
     [CLI_RUN] = {"run", "SCENARIO --out DIR", "one run of one case, every per-step table",
                  run_intro, run_outro},
@@ -168,4 +177,7 @@ const struct cli_command_doc cli_commands[CLI_COMMAND_COUNT] = {
                        "measure SUMO's traffic against the CTM", calibrate_intro, ""},
     [CLI_RING] = {"ring", "--out DIR", "the ring of Stern et al. on SUMO, with or without control",
                   "", ""},
+    [CLI_FORECAST] = {"forecast", "SCENARIO --out FILE",
+                      "the observer's CTM run ahead 1-20 min against the plant", forecast_intro,
+                      ""},
 };

@@ -15,7 +15,7 @@
 #define CLI_HELP_CONTROLLERS "@controllers@"
 
 #define RUN_LIKE (CLI_BIT(CLI_RUN) | CLI_BIT(CLI_COMPARE))
-#define SCENARIO_CMDS (RUN_LIKE | CLI_BIT(CLI_SWEEP))
+#define SCENARIO_CMDS (RUN_LIKE | CLI_BIT(CLI_SWEEP) | CLI_BIT(CLI_FORECAST))
 #define PLANT_CMDS (SCENARIO_CMDS | CLI_BIT(CLI_CALIBRATE))
 #define ALL_CMDS ((1u << CLI_COMMAND_COUNT) - 1u)
 
@@ -42,11 +42,12 @@ const struct cli_option cli_options[CLI_OPT_COUNT] = {
                      "sweep.p_loss, sweep.latency_steps, sweep.observer sweep the\n"
                      "sensing channel and add the columns noise,p_loss,latency_steps,\n"
                      "observer to the rows)"},
-    [CLI_OPT_CASE] = {"case", "C", NULL, RUN_LIKE, false, false,
+    [CLI_OPT_CASE] = {"case", "C", NULL, RUN_LIKE | CLI_BIT(CLI_FORECAST), false, false,
                       "one of " CONTROL_CASES_LIST "\n"
                       "(run: default none; compare: the case run beside none, default\n"
                       "the five of the paper's Table I)"},
-    [CLI_OPT_PLANT] = {"plant", "P", NULL, CLI_BIT(CLI_RUN) | CLI_BIT(CLI_SWEEP), false, false,
+    [CLI_OPT_PLANT] = {"plant", "P", NULL,
+                       CLI_BIT(CLI_RUN) | CLI_BIT(CLI_SWEEP) | CLI_BIT(CLI_FORECAST), false, false,
                        "ctm (default) or sumo (microscopic traffic, docs/SUMO.md; a sweep\n"
                        "runs one headless SUMO per worker process)"},
     [CLI_OPT_OUT] = {"out", "PATH", NULL, PLANT_CMDS, false, false,
@@ -55,7 +56,7 @@ const struct cli_option cli_options[CLI_OPT_COUNT] = {
                      "(any other directory is refused); sweep: the CSV, with FILE.meta\n"
                      "beside it (scenario fingerprint, seed, plant, grid, shard, command\n"
                      "line, cavsim version and commit); calibrate: the CSV"},
-    [CLI_OPT_RUNS] = {"runs", "R", NULL, CLI_BIT(CLI_SWEEP), false, false,
+    [CLI_OPT_RUNS] = {"runs", "R", NULL, CLI_BIT(CLI_SWEEP) | CLI_BIT(CLI_FORECAST), false, false,
                       "draws per combination (default: the scenario's runs)"},
     [CLI_OPT_JOBS] = {"jobs", "N", NULL, CLI_BIT(CLI_SWEEP), false, false,
                       "worker processes (default: the online CPUs)"},

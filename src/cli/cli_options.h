@@ -29,6 +29,7 @@ enum cli_command {
     CLI_COMPARE,
     CLI_CALIBRATE,
     CLI_RING,
+    CLI_FORECAST,
     CLI_COMMAND_COUNT
 };
 #define CLI_BIT(c) (1u << (c))

@@ -115,6 +115,7 @@ void mpc_rollouts_begin(struct mpc_rollouts *ro, int R, int A, const double *rho
     ro->b.R = ro->R;
     ro->b.n = ro->n;
     ro->t0_s = t0_s;
+    ro->k = 0;
     R = ro->R;
     for (int i = 0; i < ro->n; i++) {
         double v = fd_speed(p, rho_hat[i]);
@@ -357,7 +358,7 @@ static void terminal_terms(struct mpc_rollouts *ro)
 
 void mpc_rollouts_run(struct mpc_rollouts *ro, int steps, double demand_vehh)
 {
-    for (int s = 0; s < steps; s++)
-        rollouts_step(ro, ro->t0_s + s * ro->p->step_s, demand_vehh);
+    for (int s = 0; s < steps; s++, ro->k++)
+        rollouts_step(ro, ro->t0_s + ro->k * ro->p->step_s, demand_vehh);
     terminal_terms(ro);
 }

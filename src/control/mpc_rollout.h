@@ -72,6 +72,7 @@ struct mpc_rollouts {
     int R, A;       /* this decision's rollouts and actuators       */
     double t0_s;    /* the time the rollouts start from             */
     double t_s;     /* the time of the step being run               */
+    int k;          /* steps run since begin                        */
     double jam_rho; /* a held actuator meets a jam above this       */
     struct ctm_batch b;
     double *supply;            /* [R_max] beyond x = l this step          */
@@ -134,8 +135,9 @@ void mpc_rollouts_arrive(struct mpc_rollouts *ro, int r, int a, double enter_s,
 void mpc_rollouts_hold(struct mpc_rollouts *ro, int r, int a, double y_km, double u_kmh,
                        double hold_s);
 
-/* Run every rollout `steps` steps with inflow demand_vehh; fills tts and
- * terminal. */
+/* Run every rollout `steps` steps more (from where the last run left
+ * them; begin: from t0) with inflow demand_vehh; fills tts (since t0) and
+ * terminal (of the state reached). */
 void mpc_rollouts_run(struct mpc_rollouts *ro, int steps, double demand_vehh);
 
 /* Rollout r's density in cell i (after run). */
