@@ -75,6 +75,8 @@ static void summarize_print(FILE *out, const char *path, const struct sweep_rows
         summarize_print_against(out, g, n, &a);
     else
         summarize_print_table(out, g, n, sr->has_removable);
+    if (!o->csv && !pairs && n > 0 && summarize_has_oracle(sr))
+        summarize_print_share(out, sr); /* out of memory: the table stands without it */
 }
 
 /* Whether a group of g[0..n) is of case c (controller ctl, if named). */

@@ -126,6 +126,13 @@ void summarize_print_table(FILE *out, const struct group *g, long n, bool has_re
 /* The aligned table of --against a. */
 void summarize_print_against(FILE *out, const struct group *g, long n, const struct against *a);
 
+/* ---- summarize_share.c ---- */
+
+/* Whether the sweep has oracle rows, and the share of the achievable of
+ * every other controller (summarize.h).  CAV_OK or CAV_ENOMEM. */
+bool summarize_has_oracle(const struct sweep_rows *sr);
+int summarize_print_share(FILE *out, const struct sweep_rows *sr);
+
 /* ---- summarize_csv.c ---- */
 
 /* --csv (SUMMARIZE_CSV_HEADER) and --against X --csv (SUMMARIZE_AGAINST_HEADER). */
