@@ -199,11 +199,17 @@ static int law_speeds(struct mpc_rollouts *ro, int r)
             (struct plant_cav){a, CAV_ACTUATOR, ro->y_km[k], ro->v_kmh[k], INFINITY, NAN};
         ro->law_index[m++] = a;
     }
-    if (m == 0)
-        return 0;
+    const struct wave_set *ws = &ro->ws[r];
+    bool inside = false;
+    for (int w = 0; w < ws->n && !inside; w++)
+        inside = ws->w[w].phase == WAVE_INSIDE;
+    if (m == 0 || !inside) { /* no wave: the law commands nobody */
+        for (int j = 0; j < m; j++)
+            ro->law_u[j] = p->v_kmh;
+        return m;
+    }
     for (int i = 0; i < ro->n; i++)
         ro->law_rho[i] = ro->b.rho[(ptrdiff_t)i * R + r];
-    const struct wave_set *ws = &ro->ws[r];
     struct tracker *tr = ro->law_tr;
     tr->n = 0;
     for (int w = 0; w < ws->n && tr->n < TRACKER_MAX; w++) {
