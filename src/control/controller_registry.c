@@ -41,7 +41,8 @@ static pthread_once_t builtins_once = PTHREAD_ONCE_INIT;
  * them so. */
 static const struct controller_ops *const builtin[] = {
     &controller_paper_ops,  &controller_jad_ops, &controller_followerstopper_ops,
-    &controller_pi_sat_ops, &controller_vsl_ops, &controller_mpc_ops, &controller_oracle_ops,
+    &controller_pi_sat_ops, &controller_vsl_ops, &controller_mpc_ops,
+    &controller_oracle_ops,
 };
 
 static int add_locked(const struct controller_ops *ops, bool (*taken)(const char *),

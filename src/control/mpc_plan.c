@@ -288,12 +288,14 @@ double mpc_decide(struct mpc_search *s, const double *rho_hat, const struct trac
     const struct params *p = s->ro.p;
     const struct mpc_act_plan nobody = {MPC_ACT_FREE, p->v_kmh, INFINITY, MPC_ACT_FREE};
     const struct mpc_act_plan law = {MPC_ACT_LAW, p->v_kmh, INFINITY, MPC_ACT_LAW};
-    A = A < MPC_MAX_ACTUATORS ? A : MPC_MAX_ACTUATORS;
-    F = F < s->cfg.futures ? F : s->cfg.futures;
+    if (A > MPC_MAX_ACTUATORS)
+        A = MPC_MAX_ACTUATORS;
+    if (F > s->cfg.futures)
+        F = s->cfg.futures;
     for (int a = 0; a < A; a++)
         choice[a] = nobody;
-    if (A <= 0 || F <= 0)
-        return 0.0;
+    if (F < 1 || A < 1)
+        return 0.0; /* nobody to command, or nothing to score on */
     struct decision dc = {rho_hat, tr, t_s, act, A, fut, F, {{0}}, {{0}}, 0.0, false};
     for (int a = 0; a < A; a++)
         dc.cur[a] = nobody;
