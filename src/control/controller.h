@@ -335,6 +335,8 @@ extern const struct controller_ops
     controller_followerstopper_ops;                       /* controller_followerstopper.c */
 extern const struct controller_ops controller_pi_sat_ops; /* controller_pi_sat.c */
 extern const struct controller_ops controller_vsl_ops;    /* controller_vsl.c   */
+extern const struct controller_ops controller_mpc_ops;    /* controller_mpc.c: predictive */
+extern const struct controller_ops controller_oracle_ops; /* controller_mpc.c: hindsight */
 
 /*
  * ops->open on (p, its block, dr) for a run on a plant that has
