@@ -12,21 +12,44 @@
  * The command line's `cavsim run` is a client of this header, and so is
  * the Python package (python/cavsim, docs/PYTHON.md).
  *
- * A run:
+ * A run, as a whole program (tests/python/test_header.py compiles and
+ * runs the lines between the two rules with `cc prog.c -lcavsim`):
  *
- *     char err[512];
- *     cavsim_sim *sim;
- *     const char *set[] = {"duration_h=0.5"};
- *     if (cavsim_open("scenarios/short.ini", NULL, set, 1, &sim, err, sizeof err) != CAVSIM_OK)
- *         { puts(err); return 1; }
- *     cavsim_reset(sim, 30, "adaptive", NULL);     (seed 30, case adaptive)
- *     while (!cavsim_done(sim)) {
- *         ... cavsim_estimate(sim, rho, n), cavsim_cavs(sim, ...) ...
- *         cavsim_command(sim, n, ids, speeds);      (optional: override the controller)
- *         if (cavsim_step(sim) != CAVSIM_OK) { puts(cavsim_errmsg(sim)); break; }
+ * ---- example ----
+ *     #include <stdio.h>
+ *     #include <cavsim.h>
+ *
+ *     int main(void)
+ *     {
+ *         char err[512];
+ *         cavsim_sim *sim;
+ *         const char *set[] = {"duration_h=0.1"};
+ *         if (cavsim_version_number() != CAVSIM_VERSION_NUMBER) // the library of the header?
+ *             return 1;
+ *         if (cavsim_open("scenarios/short.ini", NULL, set, 1, &sim, err, sizeof err)) {
+ *             fprintf(stderr, "%s\n", err);
+ *             return 1;
+ *         }
+ *         int rc = cavsim_reset(sim, 30, "adaptive", NULL); // seed 30, case adaptive
+ *         while (rc == CAVSIM_OK && cavsim_done(sim) == 0) {
+ *             int id[256], type[256];
+ *             int n = cavsim_cavs(sim, id, type, NULL, NULL, NULL, NULL, NULL, 256);
+ *             for (int k = 0; k < n; k++) // override the controller: actuators at 80 km/h
+ *                 if (type[k] == 2)
+ *                     cavsim_command(sim, 1, &id[k], &(double){80.0});
+ *             rc = cavsim_step(sim);
+ *         }
+ *         double tts = 0.0;
+ *         if (rc == CAVSIM_OK)
+ *             rc = cavsim_result_value(sim, cavsim_result_index("tts_veh_h"), &tts);
+ *         if (rc == CAVSIM_OK)
+ *             printf("tts %.3f veh*h\n", tts);
+ *         else
+ *             fprintf(stderr, "%s\n", cavsim_errmsg(sim));
+ *         cavsim_close(&sim); // sim is NULL again: a second close does nothing
+ *         return rc != CAVSIM_OK;
  *     }
- *     cavsim_result_value(sim, cavsim_result_index(sim, "tts_veh_h"), &tts);
- *     cavsim_close(sim);
+ * ---- end of example ----
  *
  * The state between two steps is the one at t = step * T that the
  * controller sees: the plant observed (true density, the CAVs), the
@@ -35,15 +58,41 @@
  * for those CAVs), writes the per-step rows, commands and advances the
  * plant, predicts the estimate, and observes the next t.
  *
+ * The rules of every call:
+ *   - a NULL handle, a NULL pointer where the call needs one (a name, an
+ *     array of n > 0 strings or one of its elements, an out-pointer), a
+ *     negative count, or a call out of order (stepping before a reset or
+ *     at the end, choosing the plant or the output directory while a run
+ *     exists) returns CAVSIM_EMISUSE, with a message in cavsim_errmsg(sim)
+ *     when there is a handle to hold it; the calls returning a double give
+ *     NaN instead, those returning a name NULL or "unknown".  Nothing is
+ *     changed by a refused call;
+ *   - cavsim_errmsg(sim) is the message of the last call on sim that
+ *     failed, and "" after one that succeeded: never an older message;
+ *   - cavsim_close(&sim) ends the simulation and sets sim to NULL, so a
+ *     second cavsim_close(&sim) does nothing.  Another copy of the pointer
+ *     dangles, as after free(): C cannot tell a freed handle from a live
+ *     one, and using one is undefined.
+ *
  * Threads and processes:
  *   - one simulation per handle; a handle is not to be used by two threads
- *     at once (no locking inside).  Separate handles are independent (the
- *     CTM plant), each with its own memory;
+ *     at once (no locking inside: the caller serializes, as the Python
+ *     package does with a lock per handle).  Separate handles are
+ *     independent (the CTM plant), each with its own memory, and may run
+ *     in threads of their own (tests/test_api.c runs two);
  *   - SUMO through libsumo (the default backend) runs inside the process,
  *     and libsumo holds one simulation per process: a second handle on the
  *     libsumo backend fails at cavsim_reset with CAVSIM_EMISUSE while the
  *     first one is open.  Run parallel SUMO simulations in separate
- *     processes (examples/parallel_batch.py), or use the traci backend;
+ *     processes (examples/parallel_batch.py), or use the traci backend:
+ *     each traci handle has a SUMO process and a connection of its own,
+ *     and any number of them work in one process (one thread at a time
+ *     talks to a SUMO: the connections are switched under one lock);
+ *   - a handle belongs to the process that opened it.  In a child made by
+ *     fork() every call on an inherited handle returns CAVSIM_EMISUSE but
+ *     cavsim_close, which there only forgets the handle: it closes no
+ *     SUMO, no file and no connection of the parent's (the child's copy
+ *     of the memory goes with the child);
  *   - nothing here prints, installs signal handlers or exits.
  */
 #ifndef CAVSIM_PUBLIC_H
@@ -61,31 +110,45 @@ extern "C" {
 #define CAVSIM_EXPORT
 #endif
 
-/* Bumped when a function of this header changes its meaning or signature. */
-#define CAVSIM_API_VERSION 1
+/*
+ * The release of this header, as a string and as X*1000000 + Y*1000 + Z
+ * for release X.Y.Z (as sqlite3.h's SQLITE_VERSION and
+ * SQLITE_VERSION_NUMBER).  A program that must run on the library of the
+ * header it was built with checks
+ *     cavsim_version_number() == CAVSIM_VERSION_NUMBER
+ * (the Python package does, at import); cavsim_version() is then
+ * CAVSIM_VERSION.
+ */
+#define CAVSIM_VERSION "1.0"
+#define CAVSIM_VERSION_NUMBER 1000000
+
+/* Bumped when a function of this header changes its meaning or signature
+ * (2: cavsim_close takes &sim; the state calls take a non-const handle;
+ * CAVSIM_EINTR; CAVSIM_ECONFLICT gone). */
+#define CAVSIM_API_VERSION 2
 
 /* Return codes (negative: failure, the message in cavsim_errmsg). */
 #define CAVSIM_OK 0
-#define CAVSIM_EINVAL (-1)    /* a value out of range, an unknown name or id    */
-#define CAVSIM_EPARSE (-2)    /* a malformed scenario or setting                */
-#define CAVSIM_EIO (-3)       /* a file could not be read or written; interrupted */
-#define CAVSIM_ENOMEM (-4)    /* out of memory                                  */
-#define CAVSIM_EPLANT (-5)    /* SUMO failed to start or died                   */
-#define CAVSIM_ECONFLICT (-6) /* (not returned by this interface)              */
-#define CAVSIM_EMISUSE                                                                             \
-    (-7) /* a call out of order: stepping a run at its end,                                        \
-            a second libsumo simulation in the process   */
+#define CAVSIM_EINVAL (-1)  /* a value out of range, an unknown name or id     */
+#define CAVSIM_EPARSE (-2)  /* a malformed scenario or setting                 */
+#define CAVSIM_EIO (-3)     /* a file could not be read or written             */
+#define CAVSIM_ENOMEM (-4)  /* out of memory                                   */
+#define CAVSIM_EPLANT (-5)  /* SUMO failed to start or died                    */
+#define CAVSIM_EMISUSE (-7) /* a call out of order or a NULL argument (above) */
+#define CAVSIM_EINTR (-8)   /* the stop check of cavsim_set_stop stopped it    */
 
-/* Keep the scenario's seed (cavsim_reset). */
+/* Keep the scenario's seed (cavsim_reset); the largest seed is one less. */
 #define CAVSIM_SEED_SCENARIO (~0ULL)
 
 typedef struct cavsim_sim cavsim_sim;
 
-/* "1.0", the release of the library. */
+/* CAVSIM_VERSION of the library ("1.0"). */
 CAVSIM_EXPORT const char *cavsim_version(void);
+/* CAVSIM_VERSION_NUMBER of the library. */
+CAVSIM_EXPORT int cavsim_version_number(void);
 /* CAVSIM_API_VERSION of the library. */
 CAVSIM_EXPORT int cavsim_api_version(void);
-/* A short name of code ("invalid value", ...). */
+/* A short name of code ("invalid value", ...; "unknown code" for others). */
 CAVSIM_EXPORT const char *cavsim_strerror(int code);
 
 /*
@@ -100,33 +163,39 @@ CAVSIM_EXPORT const char *cavsim_strerror(int code);
 CAVSIM_EXPORT int cavsim_open(const char *path, const char *text, const char *const *overrides,
                               int n_overrides, cavsim_sim **sim, char *errbuf, size_t errsize);
 
-/* The message of the last failure on sim ("" if none); valid until the
- * next call on sim.  NULL sim: "no simulation". */
+/* The message of the last call on sim that failed ("" after a success);
+ * valid until the next call on sim.  NULL sim: "no simulation". */
 CAVSIM_EXPORT const char *cavsim_errmsg(const cavsim_sim *sim);
 
 /*
  * The plant of the next runs: "ctm" or "sumo", the latter with the n
  * "key=value" options (the SUMO options of `cavsim run --help` without
  * their dashes: "sumo-backend=traci", "sumo-step=0.2", "gui=1", ...).
- * Options with "ctm" are refused.  Set before the first cavsim_reset (the
- * SUMO plant starts at the first one and is reused by the later ones).
+ * Options with "ctm" are refused.  Only while no run exists (before the
+ * first cavsim_reset; CAVSIM_EMISUSE after it): the SUMO plant starts at
+ * the first reset and is reused by the later ones.
  */
 CAVSIM_EXPORT int cavsim_set_plant(cavsim_sim *sim, const char *plant, const char *const *options,
                                    int n_options);
 
 /*
  * The next run writes its per-step tables (density, estimate, cavs, waves),
- * params.ini and summary.csv into dir (created), as `cavsim run --out dir`
- * (without the swap of an old directory); SUMO's own files under dir/sumo.
+ * params.ini and summary.csv into dir, as `cavsim run --out dir` (without
+ * the swap of an old directory): dir is created, or it is empty, or it
+ * holds only the files of an earlier run (those names and a params.ini
+ * that cavsim wrote); any other directory is refused (CAVSIM_EIO), so no
+ * file of the user's is overwritten.  SUMO's own files go under dir/sumo.
  * NULL: no files (the default).  A run whose tables must pass the
- * scenario's max_output_mb is refused here.  Set before cavsim_reset.
+ * scenario's max_output_mb is refused here.  Only while no run exists
+ * (CAVSIM_EMISUSE after the first cavsim_reset).
  */
 CAVSIM_EXPORT int cavsim_set_output_dir(cavsim_sim *sim, const char *dir);
 
 /*
  * A check made before every step of the plant: stop(ctx) returning a
- * non-zero number N fails the step with CAVSIM_EIO "where: interrupted by
- * signal N" (the command line's SIGINT).  NULL stop: none.
+ * non-zero number N fails the step with CAVSIM_EINTR "where: interrupted
+ * by signal N" (the command line's SIGINT; the Python package's Ctrl-C).
+ * NULL stop: none.  where NULL: "".
  */
 CAVSIM_EXPORT int cavsim_set_stop(cavsim_sim *sim, int (*stop)(void *ctx), void *ctx,
                                   const char *where);
@@ -136,7 +205,10 @@ CAVSIM_EXPORT int cavsim_set_stop(cavsim_sim *sim, int (*stop)(void *ctx), void 
  * seed (CAVSIM_SEED_SCENARIO: the scenario's; another value acts as the
  * override seed=N), case_name "none", "predefined", "adaptive" or "full"
  * (NULL: "adaptive"), controller a registered controller's name (NULL: the
- * scenario's, "paper").  The state is then that of t = 0.
+ * scenario's, "paper").  The state is then that of t = 0.  A reset refused
+ * for its case, seed or controller changes nothing: the run before it (in
+ * progress or finished, with its result) is still there.  One that fails
+ * later (a SUMO that does not start) leaves no run.
  */
 CAVSIM_EXPORT int cavsim_reset(cavsim_sim *sim, unsigned long long seed, const char *case_name,
                                const char *controller);
@@ -146,8 +218,9 @@ CAVSIM_EXPORT int cavsim_reset(cavsim_sim *sim, unsigned long long seed, const c
 CAVSIM_EXPORT int cavsim_step(cavsim_sim *sim);
 /* Every remaining step, then the result (as cavsim_finish). */
 CAVSIM_EXPORT int cavsim_run(cavsim_sim *sim);
-/* 1 at the run's end (or after a failed step), 0 before it, -1 without a run. */
-CAVSIM_EXPORT int cavsim_done(const cavsim_sim *sim);
+/* 1 at the run's end (or after a failed step), 0 before it; without a
+ * run CAVSIM_EMISUSE, with its message. */
+CAVSIM_EXPORT int cavsim_done(cavsim_sim *sim);
 /*
  * The result of a run stepped to its end: the reference runs the ratios
  * need (case none and the draw without waves, as `cavsim run` makes them)
@@ -158,10 +231,10 @@ CAVSIM_EXPORT int cavsim_finish(cavsim_sim *sim);
 
 /* ---- the state at the current t (after cavsim_reset) ------------------- */
 
-CAVSIM_EXPORT int cavsim_n_cells(const cavsim_sim *sim);
-CAVSIM_EXPORT int cavsim_n_steps(const cavsim_sim *sim);
-CAVSIM_EXPORT int cavsim_step_index(const cavsim_sim *sim); /* 0..n_steps */
-CAVSIM_EXPORT double cavsim_time_s(const cavsim_sim *sim);  /* step * T   */
+CAVSIM_EXPORT int cavsim_n_cells(cavsim_sim *sim);
+CAVSIM_EXPORT int cavsim_n_steps(cavsim_sim *sim);
+CAVSIM_EXPORT int cavsim_step_index(cavsim_sim *sim); /* 0..n_steps */
+CAVSIM_EXPORT double cavsim_time_s(cavsim_sim *sim);  /* step * T; NaN without a run */
 /*
  * A resolved parameter of the run as the estimator knows the plant, by its
  * scenario key ("v_kmh", "cell_km", "step_s", "w_kmh", ...; numeric keys
@@ -171,7 +244,7 @@ CAVSIM_EXPORT int cavsim_param(cavsim_sim *sim, const char *key, double *value);
 
 /* The plant's total time spent so far (segment and queue, veh*h, up to
  * the current t); NaN without a run. */
-CAVSIM_EXPORT double cavsim_tts_veh_h(const cavsim_sim *sim);
+CAVSIM_EXPORT double cavsim_tts_veh_h(cavsim_sim *sim);
 
 /* Each of these fills out[0..n_cells) (size: out's length) and returns
  * n_cells, or a negative code (a buffer too small: CAVSIM_EINVAL). */
@@ -185,7 +258,7 @@ CAVSIM_EXPORT int cavsim_measured(cavsim_sim *sim, int *out, int size);    /* 1:
  * upstream end; v_kmh their speed; u_kmh the speed last commanded (V
  * before any); lane 0-based or -1 where the plant does not say; sensing 1
  * if it reports at this t. */
-CAVSIM_EXPORT int cavsim_cav_count(const cavsim_sim *sim);
+CAVSIM_EXPORT int cavsim_cav_count(cavsim_sim *sim);
 CAVSIM_EXPORT int cavsim_cavs(cavsim_sim *sim, int *id, int *type, double *y_km, double *v_kmh,
                               double *u_kmh, int *lane, int *sensing, int size);
 CAVSIM_EXPORT const char *cavsim_cav_type_name(int type);
@@ -193,16 +266,20 @@ CAVSIM_EXPORT const char *cavsim_cav_type_name(int type);
 /* The waves the tracker follows on the estimate, downstream first: id,
  * tail and head cell, head z_km, jam and discharge density (veh/km), head
  * speed (km/h, negative upstream).  Returns the count. */
-CAVSIM_EXPORT int cavsim_wave_count(const cavsim_sim *sim);
+CAVSIM_EXPORT int cavsim_wave_count(cavsim_sim *sim);
 CAVSIM_EXPORT int cavsim_waves(cavsim_sim *sim, int *id, int *tail_cell, int *head_cell,
                                double *z_km, double *rho_c, double *rho_d, double *lambda_kmh,
                                int size);
 
 /*
  * At the next step, CAV ids[i] gets u_kmh[i] (km/h, >= 0; V or more
- * releases it) instead of the controller's speed.  Every id must be a CAV
- * on the road now (cavsim_cavs); else CAVSIM_EINVAL naming it, and none is
- * set.  Commands of one step may be given in several calls.
+ * releases it) instead of the controller's speed.  Only an actuator takes
+ * a speed below V: a probe or an inactive CAV acts on nobody (it is no
+ * bottleneck), so it takes only a release (u >= V), which changes
+ * nothing.  Every id must be a CAV on the road now (cavsim_cavs), once
+ * per call; else CAVSIM_EINVAL naming it, and none is set.  Commands of
+ * one step may be given in several calls (a later one for the same CAV
+ * replaces the earlier).
  */
 CAVSIM_EXPORT int cavsim_command(cavsim_sim *sim, int n, const int *ids, const double *u_kmh);
 
@@ -210,15 +287,17 @@ CAVSIM_EXPORT int cavsim_command(cavsim_sim *sim, int n, const int *ids, const d
 
 CAVSIM_EXPORT int cavsim_result_count(void);
 CAVSIM_EXPORT const char *cavsim_result_name(int k);     /* NULL out of range */
-CAVSIM_EXPORT int cavsim_result_index(const char *name); /* -1 unknown */
+CAVSIM_EXPORT int cavsim_result_index(const char *name); /* -1 unknown or NULL */
 /* Column k of the finished run as summary.csv writes it, into buf. */
 CAVSIM_EXPORT int cavsim_result_text(cavsim_sim *sim, int k, char *buf, size_t size);
 /* Column k as a number (NaN where summary.csv has an empty field);
  * CAVSIM_EINVAL for a text column (scenario, plant, case, overrides, ...). */
 CAVSIM_EXPORT int cavsim_result_value(cavsim_sim *sim, int k, double *value);
 
-/* End sim: its run, its plant (SUMO), its memory.  NULL is fine. */
-CAVSIM_EXPORT void cavsim_close(cavsim_sim *sim);
+/* End *sim: its run, its plant (SUMO), its result, its memory; then *sim
+ * is NULL.  sim NULL or *sim NULL: nothing.  In a forked child, only
+ * *sim = NULL (see "Threads and processes"). */
+CAVSIM_EXPORT void cavsim_close(cavsim_sim **sim);
 
 #ifdef __cplusplus
 }

@@ -64,7 +64,7 @@ static int library_run(const char *dir, const char *const *set, int n_set)
         rc = cavsim_run(sim);
     if (rc != CAVSIM_OK)
         die("run", cavsim_errmsg(sim));
-    cavsim_close(sim);
+    cavsim_close(&sim);
     return rc != CAVSIM_OK;
 }
 
@@ -80,7 +80,7 @@ static double library_steps(const char *const *set, int n_set)
     while (rc == CAVSIM_OK && !cavsim_done(sim))
         rc = cavsim_step(sim);
     double t = now_s() - t0;
-    cavsim_close(sim);
+    cavsim_close(&sim);
     return rc == CAVSIM_OK ? t : -1.0;
 }
 

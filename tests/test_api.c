@@ -50,8 +50,8 @@ static void test_open_step_read(void **state)
     (void)state;
     cavsim_sim *sim = open_text(NULL, 0);
     assert_int_equal(cavsim_n_cells(sim), 20);
-    assert_int_equal(cavsim_n_steps(sim), 100); /* 0.1 h / 3.6 s */
-    assert_int_equal(cavsim_done(sim), -1);     /* no run yet */
+    assert_int_equal(cavsim_n_steps(sim), 100);         /* 0.1 h / 3.6 s */
+    assert_int_equal(cavsim_done(sim), CAVSIM_EMISUSE); /* no run yet */
     assert_int_equal(cavsim_reset(sim, CAVSIM_SEED_SCENARIO, "adaptive", NULL), CAVSIM_OK);
     assert_int_equal(cavsim_step_index(sim), 0);
     assert_true(vehicles_on_segment(sim) > 0.0);
@@ -77,7 +77,7 @@ static void test_open_step_read(void **state)
     assert_near(v, 3.6, 1e-15);
     assert_int_equal(cavsim_param(sim, "no_such_key", &v), CAVSIM_EINVAL);
     assert_non_null(strstr(cavsim_errmsg(sim), "no_such_key"));
-    cavsim_close(sim);
+    cavsim_close(&sim);
 }
 
 static void test_run_result_record(void **state)
@@ -117,7 +117,7 @@ static void test_run_result_record(void **state)
     assert_string_equal(text, again);
     assert_int_equal(cavsim_result_value(sim, cavsim_result_index("plant"), &tts), CAVSIM_EINVAL);
     assert_int_equal(cavsim_result_text(sim, k, text, 2), CAVSIM_EINVAL); /* too small */
-    cavsim_close(sim);
+    cavsim_close(&sim);
 }
 
 /* Steps until an actuator is on the first 1.5 km of the road (so that it
@@ -189,7 +189,7 @@ static void test_override_commands(void **state)
         assert_true(cav_state(sim, a, &y1, &v1, &u1));
         assert_true(u1 != 10.0 || u_prev == 10.0); /* the refused 10 was not applied */
     }
-    cavsim_close(sim);
+    cavsim_close(&sim);
 }
 
 static void test_errors(void **state)
@@ -227,8 +227,9 @@ static void test_errors(void **state)
     assert_int_equal(cavsim_run(sim), CAVSIM_OK);
     assert_int_equal(cavsim_step(sim), CAVSIM_EMISUSE);
     assert_non_null(strstr(cavsim_errmsg(sim), "finished"));
-    cavsim_close(sim);
+    cavsim_close(&sim);
     cavsim_close(NULL);
+    cavsim_close(&sim); /* sim is NULL: nothing */
     assert_string_equal(cavsim_errmsg(NULL), "no simulation");
 }
 
@@ -254,7 +255,7 @@ static void test_reset_replays(void **state)
         assert_int_equal(cavsim_step(sim), CAVSIM_OK);
     }
     assert_true(differ > 0);
-    cavsim_close(sim);
+    cavsim_close(&sim);
 }
 
 /* Files as `cavsim run --out`: the tables, params.ini and summary.csv. */
@@ -267,7 +268,7 @@ static void test_output_dir(void **state)
     assert_int_equal(cavsim_set_output_dir(sim, dir), CAVSIM_OK);
     assert_int_equal(cavsim_reset(sim, CAVSIM_SEED_SCENARIO, "predefined", NULL), CAVSIM_OK);
     assert_int_equal(cavsim_run(sim), CAVSIM_OK);
-    cavsim_close(sim);
+    cavsim_close(&sim);
     const char *names[] = {"density.csv", "estimate.csv", "cavs.csv",
                            "waves.csv",   "params.ini",   "summary.csv"};
     for (int k = 0; k < 6; k++) {

@@ -7,6 +7,7 @@
 #define CAVSIM_API_STATE_H
 
 #include <stdbool.h>
+#include <sys/types.h>
 
 #include <cavsim.h>
 #include "core/draw.h"
@@ -21,10 +22,11 @@
 struct api_stopping_plant {
     struct plant_ops ops; /* inner's name, the checking functions */
     struct plant inner;
-    const struct cavsim_sim *sim;
+    struct cavsim_sim *sim;
 };
 
 struct cavsim_sim {
+    pid_t owner;          /* the process that opened it (cavsim.h: fork) */
     struct scenario base; /* as opened: the file or text and the overrides */
     struct scenario run;  /* of the current run: base with reset's seed and controller */
     struct draw dr;       /* the current run's */
@@ -40,6 +42,7 @@ struct cavsim_sim {
     bool holds_libsumo; /* this handle holds the process's libsumo */
 
     int (*stop)(void *ctx); /* cavsim_set_stop */
+    bool stopped;           /* the stop check failed the last plant call */
     void *stop_ctx;
     char stop_where[512];
     struct plant_factory stop_factory; /* the plant's factory, wrapped */
@@ -68,6 +71,21 @@ void api_stop_wrap(cavsim_sim *sim, const struct plant_factory *inner);
 
 /* Open sim->out_dir's tables for the next run (sim->rd). */
 int api_tables_open(cavsim_sim *sim, struct diag *d);
+
+/* The check at the top of every entry point: CAVSIM_EMISUSE for a NULL
+ * sim or one inherited by fork (with its message); else the message
+ * cleared and CAVSIM_OK. */
+int api_enter(cavsim_sim *sim);
+
+/* rc of a failed call below: CAVSIM_EINTR when the stop check failed it. */
+static inline int api_code(cavsim_sim *sim, int rc)
+{
+    if (rc != 0 && sim->stopped) {
+        sim->stopped = false;
+        return CAVSIM_EINTR;
+    }
+    return rc;
+}
 
 /* CAVSIM_OK if sim has a run whose state can be read; else a code and message. */
 int api_need_state(cavsim_sim *sim);

@@ -14,11 +14,13 @@
 #include <cavsim.h>
 
 #include <math.h>
+#include <pthread.h>
 #include <stdarg.h>
 #include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "util/diag.h"
 #include "util/version.h"
@@ -36,8 +38,10 @@
 
 _Static_assert(CAVSIM_EINVAL == CAV_EINVAL && CAVSIM_EPARSE == CAV_EPARSE &&
                    CAVSIM_EIO == CAV_EIO && CAVSIM_ENOMEM == CAV_ENOMEM &&
-                   CAVSIM_EPLANT == CAV_EPLANT && CAVSIM_ECONFLICT == CAV_ECONFLICT,
+                   CAVSIM_EPLANT == CAV_EPLANT,
                "the public codes are cavsim's own");
+_Static_assert(CAVSIM_EMISUSE < CAV_ECONFLICT && CAVSIM_EINTR < CAV_ECONFLICT,
+               "the codes of the interface alone are past the internal ones");
 
 /*
  * libsumo keeps one simulation per process in its own globals, so the one
@@ -48,9 +52,63 @@ _Static_assert(CAVSIM_EINVAL == CAV_EINVAL && CAVSIM_EPARSE == CAV_EPARSE &&
  */
 static atomic_flag libsumo_taken = ATOMIC_FLAG_INIT;
 
+/*
+ * The process a handle belongs to (cavsim.h, "Threads and processes"):
+ * the id of this process, kept from the first call and forgotten in the
+ * child of every fork() (pthread_atfork), so that the check on every call
+ * costs a load, not a getpid() system call.  Process state for the same
+ * reason as libsumo_taken: it describes the process, not a simulation.
+ */
+static _Atomic pid_t this_pid;
+static pthread_once_t atfork_once = PTHREAD_ONCE_INIT;
+
+static void pid_forget(void)
+{
+    atomic_store(&this_pid, 0);
+}
+
+static void pid_watch_forks(void)
+{
+    (void)pthread_atfork(NULL, NULL, pid_forget);
+}
+
+static pid_t api_pid(void)
+{
+    pid_t p = atomic_load(&this_pid);
+    if (p == 0) {
+        pthread_once(&atfork_once, pid_watch_forks);
+        p = getpid();
+        atomic_store(&this_pid, p);
+    }
+    return p;
+}
+
+int api_enter(cavsim_sim *sim)
+{
+    if (!sim)
+        return CAVSIM_EMISUSE;
+    if (sim->owner != api_pid())
+        return api_fail_msg(sim, CAVSIM_EMISUSE,
+                            "this simulation belongs to process %ld (inherited by fork): open "
+                            "another in this process",
+                            (long)sim->owner);
+    sim->err[0] = '\0';
+    return CAVSIM_OK;
+}
+
 const char *cavsim_strerror(int code)
 {
-    return code == CAVSIM_EMISUSE ? "call out of order" : cav_strerror(code);
+    switch (code) {
+    case CAVSIM_EMISUSE: return "call out of order";
+    case CAVSIM_EINTR: return "interrupted";
+    case CAVSIM_OK:
+    case CAVSIM_EINVAL:
+    case CAVSIM_EPARSE:
+    case CAVSIM_EIO:
+    case CAVSIM_ENOMEM:
+    case CAVSIM_EPLANT: return cav_strerror(code);
+    default: return "unknown code";
+    }
 }
 
 int cavsim_api_version(void)
@@ -58,11 +116,17 @@ int cavsim_api_version(void)
     return CAVSIM_API_VERSION;
 }
 
-/* rc with sim's message from d ("file:line: field: reason"). */
+int cavsim_version_number(void)
+{
+    return CAVSIM_VERSION_NUMBER;
+}
+
+/* rc with sim's message from d ("file:line: field: reason"); a failure of
+ * the stop check is CAVSIM_EINTR (the layers below say CAV_EIO). */
 static int fail_with(cavsim_sim *sim, int rc, const struct diag *d)
 {
     diag_format(d, sim->err, sizeof sim->err);
-    return rc;
+    return api_code(sim, rc);
 }
 
 /* rc with a message of its own. */
@@ -103,16 +167,32 @@ static int load_scenario(struct scenario *s, const char *path, const char *text,
     return rc;
 }
 
+/* The misuse of open's arguments, or CAV_OK. */
+static int open_args(const char *const *overrides, int n, cavsim_sim **simp, struct diag *d)
+{
+    if (!simp)
+        return diag_set(d, CAVSIM_EMISUSE, NULL, 0, NULL, "no place for the handle (sim NULL)");
+    if (n < 0)
+        return diag_set(d, CAVSIM_EMISUSE, NULL, 0, NULL, "negative count of overrides");
+    if (n > 0 && !overrides)
+        return diag_set(d, CAVSIM_EMISUSE, NULL, 0, NULL, "%d overrides but no array", n);
+    for (int i = 0; i < n; i++)
+        if (!overrides[i])
+            return diag_set(d, CAVSIM_EMISUSE, NULL, 0, NULL, "override %d is NULL", i);
+    return CAV_OK;
+}
+
 int cavsim_open(const char *path, const char *text, const char *const *overrides, int n_overrides,
                 cavsim_sim **simp, char *errbuf, size_t errsize)
 {
     struct diag d;
     diag_clear(&d);
-    *simp = NULL;
-    cavsim_sim *sim = calloc(1, sizeof *sim);
-    int rc = sim ? CAV_OK : diag_set(&d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
-    if (rc == CAV_OK && n_overrides < 0)
-        rc = diag_set(&d, CAV_EINVAL, NULL, 0, NULL, "negative count of overrides");
+    if (simp)
+        *simp = NULL;
+    int rc = open_args(overrides, n_overrides, simp, &d);
+    cavsim_sim *sim = rc == CAV_OK ? calloc(1, sizeof *sim) : NULL;
+    if (rc == CAV_OK && !sim)
+        rc = diag_set(&d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
     if (rc == CAV_OK)
         rc = load_scenario(&sim->base, path, text, overrides, n_overrides, &d);
     if (rc != CAV_OK) {
@@ -121,6 +201,7 @@ int cavsim_open(const char *path, const char *text, const char *const *overrides
         free(sim);
         return rc;
     }
+    sim->owner = api_pid();
     snprintf(sim->plant, sizeof sim->plant, "ctm");
     sumo_options_default(&sim->sumo);
     if (errbuf && errsize > 0)
@@ -145,11 +226,16 @@ static void end_run(cavsim_sim *sim)
     sim->finished = false;
 }
 
-void cavsim_close(cavsim_sim *sim)
+void cavsim_close(cavsim_sim **simp)
 {
+    cavsim_sim *sim = simp ? *simp : NULL;
     if (!sim)
         return;
+    *simp = NULL;
+    if (sim->owner != api_pid())
+        return; /* a fork's copy: nothing of the parent's is touched (cavsim.h) */
     end_run(sim);
+    api_result_clear(sim);
     if (sim->sumo_made)
         plant_sumo_factory_release(&sim->sumo_factory);
     if (sim->holds_libsumo)
@@ -160,69 +246,105 @@ void cavsim_close(cavsim_sim *sim)
     free(sim);
 }
 
-/* Whether the plant may still be chosen: no SUMO started yet. */
-static int plant_settable(cavsim_sim *sim)
+/* Whether the plant and the output directory may still be chosen: no run
+ * exists (a reset made one), no SUMO started yet. */
+static int plant_settable(cavsim_sim *sim, const char *what)
 {
-    if (sim->sumo_made)
+    int rc = api_enter(sim);
+    if (rc != CAVSIM_OK)
+        return rc;
+    if (sim->have_run || sim->finished || sim->sumo_made)
         return api_fail_msg(sim, CAVSIM_EMISUSE,
-                            "the SUMO plant has started: its plant and output directory are fixed");
+                            "%s: fixed once a run exists (it would mix two runs' files or "
+                            "plants): set it before the first reset, or open another simulation",
+                            what);
     return CAVSIM_OK;
 }
 
-/* One "key=value" SUMO option into sim (recorded for params.ini). */
-static int plant_option(cavsim_sim *sim, const char *kv, struct diag *d)
+/* The SUMO options of a cavsim_set_plant call, kept apart until all pass. */
+struct plant_choice {
+    struct sumo_options sumo;
+    int n_opts;
+    char opt_key[RUN_RECORD_OPTS_MAX][32];
+    char *opt_val[RUN_RECORD_OPTS_MAX]; /* owned */
+};
+
+/* One "key=value" SUMO option into pc (recorded for params.ini). */
+static int plant_option(struct plant_choice *pc, const char *kv, struct diag *d)
 {
     const char *eq = strchr(kv, '=');
     size_t klen = eq ? (size_t)(eq - kv) : strlen(kv);
-    if (sim->n_opts >= RUN_RECORD_OPTS_MAX)
+    if (pc->n_opts >= RUN_RECORD_OPTS_MAX)
         return diag_set(d, CAV_EINVAL, NULL, 0, NULL, "more than %d SUMO options",
                         RUN_RECORD_OPTS_MAX);
-    if (klen == 0 || klen >= sizeof sim->opt_key[0])
+    if (klen == 0 || klen >= sizeof pc->opt_key[0])
         return diag_set(d, CAV_EINVAL, NULL, 0, NULL, "SUMO option '%s': expected key=value", kv);
-    int i = sim->n_opts;
-    memcpy(sim->opt_key[i], kv, klen);
-    sim->opt_key[i][klen] = '\0';
-    sim->opt_val[i] = strdup(eq ? eq + 1 : "1");
-    if (!sim->opt_val[i])
+    int i = pc->n_opts;
+    memcpy(pc->opt_key[i], kv, klen);
+    pc->opt_key[i][klen] = '\0';
+    pc->opt_val[i] = strdup(eq ? eq + 1 : "1");
+    if (!pc->opt_val[i])
         return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
-    sim->n_opts++;
-    return sumo_options_set(&sim->sumo, sim->opt_key[i], sim->opt_val[i], d);
+    pc->n_opts++;
+    return sumo_options_set(&pc->sumo, pc->opt_key[i], pc->opt_val[i], d);
+}
+
+/* The misuse of set_plant's arguments, or CAVSIM_OK. */
+static int plant_args(cavsim_sim *sim, const char *plant, const char *const *options, int n)
+{
+    if (!plant || n < 0 || (n > 0 && !options))
+        return api_fail_msg(sim, CAVSIM_EMISUSE, "plant: expected a name and n >= 0 options");
+    for (int i = 0; i < n; i++)
+        if (!options[i])
+            return api_fail_msg(sim, CAVSIM_EMISUSE, "plant: option %d is NULL", i);
+    if (strcmp(plant, "ctm") != 0 && strcmp(plant, "sumo") != 0)
+        return api_fail_msg(sim, CAVSIM_EINVAL, "plant: unknown plant '%s' (ctm or sumo)", plant);
+    if (strcmp(plant, "ctm") == 0 && n > 0)
+        return api_fail_msg(sim, CAVSIM_EINVAL, "plant: SUMO options given with plant ctm");
+    return CAVSIM_OK;
 }
 
 int cavsim_set_plant(cavsim_sim *sim, const char *plant, const char *const *options, int n_options)
 {
     struct diag d;
     diag_clear(&d);
-    int rc = plant_settable(sim);
+    int rc = plant_settable(sim, "plant");
+    if (rc == CAVSIM_OK)
+        rc = plant_args(sim, plant, options, n_options);
     if (rc != CAVSIM_OK)
         return rc;
-    if (!plant || (strcmp(plant, "ctm") != 0 && strcmp(plant, "sumo") != 0))
-        return api_fail_msg(sim, CAVSIM_EINVAL, "plant: unknown plant '%s' (ctm or sumo)",
-                            plant ? plant : "(null)");
-    if (strcmp(plant, "ctm") == 0 && n_options > 0)
-        return api_fail_msg(sim, CAVSIM_EINVAL, "plant: SUMO options given with plant ctm");
     /* a controller acting from the actuators' gaps needs a plant that has
      * them; one with speed-limit signs a network SUMO can build them on */
     if ((rc = controller_check_plant(&sim->base.p, plant, strcmp(plant, "sumo") == 0, &d)) !=
         CAV_OK)
         return fail_with(sim, rc, &d);
-    for (int i = 0; i < sim->n_opts; i++)
-        free(sim->opt_val[i]);
-    sim->n_opts = 0;
-    sumo_options_default(&sim->sumo);
+    struct plant_choice *pc = calloc(1, sizeof *pc);
+    if (!pc)
+        return api_fail_msg(sim, CAVSIM_ENOMEM, "out of memory");
+    sumo_options_default(&pc->sumo);
     for (int i = 0; i < n_options && rc == CAV_OK; i++)
-        rc = plant_option(sim, options[i], &d);
-    if (rc != CAV_OK)
-        return fail_with(sim, rc, &d);
-    snprintf(sim->plant, sizeof sim->plant, "%s", plant);
-    return CAVSIM_OK;
+        rc = plant_option(pc, options[i], &d);
+    if (rc == CAV_OK) { /* all passed: pc becomes sim's, sim's old options go */
+        for (int i = 0; i < sim->n_opts; i++)
+            free(sim->opt_val[i]);
+        sim->sumo = pc->sumo;
+        sim->n_opts = pc->n_opts;
+        memcpy(sim->opt_key, pc->opt_key, sizeof sim->opt_key);
+        memcpy(sim->opt_val, pc->opt_val, sizeof sim->opt_val);
+        snprintf(sim->plant, sizeof sim->plant, "%s", plant);
+    } else {
+        for (int i = 0; i < pc->n_opts; i++)
+            free(pc->opt_val[i]);
+    }
+    free(pc);
+    return rc == CAV_OK ? CAVSIM_OK : fail_with(sim, rc, &d);
 }
 
 int cavsim_set_output_dir(cavsim_sim *sim, const char *dir)
 {
     struct diag d;
     diag_clear(&d);
-    int rc = plant_settable(sim);
+    int rc = plant_settable(sim, "output directory");
     if (rc != CAVSIM_OK)
         return rc;
     if (!dir) {
@@ -233,7 +355,8 @@ int cavsim_set_output_dir(cavsim_sim *sim, const char *dir)
         return api_fail_msg(sim, CAVSIM_EINVAL,
                             "output directory: expected a path of 1 to %zu bytes",
                             sizeof sim->out_dir - 17);
-    if ((rc = run_output_check_size(&sim->base.p, dir, &d)) != CAV_OK)
+    if ((rc = run_output_check_size(&sim->base.p, dir, &d)) != CAV_OK ||
+        (rc = run_out_check_dir(dir, &d)) != CAV_OK)
         return fail_with(sim, rc, &d);
     snprintf(sim->out_dir, sizeof sim->out_dir, "%s", dir);
     return CAVSIM_OK;
@@ -241,6 +364,9 @@ int cavsim_set_output_dir(cavsim_sim *sim, const char *dir)
 
 int cavsim_set_stop(cavsim_sim *sim, int (*stop)(void *ctx), void *ctx, const char *where)
 {
+    int rc = api_enter(sim);
+    if (rc != CAVSIM_OK)
+        return rc;
     sim->stop = stop;
     sim->stop_ctx = ctx;
     snprintf(sim->stop_where, sizeof sim->stop_where, "%s", where ? where : "");
@@ -282,42 +408,71 @@ static int plant_factory(cavsim_sim *sim, struct diag *d)
     return CAV_OK;
 }
 
-/* The scenario of the next run: the one opened, with seed and controller. */
-static int run_scenario(cavsim_sim *sim, unsigned long long seed, const char *controller,
-                        struct diag *d)
+/* The scenario of the next run into run: the one opened, with seed and
+ * controller. */
+static int run_scenario(const cavsim_sim *sim, struct scenario *run, unsigned long long seed,
+                        const char *controller, struct diag *d)
 {
     char kv[96];
-    sim->run = sim->base;
+    *run = sim->base;
     int rc = CAV_OK;
     if (seed != CAVSIM_SEED_SCENARIO) {
         snprintf(kv, sizeof kv, "seed=%llu", seed);
-        rc = scenario_override(&sim->run, kv, d);
+        rc = scenario_override(run, kv, d);
     }
     if (rc == CAV_OK && controller) {
         if (strlen(controller) > 64)
             return diag_set(d, CAV_EINVAL, NULL, 0, "controller", "name too long");
         snprintf(kv, sizeof kv, "controller=%s", controller);
-        rc = scenario_override(&sim->run, kv, d);
+        rc = scenario_override(run, kv, d);
     }
+    return rc;
+}
+
+/* The case, scenario and draw of the next run, checked before anything of
+ * the run before it is dropped (a refused reset changes nothing). */
+struct next_run {
+    enum control_case c;
+    struct scenario run;
+    struct draw dr;
+};
+
+static int next_run_make(cavsim_sim *sim, struct next_run *nr, unsigned long long seed,
+                         const char *case_name, const char *controller, struct diag *d)
+{
+    int k = control_case_parse(case_name ? case_name : "adaptive");
+    if (k < 0)
+        return diag_set(d, CAVSIM_EINVAL, NULL, 0, "case",
+                        "unknown case '%s' (" CONTROL_CASES_LIST ")", case_name);
+    nr->c = (enum control_case)k;
+    int rc = run_scenario(sim, &nr->run, seed, controller, d);
+    if (rc == CAV_OK && (rc = draw_make(&nr->dr, &nr->run.p, nr->run.p.seed)) != CAV_OK)
+        diag_set(d, rc, NULL, 0, NULL, "cannot make the draw");
     return rc;
 }
 
 int cavsim_reset(cavsim_sim *sim, unsigned long long seed, const char *case_name,
                  const char *controller)
 {
+    int rc = api_enter(sim);
+    if (rc != CAVSIM_OK)
+        return rc;
     struct diag d;
     diag_clear(&d);
-    end_run(sim);
-    int k = control_case_parse(case_name ? case_name : "adaptive");
-    if (k < 0)
-        return api_fail_msg(sim, CAVSIM_EINVAL, "case: unknown case '%s' (" CONTROL_CASES_LIST ")",
-                            case_name);
-    sim->c = (enum control_case)k;
-    int rc = run_scenario(sim, seed, controller, &d);
-    if (rc == CAV_OK && (rc = draw_make(&sim->dr, &sim->run.p, sim->run.p.seed)) != CAV_OK)
-        diag_set(&d, rc, NULL, 0, NULL, "cannot make the draw");
-    if (rc == CAV_OK)
-        rc = plant_factory(sim, &d);
+    struct next_run *nr = calloc(1, sizeof *nr);
+    if (!nr)
+        return api_fail_msg(sim, CAVSIM_ENOMEM, "out of memory");
+    if ((rc = next_run_make(sim, nr, seed, case_name, controller, &d)) != CAV_OK) {
+        free(nr);
+        return fail_with(sim, rc, &d);
+    }
+    end_run(sim); /* now the run before goes, and its result */
+    api_result_clear(sim);
+    sim->c = nr->c;
+    sim->run = nr->run;
+    sim->dr = nr->dr; /* sim's now: released by end_run */
+    free(nr);
+    rc = plant_factory(sim, &d);
     if (rc == CAV_OK && sim->out_dir[0])
         rc = api_tables_open(sim, &d);
     if (rc == CAV_OK)
@@ -330,15 +485,15 @@ int cavsim_reset(cavsim_sim *sim, unsigned long long seed, const char *case_name
         return fail_with(sim, rc, &d);
     }
     sim->have_run = true;
-    sim->err[0] = '\0';
     return CAVSIM_OK;
 }
 
 /* CAVSIM_OK if sim has a run whose state can be read. */
 int api_need_state(cavsim_sim *sim)
 {
-    if (!sim)
-        return CAVSIM_EMISUSE;
+    int rc = api_enter(sim);
+    if (rc != CAVSIM_OK)
+        return rc;
     if (!sim->have_run || !sim->s)
         return api_fail_msg(sim, CAVSIM_EMISUSE,
                             sim->finished ? "the run is finished: reset for another"
@@ -369,11 +524,42 @@ int cavsim_run(cavsim_sim *sim)
     return rc == CAVSIM_OK ? cavsim_finish(sim) : rc;
 }
 
-int cavsim_done(const cavsim_sim *sim)
+int cavsim_done(cavsim_sim *sim)
 {
-    if (!sim || !sim->have_run)
-        return -1;
+    int rc = api_enter(sim);
+    if (rc != CAVSIM_OK)
+        return rc;
+    if (!sim->have_run)
+        return api_fail_msg(sim, CAVSIM_EMISUSE, "no run: call reset first");
     return sim->finished || experiment_session_done(sim->s);
+}
+
+/* Whether the commands pass: ids on the road, once each, a speed below V
+ * only for an actuator.  *n_act: how many of them go to actuators. */
+static int command_check(cavsim_sim *sim, int n, const int *ids, const double *u_kmh, int *n_act)
+{
+    const struct plant_view *v = experiment_session_view(sim->s);
+    double vmax = experiment_session_params(sim->s)->v_kmh;
+    *n_act = 0;
+    for (int i = 0; i < n; i++) {
+        for (int j = 0; j < i; j++)
+            if (ids[j] == ids[i])
+                return api_fail_msg(sim, CAVSIM_EINVAL, "command: CAV %d given twice", ids[i]);
+        const struct plant_cav *c = NULL;
+        for (int k = 0; k < v->n_cavs && !c; k++)
+            c = v->cavs[k].id == ids[i] ? &v->cavs[k] : NULL;
+        if (!c || c->type == CAV_ACTUATOR) {
+            *n_act += 1; /* the session names one that is not on the road */
+            continue;
+        }
+        if (!(u_kmh[i] >= vmax)) /* NaN too */
+            return api_fail_msg(sim, CAVSIM_EINVAL,
+                                "command: CAV %d is %s, not an actuator: it takes only a release "
+                                "(u >= V = %g km/h), not %g km/h",
+                                ids[i], c->type == CAV_PROBE ? "a probe" : "inactive", vmax,
+                                u_kmh[i]);
+    }
+    return CAVSIM_OK;
 }
 
 int cavsim_command(cavsim_sim *sim, int n, const int *ids, const double *u_kmh)
@@ -382,9 +568,32 @@ int cavsim_command(cavsim_sim *sim, int n, const int *ids, const double *u_kmh)
     if (rc != CAVSIM_OK)
         return rc;
     if (n < 0 || (n > 0 && (!ids || !u_kmh)))
-        return api_fail_msg(sim, CAVSIM_EINVAL, "command: expected n >= 0 ids and speeds");
+        return api_fail_msg(sim, CAVSIM_EMISUSE, "command: expected n >= 0 ids and speeds");
+    int n_act = 0;
+    if ((rc = command_check(sim, n, ids, u_kmh, &n_act)) != CAVSIM_OK)
+        return rc;
+    int *a_ids = malloc((size_t)(n_act > 0 ? n_act : 1) * sizeof *a_ids);
+    double *a_u = malloc((size_t)(n_act > 0 ? n_act : 1) * sizeof *a_u);
+    if (!a_ids || !a_u) {
+        free(a_ids);
+        free(a_u);
+        return api_fail_msg(sim, CAVSIM_ENOMEM, "out of memory");
+    }
+    const struct plant_view *v = experiment_session_view(sim->s);
+    int m = 0;
+    for (int i = 0; i < n; i++) { /* the releases of probes and inactive CAVs dropped */
+        bool other = false;
+        for (int k = 0; k < v->n_cavs; k++)
+            other |= v->cavs[k].id == ids[i] && v->cavs[k].type != CAV_ACTUATOR;
+        if (!other) {
+            a_ids[m] = ids[i];
+            a_u[m++] = u_kmh[i];
+        }
+    }
     struct diag d;
     diag_clear(&d);
-    rc = experiment_session_override(sim->s, n, ids, u_kmh, &d);
+    rc = experiment_session_override(sim->s, m, a_ids, a_u, &d);
+    free(a_ids);
+    free(a_u);
     return rc == CAV_OK ? CAVSIM_OK : fail_with(sim, rc, &d);
 }

@@ -14,11 +14,12 @@
 
 /* ---- the plant with the stop check (the command line's SIGINT) ---- */
 
-static int stop_check(const struct cavsim_sim *sim, struct diag *d)
+static int stop_check(struct cavsim_sim *sim, struct diag *d)
 {
     int n = sim->stop ? sim->stop(sim->stop_ctx) : 0;
     if (n == 0)
         return CAV_OK;
+    sim->stopped = true; /* the layers below carry CAV_EIO; the interface says CAVSIM_EINTR */
     return diag_set(d, CAV_EIO, sim->stop_where[0] ? sim->stop_where : NULL, 0, NULL,
                     "interrupted by signal %d", n);
 }
@@ -52,7 +53,7 @@ static void sp_destroy(void *impl)
 static int sf_open(void *ctx, const struct params *p, const struct draw *dr, struct plant *out,
                    struct diag *d)
 {
-    const struct cavsim_sim *sim = ctx;
+    struct cavsim_sim *sim = ctx;
     int rc = stop_check(sim, d); /* no plant (no SUMO) started after a stop */
     if (rc != CAV_OK)
         return rc;
@@ -179,12 +180,14 @@ static int write_files(cavsim_sim *sim, int rc, struct diag *d)
 
 int cavsim_finish(cavsim_sim *sim)
 {
-    if (sim && sim->finished) {
+    int rc = api_enter(sim);
+    if (rc != CAVSIM_OK)
+        return rc;
+    if (sim->finished) {
         snprintf(sim->err, sizeof sim->err, "%s", sim->finish_err);
         return sim->finish_rc;
     }
-    int rc = api_need_state(sim);
-    if (rc != CAVSIM_OK)
+    if ((rc = api_need_state(sim)) != CAVSIM_OK)
         return rc;
     if (!experiment_session_done(sim->s))
         return api_fail_msg(sim, CAVSIM_EMISUSE,
@@ -205,6 +208,7 @@ int cavsim_finish(cavsim_sim *sim)
     if (rc == CAV_OK)
         rc = row_make(sim, &d);
     sim->finished = true;
+    rc = api_code(sim, rc);
     sim->finish_rc = rc;
     if (rc != CAV_OK)
         diag_format(&d, sim->err, sizeof sim->err);
@@ -243,9 +247,7 @@ int cavsim_result_index(const char *name)
 /* The text of column k of the finished run (finishing it if needed). */
 static int result_field(cavsim_sim *sim, int k, const char **text)
 {
-    if (!sim)
-        return CAVSIM_EMISUSE;
-    int rc = sim->finished ? sim->finish_rc : cavsim_finish(sim);
+    int rc = cavsim_finish(sim);
     if (rc != CAVSIM_OK)
         return rc;
     if (k < 0 || k >= sim->row.n_cols)
@@ -261,7 +263,9 @@ int cavsim_result_text(cavsim_sim *sim, int k, char *buf, size_t size)
     int rc = result_field(sim, k, &text);
     if (rc != CAVSIM_OK)
         return rc;
-    if (!buf || strlen(text) >= size)
+    if (!buf)
+        return api_fail_msg(sim, CAVSIM_EMISUSE, "result: no buffer (buf NULL)");
+    if (strlen(text) >= size)
         return api_fail_msg(sim, CAVSIM_EINVAL, "result: column %s needs %zu bytes",
                             sim->row.header[k], strlen(text) + 1);
     memcpy(buf, text, strlen(text) + 1);
@@ -310,6 +314,8 @@ int cavsim_result_value(cavsim_sim *sim, int k, double *value)
     int rc = result_field(sim, k, &text);
     if (rc != CAVSIM_OK)
         return rc;
+    if (!value)
+        return api_fail_msg(sim, CAVSIM_EMISUSE, "result: no place for the value (NULL)");
     if (!summary_value(&sim->sum, sim->row.header[k], value))
         return api_fail_msg(sim, CAVSIM_EINVAL, "result: column %s is text (cavsim_result_text)",
                             sim->row.header[k]);

@@ -12,32 +12,39 @@
 #include "api/api_state.h"
 #include "estimation/tracker.h"
 
-int cavsim_n_cells(const cavsim_sim *sim)
+int cavsim_n_cells(cavsim_sim *sim)
 {
-    return sim ? sim->base.p.n_cells : CAVSIM_EMISUSE;
+    int rc = api_enter(sim);
+    return rc != CAVSIM_OK ? rc : sim->base.p.n_cells;
 }
 
-int cavsim_n_steps(const cavsim_sim *sim)
+int cavsim_n_steps(cavsim_sim *sim)
 {
-    return sim ? (sim->have_run ? sim->run.p.n_steps : sim->base.p.n_steps) : CAVSIM_EMISUSE;
+    int rc = api_enter(sim);
+    if (rc != CAVSIM_OK)
+        return rc;
+    return sim->have_run ? sim->run.p.n_steps : sim->base.p.n_steps;
 }
 
-int cavsim_step_index(const cavsim_sim *sim)
+int cavsim_step_index(cavsim_sim *sim)
 {
-    if (!sim || !sim->have_run)
-        return CAVSIM_EMISUSE;
+    int rc = api_enter(sim);
+    if (rc != CAVSIM_OK)
+        return rc;
+    if (!sim->have_run)
+        return api_fail_msg(sim, CAVSIM_EMISUSE, "no run: call reset first");
     return sim->s ? experiment_session_step_index(sim->s) : sim->run.p.n_steps;
 }
 
-double cavsim_time_s(const cavsim_sim *sim)
+double cavsim_time_s(cavsim_sim *sim)
 {
     int step = cavsim_step_index(sim);
     return step < 0 ? NAN : step * sim->run.p.step_s;
 }
 
-double cavsim_tts_veh_h(const cavsim_sim *sim)
+double cavsim_tts_veh_h(cavsim_sim *sim)
 {
-    if (!sim || !sim->s)
+    if (api_need_state(sim) != CAVSIM_OK)
         return NAN;
     return experiment_session_view(sim->s)->tts_veh_h;
 }
@@ -62,8 +69,11 @@ static bool ini_value(const char *text, const char *key, double *v)
 
 int cavsim_param(cavsim_sim *sim, const char *key, double *value)
 {
-    if (!sim)
-        return CAVSIM_EMISUSE;
+    int rc0 = api_enter(sim);
+    if (rc0 != CAVSIM_OK)
+        return rc0;
+    if (!key || !value)
+        return api_fail_msg(sim, CAVSIM_EMISUSE, "param: expected a key and a place for its value");
     struct scenario *s = malloc(sizeof *s);
     char *buf = NULL;
     size_t len = 0;
@@ -77,13 +87,12 @@ int cavsim_param(cavsim_sim *sim, const char *key, double *value)
         s->p = *experiment_session_params(sim->s); /* as the estimator knows the plant */
     int rc = scenario_write(s, f);
     fclose(f);
-    bool found = rc == CAV_OK && key && ini_value(buf, key, value);
+    bool found = rc == CAV_OK && ini_value(buf, key, value);
     free(buf);
     free(s);
     if (!found)
         return api_fail_msg(sim, CAVSIM_EINVAL,
-                            "%s: not a numeric scenario key (cavsim run --keys)",
-                            key ? key : "(null)");
+                            "%s: not a numeric scenario key (cavsim run --keys)", key);
     return CAVSIM_OK;
 }
 
@@ -94,7 +103,9 @@ static int cells_ready(cavsim_sim *sim, const void *out, int size)
     if (rc != CAVSIM_OK)
         return rc;
     int n = experiment_session_view(sim->s)->n_cells;
-    if (!out || size < n)
+    if (!out)
+        return api_fail_msg(sim, CAVSIM_EMISUSE, "no buffer (out NULL)");
+    if (size < n)
         return api_fail_msg(sim, CAVSIM_EINVAL, "buffer of %d for %d cells", size, n);
     return n;
 }
@@ -124,10 +135,11 @@ int cavsim_measured(cavsim_sim *sim, int *out, int size)
     return n;
 }
 
-int cavsim_cav_count(const cavsim_sim *sim)
+int cavsim_cav_count(cavsim_sim *sim)
 {
-    if (!sim || !sim->s)
-        return CAVSIM_EMISUSE;
+    int rc = api_need_state(sim);
+    if (rc != CAVSIM_OK)
+        return rc;
     return experiment_session_view(sim->s)->n_cavs;
 }
 
@@ -138,6 +150,8 @@ int cavsim_cavs(cavsim_sim *sim, int *id, int *type, double *y_km, double *v_kmh
     if (rc != CAVSIM_OK)
         return rc;
     const struct plant_view *v = experiment_session_view(sim->s);
+    if (size < 0)
+        return api_fail_msg(sim, CAVSIM_EMISUSE, "negative buffer size %d", size);
     if (size < v->n_cavs)
         return api_fail_msg(sim, CAVSIM_EINVAL, "buffer of %d for %d CAVs", size, v->n_cavs);
     const double *last_u = experiment_session_last_command(sim->s);
@@ -169,10 +183,11 @@ const char *cavsim_cav_type_name(int type)
     return cav_type_name((enum cav_type)type);
 }
 
-int cavsim_wave_count(const cavsim_sim *sim)
+int cavsim_wave_count(cavsim_sim *sim)
 {
-    if (!sim || !sim->s)
-        return CAVSIM_EMISUSE;
+    int rc = api_need_state(sim);
+    if (rc != CAVSIM_OK)
+        return rc;
     return experiment_session_tracker(sim->s)->n;
 }
 
@@ -183,6 +198,8 @@ int cavsim_waves(cavsim_sim *sim, int *id, int *tail_cell, int *head_cell, doubl
     if (rc != CAVSIM_OK)
         return rc;
     const struct tracker *tr = experiment_session_tracker(sim->s);
+    if (size < 0)
+        return api_fail_msg(sim, CAVSIM_EMISUSE, "negative buffer size %d", size);
     if (size < tr->n)
         return api_fail_msg(sim, CAVSIM_EINVAL, "buffer of %d for %d waves", size, tr->n);
     for (int k = 0; k < tr->n; k++) {

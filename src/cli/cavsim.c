@@ -391,7 +391,7 @@ static int run_into(cavsim_sim *sim, const struct run_args *a, struct run_out *r
     char msg[1200];
     snprintf(msg, sizeof msg, "%s",
              rc == CAVSIM_ENOMEM && !line ? "out of memory" : cavsim_errmsg(sim));
-    cavsim_close(sim); /* the tables and SUMO closed before the swap */
+    cavsim_close(&sim); /* the tables and SUMO closed before the swap */
     if (rc != CAVSIM_OK) {
         free(line);
         return run_fail(rc, msg, ro);
@@ -427,18 +427,18 @@ static int run_command(const char *prog, int argc, char **argv, char **typed, st
     if (rc == CAV_OK)
         rc = plant_choice_take_record(&a->plant, rec, &rf, d);
     if (rc == CAV_OK && rf.n > 0) {
-        cavsim_close(sim);
+        cavsim_close(&sim);
         return refuse_file_options(prog, argc, typed, path, rec, &rf);
     }
     if (rc == CAV_OK && (rc = run_plant_name(&a->plant, &plant, d)) == CAV_OK &&
         (rc = run_set_plant(sim, plant, &a->plant)) != CAVSIM_OK) { /* before any file */
         fprintf(stderr, "cavsim: %s\n", cavsim_errmsg(sim));
-        cavsim_close(sim);
+        cavsim_close(&sim);
         return exit_code_of(rc);
     }
     if (rc == CAV_OK && (rc = cavsim_set_output_dir(sim, a->out_dir)) != CAVSIM_OK) {
         fprintf(stderr, "cavsim: %s\n", cavsim_errmsg(sim));
-        cavsim_close(sim);
+        cavsim_close(&sim);
         return exit_code_of(rc);
     }
     struct run_out *ro = malloc(sizeof *ro);
@@ -452,7 +452,7 @@ static int run_command(const char *prog, int argc, char **argv, char **typed, st
         status = run_into(sim, a, ro, d);
         sim = NULL;
     }
-    cavsim_close(sim);
+    cavsim_close(&sim);
     cli_stop_end(&cs);
     free(ro);
     if (status >= 0)

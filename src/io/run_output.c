@@ -245,10 +245,9 @@ static int name_index(const char *const *names, const char *name)
     return -1;
 }
 
-/* Whether dir (a directory) holds only kind's names, at least one of its
- * files (*empty: nothing at all); *stranger gets the first other name. */
-static int dir_is_kind(const char *dir, enum run_out_kind kind, bool *ok, bool *empty,
-                       char *stranger, size_t size, struct diag *d)
+/* As dir_is_kind; with_lock: a temporary's RUN_OUT_LOCK is not a stranger. */
+static int dir_holds_kind(const char *dir, enum run_out_kind kind, bool with_lock, bool *ok,
+                          bool *empty, char *stranger, size_t size, struct diag *d)
 {
     const char *const *names = kind == RUN_OUT_RUN ? run_names : compare_names;
     int n_files = kind == RUN_OUT_RUN ? 6 : 1; /* the names before the subdirectories */
@@ -259,7 +258,8 @@ static int dir_is_kind(const char *dir, enum run_out_kind kind, bool *ok, bool *
     *empty = true;
     struct dirent *e;
     while ((e = readdir(dp)) != NULL) {
-        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
+        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0 ||
+            (with_lock && strcmp(e->d_name, RUN_OUT_LOCK) == 0))
             continue;
         *empty = false;
         int i = name_index(names, e->d_name);
@@ -272,6 +272,36 @@ static int dir_is_kind(const char *dir, enum run_out_kind kind, bool *ok, bool *
     closedir(dp);
     *ok = !other && own_file;
     return CAV_OK;
+}
+
+/* Whether dir (a directory) holds only kind's names, at least one of its
+ * files (*empty: nothing at all); *stranger gets the first other name. */
+static int dir_is_kind(const char *dir, enum run_out_kind kind, bool *ok, bool *empty,
+                       char *stranger, size_t size, struct diag *d)
+{
+    return dir_holds_kind(dir, kind, false, ok, empty, stranger, size, d);
+}
+
+int run_out_check_dir(const char *dir, struct diag *d)
+{
+    struct stat st;
+    if (lstat(dir, &st) != 0)
+        return errno == ENOENT
+                   ? CAV_OK
+                   : diag_set(d, CAV_EIO, dir, 0, NULL, "cannot stat: %s", strerror(errno));
+    if (!S_ISDIR(st.st_mode))
+        return diag_set(d, CAV_EIO, dir, 0, "output directory",
+                        S_ISLNK(st.st_mode) ? "is a symlink; give the directory it points to"
+                                            : "exists and is not a directory");
+    bool ok = false, empty = false;
+    char stranger[128] = "";
+    int rc = dir_holds_kind(dir, RUN_OUT_RUN, true, &ok, &empty, stranger, sizeof stranger, d);
+    if (rc == CAV_OK && !ok && !empty)
+        rc = diag_set(d, CAV_EIO, dir, 0, "output directory",
+                      "not the directory of a cavsim run%s%s (nothing written: a run writes "
+                      "only into a new or empty directory or one of its own kind)",
+                      stranger[0] ? ": it holds " : "", stranger);
+    return rc;
 }
 
 static mode_t current_umask(void)

@@ -146,6 +146,12 @@ void run_out_abort(struct run_out *o, struct diag *d);
 /* In d's file name, the temporary's path becomes DIR. */
 void run_out_rename_diag(const struct run_out *o, struct diag *d);
 
+/* Whether dir may take a run's files in place (the library's output
+ * directory): absent, empty, or holding only a run's names (and a
+ * temporary's RUN_OUT_LOCK).  CAV_OK, or CAV_EIO naming the first other
+ * name (nothing written). */
+int run_out_check_dir(const char *dir, struct diag *d);
+
 /*
  * Refuse, before anything is written, a run whose per-step tables must
  * pass p->max_output_mb: the density and estimate tables alone hold at
