@@ -112,9 +112,13 @@ $(BUILD)/pic/%.o: src/%.c
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) $(PIC_FLAGS) -c $< -o $@
 
+# Its soname is libcavsim.so.1, so a program linked with -lcavsim asks the
+# loader for that name: the link beside it is what the loader finds
+# (LD_LIBRARY_PATH=build, or an install that copies both).
 $(BUILD)/libcavsim.so: $(PIC_OBJS) src/api/libcavsim.map
 	$(CC) $(LDFLAGS) -shared -Wl,--version-script=src/api/libcavsim.map -Wl,-soname,libcavsim.so.1 \
 	    -o $@ $(PIC_OBJS) $(LDLIBS) -ldl
+	ln -sf libcavsim.so $(BUILD)/libcavsim.so.1
 
 # The command line's parts but main(), for the tests of the CLI's tables.
 $(BUILD)/libcavsim-cli.a: $(filter-out $(BUILD)/obj/cli/cavsim.o,$(CLI_OBJS))

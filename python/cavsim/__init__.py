@@ -12,17 +12,26 @@ include/cavsim.h (build/libcavsim.so), with no model logic of its own.
         print(sim.result()["tts_veh_h"])
 
 Every array returned is a fresh copy (numpy), safe to keep.  Errors are
-CavsimError with cavsim's own message; nothing here can crash the
-interpreter on bad input (every call is checked by the library).
+CavsimError with cavsim's own message.  Every argument is checked before
+it reaches the library (ids are whole numbers in range, once each; text
+holds no NUL byte; seeds are whole numbers), and the library checks every
+call, so no input crashes the interpreter.  One Simulation may be used by
+several threads: each holds a lock of its own for every call.  Ctrl-C in
+run() stops the run at the next step (KeyboardInterrupt).  After
+os.fork(), a Simulation inherited by the child refuses every call and its
+close() touches nothing of the parent's (no SUMO, no file).
 See docs/PYTHON.md.
 """
 import csv
 import ctypes
 import os
+import signal
+import threading
+import weakref
 
 import numpy as np
 
-from ._lib import lib, SEED_SCENARIO, EMISUSE
+from ._lib import lib, SEED_SCENARIO, EMISUSE, EINTR, STOP_FN
 
 __all__ = ["CavsimError", "Simulation", "run", "read_sweep", "version"]
 
@@ -33,6 +42,7 @@ WAVE_DTYPE = np.dtype([("id", np.int32), ("tail_cell", np.int32), ("head_cell", 
                        ("z_km", np.float64), ("rho_c", np.float64), ("rho_d", np.float64),
                        ("lambda_kmh", np.float64)])
 CAV_TYPES = ("inactive", "probe", "actuator")
+_ID_MAX = 2**31 - 1  # the C int of cavsim_command's ids
 
 
 class CavsimError(Exception):
@@ -47,12 +57,31 @@ def version():
     return lib.cavsim_version().decode()
 
 
-def _setting(key, value):
+def _text(value, what):
+    """value (str, bytes or a path) as the bytes of a C string: no NUL byte."""
+    if isinstance(value, os.PathLike):
+        value = os.fspath(value)
+    if isinstance(value, str):
+        try:
+            value = value.encode()
+        except UnicodeEncodeError as e:
+            raise CavsimError(f"{what}: not valid text ({e.reason})", EMISUSE) from None
+    if not isinstance(value, bytes):
+        raise CavsimError(f"{what}: expected a string, not {type(value).__name__}", EMISUSE)
+    at = value.find(b"\0")
+    if at >= 0:
+        raise CavsimError(f"{what}: holds a NUL byte at {at} (the text after it would be cut "
+                          "off)", EMISUSE)
+    return value
+
+
+def _setting(key, value, what):
     if isinstance(value, bool):
         value = int(value)
     if isinstance(value, (list, tuple)):
         value = ",".join(str(v) for v in value)
-    return f"{key}={value}".encode()
+    key = _text(key, what).decode()
+    return _text(f"{key}={value}", f"{what} {key}")
 
 
 def _strings(items):
@@ -64,40 +93,136 @@ def _ptr(a):
     return a.ctypes.data  # the address (argtypes c_void_p); a outlives the call
 
 
+def _whole(x):
+    return isinstance(x, (int, np.integer)) and not isinstance(x, (bool, np.bool_))
+
+
+def _ids(ids):
+    """ids as int32 CAV ids: whole numbers in 0 .. 2^31 - 1, each once."""
+    if isinstance(ids, (str, bytes)):
+        raise CavsimError(f"command: ids {ids!r}: expected whole numbers", EMISUSE)
+    a = np.asarray(ids, dtype=object if not isinstance(ids, np.ndarray) else None)
+    a = a.reshape(1) if a.ndim == 0 else a
+    if a.ndim != 1:
+        raise CavsimError(f"command: ids of shape {a.shape}: expected a list", EMISUSE)
+    for x in a.tolist() if a.dtype == object else a:
+        if not _whole(x):
+            raise CavsimError(f"command: id {x!r}: expected a whole number (a CAV id)", EMISUSE)
+        if not 0 <= int(x) <= _ID_MAX:
+            raise CavsimError(f"command: id {x}: out of range (0 .. {_ID_MAX})", EMISUSE)
+    out = np.array([int(x) for x in a.tolist()], dtype=np.int32)
+    if len(np.unique(out)) != out.size:
+        dup = next(int(x) for i, x in enumerate(out) if x in out[:i])
+        raise CavsimError(f"command: CAV {dup} given twice", EMISUSE)
+    return out
+
+
+def _speeds(speeds, n):
+    a = np.asarray(speeds, dtype=object if not isinstance(speeds, np.ndarray) else None)
+    a = a.reshape(1) if a.ndim == 0 else a
+    if a.shape != (n,):
+        raise CavsimError(f"command: {n} ids and {a.size} speeds", EMISUSE)
+    for x in a.tolist():
+        if isinstance(x, (bool, np.bool_)) or not isinstance(x, (int, float, np.number)):
+            raise CavsimError(f"command: speed {x!r}: expected a number (km/h)", EMISUSE)
+    return np.array([float(x) for x in a.tolist()], dtype=np.float64)
+
+
+def _seed(seed):
+    if seed is None:
+        return SEED_SCENARIO
+    if not _whole(seed):
+        raise CavsimError(f"seed: {seed!r}: expected a whole number", EMISUSE)
+    if not 0 <= int(seed) < SEED_SCENARIO:
+        raise CavsimError(f"seed: {seed} out of range (0 .. 2^64 - 2)", EMISUSE)
+    return int(seed)
+
+
+class _SigintWatch:
+    """Ctrl-C during a C call that runs many steps (run()): while it lasts,
+    SIGINT only records itself, and the stop check the library makes
+    before every step (cavsim_set_stop) says so; the caller then raises
+    KeyboardInterrupt.  Only in the main thread with Python's default
+    handler in place (elsewhere nothing changes)."""
+
+    def __init__(self):
+        self.caught = 0
+        self.active = (threading.current_thread() is threading.main_thread()
+                       and signal.getsignal(signal.SIGINT) is signal.default_int_handler)
+        self.fn = STOP_FN(lambda ctx: self.caught)  # running it lets the handler run
+
+    def _handler(self, signum, frame):
+        self.caught = signum
+
+    def __enter__(self):
+        if self.active:
+            signal.signal(signal.SIGINT, self._handler)
+        return self
+
+    def __exit__(self, *exc):
+        if self.active:
+            signal.signal(signal.SIGINT, signal.default_int_handler)
+
+
+_LIVE = weakref.WeakSet()  # every Simulation, to renew its lock in a fork's child
+
+
+def _after_fork_in_child():
+    for sim in list(_LIVE):
+        sim._lock = threading.RLock()  # the parent's may have been held by another thread
+
+
+os.register_at_fork(after_in_child=_after_fork_in_child)
+
+
+def _locked(fn):
+    def call(self, *args, **kwargs):
+        with self._lock:
+            return fn(self, *args, **kwargs)
+    call.__name__, call.__doc__ = fn.__name__, fn.__doc__
+    return call
+
+
 class Simulation:
     """One simulation (one handle of the C library).
 
     scenario: a scenario file path, or its INI text (a string holding a
     newline).  overrides: {key: value} of scenario keys (`cavsim run
-    --keys`), as `cavsim run --set`.  plant: "ctm" or "sumo";
+    --keys`), as `cavsim run --set`.  plant: "ctm" (or None) or "sumo";
     plant_options: {option: value} of the SUMO options without dashes
     ({"sumo-backend": "traci"}).  out: a directory for the per-step tables,
-    params.ini and summary.csv of the next run (as `cavsim run --out`).
+    params.ini and summary.csv of the next run (as `cavsim run --out`): new,
+    empty, or holding only an earlier run's files (else refused).
     """
 
     def __init__(self, scenario, plant="ctm", overrides=None, plant_options=None, out=None):
-        sets = [_setting(k, v) for k, v in (overrides or {}).items()]
+        self._lock = threading.RLock()
+        self._h = None
+        sets = [_setting(k, v, "override") for k, v in (overrides or {}).items()]
         arr, n = _strings(sets)
         err = ctypes.create_string_buffer(1200)
         h = ctypes.c_void_p()
-        scenario = os.fspath(scenario)
-        if "\n" in scenario:
-            rc = lib.cavsim_open(None, scenario.encode(), arr, n, ctypes.byref(h), err, 1200)
+        if isinstance(scenario, (str, bytes, os.PathLike)):
+            scenario = os.fspath(scenario)
+        text = _text(scenario, "scenario")
+        if b"\n" in text:
+            rc = lib.cavsim_open(None, text, arr, n, ctypes.byref(h), err, 1200)
         else:
-            rc = lib.cavsim_open(scenario.encode(), None, arr, n, ctypes.byref(h), err, 1200)
+            rc = lib.cavsim_open(text, None, arr, n, ctypes.byref(h), err, 1200)
         if rc != 0:
             raise CavsimError(err.value.decode(errors="replace"), rc)
         self._h = h
-        self.plant = plant
+        _LIVE.add(self)
+        self.plant = "ctm" if plant is None else plant
         self._bufs = {}
         self._n_cells = lib.cavsim_n_cells(h)
         try:
             opts = dict(plant_options or {})
-            if plant != "ctm" or opts:
-                oarr, on = _strings([_setting(k, v) for k, v in opts.items()])
-                self._check(lib.cavsim_set_plant(self._h, plant.encode(), oarr, on))
+            if self.plant != "ctm" or opts:
+                oarr, on = _strings([_setting(k, v, "plant option") for k, v in opts.items()])
+                self._check(lib.cavsim_set_plant(self._h, _text(self.plant, "plant"), oarr, on))
             if out is not None:
-                self._check(lib.cavsim_set_output_dir(self._h, os.fspath(out).encode()))
+                self._check(lib.cavsim_set_output_dir(self._h, _text(out, "out")))
         except BaseException:
             self.close()
             raise
@@ -114,10 +239,15 @@ class Simulation:
         return rc
 
     def close(self):
-        """End the simulation (its SUMO, its memory); closing twice is fine."""
-        h, self._h = getattr(self, "_h", None), None
-        if h is not None:
-            lib.cavsim_close(h)
+        """End the simulation (its SUMO, its memory); closing twice is fine
+        (the library sets the handle to NULL, and the package to None)."""
+        lock = getattr(self, "_lock", None)
+        if lock is None:
+            return
+        with lock:
+            if getattr(self, "_h", None) is not None:
+                lib.cavsim_close(ctypes.byref(self._h))
+                self._h = None
 
     def __enter__(self):
         return self
@@ -129,36 +259,55 @@ class Simulation:
         self.close()
 
     # ---- the run ----
+    @_locked
     def reset(self, seed=None, case="adaptive", controller=None):
-        """Start a run: the draw of seed (None: the scenario's), the case
-        (none, predefined, adaptive, full), the controller (None: the
-        scenario's).  Returns self; the state is that of t = 0."""
+        """Start a run: the draw of seed (None: the scenario's; else a whole
+        number 0 .. 2^64 - 2), the case (none, predefined, adaptive, full),
+        the controller (None: the scenario's).  Returns self; the state is
+        that of t = 0.  A refused reset changes nothing."""
         h = self._handle()
-        s = SEED_SCENARIO if seed is None else int(seed)
-        if seed is not None and not 0 <= s < SEED_SCENARIO:
-            raise CavsimError(f"seed: {seed} out of range (0 .. 2^64 - 2)", -1)
-        self._check(lib.cavsim_reset(h, s, case.encode() if case else None,
-                                     controller.encode() if controller else None))
+        s = _seed(seed)
+        c = None if case is None else _text(case, "case")
+        k = None if controller is None else _text(controller, "controller")
+        self._check(lib.cavsim_reset(h, s, c, k))
         return self
 
+    @_locked
     def step(self):
         """One sampling time T."""
         self._check(lib.cavsim_step(self._handle()))
 
+    @_locked
     def run(self):
-        """Every remaining step; returns result()."""
-        self._check(lib.cavsim_run(self._handle()))
+        """Every remaining step; returns result().  Ctrl-C stops it at the
+        next step (the run is then over) and raises KeyboardInterrupt."""
+        h = self._handle()
+        with _SigintWatch() as watch:
+            if watch.active:
+                self._check(lib.cavsim_set_stop(h, watch.fn, None, None))
+            try:
+                rc = lib.cavsim_run(h)
+                msg = lib.cavsim_errmsg(h).decode(errors="replace")
+            finally:
+                if watch.active:
+                    lib.cavsim_set_stop(h, STOP_FN(), None, None)
+        if rc == EINTR and watch.caught:
+            raise KeyboardInterrupt(msg)
+        if rc < 0:
+            raise CavsimError(msg, rc)
         return self.result()
 
+    @_locked
     def command(self, ids, speeds):
         """At the next step, CAVs ids get speeds (km/h) instead of the
-        controller's; every id must be a CAV on the road now."""
-        ids = np.array(ids, dtype=np.int32, ndmin=1)  # copies: the addresses are ours
-        u = np.array(speeds, dtype=np.float64, ndmin=1)
-        if ids.shape != u.shape or ids.ndim != 1:
-            raise CavsimError(f"command: {ids.size} ids and {u.size} speeds", -1)
+        controller's: ids whole numbers, each once, of CAVs on the road now;
+        a speed below V only for an actuator (a probe or an inactive CAV
+        takes only a release, u >= V, which changes nothing)."""
+        ids = _ids(ids)  # copies: the addresses are ours
+        u = _speeds(speeds, ids.size)
         self._check(lib.cavsim_command(self._handle(), int(ids.size), _ptr(ids), _ptr(u)))
 
+    @_locked
     def result(self):
         """The run's result record: summary.csv's columns as a dict (numbers
         as float, NaN where summary.csv is empty; text columns as str).
@@ -178,6 +327,7 @@ class Simulation:
                 out[name] = buf.value.decode()
         return out
 
+    @_locked
     def result_text(self):
         """The result record as summary.csv writes it: {column: text}."""
         h = self._handle()
@@ -188,46 +338,55 @@ class Simulation:
             out[lib.cavsim_result_name(k).decode()] = buf.value.decode()
         return out
 
+    @_locked
     def param(self, key):
         """A numeric parameter of the run by scenario key (as the estimator
         knows the plant), e.g. "v_kmh", "cell_km", "step_s"."""
         v = ctypes.c_double()
-        self._check(lib.cavsim_param(self._handle(), key.encode(), ctypes.byref(v)))
+        k = None if key is None else _text(key, "param")  # None: the library's refusal
+        self._check(lib.cavsim_param(self._handle(), k, ctypes.byref(v)))
         return v.value
 
     # ---- the state at the current t ----
     @property
+    @_locked
     def n_cells(self):
         return self._check(lib.cavsim_n_cells(self._handle()))
 
     @property
+    @_locked
     def n_steps(self):
         return self._check(lib.cavsim_n_steps(self._handle()))
 
     @property
+    @_locked
     def step_index(self):
         return self._check(lib.cavsim_step_index(self._handle()))
 
     @property
+    @_locked
     def t_s(self):
-        self.step_index  # raises without a run
+        self._check(lib.cavsim_step_index(self._handle()))  # raises without a run
         return lib.cavsim_time_s(self._handle())
 
     @property
+    @_locked
     def tts_veh_h(self):
         """The plant's total time spent so far (segment and queue), veh*h."""
-        self.step_index  # raises without a run
+        self._check(lib.cavsim_step_index(self._handle()))  # raises without a run
         return lib.cavsim_tts_veh_h(self._handle())
 
     @property
+    @_locked
     def done(self):
         return self._check(lib.cavsim_done(self._handle())) == 1
 
     def _cells(self, fn, dtype):
-        n = self._n_cells
-        arrays, addrs = self._scratch(fn.__name__, [dtype], n)
-        self._check(fn(self._handle(), addrs[0], len(arrays[0])))
-        return arrays[0][:n].copy()
+        with self._lock:
+            n = self._n_cells
+            arrays, addrs = self._scratch(fn.__name__, [dtype], n)
+            self._check(fn(self._handle(), addrs[0], len(arrays[0])))
+            return arrays[0][:n].copy()
 
     @property
     def density(self):
@@ -254,6 +413,7 @@ class Simulation:
             self._bufs[key] = have
         return have
 
+    @_locked
     def _records(self, key, dtype, count_fn, fill_fn):
         h = self._handle()
         n = self._check(count_fn(h))

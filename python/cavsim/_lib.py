@@ -1,14 +1,20 @@
 """_lib.py - the ctypes declarations of include/cavsim.h, and where the
 library is found: $CAVSIM_LIB, else ../../build/libcavsim.so beside this
-package (a source checkout after `make`), else the loader's search path."""
+package (a source checkout after `make`), else the loader's search path.
+The library must be the release of the header these declarations follow
+(VERSION_NUMBER, as CAVSIM_VERSION_NUMBER): another one is refused at
+import, as sqlite3.h advises with sqlite3_libversion_number()."""
 import ctypes
 import os
 
 _HERE = os.path.dirname(os.path.abspath(__file__))
 _REPO = os.path.normpath(os.path.join(_HERE, "..", ".."))
 
-OK, EINVAL, EPARSE, EIO, ENOMEM, EPLANT, ECONFLICT, EMISUSE = 0, -1, -2, -3, -4, -5, -6, -7
+OK, EINVAL, EPARSE, EIO, ENOMEM, EPLANT, EMISUSE, EINTR = 0, -1, -2, -3, -4, -5, -7, -8
 SEED_SCENARIO = (1 << 64) - 1
+VERSION, VERSION_NUMBER = "1.0", 1000000  # include/cavsim.h's CAVSIM_VERSION(_NUMBER)
+
+STOP_FN = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_void_p)
 
 
 def _find():
@@ -26,17 +32,28 @@ def _load():
     if os.path.isdir(libdir):
         os.environ.setdefault("CAVSIM_SUMO_LIBDIR", libdir)
     lib = ctypes.CDLL(path)
+    try:
+        number = lib.cavsim_version_number
+    except AttributeError:
+        raise ImportError(f"{path}: a libcavsim older than {VERSION} (no cavsim_version_number); "
+                          "rebuild it (make)") from None
+    number.restype, number.argtypes = ctypes.c_int, []
+    if number() != VERSION_NUMBER:
+        raise ImportError(f"{path}: libcavsim {number()} is not the release {VERSION_NUMBER} "
+                          f"({VERSION}) this package is for; rebuild it (make) or set CAVSIM_LIB")
     c_int, c_double, c_char_p, c_void_p = ctypes.c_int, ctypes.c_double, ctypes.c_char_p, ctypes.c_void_p
     P = ctypes.POINTER
     sig = {
         "cavsim_version": (c_char_p, []),
         "cavsim_api_version": (c_int, []),
+        "cavsim_version_number": (c_int, []),
         "cavsim_strerror": (c_char_p, [c_int]),
         "cavsim_open": (c_int, [c_char_p, c_char_p, P(c_char_p), c_int, P(c_void_p),
                                 c_char_p, ctypes.c_size_t]),
         "cavsim_errmsg": (c_char_p, [c_void_p]),
         "cavsim_set_plant": (c_int, [c_void_p, c_char_p, P(c_char_p), c_int]),
         "cavsim_set_output_dir": (c_int, [c_void_p, c_char_p]),
+        "cavsim_set_stop": (c_int, [c_void_p, STOP_FN, c_void_p, c_char_p]),
         "cavsim_reset": (c_int, [c_void_p, ctypes.c_ulonglong, c_char_p, c_char_p]),
         "cavsim_step": (c_int, [c_void_p]),
         "cavsim_run": (c_int, [c_void_p]),
@@ -62,7 +79,7 @@ def _load():
         "cavsim_result_index": (c_int, [c_char_p]),
         "cavsim_result_text": (c_int, [c_void_p, c_int, c_char_p, ctypes.c_size_t]),
         "cavsim_result_value": (c_int, [c_void_p, c_int, P(c_double)]),
-        "cavsim_close": (None, [c_void_p]),
+        "cavsim_close": (None, [P(c_void_p)]),
     }
     for name, (res, args) in sig.items():
         f = getattr(lib, name)
