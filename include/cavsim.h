@@ -263,6 +263,17 @@ CAVSIM_EXPORT int cavsim_cavs(cavsim_sim *sim, int *id, int *type, double *y_km,
                               double *u_kmh, int *lane, int *sensing, int size);
 CAVSIM_EXPORT const char *cavsim_cav_type_name(int type);
 
+/* The actuators' local view, for the CAVs of cavsim_cavs in its order:
+ * gap_m the bumper-to-bumper distance to the vehicle ahead (m; INFINITY:
+ * none ahead, not read, or not an actuator), leader_v_kmh its speed (NaN
+ * likewise).  The SUMO plant reads them for a controller that acts from
+ * them, or for every run after cavsim_set_local_view(sim, 1) (from the
+ * next reset on; a read per actuator and step: ~0.3 % of a libsumo run,
+ * ~10 % of a traci one); the CTM has no vehicles and gives INFINITY, NaN.
+ * Fills each non-NULL array [size], returns the CAV count. */
+CAVSIM_EXPORT int cavsim_set_local_view(cavsim_sim *sim, int on);
+CAVSIM_EXPORT int cavsim_cav_gaps(cavsim_sim *sim, double *gap_m, double *leader_v_kmh, int size);
+
 /* The waves the tracker follows on the estimate, downstream first: id,
  * tail and head cell, head z_km, jam and discharge density (veh/km), head
  * speed (km/h, negative upstream).  Returns the count. */

@@ -40,6 +40,7 @@ struct cavsim_sim {
     struct plant_factory sumo_factory;
     bool sumo_made;
     bool holds_libsumo; /* this handle holds the process's libsumo */
+    bool local_view;    /* cavsim_set_local_view: the plant reads the actuators' gaps */
 
     int (*stop)(void *ctx); /* cavsim_set_stop */
     bool stopped;           /* the stop check failed the last plant call */

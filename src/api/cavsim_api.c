@@ -470,7 +470,8 @@ int cavsim_reset(cavsim_sim *sim, unsigned long long seed, const char *case_name
     api_result_clear(sim);
     sim->c = nr->c;
     sim->run = nr->run;
-    sim->dr = nr->dr; /* sim's now: released by end_run */
+    sim->run.p.read_local_view = sim->local_view; /* cavsim_set_local_view */
+    sim->dr = nr->dr;                             /* sim's now: released by end_run */
     free(nr);
     rc = plant_factory(sim, &d);
     if (rc == CAV_OK && sim->out_dir[0])

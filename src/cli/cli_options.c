@@ -113,6 +113,9 @@ const struct cli_option cli_options[CLI_OPT_COUNT] = {
                      "traci: start sumo-gui instead of sumo, to watch the run"},
     [CLI_OPT_SUMO_NET] = {"sumo-net", "FILE", NULL, PLANT_CMDS, true, false,
                           "network (default build/sumo/freeway.net.xml)"},
+    [CLI_OPT_SUMO_NET_DIR] = {"sumo-net-dir", "DIR", NULL, PLANT_CMDS, true, false,
+                              "where the default network is (DIR/freeway.net.xml;\n"
+                              "default build/sumo): an install's share/cavsim/sumo"},
     [CLI_OPT_SUMO_VTYPES] = {"sumo-vtypes", "FILE", NULL, PLANT_CMDS, true, false,
                              "vehicle types (default vtypes.add.xml beside the network)"},
     [CLI_OPT_SUMO_BINARY] = {"sumo-binary", "PATH", NULL, PLANT_CMDS, true, false,

@@ -290,7 +290,7 @@ struct experiment_session {
     struct params p;       /* what estimator and controller know of this plant */
     struct params plant_p; /* what the plant was opened on (it keeps a pointer):
                               the run's, with read_local_view for a controller
-                              acting from the actuators' gaps */
+                              acting from the actuators' gaps (or asked for) */
     enum control_case c;
     bool control;
     const struct step_sink *out;
@@ -336,7 +336,7 @@ int experiment_session_open(const struct params *p, const struct draw *dr, enum 
                            : diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory for the run");
     const struct controller_ops *ctl = controller_find(p->controller);
     s->plant_p = *p;
-    s->plant_p.read_local_view = ctl && ctl->needs_local_view;
+    s->plant_p.read_local_view = p->read_local_view || (ctl && ctl->needs_local_view);
     s->plant_p.use_signs = ctl && ctl->signs; /* SUMO: the network with one edge per sign */
     s->L.local_view = pf->has_local_view;
     if (rc == CAV_OK && (rc = pf->open(pf->ctx, &s->plant_p, dr, &s->L.plant, d)) == CAV_OK &&

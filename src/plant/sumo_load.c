@@ -1,10 +1,12 @@
 /*
  * sumo_load.c - load a backend's SUMO shim module (see sumo_load.h).
  */
+#define _GNU_SOURCE /* dladdr: the file this code was loaded from */
 #include "plant/sumo_load.h"
 
 #include <dlfcn.h>
 #include <limits.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -23,11 +25,31 @@ static void executable_dir(char *dir, size_t size)
         dir[0] = '\0';
 }
 
+/* The directory of the file holding this code (libcavsim.so when the
+ * library is loaded, else the executable), with its trailing slash; "" if
+ * the loader cannot tell. */
+static void own_dir(char *dir, size_t size)
+{
+    Dl_info info;
+    dir[0] = '\0';
+    if (dladdr((void *)(uintptr_t)&own_dir, &info) == 0 || !info.dli_fname)
+        return;
+    if (!realpath(info.dli_fname, dir)) {
+        dir[0] = '\0';
+        return;
+    }
+    char *slash = strrchr(dir, '/');
+    if (slash && (size_t)(slash - dir) + 2 <= size)
+        slash[1] = '\0';
+    else
+        dir[0] = '\0';
+}
+
 int sumo_load_shim(enum sumo_backend b, const struct sumo_shim_ops **ops, struct diag *d)
 {
     const char *name = b == SUMO_BACKEND_TRACI ? "traci" : "libsumo";
     const char *symbol = b == SUMO_BACKEND_TRACI ? "sumo_shim_traci_ops" : "sumo_shim_libsumo_ops";
-    char paths[2][PATH_MAX + 64];
+    char paths[5][PATH_MAX + 64];
     int n = 0;
     const char *env = getenv("CAVSIM_SUMO_LIBDIR");
     if (env && env[0]) {
@@ -37,6 +59,13 @@ int sumo_load_shim(enum sumo_backend b, const struct sumo_shim_ops **ops, struct
         executable_dir(dir, sizeof dir);
         snprintf(paths[n++], sizeof paths[0], "%slib/cavsim-sumo-%s.so", dir, name);
         snprintf(paths[n++], sizeof paths[0], "%s../lib/cavsim-sumo-%s.so", dir, name);
+        /* beside libcavsim.so: lib/ of a build tree, cavsim/ of an install */
+        own_dir(dir, sizeof dir);
+        if (dir[0]) {
+            snprintf(paths[n++], sizeof paths[0], "%slib/cavsim-sumo-%s.so", dir, name);
+            snprintf(paths[n++], sizeof paths[0], "%scavsim/cavsim-sumo-%s.so", dir, name);
+            snprintf(paths[n++], sizeof paths[0], "%s../lib/cavsim/cavsim-sumo-%s.so", dir, name);
+        }
     }
     for (int k = 0; k < n; k++) {
         if (access(paths[k], R_OK) != 0)

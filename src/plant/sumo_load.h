@@ -11,7 +11,10 @@
  * not installed.
  *
  * The module is looked for in $CAVSIM_SUMO_LIBDIR if set, else in lib/
- * beside the executable, else in ../lib/ (test programs in build/tests).
+ * beside the executable, else in ../lib/ (test programs in build/tests),
+ * else beside the file the code was loaded from (libcavsim.so in a Python
+ * process): its lib/ (build/), its cavsim/ (an install's PREFIX/lib/cavsim/),
+ * ../lib/cavsim/ (the program installed in PREFIX/bin).
  */
 #ifndef CAVSIM_SUMO_LOAD_H
 #define CAVSIM_SUMO_LOAD_H

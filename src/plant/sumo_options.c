@@ -104,6 +104,15 @@ int sumo_options_set(struct sumo_options *o, const char *key, const char *value,
         o->net_given = true;
         return copy_opt(o->net_path, sizeof o->net_path, key, value, d);
     }
+    if (strcmp(key, "sumo-net-dir") == 0) { /* the default network's directory */
+        if (!value || !value[0])
+            return diag_set(d, CAV_EINVAL, NULL, 0, key, "expected a directory");
+        if (o->net_given) /* --sumo-net names the network itself */
+            return CAV_OK;
+        char path[SUMO_PATH_MAX + 32];
+        snprintf(path, sizeof path, "%s/freeway.net.xml", value);
+        return copy_opt(o->net_path, sizeof o->net_path, key, path, d);
+    }
     if (strcmp(key, "sumo-output") == 0)
         return parse_outputs(value, &o->outputs, d);
     if (strcmp(key, "screenshots") == 0)
