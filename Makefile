@@ -62,6 +62,7 @@ SUMO_MODULES =
 -include sumo_net/net.mk
 -include analysis/analysis.mk
 -include tests/fuzz/fuzz.mk
+-include src/api/install.mk
 
 .PHONY: all test check bench clean reproduce deps lint
 .SECONDARY:

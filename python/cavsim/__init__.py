@@ -31,9 +31,11 @@ import weakref
 
 import numpy as np
 
-from ._lib import lib, SEED_SCENARIO, EMISUSE, EINTR, STOP_FN
+from ._lib import lib, SEED_SCENARIO, EMISUSE, EINTR, STOP_FN, DATA, LIB_FILE
+from . import _paths
 
-__all__ = ["CavsimError", "Simulation", "run", "read_sweep", "version"]
+__all__ = ["CavsimError", "Simulation", "run", "read_sweep", "version", "scenarios",
+           "data_dirs"]
 
 CAV_DTYPE = np.dtype([("id", np.int32), ("type", np.int32), ("y_km", np.float64),
                       ("v_kmh", np.float64), ("u_kmh", np.float64), ("lane", np.int32),
@@ -55,6 +57,26 @@ class CavsimError(Exception):
 
 def version():
     return lib.cavsim_version().decode()
+
+
+def scenarios():
+    """The names of the shipped scenarios (Simulation("paper") finds one)."""
+    return _paths.scenario_names(DATA)
+
+
+def data_dirs():
+    """Where the package found the library, the scenarios and the SUMO
+    networks (_paths.py): {"library", "scenarios", "sumo"}."""
+    return {"library": LIB_FILE, "scenarios": DATA.scenarios, "sumo": DATA.sumo}
+
+
+def _plant_options(plant, opts):
+    """A SUMO plant's network from the data directory, not the working one."""
+    if plant == "sumo" and "sumo-net" not in opts and "sumo-net-dir" not in opts:
+        net_dir = _paths.sumo_net_dir(DATA)
+        if net_dir is not None:
+            opts["sumo-net-dir"] = net_dir
+    return opts
 
 
 def _text(value, what):
@@ -186,8 +208,9 @@ def _locked(fn):
 class Simulation:
     """One simulation (one handle of the C library).
 
-    scenario: a scenario file path, or its INI text (a string holding a
-    newline).  overrides: {key: value} of scenario keys (`cavsim run
+    scenario: a scenario file path, a shipped scenario by name ("paper",
+    cavsim.scenarios()), or its INI text (a string holding a newline).
+    overrides: {key: value} of scenario keys (`cavsim run
     --keys`), as `cavsim run --set`.  plant: "ctm" (or None) or "sumo";
     plant_options: {option: value} of the SUMO options without dashes
     ({"sumo-backend": "traci"}).  out: a directory for the per-step tables,
@@ -204,6 +227,8 @@ class Simulation:
         h = ctypes.c_void_p()
         if isinstance(scenario, (str, bytes, os.PathLike)):
             scenario = os.fspath(scenario)
+        if isinstance(scenario, str):
+            scenario = _paths.resolve_scenario(scenario, DATA)
         text = _text(scenario, "scenario")
         if b"\n" in text:
             rc = lib.cavsim_open(None, text, arr, n, ctypes.byref(h), err, 1200)
@@ -217,7 +242,7 @@ class Simulation:
         self._bufs = {}
         self._n_cells = lib.cavsim_n_cells(h)
         try:
-            opts = dict(plant_options or {})
+            opts = _plant_options(self.plant, dict(plant_options or {}))
             if self.plant != "ctm" or opts:
                 oarr, on = _strings([_setting(k, v, "plant option") for k, v in opts.items()])
                 self._check(lib.cavsim_set_plant(self._h, _text(self.plant, "plant"), oarr, on))
@@ -337,6 +362,24 @@ class Simulation:
             self._check(lib.cavsim_result_text(h, k, buf, 8192))
             out[lib.cavsim_result_name(k).decode()] = buf.value.decode()
         return out
+
+    @_locked
+    def set_local_view(self, on=True):
+        """From the next reset on, the plant reads every actuator's gap and
+        leader speed (SUMO; cav_gaps), as for a controller acting from them."""
+        self._check(lib.cavsim_set_local_view(self._handle(), 1 if on else 0))
+
+    @property
+    @_locked
+    def cav_gaps(self):
+        """(gap_m, leader_v_kmh) per CAV of cavs, in its order: an actuator's
+        gap to the vehicle ahead (m) and that vehicle's speed (km/h) where
+        the plant reads them (SUMO after set_local_view); else inf and NaN."""
+        h = self._handle()
+        n = self._check(lib.cavsim_cav_count(h))
+        arrays, addrs = self._scratch("gaps", [np.float64, np.float64], n)
+        self._check(lib.cavsim_cav_gaps(h, addrs[0], addrs[1], len(arrays[0])))
+        return arrays[0][:n].copy(), arrays[1][:n].copy()
 
     @_locked
     def param(self, key):

@@ -1,14 +1,13 @@
-"""_lib.py - the ctypes declarations of include/cavsim.h, and where the
-library is found: $CAVSIM_LIB, else ../../build/libcavsim.so beside this
-package (a source checkout after `make`), else the loader's search path.
+"""_lib.py - the ctypes declarations of include/cavsim.h; where the
+library is found: _paths.py ($CAVSIM_LIB, the wheel's copy, the checkout's
+build/libcavsim.so, the loader's path).
 The library must be the release of the header these declarations follow
 (VERSION_NUMBER, as CAVSIM_VERSION_NUMBER): another one is refused at
 import, as sqlite3.h advises with sqlite3_libversion_number()."""
 import ctypes
-import os
 
-_HERE = os.path.dirname(os.path.abspath(__file__))
-_REPO = os.path.normpath(os.path.join(_HERE, "..", ".."))
+from . import _paths
+
 
 OK, EINVAL, EPARSE, EIO, ENOMEM, EPLANT, EMISUSE, EINTR = 0, -1, -2, -3, -4, -5, -7, -8
 SEED_SCENARIO = (1 << 64) - 1
@@ -17,20 +16,10 @@ VERSION, VERSION_NUMBER = "1.0", 1000000  # include/cavsim.h's CAVSIM_VERSION(_N
 STOP_FN = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_void_p)
 
 
-def _find():
-    env = os.environ.get("CAVSIM_LIB")
-    if env:
-        return env
-    local = os.path.join(_REPO, "build", "libcavsim.so")
-    return local if os.path.exists(local) else "libcavsim.so"
-
-
 def _load():
-    path = _find()
-    # the SUMO shim modules: beside the library (build/lib/), as the program finds them
-    libdir = os.path.join(os.path.dirname(os.path.abspath(path)), "lib")
-    if os.path.isdir(libdir):
-        os.environ.setdefault("CAVSIM_SUMO_LIBDIR", libdir)
+    # which file: _paths.py; the SUMO shim modules are found by the library
+    # beside itself (src/plant/sumo_load.c), so nothing sets the environment
+    path = _paths.library_candidate()
     lib = ctypes.CDLL(path)
     try:
         number = lib.cavsim_version_number
@@ -71,6 +60,8 @@ def _load():
         "cavsim_cav_count": (c_int, [c_void_p]),
         "cavsim_cavs": (c_int, [c_void_p] + [c_void_p] * 7 + [c_int]),
         "cavsim_cav_type_name": (c_char_p, [c_int]),
+        "cavsim_set_local_view": (c_int, [c_void_p, c_int]),
+        "cavsim_cav_gaps": (c_int, [c_void_p, c_void_p, c_void_p, c_int]),
         "cavsim_wave_count": (c_int, [c_void_p]),
         "cavsim_waves": (c_int, [c_void_p] + [c_void_p] * 7 + [c_int]),
         "cavsim_command": (c_int, [c_void_p, c_int, c_void_p, c_void_p]),
@@ -88,3 +79,5 @@ def _load():
 
 
 lib = _load()
+LIB_FILE = _paths.loaded_file(lib.cavsim_version)  # the file the loader took (real path)
+DATA = _paths.data_dirs(LIB_FILE)  # its scenarios/ and sumo/ (_paths.py)
