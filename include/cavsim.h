@@ -274,6 +274,17 @@ CAVSIM_EXPORT const char *cavsim_cav_type_name(int type);
 CAVSIM_EXPORT int cavsim_set_local_view(cavsim_sim *sim, int on);
 CAVSIM_EXPORT int cavsim_cav_gaps(cavsim_sim *sim, double *gap_m, double *leader_v_kmh, int size);
 
+/* The fuel burnt and CO2 emitted so far on the segment (kg; SUMO's HBEFA3
+ * model, as summary.csv's fuel_kg and co2_kg at the end); NaN on the CTM,
+ * which has no emission model. */
+CAVSIM_EXPORT int cavsim_emissions(cavsim_sim *sim, double *fuel_kg, double *co2_kg);
+
+/* Every CAV of the current run's draw, by id (0 .. count - 1, the ids of
+ * cavsim_cavs): its type and its arrival time at x = 0 in free flow (s; < 0
+ * for one on the road at t = 0).  Fills each non-NULL array [size] and
+ * returns the count (NULL arrays: only the count). */
+CAVSIM_EXPORT int cavsim_draw_cavs(cavsim_sim *sim, int *type, double *time_s, int size);
+
 /* The waves the tracker follows on the estimate, downstream first: id,
  * tail and head cell, head z_km, jam and discharge density (veh/km), head
  * speed (km/h, negative upstream).  Returns the count. */

@@ -62,6 +62,8 @@ def _load():
         "cavsim_cav_type_name": (c_char_p, [c_int]),
         "cavsim_set_local_view": (c_int, [c_void_p, c_int]),
         "cavsim_cav_gaps": (c_int, [c_void_p, c_void_p, c_void_p, c_int]),
+        "cavsim_emissions": (c_int, [c_void_p, P(c_double), P(c_double)]),
+        "cavsim_draw_cavs": (c_int, [c_void_p, c_void_p, c_void_p, c_int]),
         "cavsim_wave_count": (c_int, [c_void_p]),
         "cavsim_waves": (c_int, [c_void_p] + [c_void_p] * 7 + [c_int]),
         "cavsim_command": (c_int, [c_void_p, c_int, c_void_p, c_void_p]),

@@ -3,7 +3,8 @@
  * one's gap to its leader and the leader's speed, where the plant reads
  * them (SUMO; plant.h's plant_cav.gap_m, leader_v_kmh).  SUMO reads them
  * for a controller that acts from them, or when the caller asks with
- * cavsim_set_local_view (a per-agent view in Python, cavsim.multi).
+ * cavsim_set_local_view (a per-agent view in Python, cavsim.multi); the
+ * emissions so far (cavsim_emissions).
  */
 #include <math.h>
 
@@ -37,4 +38,37 @@ int cavsim_cav_gaps(cavsim_sim *sim, double *gap_m, double *leader_v_kmh, int si
             leader_v_kmh[k] = actuator ? c->leader_v_kmh : NAN;
     }
     return v->n_cavs;
+}
+
+int cavsim_emissions(cavsim_sim *sim, double *fuel_kg, double *co2_kg)
+{
+    int rc = api_need_state(sim);
+    if (rc != CAVSIM_OK)
+        return rc;
+    if (!fuel_kg || !co2_kg)
+        return api_fail_msg(sim, CAVSIM_EMISUSE, "emissions: NULL output");
+    const struct plant_view *v = experiment_session_view(sim->s);
+    *fuel_kg = v->fuel_g / 1000.0;
+    *co2_kg = v->co2_g / 1000.0;
+    return CAVSIM_OK;
+}
+
+int cavsim_draw_cavs(cavsim_sim *sim, int *type, double *time_s, int size)
+{
+    int rc = api_enter(sim);
+    if (rc != CAVSIM_OK)
+        return rc;
+    if (!sim->have_run)
+        return api_fail_msg(sim, CAVSIM_EMISUSE, "no run: call reset first");
+    if (size < 0)
+        return api_fail_msg(sim, CAVSIM_EMISUSE, "negative buffer size %d", size);
+    if ((type || time_s) && size < sim->dr.n_cavs)
+        return api_fail_msg(sim, CAVSIM_EINVAL, "buffer of %d for %d CAVs", size, sim->dr.n_cavs);
+    for (int k = 0; k < sim->dr.n_cavs; k++) {
+        if (type)
+            type[k] = (int)sim->dr.cav[k].type;
+        if (time_s)
+            time_s[k] = sim->dr.cav[k].time_s;
+    }
+    return sim->dr.n_cavs;
 }

@@ -408,6 +408,9 @@ int experiment_session_step(struct experiment_session *s, struct diag *d)
     int rc = session_advance(s, d);
     if (rc == CAV_OK && ++s->step < s->p.n_steps)
         rc = session_sense(s, d);
+    else if (rc == CAV_OK) /* the end: the plant as it is at t = n_steps T (a pure read;
+                              nobody senses, finish reads it again) */
+        rc = s->L.plant.ops->observe(s->L.plant.impl, &s->L.v, d);
     if (rc != CAV_OK)
         s->failed = true;
     return rc;
