@@ -294,22 +294,23 @@ class CavsimEnv(spaces.Env):
             if bad:
                 raise ValueError(f"action: CAV {bad[0]} is not an actuator on the road "
                                  f"(info['actuators'])")
-            where = "CAV"
-            names = ids
+            out = ~((u >= 0.0) & (u <= self.v_max))  # NaN too: a dict names whom to command
+            if np.any(out):
+                k = int(np.flatnonzero(out)[0])
+                raise ValueError(f"action: CAV {int(ids[k])}: speed {u[k]} outside "
+                                 f"[0, {self.v_max}] km/h")
         else:
             a = np.asarray(action)
             if a.shape != (self.max_actuators,) or not np.issubdtype(a.dtype, np.number):
                 raise ValueError(f"action of shape {a.shape} and dtype {a.dtype}: expected "
                                  f"speeds of shape ({self.max_actuators},) (action_space)")
-            keep = self._slots.mask & ~np.isnan(a.astype(np.float64))
-            names = np.flatnonzero(keep)
-            ids, u = self._slots.ids[keep], a[keep].astype(np.float64)
-            where = "slot"
-        out = (u < 0.0) | (u > self.v_max) | np.isnan(u) & (where == "CAV")
-        if np.any(out):
-            k = int(np.flatnonzero(out)[0])
-            raise ValueError(f"action: {where} {int(names[k])}: speed {u[k]} outside "
-                             f"[0, {self.v_max}] km/h")
+            a = a.astype(np.float64)
+            out = (a < 0.0) | (a > self.v_max)  # every slot, empty ones too (NaN passes)
+            if np.any(out):
+                k = int(np.flatnonzero(out)[0])
+                raise ValueError(f"action: slot {k}: speed {a[k]} outside [0, {self.v_max}] km/h")
+            keep = self._slots.mask & ~np.isnan(a)
+            ids, u = self._slots.ids[keep], a[keep]
         if ids.size:
             ids32 = ids.astype(np.int32)
             self.sim._check(lib.cavsim_command(h, int(ids32.size), ids32.ctypes.data,
