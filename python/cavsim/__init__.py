@@ -24,6 +24,7 @@ See docs/PYTHON.md.
 """
 import csv
 import ctypes
+import functools
 import os
 import signal
 import threading
@@ -198,10 +199,10 @@ os.register_at_fork(after_in_child=_after_fork_in_child)
 
 
 def _locked(fn):
+    @functools.wraps(fn)  # its name, text and signature (help(), the type hints' test)
     def call(self, *args, **kwargs):
         with self._lock:
             return fn(self, *args, **kwargs)
-    call.__name__, call.__doc__ = fn.__name__, fn.__doc__
     return call
 
 
