@@ -187,6 +187,8 @@ bench: $(BUILD)/cavsim $(BUILD)/libcavsim.so $(SUMO_MODULES) $(BENCH_BINS) $(NET
 	@for b in $(BENCH_BINS); do BENCH_FULL=$(FULL) BUILD=$(BUILD) $$b || exit 1; done
 	@BENCH_FULL=$(FULL) CAVSIM_LIB=$(CURDIR)/$(BUILD)/libcavsim.so PYTHONDONTWRITEBYTECODE=1 \
 	    $(PYTHON) tests/python/bench_api.py
+	@BENCH_FULL=$(FULL) CAVSIM_LIB=$(CURDIR)/$(BUILD)/libcavsim.so PYTHONDONTWRITEBYTECODE=1 \
+	    $(PYTHON) tests/python/bench_env.py
 	@BENCH_FULL=$(FULL) CAVSIM=$(CURDIR)/$(BUILD)/cavsim tests/bench_cli.sh
 
 # The main job (README): check/install the Debian packages, build, run the

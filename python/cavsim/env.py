@@ -151,12 +151,16 @@ class _Slots:
         self.mask = np.zeros(n, bool)
         self.of: Dict[int, int] = {}
         self._last: Optional[tuple] = None
+        self.occupied = np.zeros(0, np.int64)
+        self.occupied_ids = np.zeros(0, np.int32)
 
     def clear(self) -> None:
         self.ids[:] = -1
         self.mask[:] = False
         self.of.clear()
         self._last = None
+        self.occupied = np.zeros(0, np.int64)
+        self.occupied_ids = np.zeros(0, np.int32)
 
     def update(self, act_ids: list) -> None:
         key = tuple(act_ids)
@@ -175,6 +179,8 @@ class _Slots:
                 self.ids[free[0]] = cid
                 self.of[cid] = int(free[0])
         np.greater_equal(self.ids, 0, out=self.mask)
+        self.occupied = np.flatnonzero(self.mask)  # for step(): the slots that act
+        self.occupied_ids = self.ids[self.occupied].astype(np.int32)
 
 
 class CavsimEnv(spaces.Env):
@@ -304,17 +310,23 @@ class CavsimEnv(spaces.Env):
             if a.shape != (self.max_actuators,) or not np.issubdtype(a.dtype, np.number):
                 raise ValueError(f"action of shape {a.shape} and dtype {a.dtype}: expected "
                                  f"speeds of shape ({self.max_actuators},) (action_space)")
-            a = a.astype(np.float64)
-            out = (a < 0.0) | (a > self.v_max)  # every slot, empty ones too (NaN passes)
-            if np.any(out):
-                k = int(np.flatnonzero(out)[0])
-                raise ValueError(f"action: slot {k}: speed {a[k]} outside [0, {self.v_max}] km/h")
-            keep = self._slots.mask & ~np.isnan(a)
-            ids, u = self._slots.ids[keep], a[keep]
+            a = a.astype(np.float64, copy=False)
+            if a.min() >= 0.0 and a.max() <= self.v_max:  # the usual action: in range, no NaN
+                ids, u = self._slots.occupied_ids, a[self._slots.occupied]
+            else:
+                out = (a < 0.0) | (a > self.v_max)  # every slot, empty ones too (NaN passes)
+                if np.any(out):
+                    k = int(np.flatnonzero(out)[0])
+                    raise ValueError(f"action: slot {k}: speed {a[k]} outside "
+                                     f"[0, {self.v_max}] km/h")
+                keep = self._slots.mask & ~np.isnan(a)
+                ids, u = self._slots.ids[keep], a[keep]
         if ids.size:
-            ids32 = ids.astype(np.int32)
-            self.sim._check(lib.cavsim_command(h, int(ids32.size), ids32.ctypes.data,
-                                               u.ctypes.data))
+            ids32 = ids if ids.dtype == np.int32 else ids.astype(np.int32)
+            u = np.ascontiguousarray(u, dtype=np.float64)
+            rc = lib.cavsim_command(h, int(ids32.size), ids32.ctypes.data, u.ctypes.data)
+            if rc < 0:
+                self.sim._check(rc)
 
     def step(self, action: Any = None):
         """Apply action for one T; returns obs, reward, terminated, truncated, info."""

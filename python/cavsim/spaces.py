@@ -84,6 +84,7 @@ if not HAVE_GYMNASIUM:
                 raise ValueError("Box: low above high")
             self.bounded_below = np.isfinite(self.low)
             self.bounded_above = np.isfinite(self.high)
+            self._span: Optional[np.ndarray] = None
             super().__init__(shape, dtype, seed)
 
         def is_bounded(self, manner: str = "both") -> bool:
@@ -91,10 +92,16 @@ if not HAVE_GYMNASIUM:
             return {"both": below and above, "below": below, "above": above}[manner]
 
         def sample(self, mask: None = None) -> np.ndarray:
-            low = np.where(self.bounded_below, self.low, -1e300)
-            high = np.where(self.bounded_above, self.high, 1e300)
-            x = self.np_random.uniform(low, high, size=self.shape)
-            return np.clip(x, self.low, self.high).astype(self.dtype)
+            """Uniform in the box (the environments' boxes are bounded; an
+            unbounded side draws within 1e300 of the other)."""
+            if self._span is None:
+                low = np.where(self.bounded_below, self.low, -1e300)
+                high = np.where(self.bounded_above, self.high, 1e300)
+                self._base, self._span = low.astype(np.float64), (high - low).astype(np.float64)
+            x = self._base + self._span * self.np_random.random(self.shape)
+            if np.issubdtype(self.dtype, np.integer):
+                x = np.floor(x + self.np_random.random(self.shape))
+            return np.minimum(x, self.high, out=x).astype(self.dtype, copy=False)
 
         def contains(self, x: Any) -> bool:
             if not isinstance(x, np.ndarray):
