@@ -4,7 +4,8 @@
  * them (SUMO; plant.h's plant_cav.gap_m, leader_v_kmh).  SUMO reads them
  * for a controller that acts from them, or when the caller asks with
  * cavsim_set_local_view (a per-agent view in Python, cavsim.multi); the
- * emissions so far (cavsim_emissions).
+ * emissions so far (cavsim_emissions); the CAVs of the run's draw
+ * (cavsim_draw_cavs: the agents that may appear).
  */
 #include <math.h>
 
@@ -27,7 +28,7 @@ int cavsim_cav_gaps(cavsim_sim *sim, double *gap_m, double *leader_v_kmh, int si
     const struct plant_view *v = experiment_session_view(sim->s);
     if (size < 0)
         return api_fail_msg(sim, CAVSIM_EMISUSE, "negative buffer size %d", size);
-    if (size < v->n_cavs)
+    if ((gap_m || leader_v_kmh) && size < v->n_cavs)
         return api_fail_msg(sim, CAVSIM_EINVAL, "buffer of %d for %d CAVs", size, v->n_cavs);
     for (int k = 0; k < v->n_cavs; k++) {
         const struct plant_cav *c = &v->cavs[k];
