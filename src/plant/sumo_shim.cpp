@@ -20,9 +20,23 @@
  * descriptor but 0-2 (sumo_spawn.h).  It picks a free port, sends SUMO's
  * stdout and stderr to an unnamed log file (sumo_spawn_log; read back into
  * the error message when SUMO fails, and never named in $TMPDIR),
- * waits until SUMO listens (Linux: /proc/net/tcp) and then connects with
- * libtraci::Simulation::init.  SIGPIPE is set to "ignore" when it is at its
- * default, so that a SUMO that dies turns into an error, not a dead cavsim.
+ * waits until the SUMO it started listens on that port -- the listening
+ * socket of /proc/net/tcp found among that process's descriptors, so a
+ * stranger that took the port between the choice and SUMO's bind is never
+ * talked to: SUMO then fails with "Address already in use" and is started
+ * again on another port -- and then connects to 127.0.0.1 with
+ * libtraci::Simulation::init under a label of its own.  SIGPIPE is set to
+ * "ignore" when it is at its default, so that a SUMO that dies turns into
+ * an error, not a dead cavsim.
+ *
+ * Several traci handles in one process: libtraci keeps its connections in
+ * a map by label with one of them active (a static of libtraci), so every
+ * call takes g_lock and makes its handle's connection the active one.
+ * libtraci 1.15 deletes the *active* connection when a connect fails
+ * (Connection::close() in the failing constructor), so a connect that can
+ * fail -- to a SUMO someone else started (--sumo-connect) -- is refused
+ * while another traci handle is open, and one to the SUMO we started is
+ * made only once it listens.
  */
 #if defined(SHIM_LIBSUMO) == defined(SHIM_TRACI)
 #error "compile with exactly one of -DSHIM_LIBSUMO or -DSHIM_TRACI"
@@ -55,6 +69,8 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <dirent.h>
+
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -62,6 +78,7 @@
 #include <cmath>
 #include <exception>
 #include <memory>
+#include <mutex>
 #include <new>
 #include <map>
 #include <string>
@@ -107,7 +124,10 @@ struct Impl {
     double step_s = 0.0;                /* SUMO step length while metering, s */
     double now = 0.0;                   /* SUMO time of the last metered step, s */
     double fuel_mg = 0.0, co2_mg = 0.0; /* totals on the metered edge      */
-    /* traci: the SUMO we started */
+    pid_t owner = 0;                    /* the process that opened the handle */
+    /* traci: the connection's libtraci label; the SUMO we started */
+    std::string label;
+    bool conn_gone = false; /* libtraci freed the connection: never touch it again */
     pid_t pid = 0;
     bool remote_gui = false; /* connected to a sumo-gui started by someone else */
     int log_fd = -1;         /* SUMO's messages: an unnamed file (sumo_spawn_log) */
@@ -121,7 +141,41 @@ struct Impl {
     std::vector<double> all_odo, all_speed, all_accel, all_fuel;
 };
 
-bool g_open = false; /* one handle per backend and process */
+#ifdef SHIM_TRACI
+/* The process's traci handles (see the head of the file): one lock for
+ * every call, the handle whose connection libtraci has active, how many are
+ * open, and the serial of the labels. */
+std::recursive_mutex g_lock;
+Impl *g_active = nullptr;
+int g_count = 0;
+unsigned g_serial = 0;
+#define SHIM_LOCK std::lock_guard<std::recursive_mutex> shim_lock_(g_lock)
+
+/* Make p's connection libtraci's active one (under g_lock). */
+void switch_to(Impl *p)
+{
+    if (g_active != p) {
+        S::Simulation::switchConnection(p->label);
+        g_active = p;
+    }
+}
+#else
+bool g_open = false; /* libsumo: one handle per process */
+#define SHIM_LOCK                                                                                  \
+    do {                                                                                           \
+    } while (0)
+void switch_to(Impl *)
+{
+}
+#endif
+
+/* A handle inherited by fork: refused (its SUMO is the parent's). */
+int foreign(Impl *p)
+{
+    p->err = std::string(SHIM_BACKEND) + ": this SUMO belongs to process " +
+             std::to_string((long)p->owner) + " (the handle was inherited by fork)";
+    return SHIM_ECONN;
+}
 
 Impl *impl_of(struct sumo_shim *h)
 {
@@ -236,10 +290,14 @@ int fail_current(Impl *p, const char *what_call)
     Impl *p = impl_of(h);                                                                          \
     if (!p)                                                                                        \
         return SHIM_EINVAL;                                                                        \
+    SHIM_LOCK;                                                                                     \
+    if (p->owner != getpid())                                                                      \
+        return foreign(p);                                                                         \
     if (p->dead)                                                                                   \
         return SHIM_ECONN;                                                                         \
     const char *shim_call_ = (call);                                                               \
-    try {
+    try {                                                                                          \
+        switch_to(p);
 #define SHIM_END                                                                                   \
     }                                                                                              \
     catch (...)                                                                                    \
@@ -303,9 +361,9 @@ int free_port()
     return port;
 }
 
-/* 1 if some socket listens on port (Linux /proc/net/tcp{,6}), 0 if none,
- * -1 if that cannot be told. */
-int port_listening(int port)
+/* The inodes of the sockets listening on port (Linux /proc/net/tcp{,6});
+ * false if neither file can be read. */
+bool listening_inodes(int port, std::vector<unsigned long> *inodes)
 {
     const char *files[] = {"/proc/net/tcp", "/proc/net/tcp6"};
     bool readable = false;
@@ -316,24 +374,57 @@ int port_listening(int port)
         readable = true;
         char line[512];
         while (std::fgets(line, sizeof line, f)) {
-            /* "  0: 0100007F:1F95 00000000:0000 0A ..." */
+            /* "  0: 0100007F:1F95 00000000:0000 0A 00000000:00000000 00:00000000
+             *  00000000  1000  0 12345 ...": local port, state, ..., inode */
             const char *c = std::strchr(line, ':');
             if (!c)
                 continue;
             c = std::strchr(c + 1, ':');
             if (!c)
                 continue;
-            unsigned lport = 0, st = 0;
-            char rem[64];
-            if (std::sscanf(c + 1, "%x %63s %x", &lport, rem, &st) == 3 && (int)lport == port &&
-                st == 0x0A) {
-                std::fclose(f);
-                return 1;
-            }
+            unsigned lport = 0, st = 0, uid = 0, timeout = 0;
+            unsigned long inode = 0;
+            char rem[64], queues[64], timer[64], retr[64];
+            if (std::sscanf(c + 1, "%x %63s %x %63s %63s %63s %u %u %lu", &lport, rem, &st, queues,
+                            timer, retr, &uid, &timeout, &inode) == 9 &&
+                (int)lport == port && st == 0x0A)
+                inodes->push_back(inode);
         }
         std::fclose(f);
     }
-    return readable ? 0 : -1;
+    return readable;
+}
+
+/* 1 if process pid listens on port (its descriptors hold the listening
+ * socket), 0 if no one does or someone else does, -1 if that cannot be
+ * told (no /proc). */
+int child_listening(int port, pid_t pid)
+{
+    std::vector<unsigned long> inodes;
+    if (!listening_inodes(port, &inodes))
+        return -1;
+    if (inodes.empty())
+        return 0;
+    char dir[64];
+    std::snprintf(dir, sizeof dir, "/proc/%ld/fd", (long)pid);
+    DIR *d = opendir(dir);
+    if (!d)
+        return 0; /* not yet, or gone: the caller looks again */
+    int found = 0;
+    while (struct dirent *e = readdir(d)) {
+        char path[384], link[64];
+        std::snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+        ssize_t n = readlink(path, link, sizeof link - 1);
+        if (n <= 0)
+            continue;
+        link[n] = '\0';
+        unsigned long ino = 0;
+        if (std::sscanf(link, "socket:[%lu]", &ino) == 1)
+            for (unsigned long want : inodes)
+                found |= ino == want;
+    }
+    closedir(d);
+    return found;
 }
 
 void sleep_ms(long ms)
@@ -353,77 +444,112 @@ bool remote_shows_view()
     }
 }
 
-/* Start SUMO as a child process listening on a free port; connect. */
+/* The argv and environment of a SUMO listening on port. */
+struct SumoCommand {
+    std::string bin;
+    std::vector<std::string> argv_s;
+    std::vector<char *> argv, envp;
+    std::string sumo_home = "SUMO_HOME=/usr/share/sumo";
+};
+
+void sumo_command(SumoCommand *c, const struct sumo_shim_start *st, int port)
+{
+    c->bin = st->binary && *st->binary ? st->binary : "sumo";
+    c->argv_s.push_back(c->bin);
+    for (int i = 0; i < st->n_args; i++)
+        c->argv_s.emplace_back(st->args[i] ? st->args[i] : "");
+    c->argv_s.push_back("--remote-port");
+    c->argv_s.push_back(std::to_string(port));
+    for (std::string &s : c->argv_s)
+        c->argv.push_back(&s[0]);
+    c->argv.push_back(nullptr);
+    /* environment: ours, plus SUMO_HOME if it is not set */
+    bool has_home = false;
+    for (char **e = environ; e && *e; e++) {
+        if (std::strncmp(*e, "SUMO_HOME=", 10) == 0)
+            has_home = true;
+        c->envp.push_back(*e);
+    }
+    if (!has_home)
+        c->envp.push_back(&c->sumo_home[0]);
+    c->envp.push_back(nullptr);
+}
+
+enum { SPAWN_LISTENS = 1, SPAWN_UNKNOWN = 2, SPAWN_PORT_TAKEN = 3 };
+
+/* Start SUMO on port and wait until it listens there itself (SPAWN_LISTENS;
+ * SPAWN_UNKNOWN: /proc cannot tell), or it failed: SPAWN_PORT_TAKEN when
+ * another process held the port, else SHIM_ECONN with p->err. */
+int spawn_on_port(Impl *p, const struct sumo_shim_start *st, int port)
+{
+    SumoCommand c;
+    sumo_command(&c, st, port);
+    if (ftruncate(p->log_fd, 0) != 0 || lseek(p->log_fd, 0, SEEK_SET) != 0) {
+        p->err = std::string("traci: cannot empty sumo's log: ") + std::strerror(errno);
+        return SHIM_ECONN;
+    }
+    pid_t pid = sumo_spawn(c.bin.c_str(), c.argv.data(), c.envp.data(), p->log_fd);
+    if (pid < 0) {
+        p->err = "traci: cannot start '" + c.bin + "': " + std::strerror((int)-pid);
+        return SHIM_ECONN;
+    }
+    p->pid = pid;
+    /* Wait until SUMO listens (it loads the network first), or dies. */
+    for (int i = 0; i < 60000 / 5; i++) {
+        std::string cs = child_status(p);
+        if (!cs.empty()) {
+            std::string tail = log_tail(p);
+            if (tail.find("Address already in use") != std::string::npos)
+                return SPAWN_PORT_TAKEN;
+            p->err =
+                "traci: " + c.bin + " did not start: " + cs + (tail.empty() ? "" : ": " + tail);
+            return SHIM_ECONN;
+        }
+        int l = child_listening(port, pid);
+        if (l != 0)
+            return l == 1 ? SPAWN_LISTENS : SPAWN_UNKNOWN;
+        sleep_ms(i < 200 ? 5 : 20);
+    }
+    p->err = "traci: " + c.bin + " did not listen on port " + std::to_string(port) + " in 60 s";
+    return SHIM_ECONN;
+}
+
+/* Start SUMO as a child process listening on a free port (another one, up
+ * to 5 times, while a stranger takes the port first); connect. */
 int traci_spawn_and_connect(Impl *p, const struct sumo_shim_start *st)
 {
     struct sigaction sa;
     if (sigaction(SIGPIPE, nullptr, &sa) == 0 && sa.sa_handler == SIG_DFL)
         signal(SIGPIPE, SIG_IGN);
-
-    int port = free_port();
-    if (port <= 0) {
-        p->err = "traci: no free TCP port";
-        return SHIM_ECONN;
-    }
     p->log_fd = sumo_spawn_log();
     if (p->log_fd < 0) {
         p->err =
             std::string("traci: cannot create a log file for sumo: ") + std::strerror(-p->log_fd);
         return SHIM_ECONN;
     }
-
-    std::string bin = st->binary && *st->binary ? st->binary : "sumo";
-    std::vector<std::string> argv_s;
-    argv_s.push_back(bin);
-    for (int i = 0; i < st->n_args; i++)
-        argv_s.emplace_back(st->args[i] ? st->args[i] : "");
-    argv_s.push_back("--remote-port");
-    argv_s.push_back(std::to_string(port));
-    std::vector<char *> argv;
-    for (std::string &s : argv_s)
-        argv.push_back(&s[0]);
-    argv.push_back(nullptr);
-
-    /* environment: ours, plus SUMO_HOME if it is not set */
-    std::vector<char *> envp;
-    std::string sumo_home = "SUMO_HOME=/usr/share/sumo";
-    bool has_home = false;
-    for (char **e = environ; e && *e; e++) {
-        if (std::strncmp(*e, "SUMO_HOME=", 10) == 0)
-            has_home = true;
-        envp.push_back(*e);
-    }
-    if (!has_home)
-        envp.push_back(&sumo_home[0]);
-    envp.push_back(nullptr);
-
-    pid_t pid = sumo_spawn(bin.c_str(), argv.data(), envp.data(), p->log_fd);
-    if (pid < 0) {
-        p->err = "traci: cannot start '" + bin + "': " + std::strerror((int)-pid);
-        return SHIM_ECONN;
-    }
-    p->pid = pid;
-
-    /* Wait until SUMO listens (it loads the network first), or dies. */
-    bool known = false;
-    for (int i = 0; i < 60000 / 5; i++) {
-        std::string cs = child_status(p);
-        if (!cs.empty()) {
-            std::string tail = log_tail(p);
-            p->err = "traci: " + bin + " did not start: " + cs + (tail.empty() ? "" : ": " + tail);
+    int rc = SPAWN_PORT_TAKEN, port = -1;
+    for (int attempt = 0; attempt < 5 && rc == SPAWN_PORT_TAKEN; attempt++) {
+        if ((port = free_port()) <= 0) {
+            p->err = "traci: no free TCP port";
             return SHIM_ECONN;
         }
-        int l = port_listening(port);
-        if (l != 0) {
-            known = (l == 1);
-            break;
-        }
-        sleep_ms(i < 200 ? 5 : 20);
+        rc = spawn_on_port(p, st, port);
     }
-    (void)known;
+    if (rc == SPAWN_PORT_TAKEN) {
+        p->err = "traci: five ports in turn were taken by another process before sumo bound them";
+        return SHIM_ECONN;
+    }
+    if (rc < 0)
+        return rc;
     try {
-        S::Simulation::init(port, known ? 5 : 60, "localhost");
+        S::Simulation::init(port, rc == SPAWN_LISTENS ? 5 : 60, "127.0.0.1", p->label);
+        g_active = p;
     } catch (...) {
+        if (g_active) { /* libtraci deleted the active connection (see the head) */
+            g_active->dead = g_active->conn_gone = true;
+            g_active->err = "traci: the connection was dropped by libtraci when another failed";
+            g_active = nullptr;
+        }
         return fail_current(p, "connect");
     }
     return SHIM_OK;
@@ -565,9 +691,20 @@ int shim_open(struct sumo_shim **out, const struct sumo_shim_start *st, char *er
         return SHIM_EINVAL;
     }
     *out = nullptr;
-    if (g_open) {
+    SHIM_LOCK;
+    const char *busy = nullptr;
+#ifdef SHIM_TRACI
+    if (st->host && *st->host && g_count > 0)
+        busy = SHIM_BACKEND ": connecting to a running SUMO while another traci simulation is "
+                            "open in this process is refused (a failed connect would drop the "
+                            "other's connection in libtraci 1.15): close it first";
+#else
+    if (g_open)
+        busy = SHIM_BACKEND ": a SUMO is already open in this process";
+#endif
+    if (busy) {
         if (err && err_size)
-            std::snprintf(err, err_size, SHIM_BACKEND ": a SUMO is already open in this process");
+            std::snprintf(err, err_size, "%s", busy);
         return SHIM_EBUSY;
     }
     Impl *p = new (std::nothrow) Impl;
@@ -576,15 +713,18 @@ int shim_open(struct sumo_shim **out, const struct sumo_shim_start *st, char *er
             std::snprintf(err, err_size, SHIM_BACKEND ": out of memory");
         return SHIM_ENOMEM;
     }
+    p->owner = getpid();
     int rc = SHIM_OK;
     try {
         std::vector<std::string> args = to_vector(st->args, st->n_args);
 #ifdef SHIM_TRACI
+        p->label = "cavsim-" + std::to_string(++g_serial);
         if (st->host && *st->host) {
             struct sigaction sa;
             if (sigaction(SIGPIPE, nullptr, &sa) == 0 && sa.sa_handler == SIG_DFL)
                 signal(SIGPIPE, SIG_IGN);
-            S::Simulation::init(st->port, 3, st->host);
+            S::Simulation::init(st->port, 3, st->host, p->label);
+            g_active = p;
             std::vector<std::string> la = args;
             if (remote_shows_view()) {
                 /* a sumo-gui someone started: a load replaces its options, and
@@ -614,6 +754,8 @@ int shim_open(struct sumo_shim **out, const struct sumo_shim_start *st, char *er
             std::snprintf(err, err_size, "%s", p->err.c_str());
 #ifdef SHIM_TRACI
         /* no Simulation::close(): libtraci crashes closing a link it never made */
+        if (g_active == p)
+            g_active = nullptr;
         if (p->pid > 0) {
             kill(p->pid, SIGKILL);
             waitpid(p->pid, nullptr, 0);
@@ -630,7 +772,11 @@ int shim_open(struct sumo_shim **out, const struct sumo_shim_start *st, char *er
         delete p;
         return rc;
     }
+#ifdef SHIM_TRACI
+    g_count++;
+#else
     g_open = true;
+#endif
     *out = reinterpret_cast<struct sumo_shim *>(p);
     return SHIM_OK;
 }
@@ -653,43 +799,59 @@ int shim_load(struct sumo_shim *h, const char *const *args, int n_args)
     SHIM_END
 }
 
+#ifdef SHIM_TRACI
+/* SUMO exits after close; give it a moment, then insist. */
+void reap_sumo(Impl *p)
+{
+    int st = 0;
+    bool reaped = false;
+    for (int i = 0; i < 200 && !reaped; i++) {
+        if (waitpid(p->pid, &st, WNOHANG) == p->pid)
+            reaped = true;
+        else
+            sleep_ms(10);
+    }
+    if (!reaped) {
+        kill(p->pid, SIGKILL);
+        waitpid(p->pid, &st, 0);
+    }
+}
+#endif
+
 void shim_close(struct sumo_shim *h)
 {
     Impl *p = impl_of(h);
     if (!p)
         return;
+    SHIM_LOCK;
+    bool mine = p->owner == getpid(); /* else a fork's copy: the SUMO is the parent's */
     try {
 #ifdef SHIM_TRACI
         /* also when dead: libtraci frees its connection only in close() */
-        S::Simulation::close();
+        if (mine && !p->conn_gone) {
+            switch_to(p);
+            S::Simulation::close();
+        }
 #else
-        if (!p->dead)
+        if (mine && !p->dead)
             S::Simulation::close();
 #endif
     } catch (...) {
     }
 #ifdef SHIM_TRACI
-    if (p->pid > 0) {
-        /* SUMO exits after close; give it a moment, then insist. */
-        int st = 0;
-        bool reaped = false;
-        for (int i = 0; i < 200 && !reaped; i++) {
-            if (waitpid(p->pid, &st, WNOHANG) == p->pid)
-                reaped = true;
-            else
-                sleep_ms(10);
-        }
-        if (!reaped) {
-            kill(p->pid, SIGKILL);
-            waitpid(p->pid, &st, 0);
-        }
-    }
+    if (g_active == p)
+        g_active = nullptr;
+    if (mine && p->pid > 0)
+        reap_sumo(p);
+    g_count--;
+#else
+    if (mine)
+        g_open = false;
 #endif
     if (p->log_fd >= 0)
         ::close(p->log_fd);
     p->tag = 0;
     delete p;
-    g_open = false;
 }
 
 const char *shim_last_error(const struct sumo_shim *h)
@@ -744,17 +906,9 @@ int shim_gui_is_running(struct sumo_shim *h, int *yes)
 {
     *yes = 0;
 #ifdef SHIM_TRACI
-    Impl *p = impl_of(h);
-    if (!p)
-        return SHIM_EINVAL;
-    if (p->dead)
-        return SHIM_ECONN;
-    try {
-        *yes = remote_shows_view() ? 1 : 0;
-    } catch (...) {
-        return fail_current(p, "GUI.hasView");
-    }
-    return SHIM_OK;
+    SHIM_BEGIN(h, "GUI.hasView")
+    *yes = remote_shows_view() ? 1 : 0;
+    SHIM_END
 #else
     return impl_of(h) ? SHIM_OK : SHIM_EINVAL;
 #endif

@@ -16,9 +16,13 @@
  * Every entry point catches every exception (libsumo::TraCIException,
  * std::exception, anything else) and returns a negative SHIM_E* code; the
  * message is kept in the handle and read with ops->last_error().  Nothing
- * here prints.  Handles are not thread-safe, and libsumo allows one open
- * handle per process (SUMO's own rule); libtraci allows one as well here
- * (one default connection).
+ * here prints.  libsumo allows one open handle per process (SUMO's own
+ * rule).  libtraci allows any number: each handle has a connection of its
+ * own (a libtraci label), and every call switches to it under one lock of
+ * the process, so handles may even be used from several threads (one talks
+ * to its SUMO at a time).  A handle belongs to the process that opened it:
+ * in a fork's child every call fails and close frees only the child's
+ * memory (no close command sent, no SUMO killed, no libsumo closed).
  *
  * Reading the vehicles of an edge (ops->read_edge) is the one call made
  * every T; it uses the cheapest strategy of each backend (docs/SUMO.md):
