@@ -195,7 +195,8 @@ CAVSIM_EXPORT int cavsim_set_output_dir(cavsim_sim *sim, const char *dir);
  * A check made before every step of the plant: stop(ctx) returning a
  * non-zero number N fails the step with CAVSIM_EINTR "where: interrupted
  * by signal N" (the command line's SIGINT; the Python package's Ctrl-C).
- * NULL stop: none.  where NULL: "".
+ * It acts from the next step, also on a run in progress.  NULL stop: none.
+ * where NULL: "".
  */
 CAVSIM_EXPORT int cavsim_set_stop(cavsim_sim *sim, int (*stop)(void *ctx), void *ctx,
                                   const char *where);

@@ -57,8 +57,7 @@ static int sf_open(void *ctx, const struct params *p, const struct draw *dr, str
     int rc = stop_check(sim, d); /* no plant (no SUMO) started after a stop */
     if (rc != CAV_OK)
         return rc;
-    if (!sim->stop)
-        return sim->inner->open(sim->inner->ctx, p, dr, out, d);
+    /* wrapped even without a stop check: one set later acts from the next step */
     struct api_stopping_plant *sp = calloc(1, sizeof *sp);
     if (!sp)
         return diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");

@@ -292,15 +292,15 @@ CTRL_C = r"""
 import sys, time
 sys.path.insert(0, "python")
 import cavsim
-sim = cavsim.Simulation("scenarios/short.ini", overrides={"duration_h": 400})
+sim = cavsim.Simulation("scenarios/short.ini", overrides={"duration_h": 600, "road_km": 40})
 sim.reset(seed=1, case="none")
 print("running", flush=True)
-t = time.time()
 try:
     sim.run()
-    print("finished", time.time() - t)
+    print("finished")
 except KeyboardInterrupt as e:
-    print("interrupted", time.time() - t, e, flush=True)
+    print("interrupted:", e)
+    print("at step", sim.step_index, "of", sim.n_steps)
     try:
         sim.step()
     except cavsim.CavsimError as e2:
@@ -309,31 +309,19 @@ except KeyboardInterrupt as e:
 
 
 def test_ctrl_c_stops_run_at_the_next_step():
-    """Finding 19: Ctrl-C in run() waited for the end of the run."""
+    """Finding 19: Ctrl-C in run() waited for the end of the run (then
+    raised KeyboardInterrupt).  Here it stops the run where it is."""
     p = subprocess.Popen([sys.executable, "-c", CTRL_C], cwd=ROOT, stdout=subprocess.PIPE,
                          stderr=subprocess.PIPE, text=True)
     assert p.stdout.readline().strip() == "running"
-    time.sleep(0.5)
-    sent = time.time()
+    time.sleep(0.3)
     p.send_signal(signal.SIGINT)
     out, err = p.communicate(timeout=300)
-    waited = time.time() - sent
     assert p.returncode == 0, err
-    assert "interrupted" in out and "interrupted by signal 2" in out, out
-    assert "after: the run is finished" in out or "after:" in out
-    assert waited < 2.0, f"the interrupt took {waited:.1f} s"
-
-
-def test_ctrl_c_control_the_run_is_long():
-    """The control: the run of the test above lasts well over 2 s, so
-    stopping within 2 s is the stop check's doing."""
-    t = time.time()
-    with cavsim.Simulation(SHORT, overrides={"duration_h": 400}) as sim:
-        sim.reset(seed=1, case="none")
-        for _ in range(sim.n_steps // 4):
-            sim.step()
-    assert time.time() - t > 1.0
-
+    assert "interrupted: interrupted by signal 2" in out, out
+    at, n = (int(v) for v in out.split("at step ")[1].split()[::2][:2])
+    assert 0 < at < n // 2, out  # 600 h of 400 cells: 600 000 steps (about 4 s), stopped early
+    assert "after: the run" in out  # the run is over
 
 RSS = r"""
 import sys, resource
