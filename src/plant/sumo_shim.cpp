@@ -681,39 +681,25 @@ enum sumo_shim_read_method effective_method(const Impl *p)
 
 /* ---- the entry points ---------------------------------------------------- */
 
-int shim_open(struct sumo_shim **out, const struct sumo_shim_start *st, char *err, size_t err_size)
+/* Why no handle may be opened now (under g_lock), or nullptr. */
+const char *open_refused(const struct sumo_shim_start *st)
 {
-    if (err && err_size)
-        err[0] = '\0';
-    if (!out || !st) {
-        if (err && err_size)
-            std::snprintf(err, err_size, SHIM_BACKEND ": bad arguments");
-        return SHIM_EINVAL;
-    }
-    *out = nullptr;
-    SHIM_LOCK;
-    const char *busy = nullptr;
 #ifdef SHIM_TRACI
     if (st->host && *st->host && g_count > 0)
-        busy = SHIM_BACKEND ": connecting to a running SUMO while another traci simulation is "
+        return SHIM_BACKEND ": connecting to a running SUMO while another traci simulation is "
                             "open in this process is refused (a failed connect would drop the "
                             "other's connection in libtraci 1.15): close it first";
 #else
+    (void)st;
     if (g_open)
-        busy = SHIM_BACKEND ": a SUMO is already open in this process";
+        return SHIM_BACKEND ": a SUMO is already open in this process";
 #endif
-    if (busy) {
-        if (err && err_size)
-            std::snprintf(err, err_size, "%s", busy);
-        return SHIM_EBUSY;
-    }
-    Impl *p = new (std::nothrow) Impl;
-    if (!p) {
-        if (err && err_size)
-            std::snprintf(err, err_size, SHIM_BACKEND ": out of memory");
-        return SHIM_ENOMEM;
-    }
-    p->owner = getpid();
+    return nullptr;
+}
+
+/* Start (or connect to) p's SUMO; SHIM_OK or a code with p->err. */
+int open_sumo(Impl *p, const struct sumo_shim_start *st)
+{
     int rc = SHIM_OK;
     try {
         std::vector<std::string> args = to_vector(st->args, st->n_args);
@@ -749,27 +735,61 @@ int shim_open(struct sumo_shim **out, const struct sumo_shim_start *st, char *er
         if (rc == SHIM_ESUMO)
             rc = SHIM_ECONN; /* a failed start is a SUMO that did not start */
     }
+    return rc;
+}
+
+/* What a failed open leaves: its SUMO ended, p freed. */
+void open_undo(Impl *p)
+{
+#ifdef SHIM_TRACI
+    /* no Simulation::close(): libtraci crashes closing a link it never made */
+    if (g_active == p)
+        g_active = nullptr;
+    if (p->pid > 0) {
+        kill(p->pid, SIGKILL);
+        waitpid(p->pid, nullptr, 0);
+    }
+#else
+    try {
+        if (S::Simulation::isLoaded())
+            S::Simulation::close();
+    } catch (...) {
+    }
+#endif
+    if (p->log_fd >= 0)
+        ::close(p->log_fd);
+    delete p;
+}
+
+int shim_open(struct sumo_shim **out, const struct sumo_shim_start *st, char *err, size_t err_size)
+{
+    if (err && err_size)
+        err[0] = '\0';
+    if (!out || !st) {
+        if (err && err_size)
+            std::snprintf(err, err_size, SHIM_BACKEND ": bad arguments");
+        return SHIM_EINVAL;
+    }
+    *out = nullptr;
+    SHIM_LOCK;
+    const char *busy = open_refused(st);
+    if (busy) {
+        if (err && err_size)
+            std::snprintf(err, err_size, "%s", busy);
+        return SHIM_EBUSY;
+    }
+    Impl *p = new (std::nothrow) Impl;
+    if (!p) {
+        if (err && err_size)
+            std::snprintf(err, err_size, SHIM_BACKEND ": out of memory");
+        return SHIM_ENOMEM;
+    }
+    p->owner = getpid();
+    int rc = open_sumo(p, st);
     if (rc != SHIM_OK) {
         if (err && err_size)
             std::snprintf(err, err_size, "%s", p->err.c_str());
-#ifdef SHIM_TRACI
-        /* no Simulation::close(): libtraci crashes closing a link it never made */
-        if (g_active == p)
-            g_active = nullptr;
-        if (p->pid > 0) {
-            kill(p->pid, SIGKILL);
-            waitpid(p->pid, nullptr, 0);
-        }
-#else
-        try {
-            if (S::Simulation::isLoaded())
-                S::Simulation::close();
-        } catch (...) {
-        }
-#endif
-        if (p->log_fd >= 0)
-            ::close(p->log_fd);
-        delete p;
+        open_undo(p);
         return rc;
     }
 #ifdef SHIM_TRACI
