@@ -251,25 +251,24 @@ THREADS = r"""
 import sys, threading, time
 sys.path.insert(0, "python")
 import cavsim
-sim = cavsim.Simulation("scenarios/short.ini")
+sim = cavsim.Simulation("scenarios/short.ini", overrides={"p_probe": 0.5, "p_actuator": 0.5})
 sim.reset(seed=1)
 stop = time.time() + float(sys.argv[1])
 reads = [0]
 def reader():
     while time.time() < stop:
         try:
-            c, w, d = sim.cavs, sim.waves, sim.density
-            assert len(d) == 20 and (len(c) == 0 or c.y_km.max() < 2.0)
+            c, w, d, e = sim.cavs, sim.waves, sim.density, sim.estimate
+            assert len(d) == len(e) == 20 and (len(c) == 0 or c.y_km.max() < 2.0)
             reads[0] += 1
         except cavsim.CavsimError:
             pass
-t = [threading.Thread(target=reader) for _ in range(2)]
+t = [threading.Thread(target=reader) for _ in range(3)]
 [x.start() for x in t]
 runs = 0
 while time.time() < stop:
     sim.reset(seed=runs % 7)
-    for _ in range(20):
-        sim.step()
+    sim.step()
     runs += 1
 [x.join() for x in t]
 sim.close()
@@ -277,10 +276,11 @@ print("ok", runs, reads[0])
 """
 
 
-def test_one_handle_in_three_threads_never_crashes():
+def test_one_handle_in_four_threads_never_crashes():
     """Finding 5: readers in sim.cavs while another thread resets (rc 139
-    in 3 of 12 runs before the lock per handle)."""
-    for _ in range(3):
+    in 3 of 12 runs on 20bdce4; without the package's lock this script
+    crashes in about half of its runs)."""
+    for _ in range(6):
         r = subprocess.run([sys.executable, "-c", THREADS, "1.5"], cwd=ROOT,
                            capture_output=True, text=True, timeout=120)
         assert r.returncode == 0, (r.returncode, r.stderr[-2000:])
