@@ -75,13 +75,13 @@ void sumo_options_default(struct sumo_options *o);
  * Set one option from the command line: key is one of "sumo-backend"
  * (libsumo|traci), "sumo-net", "sumo-net-dir" (DIR: the default network is
  * DIR/freeway.net.xml, its variants for other roads built beside it, as
- * without it under build/sumo/; ignored after "sumo-net"), "sumo-vtypes", "sumo-binary", "sumo-connect"
- * (HOST:PORT, implies traci), "gui" (value NULL, "1" or "0"; implies
- * traci), "sumo-step" (s), "sumo-depart-speed", "sumo-args", "sumo-gate-speed"
- * (m/s, 0 = from rho_c), "sumo-output" (a comma-separated list of
- * SUMO_OUTPUT_NAMES; output_root is the caller's to set), "screenshots"
- * (DIR[:EVERY_S], implies gui).  Returns CAV_OK, or CAV_EINVAL with
- * d->field = key.
+ * without it under build/sumo/; ignored after "sumo-net"), "sumo-vtypes",
+ * "sumo-binary", "sumo-connect" (HOST:PORT, implies traci), "gui" (value
+ * NULL, "1" or "0"; implies traci), "sumo-step" (s), "sumo-depart-speed",
+ * "sumo-args", "sumo-gate-speed" (m/s, 0 = from rho_c), "sumo-output" (a
+ * comma-separated list of SUMO_OUTPUT_NAMES; output_root is the caller's
+ * to set), "screenshots" (DIR[:EVERY_S], implies gui).  Returns CAV_OK, or
+ * CAV_EINVAL with d->field = key.
  */
 int sumo_options_set(struct sumo_options *o, const char *key, const char *value, struct diag *d);
 
