@@ -6,6 +6,7 @@ python/cavsim/_paths.py looks first.  setuptools' own build files go to
 build/python/, apart from make's build/ (whose lib/ holds the SUMO modules).
 CAVSIM_NO_BUNDLE=1: a pure-Python wheel that uses an installed libcavsim."""
 import os
+import shutil
 import subprocess
 
 from setuptools import Distribution, setup
@@ -22,6 +23,7 @@ class BuildWithLibrary(build_py):
             return
         jobs = os.environ.get("CAVSIM_MAKE_JOBS", "2")
         prefix = os.path.abspath(os.path.join(self.build_lib, "cavsim", "_bundle"))
+        shutil.rmtree(prefix, ignore_errors=True)  # nothing of an earlier build's
         build = os.environ.get("BUILD", "build")  # make's build directory (SAN=1: build-san)
         subprocess.run(["make", "-C", HERE, f"-j{jobs}", "install-runtime", f"PREFIX={prefix}",
                         f"BUILD={build}"], check=True, stdout=subprocess.DEVNULL)

@@ -210,3 +210,25 @@ def test_import_sets_no_environment_variable():
                        env=clean_env(PYTHONPATH=os.path.join(ROOT, "python"),
                                      CAVSIM_LIB=os.environ["CAVSIM_LIB"]))
     assert r.stdout.strip() == "true", r.stderr
+
+
+def test_pure_wheel_on_the_loaders_libcavsim(prefix, tmp_path):
+    """CAVSIM_NO_BUNDLE=1: a wheel without the library, which then takes
+    libcavsim.so.1 from the loader's path (here LD_LIBRARY_PATH; ldconfig
+    for /usr/local) and the data beside it, PREFIX/share/cavsim."""
+    venv = tmp_path / "venv"
+    subprocess.run([sys.executable, "-m", "venv", "--system-site-packages", str(venv)],
+                   check=True, capture_output=True)
+    pip = subprocess.run([str(venv / "bin" / "pip"), "install", "--no-build-isolation",
+                          "--no-index", "--no-cache-dir", ROOT],
+                         env=clean_env(BUILD=BUILD, CAVSIM_NO_BUNDLE="1"),
+                         capture_output=True, text=True, timeout=900)
+    assert pip.returncode == 0, pip.stdout + pip.stderr
+    site = next((venv / "lib").glob("python3*/site-packages/cavsim"))
+    assert not (site / "_bundle").exists()
+    got = run_user(str(venv / "bin" / "python"), tmp_path,
+                   clean_env(LD_LIBRARY_PATH=str(prefix / "lib"), HOME=str(tmp_path)))
+    share = prefix / "share" / "cavsim"
+    assert got["dirs"] == {"library": str(prefix / "lib" / "libcavsim.so.1.0"),
+                           "scenarios": str(share / "scenarios"), "sumo": str(share / "sumo")}
+    assert got["tts"] == cavsim.run("scenarios/short.ini", seed=3)["tts_veh_h"]
