@@ -48,8 +48,8 @@ HIGH = np.array([120.0, 10.0, 100.0])
 class ThresholdPolicy:
     """Slow down ahead of the densest cell of the window (see the module text)."""
 
-    def __init__(self, params: Sequence[float], v_max: float):
-        self.theta, self.gain, self.u_low = (float(x) for x in np.clip(params, LOW, HIGH))
+    def __init__(self, params: Sequence[float], v_max: float, low: np.ndarray = LOW):
+        self.theta, self.gain, self.u_low = (float(x) for x in np.clip(params, low, HIGH))
         self.v_max = v_max
 
     def __call__(self, obs: Dict[str, np.ndarray]) -> Dict[str, np.ndarray]:
@@ -75,19 +75,20 @@ def episode(env: cavsim.multi.CavsimParallelEnv, policy: ThresholdPolicy, seed: 
 
 
 def train(iters: int = 8, pop: int = 16, draws: int = 2, elite: float = 0.25,
-          log=print, overrides: Optional[dict] = None) -> np.ndarray:
-    """The cross-entropy method on the CTM: returns the mean of the last elite."""
+          log=print, overrides: Optional[dict] = None, low: np.ndarray = LOW) -> np.ndarray:
+    """The cross-entropy method on the CTM: returns the mean of the last elite
+    (parameters within [low, HIGH])."""
     env = cavsim.multi.CavsimParallelEnv(SCENARIO, window_cells=WINDOW, overrides=overrides)
     rng = np.random.default_rng(CEM_SEED)
-    mu, sd = np.array([40.0, 2.0, 30.0]), np.array([15.0, 1.5, 20.0])
+    mu, sd = np.clip([40.0, 2.0, 30.0], low, HIGH), np.array([15.0, 1.5, 20.0])
     n_elite = max(2, int(round(elite * pop)))
     seeds = [TRAIN_SEED + k for k in range(draws)]
     for it in range(iters):
-        cand = np.clip(rng.normal(mu, sd, size=(pop, 3)), LOW, HIGH)
-        tts = np.array([np.mean([episode(env, ThresholdPolicy(c, env.v_max), s)
+        cand = np.clip(rng.normal(mu, sd, size=(pop, 3)), low, HIGH)
+        tts = np.array([np.mean([episode(env, ThresholdPolicy(c, env.v_max, low), s)
                                  for s in seeds]) for c in cand])
         best = cand[np.argsort(tts)[:n_elite]]
-        mu, sd = best.mean(axis=0), np.maximum(best.std(axis=0), 0.05 * (HIGH - LOW) / 10)
+        mu, sd = best.mean(axis=0), np.maximum(best.std(axis=0), 0.005 * (HIGH - LOW))
         log(f"train_cem: iteration {it + 1}/{iters}: mean TTS {tts.mean():.3f}, best "
             f"{tts.min():.3f} veh*h; theta {mu[0]:.1f} veh/km, gain {mu[1]:.2f}, "
             f"u_low {mu[2]:.1f} km/h")
@@ -141,14 +142,18 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     ap.add_argument("--eval-ctm", type=int, default=30)
     ap.add_argument("--eval-sumo", type=int, default=10)
     ap.add_argument("--params", type=float, nargs=3, help="skip training: theta gain u_low")
+    ap.add_argument("--u-low-min", type=float, default=0.0,
+                    help="the lowest speed the policy may command, km/h (default 0)")
     ap.add_argument("--json", help="write the parameters and every evaluation row here")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                     help="a scenario override for every run (tests: duration_h=0.1)")
     a = ap.parse_args(argv)
     over = dict(kv.split("=", 1) for kv in a.set)
     t0 = time.perf_counter()
+    low = np.array([LOW[0], LOW[1], max(LOW[2], a.u_low_min)])
     params = np.array(a.params) if a.params else train(a.iters, a.pop, a.train_draws,
-                                                        overrides=over)
+                                                        overrides=over, low=low)
+    params = np.clip(params, low, HIGH)
     t_train = time.perf_counter() - t0
     print(f"train_cem: trained in {t_train:.1f} s ({a.iters * a.pop * a.train_draws} CTM "
           f"episodes): theta {params[0]:.2f}, gain {params[1]:.3f}, u_low {params[2]:.2f}")
