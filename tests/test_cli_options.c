@@ -113,8 +113,9 @@ static void test_trust(void **state)
     static const char *const may[] = {"sumo-step", "sumo-depart-speed", "sumo-gate-speed",
                                       "sumo-output"};
     /* what starts a program, opens a connection or names a path */
-    static const char *const may_not[] = {"sumo-backend", "gui",      "sumo-binary", "sumo-connect",
-                                          "sumo-args",    "sumo-net", "sumo-vtypes", "screenshots"};
+    static const char *const may_not[] = {"sumo-backend", "gui",         "sumo-binary",
+                                          "sumo-connect", "sumo-args",   "sumo-net",
+                                          "sumo-net-dir", "sumo-vtypes", "screenshots"};
     int n_may = 0;
     for (size_t k = 0; k < sizeof may / sizeof may[0]; k++) {
         assert_non_null(cli_sumo_option(may[k]));
