@@ -97,35 +97,62 @@ def _whole(x):
     return isinstance(x, (int, np.integer)) and not isinstance(x, (bool, np.bool_))
 
 
-def _ids(ids):
-    """ids as int32 CAV ids: whole numbers in 0 .. 2^31 - 1, each once."""
-    if isinstance(ids, (str, bytes)):
-        raise CavsimError(f"command: ids {ids!r}: expected whole numbers", EMISUSE)
-    a = np.asarray(ids, dtype=object if not isinstance(ids, np.ndarray) else None)
+def _array(values, what):
+    """values as a 1-d numpy array: numbers (kind i, u, f) or, for values
+    numpy cannot type, objects to check one by one."""
+    if isinstance(values, (str, bytes)):
+        raise CavsimError(f"command: {what} {values!r}: expected numbers", EMISUSE)
+    try:
+        a = np.asarray(values)
+    except (ValueError, TypeError) as e:  # ragged lists
+        raise CavsimError(f"command: {what}: {e}", EMISUSE) from None
     a = a.reshape(1) if a.ndim == 0 else a
     if a.ndim != 1:
-        raise CavsimError(f"command: ids of shape {a.shape}: expected a list", EMISUSE)
-    for x in a.tolist() if a.dtype == object else a:
-        if not _whole(x):
-            raise CavsimError(f"command: id {x!r}: expected a whole number (a CAV id)", EMISUSE)
-        if not 0 <= int(x) <= _ID_MAX:
-            raise CavsimError(f"command: id {x}: out of range (0 .. {_ID_MAX})", EMISUSE)
-    out = np.array([int(x) for x in a.tolist()], dtype=np.int32)
-    if len(np.unique(out)) != out.size:
-        dup = next(int(x) for i, x in enumerate(out) if x in out[:i])
-        raise CavsimError(f"command: CAV {dup} given twice", EMISUSE)
+        raise CavsimError(f"command: {what} of shape {a.shape}: expected a list", EMISUSE)
+    return a
+
+
+def _ids(ids):
+    """ids as int32 CAV ids: whole numbers in 0 .. 2^31 - 1, each once."""
+    a = _array(ids, "ids")
+    if a.size == 0:
+        return np.zeros(0, dtype=np.int32)
+    if a.dtype.kind == "O":
+        for x in a.tolist():
+            if not _whole(x):
+                raise CavsimError(f"command: id {x!r}: expected a whole number (a CAV id)",
+                                  EMISUSE)
+        low, high = min(a.tolist()), max(a.tolist())
+    elif a.dtype.kind in "iu":
+        low, high = int(a.min()), int(a.max())
+    else:
+        bad = a[0] if a.dtype.kind != "f" else a[a != np.floor(a)][0] if (a != np.floor(a)).any() \
+            else a[0]
+        raise CavsimError(f"command: id {bad!r}: expected a whole number (a CAV id)", EMISUSE)
+    if low < 0 or high > _ID_MAX:
+        raise CavsimError(f"command: id {low if low < 0 else high}: out of range "
+                          f"(0 .. {_ID_MAX})", EMISUSE)
+    out = a.astype(np.int32) if a.dtype.kind != "O" else np.array(a.tolist(), dtype=np.int32)
+    if out.size > 1:
+        s = np.sort(out)
+        same = s[1:] == s[:-1]
+        if same.any():
+            raise CavsimError(f"command: CAV {int(s[1:][same][0])} given twice", EMISUSE)
     return out
 
 
 def _speeds(speeds, n):
-    a = np.asarray(speeds, dtype=object if not isinstance(speeds, np.ndarray) else None)
-    a = a.reshape(1) if a.ndim == 0 else a
+    a = _array(speeds, "speeds")
     if a.shape != (n,):
         raise CavsimError(f"command: {n} ids and {a.size} speeds", EMISUSE)
-    for x in a.tolist():
-        if isinstance(x, (bool, np.bool_)) or not isinstance(x, (int, float, np.number)):
-            raise CavsimError(f"command: speed {x!r}: expected a number (km/h)", EMISUSE)
-    return np.array([float(x) for x in a.tolist()], dtype=np.float64)
+    if a.dtype.kind == "O":
+        for x in a.tolist():
+            if isinstance(x, (bool, np.bool_)) or not isinstance(x, (int, float, np.number)):
+                raise CavsimError(f"command: speed {x!r}: expected a number (km/h)", EMISUSE)
+        return np.array([float(x) for x in a.tolist()], dtype=np.float64)
+    if n and a.dtype.kind not in "iuf":
+        raise CavsimError(f"command: speed {a[0]!r}: expected a number (km/h)", EMISUSE)
+    return a.astype(np.float64)  # a copy: the address is ours
 
 
 def _seed(seed):

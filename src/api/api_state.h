@@ -63,6 +63,15 @@ struct cavsim_sim {
     bool have_row;        /* row holds the summary as summary.csv writes it */
     struct csv_table row; /* its header and one row */
 
+    /* cavsim_command's scratch (cavsim_api.c): copies of the caller's
+       arrays, and per CAV id of the draw its place in the view and stamp */
+    int *cmd_ids;
+    double *cmd_u;
+    int cmd_cap;
+    int *cmd_at;        /* [draw CAVs] */
+    unsigned *cmd_seen; /* [draw CAVs] */
+    unsigned cmd_stamp;
+
     char err[1200]; /* the last failure's message */
 };
 

@@ -222,6 +222,10 @@ static void end_run(cavsim_sim *sim)
     }
     draw_release(&sim->dr);
     memset(&sim->dr, 0, sizeof sim->dr);
+    free(sim->cmd_at);
+    free(sim->cmd_seen);
+    sim->cmd_at = NULL;
+    sim->cmd_seen = NULL;
     sim->have_run = false;
     sim->finished = false;
 }
@@ -243,6 +247,8 @@ void cavsim_close(cavsim_sim **simp)
     for (int i = 0; i < sim->n_opts; i++)
         free(sim->opt_val[i]);
     free(sim->rd);
+    free(sim->cmd_ids);
+    free(sim->cmd_u);
     free(sim);
 }
 
@@ -472,7 +478,13 @@ int cavsim_reset(cavsim_sim *sim, unsigned long long seed, const char *case_name
     sim->run = nr->run;
     sim->dr = nr->dr; /* sim's now: released by end_run */
     free(nr);
-    rc = plant_factory(sim, &d);
+    size_t n_ids = (size_t)(sim->dr.n_cavs > 0 ? sim->dr.n_cavs : 1);
+    sim->cmd_at = calloc(n_ids, sizeof *sim->cmd_at);
+    sim->cmd_seen = calloc(n_ids, sizeof *sim->cmd_seen);
+    rc = sim->cmd_at && sim->cmd_seen ? CAV_OK
+                                      : diag_set(&d, CAV_ENOMEM, NULL, 0, NULL, "out of memory");
+    if (rc == CAV_OK)
+        rc = plant_factory(sim, &d);
     if (rc == CAV_OK && sim->out_dir[0])
         rc = api_tables_open(sim, &d);
     if (rc == CAV_OK)
@@ -534,32 +546,49 @@ int cavsim_done(cavsim_sim *sim)
     return sim->finished || experiment_session_done(sim->s);
 }
 
-/* Whether the commands pass: ids on the road, once each, a speed below V
- * only for an actuator.  *n_act: how many of them go to actuators. */
-static int command_check(cavsim_sim *sim, int n, const int *ids, const double *u_kmh, int *n_act)
+/*
+ * Whether the commands pass: ids on the road, once each, a speed below V
+ * only for an actuator; those to probes and inactive CAVs (releases) are
+ * dropped from ids and u_kmh, whose first *n_act stay for the session.
+ * O(n + CAVs): sim->cmd_at[id] is the CAV's index in the view + 1 (0: not
+ * on the road) during the call, sim->cmd_seen[id] the call's stamp once
+ * id was given.
+ */
+static int command_check(cavsim_sim *sim, int n, int *ids, double *u_kmh, int *n_act)
 {
     const struct plant_view *v = experiment_session_view(sim->s);
     double vmax = experiment_session_params(sim->s)->v_kmh;
-    *n_act = 0;
-    for (int i = 0; i < n; i++) {
-        for (int j = 0; j < i; j++)
-            if (ids[j] == ids[i])
-                return api_fail_msg(sim, CAVSIM_EINVAL, "command: CAV %d given twice", ids[i]);
-        const struct plant_cav *c = NULL;
-        for (int k = 0; k < v->n_cavs && !c; k++)
-            c = v->cavs[k].id == ids[i] ? &v->cavs[k] : NULL;
-        if (!c || c->type == CAV_ACTUATOR) {
-            *n_act += 1; /* the session names one that is not on the road */
-            continue;
+    int n_ids = sim->dr.n_cavs, rc = CAVSIM_OK, m = 0;
+    unsigned stamp = ++sim->cmd_stamp;
+    for (int k = 0; k < v->n_cavs; k++)
+        if (v->cavs[k].id >= 0 && v->cavs[k].id < n_ids)
+            sim->cmd_at[v->cavs[k].id] = k + 1;
+    for (int i = 0; i < n && rc == CAVSIM_OK; i++) {
+        bool known = ids[i] >= 0 && ids[i] < n_ids;
+        if (known && sim->cmd_seen[ids[i]] == stamp) {
+            rc = api_fail_msg(sim, CAVSIM_EINVAL, "command: CAV %d given twice", ids[i]);
+            break;
         }
-        if (!(u_kmh[i] >= vmax)) /* NaN too */
-            return api_fail_msg(sim, CAVSIM_EINVAL,
-                                "command: CAV %d is %s, not an actuator: it takes only a release "
-                                "(u >= V = %g km/h), not %g km/h",
-                                ids[i], c->type == CAV_PROBE ? "a probe" : "inactive", vmax,
-                                u_kmh[i]);
+        if (known)
+            sim->cmd_seen[ids[i]] = stamp;
+        const struct plant_cav *c =
+            known && sim->cmd_at[ids[i]] ? &v->cavs[sim->cmd_at[ids[i]] - 1] : NULL;
+        if (!c || c->type == CAV_ACTUATOR) { /* the session names one that is not on the road */
+            ids[m] = ids[i];
+            u_kmh[m++] = u_kmh[i];
+        } else if (!(u_kmh[i] >= vmax)) { /* NaN too */
+            rc =
+                api_fail_msg(sim, CAVSIM_EINVAL,
+                             "command: CAV %d is %s, not an actuator: it takes only a release "
+                             "(u >= V = %g km/h), not %g km/h",
+                             ids[i], c->type == CAV_PROBE ? "a probe" : "inactive", vmax, u_kmh[i]);
+        }
     }
-    return CAVSIM_OK;
+    for (int k = 0; k < v->n_cavs; k++)
+        if (v->cavs[k].id >= 0 && v->cavs[k].id < n_ids)
+            sim->cmd_at[v->cavs[k].id] = 0;
+    *n_act = m;
+    return rc;
 }
 
 int cavsim_command(cavsim_sim *sim, int n, const int *ids, const double *u_kmh)
@@ -569,31 +598,25 @@ int cavsim_command(cavsim_sim *sim, int n, const int *ids, const double *u_kmh)
         return rc;
     if (n < 0 || (n > 0 && (!ids || !u_kmh)))
         return api_fail_msg(sim, CAVSIM_EMISUSE, "command: expected n >= 0 ids and speeds");
+    if (n > sim->cmd_cap) { /* the caller's arrays stay as given: copies checked */
+        int *ni = realloc(sim->cmd_ids, (size_t)n * sizeof *ni);
+        if (ni)
+            sim->cmd_ids = ni;
+        double *nu = ni ? realloc(sim->cmd_u, (size_t)n * sizeof *nu) : NULL;
+        if (!nu)
+            return api_fail_msg(sim, CAVSIM_ENOMEM, "out of memory");
+        sim->cmd_u = nu;
+        sim->cmd_cap = n;
+    }
+    if (n > 0) {
+        memcpy(sim->cmd_ids, ids, (size_t)n * sizeof *ids);
+        memcpy(sim->cmd_u, u_kmh, (size_t)n * sizeof *u_kmh);
+    }
     int n_act = 0;
-    if ((rc = command_check(sim, n, ids, u_kmh, &n_act)) != CAVSIM_OK)
+    if ((rc = command_check(sim, n, sim->cmd_ids, sim->cmd_u, &n_act)) != CAVSIM_OK)
         return rc;
-    int *a_ids = malloc((size_t)(n_act > 0 ? n_act : 1) * sizeof *a_ids);
-    double *a_u = malloc((size_t)(n_act > 0 ? n_act : 1) * sizeof *a_u);
-    if (!a_ids || !a_u) {
-        free(a_ids);
-        free(a_u);
-        return api_fail_msg(sim, CAVSIM_ENOMEM, "out of memory");
-    }
-    const struct plant_view *v = experiment_session_view(sim->s);
-    int m = 0;
-    for (int i = 0; i < n; i++) { /* the releases of probes and inactive CAVs dropped */
-        bool other = false;
-        for (int k = 0; k < v->n_cavs; k++)
-            other |= v->cavs[k].id == ids[i] && v->cavs[k].type != CAV_ACTUATOR;
-        if (!other) {
-            a_ids[m] = ids[i];
-            a_u[m++] = u_kmh[i];
-        }
-    }
     struct diag d;
     diag_clear(&d);
-    rc = experiment_session_override(sim->s, m, a_ids, a_u, &d);
-    free(a_ids);
-    free(a_u);
+    rc = experiment_session_override(sim->s, n_act, sim->cmd_ids, sim->cmd_u, &d);
     return rc == CAV_OK ? CAVSIM_OK : fail_with(sim, rc, &d);
 }

@@ -124,7 +124,7 @@ def test_plant_none_is_the_ctm_and_param_none_is_refused():
 
 
 BAD_IDS = [([2**32], "out of range"), ([-1], "out of range"), ([1.9], "whole number"),
-           ([2.0], "whole number"), (["3"], "whole number"), ("3", "whole numbers"),
+           ([2.0], "whole number"), (["3"], "whole number"), ("3", "expected numbers"),
            ([True], "whole number"), ([[1, 2]], "shape")]
 
 
