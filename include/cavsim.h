@@ -63,7 +63,7 @@
  *     array of n > 0 strings or one of its elements, an out-pointer), a
  *     negative count, or a call out of order (stepping before a reset or
  *     at the end, choosing the plant or the output directory while a run
- *     exists) returns CAVSIM_EMISUSE, with a message in cavsim_errmsg(sim)
+ *     is in progress) returns CAVSIM_EMISUSE, with a message in cavsim_errmsg(sim)
  *     when there is a handle to hold it; the calls returning a double give
  *     NaN instead, those returning a name NULL or "unknown".  Nothing is
  *     changed by a refused call;
@@ -171,9 +171,10 @@ CAVSIM_EXPORT const char *cavsim_errmsg(const cavsim_sim *sim);
  * The plant of the next runs: "ctm" or "sumo", the latter with the n
  * "key=value" options (the SUMO options of `cavsim run --help` without
  * their dashes: "sumo-backend=traci", "sumo-step=0.2", "gui=1", ...).
- * Options with "ctm" are refused.  Only while no run exists (before the
- * first cavsim_reset; CAVSIM_EMISUSE after it): the SUMO plant starts at
- * the first reset and is reused by the later ones.
+ * Options with "ctm" are refused.  Not while a run is in progress (from
+ * cavsim_reset to its cavsim_finish: CAVSIM_EMISUSE), and not once the
+ * SUMO plant has started: it starts at the first reset and is reused by
+ * the later ones.
  */
 CAVSIM_EXPORT int cavsim_set_plant(cavsim_sim *sim, const char *plant, const char *const *options,
                                    int n_options);
@@ -182,12 +183,14 @@ CAVSIM_EXPORT int cavsim_set_plant(cavsim_sim *sim, const char *plant, const cha
  * The next run writes its per-step tables (density, estimate, cavs, waves),
  * params.ini and summary.csv into dir, as `cavsim run --out dir` (without
  * the swap of an old directory): dir is created, or it is empty, or it
- * holds only the files of an earlier run (those names and a params.ini
- * that cavsim wrote); any other directory is refused (CAVSIM_EIO), so no
- * file of the user's is overwritten.  SUMO's own files go under dir/sumo.
+ * holds only the names of a run's files; any other directory is refused
+ * by the next cavsim_reset (CAVSIM_EINVAL naming the first other name,
+ * nothing written, the run before kept), so no file of the user's is
+ * overwritten.  SUMO's own files go under dir/sumo.
  * NULL: no files (the default).  A run whose tables must pass the
- * scenario's max_output_mb is refused here.  Only while no run exists
- * (CAVSIM_EMISUSE after the first cavsim_reset).
+ * scenario's max_output_mb is refused here.  Not while a run is in
+ * progress (from cavsim_reset to its cavsim_finish, which writes the
+ * run's last files: CAVSIM_EMISUSE), nor once a SUMO plant has started.
  */
 CAVSIM_EXPORT int cavsim_set_output_dir(cavsim_sim *sim, const char *dir);
 
@@ -208,7 +211,8 @@ CAVSIM_EXPORT int cavsim_set_stop(cavsim_sim *sim, int (*stop)(void *ctx), void 
  * (NULL: "adaptive"), controller a registered controller's name (NULL: the
  * scenario's, "paper").  The state is then that of t = 0.  A reset refused
  * for its case, seed or controller changes nothing: the run before it (in
- * progress or finished, with its result) is still there.  One that fails
+ * progress or finished, with its result) is still there; so does one
+ * refused for its output directory (cavsim_set_output_dir).  One that fails
  * later (a SUMO that does not start) leaves no run.
  */
 CAVSIM_EXPORT int cavsim_reset(cavsim_sim *sim, unsigned long long seed, const char *case_name,

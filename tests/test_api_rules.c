@@ -3,8 +3,8 @@
  * rules of every call", "Threads and processes"): a table that calls every
  * entry point with a NULL handle, NULL arguments and out of order, each
  * answered with CAVSIM_EMISUSE and a message; a double close; the message
- * of the last call only; the plant and output directory fixed once a run
- * exists; a refused reset that keeps the run before it; commands to
+ * of the last call only; the plant and output directory fixed while a run
+ * is in progress; a refused reset that keeps the run before it; commands to
  * probes, inactive CAVs and duplicate ids; the stop check's own code;
  * memory returned by close; an output directory of the user's refused;
  * two handles in two threads; a handle inherited by fork.
@@ -181,23 +181,32 @@ static void test_no_stale_message(void **state)
     cavsim_close(&sim);
 }
 
-/* Finding 11: plant and output directory only before the first reset. */
+/* Finding 11: plant and output directory not while a run is in progress
+ * (from its reset to its finish); after the finish, for the next run. */
 static void test_plant_and_dir_fixed_by_a_run(void **state)
 {
     (void)state;
-    char dir[256];
+    char dir[256], path[300];
     assert_int_equal(temp_dir(dir, sizeof dir, "apirules"), 0);
     cavsim_sim *sim = open_text(NULL, 0);
     assert_int_equal(cavsim_reset(sim, 1, "adaptive", NULL), CAVSIM_OK);
     assert_misuse(sim, cavsim_set_output_dir(sim, dir));
-    assert_non_null(strstr(cavsim_errmsg(sim), "output directory"));
+    assert_non_null(strstr(cavsim_errmsg(sim), "in progress"));
     assert_misuse(sim, cavsim_set_plant(sim, "sumo", NULL, 0));
     assert_misuse(sim, cavsim_set_plant(sim, "ctm", NULL, 0));
+    for (int k = 0; cavsim_done(sim) == 0; k++)
+        assert_int_equal(cavsim_step(sim), CAVSIM_OK);
+    assert_misuse(sim, cavsim_set_output_dir(sim, dir)); /* stepped to its end, not finished */
+    assert_int_equal(rmdir(dir), 0);                     /* nothing was written into it */
+    assert_int_equal(cavsim_finish(sim), CAVSIM_OK);
+    assert_int_equal(cavsim_set_output_dir(sim, dir), CAVSIM_OK); /* for the next run */
+    assert_int_equal(cavsim_set_plant(sim, "ctm", NULL, 0), CAVSIM_OK);
+    assert_int_equal(cavsim_reset(sim, 2, "none", NULL), CAVSIM_OK);
     assert_int_equal(cavsim_run(sim), CAVSIM_OK);
-    assert_misuse(sim, cavsim_set_output_dir(sim, dir)); /* a finished run too */
-    assert_misuse(sim, cavsim_set_plant(sim, "sumo", NULL, 0));
     cavsim_close(&sim);
-    assert_int_equal(rmdir(dir), 0); /* nothing was written into it */
+    snprintf(path, sizeof path, "%s/params.ini", dir);
+    assert_int_equal(access(path, R_OK), 0);
+    remove_tree(dir);
 }
 
 /* The record of a run: its case and TTS, by the library's own columns. */
@@ -371,8 +380,11 @@ static void test_user_dir_refused(void **state)
         fclose(f);
     }
     cavsim_sim *sim = open_text(NULL, 0);
-    assert_int_equal(cavsim_set_output_dir(sim, dir), CAVSIM_EIO);
+    assert_int_equal(cavsim_set_output_dir(sim, dir), CAVSIM_OK);
+    assert_int_equal(cavsim_reset(sim, 1, "adaptive", NULL), CAVSIM_EINVAL);
     assert_non_null(strstr(cavsim_errmsg(sim), "it holds notes.txt"));
+    assert_misuse(sim, cavsim_step(sim)); /* no run */
+    assert_int_equal(cavsim_set_output_dir(sim, NULL), CAVSIM_OK);
     assert_int_equal(cavsim_reset(sim, 1, "adaptive", NULL), CAVSIM_OK);
     assert_int_equal(cavsim_run(sim), CAVSIM_OK);
     cavsim_close(&sim);

@@ -219,7 +219,7 @@ class Simulation:
     plant_options: {option: value} of the SUMO options without dashes
     ({"sumo-backend": "traci"}).  out: a directory for the per-step tables,
     params.ini and summary.csv of the next run (as `cavsim run --out`): new,
-    empty, or holding only an earlier run's files (else refused).
+    empty, or holding only a run's files (else reset() refuses it).
     """
 
     def __init__(self, scenario, plant="ctm", overrides=None, plant_options=None, out=None):

@@ -253,16 +253,22 @@ void cavsim_close(cavsim_sim **simp)
 }
 
 /* Whether the plant and the output directory may still be chosen: no run
- * exists (a reset made one), no SUMO started yet. */
+ * in progress (reset made one; cavsim_finish ends it with its files
+ * written), no SUMO started yet (it keeps its plant and directory). */
 static int plant_settable(cavsim_sim *sim, const char *what)
 {
     int rc = api_enter(sim);
     if (rc != CAVSIM_OK)
         return rc;
-    if (sim->have_run || sim->finished || sim->sumo_made)
+    if (sim->have_run && !sim->finished)
         return api_fail_msg(sim, CAVSIM_EMISUSE,
-                            "%s: fixed once a run exists (it would mix two runs' files or "
-                            "plants): set it before the first reset, or open another simulation",
+                            "%s: fixed while a run is in progress (it would mix two runs' files "
+                            "or plants): finish it (cavsim_finish) or set it before the reset",
+                            what);
+    if (sim->sumo_made)
+        return api_fail_msg(sim, CAVSIM_EMISUSE,
+                            "%s: the SUMO plant has started: its plant and output directory are "
+                            "fixed (open another simulation)",
                             what);
     return CAVSIM_OK;
 }
@@ -361,8 +367,7 @@ int cavsim_set_output_dir(cavsim_sim *sim, const char *dir)
         return api_fail_msg(sim, CAVSIM_EINVAL,
                             "output directory: expected a path of 1 to %zu bytes",
                             sizeof sim->out_dir - 17);
-    if ((rc = run_output_check_size(&sim->base.p, dir, &d)) != CAV_OK ||
-        (rc = run_out_check_dir(dir, &d)) != CAV_OK)
+    if ((rc = run_output_check_size(&sim->base.p, dir, &d)) != CAV_OK)
         return fail_with(sim, rc, &d);
     snprintf(sim->out_dir, sizeof sim->out_dir, "%s", dir);
     return CAVSIM_OK;
@@ -435,8 +440,9 @@ static int run_scenario(const cavsim_sim *sim, struct scenario *run, unsigned lo
     return rc;
 }
 
-/* The case, scenario and draw of the next run, checked before anything of
- * the run before it is dropped (a refused reset changes nothing). */
+/* The case, scenario and draw of the next run, and its output directory,
+ * checked before anything of the run before it is dropped (a refused reset
+ * changes nothing). */
 struct next_run {
     enum control_case c;
     struct scenario run;
@@ -452,6 +458,9 @@ static int next_run_make(cavsim_sim *sim, struct next_run *nr, unsigned long lon
                         "unknown case '%s' (" CONTROL_CASES_LIST ")", case_name);
     nr->c = (enum control_case)k;
     int rc = run_scenario(sim, &nr->run, seed, controller, d);
+    /* the output directory as it is now: none of the user's files in it */
+    if (rc == CAV_OK && sim->out_dir[0])
+        rc = run_out_check_dir(sim->out_dir, d);
     if (rc == CAV_OK && (rc = draw_make(&nr->dr, &nr->run.p, nr->run.p.seed)) != CAV_OK)
         diag_set(d, rc, NULL, 0, NULL, "cannot make the draw");
     return rc;

@@ -297,7 +297,7 @@ int run_out_check_dir(const char *dir, struct diag *d)
     char stranger[128] = "";
     int rc = dir_holds_kind(dir, RUN_OUT_RUN, true, &ok, &empty, stranger, sizeof stranger, d);
     if (rc == CAV_OK && !ok && !empty)
-        rc = diag_set(d, CAV_EIO, dir, 0, "output directory",
+        rc = diag_set(d, CAV_EINVAL, dir, 0, "output directory",
                       "not the directory of a cavsim run%s%s (nothing written: a run writes "
                       "only into a new or empty directory or one of its own kind)",
                       stranger[0] ? ": it holds " : "", stranger);

@@ -148,8 +148,8 @@ void run_out_rename_diag(const struct run_out *o, struct diag *d);
 
 /* Whether dir may take a run's files in place (the library's output
  * directory): absent, empty, or holding only a run's names (and a
- * temporary's RUN_OUT_LOCK).  CAV_OK, or CAV_EIO naming the first other
- * name (nothing written). */
+ * temporary's RUN_OUT_LOCK).  CAV_OK, CAV_EINVAL naming the first other
+ * name or a path that is not a directory (nothing written), or CAV_EIO. */
 int run_out_check_dir(const char *dir, struct diag *d);
 
 /*

@@ -243,7 +243,7 @@ def test_plant_and_out_fixed_once_a_run_exists():
         for fn, args in ((cavsim._lib.lib.cavsim_set_output_dir, (b"/tmp/nowhere",)),
                          (cavsim._lib.lib.cavsim_set_plant, (b"sumo", None, 0))):
             assert fn(sim._h, *args) == -7
-            assert b"fixed once a run exists" in cavsim._lib.lib.cavsim_errmsg(sim._h)
+            assert b"fixed while a run is in progress" in cavsim._lib.lib.cavsim_errmsg(sim._h)
     assert not os.path.exists("/tmp/nowhere")
 
 
