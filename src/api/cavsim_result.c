@@ -14,16 +14,21 @@
 
 /* ---- the plant with the stop check (plant/plant_stop.h) ---- */
 
-/* The stop check of cavsim_set_stop, read when it is asked. */
+/* The stop check of cavsim_set_stop, read when it is asked (one set during
+ * a run acts from its next step); a stop is remembered for CAVSIM_EINTR. */
 static int stop_now(void *ctx)
 {
-    const struct cavsim_sim *sim = ctx;
-    return sim->stop ? sim->stop(sim->stop_ctx) : 0;
+    struct cavsim_sim *sim = ctx;
+    int n = sim->stop ? sim->stop(sim->stop_ctx) : 0;
+    if (n != 0)
+        sim->stopped = true; /* the layers below carry CAV_EIO; the interface says CAVSIM_EINTR */
+    return n;
 }
 
 void api_stop_wrap(cavsim_sim *sim, const struct plant_factory *inner)
 {
-    plant_stop_wrap(&sim->stopper, inner, sim->stop ? stop_now : NULL, sim, sim->stop_where);
+    /* wrapped even without a stop check: one set later acts from the next step */
+    plant_stop_wrap(&sim->stopper, inner, stop_now, sim, sim->stop_where);
 }
 
 int api_tables_open(cavsim_sim *sim, struct diag *d)
@@ -102,12 +107,14 @@ static int write_files(cavsim_sim *sim, int rc, struct diag *d)
 
 int cavsim_finish(cavsim_sim *sim)
 {
-    if (sim && sim->finished) {
+    int rc = api_enter(sim);
+    if (rc != CAVSIM_OK)
+        return rc;
+    if (sim->finished) {
         snprintf(sim->err, sizeof sim->err, "%s", sim->finish_err);
         return sim->finish_rc;
     }
-    int rc = api_need_state(sim);
-    if (rc != CAVSIM_OK)
+    if ((rc = api_need_state(sim)) != CAVSIM_OK)
         return rc;
     if (!experiment_session_done(sim->s))
         return api_fail_msg(sim, CAVSIM_EMISUSE,
@@ -128,6 +135,7 @@ int cavsim_finish(cavsim_sim *sim)
     if (rc == CAV_OK)
         rc = row_make(sim, &d);
     sim->finished = true;
+    rc = api_code(sim, rc);
     sim->finish_rc = rc;
     if (rc != CAV_OK)
         diag_format(&d, sim->err, sizeof sim->err);
@@ -166,9 +174,7 @@ int cavsim_result_index(const char *name)
 /* The text of column k of the finished run (finishing it if needed). */
 static int result_field(cavsim_sim *sim, int k, const char **text)
 {
-    if (!sim)
-        return CAVSIM_EMISUSE;
-    int rc = sim->finished ? sim->finish_rc : cavsim_finish(sim);
+    int rc = cavsim_finish(sim);
     if (rc != CAVSIM_OK)
         return rc;
     if (k < 0 || k >= sim->row.n_cols)
@@ -184,7 +190,9 @@ int cavsim_result_text(cavsim_sim *sim, int k, char *buf, size_t size)
     int rc = result_field(sim, k, &text);
     if (rc != CAVSIM_OK)
         return rc;
-    if (!buf || strlen(text) >= size)
+    if (!buf)
+        return api_fail_msg(sim, CAVSIM_EMISUSE, "result: no buffer (buf NULL)");
+    if (strlen(text) >= size)
         return api_fail_msg(sim, CAVSIM_EINVAL, "result: column %s needs %zu bytes",
                             sim->row.header[k], strlen(text) + 1);
     memcpy(buf, text, strlen(text) + 1);
@@ -233,6 +241,8 @@ int cavsim_result_value(cavsim_sim *sim, int k, double *value)
     int rc = result_field(sim, k, &text);
     if (rc != CAVSIM_OK)
         return rc;
+    if (!value)
+        return api_fail_msg(sim, CAVSIM_EMISUSE, "result: no place for the value (NULL)");
     if (!summary_value(&sim->sum, sim->row.header[k], value))
         return api_fail_msg(sim, CAVSIM_EINVAL, "result: column %s is text (cavsim_result_text)",
                             sim->row.header[k]);

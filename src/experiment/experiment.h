@@ -91,6 +91,12 @@ struct experiment_session;
 int experiment_session_open(const struct params *p, const struct draw *dr, enum control_case c,
                             const struct plant_factory *pf, const struct step_sink *out,
                             struct experiment_session **s, struct diag *d);
+/* The same, the plant opened with ask's needs as well as those of p's
+ * controller (ask NULL: none; the library's cavsim_set_local_view). */
+int experiment_session_open_asking(const struct params *p, const struct draw *dr,
+                                   enum control_case c, const struct plant_factory *pf,
+                                   const struct plant_needs *ask, const struct step_sink *out,
+                                   struct experiment_session **s, struct diag *d);
 /* One T; CAV_EINVAL at the end or after an error. */
 int experiment_session_step(struct experiment_session *s, struct diag *d);
 /* At the end (every step run) or failed. */

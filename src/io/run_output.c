@@ -401,9 +401,10 @@ static int name_index(const char *const *names, const char *name)
 }
 
 /* Whether dir (a directory) holds only kind's names, at least one of its
- * files (*empty: nothing at all); *stranger gets the first other name. */
-static int dir_is_kind(const char *dir, enum run_out_kind kind, bool *ok, bool *empty,
-                       char *stranger, size_t size, struct diag *d)
+ * files (*empty: nothing at all); *stranger gets the first other name.
+ * with_lock: a temporary's RUN_OUT_LOCK is not a stranger. */
+static int dir_is_kind(const char *dir, enum run_out_kind kind, bool with_lock, bool *ok,
+                       bool *empty, char *stranger, size_t size, struct diag *d)
 {
     const char *const *names = kind == RUN_OUT_RUN ? run_names : compare_names;
     DIR *dp = opendir(dir);
@@ -413,7 +414,8 @@ static int dir_is_kind(const char *dir, enum run_out_kind kind, bool *ok, bool *
     *empty = true;
     struct dirent *e;
     while ((e = readdir(dp)) != NULL) {
-        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
+        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0 ||
+            (with_lock && strcmp(e->d_name, RUN_OUT_LOCK) == 0))
             continue;
         *empty = false;
         int i = name_index(names, e->d_name);
@@ -426,6 +428,28 @@ static int dir_is_kind(const char *dir, enum run_out_kind kind, bool *ok, bool *
     closedir(dp);
     *ok = !other && own_file;
     return CAV_OK;
+}
+
+int run_out_check_dir(const char *dir, struct diag *d)
+{
+    struct stat st;
+    if (lstat(dir, &st) != 0)
+        return errno == ENOENT
+                   ? CAV_OK
+                   : diag_set(d, CAV_EIO, dir, 0, NULL, "cannot stat: %s", strerror(errno));
+    if (!S_ISDIR(st.st_mode))
+        return diag_set(d, CAV_EIO, dir, 0, "output directory",
+                        S_ISLNK(st.st_mode) ? "is a symlink; give the directory it points to"
+                                            : "exists and is not a directory");
+    bool ok = false, empty = false;
+    char stranger[128] = "";
+    int rc = dir_is_kind(dir, RUN_OUT_RUN, true, &ok, &empty, stranger, sizeof stranger, d);
+    if (rc == CAV_OK && !ok && !empty)
+        rc = diag_set(d, CAV_EINVAL, dir, 0, "output directory",
+                      "not the directory of a cavsim run%s%s (nothing written: a run writes "
+                      "only into a new or empty directory or one of its own kind)",
+                      stranger[0] ? ": it holds " : "", stranger);
+    return rc;
 }
 
 static mode_t current_umask(void)
@@ -593,7 +617,7 @@ int run_out_begin(struct run_out *o, const char *dir, enum run_out_kind kind, st
             return diag_set(d, CAV_EINVAL, o->dir, 0, "--out", "exists and is not a directory");
         bool ok = false, empty = false;
         char stranger[128] = "";
-        int rc = dir_is_kind(o->dir, kind, &ok, &empty, stranger, sizeof stranger, d);
+        int rc = dir_is_kind(o->dir, kind, false, &ok, &empty, stranger, sizeof stranger, d);
         if (rc != CAV_OK)
             return rc;
         if (!ok && !empty)
@@ -665,17 +689,4 @@ void run_out_abort(struct run_out *o, struct diag *d)
         snprintf(d->reason + used, sizeof d->reason - used, "%s",
                  " (the old directory is left as it was)");
     }
-}
-
-int run_output_check_size(const struct params *p, const char *dir, struct diag *d)
-{
-    double mb = 2.0 * 6.0 * (double)p->n_cells * (double)p->n_steps / 1e6;
-    if (mb <= p->max_output_mb)
-        return CAV_OK;
-    char path[RUN_DIR_PATH_MAX];
-    snprintf(path, sizeof path, "%s/density.csv", dir);
-    return diag_set(d, CAV_EINVAL, path, 0, "max_output_mb",
-                    "the run's tables would pass the output limit of %g MB (at least %.0f MB: "
-                    "%d cells x %d steps); nothing written (--set max_output_mb=N to allow more)",
-                    p->max_output_mb, ceil(mb), p->n_cells, p->n_steps);
 }
