@@ -62,6 +62,7 @@ SUMO_MODULES =
 -include sumo_net/net.mk
 -include analysis/analysis.mk
 -include tests/fuzz/fuzz.mk
+-include src/api/install.mk
 
 .PHONY: all test check bench clean reproduce deps lint
 .SECONDARY:
@@ -112,9 +113,13 @@ $(BUILD)/pic/%.o: src/%.c
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) $(PIC_FLAGS) -c $< -o $@
 
+# Its soname is libcavsim.so.1, so a program linked with -lcavsim asks the
+# loader for that name: the link beside it is what the loader finds
+# (LD_LIBRARY_PATH=build, or an install that copies both).
 $(BUILD)/libcavsim.so: $(PIC_OBJS) src/api/libcavsim.map
 	$(CC) $(LDFLAGS) -shared -Wl,--version-script=src/api/libcavsim.map -Wl,-soname,libcavsim.so.1 \
 	    -o $@ $(PIC_OBJS) $(LDLIBS) -ldl
+	ln -sf libcavsim.so $(BUILD)/libcavsim.so.1
 
 # The command line's parts but main(), for the tests of the CLI's tables.
 $(BUILD)/libcavsim-cli.a: $(filter-out $(BUILD)/obj/cli/cavsim.o,$(CLI_OBJS))
@@ -214,6 +219,8 @@ bench: $(BUILD)/cavsim $(BUILD)/libcavsim.so $(SUMO_MODULES) $(BENCH_BINS) $(NET
 	@for b in $(BENCH_BINS); do BENCH_FULL=$(FULL) BUILD=$(BUILD) $$b || exit 1; done
 	@BENCH_FULL=$(FULL) CAVSIM_LIB=$(CURDIR)/$(BUILD)/libcavsim.so PYTHONDONTWRITEBYTECODE=1 \
 	    $(PYTHON) tests/python/bench_api.py
+	@BENCH_FULL=$(FULL) CAVSIM_LIB=$(CURDIR)/$(BUILD)/libcavsim.so PYTHONDONTWRITEBYTECODE=1 \
+	    $(PYTHON) tests/python/bench_env.py
 	@BENCH_FULL=$(FULL) CAVSIM=$(CURDIR)/$(BUILD)/cavsim tests/bench_cli.sh
 
 # The main job (README): check/install the Debian packages, build, run the

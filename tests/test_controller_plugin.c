@@ -106,7 +106,7 @@ static void plugin_runs_from_the_library(void **state)
     assert_int_equal(cavsim_reset(sim, CAVSIM_SEED_SCENARIO, "full", "hold+hold_kmh=100"),
                      CAVSIM_EINVAL);
     assert_non_null(strstr(cavsim_errmsg(sim), "hold_kmh (100) must be below v_kmh (100)"));
-    cavsim_close(sim);
+    cavsim_close(&sim);
 }
 
 static void bad_value_names_the_line(void **state)
@@ -215,8 +215,8 @@ static void reset_takes_a_variant(void **state)
     assert_int_equal(cavsim_reset(a, 7, "full", "paper+reserve_below=2+reserve_below=3"),
                      CAVSIM_EINVAL);
     assert_non_null(strstr(cavsim_errmsg(a), "'reserve_below' set twice"));
-    cavsim_close(a);
-    cavsim_close(b);
+    cavsim_close(&a);
+    cavsim_close(&b);
 }
 
 /* cavsim_param reads the key table: a key at its default (never written
@@ -238,7 +238,7 @@ static void param_reads_the_key_table(void **state)
     assert_int_equal(cavsim_param(sim, "nosuch", &v), CAVSIM_EINVAL);
     assert_int_equal(cavsim_param(sim, "fd.sigma", &v), CAVSIM_OK); /* section.key */
     assert_true(v == 40.0);
-    cavsim_close(sim);
+    cavsim_close(&sim);
 }
 
 int main(void)

@@ -321,6 +321,14 @@ int experiment_session_open(const struct params *p, const struct draw *dr, enum 
                             const struct plant_factory *pf, const struct step_sink *out,
                             struct experiment_session **sp, struct diag *d)
 {
+    return experiment_session_open_asking(p, dr, c, pf, NULL, out, sp, d);
+}
+
+int experiment_session_open_asking(const struct params *p, const struct draw *dr,
+                                   enum control_case c, const struct plant_factory *pf,
+                                   const struct plant_needs *ask, const struct step_sink *out,
+                                   struct experiment_session **sp, struct diag *d)
+{
     struct experiment_session *s = calloc(1, sizeof *s);
     *sp = NULL;
     if (!s)
@@ -335,7 +343,11 @@ int experiment_session_open(const struct params *p, const struct draw *dr, enum 
     s->override_u = malloc((size_t)(dr->n_cavs > 0 ? dr->n_cavs : 1) * sizeof *s->override_u);
     int rc = s->override_u ? CAV_OK
                            : diag_set(d, CAV_ENOMEM, NULL, 0, NULL, "out of memory for the run");
-    const struct plant_needs needs = experiment_plant_needs(p);
+    struct plant_needs needs = experiment_plant_needs(p);
+    if (ask) { /* the caller's, e.g. cavsim_set_local_view's */
+        needs.local_view = needs.local_view || ask->local_view;
+        needs.signs = needs.signs || ask->signs;
+    }
     s->plant_p = *p;
     s->L.local_view = pf->has_local_view;
     if (rc == CAV_OK &&
@@ -408,6 +420,9 @@ int experiment_session_step(struct experiment_session *s, struct diag *d)
     int rc = session_advance(s, d);
     if (rc == CAV_OK && ++s->step < s->p.n_steps)
         rc = session_sense(s, d);
+    else if (rc == CAV_OK) /* the end: the plant as it is at t = n_steps T (a pure read;
+                              nobody senses, finish reads it again) */
+        rc = s->L.plant.ops->observe(s->L.plant.impl, &s->L.v, d);
     if (rc != CAV_OK)
         s->failed = true;
     return rc;

@@ -1,46 +1,9 @@
-"""test_env_examples.py - the Gymnasium-shaped environment and the examples."""
+"""test_env_examples.py - the examples (the environment: test_env.py)."""
 import os
 import subprocess
 import sys
 
-import numpy as np
-
 from conftest import ROOT
-import cavsim
-import cavsim.env
-
-
-def test_env_episode_return_is_minus_tts():
-    env = cavsim.env.CavsimEnv("scenarios/short.ini")
-    obs, info = env.reset(seed=3)
-    assert obs.shape == (20,) and info["t_s"] == 0.0
-    total, steps = 0.0, 0
-    while True:
-        obs, reward, terminated, truncated, info = env.step(None)
-        total += reward
-        steps += 1
-        assert reward <= 0.0 and not truncated
-        if terminated:
-            break
-    assert steps == 200
-    tts = env.sim.result()["tts_veh_h"]
-    assert abs(total + tts) < 1e-9 * tts
-    built_in = cavsim.run("scenarios/short.ini", seed=3, case="adaptive")["tts_veh_h"]
-    assert tts == built_in  # no action: the built-in controller's run
-    env.close()
-
-
-def test_env_action_slows_actuators():
-    env = cavsim.env.CavsimEnv("scenarios/short.ini", overrides={"p_probe": 0, "p_actuator": 1})
-    obs, info = env.reset(seed=3)
-    for _ in range(20):
-        obs, r, term, trunc, info = env.step(np.full(64, 40.0))
-    acts = info["cavs"][info["cavs"].type == 2]
-    assert len(acts) > 0
-    # every actuator commanded 40 km/h at the last step moves at most that fast
-    assert np.all(acts.u_kmh == 40.0)
-    assert np.all(acts.v_kmh <= 40.0 + 1e-9)
-    env.close()
 
 
 def run_example(*args):
@@ -64,3 +27,29 @@ def test_example_parallel_batch():
     pids = {x.split("(process ")[1].rstrip(")") for x in rows}
     assert len(pids) == 2  # one process per SUMO run
     assert "case none: mean delay ratio 1.0000" in out
+
+
+def test_example_train_cem_small():
+    """The training example end to end, made small: one CEM iteration on
+    0.2 h of the CTM, evaluated on two CTM draws and one SUMO draw."""
+    import json
+    out = os.path.join(os.environ.get("TMPDIR", "/tmp"), f"train_cem_{os.getpid()}.json")
+    try:
+        text = run_example("examples/train_cem.py", "--iters", "1", "--pop", "4",
+                           "--train-draws", "1", "--eval-ctm", "2", "--eval-sumo", "1",
+                           "--set", "duration_h=0.2", "--set", "wave_start_max_h=0.1",
+                           "--json", out)
+        got = json.load(open(out))
+    finally:
+        if os.path.exists(out):
+            os.unlink(out)
+    assert "trained in" in text and "| ctm | 2 |" in text and "| sumo | 1 |" in text
+    assert [r["seed"] for r in got["rows"]] == [7301, 7302, 7301]
+    for r in got["rows"]:
+        # the paper's law and the policy both between the draw without waves and a bound
+        assert r["tts_free"] < r["tts_paper"] and r["tts_free"] < r["tts_policy"]
+    ctm = got["rows"][0]  # the paper's law on the CTM is the built-in run of that draw
+    import cavsim
+    ref = cavsim.run("sumo_fit", seed=7301, overrides={"duration_h": 0.2,
+                                                       "wave_start_max_h": 0.1})
+    assert ctm["tts_paper"] == ref["tts_veh_h"] and ctm["tts_none"] == ref["tts_unc_veh_h"]
