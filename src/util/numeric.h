@@ -73,9 +73,18 @@ static inline double sum_of_squared_differences(const double *x, const double *y
  * the baseline x86-64, picked when the program loads (GCC and clang on
  * x86-64; elsewhere nothing).  AVX2 without FMA: the same IEEE operations
  * in the same order, so the same results, on twice the cells at a time.
- * Not under AddressSanitizer (the clone resolver runs before it is set up).
+ * Not under AddressSanitizer (the clone resolver runs before it is set up):
+ * GCC says so with __SANITIZE_ADDRESS__, clang with __has_feature (the
+ * fuzz targets; clang 14 leaves a cloned function unresolved there).
  */
-#if defined(__GNUC__) && defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__)
+#if defined(__SANITIZE_ADDRESS__)
+#define CAVSIM_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define CAVSIM_UNDER_ASAN 1
+#endif
+#endif
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(CAVSIM_UNDER_ASAN)
 #define VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define VECTOR_CLONES

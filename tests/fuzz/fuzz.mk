@@ -21,7 +21,7 @@ FUZZ_TARGETS  = scenario override csv sweep_rows
 FUZZ_SRCS     = $(wildcard src/io/scenario*.c) src/core/params.c src/util/diag.c src/util/decimal.c \
                 src/util/safefile.c src/util/csvio.c src/batch/sweep_rows.c \
                 src/batch/sweep_channel.c src/io/result_columns.c \
-                src/core/corridor.c $(wildcard src/control/controller*.c) \
+                src/core/corridor.c $(wildcard src/control/*.c) src/core/ctm.c src/core/ctm_corridor.c src/core/draw.c src/core/profile.c src/plant/waves.c \
                 src/plant/plant_sumo_check.c src/plant/plant_registry.c
 FUZZ_CFLAGS   = -g -O1 -std=c11 -D_POSIX_C_SOURCE=200809L -Isrc -Itests/fuzz \
                 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
@@ -35,7 +35,7 @@ $(FUZZ_BUILD)/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz.h $(FUZZ_SRCS) $(wildc
 	@command -v $(FUZZ_CC) > /dev/null || \
 	    { echo "make fuzz: $(FUZZ_CC) is missing (Debian: apt-get install clang)" >&2; exit 1; }
 	@mkdir -p $(dir $@)
-	$(FUZZ_CC) $(FUZZ_CFLAGS) $< $(FUZZ_SRCS) -o $@ -lcsv -linih -lm
+	$(FUZZ_CC) $(FUZZ_CFLAGS) $< $(FUZZ_SRCS) -o $@ -lcsv -linih -lgsl -lgslcblas -lm
 
 fuzz: $(FUZZ_BINS)
 	@fail=0; for t in $(FUZZ_TARGETS); do \
