@@ -164,10 +164,12 @@ class Runner:
 
 def default_build(build):
     """make into build/ (a shell command): the program, the library, every
-    C test; and the SUMO networks where the program looks for them by
+    C test and the test-only plug-ins (tests/plugins/); and the SUMO networks where the program looks for them by
     default (build/sumo/, made from sumo_net/ only, no C source)."""
     tests = sorted(glob.glob("tests/test_*.c"))
     bins = " ".join(f"{build}/tests/{os.path.basename(t)[:-2]}" for t in tests)
+    bins += "".join(f" {build}/tests/plugins/{os.path.basename(c)[:-2]}.so"
+                    for c in sorted(glob.glob("tests/plugins/*.c")))
     nets = " ".join(f"build/sumo/{f}" for f in ("freeway.net.xml", "vtypes.add.xml",
                                                   "gui.view.xml", "ring.net.xml", "ring.rou.xml"))
     return (f"make -s -j2 {nets} && "
