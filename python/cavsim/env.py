@@ -66,6 +66,19 @@ class StepStats(NamedTuple):
     cav_v_kmh: np.ndarray  # the speeds of the CAVs on the road
 
 
+def _episode_draw(options: dict, seed: Optional[int], rng: np.random.Generator) -> int:
+    """The draw an episode runs on: options["draw_seed"] (a replay), else the
+    seed given to reset, else one from the environment's own generator."""
+    unknown = set(options) - {"case", "draw_seed"}
+    if unknown:
+        raise ValueError(f"reset: unknown options {sorted(unknown)} (case, draw_seed)")
+    if "draw_seed" in options:
+        return int(options["draw_seed"])
+    if seed is not None:
+        return int(seed)
+    return int(rng.integers(0, 2**63 - 1))
+
+
 def _reward_tts(prev: StepStats, now: StepStats) -> float:
     return -(now.tts_veh_h - prev.tts_veh_h)
 
@@ -272,15 +285,7 @@ class CavsimEnv(spaces.Env):
         """Start an episode (see the module's text); returns obs, info."""
         super().reset(seed=seed)
         options = dict(options or {})
-        unknown = set(options) - {"case", "draw_seed"}
-        if unknown:
-            raise ValueError(f"reset: unknown options {sorted(unknown)} (case, draw_seed)")
-        if "draw_seed" in options:
-            draw = int(options["draw_seed"])
-        elif seed is not None:
-            draw = int(seed)
-        else:
-            draw = int(self.np_random.integers(0, 2**63 - 1))
+        draw = _episode_draw(options, seed, self.np_random)
         self.draw_seed = draw
         self.sim.reset(seed=draw, case=options.get("case", self.case))
         self._slots.clear()

@@ -44,7 +44,7 @@ import numpy as np
 from . import Simulation, CavsimError
 from ._lib import lib
 from . import spaces
-from .env import REWARDS, StepStats, _Reader, ACTUATOR
+from .env import REWARDS, StepStats, _Reader, ACTUATOR, _episode_draw
 
 __all__ = ["CavsimParallelEnv", "OBS_FIELDS"]
 
@@ -163,17 +163,9 @@ class CavsimParallelEnv:
         """As CavsimEnv.reset: seed s runs the draw of seed s and seeds the
         generator; None draws the next draw seed.  Returns obs, infos."""
         options = dict(options or {})
-        unknown = set(options) - {"case", "draw_seed"}
-        if unknown:
-            raise ValueError(f"reset: unknown options {sorted(unknown)} (case, draw_seed)")
-        if seed is not None:
-            self._np_random = np.random.default_rng(seed)
-        if "draw_seed" in options:
-            draw = int(options["draw_seed"])
-        elif seed is not None:
-            draw = int(seed)
-        else:
-            draw = int(self.np_random.integers(0, 2**63 - 1))
+        rng = np.random.default_rng(seed) if seed is not None else self.np_random
+        draw = _episode_draw(options, seed, rng)  # refuses bad options before any change
+        self._np_random = rng
         self.draw_seed = draw
         self.sim.reset(seed=draw, case=options.get("case", self.case))
         with self.sim._lock:

@@ -82,6 +82,8 @@ def episode(env, action=None, **reset):
         obs, r, term, trunc, info = env.step(action)
         total, n = total + r, n + 1
         assert not term
+        if getattr(env, "reward_fn", None) is cavsim.env.REWARDS["tts"]:
+            assert r <= 0.0  # -dTTS: a step never lowers the TTS so far
         if trunc:
             return obs, info, total, n
 
