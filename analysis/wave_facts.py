@@ -489,14 +489,14 @@ def front_rows(run, a, fact):
     for kind in ("head", "tail"):
         m, n = median(speeds[kind])
         fact("front_speed_median", kind, "", m, "km/h", n=n)
-    m, n = median(dis)
-    fact("discharge_median", "head", "", m, "veh/h/lane", n=n, method=run.flow_method)
+    m, nd = median(dis)
+    fact("discharge_median", "head", "", m, "veh/h/lane", n=nd, method=run.flow_method)
     cap_fd = road.v * road.sigma
     fact("capacity_fd", "fd", "", cap_fd, "veh/h/lane", method="V sigma")
     md, n = median(drops)
     fact("capacity_drop_median", "head", "", md, "1", n=n, method="1 - discharge / capacity")
     fact("capacity_drop_fd", "head", "", 1.0 - m / cap_fd if math.isfinite(m) else math.nan,
-         "1", n=n, method="1 - discharge_median / (V sigma)")
+         "1", n=nd, method="1 - discharge_median / (V sigma)")
     return speeds, m, md
 
 
