@@ -28,8 +28,8 @@ lanes_ref lanes in cavsim's tables, so per lane is that over lanes_ref):
                       while it exists and those cells are free (<= sigma):
                       veh/h per lane, the median over the head's life;
   capacity            at the cell of a head's mid-life position: the highest
-                      5-min mean flow there before that cell first became
-                      congested (> sigma); capacity_drop 1 - discharge /
+                      5-min mean flow there before that cell's breakdown
+                      (above sigma for a minute on end); capacity_drop 1 - discharge /
                       capacity; capacity_drop_fd against V sigma instead;
   jam_density         median density of jam cells whose two neighbours are
                       in the jam too (no front cell), veh/km per lane;
@@ -71,6 +71,7 @@ import numpy as np  # noqa: E402
 COLUMNS = ("run", "plant", "case", "fact", "item", "id", "value", "unit", "n",
            "t0_s", "t1_s", "x0_km", "x1_km", "method")
 CAPACITY_WINDOW_S = 300.0      # "sustained": a 5-min mean, as loop-detector studies use
+BREAKDOWN_S = 60.0             # a breakdown lasts: not one noisy count of SUMO's above sigma
 MIN_POINTS = 5                 # fewest boundary points a fitted front has
 SMOOTH_SUMO_KM, SMOOTH_SUMO_S = 0.3, 18.0  # SUMO's counts: a few vehicles a cell
 DISCHARGE_KM = (0.2, 0.6)      # downstream of a head: past its own cell, before the next jam
@@ -339,10 +340,14 @@ def discharge(front, k, q, road, d_km):
 
 
 def capacity(cell, k, q, road, first):
-    """Highest 5-min mean flow at cell before it first is congested (k > sigma),
-    from step first on; (value, breakdown step) or NaN when under 5 min."""
+    """Highest 5-min mean flow at cell before its breakdown, the first step
+    from which it stays congested (k > sigma) for BREAKDOWN_S, from step
+    first on; (value, breakdown step), NaN when that leaves under 5 min."""
     w = max(1, int(round(CAPACITY_WINDOW_S / road.step_s)))
-    congested = np.nonzero(k[first:, cell] > road.sigma)[0]
+    m = max(1, int(round(BREAKDOWN_S / road.step_s)))
+    above = (k[first:, cell] > road.sigma).astype(int)
+    runs = np.convolve(above, np.ones(m, dtype=int), mode="valid")  # runs[n]: above in n..n+m-1
+    congested = np.nonzero(runs == m)[0]
     end = first + (int(congested[0]) if len(congested) else k.shape[0] - first)
     if end - first < w:
         return math.nan, end
@@ -481,7 +486,7 @@ def front_rows(run, a, fact):
         cap, end = capacity(cell, run.ks, run.q, road, first)
         fact("capacity", "head", i, cap, "veh/h/lane", n=end - first, t0_s=float(times[first]),
              t1_s=float(times[min(end, len(times) - 1)]), x0_km=x, x1_km=x,
-             method=f"{run.flow_method}: highest 5-min mean before the cell's first k > sigma")
+             method=f"{run.flow_method}: highest 5-min mean before k > sigma for 60 s")
         drop = 1.0 - d / cap if math.isfinite(d) and math.isfinite(cap) and cap > 0 else math.nan
         fact("capacity_drop", "head", i, drop, "1", x0_km=x, x1_km=x,
              method="1 - discharge / capacity")

@@ -16,7 +16,8 @@ The jam threshold is (sigma + P)/2 = 70 veh/km per lane.
   jam enters from downstream, its tail moves at 2000 / (20 - 118) =
   -20.41 km/h; every cell carries 2000 until the jam reaches it, but for a
   2-min pulse of 2150, so the highest 5-min mean there is 2060 and the
-  drop 1 - 1800/2060 = 0.126 (against V sigma = 2200: 1 - 1800/2200).
+  drop 1 - 1800/2060 = 0.126 (against V sigma = 2200: 1 - 1800/2200); a
+  30-s blip above sigma later on is no breakdown (that takes a minute).
 - A train of such jams, 0.5 km long every 1.8 km, moving at -18 km/h
   (both fronts: the tail's upstream state is the previous jam's discharge),
   passes every location every 1.8 / 18 h = 360 s; density swings between
@@ -122,17 +123,22 @@ C_TAIL = 2000.0 / (20.0 - P)   # km/h: the tail fed with 2000 veh/h per lane
 
 
 PULSE = (200.0, 320.0, 21.5)  # s, s, veh/km per lane: 2150 veh/h for 2 min
+BLIP = (700.0, 730.0, 23.0)    # 30 s above sigma: too short for a breakdown
 
 
 def arriving_jam(t_s):
-    """Free at 20 veh/km per lane, but for a 2-min pulse of 21.5 entering at
-    200 s and moving at V; from 900 s a jam enters at 10 km: tail at
-    C_TAIL, head at -18 km/h, discharge 18 downstream of the head."""
+    """Free at 20 veh/km per lane, but for a 2-min pulse of 21.5 and a 30-s
+    blip of 23 entering at x = 0 and moving at V; from 900 s a jam enters
+    at 10 km: tail at C_TAIL, head at -18 km/h, discharge 18 downstream."""
     h = (t_s - 900.0) / 3600.0
     if h <= 0:
-        a, b = (max(0.0, min(10.0, V * (t_s - e) / 3600)) for e in PULSE[1::-1])
-        bounds = sorted({0.0, a, b, 10.0})
-        return bounds, [PULSE[2] if x0 >= a and x1 <= b and a < b else 20.0
+        pieces = []
+        for t0, t1, k in (PULSE, BLIP):
+            a, b = (max(0.0, min(10.0, V * (t_s - e) / 3600)) for e in (t1, t0))
+            if b > a:
+                pieces.append((a, b, k))
+        bounds = sorted({0.0, 10.0} | {x for a, b, _ in pieces for x in (a, b)})
+        return bounds, [next((k for a, b, k in pieces if a <= x0 and x1 <= b), 20.0)
                         for x0, x1 in zip(bounds, bounds[1:])]
     tail, head = 10 + C_TAIL * h, 10 - 18 * h
     pieces = [(max(0.0, tail), 20.0), (max(0.0, head), P), (10.0, K_D)]
