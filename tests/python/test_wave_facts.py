@@ -179,7 +179,8 @@ def test_shrinking_jam_head_tail_discharge_and_jam_density(tmp_path):
     assert value(f, "front_speed_median", "head") == pytest.approx(-18.0, abs=0.5)
     assert value(f, "front_speed_median", "tail") == pytest.approx(-5.0, abs=0.5)
     # a sharp front filling a cell in part is found between the cell centres
-    # to within 0.09 of a cell (docs/WAVES.md): the points lie on the line
+    # to within 0.09 of a cell when theta is halfway (here 52 % of the way:
+    # 70 between 18 and 118; docs/WAVES.md): the points lie on the line
     for kind in ("head", "tail"):
         assert value(f, "front_fit_rms", kind, 0) < 0.1 * L_KM
     # the head's track starts at 9.5 km and lasts until the jam is gone
