@@ -244,6 +244,7 @@ reproduce: deps
 	$(BUILD)/cavsim sweep scenarios/paper.ini --jobs $(JOBS) --out $(RESULTS)/sweep_ctm.csv
 	$(BUILD)/cavsim summarize $(RESULTS)/sweep_ctm.csv | tee $(RESULTS)/summary_ctm.txt
 	$(BUILD)/cavsim summarize $(RESULTS)/sweep_ctm.csv --csv > $(RESULTS)/summary_ctm.csv
+	$(PYTHON) analysis/paper_metric.py $(RESULTS)/sweep_ctm.csv | tee $(RESULTS)/paper_metric_ctm.txt
 	for c in none predefined adaptive full; do \
 	    $(BUILD)/cavsim run scenarios/paper.ini --seed $(FIG4_SEED) --case $$c \
 	        --out $(RESULTS)/fig4/$$c || exit 1; done
