@@ -3,7 +3,7 @@
 
     wave_facts.py RUN [RUN ...] [--out FILE] [--skip-s S] [--at-km X[,X...]]
                   [--smooth-km KM] [--smooth-s S] [--min-front-s S]
-                  [--discharge-km D0,D1] [--no-fcd]
+                  [--discharge-km D0,D1] [--no-fcd] [--jam-frac F]
 
 RUN is a directory of `cavsim run ... --out RUN` on either plant (density.csv,
 cavs.csv, params.ini, summary.csv; docs/OUTPUTS.md).  When the run was made
@@ -18,7 +18,9 @@ Writes one CSV (to FILE, else stdout), a fact a row:
 and a short summary on stderr.  The facts, per lane (densities are per
 lanes_ref lanes in cavsim's tables, so per lane is that over lanes_ref):
   jam_threshold       a cell is in a jam when its density is above
-                      (sigma + P)/2 (the slow half of the congested branch);
+                      (sigma + P)/2 (the slow half of the congested branch;
+                      --jam-frac F: sigma + F (P - sigma), 0 for any
+                      congestion, a bottleneck's queue too);
   front_speed         each jam head (where vehicles leave the jam, its
                       downstream front) and tail (upstream front): where the
                       density crosses the jam threshold along x, between cell
@@ -81,7 +83,7 @@ MIN_SPECTRAL_PERIOD_STEPS = 4  # the periodogram's band: 4 steps to half the ser
 class Road:
     """What a run's params.ini says about the road and its FD, per lane."""
 
-    def __init__(self, path):
+    def __init__(self, path, jam_frac=0.5):
         ini = os.path.join(path, "params.ini")
         p = cavcsv.read_params(ini)
         f = lambda k: cavcsv.param_float(p, k, ini)  # noqa: E731
@@ -91,7 +93,7 @@ class Road:
         self.sigma, self.p_jam = f("sigma") / self.lanes, f("p_jam") / self.lanes
         if not self.sigma < self.p_jam:
             cavcsv.fail(ini, f"key sigma: must be below p_jam ({p['sigma']} >= {p['p_jam']})")
-        self.theta = 0.5 * (self.sigma + self.p_jam)  # the jam threshold
+        self.theta = self.sigma + jam_frac * (self.p_jam - self.sigma)  # the jam threshold
         self.theta_out = 0.5 * (self.sigma + self.theta)  # a passage ends below this
         self.n_cells = int(round(self.road_km / self.cell_km))
         self.cell_lanes = self._cell_lanes(p, ini)
@@ -410,7 +412,7 @@ class Run:
         rd = cavcsv.RunDir(path, need_cavs=True)
         summary = cavcsv.read_summary(os.path.join(path, "summary.csv"))
         self.path, self.plant, self.case = path, summary["plant"][0], summary["case"][0]
-        road = self.road = Road(path)
+        road = self.road = Road(path, a.jam_frac)
         dens = os.path.join(path, "density.csv")
         if rd.rho.shape[1] != road.n_cells:
             cavcsv.fail(dens, f"column cell: {rd.rho.shape[1]} cells, params.ini has "
@@ -560,7 +562,8 @@ def facts(run, a):
         rows.append([run.path, run.plant, run.case, name, item, i, num(value), unit,
                      num(n), num(t0_s), num(t1_s), num(x0_km), num(x1_km), method])
 
-    fact("jam_threshold", "fd", "", road.theta, "veh/km/lane", method="(sigma + P) / 2")
+    fact("jam_threshold", "fd", "", road.theta, "veh/km/lane",
+         method="(sigma + P) / 2" if a.jam_frac == 0.5 else f"sigma + {a.jam_frac:g} (P - sigma)")
     fact("congestion_threshold", "fd", "", road.sigma, "veh/km/lane", method="sigma")
     fact("smoothing", "km", "", float(run.smooth[0]), "km", method="centred moving mean")
     fact("smoothing", "s", "", float(run.smooth[1]), "s", method="centred moving mean")
@@ -616,7 +619,11 @@ def main(argv):
     ap.add_argument("--discharge-km", type=pair, default=DISCHARGE_KM,
                     help="D0,D1: where downstream of a head its discharge is measured, km")
     ap.add_argument("--no-fcd", action="store_true", help="do not read SUMO's fcd.xml")
+    ap.add_argument("--jam-frac", type=float, default=0.5,
+                    help="F: a jam is above sigma + F (P - sigma) (default 0.5; 0: any congestion)")
     a = ap.parse_args(argv)
+    if not (math.isfinite(a.jam_frac) and 0 <= a.jam_frac < 1):
+        raise cavcsv.InputError(f"arguments: --jam-frac {a.jam_frac:g}: must be in [0, 1)")
     for name in ("skip_s", "smooth_km", "smooth_s", "min_front_s"):
         v = getattr(a, name)
         if v is not None and not (math.isfinite(v) and v >= 0):

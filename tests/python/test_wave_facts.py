@@ -237,6 +237,26 @@ def test_jam_train_period_and_swing(tmp_path):
     assert value(f, "jam_density", "cells") == pytest.approx(P, rel=1e-9)
 
 
+def test_jam_frac_moves_the_jam_threshold(tmp_path):
+    """The shrinking jam's fronts holding 50 veh/km per lane instead of P:
+    a queue, not a jam, under the default threshold 70; --jam-frac 0.2
+    (22 + 0.2 x 96 = 41.2) finds both fronts."""
+    def queue(t_s):
+        b, v = shrinking_jam(t_s)
+        return b, [50.0 if k == P else k for k in v]
+
+    d = write_run(tmp_path / "r", queue)
+    f = facts_of(d)
+    assert f[("front_speed_median", "head", "")]["n"] == "0"
+    g = facts_of(d, "--jam-frac", "0.2")
+    assert value(g, "jam_threshold", "fd") == pytest.approx(41.2)
+    assert value(g, "front_speed_median", "head") == pytest.approx(-18.0, abs=0.5)
+    assert value(g, "front_speed_median", "tail") == pytest.approx(-5.0, abs=0.5)
+    assert value(g, "jam_density", "cells") == pytest.approx(50.0)
+    rc, _, err = run_facts(d, "--jam-frac", "1")
+    refused(rc, err, "arguments: --jam-frac 1: must be in [0, 1)")
+
+
 def test_discharge_only_where_the_cells_downstream_are_free(tmp_path):
     """Jams 0.5 km long with 0.4 km of discharge between them: the default
     window, 0.2-0.6 km downstream of a head, always reaches the next jam, so
