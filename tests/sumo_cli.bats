@@ -281,3 +281,21 @@ compare_removable() {
     run awk -F, '$1 == "sumo" && $2 == "none" { n++; if (!($7 > $5)) bad++ } END { print n + 0, bad + 0 }' "$F/cmp/compare.csv"
     assert_output "1 0"
 }
+
+# ---- a run refused when its plant opens puts DIR back as it was ----
+
+@test "run: a SUMO that cannot start leaves no new DIR (nothing but headers was written)" {
+    run "$CAVSIM" run scenarios/paper.ini --plant sumo --sumo-backend traci \
+        --sumo-binary "$T/no-such-sumo" --case none --out "$T/new/run"
+    assert_failure 1
+    assert_output --partial "did not start"
+    [ ! -e "$T/new/run" ] || fail "a refused run left $(ls -A "$T/new/run")"
+}
+
+@test "run: ... and an empty DIR given by the user stays, empty" {
+    mkdir "$T/empty"
+    run "$CAVSIM" run scenarios/paper.ini --plant sumo --sumo-backend traci \
+        --sumo-binary "$T/no-such-sumo" --case none --out "$T/empty"
+    assert_failure 1
+    [ -d "$T/empty" ] && [ -z "$(ls -A "$T/empty")" ] || fail "left: $(ls -A "$T/empty")"
+}

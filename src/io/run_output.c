@@ -16,7 +16,6 @@
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
-#include <ftw.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -459,16 +458,10 @@ static mode_t current_umask(void)
     return mask;
 }
 
-static int remove_entry(const char *path, const struct stat *st, int flag, struct FTW *ftw)
-{
-    (void)st, (void)flag, (void)ftw;
-    return remove(path) != 0 ? -1 : 0;
-}
-
 /* rm -rf path, never following a symlink; 0 or -1. */
 static int remove_tree(const char *path)
 {
-    return nftw(path, remove_entry, 16, FTW_DEPTH | FTW_PHYS);
+    return safefile_remove_contents(path, true);
 }
 
 /* ---- the temporaries' locks ---- */
@@ -632,6 +625,7 @@ int run_out_begin(struct run_out *o, const char *dir, enum run_out_kind kind, st
     remove_dead_temps(o);
     if (!o->had_old) { /* nothing to keep: the run writes in DIR itself */
         snprintf(o->tmp, sizeof o->tmp, "%s", o->dir);
+        o->made_dir = !safefile_exists(o->dir);
         return safefile_mkdirs(o->dir, d);
     }
     return make_temp(o, d);
@@ -680,8 +674,11 @@ void run_out_rename_diag(const struct run_out *o, struct diag *d)
 void run_out_abort(struct run_out *o, struct diag *d)
 {
     run_out_rename_diag(o, d);
-    if (!o->had_old)
+    if (!o->had_old) { /* refused before its first row: DIR as it was before */
+        if (safefile_tree_only_headers(o->dir, 2) == 1)
+            safefile_remove_contents(o->dir, o->made_dir);
         return;
+    }
     remove_tree(o->tmp); /* the old DIR stays; what the failed run wrote goes */
     release_lock(o);
     if (d) {

@@ -146,6 +146,7 @@ struct run_out {
     char dir[RUN_DIR_PATH_MAX];      /* DIR as given, without a trailing slash */
     char tmp[RUN_DIR_PATH_MAX + 16]; /* where the command writes: DIR or DIR.tmp.XXXXXX */
     bool had_old;                    /* DIR held a run, which is replaced at the end  */
+    bool made_dir;                   /* DIR did not exist: run_out_begin made it      */
     int lock_fd; /* the temporary's lock (RUN_OUT_LOCK), held to the end; -1: none */
     int n_stale; /* temporaries of other commands found beside DIR and left (see below) */
     char stale[RUN_OUT_STALE_MAX][RUN_DIR_PATH_MAX + 16]; /* the first of them */
@@ -176,8 +177,11 @@ int run_out_begin(struct run_out *o, const char *dir, enum run_out_kind kind, st
 int run_out_commit(struct run_out *o, struct diag *d);
 
 /* A failed command: a new DIR keeps what was written (tables cut to whole
- * rows, no summary.csv); an old DIR stays as it was and the temporary is
- * removed.  In d (may be NULL), the temporary's name becomes DIR's. */
+ * rows, no summary.csv) if that is more than the tables' headers; one
+ * refused before its first row (a plant that would not open) is put back
+ * as it was: removed if run_out_begin made it, emptied if it was empty.
+ * An old DIR stays as it was and the temporary is removed.  In d (may be
+ * NULL), the temporary's name becomes DIR's. */
 void run_out_abort(struct run_out *o, struct diag *d);
 
 /* In d's file name, the temporary's path becomes DIR. */

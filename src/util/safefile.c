@@ -8,12 +8,15 @@
  * file is never changed.  O_NONBLOCK is cleared again before the descriptor
  * is handed out.
  */
-#define _DEFAULT_SOURCE /* mkstemp, fsync */
+#define _XOPEN_SOURCE 700 /* nftw */
+#define _DEFAULT_SOURCE   /* mkstemp, fsync */
 #include "util/safefile.h"
 
 #include <errno.h>
 #include <stdbool.h>
+#include <dirent.h>
 #include <fcntl.h>
+#include <ftw.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -239,4 +242,55 @@ int safefile_mkdirs(const char *dir, struct diag *d)
             break;
     }
     return CAV_OK;
+}
+
+int safefile_tree_only_headers(const char *dir, int depth)
+{
+    DIR *dp = opendir(dir);
+    if (!dp)
+        return -1;
+    int verdict = 1;
+    struct dirent *e;
+    while (verdict == 1 && (e = readdir(dp)) != NULL) {
+        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
+            continue;
+        char path[4096];
+        struct stat st;
+        if (snprintf(path, sizeof path, "%s/%s", dir, e->d_name) >= (int)sizeof path ||
+            lstat(path, &st) != 0) {
+            verdict = -1;
+        } else if (S_ISDIR(st.st_mode)) {
+            verdict = depth > 0 ? safefile_tree_only_headers(path, depth - 1) : 0;
+        } else if (!S_ISREG(st.st_mode)) {
+            verdict = 0;
+        } else {
+            FILE *f = fopen(path, "rb");
+            bool past_header = false, data = false;
+            for (int c; f && !data && (c = getc(f)) != EOF;) {
+                data = past_header; /* a byte after the first line's end */
+                past_header |= c == '\n';
+            }
+            verdict = !f ? -1 : !data;
+            if (f)
+                fclose(f);
+        }
+    }
+    closedir(dp);
+    return verdict;
+}
+
+static int remove_entry(const char *path, const struct stat *st, int flag, struct FTW *ftw)
+{
+    (void)st, (void)flag, (void)ftw;
+    return remove(path) != 0 ? -1 : 0;
+}
+
+static int remove_below(const char *path, const struct stat *st, int flag, struct FTW *ftw)
+{
+    return ftw->level == 0 ? 0 : remove_entry(path, st, flag, ftw);
+}
+
+int safefile_remove_contents(const char *dir, bool with_dir)
+{
+    return nftw(dir, with_dir ? remove_entry : remove_below, 16, FTW_DEPTH | FTW_PHYS);
 }

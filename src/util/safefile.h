@@ -17,6 +17,7 @@
 #ifndef CAVSIM_SAFEFILE_H
 #define CAVSIM_SAFEFILE_H
 
+#include <stdbool.h>
 #include <stdio.h>
 #include <sys/types.h>
 
@@ -66,5 +67,16 @@ int safefile_mkdirs(const char *dir, struct diag *d);
 
 /* true if path exists as anything (a dangling symlink counts). */
 int safefile_exists(const char *path);
+
+/* Whether the tree under dir holds nothing of a result: every regular file
+ * in it (at most depth levels of directories down) has at most one line,
+ * a table's header.  1 yes, 0 no (a file with a data row, something that
+ * is neither a file nor a directory, a tree deeper than depth), -1 when it
+ * cannot be read. */
+int safefile_tree_only_headers(const char *dir, int depth);
+
+/* Remove dir's contents (files and directories, not following links) and,
+ * when with_dir, dir itself.  0 or -1 (errno set; what could go is gone). */
+int safefile_remove_contents(const char *dir, bool with_dir);
 
 #endif
