@@ -1,7 +1,8 @@
 /*
  * test_safefile.c - the files cavsim writes: a symlink, a dangling symlink,
  * a FIFO or a directory in place of the file is refused and left exactly as
- * it was; temporaries are exclusive and committed by rename.
+ * it was; temporaries are exclusive and committed by rename; a tree of
+ * tables' headers only is told from one holding a row.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -159,6 +160,31 @@ static void temporary_commits_by_rename(void **state)
     unlink(t->path);
 }
 
+/* A tree holds nothing of a result while every file is at most one line. */
+static void tree_of_headers_only(void **state)
+{
+    struct dirs *t = *state;
+    char sub[320], deeper[340], file[400];
+    assert_int_equal(safefile_tree_only_headers(t->dir, 2), 1); /* empty */
+    write_text(t->path, "t_s,i,rho\n");
+    snprintf(sub, sizeof sub, "%s/sumo", t->dir);
+    assert_int_equal(mkdir(sub, 0777), 0);
+    snprintf(file, sizeof file, "%s/no_line_end.csv", sub);
+    write_text(file, "t_s,i");
+    assert_int_equal(safefile_tree_only_headers(t->dir, 2), 1);
+    assert_int_equal(safefile_tree_only_headers(t->dir, 0), 0); /* deeper than allowed */
+    snprintf(deeper, sizeof deeper, "%s/x", sub);
+    assert_int_equal(mkfifo(deeper, 0600), 0); /* neither file nor directory */
+    assert_int_equal(safefile_tree_only_headers(t->dir, 2), 0);
+    assert_int_equal(unlink(deeper), 0);
+    write_text(file, "t_s,i\n0"); /* one byte of a row */
+    assert_int_equal(safefile_tree_only_headers(t->dir, 2), 0);
+    assert_int_equal(safefile_remove_contents(t->dir, false), 0);
+    assert_int_equal(safefile_tree_only_headers(t->dir, 2), 1); /* emptied, still there */
+    assert_int_equal(access(t->dir, F_OK), 0);
+    assert_int_equal(safefile_tree_only_headers("/nonexistent-dir-of-cavsim", 2), -1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -168,6 +194,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(directory_refused, setup, teardown),
         cmocka_unit_test_setup_teardown(regular_file_modes, setup, teardown),
         cmocka_unit_test_setup_teardown(temporary_commits_by_rename, setup, teardown),
+        cmocka_unit_test_setup_teardown(tree_of_headers_only, setup, teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
