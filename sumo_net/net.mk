@@ -1,11 +1,13 @@
 # sumo_net/net.mk - the SUMO network, generated from plain XML (included by
 # the Makefile).  Generated files live in $(BUILD)/sumo and are never
 # committed; the SUMO plant finds them at run time as
-# build/sumo/freeway.net.xml (+ vtypes.add.xml and the sumo-gui view
-# gui.view.xml beside it), or wherever --sumo-net points.  Networks for
+# build/sumo/freeway.net.xml (+ vtypes.add.xml, field.ini's
+# vtypes_field.add.xml and the sumo-gui view gui.view.xml beside it), or
+# wherever --sumo-net points.  Networks for
 # other road lengths are built by cavsim itself beside it (src/sumo_net.c).
 
-NET_FILES = $(BUILD)/sumo/freeway.net.xml $(BUILD)/sumo/vtypes.add.xml $(BUILD)/sumo/gui.view.xml
+NET_FILES = $(BUILD)/sumo/freeway.net.xml $(BUILD)/sumo/vtypes.add.xml \
+            $(BUILD)/sumo/vtypes_field.add.xml $(BUILD)/sumo/gui.view.xml
 
 $(BUILD)/sumo/freeway.net.xml: sumo_net/freeway.nod.xml sumo_net/freeway.edg.xml
 	@mkdir -p $(dir $@)
@@ -14,6 +16,11 @@ $(BUILD)/sumo/freeway.net.xml: sumo_net/freeway.nod.xml sumo_net/freeway.edg.xml
 	    --no-turnarounds true -o $@
 
 $(BUILD)/sumo/vtypes.add.xml: sumo_net/vtypes.add.xml
+	@mkdir -p $(dir $@)
+	cp $< $@
+
+# scenarios/field.ini's drivers (sumo_drivers = field): EIDM humans, IDM CAVs
+$(BUILD)/sumo/vtypes_field.add.xml: sumo_net/vtypes_field.add.xml
 	@mkdir -p $(dir $@)
 	cp $< $@
 

@@ -144,12 +144,21 @@ static void test_sumo_net_dir(void **state)
     assert_string_equal(o.net_path, "/opt/cavsim/share/cavsim/sumo/freeway.net.xml");
     assert_false(o.net_given); /* the network still follows road_km, built beside it */
     char vt[SUMO_PATH_MAX + 32];
-    sumo_options_vtypes(&o, vt, sizeof vt);
+    sumo_options_vtypes(&o, "paper", vt, sizeof vt);
     assert_string_equal(vt, "/opt/cavsim/share/cavsim/sumo/vtypes.add.xml");
+    sumo_options_vtypes(&o, NULL, vt, sizeof vt); /* no scenario: the paper's */
+    assert_string_equal(vt, "/opt/cavsim/share/cavsim/sumo/vtypes.add.xml");
+    /* field.ini's drivers (sumo_drivers = field): their own file beside the network */
+    sumo_options_vtypes(&o, "field", vt, sizeof vt);
+    assert_string_equal(vt, "/opt/cavsim/share/cavsim/sumo/vtypes_field.add.xml");
     assert_int_equal(sumo_options_set(&o, "sumo-net", "/x/my.net.xml", &d), CAV_OK);
     assert_int_equal(sumo_options_set(&o, "sumo-net-dir", "/y", &d), CAV_OK);
     assert_string_equal(o.net_path, "/x/my.net.xml"); /* a named network wins */
     assert_int_not_equal(sumo_options_set(&o, "sumo-net-dir", "", &d), CAV_OK);
+    /* --sumo-vtypes names the file whatever the scenario's drivers */
+    assert_int_equal(sumo_options_set(&o, "sumo-vtypes", "/z/types.xml", &d), CAV_OK);
+    sumo_options_vtypes(&o, "field", vt, sizeof vt);
+    assert_string_equal(vt, "/z/types.xml");
 }
 
 int main(void)

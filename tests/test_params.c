@@ -153,6 +153,24 @@ static void bad_values_name_their_key(void **state)
     params_default(&p);
     p.wave_spill_max_s = 10;
     expect_bad(&p, "wave_spill_max_s");
+    /* the SUMO plant's gate and drivers (field.ini): 0/1, a closed set of names */
+    params_default(&p);
+    assert_int_equal(p.sumo_gate, 1);
+    assert_string_equal(p.sumo_drivers, "paper");
+    p.sumo_gate = 0;
+    snprintf(p.sumo_drivers, sizeof p.sumo_drivers, "%s", "field");
+    assert_int_equal(params_check(&p, &d), CAV_OK);
+    p.sumo_gate = 2;
+    expect_bad(&p, "sumo_gate");
+    params_default(&p);
+    p.sumo_gate = -1;
+    expect_bad(&p, "sumo_gate");
+    params_default(&p);
+    snprintf(p.sumo_drivers, sizeof p.sumo_drivers, "%s", "../x");
+    expect_bad(&p, "sumo_drivers");
+    params_default(&p);
+    snprintf(p.sumo_drivers, sizeof p.sumo_drivers, "%s", "Field");
+    expect_bad(&p, "sumo_drivers");
     params_default(&p);
     p.gap_km = 0;
     expect_bad(&p, "gap_km");

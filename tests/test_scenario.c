@@ -384,6 +384,8 @@ static void print_keys_lists_every_key(void **state)
         {"waves", "wave_rho_c_max"},
         {"waves", "wave_spill_min_s"},
         {"waves", "wave_spill_max_s"},
+        {"sumo", "sumo_gate"},
+        {"sumo", "sumo_drivers"},
         {"cavs", "gap_km"},
         {"cavs", "p_probe"},
         {"cavs", "p_actuator"},

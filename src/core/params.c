@@ -95,6 +95,8 @@ void params_default(struct params *p)
     p->wave_rho_c_max = 120.0;
     p->wave_spill_min_s = 15.0;
     p->wave_spill_max_s = 60.0;
+    p->sumo_gate = 1;
+    snprintf(p->sumo_drivers, sizeof p->sumo_drivers, "%s", "paper");
 
     p->gap_km = 0.5;
     p->p_probe = 0.1;
@@ -392,6 +394,20 @@ static int check_waves(const struct params *p, struct diag *d)
     return CAV_OK;
 }
 
+/* The SUMO plant's choices: a gate on or off, a set of vehicle types by
+ * name (a closed set: a scenario names no file, README "Trust"). */
+static int check_sumo(const struct params *p, struct diag *d)
+{
+    if (p->sumo_gate < 0 || p->sumo_gate > 1)
+        return diag_set(d, CAV_EINVAL, NULL, 0, "sumo_gate",
+                        "sumo_gate (%d) must be 1 (drawn waves close the gate) or 0 (no gate)",
+                        p->sumo_gate);
+    if (strcmp(p->sumo_drivers, "paper") != 0 && strcmp(p->sumo_drivers, "field") != 0)
+        return diag_set(d, CAV_EINVAL, NULL, 0, "sumo_drivers",
+                        "sumo_drivers '%s' must be paper or field", p->sumo_drivers);
+    return CAV_OK;
+}
+
 /* CAVs and their sensing */
 static int check_cavs(const struct params *p, struct diag *d)
 {
@@ -447,6 +463,7 @@ int params_check(struct params *p, struct diag *d)
     TRY(check_control(p, d));
     TRY(check_demand(p, d));
     TRY(check_waves(p, d));
+    TRY(check_sumo(p, d));
     TRY(check_cavs(p, d));
     TRY(check_vsl(p, d));
     p->n_cells = (int)cells;

@@ -119,6 +119,17 @@ struct params {
     double wave_rho_c_min, wave_rho_c_max;     /* rho_c^k ~ U[min, max]       */
     double wave_spill_min_s, wave_spill_max_s; /* tau_k ~ U[min, max]     */
 
+    /* the SUMO plant's own choices (docs/SUMO.md, "field.ini"); the CTM plant
+       ignores them */
+    int sumo_gate;                      /* 1: each drawn wave closes SUMO's gate
+                                           for its spill-back time (the paper's
+                                           waves); 0: no gate, SUMO's waves are its
+                                           own (a bottleneck and its drivers)     */
+    char sumo_drivers[PARAMS_NAME_MAX]; /* SUMO's vehicle types: "paper"
+                                           (vtypes.add.xml) or "field"
+                                           (vtypes_field.add.xml), beside the
+                                           network                               */
+
     /* connected automated vehicles */
     double gap_km;     /* G, mean spacing between CAVs in free flow    */
     double p_probe;    /* p_p                                          */

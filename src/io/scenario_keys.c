@@ -29,8 +29,10 @@
  * Trust (README, "Trust"): a scenario travels between people, so a key may
  * only describe the model and its numbers.  Every key here is a number, a
  * list of numbers or cases, or a name from a closed set (model_plant,
- * observer, controller) or of plain characters (name, which no path is
- * made of): none starts a program, names a path or a host.  The one key
+ * sumo_drivers, observer, controller) or of plain characters (name, which
+ * no path is made of): none starts a program, names a path or a host.
+ * (sumo_drivers picks one of cavsim's own vehicle-type files by name; the
+ * path comes from the network's directory.)  The one key
  * that could hurt the reader is max_output_mb, which bounds what a run
  * writes: a file may lower it but not raise it above the default
  * (scenario_check_trust).
@@ -177,6 +179,12 @@ static const struct key_def skey_table[] = {
      0, "spill-back time tau_k ~ U[min, max], s"},
     {"waves", "wave_spill_max_s", "wave_spill_max_s", KT_DOUBLE, P_(wave_spill_max_s), NULL, 0, INF,
      0, "upper end of tau_k, s; at least wave_spill_min_s"},
+
+    /* the SUMO plant's waves and drivers (docs/SUMO.md, "field.ini"); the CTM ignores them */
+    {"sumo", "sumo_gate", "sumo_gate", KT_INT, P_(sumo_gate), NULL, 0, 1, OMIT_DEFAULT,
+     "1: each drawn wave closes SUMO's gate for its spill-back; 0: no gate (waves of its own)"},
+    {"sumo", "sumo_drivers", "sumo_drivers", KT_STRING, P_(sumo_drivers), NULL, 1, 15, OMIT_DEFAULT,
+     "SUMO's vehicle types: paper (vtypes.add.xml) or field (vtypes_field.add.xml)"},
 
     {"cavs", "gap_km", "gap_km", KT_DOUBLE, P_(gap_km), NULL, 0, INF, MIN_OPEN,
      "G, mean spacing of CAVs in free flow, km (single run)"},

@@ -229,6 +229,7 @@ static int exp_plant_wave(const struct sumo_options *opt, const struct params *p
                           struct sumo_calibration *out, struct diag *d)
 {
     struct params p = *p0;
+    p.sumo_gate = 1; /* the experiment is the gate's wave, whatever the scenario's waves */
     p.duration_h = 0.4;
     p.n_steps = (int)floor(p.duration_h * 3600.0 / p.step_s + 0.5);
     p.gap_km = 1e9; /* no CAV share in the demand */
@@ -378,7 +379,7 @@ int sumo_calibrate(const struct sumo_options *opt, const struct params *p, FILE 
     for (size_t k = 0; k < sizeof res / sizeof(double); k++)
         ((double *)&res)[k] = NAN;
     struct cal c;
-    int rc = cal_open(&c, opt, opt->net_path, NULL, d);
+    int rc = cal_open(&c, opt, opt->net_path, p->sumo_drivers, NULL, d);
     if (rc != CAV_OK)
         return rc;
     cal_header(report_csv);

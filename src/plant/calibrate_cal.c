@@ -175,7 +175,7 @@ void cal_row(FILE *f, const char *q, double v, const char *unit, double ctm, con
     csv_row_end(&w);
 }
 
-int cal_open(struct cal *c, const struct sumo_options *opt, const char *net,
+int cal_open(struct cal *c, const struct sumo_options *opt, const char *net, const char *drivers,
              const struct sumo_corridor_layout *lay, struct diag *d)
 {
     memset(c, 0, sizeof *c);
@@ -187,7 +187,7 @@ int cal_open(struct cal *c, const struct sumo_options *opt, const char *net,
     if (rc != CAV_OK)
         return rc;
     snprintf(c->net, sizeof c->net, "%s", net);
-    sumo_options_vtypes(opt, c->vtypes, sizeof c->vtypes);
+    sumo_options_vtypes(opt, drivers, c->vtypes, sizeof c->vtypes);
     if (access(c->net, R_OK) != 0)
         return diag_set(d, CAV_EIO, c->net, 0, "sumo-net",
                         "cannot read the SUMO network (build it with make)");

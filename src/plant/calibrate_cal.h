@@ -45,9 +45,10 @@ struct cal {
     double t; /* SUMO time */
 };
 
-/* The shim, the files (net: the network to load) and the buffers; lay as
- * in struct cal.  CAV_OK, or CAV_EIO / CAV_ENOMEM / the loader's error. */
-int cal_open(struct cal *c, const struct sumo_options *opt, const char *net,
+/* The shim, the files (net: the network to load; the vehicle types of
+ * drivers, params sumo_drivers) and the buffers; lay as in struct cal.
+ * CAV_OK, or CAV_EIO / CAV_ENOMEM / the loader's error. */
+int cal_open(struct cal *c, const struct sumo_options *opt, const char *net, const char *drivers,
              const struct sumo_corridor_layout *lay, struct diag *d);
 void cal_close(struct cal *c);
 int cal_fail(struct cal *c, const char *what);

@@ -343,7 +343,7 @@ int sumo_calibrate_corridor(const struct sumo_options *opt, const struct params 
     struct sumo_corridor_layout lay;
     sumo_corridor_layout(p, &lay);
     struct cal c;
-    if ((rc = cal_open(&c, opt, net, &lay, d)) != CAV_OK)
+    if ((rc = cal_open(&c, opt, net, p->sumo_drivers, &lay, d)) != CAV_OK)
         return rc;
     cal_header(report_csv);
     rc = report_merge(&c, p, report_csv, &res);

@@ -160,7 +160,9 @@ double psumo_demand_by(const struct plant_sumo *ps, double t)
     return (double)n;
 }
 
-/* The waves' gate speeds and events. */
+/* The waves' gate speeds and events.  With sumo_gate = 0 the gate stays
+ * open (every wave's speed the network's, no event): the draw's waves are
+ * the CTM plant's, SUMO's come from its own road and drivers. */
 int psumo_waves_setup(struct plant_sumo *ps, struct diag *d)
 {
     struct sumo_session *s = ps->s;
@@ -168,6 +170,11 @@ int psumo_waves_setup(struct plant_sumo *ps, struct diag *d)
     struct sumo_vtype_info vt;
     if (s->ops->vtype_info(s->h, "human", &vt) != SHIM_OK)
         return psumo_fail(ps, d, "setting up the run (vehicle type 'human', route)");
+    if (!ps->p->sumo_gate) {
+        for (int k = 0; k < dr->n_waves; k++)
+            ps->gate_speed[k] = NET_SPEED_MS;
+        return CAV_OK;
+    }
     for (int k = 0; k < dr->n_waves; k++) {
         ps->gate_speed[k] = gate_speed_for(ps, dr->wave[k].rho_c, &vt);
         ps->ev[ps->n_ev++].t_s = dr->wave[k].start_s;

@@ -294,7 +294,7 @@ static int plant_sumo_open(void *ctx, const struct params *p, const struct draw 
     struct sumo_run_files f;
     int rc = plant_sumo_check_signs(p, asked.signs, d); /* before any file is made */
     if (rc == CAV_OK)
-        rc = sumo_run_files(&s->opt, p->road_km, s->label, &f, d);
+        rc = sumo_run_files(&s->opt, p->road_km, p->sumo_drivers, s->label, &f, d);
     if (rc == CAV_OK && corridor_active(p) && !s->opt.net_given) /* the corridor's own network */
         rc = sumo_corridor_net_for(s->opt.net_path, p, f.net, sizeof f.net, d);
     if (rc == CAV_OK && asked.signs)

@@ -146,12 +146,12 @@ static int run_files_dir(const char *root, const char *label, char *out, size_t 
     return safefile_mkdirs(out, d);
 }
 
-int sumo_run_files(const struct sumo_options *o, double road_km, const char *label,
-                   struct sumo_run_files *f, struct diag *d)
+int sumo_run_files(const struct sumo_options *o, double road_km, const char *drivers,
+                   const char *label, struct sumo_run_files *f, struct diag *d)
 {
     memset(f, 0, sizeof *f);
     /* files first: a clear CAV_EIO beats SUMO's message */
-    sumo_options_vtypes(o, f->vtypes, sizeof f->vtypes);
+    sumo_options_vtypes(o, drivers, f->vtypes, sizeof f->vtypes);
     if (access(o->net_path, R_OK) != 0)
         return diag_set(d, CAV_EIO, o->net_path, 0, "sumo-net",
                         "cannot read the SUMO network: %s (build it with make, or give "

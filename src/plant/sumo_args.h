@@ -40,14 +40,15 @@ struct sumo_run_files {
 };
 
 /*
- * Find the files of a run on a road of road_km under o, label naming the
- * run's own directories ("" = "run"): checks that the network and the
+ * Find the files of a run on a road of road_km with the vehicle types of
+ * drivers (params sumo_drivers; sumo_options_vtypes) under o, label naming
+ * the run's own directories ("" = "run"): checks that the network and the
  * vehicle types can be read (CAV_EIO naming the path), builds the network
  * for the road length when it is not there (sumo_net.h), and makes the
  * output directories.  CAV_OK, CAV_EIO, CAV_EINVAL or the network's error.
  */
-int sumo_run_files(const struct sumo_options *o, double road_km, const char *label,
-                   struct sumo_run_files *f, struct diag *d);
+int sumo_run_files(const struct sumo_options *o, double road_km, const char *drivers,
+                   const char *label, struct sumo_run_files *f, struct diag *d);
 
 /* SUMO's options for one run; argv points into the struct and the options. */
 struct sumo_args {

@@ -168,7 +168,7 @@ int sumo_options_set(struct sumo_options *o, const char *key, const char *value,
     return diag_set(d, CAV_EINVAL, NULL, 0, key, "unknown SUMO option");
 }
 
-void sumo_options_vtypes(const struct sumo_options *o, char *out, size_t size)
+void sumo_options_vtypes(const struct sumo_options *o, const char *drivers, char *out, size_t size)
 {
     if (o->vtypes_path[0]) {
         snprintf(out, size, "%s", o->vtypes_path);
@@ -176,5 +176,8 @@ void sumo_options_vtypes(const struct sumo_options *o, char *out, size_t size)
     }
     const char *slash = strrchr(o->net_path, '/');
     int dir = slash ? (int)(slash - o->net_path + 1) : 0;
-    snprintf(out, size, "%.*svtypes.add.xml", dir, o->net_path);
+    if (!drivers || strcmp(drivers, "paper") == 0)
+        snprintf(out, size, "%.*svtypes.add.xml", dir, o->net_path);
+    else /* a name of params' closed set (params_check), never a path */
+        snprintf(out, size, "%.*svtypes_%s.add.xml", dir, o->net_path, drivers);
 }

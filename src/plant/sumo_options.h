@@ -85,8 +85,10 @@ void sumo_options_default(struct sumo_options *o);
  */
 int sumo_options_set(struct sumo_options *o, const char *key, const char *value, struct diag *d);
 
-/* The vehicle-type file of o: o->vtypes_path, or vtypes.add.xml beside
+/* The vehicle-type file of o for the scenario's drivers (params
+ * sumo_drivers: "paper", "field"; NULL: "paper"): o->vtypes_path when
+ * given, else vtypes.add.xml (paper) or vtypes_<drivers>.add.xml beside
  * the network; into out (size bytes, truncated if longer). */
-void sumo_options_vtypes(const struct sumo_options *o, char *out, size_t size);
+void sumo_options_vtypes(const struct sumo_options *o, const char *drivers, char *out, size_t size);
 
 #endif
