@@ -3,12 +3,14 @@
 # the merge of scenarios/corridor_onramp.ini and the lane drop of
 # scenarios/corridor_lanedrop.ini measured on libsumo, checked against
 # bounds that follow from counting and from the demands handed to SUMO;
-# a refused calibration; fuel and CO2 summed over a corridor's pieces.
+# a refused calibration; fuel and CO2 summed over a corridor's pieces; a
+# merge near the road's end (scenarios/field.ini) counted short of the end.
 load helper
 
 setup_file() {
     record onramp "$CAVSIM" calibrate scenarios/corridor_onramp.ini --out "$F/onramp.csv"
     record lanedrop "$CAVSIM" calibrate scenarios/corridor_lanedrop.ini --out "$F/lanedrop.csv"
+    record field "$CAVSIM" calibrate scenarios/field.ini --out "$F/field.csv"
 }
 
 val() { # val FILE QUANTITY: the value column of that row
@@ -74,6 +76,22 @@ val() { # val FILE QUANTITY: the value column of that row
     main=$(val "$F/onramp.csv" merge_main_in_veh)
     ramp=$(val "$F/onramp.csv" merge_ramp_in_veh)
     stored=$(val "$F/onramp.csv" merge_stored_veh)
+    echo "# out $out = main $main + ramp $ramp - stored $stored" >&3
+    awk -v o="$out" -v m="$main" -v r="$ramp" -v s="$stored" 'BEGIN {
+        d = o - (m + r - s); exit !(r > 0 && d <= 1 && d >= -1) }'
+}
+
+@test "calibrate a merge 250 m before the road's end: counted 100 m short of it, all of it" {
+    # field.ini's on-ramp joins the cell at 4.7 km of a 5-km road: 500 m past
+    # it is beyond the road, and a point in its last metres is crossed by
+    # vehicles next read on the gate (a read every 1.2 s moves one ~40 m)
+    assert_recorded_status field 0
+    run grep -E '^merge_capacity,[0-9.]+,veh/h,[0-9.]+,"best 5-min flow at 4.90 km \(200 m past on-ramp 1.s merge at 4.70 km\)' "$F/field.csv"
+    assert_success
+    out=$(val "$F/field.csv" merge_out_veh)
+    main=$(val "$F/field.csv" merge_main_in_veh)
+    ramp=$(val "$F/field.csv" merge_ramp_in_veh)
+    stored=$(val "$F/field.csv" merge_stored_veh)
     echo "# out $out = main $main + ramp $ramp - stored $stored" >&3
     awk -v o="$out" -v m="$main" -v r="$ramp" -v s="$stored" 'BEGIN {
         d = o - (m + r - s); exit !(r > 0 && d <= 1 && d >= -1) }'

@@ -165,7 +165,11 @@ static bool find_bottleneck(const struct sumo_corridor_layout *lay, const struct
     memset(r, 0, sizeof *r);
     s->x_m = pc->x0_m;
     s->x_up_m = fmax(s->x_m - 100.0, 0.0);
-    s->x_down_m = fmin(s->x_m + 500.0, lay->road_m - 1.0);
+    /* 500 m past it, but 100 m short of the road's end at most: a read every
+     * 1.2 s moves a vehicle up to ~40 m, so a point in the last metres is
+     * crossed by vehicles seen next on the gate, uncounted (a merge at
+     * 4.75 km of 5 counted 24 of 660 vehicles at 4.999 km) */
+    s->x_down_m = fmin(s->x_m + 500.0, lay->road_m - 100.0);
     s->ramp = merge ? 0 : -1;
     r->lanes_up = k > 0 ? lay->piece[k - 1].lanes - lay->piece[k - 1].acc : pc->lanes - pc->acc;
     r->lanes_down = pc->lanes - pc->acc;
@@ -265,9 +269,10 @@ static int report_merge(struct cal *c, const struct params *p, FILE *f,
     double q_merge = ctm_merge_flow(p, lu, ld, &share);
     char note[240];
     snprintf(note, sizeof note,
-             "best 5-min flow at %.2f km (500 m past on-ramp 1's merge at %.2f km), demand %.0f "
+             "best 5-min flow at %.2f km (%.0f m past on-ramp 1's merge at %.2f km), demand %.0f "
              "main + %.0f ramp veh/h; ctm: lanes/lanes_ref x V sigma",
-             r->x_down_km, r->x_km, r->demand_main_vehh, r->demand_ramp_vehh);
+             r->x_down_km, 1000.0 * (r->x_down_km - r->x_km), r->x_km, r->demand_main_vehh,
+             r->demand_ramp_vehh);
     cal_row(f, "merge_capacity", r->capacity_vehh, "veh/h", cap, note);
     cal_row(f, "merge_discharge", r->discharge_vehh, "veh/h", q_merge,
             "mean flow there over the last 10 min, both approaches queued (ctm: Daganzo's merge "
@@ -308,9 +313,10 @@ static int report_drop(struct cal *c, const struct params *p, FILE *f,
     double cap = ld * params_capacity(p), q_d = ctm_drop_discharge(p, lu, ld, p->alpha);
     char note[240];
     snprintf(note, sizeof note,
-             "best 5-min flow at %.2f km (500 m past the %d -> %d lane drop at %.2f km), %.0f "
+             "best 5-min flow at %.2f km (%.0f m past the %d -> %d lane drop at %.2f km), %.0f "
              "veh/h inserted in the lanes that go on; ctm: lanes/lanes_ref x V sigma",
-             r->x_down_km, r->lanes_up, r->lanes_down, r->x_km, s_free.q_main);
+             r->x_down_km, 1000.0 * (r->x_down_km - r->x_km), r->lanes_up, r->lanes_down, r->x_km,
+             s_free.q_main);
     cal_row(f, "drop_capacity", r->capacity_vehh, "veh/h", cap, note);
     cal_row(f, "drop_discharge", r->discharge_vehh, "veh/h", q_d,
             "mean flow there over the last 10 min, demand 1.2 x V sigma / lanes_ref a lane past "
