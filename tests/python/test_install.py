@@ -55,7 +55,8 @@ def test_make_install_layout(prefix):
     share = prefix / "share" / "cavsim"
     assert sorted(p.name for p in (share / "scenarios").iterdir()) == \
         sorted(f for f in os.listdir(os.path.join(ROOT, "scenarios")) if f.endswith(".ini"))
-    for f in ("freeway.net.xml", "vtypes.add.xml", "gui.view.xml", "ring.net.xml"):
+    for f in ("freeway.net.xml", "vtypes.add.xml", "vtypes_field.add.xml", "gui.view.xml",
+              "ring.net.xml"):
         assert (share / "sumo" / f).is_file(), f
     pc = (lib / "pkgconfig" / "cavsim.pc").read_text()
     assert f"prefix={prefix}\n" in pc and f"datadir={share}\n" in pc
