@@ -102,9 +102,15 @@ static int dispatch(int argc, char **argv)
  */
 static int close_stdout(void)
 {
+    /* A write that failed while the command printed left its errno, the
+     * reason to name: glibc drops a buffer it could not write, so the last
+     * flush may have nothing left to try and set none (how much is left
+     * depends on the output's length: run --keys > /dev/full said "error on
+     * the stream" once the key list was 16883 bytes long). */
+    int seen = ferror(stdout) ? errno : 0;
     errno = 0;
     bool failed = fflush(stdout) != 0;
-    int err = errno;
+    int err = errno ? errno : seen;
     if (ferror(stdout))
         failed = true;
     if (fclose(stdout) != 0 && !failed) {
