@@ -409,6 +409,32 @@ concurrent_sweeps() {
     assert_output "cavsim: stdout: write failed: No space left on device"
 }
 
+# Outputs of several lengths, each longer than stdio's buffer (4 KiB on
+# /dev/full): the first write that fails is an implicit flush in the middle,
+# after which stdio has dropped the buffer and the final flush has nothing
+# to write; the reason must still be the first failed write's.  (--keys
+# with the hold plug-in, 16.7 kB, said "error on the stream" when only the
+# final flush kept errno.)  Summarize of a 280-row sweep prints ~43 kB.
+@test "outputs far longer than stdio's buffer > /dev/full: the reason, whatever the length" {
+    local hold=${BUILD:-build}/tests/plugins/hold.so c p out rc
+    for c in "run --keys" "compare --keys" "run --help" "sweep --help" "summarize --help"; do
+        for p in "" "--plugin $hold"; do
+            rc=0
+            out=$(sh -c "'$CAVSIM' $p $c > /dev/full" 2>&1) || rc=$?
+            [ "$rc" = 1 ] && [ "$out" = "cavsim: stdout: write failed: No space left on device" ] ||
+                fail "$p $c: exit $rc: $out"
+        done
+    done
+    # 20 G x 7 p_p x 1 run x 2 cases: 280 rows
+    "$CAVSIM" sweep "$S" --runs 1 --set sweep.gap_km=0.5,0.6,0.7,0.8,0.9,1,1.1,1.2,1.3,1.4,1.5,1.6,1.7,1.8,1.9,2,2.1,2.2,2.3,2.4 \
+        --set sweep.p_probe=0.1,0.2,0.3,0.4,0.5,0.6,0.7 --set cases=none,full --jobs 1 --quiet \
+        --out "$T/big.csv"
+    [ "$("$CAVSIM" summarize "$T/big.csv" | wc -c)" -gt 40000 ]
+    run sh -c "'$CAVSIM' summarize '$T/big.csv' > /dev/full"
+    assert_failure 1
+    assert_output "cavsim: stdout: write failed: No space left on device"
+}
+
 @test "summarize > /dev/full exits 1 naming the reason" {
     run sh -c "'$CAVSIM' summarize '$F/s.csv' > /dev/full"
     assert_failure 1

@@ -12,10 +12,14 @@
  * conflicting sweep file); 1 runtime failure (I/O, plant, memory);
  * 128 + signal when a run, compare or sweep is interrupted.
  */
+#define _GNU_SOURCE /* fopencookie */
 #include <errno.h>
 #include <signal.h>
+#include <stdbool.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cavsim.h>
@@ -98,15 +102,68 @@ static int dispatch(int argc, char **argv)
 /*
  * Everything printed on stdout must have reached it: a full disk or a
  * closed pipe behind stdout is a failure (exit 1, with the reason), not a
- * silent loss.  Returns 0 or EXIT_RUNTIME.
+ * silent loss.  stdio forgets the reason: once an implicit flush in the
+ * middle of a long output has failed, the final fflush has nothing left to
+ * write and errno says nothing.  So stdout is a stream whose every write(2)
+ * goes through out_sink_write, which keeps the errno of the first that
+ * failed; the sink lives in main.
  */
-static int close_stdout(void)
+struct out_sink {
+    int fd;
+    int err; /* errno of the first failed write, 0 while none failed */
+};
+
+/* fopencookie's write: all of buf, or what was written (0 on an error,
+ * which makes the stream's error flag set). */
+static ssize_t out_sink_write(void *cookie, const char *buf, size_t n)
+{
+    struct out_sink *s = cookie;
+    size_t done = 0;
+    while (done < n) {
+        ssize_t w = write(s->fd, buf + done, n - done);
+        if (w < 0 && errno == EINTR)
+            continue;
+        if (w <= 0) {
+            if (!s->err)
+                s->err = w < 0 ? errno : EIO;
+            break;
+        }
+        done += (size_t)w;
+    }
+    return (ssize_t)done;
+}
+
+/* stdout becomes a stream writing through s (buffered as stdio buffers fd
+ * 1: by lines on a terminal, else in blocks of its st_blksize); returns the
+ * stream stdout was, or NULL (stdout unchanged) if none could be made. */
+static FILE *out_sink_open(struct out_sink *s)
+{
+    *s = (struct out_sink){STDOUT_FILENO, 0};
+    FILE *f = fopencookie(s, "w", (cookie_io_functions_t){.write = out_sink_write});
+    if (!f)
+        return NULL;
+    struct stat st;
+    size_t size = fstat(s->fd, &st) == 0 && st.st_blksize > 0 ? (size_t)st.st_blksize : BUFSIZ;
+    setvbuf(f, NULL, isatty(s->fd) ? _IOLBF : _IOFBF, size);
+    FILE *was = stdout;
+    stdout = f;
+    return was;
+}
+
+/* Flushes stdout and closes was, the stream under it (so fd 1); returns 0,
+ * or EXIT_RUNTIME after one line naming the first failed write's reason. */
+static int close_stdout(const struct out_sink *s, FILE *was)
 {
     errno = 0;
-    bool failed = fflush(stdout) != 0;
-    int err = errno;
-    if (ferror(stdout))
+    bool failed = fflush(stdout) != 0 || ferror(stdout);
+    int err = s->err ? s->err : errno;
+    if (was) /* the sink stays open, empty: SUMO's C++ streams may hold it */
+        stdout = was;
+    errno = 0;
+    if ((fflush(stdout) != 0 || ferror(stdout)) && !failed) {
         failed = true;
+        err = errno;
+    }
     if (fclose(stdout) != 0 && !failed) {
         failed = true;
         err = errno;
@@ -123,10 +180,15 @@ int main(int argc, char **argv)
     opterr = 0; /* getopt's own message would be a second, unprefixed line */
     /* a file-size limit (ulimit -f) is a write error to report, not death */
     signal(SIGXFSZ, SIG_IGN);
+    struct out_sink sink;
+    FILE *was = out_sink_open(&sink);
     int status = dispatch(argc, argv);
     if (status != 0) { /* its one line is printed; nothing to add */
-        fclose(stdout);
-        return status;
+        fflush(stdout);
+        fclose(was ? was : stdout);
+    } else {
+        status = close_stdout(&sink, was);
     }
-    return close_stdout();
+    /* exit, not return: sink must outlive the flushes at exit (C++'s) */
+    exit(status);
 }
