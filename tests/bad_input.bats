@@ -16,6 +16,7 @@ setup_file() {
     # one worker: rows in job order, so row 2 is (G 0.5, p_p 0.1, p_a 0.3, run 0,
     # none), which the checks below edit (with two, whichever job ends first)
     "$CAVSIM" sweep "$S" --runs 3 --jobs 1 --quiet --out "$F/s.csv"
+    concurrent_sweeps
 }
 
 # copy_sweep NAME: $T/NAME.csv and its sidecar, copies of the reference.
@@ -350,37 +351,52 @@ refused_by_all() {
 
 # A sweep of 4 combinations x 1000 runs (several seconds, so the first is
 # still running) and a second one into the same file once the first holds
-# the lock; the second's status and message in $T/second.{rc,err}.
+# the lock, made once by setup_file for the three tests below (each made
+# them anew before): the first's pid in $F/lk.pid, whether it still ran
+# when the second was refused in $F/lk.alive (kill -0's status), its own
+# exit status in $F/lk.rc, the second's status and message in
+# $F/second.{rc,err}.
 concurrent_sweeps() {
-    "$CAVSIM" sweep "$S" --runs 1000 --jobs 1 --quiet --out "$T/lk.csv" > /dev/null 2>&1 &
-    first=$!
-    local i=0 rc=0
-    while [ ! -s "$T/lk.csv.lock" ] && [ $i -lt 200 ]; do sleep 0.05; i=$((i + 1)); done
-    "$CAVSIM" sweep "$S" --runs 1000 --jobs 1 --quiet --out "$T/lk.csv" > /dev/null \
-        2> "$T/second.err" || rc=$?
-    echo $rc > "$T/second.rc"
-    kill -0 $first # the first was still running when the second was refused
-    wait $first
+    "$CAVSIM" sweep "$S" --runs 1000 --jobs 1 --quiet --out "$F/lk.csv" > /dev/null 2>&1 &
+    local first=$! i=0 rc=0
+    echo $first > "$F/lk.pid"
+    while [ ! -s "$F/lk.csv.lock" ] && [ $i -lt 200 ]; do sleep 0.05; i=$((i + 1)); done
+    "$CAVSIM" sweep "$S" --runs 1000 --jobs 1 --quiet --out "$F/lk.csv" > /dev/null \
+        2> "$F/second.err" || rc=$?
+    echo $rc > "$F/second.rc"
+    rc=0
+    kill -0 $first || rc=$?
+    echo $rc > "$F/lk.alive"
+    rc=0
+    wait $first || rc=$?
+    echo $rc > "$F/lk.rc"
+}
+
+# assert_first_ran: the first sweep was still running when the second was
+# refused, and it ended well.
+assert_first_ran() {
+    [ "$(cat "$F/lk.alive")" = 0 ] || fail "the first sweep was over when the second was refused"
+    [ "$(cat "$F/lk.rc")" = 0 ] || fail "the first sweep exited $(cat "$F/lk.rc")"
 }
 
 @test "a concurrent sweep into the same file exits 2" {
-    concurrent_sweeps
-    run cat "$T/second.rc"
+    assert_first_ran
+    run cat "$F/second.rc"
     assert_output 2
 }
 
 @test "... naming the first sweep's pid" {
-    concurrent_sweeps
-    run cat "$T/second.err"
-    assert_output "cavsim: $T/lk.csv: in use by another cavsim (pid $first): a sweep or merge into it is running"
+    assert_first_ran
+    run cat "$F/second.err"
+    assert_output "cavsim: $F/lk.csv: in use by another cavsim (pid $(cat "$F/lk.pid")): a sweep or merge into it is running"
 }
 
 @test "... and the first sweep's file has every row once" {
-    concurrent_sweeps
+    assert_first_ran
     # 4 combinations x 1000 runs x 5 cases, each key once
-    run sh -c "tail -n +2 '$T/lk.csv' | cut -d, -f2,3,4,5,7 | sort -u | wc -l"
+    run sh -c "tail -n +2 '$F/lk.csv' | cut -d, -f2,3,4,5,7 | sort -u | wc -l"
     assert_output 20000
-    assert_lines_count "$T/lk.csv" 20001
+    assert_lines_count "$F/lk.csv" 20001
 }
 
 @test "a merge into a file a sweep is writing is refused" {

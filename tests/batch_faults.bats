@@ -150,17 +150,23 @@ killed_worker() {
 
 # ---- a merge killed mid-write ----
 
-# $T/big.csv: 100 000 rows of one grid point (a real row, its run renumbered)
-# with a sidecar of runs=100000, so that writing the merge takes a while.
+# $F/big.csv: 100 000 rows of one grid point (a real row, its run renumbered)
+# with a sidecar of runs=100000, so that writing the merge takes a while;
+# $F/whole.csv, its merge uninterrupted.  Made once, by setup_file, for the
+# three tests of a killed merge (which only read them).
 big_input() {
     "$CAVSIM" sweep "$S" --runs 1 --jobs 1 --quiet --set sweep.gap_km=0.5 \
-        --set sweep.p_probe=0.1 --set sweep.cases=none --out "$T/one.csv"
+        --set sweep.p_probe=0.1 --set sweep.cases=none --out "$F/one.csv"
     {
-        head -n 1 "$T/one.csv"
-        tail -n 1 "$T/one.csv" | awk -F, 'BEGIN { OFS = "," } { for (i = 0; i < 100000; i++) { $5 = i; print } }'
-    } > "$T/big.csv"
-    sed 's/^runs=.*/runs=100000/' "$T/one.csv.meta" > "$T/big.csv.meta"
-    "$CAVSIM" merge "$T/whole.csv" "$T/big.csv"
+        head -n 1 "$F/one.csv"
+        tail -n 1 "$F/one.csv" | awk -F, 'BEGIN { OFS = "," } { for (i = 0; i < 100000; i++) { $5 = i; print } }'
+    } > "$F/big.csv"
+    sed 's/^runs=.*/runs=100000/' "$F/one.csv.meta" > "$F/big.csv.meta"
+    "$CAVSIM" merge "$F/whole.csv" "$F/big.csv"
+}
+
+setup_file() {
+    big_input
 }
 
 # killed_merge SIG: merge big.csv into m.csv; as soon as its output (m.csv,
@@ -169,14 +175,13 @@ big_input() {
 # and let it go on (SIGCONT) to die of it; a try that comes too late is
 # made again, up to five times.
 killed_merge() {
-    big_input
     local attempt pid f size whole
-    whole=$(stat -c %s "$T/whole.csv")
+    whole=$(stat -c %s "$F/whole.csv")
     # A fast machine can finish the merge before the SIGSTOP lands; such a
     # try caught nothing, so its output goes and the merge is run again.
     for attempt in 1 2 3 4 5; do
         rm -f "$T/m.csv" "$T/m.csv.meta" "$T/m.csv.lock" "$T"/m.csv.tmp.*
-        "$CAVSIM" merge "$T/m.csv" "$T/big.csv" 2> "$T/km.err" &
+        "$CAVSIM" merge "$T/m.csv" "$F/big.csv" 2> "$T/km.err" &
         pid=$!
         seen=""
         while [ -z "$seen" ] && kill -0 $pid 2> /dev/null; do
@@ -202,27 +207,27 @@ killed_merge() {
 
 @test "SIGTERM mid-merge: no OUT (nothing or the whole), no temporary left" {
     killed_merge TERM
-    if [ -e "$T/m.csv" ]; then assert_same "$T/m.csv" "$T/whole.csv"; fi
+    if [ -e "$T/m.csv" ]; then assert_same "$T/m.csv" "$F/whole.csv"; fi
     run find "$T" -maxdepth 1 -name 'm.csv.tmp.*'
     assert_output ""
 }
 
 @test "SIGKILL mid-merge: no partial OUT; the merge again equals an uninterrupted one" {
     killed_merge KILL
-    if [ -e "$T/m.csv" ]; then assert_same "$T/m.csv" "$T/whole.csv"; fi
+    if [ -e "$T/m.csv" ]; then assert_same "$T/m.csv" "$F/whole.csv"; fi
     rm -f "$T/m.csv" "$T/m.csv.meta"
-    "$CAVSIM" merge "$T/m.csv" "$T/big.csv"
-    assert_same "$T/m.csv" "$T/whole.csv"
+    "$CAVSIM" merge "$T/m.csv" "$F/big.csv"
+    assert_same "$T/m.csv" "$F/whole.csv"
     grep -v '^command=' "$T/m.csv.meta" > "$T/a.meta"
-    grep -v '^command=' "$T/whole.csv.meta" > "$T/b.meta"
+    grep -v '^command=' "$F/whole.csv.meta" > "$T/b.meta"
     assert_same "$T/a.meta" "$T/b.meta"
 }
 
 @test "SIGKILL mid-merge, then the merge again as is (its sidecar left): it works" {
     killed_merge KILL
-    run "$CAVSIM" merge "$T/m.csv" "$T/big.csv"
+    run "$CAVSIM" merge "$T/m.csv" "$F/big.csv"
     assert_success
-    assert_same "$T/m.csv" "$T/whole.csv"
+    assert_same "$T/m.csv" "$F/whole.csv"
 }
 
 @test "merge.sbatch resubmitted after it finished: finishes again (exit 0)" {

@@ -10,12 +10,27 @@ load helper
 
 NET_DIR=${BUILD:-build}/sumo
 
+# 0.2 h (was 0.7: 12 SUMO runs, the slowest file of make test), the waves
+# within its first 0.1 h, and the on-ramp's three demand blocks (1200, 1800,
+# 1200 veh/h) from 0, 0.07 and 0.14 h instead of 0, 0.25 and 0.6 (a block
+# must start within the run), in a copy of the scenario (a --set list would
+# put commas in summary.csv's overrides field); no demand key is a key of
+# the network.  Nothing checked here grows with the length: the run's
+# success and its summary row; veh_in and veh_out > 0 (the road starts
+# filled, at q0/V, so vehicles leave from the first step); TTS above
+# TTS_min = q0/V l t_sim, as the road starts at q0/V and SUMO's dense
+# traffic is slower than V (docs/MODEL.md, "Why a second ratio"): TTS / t_sim
+# is above q0/V l from the first minutes, a wave or not, and the waves and
+# the on-ramp add to it; the network, built from the geometry keys alone.
 setup_file() {
     local sc c
+    sed 's/^onramp_t_h = 0, 0.25, 0.6$/onramp_t_h = 0, 0.07, 0.14/' scenarios/corridor_onramp.ini \
+        > "$F/corridor_onramp.ini"
+    cp scenarios/corridor_lanedrop.ini "$F/"
     for sc in onramp lanedrop; do
         for c in none adaptive; do
-            record "${sc}_$c" "$CAVSIM" run "scenarios/corridor_$sc.ini" --plant sumo --case "$c" \
-                --seed 3 --set duration_h=0.7 --set wave_start_max_h=0.6 --out "$F/${sc}_$c"
+            record "${sc}_$c" "$CAVSIM" run "$F/corridor_$sc.ini" --plant sumo --case "$c" \
+                --seed 3 --set duration_h=0.2 --set wave_start_max_h=0.1 --out "$F/${sc}_$c"
         done
     done
 }

@@ -16,7 +16,13 @@
 load helper
 
 SCN=scenarios/short.ini
-GRID=(--set sweep.gap_km=0.5 --set sweep.p_probe=0.1)
+# 0.05 h of short.ini (180 s, 50 steps; its wave within the first 0.02 h):
+# what is checked is where the signal or the kill falls (before SUMO
+# connects: the wrapper's sleep; after the first job: its rows on disk)
+# and what is left after it, none of which grows with the length; a job
+# (a SUMO run of each case) still lasts ~2 s, far longer than the 0.05 s
+# in which sumo-dies' watcher sees the first job's rows.
+GRID=(--set sweep.gap_km=0.5 --set sweep.p_probe=0.1 --set duration_h=0.05 --set wave_start_max_h=0.02)
 
 setup() {
     MARK="cavsim-fault-$$-$BATS_TEST_NUMBER-$RANDOM"
@@ -48,11 +54,13 @@ start_bg() {
     PID=$!
 }
 
-# wait_started: until the wrapper runs (at most 20 s).
+# wait_started: until the wrapper runs (at most 20 s); $STARTED_MS is
+# when it was seen running, no earlier than the start of its sleep.
 wait_started() {
     local i=0
     while [ ! -s "$T/started" ] && [ $i -lt 200 ]; do sleep 0.1; i=$((i + 1)); done
     [ -s "$T/started" ] || fail "the sumo wrapper did not start: $(cat "$T/err")"
+    STARTED_MS=$(($(date +%s%N) / 1000000))
 }
 
 # wait_exit: until cavsim has exited (at most 30 s); its status in $RC.
@@ -65,9 +73,12 @@ wait_exit() {
 }
 
 # assert_nothing_left: past the wrapper's sleep, no process of this test and
-# no file in its TMPDIR.
+# no file in its TMPDIR.  (2.5 s after the wrapper was seen running, so 0.5 s
+# past the end of its sleep, when a wrapper left would have become a sumo:
+# the time since, spent on the signal and the exit, is not slept again.)
 assert_nothing_left() {
-    sleep 2.5
+    local left=$((STARTED_MS + 2500 - $(date +%s%N) / 1000000))
+    [ $left -le 0 ] || sleep "$((left / 1000)).$(printf %03d $((left % 1000)))"
     run pgrep -af -- "$MARK"
     [ -z "$output" ] || fail "a sumo is left: $output"
     run pgrep -af -- "$WRAP"

@@ -123,10 +123,13 @@ evil_ini() {
         <(grep -v '^# written\|^; read from' "$T/b/params.ini")
 }
 
+# (0.05 h of short.ini, its wave in the first 0.02 h: which directories a
+# compare leaves does not depend on how long its runs are)
 @test "outputs: a compare into a compare directory replaces it whole" {
-    "$CAVSIM" compare "$S" --seed 30 --case predefined --out "$T/D" > /dev/null
+    local short=(--set duration_h=0.05 --set wave_start_max_h=0.02)
+    "$CAVSIM" compare "$S" --seed 30 --case predefined "${short[@]}" --out "$T/D" > /dev/null
     [ -d "$T/D/ctm/predefined" ] && [ -d "$T/D/sumo/predefined" ]
-    "$CAVSIM" compare "$S" --seed 31 --case adaptive --out "$T/D" > /dev/null
+    "$CAVSIM" compare "$S" --seed 31 --case adaptive "${short[@]}" --out "$T/D" > /dev/null
     [ ! -e "$T/D/ctm/predefined" ] || fail "seed 30's case directory left in D"
     [ ! -e "$T/D/sumo/predefined" ]
     [ -f "$T/D/ctm/adaptive/summary.csv" ] && [ -f "$T/D/sumo/none/summary.csv" ]
