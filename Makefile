@@ -157,12 +157,14 @@ endif
 # pytest runs beside tests/run_tests.sh (it takes the CPU the C tests and
 # bats leave idle while they wait on SUMO, signals and sleeps; at the same
 # priority, as some of its tests time a subprocess), its output kept in
-# $(BUILD)/tests/pytest.log and printed whole after them.
+# $(BUILD)/tests/pytest.log and printed whole after them.  A background job
+# of sh starts with SIGINT and SIGQUIT ignored: env gives them back (a test
+# interrupts a run with SIGINT).
 test: $(BUILD)/cavsim $(BUILD)/libcavsim.so $(SUMO_MODULES) $(TEST_BINS) $(NET_FILES) $(REPLAY_BINS) \
       $(PLUGIN_SOS)
 	@fail=0; start=$$(date +%s); $(MAKE) --no-print-directory -s fuzz-replay || fail=1; \
 	log=$(BUILD)/tests/pytest.log; \
-	( $(PYTEST_ENV) $(PYTHON) -m pytest -v --durations=10 -p no:cacheprovider \
+	( $(PYTEST_ENV) env --default-signal=INT,QUIT $(PYTHON) -m pytest -v --durations=10 -p no:cacheprovider \
 	    tests/python > $$log 2>&1 ) & pytest=$$!; \
 	CAVSIM=$(CURDIR)/$(BUILD)/cavsim BUILD=$(BUILD) PYTHON=$(PYTHON) \
 	    tests/run_tests.sh $(TEST_BINS) || fail=1; \

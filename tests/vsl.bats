@@ -165,9 +165,13 @@ PY
         assert_failure
     done
     [ ! -e "$T/netconvert.ran" ]
-    # the control: the paper's law on the same corridor builds its network there
-    run "$CAVSIM" run scenarios/corridor_onramp.ini --plant sumo --set duration_h=0.65 \
-        --set wave_start_max_h=0.3 --out "$T/corr_paper"
+    # the control: the paper's law on the same corridor builds its network
+    # there (0.1 h, its on-ramp's demand blocks within it: which network a
+    # run builds does not depend on its length, nor on the demand)
+    sed 's/^onramp_t_h = 0, 0.25, 0.6$/onramp_t_h = 0, 0.03, 0.06/' scenarios/corridor_onramp.ini \
+        > "$T/onramp_short.ini"
+    run "$CAVSIM" run "$T/onramp_short.ini" --plant sumo --set duration_h=0.1 \
+        --set wave_start_max_h=0.05 --out "$T/corr_paper"
     assert_success
     [ -e "$T/netconvert.ran" ]
     run compgen -G "$T/w/build/sumo/corridor_*.net.xml"
