@@ -154,23 +154,15 @@ PYTEST_ENV += LD_PRELOAD="$$($(CC) -print-file-name=libasan.so) $$($(CC) -print-
               ASAN_OPTIONS=detect_leaks=0
 endif
 
-# pytest runs beside tests/run_tests.sh (it takes the CPU the C tests and
-# bats leave idle while they wait on SUMO, signals and sleeps; at the same
-# priority, as some of its tests time a subprocess), its output kept in
-# $(BUILD)/tests/pytest.log and printed whole after them.  A background job
-# of sh starts with SIGINT and SIGQUIT ignored: env gives them back (a test
-# interrupts a run with SIGINT).
 test: $(BUILD)/cavsim $(BUILD)/libcavsim.so $(SUMO_MODULES) $(TEST_BINS) $(NET_FILES) $(REPLAY_BINS) \
       $(PLUGIN_SOS)
 	@fail=0; start=$$(date +%s); $(MAKE) --no-print-directory -s fuzz-replay || fail=1; \
-	log=$(BUILD)/tests/pytest.log; \
-	( $(PYTEST_ENV) env --default-signal=INT,QUIT $(PYTHON) -m pytest -v --durations=10 -p no:cacheprovider \
-	    tests/python > $$log 2>&1 ) & pytest=$$!; \
 	CAVSIM=$(CURDIR)/$(BUILD)/cavsim BUILD=$(BUILD) PYTHON=$(PYTHON) \
 	    tests/run_tests.sh $(TEST_BINS) || fail=1; \
-	echo "== pytest tests/python (beside the above; its output:)"; \
-	wait $$pytest; rc=$$?; cat $$log; \
-	[ $$rc -eq 0 ] || { echo "FAILED: pytest"; fail=1; }; \
+	echo "== pytest tests/python"; pstart=$$(date +%s); \
+	$(PYTEST_ENV) $(PYTHON) -m pytest -v --durations=10 -p no:cacheprovider tests/python || \
+	    { echo "FAILED: pytest"; fail=1; }; \
+	echo "== pytest: $$(($$(date +%s) - pstart)) s"; \
 	echo "== make test: $$(($$(date +%s) - start)) s"; exit $$fail
 
 check:
