@@ -94,7 +94,7 @@ static int time_decisions(const struct params *p, struct experiment_session *s)
             mpc_sample_future(rng, p, t_s, 1, cfg.horizon_s, &fut[f]);
         struct mpc_act_plan choice[MPC_MAX_ACTUATORS];
         sink += mpc_decide(&search, experiment_session_estimate(s), experiment_session_tracker(s),
-                           t_s, act, A, fut, 16, choice);
+                           NULL, t_s, act, A, fut, 16, choice);
     }
     double cpu = (cpu_s() - c0) / reps, wall = (now_s() - w0) / reps;
     printf("bench_mpc: one decision (G 0.5 km, t = %.0f s, %d actuators, %d candidates, 16 "

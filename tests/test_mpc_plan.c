@@ -99,6 +99,13 @@ static void futures_follow_the_process(void **state)
         }
         for (int j = 0; j < f.n_arr; j++)
             assert_true(f.arr_s[j] > t && f.arr_s[j] <= t + 900.0);
+        /* the inflow: the draw's blocks over [t, t + 900], each in q0 [1 - s, 1 + s] */
+        assert_near(f.inflow.block_s, p.inflow_block_s, 1e-12);
+        assert_true(f.inflow.t0_s <= t && f.inflow.t0_s + f.inflow.block_s > t);
+        assert_true(f.inflow.t0_s + f.inflow.n * f.inflow.block_s > t + 900.0 ||
+                    f.inflow.t0_s + f.inflow.n * f.inflow.block_s >= p.duration_h * 3600.0);
+        for (int b = 0; b < f.inflow.n; b++)
+            assert_true(fabs(f.inflow.q_vehh[b] - p.q0_vehh) <= p.inflow_spread * p.q0_vehh);
         assert_int_equal(f.n, g.n);
         assert_int_equal(f.n_arr, g.n_arr);
     }
@@ -120,12 +127,12 @@ static void oracle_future_of_one_wave(void **state)
     dr.n_waves = 1;
     dr.wave[0] = (struct draw_wave){600.0, 40.0, 110.0};
     struct mpc_future f;
-    mpc_true_future(&dr, 100.0, 900.0, &f);
+    mpc_true_future(&p, &dr, 100.0, 900.0, &f);
     assert_int_equal(f.n, 1);
     assert_near(f.w[0].start_s, 600.0, 1e-12);
-    mpc_true_future(&dr, 639.0, 900.0, &f); /* spilling: still to come */
+    mpc_true_future(&p, &dr, 639.0, 900.0, &f); /* spilling: still to come */
     assert_int_equal(f.n, 1);
-    mpc_true_future(&dr, 640.0, 900.0, &f); /* entered: the tracker's now */
+    mpc_true_future(&p, &dr, 640.0, 900.0, &f); /* entered: the tracker's now */
     assert_int_equal(f.n, 0);
     int expect = 0;
     for (int j = 0; j < dr.n_cavs; j++)
@@ -133,6 +140,47 @@ static void oracle_future_of_one_wave(void **state)
                   dr.cav[j].time_s <= 1540.0;
     assert_int_equal(f.n_arr, expect);
     assert_true(expect > 0);
+    for (double s = 640.0; s <= 1540.0; s += 7.3) /* the draw's own inflow over the horizon */
+        assert_double_equal(mpc_inflow_at(&f.inflow, s), draw_inflow(&dr, s), 0.0);
+    draw_release(&dr);
+}
+
+/* The oracle's present of the waves: a wave that entered at step e (its
+ * start + spill is 100.8 s = 28 steps of 3.6 s) has at step m its head at
+ * l + (m - e) lambda_d T; a tracked wave 0.04 km behind that is moved to
+ * it and given the draw's rho_c (and its rho_d), one more than
+ * MPC_MATCH_KM away is left as tracked, and so is one when the draw's wave
+ * has not entered yet. */
+static void true_waves_at_the_kinematic_head(void **state)
+{
+    (void)state;
+    struct params p;
+    quiet_params(&p, 3000.0);
+    struct draw dr;
+    assert_int_equal(draw_make(&dr, &p, 3), CAV_OK);
+    dr.n_waves = 1;
+    dr.wave[0] = (struct draw_wave){60.0, 40.8, 113.0};
+    const int e = 28, m = 58;
+    double z = p.road_km + (m - e) * params_lambda_d(&p) * p.step_s / 3600.0;
+    struct tracker tr, out;
+    tracker_init(&tr);
+    tr.n = 2;
+    tr.w[0] = (struct tracked_wave){
+        4, 0, 0, z - 0.04, 104.0, params_rho_discharge(&p, 104.0), params_lambda_d(&p), true};
+    tr.w[0].head_cell = (int)floor(tr.w[0].z_km / p.cell_km);
+    tr.w[1] = tr.w[0];
+    tr.w[1].z_km = z - MPC_MATCH_KM - 0.1;
+    mpc_true_waves(&p, &dr, m * p.step_s, &tr, &out);
+    assert_int_equal(out.n, 2);
+    assert_near(out.w[0].z_km, z, 1e-9);
+    assert_int_equal(out.w[0].head_cell, (int)floor(z / p.cell_km));
+    assert_near(out.w[0].rho_c, 113.0, 1e-12);
+    assert_near(out.w[0].rho_d, params_rho_discharge(&p, 113.0), 1e-12);
+    assert_int_equal(out.w[0].id, 4);
+    assert_near(out.w[1].z_km, tr.w[1].z_km, 1e-12);
+    assert_near(out.w[1].rho_c, 104.0, 1e-12);
+    mpc_true_waves(&p, &dr, (e - 1) * p.step_s, &tr, &out); /* not entered yet */
+    assert_near(out.w[0].z_km, tr.w[0].z_km, 1e-12);
     draw_release(&dr);
 }
 
@@ -158,7 +206,7 @@ static void free_road_decides_nobody(void **state)
         struct mpc_future fut[2] = {{0}, {0}}; /* no wave in either */
         struct mpc_candidate act[2] = {{3.0, p.v_kmh, 40.0, true}, {1.0, p.v_kmh, 35.0, true}};
         struct mpc_act_plan choice[2];
-        double gain = mpc_decide(&s, rho, NULL, 100.0, act, 2, fut, 2, choice);
+        double gain = mpc_decide(&s, rho, NULL, NULL, 100.0, act, 2, fut, 2, choice);
         assert_near(gain, 0.0, 1e-12);
         for (int a = 0; a < 2; a++)
             assert_int_equal(choice[a].mode, MPC_ACT_FREE);
@@ -189,7 +237,7 @@ static void harm_rule_refuses_a_plan_that_loses_on_a_future(void **state)
     fut[1].w[0] = (struct draw_wave){100.0, 60.0, 120.0};
     struct mpc_candidate act[1] = {{2.5, p.v_kmh, 40.0, true}};
     struct mpc_act_plan choice[1];
-    mpc_decide(&s, rho, NULL, 100.0, act, 1, fut, 2, choice);
+    mpc_decide(&s, rho, NULL, NULL, 100.0, act, 1, fut, 2, choice);
     assert_int_equal(choice[0].mode, MPC_ACT_FREE);
     assert_int_equal(choice[0].then, MPC_ACT_FREE);
     mpc_search_close(&s);
@@ -201,6 +249,7 @@ int main(void)
         cmocka_unit_test(harm_rule_by_hand),
         cmocka_unit_test(futures_follow_the_process),
         cmocka_unit_test(oracle_future_of_one_wave),
+        cmocka_unit_test(true_waves_at_the_kinematic_head),
         cmocka_unit_test(free_road_decides_nobody),
         cmocka_unit_test(harm_rule_refuses_a_plan_that_loses_on_a_future),
     };

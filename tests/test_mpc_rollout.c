@@ -16,8 +16,11 @@
 
 #include "testutil.h"
 
+#include "control/controller.h"
+#include "control/mpc_plan.h"
 #include "control/mpc_rollout.h"
 #include "core/draw.h"
+#include "experiment/experiment.h"
 #include "experiment/forecast.h"
 #include "plant/plant_ctm.h"
 
@@ -198,6 +201,185 @@ static void forecast_of_a_free_road(void **state)
     draw_release(&dr);
 }
 
+/* An actuator that arrives behind a queue enters first in, first out (as
+ * fleet.c): with 100 vehicles queued at t0 and a demand of 3000 veh/h, one
+ * arriving 1 s after t0 has 100 + 3000/3600 vehicles before it; the entry
+ * takes V sigma = 4000 veh/h (cell 0 empty enough), 4000 T / 3600 = 4 veh
+ * a step, so it is on the road after ceil(100.83 / 4) = 26 steps, at x = 0,
+ * and not before. */
+static void arrival_waits_for_the_queue(void **state)
+{
+    (void)state;
+    struct params p;
+    const double q = 3000.0;
+    quiet_params(&p, q);
+    double rho[PARAMS_MAX_CELLS];
+    for (int i = 0; i < p.n_cells; i++)
+        rho[i] = 10.0;
+    struct mpc_rollouts ro;
+    assert_int_equal(mpc_rollouts_open(&ro, &p, 1, 1), CAV_OK);
+    mpc_rollouts_begin(&ro, 1, 1, rho, 100.0, NULL, 0.0);
+    const struct mpc_act_plan free_plan = {MPC_ACT_FREE, p.v_kmh, INFINITY, MPC_ACT_FREE};
+    mpc_rollouts_arrive(&ro, 0, 0, 1.0, &free_plan);
+    double per_step = p.v_kmh * p.sigma * p.step_s / 3600.0;
+    int expect = (int)ceil((100.0 + q / 3600.0) / per_step);
+    assert_int_equal(expect, 26);
+    for (int k = 1; k <= expect; k++) {
+        mpc_rollouts_run(&ro, 1, q);
+        if (k < expect)
+            assert_true(ro.enter_s[0] > -INFINITY);
+    }
+    assert_true(ro.enter_s[0] == -INFINITY);
+    assert_near(ro.y_km[0], 0.0, 1e-12);
+    mpc_rollouts_close(&ro);
+}
+
+/* A tracked wave with its head at x = l while the same wave still spills
+ * back (the tracker sees the jam growing in): the oracle adds that wave as
+ * a future one, and the rollout keeps one of the two, so it is the plant
+ * (the plant's wave alone, column by column) and not a second jam behind
+ * the first. */
+static void spilling_wave_is_there_once(void **state)
+{
+    (void)state;
+    struct params p;
+    quiet_params(&p, 3000.0);
+    struct draw dr;
+    assert_int_equal(draw_make(&dr, &p, 5), CAV_OK);
+    dr.n_cavs = 0;
+    dr.n_waves = 1;
+    dr.wave[0] = (struct draw_wave){0.0, 60.0, 112.0};
+    struct plant pl;
+    assert_int_equal(plant_ctm_open(NULL, &p, &dr, NULL, &pl, NULL), CAV_OK);
+    const struct plant_ctm *pc = pl.impl;
+    const int t0 = 10; /* 36 s: spilling, its jam in the last cells */
+    for (int s = 0; s < t0; s++)
+        assert_int_equal(pl.ops->advance(pl.impl, NULL), CAV_OK);
+    struct tracker tr;
+    tracker_init(&tr);
+    tr.n = 1;
+    tr.w[0] = (struct tracked_wave){0,
+                                    p.n_cells - 2,
+                                    p.n_cells,
+                                    p.road_km,
+                                    112.0,
+                                    params_rho_discharge(&p, 112.0),
+                                    params_lambda_d(&p),
+                                    true};
+    struct mpc_rollouts ro;
+    assert_int_equal(mpc_rollouts_open(&ro, &p, 1, 1), CAV_OK);
+    mpc_rollouts_begin(&ro, 1, 0, pc->road.rho, 0.0, &tr, t0 * p.step_s);
+    mpc_rollouts_add_wave(&ro, 0, 0.0, 60.0, 112.0);
+    const int steps = 200;
+    mpc_rollouts_run(&ro, steps, p.q0_vehh);
+    double tts0 = pc->tts_veh_h;
+    for (int s = 0; s < steps; s++)
+        assert_int_equal(pl.ops->advance(pl.impl, NULL), CAV_OK);
+    for (int i = 0; i < p.n_cells; i++)
+        assert_near(mpc_rollouts_rho(&ro, 0, i), pc->road.rho[i], 1e-9);
+    assert_near(ro.tts[0], pc->tts_veh_h - tts0, 1e-9);
+    pl.ops->destroy(pl.impl);
+    mpc_rollouts_close(&ro);
+    draw_release(&dr);
+}
+
+/* The state of a closed loop under the paper's law at one step. */
+struct loop_state {
+    double rho[PARAMS_MAX_CELLS], queue, tts;
+    struct tracker tr;
+    int n_act;
+    double y[MPC_MAX_ACTUATORS], v[MPC_MAX_ACTUATORS];
+};
+
+/* The CTM plant under the paper's law (case full) on draw `run` of base
+ * seed 777001 at gap G: every 10th step where a wave is tracked, no
+ * vehicle queues at x = 0 (the rollouts start with an empty queue: the
+ * observer has none) and the horizon fits in the hour, the rollout of
+ * every actuator on the law from the estimate, with the oracle's future
+ * (the draw's waves to come, its actuators arriving and its inflow blocks)
+ * and the tracked waves at their true heads, gives the plant's TTS over
+ * the horizon to 0.1 veh h; the number of steps checked. */
+static int closed_loop_checked(double G, int run)
+{
+    struct params p;
+    params_default(&p);
+    controller_params_default(&p);
+    p.gap_km = G;
+    p.p_probe = 0.1;
+    struct diag d;
+    assert_int_equal(params_check(&p, &d), CAV_OK);
+    struct draw dr;
+    assert_int_equal(draw_make(&dr, &p, draw_run_seed(777001, run)), CAV_OK);
+    static struct loop_state S[1001];
+    struct experiment_session *s;
+    assert_int_equal(experiment_session_open(&p, &dr, CASE_FULL, &plant_ctm_factory, NULL, &s, &d),
+                     CAV_OK);
+    int last = 0;
+    for (;; last++) {
+        const struct plant_view *v = experiment_session_view(s);
+        struct loop_state *q = &S[last];
+        memcpy(q->rho, experiment_session_estimate(s), (size_t)p.n_cells * sizeof(double));
+        q->queue = v->queue_veh, q->tts = v->tts_veh_h;
+        q->tr = *experiment_session_tracker(s);
+        q->n_act = 0;
+        for (int j = 0; j < v->n_cavs && q->n_act < MPC_MAX_ACTUATORS; j++)
+            if (v->cavs[j].type == CAV_ACTUATOR) {
+                q->y[q->n_act] = v->cavs[j].y_km;
+                q->v[q->n_act++] = v->cavs[j].v_kmh;
+            }
+        if (experiment_session_done(s))
+            break;
+        assert_int_equal(experiment_session_step(s, &d), CAV_OK);
+    }
+    experiment_session_close(s);
+    struct mpc_rollouts ro;
+    assert_int_equal(mpc_rollouts_open(&ro, &p, 1, MPC_MAX_ACTUATORS), CAV_OK);
+    const struct mpc_act_plan law = {MPC_ACT_LAW, 0.0, INFINITY, MPC_ACT_LAW};
+    const int H = 250;
+    int checked = 0;
+    for (int t0 = 10; t0 + H <= last; t0 += 10) {
+        const struct loop_state *q = &S[t0];
+        if (q->tr.n == 0 || q->queue > 0.0)
+            continue;
+        double t_s = t0 * p.step_s;
+        struct mpc_future fut;
+        mpc_true_future(&p, &dr, t_s, H * p.step_s, &fut);
+        struct tracker truth;
+        mpc_true_waves(&p, &dr, t_s, &q->tr, &truth);
+        int A = q->n_act + fut.n_arr < MPC_MAX_ACTUATORS ? q->n_act + fut.n_arr : MPC_MAX_ACTUATORS;
+        mpc_rollouts_begin(&ro, 1, A, q->rho, 0.0, &q->tr, t_s);
+        mpc_rollouts_true_heads(&ro, &truth);
+        for (int w = 0; w < fut.n; w++)
+            mpc_rollouts_add_wave(&ro, 0, fut.w[w].start_s, fut.w[w].spill_s, fut.w[w].rho_c);
+        mpc_rollouts_inflow(&ro, 0, &fut.inflow);
+        for (int a = 0; a < q->n_act && a < A; a++)
+            mpc_rollouts_plan(&ro, 0, a, q->y[a], q->v[a], &law);
+        for (int j = 0; q->n_act + j < A; j++)
+            mpc_rollouts_arrive(&ro, 0, q->n_act + j, fut.arr_s[j], &law);
+        mpc_rollouts_run(&ro, H, p.q0_vehh);
+        assert_near(ro.tts[0], S[t0 + H].tts - q->tts, 0.1);
+        checked++;
+    }
+    mpc_rollouts_close(&ro);
+    draw_release(&dr);
+    return checked;
+}
+
+/* The rollouts' fidelity: the same model as the plant, the law inside it
+ * reading what the tracker reads.  Three draws, each where one part of it
+ * shows (the difference each made without it, measured once): at G 1.5 km
+ * a wave the tracker sees while it still spills back (11 veh h), at G 0.5
+ * km rho_c as the tracker reads it while a jam fills (0.6), at G 2.5 km an
+ * actuator arriving behind a queue (1.5).  What is left is the tracker's
+ * own view, which a rollout does not run. */
+static void rollout_is_the_closed_loop(void **state)
+{
+    (void)state;
+    assert_true(closed_loop_checked(1.5, 1) >= 5);
+    assert_true(closed_loop_checked(0.5, 5) >= 5);
+    assert_true(closed_loop_checked(2.5, 3) >= 5);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -206,6 +388,9 @@ int main(void)
         cmocka_unit_test(tracked_wave_moves_at_lambda),
         cmocka_unit_test(held_actuator_drives_at_u),
         cmocka_unit_test(forecast_of_a_free_road),
+        cmocka_unit_test(arrival_waits_for_the_queue),
+        cmocka_unit_test(spilling_wave_is_there_once),
+        cmocka_unit_test(rollout_is_the_closed_loop),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

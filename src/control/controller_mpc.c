@@ -58,7 +58,8 @@ struct mpc_state {
     bool decided;
     int waves_seen, last_id;
     double jam_rho;
-    struct mpc_exec ex[]; /* [n_mem] by draw id */
+    struct tracker true_tr; /* the oracle's: the tracked waves at the draw's heads */
+    struct mpc_exec ex[];   /* [n_mem] by draw id */
 };
 
 static void mpc_close(void *state)
@@ -236,13 +237,17 @@ static void decide(struct mpc_state *st, const struct controller_input *in)
         const struct plant_cav *c = &in->cavs[idx[a]];
         act[a] = (struct mpc_candidate){c->y_km, c->v_kmh, st->u_law[idx[a]], cand[a]};
     }
-    if (st->oracle)
-        mpc_true_future(st->dr, in->t_s, st->search.cfg.horizon_s, &st->fut[0]);
-    else
+    const struct tracker *truth = NULL;
+    if (st->oracle) {
+        mpc_true_future(p, st->dr, in->t_s, st->search.cfg.horizon_s, &st->fut[0]);
+        mpc_true_waves(p, st->dr, in->t_s, in->tr, &st->true_tr);
+        truth = &st->true_tr;
+    } else {
         for (int f = 0; f < F && A > 0; f++)
             mpc_sample_future(st->rng, p, in->t_s, st->waves_seen, st->search.cfg.horizon_s,
                               &st->fut[f]);
-    mpc_decide(&st->search, in->rho_hat, in->tr, in->t_s, act, A, st->fut, F, choice);
+    }
+    mpc_decide(&st->search, in->rho_hat, in->tr, truth, in->t_s, act, A, st->fut, F, choice);
     for (int k = 0; k < in->n; k++)
         st->ex[in->cavs[k].id] =
             (struct mpc_exec){{MPC_ACT_FREE, p->v_kmh, INFINITY, MPC_ACT_FREE}, false, false};

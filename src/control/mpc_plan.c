@@ -105,6 +105,49 @@ static void sample_arrivals(gsl_rng *rng, const struct params *p, double t_s, do
     }
 }
 
+/* The blocks of inflow_block_s over [t_s, t_s + horizon_s] into in (times
+ * absolute, the draw's blocks: the last one of the run goes on), each from
+ * q_of(k, ctx) for block k. */
+static void inflow_blocks(const struct params *p, double t_s, double horizon_s,
+                          struct mpc_inflow *in, double (*q_of)(int k, void *ctx), void *ctx)
+{
+    double block_s = p->inflow_block_s;
+    int n_run = (int)ceil(p->duration_h * 3600.0 / block_s - 1e-9);
+    int first = (int)floor(t_s / block_s + 1e-9);
+    int last = (int)floor((t_s + horizon_s) / block_s + 1e-9);
+    first = first < n_run - 1 ? first : n_run - 1;
+    last = last < n_run - 1 ? last : n_run - 1;
+    if (last - first + 1 > MPC_INFLOW_BLOCKS)
+        last = first + MPC_INFLOW_BLOCKS - 1;
+    in->t0_s = first * block_s;
+    in->block_s = block_s;
+    in->n = 0;
+    for (int k = first; k <= last; k++)
+        in->q_vehh[in->n++] = q_of(k, ctx);
+}
+
+/* What sampled_block draws with. */
+struct inflow_process {
+    const struct params *p;
+    gsl_rng *rng;
+};
+
+/* A block of the scenario's inflow process: q0 U[1 - s, 1 + s]. */
+static double sampled_block(int k, void *ctx)
+{
+    (void)k;
+    const struct inflow_process *ip = ctx;
+    double s = ip->p->inflow_spread;
+    return ip->p->q0_vehh * (1.0 - s + 2.0 * s * gsl_rng_uniform(ip->rng));
+}
+
+/* The draw's own block k. */
+static double draw_block(int k, void *ctx)
+{
+    const struct draw *dr = ctx;
+    return dr->inflow_vehh[k < dr->n_blocks ? k : dr->n_blocks - 1];
+}
+
 void mpc_sample_future(gsl_rng *rng, const struct params *p, double t_s, int m_seen,
                        double horizon_s, struct mpc_future *out)
 {
@@ -121,9 +164,12 @@ void mpc_sample_future(gsl_rng *rng, const struct params *p, double t_s, int m_s
                      (p->wave_spill_max_s - p->wave_spill_min_s) * gsl_rng_uniform(rng);
     }
     sample_arrivals(rng, p, t_s, horizon_s, out);
+    struct inflow_process ip = {p, rng};
+    inflow_blocks(p, t_s, horizon_s, &out->inflow, sampled_block, &ip);
 }
 
-void mpc_true_future(const struct draw *dr, double t_s, double horizon_s, struct mpc_future *out)
+void mpc_true_future(const struct params *p, const struct draw *dr, double t_s, double horizon_s,
+                     struct mpc_future *out)
 {
     out->n = 0;
     for (int k = 0; k < dr->n_waves && out->n < PARAMS_MAX_WAVES; k++)
@@ -134,6 +180,50 @@ void mpc_true_future(const struct draw *dr, double t_s, double horizon_s, struct
         if (dr->cav[j].type == CAV_ACTUATOR && dr->cav[j].time_s > t_s &&
             dr->cav[j].time_s <= t_s + horizon_s)
             out->arr_s[out->n_arr++] = dr->cav[j].time_s;
+    inflow_blocks(p, t_s, horizon_s, &out->inflow, draw_block, (void *)dr);
+}
+
+/* The head of draw wave w at t_s as the CTM plant moves it (waves.c: it
+ * enters at the first step at or after start + spill, then moves lambda_d
+ * T a step); NAN before it enters. */
+static double kinematic_head(const struct params *p, const struct draw_wave *w, double t_s)
+{
+    long step = lround(t_s / p->step_s);
+    double enter_s = w->start_s + w->spill_s;
+    long enter = (long)ceil(enter_s / p->step_s - 1e-9); /* the first step at or after it */
+    if ((double)(enter - 1) * p->step_s >= enter_s)
+        enter--;
+    else if ((double)enter * p->step_s < enter_s)
+        enter++;
+    if (step < enter)
+        return NAN;
+    return p->road_km + (double)(step - enter) * params_lambda_d(p) * p->step_s / 3600.0;
+}
+
+void mpc_true_waves(const struct params *p, const struct draw *dr, double t_s,
+                    const struct tracker *tr, struct tracker *out)
+{
+    *out = *tr;
+    bool used[PARAMS_MAX_WAVES] = {false};
+    for (int k = 0; k < out->n; k++) {
+        struct tracked_wave *tw = &out->w[k];
+        int best = -1;
+        double best_d = MPC_MATCH_KM;
+        for (int j = 0; j < dr->n_waves && j < PARAMS_MAX_WAVES; j++) {
+            double z = kinematic_head(p, &dr->wave[j], t_s);
+            if (used[j] || !(z >= 0.0) || !(fabs(z - tw->z_km) <= best_d))
+                continue;
+            best = j;
+            best_d = fabs(z - tw->z_km);
+        }
+        if (best < 0)
+            continue;
+        used[best] = true;
+        tw->z_km = kinematic_head(p, &dr->wave[best], t_s);
+        tw->head_cell = (int)floor(tw->z_km / p->cell_km);
+        tw->rho_c = dr->wave[best].rho_c;
+        tw->rho_d = params_rho_discharge(p, tw->rho_c);
+    }
 }
 
 int mpc_search_open(struct mpc_search *s, const struct params *p, const struct mpc_config *cfg)
@@ -209,7 +299,7 @@ static double mean_of(const double *x, int n)
 /* What a decision carries from one candidate's batch to the next. */
 struct decision {
     const double *rho_hat;
-    const struct tracker *tr;
+    const struct tracker *tr, *truth;
     double t_s;
     const struct mpc_candidate *act;
     int A;
@@ -236,10 +326,12 @@ static void run_batch(struct mpc_search *s, struct decision *dc, int a,
     if (dc->A + n_arr > MPC_MAX_ACTUATORS)
         n_arr = MPC_MAX_ACTUATORS - dc->A;
     mpc_rollouts_begin(ro, K * F, dc->A + n_arr, dc->rho_hat, 0.0, dc->tr, dc->t_s);
+    mpc_rollouts_true_heads(ro, dc->truth);
     for (int k = 0; k < K; k++) {
         add_futures(ro, k * F, dc->fut, F);
         for (int f = 0; f < F; f++) {
             int r = k * F + f;
+            mpc_rollouts_inflow(ro, r, &dc->fut[f].inflow);
             for (int b = 0; b < dc->A; b++)
                 mpc_rollouts_plan(ro, r, b, dc->act[b].y_km, dc->act[b].v_kmh,
                                   b == a ? &opt[k] : &dc->cur[b]);
@@ -266,6 +358,8 @@ static void actuator_turn(struct mpc_search *s, struct decision *dc, int a)
     for (int k = 0; k < K; k++) {
         const double *sc = s->score + (ptrdiff_t)k * F;
         double mean = mean_of(sc, F);
+        if (opt[k].mode == MPC_ACT_LAW && isnan(s->law_mean))
+            s->law_mean = mean; /* the first turn: every candidate on the law */
         if (mean < min_mean)
             min_mean = mean, argmin = k;
         if (!(mean < dc->best_mean))
@@ -281,9 +375,9 @@ static void actuator_turn(struct mpc_search *s, struct decision *dc, int a)
     dc->cur[a] = opt[argmin];
 }
 
-double mpc_decide(struct mpc_search *s, const double *rho_hat, const struct tracker *tr, double t_s,
-                  const struct mpc_candidate *act, int A, const struct mpc_future *fut, int F,
-                  struct mpc_act_plan *choice)
+double mpc_decide(struct mpc_search *s, const double *rho_hat, const struct tracker *tr,
+                  const struct tracker *truth, double t_s, const struct mpc_candidate *act, int A,
+                  const struct mpc_future *fut, int F, struct mpc_act_plan *choice)
 {
     const struct params *p = s->ro.p;
     const struct mpc_act_plan nobody = {MPC_ACT_FREE, p->v_kmh, INFINITY, MPC_ACT_FREE};
@@ -296,7 +390,7 @@ double mpc_decide(struct mpc_search *s, const double *rho_hat, const struct trac
         choice[a] = nobody;
     if (F < 1 || A < 1)
         return 0.0; /* nobody to command, or nothing to score on */
-    struct decision dc = {rho_hat, tr, t_s, act, A, fut, F, {{0}}, {{0}}, 0.0, false};
+    struct decision dc = {rho_hat, tr, truth, t_s, act, A, fut, F, {{0}}, {{0}}, 0.0, false};
     for (int a = 0; a < A; a++)
         dc.cur[a] = nobody;
     run_batch(s, &dc, -1, NULL, 1); /* nobody commanded, per future */
@@ -304,6 +398,8 @@ double mpc_decide(struct mpc_search *s, const double *rho_hat, const struct trac
         s->none_score[f] = s->score[f];
     dc.best_mean = mean_of(s->none_score, F);
     double none_mean = dc.best_mean;
+    s->none_mean = none_mean;
+    s->law_mean = NAN;
     for (int a = 0; a < A; a++) {
         dc.best[a] = nobody;
         dc.cur[a] = law;
@@ -317,6 +413,7 @@ double mpc_decide(struct mpc_search *s, const double *rho_hat, const struct trac
         }
     if (turns == 0) { /* no candidate: the law alone, if it passes */
         run_batch(s, &dc, -1, NULL, 1);
+        s->law_mean = mean_of(s->score, F);
         for (int f = 0; f < F; f++)
             s->diff[f] = s->score[f] - s->none_score[f];
         if (mean_of(s->score, F) < dc.best_mean &&
@@ -326,5 +423,6 @@ double mpc_decide(struct mpc_search *s, const double *rho_hat, const struct trac
     }
     for (int a = 0; a < A; a++)
         choice[a] = dc.best[a];
+    s->best_mean = dc.best_mean;
     return none_mean - dc.best_mean;
 }

@@ -11,10 +11,13 @@
  * C(n, m) a^m (1 - a)^(n - m) (m of n uniform starts before t), and the
  * n - m waves to come start uniform in [t, wave_start_max_h].  The
  * actuators to come arrive as the draw's CAVs do: a Poisson process of
- * rate V / G, each an actuator with probability p_a.  Its
- * generator is its own (mpc_plan_rng_seed), never the draw's.  The oracle
- * has one future instead: the draw's waves that have not entered yet and
- * its actuators that arrive within the horizon.
+ * rate V / G, each an actuator with probability p_a.  The inflow is the
+ * draw's process too: each block of inflow_block_s that the horizon
+ * touches (the current one included: the observer does not know it)
+ * q0 U[1 - s, 1 + s], s = inflow_spread.  Its generator is its own
+ * (mpc_plan_rng_seed), never the draw's.  The oracle has one future
+ * instead: the draw's waves that have not entered yet, its actuators that
+ * arrive within the horizon and its inflow blocks.
  *
  * Plans.  Every actuator on the road is in the rollouts; those of the law
  * run the paper's law inside each rollout (mpc_rollout.h).  For each of
@@ -94,6 +97,7 @@ struct mpc_future {
     struct draw_wave w[PARAMS_MAX_WAVES];
     int n_arr;
     double arr_s[MPC_MAX_ARRIVALS];
+    struct mpc_inflow inflow; /* q_in over the horizon, the draw's blocks */
 };
 
 /* The seed of mpc's own generator for the draw made from seed: the draw's
@@ -107,8 +111,20 @@ void mpc_sample_future(gsl_rng *rng, const struct params *p, double t_s, int m_s
                        double horizon_s, struct mpc_future *out);
 
 /* The oracle's future: dr's waves that have not entered by t_s, its
- * actuators arriving in (t_s, t_s + horizon_s]. */
-void mpc_true_future(const struct draw *dr, double t_s, double horizon_s, struct mpc_future *out);
+ * actuators arriving in (t_s, t_s + horizon_s], its inflow blocks
+ * (dr made from p). */
+void mpc_true_future(const struct params *p, const struct draw *dr, double t_s, double horizon_s,
+                     struct mpc_future *out);
+
+/* The oracle's present of the waves: tr with each tracked wave that is
+ * one of dr's waves inside at t_s (its head, z = l + lambda_d (t - t_in)
+ * over the whole steps since the step t_in it entered at, within
+ * MPC_MATCH_KM of the tracked head; each draw wave matched once) given
+ * that wave's head and rho_c: the tracker's head may lag the plant's by a
+ * step, and a jam's life turns on which cell its head is in (waves.c). */
+#define MPC_MATCH_KM 0.3
+void mpc_true_waves(const struct params *p, const struct draw *dr, double t_s,
+                    const struct tracker *tr, struct tracker *out);
 
 /* An actuator on the road at a decision (downstream first). */
 struct mpc_candidate {
@@ -127,21 +143,26 @@ struct mpc_search {
     double *sorted;     /* [F] scratch                           */
     int steps;          /* horizon in steps                      */
     double decision_s;  /* wall time of the last decision, s     */
+    /* the last decision's mean scores, veh h: nobody, every actuator on
+       the law (NAN when not scored), the plan applied */
+    double none_mean, law_mean, best_mean;
 };
 
 int mpc_search_open(struct mpc_search *s, const struct params *p, const struct mpc_config *cfg);
 void mpc_search_close(struct mpc_search *s);
 
 /*
- * One decision at t_s from the estimate rho_hat and the tracked waves tr:
+ * One decision at t_s from the estimate rho_hat and the tracked waves tr
+ * (truth: the same waves at their true heads and rho_c, mpc_true_waves, or
+ * NULL; mpc_rollouts_true_heads):
  * the actuators act[0..A-1] (downstream first, A <= MPC_MAX_ACTUATORS),
  * the options of the candidates among them scored on fut[0..F-1]; the plan
  * of each (until_s relative to t_s) into choice[A]: every one FREE when no
  * plan that commands anyone passes the harm rule.  Returns the mean score
  * advantage of the applied plan over nobody, veh h (0 for nobody).
  */
-double mpc_decide(struct mpc_search *s, const double *rho_hat, const struct tracker *tr, double t_s,
-                  const struct mpc_candidate *act, int A, const struct mpc_future *fut, int F,
-                  struct mpc_act_plan *choice);
+double mpc_decide(struct mpc_search *s, const double *rho_hat, const struct tracker *tr,
+                  const struct tracker *truth, double t_s, const struct mpc_candidate *act, int A,
+                  const struct mpc_future *fut, int F, struct mpc_act_plan *choice);
 
 #endif

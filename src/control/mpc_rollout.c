@@ -29,13 +29,19 @@ int mpc_rollouts_open(struct mpc_rollouts *ro, const struct params *p, int R_max
     ro->b.flow = malloc((nr + R) * sizeof(double));
     ro->b.queue = malloc(R * sizeof(double));
     ro->supply = malloc(R * sizeof(double));
+    ro->demand = malloc(R * sizeof(double));
+    ro->inflow = malloc(R * sizeof *ro->inflow);
     ro->veh = malloc(R * sizeof(double));
     ro->tts = malloc(R * sizeof(double));
     ro->terminal = malloc(R * sizeof(double));
     ro->ws = malloc(R * sizeof *ro->ws);
+    ro->law_rho_c = malloc(R * PARAMS_MAX_WAVES * sizeof(double));
     ro->y_km = malloc(ar * sizeof(double));
     ro->v_kmh = malloc(ar * sizeof(double));
     ro->enter_s = malloc(ar * sizeof(double));
+    ro->enter_count = malloc(ar * sizeof(double));
+    ro->arrived = malloc(R * sizeof(double));
+    ro->entered = malloc(R * sizeof(double));
     ro->u_kmh = malloc(ar * sizeof(double));
     ro->plan = malloc(ar * sizeof *ro->plan);
     ro->bottleneck = malloc(ar * sizeof(bool));
@@ -47,9 +53,11 @@ int mpc_rollouts_open(struct mpc_rollouts *ro, const struct params *p, int R_max
     ro->law_focus = malloc((size_t)ro->A_max * sizeof(int));
     ro->law_tr = malloc(sizeof *ro->law_tr);
     if (!ro->b.rho || !ro->b.u_free || !ro->b.speed || !ro->b.flow || !ro->b.queue || !ro->supply ||
-        !ro->veh || !ro->tts || !ro->terminal || !ro->ws || !ro->y_km || !ro->v_kmh ||
-        !ro->enter_s || !ro->u_kmh || !ro->plan || !ro->bottleneck || !ro->ref || !ro->law_rho ||
-        !ro->law_cav || !ro->law_index || !ro->law_u || !ro->law_focus || !ro->law_tr) {
+        !ro->demand || !ro->inflow || !ro->veh || !ro->tts || !ro->terminal || !ro->ws ||
+        !ro->law_rho_c || !ro->y_km || !ro->v_kmh || !ro->enter_s || !ro->enter_count ||
+        !ro->arrived || !ro->entered || !ro->u_kmh || !ro->plan || !ro->bottleneck || !ro->ref ||
+        !ro->law_rho || !ro->law_cav || !ro->law_index || !ro->law_u || !ro->law_focus ||
+        !ro->law_tr) {
         mpc_rollouts_close(ro);
         return CAV_ENOMEM;
     }
@@ -64,13 +72,19 @@ void mpc_rollouts_close(struct mpc_rollouts *ro)
     free(ro->b.flow);
     free(ro->b.queue);
     free(ro->supply);
+    free(ro->demand);
+    free(ro->inflow);
     free(ro->veh);
     free(ro->tts);
     free(ro->terminal);
     free(ro->ws);
+    free(ro->law_rho_c);
     free(ro->y_km);
     free(ro->v_kmh);
     free(ro->enter_s);
+    free(ro->enter_count);
+    free(ro->arrived);
+    free(ro->entered);
     free(ro->u_kmh);
     free(ro->plan);
     free(ro->bottleneck);
@@ -125,16 +139,24 @@ void mpc_rollouts_begin(struct mpc_rollouts *ro, int R, int A, const double *rho
         }
     }
     for (int r = 0; r < R; r++) {
-        ro->b.queue[r] = queue_veh;
+        ro->b.queue[r] = ro->arrived[r] = queue_veh;
+        ro->entered[r] = 0.0;
         ro->tts[r] = ro->terminal[r] = 0.0;
+        ro->inflow[r] = NULL;
     }
     tracked_waves(&ro->ws[0], p, tr, t0_s);
-    for (int r = 1; r < R; r++)
+    for (int w = 0; w < PARAMS_MAX_WAVES; w++)
+        ro->law_rho_c[w] = w < ro->ws[0].n ? ro->ws[0].w[w].rho_c : NAN;
+    for (int r = 1; r < R; r++) {
         ro->ws[r] = ro->ws[0];
+        memcpy(ro->law_rho_c + (ptrdiff_t)r * PARAMS_MAX_WAVES, ro->law_rho_c,
+               PARAMS_MAX_WAVES * sizeof(double));
+    }
     for (int k = 0; k < ro->A * R; k++) {
         ro->y_km[k] = 0.0;
         ro->v_kmh[k] = ro->u_kmh[k] = p->v_kmh;
         ro->enter_s[k] = -INFINITY;
+        ro->enter_count[k] = NAN;
         ro->plan[k] = (struct mpc_act_plan){MPC_ACT_FREE, p->v_kmh, INFINITY, MPC_ACT_FREE};
         ro->bottleneck[k] = false;
     }
@@ -147,9 +169,29 @@ void mpc_rollouts_add_wave(struct mpc_rollouts *ro, int r, double start_s, doubl
     struct wave_set *ws = &ro->ws[r];
     if (ws->n >= PARAMS_MAX_WAVES)
         return;
+    if (start_s <= ro->t0_s && ro->t0_s < start_s + spill_s)
+        for (int k = 0; k < ws->n; k++) /* its jam, tracked at z = l: the same wave */
+            if (ws->w[k].phase == WAVE_INSIDE && ws->w[k].z_km >= p->road_km - p->cell_km) {
+                ws->w[k].phase = WAVE_GONE;
+                break;
+            }
+    ro->law_rho_c[(ptrdiff_t)r * PARAMS_MAX_WAVES + ws->n] = NAN; /* not seen yet */
     ws->w[ws->n++] = (struct wave_truth){
         WAVE_PENDING, start_s,    start_s + spill_s, rho_c, params_rho_discharge(p, rho_c),
         p->road_km,   p->n_cells, p->n_cells,        -1.0,  false};
+}
+
+void mpc_rollouts_true_heads(struct mpc_rollouts *ro, const struct tracker *truth)
+{
+    const struct params *p = ro->p;
+    for (int r = 0; r < ro->R; r++)
+        for (int k = 0; truth && k < truth->n && k < ro->ws[r].n; k++) {
+            struct wave_truth *w = &ro->ws[r].w[k];
+            w->z_km = truth->w[k].z_km;
+            w->head_cell = truth->w[k].head_cell;
+            w->rho_c = truth->w[k].rho_c;
+            w->rho_d = params_rho_discharge(p, w->rho_c);
+        }
 }
 
 void mpc_rollouts_plan(struct mpc_rollouts *ro, int r, int a, double y_km, double v_kmh,
@@ -159,6 +201,7 @@ void mpc_rollouts_plan(struct mpc_rollouts *ro, int r, int a, double y_km, doubl
     ro->y_km[k] = y_km;
     ro->v_kmh[k] = v_kmh;
     ro->enter_s[k] = -INFINITY;
+    ro->enter_count[k] = NAN;
     ro->plan[k] = *plan;
 }
 
@@ -167,6 +210,18 @@ void mpc_rollouts_arrive(struct mpc_rollouts *ro, int r, int a, double enter_s,
 {
     mpc_rollouts_plan(ro, r, a, 0.0, ro->p->v_kmh, plan);
     ro->enter_s[(ptrdiff_t)a * ro->R + r] = enter_s;
+}
+
+void mpc_rollouts_inflow(struct mpc_rollouts *ro, int r, const struct mpc_inflow *in)
+{
+    ro->inflow[r] = in && in->n > 0 ? in : NULL;
+}
+
+double mpc_inflow_at(const struct mpc_inflow *in, double t_s)
+{
+    int k = (int)floor((t_s - in->t0_s) / in->block_s + 1e-9);
+    k = k < 0 ? 0 : (k >= in->n ? in->n - 1 : k);
+    return in->q_vehh[k];
 }
 
 void mpc_rollouts_hold(struct mpc_rollouts *ro, int r, int a, double y_km, double u_kmh,
@@ -178,10 +233,55 @@ void mpc_rollouts_hold(struct mpc_rollouts *ro, int r, int a, double y_km, doubl
     mpc_rollouts_plan(ro, r, a, y_km, V, &pl);
 }
 
+/* Whether actuator k (index a R + r) is on the road. */
+static bool on_road(const struct mpc_rollouts *ro, ptrdiff_t k)
+{
+    return ro->enter_s[k] == -INFINITY;
+}
+
 /* Rollout r's column of the batch. */
 static struct ctm_column column(const struct mpc_rollouts *ro, int r)
 {
     return (struct ctm_column){ro->b.rho + r, ro->b.u_free + r, ro->n, ro->R};
+}
+
+/* Whether the law sees wave wt: inside, or spilling back with a jam the
+ * tracker would take for a wave (its cells but the tail one, or the one
+ * cell, average wave_detect_rho or more). */
+static bool law_sees(const struct mpc_rollouts *ro, int r, const struct wave_truth *wt)
+{
+    if (wt->phase == WAVE_INSIDE)
+        return true;
+    const int n = ro->n;
+    if (wt->phase != WAVE_SPILLING || wt->tail_cell >= n)
+        return false;
+    int lo = wt->tail_cell < n - 1 ? wt->tail_cell + 1 : wt->tail_cell;
+    double sum = 0.0;
+    for (int i = lo; i < n; i++)
+        sum += ro->b.rho[(ptrdiff_t)i * ro->R + r];
+    return sum / (n - lo) >= ro->p->wave_detect_rho;
+}
+
+/* The law's rho_c of the waves of rollout r it sees (the tracker's rule,
+ * tracker.c: the densest cell of the jam's core it has shown, the core
+ * being its cells behind the head but the tail one): a wave's cells fill
+ * towards rho_c from upstream, and the law's eq. (um) is steep in rho_d,
+ * so the law of a rollout reads what the tracker would, not the truth. */
+static void law_sees_rho_c(struct mpc_rollouts *ro, int r)
+{
+    const struct wave_set *ws = &ro->ws[r];
+    double *seen = ro->law_rho_c + (ptrdiff_t)r * PARAMS_MAX_WAVES;
+    for (int w = 0; w < ws->n; w++) {
+        const struct wave_truth *wt = &ws->w[w];
+        if (!law_sees(ro, r, wt))
+            continue;
+        int last = (wt->head_cell < ro->n ? wt->head_cell : ro->n) - 1;
+        int lo = wt->tail_cell < last ? wt->tail_cell + 1 : wt->tail_cell;
+        double peak = isnan(seen[w]) ? 0.0 : seen[w];
+        for (int i = lo; i <= last; i++)
+            peak = max_of(peak, ro->b.rho[(ptrdiff_t)i * ro->R + r]);
+        seen[w] = min_of(peak, ro->p->p_jam);
+    }
 }
 
 /* The law's speeds for rollout r's actuators on MPC_ACT_LAW into
@@ -193,7 +293,7 @@ static int law_speeds(struct mpc_rollouts *ro, int r)
     int m = 0;
     for (int a = 0; a < ro->A; a++) {
         ptrdiff_t k = (ptrdiff_t)a * R + r;
-        if (ro->plan[k].mode != MPC_ACT_LAW || ro->enter_s[k] > ro->t_s)
+        if (ro->plan[k].mode != MPC_ACT_LAW || !on_road(ro, k))
             continue;
         ro->law_cav[m] =
             (struct plant_cav){a, CAV_ACTUATOR, ro->y_km[k], ro->v_kmh[k], INFINITY, NAN};
@@ -202,7 +302,7 @@ static int law_speeds(struct mpc_rollouts *ro, int r)
     const struct wave_set *ws = &ro->ws[r];
     bool inside = false;
     for (int w = 0; w < ws->n && !inside; w++)
-        inside = ws->w[w].phase == WAVE_INSIDE;
+        inside = law_sees(ro, r, &ws->w[w]);
     if (m == 0 || !inside) { /* no wave: the law commands nobody */
         for (int j = 0; j < m; j++)
             ro->law_u[j] = p->v_kmh;
@@ -214,10 +314,16 @@ static int law_speeds(struct mpc_rollouts *ro, int r)
     tr->n = 0;
     for (int w = 0; w < ws->n && tr->n < TRACKER_MAX; w++) {
         const struct wave_truth *wt = &ws->w[w];
-        if (wt->phase == WAVE_INSIDE)
-            tr->w[tr->n++] =
-                (struct tracked_wave){w,         wt->tail_cell, wt->head_cell,      wt->z_km,
-                                      wt->rho_c, wt->rho_d,     params_lambda_d(p), true};
+        double rho_c = ro->law_rho_c[(ptrdiff_t)r * PARAMS_MAX_WAVES + w];
+        if (law_sees(ro, r, wt) && !isnan(rho_c)) /* a spilling one: z = l, head_cell = n */
+            tr->w[tr->n++] = (struct tracked_wave){w,
+                                                   wt->tail_cell,
+                                                   wt->head_cell,
+                                                   wt->z_km,
+                                                   rho_c,
+                                                   params_rho_discharge(p, rho_c),
+                                                   params_lambda_d(p),
+                                                   true};
     }
     struct controller_input in = {ro->law_cav, m, ro->law_rho, NULL, tr, 0.0, NULL};
     controller_compute(p, &in, ro->law_u, ro->law_focus);
@@ -233,7 +339,7 @@ static void commands(struct mpc_rollouts *ro, int r, double elapsed_s)
     const int R = ro->R, n = ro->n;
     for (int a = 0; a < ro->A; a++) {
         struct mpc_act_plan *pl = &ro->plan[(ptrdiff_t)a * R + r];
-        if (ro->enter_s[(ptrdiff_t)a * R + r] > ro->t_s) {
+        if (!on_road(ro, (ptrdiff_t)a * R + r)) {
             ro->u_kmh[(ptrdiff_t)a * R + r] = p->v_kmh; /* not on the road yet */
             continue;
         }
@@ -274,6 +380,24 @@ static void impose_actuators(struct mpc_rollouts *ro, int r, const struct ctm_co
     }
 }
 
+/* Actuator k of rollout r, not on the road yet, after the step (fleet_move):
+ * once it has arrived at x = 0 it knows its place in the queue (the
+ * vehicles arrived before it since t0, the queue at t0 included), and it
+ * enters at x = 0 once as many have entered (first in, first out). */
+static void enter(struct mpc_rollouts *ro, int r, ptrdiff_t k)
+{
+    const double step_s = ro->p->step_s;
+    if (isnan(ro->enter_count[k]) && ro->enter_s[k] < ro->t_s + step_s) {
+        double in_step_s = ro->enter_s[k] > ro->t_s ? ro->enter_s[k] - ro->t_s : 0.0;
+        ro->enter_count[k] = ro->arrived[r] + ro->demand[r] * in_step_s / 3600.0;
+    }
+    if (!isnan(ro->enter_count[k]) && ro->entered[r] >= ro->enter_count[k] - 1e-9) {
+        ro->enter_s[k] = -INFINITY;
+        ro->y_km[k] = 0.0;
+        ro->v_kmh[k] = ro->b.speed[r]; /* cell 0's */
+    }
+}
+
 /* Move rollout r's actuators after the step (fleet_move). */
 static void move_actuators(struct mpc_rollouts *ro, int r)
 {
@@ -283,9 +407,8 @@ static void move_actuators(struct mpc_rollouts *ro, int r)
     double lead_y = INFINITY;
     for (int a = 0; a < ro->A; a++) {
         ptrdiff_t k = (ptrdiff_t)a * R + r;
-        if (ro->enter_s[k] > ro->t_s) { /* enters at x = 0 during this step */
-            if (ro->enter_s[k] <= ro->t_s + p->step_s)
-                ro->enter_s[k] = ro->t_s;
+        if (!on_road(ro, k)) {
+            enter(ro, r, k);
             continue;
         }
         int cell = ctm_cell_of(p, ro->y_km[k]);
@@ -324,6 +447,7 @@ static void rollouts_step(struct mpc_rollouts *ro, double t_s, double demand_veh
     for (int r = 0; r < R; r++) {
         struct ctm_column c = column(ro, r);
         ro->supply[r] = waves_begin_step_column(&ro->ws[r], p, &c, t_s);
+        law_sees_rho_c(ro, r);
     }
     for (ptrdiff_t k = 0; k < (ptrdiff_t)ro->n * R; k++)
         ro->b.u_free[k] = p->v_kmh;
@@ -333,13 +457,19 @@ static void rollouts_step(struct mpc_rollouts *ro, double t_s, double demand_veh
         commands(ro, r, t_s - ro->t0_s);
         impose_actuators(ro, r, &c);
     }
-    ctm_step_batch(&ro->b, p, demand_vehh, ro->supply);
+    for (int r = 0; r < R; r++)
+        ro->demand[r] = ro->inflow[r] ? mpc_inflow_at(ro->inflow[r], t_s) : demand_vehh;
+    ctm_step_batch(&ro->b, p, ro->demand, ro->supply);
+    for (int r = 0; r < R; r++)
+        ro->entered[r] += ro->b.flow[r] * p->step_s / 3600.0;
     double t_next = t_s + p->step_s;
     for (int r = 0; r < R; r++) {
         struct ctm_column c = column(ro, r);
         move_actuators(ro, r);
         waves_end_step_column(&ro->ws[r], p, &c, t_next);
     }
+    for (int r = 0; r < R; r++)
+        ro->arrived[r] += ro->demand[r] * p->step_s / 3600.0;
     count_vehicles(ro);
     const double T_h = p->step_s / 3600.0;
     for (int r = 0; r < R; r++)

@@ -19,14 +19,20 @@
  *   - an actuator on MPC_ACT_LAW gets the paper's law's speed of the step
  *     (controller_compute on the rollout's own densities, its waves inside
  *     as the tracked waves, and the actuators on the law as the CAVs; no
- *     memory guards);
+ *     memory guards); the law reads each wave's rho_c as the tracker does
+ *     (the densest cell of its core seen so far), not the wave's own;
  *   - a HOLD ends (the actuator goes on to its `then` mode) when its time
  *     is over or the cell ahead of it is denser than jam_rho (it has
  *     reached a jam: waves_jam_threshold of the lowest rho_c of the
  *     scenario's wave process).
- * Inflow: demand_vehh at x = 0 for every rollout (the observer's q0-bar).
- * Each rollout's downstream end accepts V sigma, or less while one of its
- * waves spills back (waves_begin_step).
+ * Inflow: a rollout given an inflow schedule (mpc_rollouts_inflow: the
+ * future's blocks of q_in) takes it at x = 0, every other rollout the
+ * demand_vehh of the run (the observer's q0-bar).  Each rollout's
+ * downstream end accepts V sigma, or less while one of its waves spills
+ * back (waves_begin_step).  The law sees a wave that spills back once its
+ * jam inside the segment is one the tracker would take for a wave (its
+ * cells but the tail one average wave_detect_rho or more), at z = l: the
+ * tracker sees the jam growing into the segment before its head enters.
  *
  * Score of rollout r: tts[r], the vehicle-hours on the road and in the
  * queue over the horizon, and terminal[r], a lower bound of the time the
@@ -56,6 +62,15 @@
 #include "plant/plant.h"
 #include "plant/waves.h"
 
+/* An inflow schedule: q_vehh[k] over [t0_s + k block_s, t0_s + (k + 1)
+ * block_s), absolute times; q_vehh[n - 1] on after the last block. */
+#define MPC_INFLOW_BLOCKS 32
+struct mpc_inflow {
+    double t0_s, block_s;
+    int n; /* 0: no schedule (the run's demand) */
+    double q_vehh[MPC_INFLOW_BLOCKS];
+};
+
 /* What one actuator does in a rollout. */
 enum mpc_act_mode { MPC_ACT_FREE, MPC_ACT_LAW, MPC_ACT_HOLD };
 
@@ -75,15 +90,21 @@ struct mpc_rollouts {
     int k;          /* steps run since begin                        */
     double jam_rho; /* a held actuator meets a jam above this       */
     struct ctm_batch b;
-    double *supply;            /* [R_max] beyond x = l this step          */
-    double *veh;               /* [R_max] scratch: vehicles on the road   */
-    double *tts;               /* [R_max] veh h over the horizon          */
-    double *terminal;          /* [R_max] veh h, see above                */
-    struct wave_set *ws;       /* [R_max] each rollout's waves            */
-    double *y_km;              /* [A_max * R_max] actuator a of r at [a * R + r] */
-    double *v_kmh;             /* [A_max * R_max] its speed of the last step */
-    double *enter_s;           /* [A_max * R_max] enters at x = 0 then (-INFINITY: on the road) */
-    double *u_kmh;             /* [A_max * R_max] its command this step (>= V: none) */
+    double *supply;                   /* [R_max] beyond x = l this step          */
+    double *demand;                   /* [R_max] at x = 0 this step              */
+    const struct mpc_inflow **inflow; /* [R_max] each rollout's (NULL: the run's) */
+    double *veh;                      /* [R_max] scratch: vehicles on the road   */
+    double *tts;                      /* [R_max] veh h over the horizon          */
+    double *terminal;                 /* [R_max] veh h, see above                */
+    struct wave_set *ws;              /* [R_max] each rollout's waves            */
+    double *law_rho_c;   /* [R_max * PARAMS_MAX_WAVES] rho_c as the law sees it (NAN: unseen) */
+    double *y_km;        /* [A_max * R_max] actuator a of r at [a * R + r] */
+    double *v_kmh;       /* [A_max * R_max] its speed of the last step */
+    double *enter_s;     /* [A_max * R_max] arrives at x = 0 then (-INFINITY: on the road) */
+    double *enter_count; /* [A_max * R_max] vehicles to enter before it (NAN: not arrived) */
+    double *arrived;     /* [R_max] vehicles arrived at x = 0 since t0, the queue included */
+    double *entered;     /* [R_max] vehicles entered since t0       */
+    double *u_kmh;       /* [A_max * R_max] its command this step (>= V: none) */
     struct mpc_act_plan *plan; /* [A_max * R_max]                   */
     bool *bottleneck;          /* [A_max * R_max] this step               */
     double *ref;               /* [PROFILE_MAX] scratch                   */
@@ -113,9 +134,20 @@ void mpc_rollouts_close(struct mpc_rollouts *ro);
 void mpc_rollouts_begin(struct mpc_rollouts *ro, int R, int A, const double *rho_hat,
                         double queue_veh, const struct tracker *tr, double t0_s);
 
+/* The heads and rho_c of the tracked waves as they are (the oracle's
+ * mpc_true_waves: truth->w[k] for tracked wave k of begin's tr, in the same
+ * order): the rollouts' waves move and fill at these, while the law inside
+ * them keeps reading rho_c as the tracker does (above).  After begin,
+ * before any future wave is added. */
+void mpc_rollouts_true_heads(struct mpc_rollouts *ro, const struct tracker *truth);
+
 /* A future wave of rollout r: it starts to spill back at start_s (absolute
  * time, s), its head enters spill_s later; jam density rho_c.  Ignored
- * when the rollout already holds PARAMS_MAX_WAVES waves. */
+ * when the rollout already holds PARAMS_MAX_WAVES waves.  A wave that
+ * spills back already at t0 (start_s <= t0 < start_s + spill_s) is the
+ * jam a tracked wave with its head in the last cell may be (the tracker
+ * sees a spilling jam with z = l): that tracked wave is dropped from the
+ * rollout, so the one wave is not there twice. */
 void mpc_rollouts_add_wave(struct mpc_rollouts *ro, int r, double start_s, double spill_s,
                            double rho_c);
 
@@ -125,19 +157,27 @@ void mpc_rollouts_add_wave(struct mpc_rollouts *ro, int r, double start_s, doubl
 void mpc_rollouts_plan(struct mpc_rollouts *ro, int r, int a, double y_km, double v_kmh,
                        const struct mpc_act_plan *plan);
 
-/* Actuator a of rollout r enters at x = 0 at enter_s (absolute) and then
- * follows plan (a future CAV: after every actuator on the road, in the
- * order of arrival). */
+/* Actuator a of rollout r arrives at x = 0 at enter_s (absolute), enters
+ * once every vehicle arrived before it has (the queue at x = 0 first in,
+ * first out, as fleet.c), and then follows plan (a future CAV: after every
+ * actuator on the road, in the order of arrival). */
 void mpc_rollouts_arrive(struct mpc_rollouts *ro, int r, int a, double enter_s,
                          const struct mpc_act_plan *plan);
+
+/* Rollout r takes its inflow from in (kept by the caller until the run;
+ * NULL: the run's demand).  begin resets every rollout to NULL. */
+void mpc_rollouts_inflow(struct mpc_rollouts *ro, int r, const struct mpc_inflow *in);
+
+/* The demand of schedule in at t_s, veh/h. */
+double mpc_inflow_at(const struct mpc_inflow *in, double t_s);
 
 /* Shorthand: a HOLD of u_kmh for hold_s, then FREE (u_kmh >= V: FREE). */
 void mpc_rollouts_hold(struct mpc_rollouts *ro, int r, int a, double y_km, double u_kmh,
                        double hold_s);
 
 /* Run every rollout `steps` steps more (from where the last run left
- * them; begin: from t0) with inflow demand_vehh; fills tts (since t0) and
- * terminal (of the state reached). */
+ * them; begin: from t0) with inflow demand_vehh (or its schedule); fills
+ * tts (since t0) and terminal (of the state reached). */
 void mpc_rollouts_run(struct mpc_rollouts *ro, int steps, double demand_vehh);
 
 /* Rollout r's density in cell i (after run). */

@@ -162,21 +162,21 @@ double ctm_vehicles(const struct ctm_state *s, const struct params *p)
 }
 
 /* The entry flows of every road of b into flow[0 .. R-1] (ctm_step's). */
-static void batch_entry(struct ctm_batch *b, const struct params *p, double demand_vehh)
+static void batch_entry(struct ctm_batch *b, const struct params *p, const double *demand_vehh)
 {
     const int R = b->R;
     const double T_h = p->step_s / 3600.0;
     const double cap_free = p->v_kmh * p->sigma, W = p->w_kmh, P = p->p_jam;
     for (int r = 0; r < R; r++) {
-        double entry = demand_vehh + b->queue[r] / T_h;
+        double entry = demand_vehh[r] + b->queue[r] / T_h;
         entry = min_of(entry, cap_free);
         entry = min_of(entry, W * (P - b->rho[r]));
         b->flow[r] = max_of(entry, 0.0);
     }
 }
 
-VECTOR_CLONES void ctm_step_batch(struct ctm_batch *b, const struct params *p, double demand_vehh,
-                                  const double *supply_out_vehh)
+VECTOR_CLONES void ctm_step_batch(struct ctm_batch *b, const struct params *p,
+                                  const double *demand_vehh, const double *supply_out_vehh)
 {
     const int n = b->n, R = b->R;
     const double T_h = p->step_s / 3600.0;
@@ -212,7 +212,7 @@ VECTOR_CLONES void ctm_step_batch(struct ctm_batch *b, const struct params *p, d
         }
     }
     for (int r = 0; r < R; r++) {
-        b->queue[r] += (demand_vehh - f[r]) * T_h;
+        b->queue[r] += (demand_vehh[r] - f[r]) * T_h;
         if (b->queue[r] < 0.0)
             b->queue[r] = 0.0;
     }

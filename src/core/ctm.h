@@ -95,7 +95,7 @@ static inline double ctm_cell_send(const struct ctm_send_terms *st, double rho, 
  * R roads of n cells side by side, the road index innermost: cell i of
  * road r at [i * R + r] of rho, u_free, speed ([n * R]) and flow
  * ([(n + 1) * R]); queue[R].  One step of ctm_step for every road, with
- * the same demand for all and supply_out[r] beyond each one's x = l; the
+ * demand[r] at each one's x = 0 and supply_out[r] beyond its x = l; the
  * same arithmetic as ctm_step (the counters entered, left and demand are
  * not kept).  No allocation.
  */
@@ -104,7 +104,7 @@ struct ctm_batch {
     double *rho, *u_free, *flow, *speed, *queue;
 };
 
-void ctm_step_batch(struct ctm_batch *b, const struct params *p, double demand_vehh,
+void ctm_step_batch(struct ctm_batch *b, const struct params *p, const double *demand_vehh,
                     const double *supply_out_vehh);
 
 /*
