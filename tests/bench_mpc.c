@@ -42,6 +42,7 @@ static void default_config(struct mpc_config *c)
     c->n_hold = 3, c->hold_kmh[0] = 30.0, c->hold_kmh[1] = 50.0, c->hold_kmh[2] = 70.0;
     c->n_later = 2, c->later_s[0] = 120.0, c->later_s[1] = 300.0;
     c->max_actuators = 2;
+    c->n_laws = 2, c->laws[1] = (struct mpc_law){20.0, 0.0};
 }
 
 /* Step s until the law has commanded someone for 30 steps; false if never. */
@@ -77,7 +78,7 @@ static int time_decisions(const struct params *p, struct experiment_session *s)
             continue;
         bool cand = u[c->id] < p->v_kmh && n_cand < 2;
         n_cand += cand;
-        act[A++] = (struct mpc_candidate){c->y_km, c->v_kmh, u[c->id], cand};
+        act[A++] = (struct mpc_candidate){c->y_km, c->v_kmh, {u[c->id]}, cand};
     }
     struct mpc_config cfg;
     default_config(&cfg);

@@ -11,6 +11,13 @@ load helper
     assert_failure 2
     assert_output --partial "mpc_hold1_kmh (120) must be below V"
     [ ! -e "$T/r" ]
+    run "$CAVSIM" run scenarios/short.ini --controller mpc --set mpc_law1_u_min_kmh=120 --out "$T/r"
+    assert_failure 2
+    assert_output --partial "mpc_law1_u_min_kmh (120) must be at most V"
+    run "$CAVSIM" run scenarios/short.ini --controller mpc --set mpc_law2_sigma_b=45 --out "$T/r"
+    assert_failure 2
+    assert_output --partial "mpc_law2_sigma_b (45) must be below sigma"
+    [ ! -e "$T/r" ]
 }
 
 @test "forecast: a row per draw, case and lead; an existing FILE is refused untouched" {

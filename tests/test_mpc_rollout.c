@@ -147,7 +147,8 @@ static void tracked_wave_moves_at_lambda(void **state)
 
 /* An actuator held at u on a free road drives at exactly u while held (it
  * is slower than the traffic: a bottleneck) and its rollout costs more than
- * the one beside it where nobody is held (free flow is the least TTS). */
+ * the one beside it where nobody is held (free flow is the least TTS); the
+ * one not held leaves the road at x = l, as on the plant. */
 static void held_actuator_drives_at_u(void **state)
 {
     (void)state;
@@ -165,7 +166,10 @@ static void held_actuator_drives_at_u(void **state)
     mpc_rollouts_hold(&ro, 1, 0, y0, p.v_kmh, 0.0);
     mpc_rollouts_run(&ro, steps, q);
     assert_near(ro.y_km[0], y0 + u * steps * p.step_s / 3600.0, 1e-9);
-    assert_near(ro.y_km[1], y0 + p.v_kmh * steps * p.step_s / 3600.0, 1e-9);
+    /* the free one left at x = l (after 41 steps of 0.1 km) and is gone from the road */
+    assert_true(ro.y_km[1] >= p.road_km);
+    assert_int_equal(ro.a_lo[1], 1);
+    assert_int_equal(ro.a_lo[0], 0);
     double H = steps * p.step_s / 3600.0;
     assert_near(ro.tts[1], H * q / p.v_kmh * p.road_km, 1e-9);
     assert_true(ro.tts[0] + ro.terminal[0] > ro.tts[1] + ro.terminal[1] + 0.1);
@@ -287,6 +291,7 @@ static void spilling_wave_is_there_once(void **state)
 struct loop_state {
     double rho[PARAMS_MAX_CELLS], queue, tts;
     struct tracker tr;
+    bool gone[PARAMS_MAX_WAVES]; /* the oracle's watch (mpc_draw_heads_step) */
     int n_act;
     double y[MPC_MAX_ACTUATORS], v[MPC_MAX_ACTUATORS];
 };
@@ -297,8 +302,9 @@ struct loop_state {
  * observer has none) and the horizon fits in the hour, the rollout of
  * every actuator on the law from the estimate, with the oracle's future
  * (the draw's waves to come, its actuators arriving and its inflow blocks)
- * and the tracked waves at their true heads, gives the plant's TTS over
- * the horizon to 0.1 veh h; the number of steps checked. */
+ * and the tracked waves at their true heads (gone where the oracle's watch
+ * found them gone), gives the plant's TTS over the horizon to 0.1 veh h;
+ * the number of steps checked. */
 static int closed_loop_checked(double G, int run)
 {
     struct params p;
@@ -315,10 +321,13 @@ static int closed_loop_checked(double G, int run)
     assert_int_equal(experiment_session_open(&p, &dr, CASE_FULL, &plant_ctm_factory, NULL, &s, &d),
                      CAV_OK);
     int last = 0;
+    bool gone[PARAMS_MAX_WAVES] = {false};
     for (;; last++) {
         const struct plant_view *v = experiment_session_view(s);
         struct loop_state *q = &S[last];
         memcpy(q->rho, experiment_session_estimate(s), (size_t)p.n_cells * sizeof(double));
+        mpc_draw_heads_step(&p, &dr, last * p.step_s, q->rho, NULL, gone);
+        memcpy(q->gone, gone, sizeof gone);
         q->queue = v->queue_veh, q->tts = v->tts_veh_h;
         q->tr = *experiment_session_tracker(s);
         q->n_act = 0;
@@ -345,7 +354,7 @@ static int closed_loop_checked(double G, int run)
         struct mpc_future fut;
         mpc_true_future(&p, &dr, t_s, H * p.step_s, &fut);
         struct tracker truth;
-        mpc_true_waves(&p, &dr, t_s, &q->tr, &truth);
+        mpc_true_waves(&p, &dr, t_s, &q->tr, q->gone, NULL, &truth);
         int A = q->n_act + fut.n_arr < MPC_MAX_ACTUATORS ? q->n_act + fut.n_arr : MPC_MAX_ACTUATORS;
         mpc_rollouts_begin(&ro, 1, A, q->rho, 0.0, &q->tr, t_s);
         mpc_rollouts_true_heads(&ro, &truth);
@@ -366,18 +375,21 @@ static int closed_loop_checked(double G, int run)
 }
 
 /* The rollouts' fidelity: the same model as the plant, the law inside it
- * reading what the tracker reads.  Three draws, each where one part of it
+ * reading what the tracker reads.  Four draws, each where one part of it
  * shows (the difference each made without it, measured once): at G 1.5 km
- * a wave the tracker sees while it still spills back (11 veh h), at G 0.5
- * km rho_c as the tracker reads it while a jam fills (0.6), at G 2.5 km an
- * actuator arriving behind a queue (1.5).  What is left is the tracker's
- * own view, which a rollout does not run. */
+ * a wave the tracker sees while it still spills back (11 veh h); at G 0.5
+ * km rho_c as the tracker reads it while a jam fills, and a wave gone on
+ * the plant whose jam the tracker still sees (0.6); at G 2.5 km an
+ * actuator arriving behind a queue (1.5) and two waves in one jam, which
+ * the tracker takes for one (3.0).  What is left is the tracker's own
+ * view, which a rollout does not run. */
 static void rollout_is_the_closed_loop(void **state)
 {
     (void)state;
     assert_true(closed_loop_checked(1.5, 1) >= 5);
     assert_true(closed_loop_checked(0.5, 5) >= 5);
     assert_true(closed_loop_checked(2.5, 3) >= 5);
+    assert_true(closed_loop_checked(2.5, 11) >= 5);
 }
 
 int main(void)

@@ -3,24 +3,29 @@
  * bound "oracle" (docs/MODEL.md section 16; the decision: mpc_plan.h).
  *
  * Every step the paper's law runs as it would on its own ("paper", with
- * its guards and memory): its speeds are the LAW option of the plans and
- * what a LAW choice applies.  A decision is taken every period_s, and at
- * once when the law commands an actuator that was no candidate of the last
- * decision.  The candidates are the actuators beyond guard_entry_km that
- * the law commands or focuses on or that mpc holds, downstream first, at
- * most max_actuators.  Between decisions each actuator applies its choice:
- * LAW the law's speed of the step, HOLD its speed until its time is over
- * or the estimate ahead of it is a jam (as in the rollouts), NONE V; an
- * actuator that is no candidate drives at V.
+ * its guards and memory), once per setting of the law (mpc_plan.h): its
+ * speeds are the LAW option of the plans and what a LAW choice applies, at
+ * the setting of the plan applied.  A decision is taken every period_s,
+ * and at once when the law at that setting starts or stops commanding an
+ * actuator beyond guard_entry_km; none while no actuator is a candidate
+ * (the law commands nobody: every actuator stays on it).  The candidates
+ * are the actuators beyond guard_entry_km that the law at some setting
+ * commands or focuses on or that mpc holds, downstream first, at most
+ * max_actuators.  Between decisions each actuator applies its choice: LAW
+ * the law's speed of the step, HOLD its speed until its time is over or
+ * the estimate ahead of it is a jam (as in the rollouts), NONE V.
  *
- * "mpc" scores on F futures sampled from the scenario's wave process with
- * its own generator (mpc_plan_rng_seed of the draw's seed), conditioned on
- * the waves it has seen (the tracked ids that are a wave of their own:
- * their head more than 0.5 km from every other tracked wave's); "oracle"
- * on one future, the draw's waves not yet entered.  Both start from the
- * observer's estimate and the tracked waves (the oracle knows the waves to
- * come, not the state), with the queue at x = 0 taken as empty and the
- * observer's inflow q0-bar.
+ * "mpc" scores on F futures sampled from the scenario's wave and inflow
+ * process with its own generator (mpc_plan_rng_seed of the draw's seed),
+ * conditioned on the waves it has seen (the tracked ids that are a wave of
+ * their own: their head more than 0.5 km from every other tracked wave's);
+ * "oracle" on one future, the draw's waves not yet entered, its inflow
+ * blocks and its actuators arriving.  Both start from the observer's
+ * estimate and the tracked waves, the queue at x = 0 taken as empty; the
+ * rollouts' waves are put where the plant has them: mpc follows each
+ * tracked head on the CTM's lattice and watches its life (follow_heads),
+ * the oracle takes the draw's heads and watches their life on the estimate
+ * where it is measured (mpc_true_waves, mpc_draw_heads_step).
  */
 #include <gsl/gsl_rng.h>
 #include <math.h>
@@ -43,20 +48,34 @@ struct mpc_exec {
     bool law_cmd;   /* the law commanded it at the last decision    */
 };
 
+/* A tracked wave's head as mpc follows it: on the lattice point k0 at step
+ * step0, and on since; alive while the plant's rule says so. */
+struct mpc_head {
+    int id;
+    long k0, step0;
+    bool alive;
+};
+
 struct mpc_state {
     const struct params *p;
     const struct draw *dr;
     bool oracle;
-    void *law; /* the paper's law's state */
+    int n_laws;                        /* the settings of the law (mpc_plan.h) */
+    struct params law_p[MPC_MAX_LAWS]; /* p with each setting              */
+    void *law[MPC_MAX_LAWS];           /* the paper's law's state, per setting */
+    double *u_law[MPC_MAX_LAWS];       /* [n] its speeds of the step, by view index */
+    int *focus_law[MPC_MAX_LAWS];      /* [n] */
+    int applied;                       /* the setting of the plan applied  */
     struct mpc_search search;
     gsl_rng *rng;
     struct mpc_future *fut; /* [F] */
-    double *u_law;          /* [n] the law's speeds of the step, by view index */
-    int *focus_law;         /* [n] */
     int n_mem;
     double last_decision_s;
     bool decided;
     int waves_seen, last_id;
+    int n_heads; /* mpc: the heads it follows (follow_heads) */
+    struct mpc_head heads[TRACKER_MAX];
+    bool gone[PARAMS_MAX_WAVES]; /* oracle: the draw's waves gone on the plant */
     double jam_rho;
     struct tracker true_tr; /* the oracle's: the tracked waves at the draw's heads */
     struct mpc_exec ex[];   /* [n_mem] by draw id */
@@ -67,13 +86,16 @@ static void mpc_close(void *state)
     struct mpc_state *st = state;
     if (!st)
         return;
-    controller_paper_ops.close(st->law);
+    for (int s = 0; s < MPC_MAX_LAWS; s++) {
+        if (st->law[s])
+            controller_paper_ops.close(st->law[s]);
+        free(st->u_law[s]);
+        free(st->focus_law[s]);
+    }
     mpc_search_close(&st->search);
     if (st->rng)
         gsl_rng_free(st->rng);
     free(st->fut);
-    free(st->u_law);
-    free(st->focus_law);
     free(st);
 }
 
@@ -85,6 +107,7 @@ struct mpc_params {
     double hold_kmh[3];
     double later_s[2];
     int max_actuators;
+    double law_u_min_kmh[MPC_MAX_LAWS - 1], law_sigma_b[MPC_MAX_LAWS - 1];
 };
 
 /* The decision's configuration from the block: a hold or a delay of 0 is
@@ -104,6 +127,32 @@ static void config_of(const struct mpc_params *q, bool oracle, struct mpc_config
         if (q->later_s[k] > 0.0)
             c->later_s[c->n_later++] = q->later_s[k];
     c->max_actuators = q->max_actuators;
+    c->laws[0] = (struct mpc_law){0.0, 0.0}; /* the scenario's */
+    c->n_laws = 1;
+    for (int k = 0; k < MPC_MAX_LAWS - 1; k++)
+        if (q->law_u_min_kmh[k] > 0.0 || q->law_sigma_b[k] > 0.0)
+            c->laws[c->n_laws++] = (struct mpc_law){q->law_u_min_kmh[k], q->law_sigma_b[k]};
+}
+
+/* The paper's law at each setting of cfg, opened on p with it; CAV_OK or
+ * an error with d filled (what was opened is closed by mpc_close). */
+static int open_laws(struct mpc_state *st, const struct params *p, const struct draw *dr,
+                     const struct mpc_config *cfg, int n, struct diag *d)
+{
+    st->n_laws = cfg->n_laws;
+    for (int s = 0; s < st->n_laws; s++) {
+        mpc_law_params(p, &cfg->laws[s], &st->law_p[s]);
+        int rc = controller_paper_ops.open(&controller_paper_ops, &st->law_p[s], NULL, dr,
+                                           &st->law[s], d);
+        if (rc != CAV_OK)
+            return rc;
+        st->u_law[s] = malloc((size_t)n * sizeof *st->u_law[s]);
+        st->focus_law[s] = malloc((size_t)n * sizeof *st->focus_law[s]);
+        if (!st->u_law[s] || !st->focus_law[s])
+            return diag_set(d, CAV_ENOMEM, NULL, 0, "controller",
+                            "out of memory for the controller");
+    }
+    return CAV_OK;
 }
 
 static int open_as(const struct params *p, const void *block, const struct draw *dr, bool oracle,
@@ -126,17 +175,14 @@ static int open_as(const struct params *p, const void *block, const struct draw 
     st->jam_rho = waves_jam_threshold(p, p->wave_rho_c_min);
     struct mpc_config cfg;
     config_of(block, oracle, &cfg);
-    int rc = controller_paper_ops.open(&controller_paper_ops, p, NULL, dr, &st->law, d);
+    int rc = open_laws(st, p, dr, &cfg, n, d);
     if (rc != CAV_OK) {
-        free(st);
+        mpc_close(st);
         return rc;
     }
     st->rng = gsl_rng_alloc(gsl_rng_mt19937);
     st->fut = malloc((size_t)cfg.futures * sizeof *st->fut);
-    st->u_law = malloc((size_t)n * sizeof *st->u_law);
-    st->focus_law = malloc((size_t)n * sizeof *st->focus_law);
-    if (!st->rng || !st->fut || !st->u_law || !st->focus_law ||
-        mpc_search_open(&st->search, p, &cfg) != CAV_OK) {
+    if (!st->rng || !st->fut || mpc_search_open(&st->search, p, &cfg) != CAV_OK) {
         mpc_close(st);
         return diag_set(d, CAV_ENOMEM, NULL, 0, "controller", "out of memory for the controller");
     }
@@ -180,14 +226,16 @@ static void count_new_waves(struct mpc_state *st, const struct tracker *tr)
 }
 
 /* Whether view CAV k is a candidate: an actuator beyond guard_entry_km
- * that the law commands or focuses on, or that mpc holds. */
+ * that the law at some setting commands or focuses on, or that mpc holds. */
 static bool is_candidate(const struct mpc_state *st, const struct controller_input *in, int k)
 {
     const struct plant_cav *c = &in->cavs[k];
     if (c->type != CAV_ACTUATOR || c->y_km < st->p->guard_entry_km)
         return false;
-    return st->u_law[k] < st->p->v_kmh || st->focus_law[k] != CONTROLLER_NO_FOCUS ||
-           st->ex[c->id].plan.mode == MPC_ACT_HOLD;
+    for (int s = 0; s < st->n_laws; s++)
+        if (st->u_law[s][k] < st->p->v_kmh || st->focus_law[s][k] != CONTROLLER_NO_FOCUS)
+            return true;
+    return st->ex[c->id].plan.mode == MPC_ACT_HOLD;
 }
 
 /* The actuators of this step (view indices into idx[], downstream first,
@@ -218,10 +266,96 @@ static bool decision_due(const struct mpc_state *st, const struct controller_inp
     for (int k = 0; k < in->n; k++) {
         const struct plant_cav *c = &in->cavs[k];
         if (c->type == CAV_ACTUATOR && c->y_km >= st->p->guard_entry_km &&
-            (st->u_law[k] < st->p->v_kmh) != st->ex[c->id].law_cmd)
+            (st->u_law[st->applied][k] < st->p->v_kmh) != st->ex[c->id].law_cmd)
             return true;
     }
     return false;
+}
+
+/*
+ * The heads mpc follows: a tracked wave's head, once its data head is
+ * inside (z < l), is put on the nearest point of the CTM's lattice l + k
+ * lambda_d T (the plant's waves enter at l and move lambda_d T a step,
+ * waves.c) and moved a step at a time, again from the data when the two
+ * part by more than a cell; it is alive until the plant's rule, applied
+ * every step on the estimate, finds its jam gone.  The tracker's head can
+ * lag a step behind, and its jam can outlive the wave by a few steps: the
+ * rollouts' waves are the wave's own (docs/MODEL.md section 16).
+ */
+static long lattice_index(const struct params *p, double z)
+{
+    return lround((z - p->road_km) / (params_lambda_d(p) * p->step_s / 3600.0));
+}
+
+static double head_now(const struct params *p, const struct mpc_head *h, long step)
+{
+    return mpc_lattice_head(p, h->k0 + (step - h->step0));
+}
+
+static void follow_heads(struct mpc_state *st, const struct controller_input *in)
+{
+    const struct params *p = st->p;
+    long step = lround(in->t_s / p->step_s);
+    struct mpc_head nh[TRACKER_MAX];
+    int n = 0;
+    for (int w = 0; w < in->tr->n && n < TRACKER_MAX; w++) {
+        const struct tracked_wave *tw = &in->tr->w[w];
+        if (!(tw->z_km < p->road_km - 1e-9))
+            continue;
+        int old = -1;
+        for (int k = 0; k < st->n_heads; k++)
+            if (st->heads[k].id == tw->id)
+                old = k;
+        struct mpc_head h = {tw->id, lattice_index(p, tw->z_km), step, true};
+        if (old >= 0 && fabs(head_now(p, &st->heads[old], step) - tw->z_km) <= p->cell_km)
+            h = st->heads[old];
+        if (h.alive)
+            h.alive =
+                mpc_wave_lives(p, in->rho_hat, in->measured, head_now(p, &h, step), tw->rho_c);
+        nh[n++] = h;
+    }
+    memcpy(st->heads, nh, (size_t)n * sizeof nh[0]);
+    st->n_heads = n;
+}
+
+/* in->tr with the heads mpc follows into out (z NAN: gone). */
+static void followed_waves(const struct mpc_state *st, const struct controller_input *in,
+                           struct tracker *out)
+{
+    const struct params *p = st->p;
+    long step = lround(in->t_s / p->step_s);
+    *out = *in->tr;
+    for (int w = 0; w < out->n; w++)
+        for (int k = 0; k < st->n_heads; k++)
+            if (st->heads[k].id == out->w[w].id) {
+                double z = st->heads[k].alive ? head_now(p, &st->heads[k], step) : NAN;
+                out->w[w].z_km = z;
+                out->w[w].head_cell = isnan(z) ? -1 : (int)floor(z / p->cell_km);
+            }
+}
+
+/* Every step: the heads each controller follows. */
+static void watch_heads(struct mpc_state *st, const struct controller_input *in)
+{
+    if (st->oracle)
+        mpc_draw_heads_step(st->p, st->dr, in->t_s, in->rho_hat, in->measured, st->gone);
+    else
+        follow_heads(st, in);
+}
+
+/* No decision: every actuator on the law at its setting (it commands none). */
+static void keep_law(struct mpc_state *st, const struct controller_input *in, const int *idx, int A)
+{
+    const struct params *p = st->p;
+    for (int k = 0; k < in->n; k++)
+        st->ex[in->cavs[k].id] = (struct mpc_exec){{MPC_ACT_FREE, p->v_kmh, INFINITY, MPC_ACT_FREE},
+                                                   false,
+                                                   st->u_law[st->applied][k] < p->v_kmh};
+    for (int a = 0; a < A; a++)
+        st->ex[in->cavs[idx[a]].id].plan =
+            (struct mpc_act_plan){MPC_ACT_LAW, p->v_kmh, INFINITY, MPC_ACT_LAW};
+    st->decided = true;
+    st->last_decision_s = in->t_s;
 }
 
 /* One decision: futures, the search, the plans into st->ex. */
@@ -230,27 +364,39 @@ static void decide(struct mpc_state *st, const struct controller_input *in)
     const struct params *p = st->p;
     int idx[MPC_MAX_ACTUATORS], F = st->search.cfg.futures;
     bool cand[MPC_MAX_ACTUATORS];
-    int A = actuators(st, in, idx, cand);
+    int A = actuators(st, in, idx, cand), n_cand = 0;
+    for (int a = 0; a < A; a++)
+        n_cand += cand[a];
     struct mpc_candidate act[MPC_MAX_ACTUATORS];
     struct mpc_act_plan choice[MPC_MAX_ACTUATORS];
     for (int a = 0; a < A; a++) {
         const struct plant_cav *c = &in->cavs[idx[a]];
-        act[a] = (struct mpc_candidate){c->y_km, c->v_kmh, st->u_law[idx[a]], cand[a]};
+        act[a] = (struct mpc_candidate){c->y_km, c->v_kmh, {0.0}, cand[a]};
+        for (int s = 0; s < st->n_laws; s++)
+            act[a].u_law_kmh[s] = st->u_law[s][idx[a]];
     }
     const struct tracker *truth = NULL;
+    if (n_cand == 0) { /* the law commands nobody: nothing to choose until it does */
+        keep_law(st, in, idx, A);
+        return;
+    }
     if (st->oracle) {
         mpc_true_future(p, st->dr, in->t_s, st->search.cfg.horizon_s, &st->fut[0]);
-        mpc_true_waves(p, st->dr, in->t_s, in->tr, &st->true_tr);
+        mpc_true_waves(p, st->dr, in->t_s, in->tr, st->gone, in->measured, &st->true_tr);
         truth = &st->true_tr;
     } else {
-        for (int f = 0; f < F && A > 0; f++)
+        for (int f = 0; f < F; f++)
             mpc_sample_future(st->rng, p, in->t_s, st->waves_seen, st->search.cfg.horizon_s,
                               &st->fut[f]);
+        followed_waves(st, in, &st->true_tr);
+        truth = &st->true_tr;
     }
     mpc_decide(&st->search, in->rho_hat, in->tr, truth, in->t_s, act, A, st->fut, F, choice);
-    for (int k = 0; k < in->n; k++)
-        st->ex[in->cavs[k].id] =
-            (struct mpc_exec){{MPC_ACT_FREE, p->v_kmh, INFINITY, MPC_ACT_FREE}, false, false};
+    st->applied = st->search.law_applied;
+    for (int k = 0; k < in->n; k++) /* law_cmd: what decision_due compares with */
+        st->ex[in->cavs[k].id] = (struct mpc_exec){{MPC_ACT_FREE, p->v_kmh, INFINITY, MPC_ACT_FREE},
+                                                   false,
+                                                   st->u_law[st->applied][k] < p->v_kmh};
     for (int a = 0; a < A; a++) {
         struct mpc_exec *e = &st->ex[in->cavs[idx[a]].id];
         e->plan = choice[a];
@@ -279,40 +425,62 @@ static double applied_speed(struct mpc_state *st, const struct controller_input 
         pl->until_s = INFINITY;
     }
     if (pl->mode == MPC_ACT_LAW)
-        return st->u_law[k];
+        return st->u_law[st->applied][k];
     return pl->mode == MPC_ACT_HOLD ? pl->u_kmh : p->v_kmh;
 }
 
 static int mpc_step(void *state, const struct controller_input *in, double *u_kmh, int *focus_wave)
 {
     struct mpc_state *st = state;
-    controller_paper_ops.step(st->law, in, st->u_law, st->focus_law);
+    for (int s = 0; s < st->n_laws; s++)
+        controller_paper_ops.step(st->law[s], in, st->u_law[s], st->focus_law[s]);
     count_new_waves(st, in->tr);
+    watch_heads(st, in);
     if (decision_due(st, in))
         decide(st, in);
     int commanded = 0;
     for (int k = 0; k < in->n; k++) {
         u_kmh[k] = applied_speed(st, in, k);
         bool below = u_kmh[k] < st->p->v_kmh;
-        focus_wave[k] = below ? st->focus_law[k] : CONTROLLER_NO_FOCUS;
+        focus_wave[k] = below ? st->focus_law[st->applied][k] : CONTROLLER_NO_FOCUS;
         commanded += below;
     }
     return commanded;
 }
 
-/* A hold speed must be below V (0: none). */
+/* A hold speed must be below V (0: none); a setting of the law, a u_min in
+ * (0, V] and a sigma_b in [0, sigma) (0: the scenario's). */
 static int mpc_check(const struct controller_ops *self, const struct params *p, const void *block,
                      struct diag *d)
 {
     (void)self;
     static const char *const hold_key[3] = {"mpc_hold1_kmh", "mpc_hold2_kmh", "mpc_hold3_kmh"};
+    static const char *const umin_key[3] = {"mpc_law1_u_min_kmh", "mpc_law2_u_min_kmh",
+                                            "mpc_law3_u_min_kmh"};
+    static const char *const sb_key[3] = {"mpc_law1_sigma_b", "mpc_law2_sigma_b",
+                                          "mpc_law3_sigma_b"};
     const struct mpc_params *q = block;
-    for (int k = 0; k < 3; k++)
+    for (int k = 0; k < 3; k++) {
         if (!(q->hold_kmh[k] < p->v_kmh))
             return diag_set(d, CAV_EINVAL, NULL, 0, hold_key[k],
                             "%s (%g) must be below V (%g km/h; 0: no such hold)", hold_key[k],
                             q->hold_kmh[k], p->v_kmh);
+        if (!(q->law_u_min_kmh[k] <= p->v_kmh))
+            return diag_set(d, CAV_EINVAL, NULL, 0, umin_key[k],
+                            "%s (%g) must be at most V (%g km/h; 0: the scenario's u_min)",
+                            umin_key[k], q->law_u_min_kmh[k], p->v_kmh);
+        if (!(q->law_sigma_b[k] < p->sigma))
+            return diag_set(d, CAV_EINVAL, NULL, 0, sb_key[k],
+                            "%s (%g) must be below sigma (%g veh/km; 0: the scenario's sigma_b)",
+                            sb_key[k], q->law_sigma_b[k], p->sigma);
+    }
     return CAV_OK;
+}
+
+long mpc_controller_decisions(const void *state)
+{
+    const struct mpc_state *st = state;
+    return st ? st->search.decisions : 0;
 }
 
 #define MPC_D(field) CONTROLLER_KEY_DOUBLE, offsetof(struct mpc_params, field)
@@ -342,6 +510,18 @@ static const struct controller_key mpc_keys[] = {
      "mpc: delay 2 of later/wait, s (0: none)"},
     {"max_actuators", "mpc_max_actuators", MPC_I(max_actuators), 2, 1, 8, 0, "",
      "mpc: candidate actuators per decision"},
+    {"law1_u_min_kmh", "mpc_law1_u_min_kmh", MPC_D(law_u_min_kmh[0]), 20.0, 0, INFINITY, 0, "km/h",
+     "mpc: the law's setting 1: its u_min, km/h (0: the scenario's)"},
+    {"law1_sigma_b", "mpc_law1_sigma_b", MPC_D(law_sigma_b[0]), 0.0, 0, INFINITY, 0, "veh/km",
+     "mpc: the law's setting 1: the sigma_b of its eq. (um) (0: the scenario's)"},
+    {"law2_u_min_kmh", "mpc_law2_u_min_kmh", MPC_D(law_u_min_kmh[1]), 0.0, 0, INFINITY, 0, "km/h",
+     "mpc: the law's setting 2: its u_min, km/h (0: the scenario's; both 0: none)"},
+    {"law2_sigma_b", "mpc_law2_sigma_b", MPC_D(law_sigma_b[1]), 0.0, 0, INFINITY, 0, "veh/km",
+     "mpc: the law's setting 2: the sigma_b of its eq. (um) (0: the scenario's)"},
+    {"law3_u_min_kmh", "mpc_law3_u_min_kmh", MPC_D(law_u_min_kmh[2]), 0.0, 0, INFINITY, 0, "km/h",
+     "mpc: the law's setting 3: its u_min, km/h (0: the scenario's; both 0: none)"},
+    {"law3_sigma_b", "mpc_law3_sigma_b", MPC_D(law_sigma_b[2]), 0.0, 0, INFINITY, 0, "veh/km",
+     "mpc: the law's setting 3: the sigma_b of its eq. (um) (0: the scenario's)"},
 };
 
 const struct controller_ops controller_mpc_ops = {

@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "plant/waves.h"
 #include "util/numeric.h"
 
 /* A plan "beats" nobody by more than rounding: d < -MPC_TIE_VEH_H. */
@@ -183,6 +184,14 @@ void mpc_true_future(const struct params *p, const struct draw *dr, double t_s, 
     inflow_blocks(p, t_s, horizon_s, &out->inflow, draw_block, (void *)dr);
 }
 
+double mpc_lattice_head(const struct params *p, long k)
+{
+    double step_km = params_lambda_d(p) * p->step_s / 3600.0, z = p->road_km;
+    for (long j = 0; j < k; j++) /* as waves.c moves it: the same rounding */
+        z += step_km;
+    return z;
+}
+
 /* The head of draw wave w at t_s as the CTM plant moves it (waves.c: it
  * enters at the first step at or after start + spill, then moves lambda_d
  * T a step); NAN before it enters. */
@@ -197,11 +206,50 @@ static double kinematic_head(const struct params *p, const struct draw_wave *w, 
         enter++;
     if (step < enter)
         return NAN;
-    return p->road_km + (double)(step - enter) * params_lambda_d(p) * p->step_s / 3600.0;
+    return mpc_lattice_head(p, step - enter);
+}
+
+/* Whether the estimate at cell i is a measurement (measured NULL: all are). */
+static bool seen(const struct params *p, const bool *measured, int i)
+{
+    return !measured || (i >= 0 && i < p->n_cells && measured[i]) || i >= p->n_cells;
+}
+
+bool mpc_wave_lives(const struct params *p, const double *rho, const bool *measured, double z_km,
+                    double rho_c)
+{
+    if (!(z_km >= 0.0))
+        return false; /* it has left upstream */
+    int head = floor_to_int(z_km / p->cell_km);
+    if (head >= p->n_cells || !(seen(p, measured, head - 1) && seen(p, measured, head)))
+        return true; /* not inside yet, or its jam not measured: no reading */
+    return waves_find_tail(rho, p->n_cells, waves_jam_threshold(p, rho_c), head) < head;
+}
+
+void mpc_draw_heads_step(const struct params *p, const struct draw *dr, double t_s,
+                         const double *rho_hat, const bool *measured, bool *gone)
+{
+    for (int j = 0; j < dr->n_waves && j < PARAMS_MAX_WAVES; j++) {
+        double z = kinematic_head(p, &dr->wave[j], t_s);
+        if (!gone[j] && !isnan(z) && z < p->road_km)
+            gone[j] = !mpc_wave_lives(p, rho_hat, measured, z, dr->wave[j].rho_c);
+    }
+}
+
+/* Draw wave j as it is at t_s into tw (its head, rho_c and rho_d; z NAN if
+ * gone). */
+static void true_wave(const struct params *p, const struct draw *dr, int j, double t_s,
+                      const bool *gone, struct tracked_wave *tw)
+{
+    tw->z_km = gone && gone[j] ? NAN : kinematic_head(p, &dr->wave[j], t_s);
+    tw->head_cell = isnan(tw->z_km) ? -1 : (int)floor(tw->z_km / p->cell_km);
+    tw->rho_c = dr->wave[j].rho_c;
+    tw->rho_d = params_rho_discharge(p, tw->rho_c);
 }
 
 void mpc_true_waves(const struct params *p, const struct draw *dr, double t_s,
-                    const struct tracker *tr, struct tracker *out)
+                    const struct tracker *tr, const bool *gone, const bool *measured,
+                    struct tracker *out)
 {
     *out = *tr;
     bool used[PARAMS_MAX_WAVES] = {false};
@@ -219,10 +267,17 @@ void mpc_true_waves(const struct params *p, const struct draw *dr, double t_s,
         if (best < 0)
             continue;
         used[best] = true;
-        tw->z_km = kinematic_head(p, &dr->wave[best], t_s);
-        tw->head_cell = (int)floor(tw->z_km / p->cell_km);
-        tw->rho_c = dr->wave[best].rho_c;
-        tw->rho_d = params_rho_discharge(p, tw->rho_c);
+        true_wave(p, dr, best, t_s, gone, tw);
+    }
+    for (int j = 0; j < dr->n_waves && j < PARAMS_MAX_WAVES && out->n < TRACKER_MAX; j++) {
+        double z = kinematic_head(p, &dr->wave[j], t_s);
+        if (used[j] || (gone && gone[j]) || !(z >= 0.0 && z < p->road_km) ||
+            !seen(p, measured, floor_to_int(z / p->cell_km)))
+            continue; /* an untracked wave inside where it is measured (in a jam with another) */
+        struct tracked_wave *tw = &out->w[out->n++];
+        *tw = (struct tracked_wave){-1, 0, 0, 0.0, 0.0, 0.0, params_lambda_d(p), false};
+        true_wave(p, dr, j, t_s, gone, tw);
+        tw->tail_cell = tw->head_cell;
     }
 }
 
@@ -236,11 +291,13 @@ int mpc_search_open(struct mpc_search *s, const struct params *p, const struct m
     int R = MPC_MAX_OPTIONS * F;
     if (mpc_rollouts_open(&s->ro, p, R, MPC_MAX_ACTUATORS) != CAV_OK)
         return CAV_ENOMEM;
+    mpc_rollouts_laws(&s->ro, cfg->n_laws, cfg->laws);
     s->none_score = malloc((size_t)F * sizeof(double));
+    s->cur_score = malloc((size_t)F * sizeof(double));
     s->score = malloc((size_t)R * sizeof(double));
     s->diff = malloc((size_t)F * sizeof(double));
     s->sorted = malloc((size_t)F * sizeof(double));
-    if (!s->none_score || !s->score || !s->diff || !s->sorted) {
+    if (!s->none_score || !s->cur_score || !s->score || !s->diff || !s->sorted) {
         mpc_search_close(s);
         return CAV_ENOMEM;
     }
@@ -251,25 +308,26 @@ void mpc_search_close(struct mpc_search *s)
 {
     mpc_rollouts_close(&s->ro);
     free(s->none_score);
+    free(s->cur_score);
     free(s->score);
     free(s->diff);
     free(s->sorted);
     memset(s, 0, sizeof *s);
 }
 
-/* The options of one candidate into opt[]; their count. */
+/* The options of one candidate into opt[] (LAW: the setting law's); their
+ * count.  opt[1] is LAW. */
 static int options_of(const struct mpc_config *c, const struct params *p,
-                      const struct mpc_candidate *cand, struct mpc_act_plan *opt)
+                      const struct mpc_candidate *cand, int law, struct mpc_act_plan *opt)
 {
-    const double V = p->v_kmh;
+    const double V = p->v_kmh, u_law = cand->u_law_kmh[law];
     int K = 0;
     opt[K++] = (struct mpc_act_plan){MPC_ACT_FREE, V, INFINITY, MPC_ACT_FREE};
     opt[K++] = (struct mpc_act_plan){MPC_ACT_LAW, V, INFINITY, MPC_ACT_LAW};
     for (int k = 0; k < c->n_hold; k++)
         opt[K++] = (struct mpc_act_plan){MPC_ACT_HOLD, c->hold_kmh[k], INFINITY, MPC_ACT_LAW};
-    for (int j = 0; cand->u_law_kmh < V && j < c->n_later; j++)
-        opt[K++] =
-            (struct mpc_act_plan){MPC_ACT_HOLD, cand->u_law_kmh, c->later_s[j], MPC_ACT_FREE};
+    for (int j = 0; u_law < V && j < c->n_later; j++)
+        opt[K++] = (struct mpc_act_plan){MPC_ACT_HOLD, u_law, c->later_s[j], MPC_ACT_FREE};
     for (int j = 0; j < c->n_later; j++)
         opt[K++] = (struct mpc_act_plan){MPC_ACT_FREE, V, c->later_s[j], MPC_ACT_LAW};
     return K;
@@ -296,7 +354,7 @@ static double mean_of(const double *x, int n)
     return n > 0 ? sum_of(x, n) / n : 0.0;
 }
 
-/* What a decision carries from one candidate's batch to the next. */
+/* What a decision carries from one batch to the next. */
 struct decision {
     const double *rho_hat;
     const struct tracker *tr, *truth;
@@ -305,8 +363,10 @@ struct decision {
     int A;
     const struct mpc_future *fut;
     int F;
+    int law;                                     /* the setting of the law in cur */
     struct mpc_act_plan cur[MPC_MAX_ACTUATORS];  /* the coordinate descent's plan */
     struct mpc_act_plan best[MPC_MAX_ACTUATORS]; /* the best allowed plan so far  */
+    int best_law;
     double best_mean;
     bool arrivals_law; /* the actuators to come follow the law (not in nobody) */
 };
@@ -314,10 +374,11 @@ struct decision {
 static const struct mpc_act_plan law_plan = {MPC_ACT_LAW, 0.0, INFINITY, MPC_ACT_LAW};
 static const struct mpc_act_plan nobody_plan = {MPC_ACT_FREE, 0.0, INFINITY, MPC_ACT_FREE};
 
-/* The batch of actuator a's K options, the others at dc->cur (a < 0: the
- * single plan dc->cur): K x F rollouts. */
+/* The batch of K plans, F rollouts each: actuator a on opt[k], the others
+ * at dc->cur (a < 0: every one at dc->cur), the law at setting law_k[k]
+ * (law_k NULL: dc->law for all). */
 static void run_batch(struct mpc_search *s, struct decision *dc, int a,
-                      const struct mpc_act_plan *opt, int K)
+                      const struct mpc_act_plan *opt, int K, const int *law_k)
 {
     struct mpc_rollouts *ro = &s->ro;
     int F = dc->F, n_arr = 0;
@@ -332,6 +393,7 @@ static void run_batch(struct mpc_search *s, struct decision *dc, int a,
         for (int f = 0; f < F; f++) {
             int r = k * F + f;
             mpc_rollouts_inflow(ro, r, &dc->fut[f].inflow);
+            mpc_rollouts_law(ro, r, law_k ? law_k[k] : dc->law);
             for (int b = 0; b < dc->A; b++)
                 mpc_rollouts_plan(ro, r, b, dc->act[b].y_km, dc->act[b].v_kmh,
                                   b == a ? &opt[k] : &dc->cur[b]);
@@ -344,35 +406,72 @@ static void run_batch(struct mpc_search *s, struct decision *dc, int a,
     take_scores(s, K * F);
 }
 
-/* Candidate a's turn: score its options, keep the best allowed plan, move
- * cur[a] to the option of least mean score.  Every plan but nobody
- * commands someone (the law's actuators), so each is checked. */
-static void actuator_turn(struct mpc_search *s, struct decision *dc, int a)
+/* Whether the plan scored sc[0..F-1] is allowed and better than the best so far. */
+static bool better_allowed(struct mpc_search *s, const struct decision *dc, const double *sc)
 {
-    const struct params *p = s->ro.p;
-    struct mpc_act_plan opt[MPC_MAX_OPTIONS];
-    int K = options_of(&s->cfg, p, &dc->act[a], opt), F = dc->F;
-    run_batch(s, dc, a, opt, K);
+    if (!(mean_of(sc, dc->F) < dc->best_mean))
+        return false;
+    for (int f = 0; f < dc->F; f++)
+        s->diff[f] = sc[f] - s->none_score[f];
+    return mpc_harm_ok(s->diff, dc->F, s->cfg.harm_rule, s->cfg.harm_level, s->sorted);
+}
+
+/* Every actuator on the law at each setting (one batch); cur's setting
+ * becomes the one of least mean score, its scores s->cur_score. */
+static void laws_turn(struct mpc_search *s, struct decision *dc)
+{
+    int K = s->ro.n_laws, F = dc->F, law_k[MPC_MAX_LAWS];
+    for (int k = 0; k < K; k++)
+        law_k[k] = k;
+    run_batch(s, dc, -1, NULL, K, law_k);
     int argmin = 0;
     double min_mean = INFINITY;
     for (int k = 0; k < K; k++) {
         const double *sc = s->score + (ptrdiff_t)k * F;
         double mean = mean_of(sc, F);
-        if (opt[k].mode == MPC_ACT_LAW && isnan(s->law_mean))
-            s->law_mean = mean; /* the first turn: every candidate on the law */
+        if (k == 0)
+            s->law_mean = mean; /* every actuator on the scenario's law */
         if (mean < min_mean)
             min_mean = mean, argmin = k;
-        if (!(mean < dc->best_mean))
-            continue;
-        for (int f = 0; f < F; f++)
-            s->diff[f] = sc[f] - s->none_score[f];
-        if (!mpc_harm_ok(s->diff, F, s->cfg.harm_rule, s->cfg.harm_level, s->sorted))
+        if (!better_allowed(s, dc, sc))
             continue;
         dc->best_mean = mean;
+        dc->best_law = k;
+        for (int b = 0; b < dc->A; b++)
+            dc->best[b] = dc->cur[b];
+    }
+    dc->law = argmin;
+    memcpy(s->cur_score, s->score + (ptrdiff_t)argmin * F, (size_t)F * sizeof(double));
+}
+
+/* Candidate a's turn: score its options but LAW (that is cur, scored
+ * already: s->cur_score), keep the best allowed plan, move cur[a] to the
+ * option of least mean score. */
+static void actuator_turn(struct mpc_search *s, struct decision *dc, int a)
+{
+    const struct params *p = s->ro.p;
+    struct mpc_act_plan opt[MPC_MAX_OPTIONS];
+    int K = options_of(&s->cfg, p, &dc->act[a], dc->law, opt), F = dc->F;
+    opt[1] = opt[--K]; /* LAW out: the last option in its place */
+    run_batch(s, dc, a, opt, K, NULL);
+    int argmin = -1;
+    double min_mean = mean_of(s->cur_score, F);
+    for (int k = 0; k < K; k++) {
+        const double *sc = s->score + (ptrdiff_t)k * F;
+        double mean = mean_of(sc, F);
+        if (mean < min_mean)
+            min_mean = mean, argmin = k;
+        if (!better_allowed(s, dc, sc))
+            continue;
+        dc->best_mean = mean;
+        dc->best_law = dc->law;
         for (int b = 0; b < dc->A; b++)
             dc->best[b] = b == a ? opt[k] : dc->cur[b];
     }
-    dc->cur[a] = opt[argmin];
+    if (argmin >= 0) {
+        dc->cur[a] = opt[argmin];
+        memcpy(s->cur_score, s->score + (ptrdiff_t)argmin * F, (size_t)F * sizeof(double));
+    }
 }
 
 double mpc_decide(struct mpc_search *s, const double *rho_hat, const struct tracker *tr,
@@ -388,41 +487,32 @@ double mpc_decide(struct mpc_search *s, const double *rho_hat, const struct trac
         F = s->cfg.futures;
     for (int a = 0; a < A; a++)
         choice[a] = nobody;
+    s->none_mean = s->law_mean = s->best_mean = NAN;
+    s->law_applied = 0;
+    s->decisions++;
     if (F < 1 || A < 1)
         return 0.0; /* nobody to command, or nothing to score on */
-    struct decision dc = {rho_hat, tr, truth, t_s, act, A, fut, F, {{0}}, {{0}}, 0.0, false};
+    struct decision dc = {rho_hat, tr, truth, t_s, act, A, fut, F, 0, {{0}}, {{0}}, 0, 0.0, false};
     for (int a = 0; a < A; a++)
         dc.cur[a] = nobody;
-    run_batch(s, &dc, -1, NULL, 1); /* nobody commanded, per future */
+    run_batch(s, &dc, -1, NULL, 1, NULL); /* nobody commanded, per future */
     for (int f = 0; f < F; f++)
         s->none_score[f] = s->score[f];
-    dc.best_mean = mean_of(s->none_score, F);
-    double none_mean = dc.best_mean;
-    s->none_mean = none_mean;
-    s->law_mean = NAN;
+    dc.best_mean = s->none_mean = mean_of(s->none_score, F);
     for (int a = 0; a < A; a++) {
         dc.best[a] = nobody;
         dc.cur[a] = law;
     }
     dc.arrivals_law = true;
-    int turns = 0;
-    for (int a = 0; a < A && turns < s->cfg.max_actuators; a++)
+    laws_turn(s, &dc);
+    for (int a = 0, turns = 0; a < A && turns < s->cfg.max_actuators; a++)
         if (act[a].candidate) {
             actuator_turn(s, &dc, a);
             turns++;
         }
-    if (turns == 0) { /* no candidate: the law alone, if it passes */
-        run_batch(s, &dc, -1, NULL, 1);
-        s->law_mean = mean_of(s->score, F);
-        for (int f = 0; f < F; f++)
-            s->diff[f] = s->score[f] - s->none_score[f];
-        if (mean_of(s->score, F) < dc.best_mean &&
-            mpc_harm_ok(s->diff, F, s->cfg.harm_rule, s->cfg.harm_level, s->sorted))
-            for (int a = 0; a < A; a++)
-                dc.best[a] = law;
-    }
     for (int a = 0; a < A; a++)
         choice[a] = dc.best[a];
     s->best_mean = dc.best_mean;
-    return none_mean - dc.best_mean;
+    s->law_applied = dc.best_law;
+    return s->none_mean - dc.best_mean;
 }

@@ -20,9 +20,11 @@
  * arrive within the horizon and its inflow blocks.
  *
  * Plans.  Every actuator on the road is in the rollouts; those of the law
- * run the paper's law inside each rollout (mpc_rollout.h).  For each of
- * the candidate actuators (downstream first, at most max_actuators) an
- * option:
+ * run the paper's law inside each rollout (mpc_rollout.h), at one of the
+ * law's settings (config.laws: laws[0] the scenario's, the others another
+ * u_min or another sigma_b in eq. um, for every actuator on the law).
+ * For each of the candidate actuators (downstream first, at most
+ * max_actuators) an option:
  *   NONE    released now, for the whole horizon;
  *   LAW     the paper's law;
  *   HOLD k  hold_kmh[k] until it meets a jam, then the law;
@@ -30,12 +32,15 @@
  *           released (it is the law's release, delayed);
  *   WAIT j  released for later_s[j], then the law (control, delayed).
  * The other actuators follow the law.  "Nobody" is every actuator released
- * for the whole horizon.  The family grows with actuators one actuator at
- * a time (coordinate descent): starting from every candidate on LAW, each
- * candidate in turn, downstream first, gets the option of least mean score
- * with the others at their current choice, all options scored on all
- * futures at once (one batch of K x F rollouts, K options).  A decision
- * costs one batch for "nobody" (F rollouts) and one per candidate.
+ * for the whole horizon.  A decision first scores every actuator on the
+ * law at each setting (one batch of n_laws x F rollouts) and takes the
+ * setting of least mean score; then the family grows one actuator at a
+ * time (coordinate descent): each candidate in turn, downstream first,
+ * gets the option of least mean score with the others at their current
+ * choice, all its options but LAW (which is the current plan, scored
+ * already) on all futures at once (one batch of (K - 1) x F rollouts).  A
+ * decision costs one batch for "nobody" (F rollouts), one for the
+ * settings and one per candidate.
  *
  * The harm rule ("does no harm by construction").  Each future f gives the
  * paired difference d_f = S(plan, f) - S(nobody, f) of the scores (TTS over
@@ -82,6 +87,8 @@ struct mpc_config {
     int n_later;
     double later_s[MPC_MAX_LATER];
     int max_actuators; /* candidates per decision, downstream first (<= 8)      */
+    int n_laws;        /* settings of the law tried (laws[0]: the scenario's; 0 or 1: only it) */
+    struct mpc_law laws[MPC_MAX_LAWS];
 };
 
 /* Whether the plan with paired differences d[0..F-1] is allowed (see
@@ -121,16 +128,42 @@ void mpc_true_future(const struct params *p, const struct draw *dr, double t_s, 
  * over the whole steps since the step t_in it entered at, within
  * MPC_MATCH_KM of the tracked head; each draw wave matched once) given
  * that wave's head and rho_c: the tracker's head may lag the plant's by a
- * step, and a jam's life turns on which cell its head is in (waves.c). */
+ * step, and a jam's life turns on which cell its head is in (waves.c).
+ * A tracked wave matched to a draw wave that gone[] (NULL: none) says is
+ * gone gets z_km = NAN: the tracker still sees its jam, the plant no
+ * longer holds it.  A draw wave inside, not gone and matched to no tracked
+ * wave (two waves in one jam, which the tracker takes for one), with its
+ * head cell measured (measured NULL: every cell), is added after tr's,
+ * id -1. */
 #define MPC_MATCH_KM 0.3
+
+/* Whether a wave inside with its head at z_km and jam density rho_c lives
+ * on the densities rho[n_cells] it has reached (the plant's rule, waves.c:
+ * some cell behind its head cell above the jam threshold, and z >= 0);
+ * true where its head cell or the one behind is not measured
+ * (measured[n_cells]; NULL: every cell is): no reading there. */
+bool mpc_wave_lives(const struct params *p, const double *rho, const bool *measured, double z_km,
+                    double rho_c);
+
+/* The oracle's watch on the draw's waves, every step at t_s on the
+ * estimate: gone[j] (kept by the caller, false at the start) becomes true
+ * once draw wave j, inside at its kinematic head, no longer lives there
+ * (mpc_wave_lives). */
+void mpc_draw_heads_step(const struct params *p, const struct draw *dr, double t_s,
+                         const double *rho_hat, const bool *measured, bool *gone);
+/* l + k lambda_d T, as the CTM plant's waves reach it k steps after they
+ * entered (the steps added one at a time, as waves.c does: a head on a
+ * cell's boundary is in the same cell as the plant's). */
+double mpc_lattice_head(const struct params *p, long k);
 void mpc_true_waves(const struct params *p, const struct draw *dr, double t_s,
-                    const struct tracker *tr, struct tracker *out);
+                    const struct tracker *tr, const bool *gone, const bool *measured,
+                    struct tracker *out);
 
 /* An actuator on the road at a decision (downstream first). */
 struct mpc_candidate {
     double y_km, v_kmh;
-    double u_law_kmh; /* the law's command this step (>= V: none)   */
-    bool candidate;   /* its options are tried; else it follows LAW */
+    double u_law_kmh[MPC_MAX_LAWS]; /* each setting's law's command this step (>= V: none) */
+    bool candidate;                 /* its options are tried; else it follows LAW */
 };
 
 /* The search's memory, allocated once (mpc_search_open). */
@@ -138,6 +171,7 @@ struct mpc_search {
     struct mpc_config cfg;
     struct mpc_rollouts ro;
     double *none_score; /* [F] nobody commanded, per future     */
+    double *cur_score;  /* [F] the coordinate descent's current plan */
     double *score;      /* [K F] this batch's                    */
     double *diff;       /* [F] scratch                           */
     double *sorted;     /* [F] scratch                           */
@@ -146,6 +180,8 @@ struct mpc_search {
     /* the last decision's mean scores, veh h: nobody, every actuator on
        the law (NAN when not scored), the plan applied */
     double none_mean, law_mean, best_mean;
+    int law_applied; /* the setting of the law in the plan applied */
+    long decisions;  /* mpc_decide calls since open              */
 };
 
 int mpc_search_open(struct mpc_search *s, const struct params *p, const struct mpc_config *cfg);
@@ -164,5 +200,10 @@ void mpc_search_close(struct mpc_search *s);
 double mpc_decide(struct mpc_search *s, const double *rho_hat, const struct tracker *tr,
                   const struct tracker *truth, double t_s, const struct mpc_candidate *act, int A,
                   const struct mpc_future *fut, int F, struct mpc_act_plan *choice);
+
+/* The searches a state of the controller "mpc" or "oracle"
+ * (controller_mpc.c) has run since its open: its decisions, not counting
+ * the steps where no actuator was a candidate. */
+long mpc_controller_decisions(const void *state);
 
 #endif

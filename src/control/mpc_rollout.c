@@ -41,6 +41,9 @@ int mpc_rollouts_open(struct mpc_rollouts *ro, const struct params *p, int R_max
     ro->enter_s = malloc(ar * sizeof(double));
     ro->enter_count = malloc(ar * sizeof(double));
     ro->arrived = malloc(R * sizeof(double));
+    ro->a_lo = malloc(R * sizeof(int));
+    ro->a_hi = malloc(R * sizeof(int));
+    ro->cell = malloc(ar * sizeof(int));
     ro->entered = malloc(R * sizeof(double));
     ro->u_kmh = malloc(ar * sizeof(double));
     ro->plan = malloc(ar * sizeof *ro->plan);
@@ -52,6 +55,8 @@ int mpc_rollouts_open(struct mpc_rollouts *ro, const struct params *p, int R_max
     ro->law_u = malloc((size_t)ro->A_max * sizeof(double));
     ro->law_focus = malloc((size_t)ro->A_max * sizeof(int));
     ro->law_tr = malloc(sizeof *ro->law_tr);
+    ro->law_p = malloc(MPC_MAX_LAWS * sizeof *ro->law_p);
+    ro->law_set = calloc(R, sizeof *ro->law_set);
     if (!ro->b.rho || !ro->b.u_free || !ro->b.speed || !ro->b.flow || !ro->b.queue || !ro->supply ||
         !ro->demand || !ro->inflow || !ro->veh || !ro->tts || !ro->terminal || !ro->ws ||
         !ro->law_rho_c || !ro->y_km || !ro->v_kmh || !ro->enter_s || !ro->enter_count ||
@@ -61,7 +66,30 @@ int mpc_rollouts_open(struct mpc_rollouts *ro, const struct params *p, int R_max
         mpc_rollouts_close(ro);
         return CAV_ENOMEM;
     }
+    mpc_rollouts_laws(ro, 1, NULL);
     return CAV_OK;
+}
+
+void mpc_law_params(const struct params *p, const struct mpc_law *law, struct params *out)
+{
+    *out = *p;
+    if (law->u_min_kmh > 0.0)
+        out->u_min_kmh = law->u_min_kmh;
+    if (law->sigma_b > 0.0)
+        out->sigma_b = law->sigma_b;
+}
+
+void mpc_rollouts_laws(struct mpc_rollouts *ro, int n, const struct mpc_law *laws)
+{
+    ro->n_laws = n < 1 ? 1 : (n > MPC_MAX_LAWS ? MPC_MAX_LAWS : n);
+    ro->law_p[0] = *ro->p;
+    for (int s = 1; s < ro->n_laws; s++)
+        mpc_law_params(ro->p, &laws[s], &ro->law_p[s]);
+}
+
+void mpc_rollouts_law(struct mpc_rollouts *ro, int r, int s)
+{
+    ro->law_set[r] = s >= 0 && s < ro->n_laws ? s : 0;
 }
 
 void mpc_rollouts_close(struct mpc_rollouts *ro)
@@ -84,6 +112,9 @@ void mpc_rollouts_close(struct mpc_rollouts *ro)
     free(ro->enter_s);
     free(ro->enter_count);
     free(ro->arrived);
+    free(ro->a_lo);
+    free(ro->a_hi);
+    free(ro->cell);
     free(ro->entered);
     free(ro->u_kmh);
     free(ro->plan);
@@ -95,6 +126,8 @@ void mpc_rollouts_close(struct mpc_rollouts *ro)
     free(ro->law_u);
     free(ro->law_focus);
     free(ro->law_tr);
+    free(ro->law_p);
+    free(ro->law_set);
     memset(ro, 0, sizeof *ro);
 }
 
@@ -106,17 +139,33 @@ static double fd_speed(const struct params *p, double rho)
     return min_of(p->v_kmh, p->w_kmh * (p->p_jam - rho) / rho);
 }
 
-/* The tracked waves of tr as waves inside, into ws. */
+/* The plant's rule for a wave's life (waves.c) on the densities rho[i *
+ * stride] it starts from: a wave inside with no cell behind its head cell
+ * above the jam threshold of its rho_c is gone. */
+static void drop_dissolved(struct wave_truth *w, const struct params *p, const double *rho,
+                           int stride)
+{
+    if (w->phase != WAVE_INSIDE || w->head_cell >= p->n_cells)
+        return;
+    w->tail_cell = waves_find_tail_column(rho, stride, p->n_cells, waves_jam_threshold(p, w->rho_c),
+                                          w->head_cell);
+    if (w->tail_cell >= w->head_cell)
+        w->phase = WAVE_GONE;
+}
+
+/* The tracked waves of tr as waves inside, into ws (each one in tr's
+ * slot: a wave the plant's rule finds gone is kept there, gone). */
 static void tracked_waves(struct wave_set *ws, const struct params *p, const struct tracker *tr,
-                          double t0_s)
+                          const double *rho_hat, double t0_s)
 {
     ws->n = 0;
     ws->head_step_km = params_lambda_d(p) * p->step_s / 3600.0;
     for (int k = 0; tr && k < tr->n && ws->n < PARAMS_MAX_WAVES; k++) {
         const struct tracked_wave *tw = &tr->w[k];
-        ws->w[ws->n++] =
+        ws->w[ws->n] =
             (struct wave_truth){WAVE_INSIDE, t0_s,          t0_s,          tw->rho_c, tw->rho_d,
                                 tw->z_km,    tw->tail_cell, tw->head_cell, -1.0,      false};
+        drop_dissolved(&ws->w[ws->n++], p, rho_hat, 1);
     }
 }
 
@@ -142,9 +191,10 @@ void mpc_rollouts_begin(struct mpc_rollouts *ro, int R, int A, const double *rho
         ro->b.queue[r] = ro->arrived[r] = queue_veh;
         ro->entered[r] = 0.0;
         ro->tts[r] = ro->terminal[r] = 0.0;
+        ro->law_set[r] = 0;
         ro->inflow[r] = NULL;
     }
-    tracked_waves(&ro->ws[0], p, tr, t0_s);
+    tracked_waves(&ro->ws[0], p, tr, rho_hat, t0_s);
     for (int w = 0; w < PARAMS_MAX_WAVES; w++)
         ro->law_rho_c[w] = w < ro->ws[0].n ? ro->ws[0].w[w].rho_c : NAN;
     for (int r = 1; r < R; r++) {
@@ -184,14 +234,31 @@ void mpc_rollouts_add_wave(struct mpc_rollouts *ro, int r, double start_s, doubl
 void mpc_rollouts_true_heads(struct mpc_rollouts *ro, const struct tracker *truth)
 {
     const struct params *p = ro->p;
-    for (int r = 0; r < ro->R; r++)
-        for (int k = 0; truth && k < truth->n && k < ro->ws[r].n; k++) {
-            struct wave_truth *w = &ro->ws[r].w[k];
+    for (int r = 0; r < ro->R && truth; r++) {
+        struct wave_set *ws = &ro->ws[r];
+        int tracked = ws->n;
+        for (int k = 0; k < truth->n; k++) {
+            if (k >= tracked && ws->n >= PARAMS_MAX_WAVES)
+                break;
+            struct wave_truth *w = &ws->w[k < tracked ? k : ws->n];
+            if (k >= tracked) { /* a wave the tracker does not see apart */
+                ro->law_rho_c[(ptrdiff_t)r * PARAMS_MAX_WAVES + ws->n++] = NAN;
+                w->start_s = w->enter_s = ro->t0_s;
+                w->end_s = -1.0;
+                w->dissipated = false;
+            }
+            w->phase = WAVE_INSIDE; /* its life by its true head (tracked_waves used tr's) */
+            if (isnan(truth->w[k].z_km)) {
+                w->phase = WAVE_GONE; /* gone on the plant, still tracked */
+                continue;
+            }
             w->z_km = truth->w[k].z_km;
             w->head_cell = truth->w[k].head_cell;
             w->rho_c = truth->w[k].rho_c;
             w->rho_d = params_rho_discharge(p, w->rho_c);
+            drop_dissolved(w, p, ro->b.rho + r, ro->R);
         }
+    }
 }
 
 void mpc_rollouts_plan(struct mpc_rollouts *ro, int r, int a, double y_km, double v_kmh,
@@ -291,9 +358,9 @@ static int law_speeds(struct mpc_rollouts *ro, int r)
     const struct params *p = ro->p;
     const int R = ro->R;
     int m = 0;
-    for (int a = 0; a < ro->A; a++) {
+    for (int a = ro->a_lo[r]; a < ro->a_hi[r]; a++) {
         ptrdiff_t k = (ptrdiff_t)a * R + r;
-        if (ro->plan[k].mode != MPC_ACT_LAW || !on_road(ro, k))
+        if (ro->plan[k].mode != MPC_ACT_LAW)
             continue;
         ro->law_cav[m] =
             (struct plant_cav){a, CAV_ACTUATOR, ro->y_km[k], ro->v_kmh[k], INFINITY, NAN};
@@ -315,18 +382,15 @@ static int law_speeds(struct mpc_rollouts *ro, int r)
     for (int w = 0; w < ws->n && tr->n < TRACKER_MAX; w++) {
         const struct wave_truth *wt = &ws->w[w];
         double rho_c = ro->law_rho_c[(ptrdiff_t)r * PARAMS_MAX_WAVES + w];
-        if (law_sees(ro, r, wt) && !isnan(rho_c)) /* a spilling one: z = l, head_cell = n */
-            tr->w[tr->n++] = (struct tracked_wave){w,
-                                                   wt->tail_cell,
-                                                   wt->head_cell,
-                                                   wt->z_km,
-                                                   rho_c,
-                                                   params_rho_discharge(p, rho_c),
-                                                   params_lambda_d(p),
-                                                   true};
+        if (!law_sees(ro, r, wt) || isnan(rho_c))
+            continue;
+        double rho_d = params_rho_discharge(p, rho_c), z = wt->z_km;
+        tr->w[tr->n++] =
+            (struct tracked_wave){w,     wt->tail_cell, floor_to_int(z / p->cell_km), z,
+                                  rho_c, rho_d,         params_lambda_d(p),           true};
     }
     struct controller_input in = {ro->law_cav, m, ro->law_rho, NULL, tr, 0.0, NULL};
-    controller_compute(p, &in, ro->law_u, ro->law_focus);
+    controller_compute(&ro->law_p[ro->law_set[r]], &in, ro->law_u, ro->law_focus);
     ro->law_calls++;
     return m;
 }
@@ -337,14 +401,12 @@ static void commands(struct mpc_rollouts *ro, int r, double elapsed_s)
 {
     const struct params *p = ro->p;
     const int R = ro->R, n = ro->n;
-    for (int a = 0; a < ro->A; a++) {
-        struct mpc_act_plan *pl = &ro->plan[(ptrdiff_t)a * R + r];
-        if (!on_road(ro, (ptrdiff_t)a * R + r)) {
-            ro->u_kmh[(ptrdiff_t)a * R + r] = p->v_kmh; /* not on the road yet */
-            continue;
-        }
+    for (int a = ro->a_lo[r]; a < ro->a_hi[r]; a++) {
+        ptrdiff_t k = (ptrdiff_t)a * R + r;
+        struct mpc_act_plan *pl = &ro->plan[k];
+        ro->cell[k] = ctm_cell_of(p, ro->y_km[k]);
         if (pl->mode == MPC_ACT_HOLD) {
-            int ahead = ctm_cell_of(p, ro->y_km[(ptrdiff_t)a * R + r]) + 1;
+            int ahead = ro->cell[k] + 1;
             if (ahead < n && ro->b.rho[(ptrdiff_t)ahead * R + r] > ro->jam_rho)
                 pl->until_s = elapsed_s;
         }
@@ -352,7 +414,7 @@ static void commands(struct mpc_rollouts *ro, int r, double elapsed_s)
             pl->mode = pl->then;
             pl->until_s = INFINITY;
         }
-        ro->u_kmh[(ptrdiff_t)a * R + r] = pl->mode == MPC_ACT_HOLD ? pl->u_kmh : p->v_kmh;
+        ro->u_kmh[k] = pl->mode == MPC_ACT_HOLD ? pl->u_kmh : p->v_kmh;
     }
     int m = law_speeds(ro, r);
     for (int j = 0; j < m; j++) {
@@ -366,12 +428,11 @@ static void impose_actuators(struct mpc_rollouts *ro, int r, const struct ctm_co
 {
     const struct params *p = ro->p;
     const double T_h = p->step_s / 3600.0;
-    for (int a = 0; a < ro->A; a++) {
+    for (int a = ro->a_lo[r]; a < ro->a_hi[r]; a++) {
         ptrdiff_t k = (ptrdiff_t)a * ro->R + r;
         double u = ro->u_kmh[k];
-        int cell = ctm_cell_of(p, ro->y_km[k]);
         /* as the observer: a command at or above the traffic's speed is none */
-        ro->bottleneck[k] = u < p->v_kmh && u < ro->b.speed[(ptrdiff_t)cell * ro->R + r];
+        ro->bottleneck[k] = u < p->v_kmh && u < ro->b.speed[(ptrdiff_t)ro->cell[k] * ro->R + r];
         if (!ro->bottleneck[k])
             continue;
         int first;
@@ -380,21 +441,31 @@ static void impose_actuators(struct mpc_rollouts *ro, int r, const struct ctm_co
     }
 }
 
-/* Actuator k of rollout r, not on the road yet, after the step (fleet_move):
- * once it has arrived at x = 0 it knows its place in the queue (the
- * vehicles arrived before it since t0, the queue at t0 included), and it
+/* Rollout r's actuators still to come, after the step (fleet_move): each
+ * that has arrived at x = 0 knows its place in the queue (the vehicles
+ * arrived before it since t0, the queue at t0 included), and the next
  * enters at x = 0 once as many have entered (first in, first out). */
-static void enter(struct mpc_rollouts *ro, int r, ptrdiff_t k)
+static void enter(struct mpc_rollouts *ro, int r)
 {
     const double step_s = ro->p->step_s;
-    if (isnan(ro->enter_count[k]) && ro->enter_s[k] < ro->t_s + step_s) {
-        double in_step_s = ro->enter_s[k] > ro->t_s ? ro->enter_s[k] - ro->t_s : 0.0;
-        ro->enter_count[k] = ro->arrived[r] + ro->demand[r] * in_step_s / 3600.0;
+    const int R = ro->R;
+    for (int a = ro->a_hi[r]; a < ro->A; a++) {
+        ptrdiff_t k = (ptrdiff_t)a * R + r;
+        if (!(ro->enter_s[k] < ro->t_s + step_s))
+            break; /* arrivals in order: none later has arrived either */
+        if (isnan(ro->enter_count[k])) {
+            double in_step_s = ro->enter_s[k] > ro->t_s ? ro->enter_s[k] - ro->t_s : 0.0;
+            ro->enter_count[k] = ro->arrived[r] + ro->demand[r] * in_step_s / 3600.0;
+        }
     }
-    if (!isnan(ro->enter_count[k]) && ro->entered[r] >= ro->enter_count[k] - 1e-9) {
+    while (ro->a_hi[r] < ro->A) {
+        ptrdiff_t k = (ptrdiff_t)ro->a_hi[r] * R + r;
+        if (isnan(ro->enter_count[k]) || ro->entered[r] < ro->enter_count[k] - 1e-9)
+            break;
         ro->enter_s[k] = -INFINITY;
         ro->y_km[k] = 0.0;
         ro->v_kmh[k] = ro->b.speed[r]; /* cell 0's */
+        ro->a_hi[r]++;
     }
 }
 
@@ -405,13 +476,9 @@ static void move_actuators(struct mpc_rollouts *ro, int r)
     const double T_h = p->step_s / 3600.0;
     const int R = ro->R, n = ro->n;
     double lead_y = INFINITY;
-    for (int a = 0; a < ro->A; a++) {
+    for (int a = ro->a_lo[r]; a < ro->a_hi[r]; a++) {
         ptrdiff_t k = (ptrdiff_t)a * R + r;
-        if (!on_road(ro, k)) {
-            enter(ro, r, k);
-            continue;
-        }
-        int cell = ctm_cell_of(p, ro->y_km[k]);
+        int cell = ro->cell[k];
         double v = ro->b.speed[(ptrdiff_t)cell * R + r];
         if (ro->bottleneck[k] && cell + 1 < n)
             v = ro->b.speed[(ptrdiff_t)(cell + 1) * R + r];
@@ -421,6 +488,9 @@ static void move_actuators(struct mpc_rollouts *ro, int r)
         ro->v_kmh[k] = (y - ro->y_km[k]) / T_h;
         ro->y_km[k] = y;
     }
+    while (ro->a_lo[r] < ro->a_hi[r] && ro->y_km[(ptrdiff_t)ro->a_lo[r] * R + r] >= p->road_km)
+        ro->a_lo[r]++; /* it has left (downstream first: the others are behind it) */
+    enter(ro, r);
 }
 
 /* Vehicles on each rollout's road into ro->veh (cells outer, rollouts inner). */
@@ -492,8 +562,26 @@ static void terminal_terms(struct mpc_rollouts *ro)
     }
 }
 
+/* The actuators on the road and those to come of every rollout (at the
+ * start of its first run): a_lo .. a_hi - 1 on the road, a_hi .. A - 1 to
+ * come, in order of arrival. */
+static void actuator_ranges(struct mpc_rollouts *ro)
+{
+    for (int r = 0; r < ro->R; r++) {
+        int hi = 0;
+        while (hi < ro->A && on_road(ro, (ptrdiff_t)hi * ro->R + r))
+            hi++;
+        ro->a_lo[r] = 0;
+        ro->a_hi[r] = hi;
+        while (ro->a_lo[r] < hi && ro->y_km[(ptrdiff_t)ro->a_lo[r] * ro->R + r] >= ro->p->road_km)
+            ro->a_lo[r]++;
+    }
+}
+
 void mpc_rollouts_run(struct mpc_rollouts *ro, int steps, double demand_vehh)
 {
+    if (ro->k == 0)
+        actuator_ranges(ro);
     for (int s = 0; s < steps; s++, ro->k++)
         rollouts_step(ro, ro->t0_s + ro->k * ro->p->step_s, demand_vehh);
     terminal_terms(ro);

@@ -71,6 +71,18 @@ struct mpc_inflow {
     double q_vehh[MPC_INFLOW_BLOCKS];
 };
 
+/* A setting of the paper's law inside the rollouts: its own u_min and the
+ * sigma_b of its eq. (um) (what it believes a slowed actuator lets pass;
+ * the actuators' bottlenecks keep the scenario's), 0: the scenario's. */
+#define MPC_MAX_LAWS 4
+struct mpc_law {
+    double u_min_kmh;
+    double sigma_b;
+};
+
+/* p with law's settings into *out. */
+void mpc_law_params(const struct params *p, const struct mpc_law *law, struct params *out);
+
 /* What one actuator does in a rollout. */
 enum mpc_act_mode { MPC_ACT_FREE, MPC_ACT_LAW, MPC_ACT_HOLD };
 
@@ -104,6 +116,9 @@ struct mpc_rollouts {
     double *enter_count; /* [A_max * R_max] vehicles to enter before it (NAN: not arrived) */
     double *arrived;     /* [R_max] vehicles arrived at x = 0 since t0, the queue included */
     double *entered;     /* [R_max] vehicles entered since t0       */
+    int *a_lo, *a_hi;    /* [R_max] actuators a_lo .. a_hi - 1 on the road (the others
+                            have left, or are still to come)       */
+    int *cell;           /* [A_max * R_max] each one's cell this step */
     double *u_kmh;       /* [A_max * R_max] its command this step (>= V: none) */
     struct mpc_act_plan *plan; /* [A_max * R_max]                   */
     bool *bottleneck;          /* [A_max * R_max] this step               */
@@ -115,13 +130,24 @@ struct mpc_rollouts {
     double *law_u;             /* [A_max]                           */
     int *law_focus;            /* [A_max]                           */
     struct tracker *law_tr;
-    int law_calls; /* controller_compute calls, all runs */
+    int law_calls;        /* controller_compute calls, all runs */
+    int n_laws;           /* settings of the law (mpc_rollouts_laws); 1: the scenario's */
+    struct params *law_p; /* [MPC_MAX_LAWS] p with each setting */
+    int *law_set;         /* [R_max] the setting rollout r's law follows */
 };
 
 /* Room for R_max rollouts of A_max actuators on p's road.  CAV_OK or
  * CAV_ENOMEM (nothing left allocated); mpc_rollouts_close frees. */
 int mpc_rollouts_open(struct mpc_rollouts *ro, const struct params *p, int R_max, int A_max);
 void mpc_rollouts_close(struct mpc_rollouts *ro);
+
+/* The settings of the law the rollouts may follow: law_p[0] is p itself,
+ * law_p[s] for s = 1..n-1 p with laws[s] (laws[0] is not read); n is
+ * clipped to [1, MPC_MAX_LAWS]. */
+void mpc_rollouts_laws(struct mpc_rollouts *ro, int n, const struct mpc_law *laws);
+
+/* Rollout r's actuators on the law follow setting s (begin: 0). */
+void mpc_rollouts_law(struct mpc_rollouts *ro, int r, int s);
 
 /*
  * Start R <= R_max rollouts of A <= A_max actuators (all released) from
@@ -136,9 +162,11 @@ void mpc_rollouts_begin(struct mpc_rollouts *ro, int R, int A, const double *rho
 
 /* The heads and rho_c of the tracked waves as they are (the oracle's
  * mpc_true_waves: truth->w[k] for tracked wave k of begin's tr, in the same
- * order): the rollouts' waves move and fill at these, while the law inside
- * them keeps reading rho_c as the tracker does (above).  After begin,
- * before any future wave is added. */
+ * order; z_km NAN: that wave is gone; truth->w[k] for k >= tr->n: waves
+ * inside that the tracker does not see apart, added): the rollouts' waves
+ * move and fill at these, while the law inside them keeps reading rho_c as
+ * the tracker does (above).  After begin, before any future wave is
+ * added. */
 void mpc_rollouts_true_heads(struct mpc_rollouts *ro, const struct tracker *truth);
 
 /* A future wave of rollout r: it starts to spill back at start_s (absolute
