@@ -43,6 +43,7 @@ static void default_config(struct mpc_config *c)
     c->n_later = 2, c->later_s[0] = 120.0, c->later_s[1] = 300.0;
     c->max_actuators = 2;
     c->n_laws = 2, c->laws[1] = (struct mpc_law){20.0, 0.0};
+    c->beat_law = true;
 }
 
 /* Step s until the law has commanded someone for 30 steps; false if never. */

@@ -204,6 +204,7 @@ static void free_road_decides_nobody(void **state)
     for (int c = 0; c < 3; c++) {
         struct mpc_config cfg;
         config(&cfg, 2, rules[c], 0.9);
+        cfg.beat_law = c == 0; /* the law ties with nobody there: no win either */
         struct mpc_search s;
         assert_int_equal(mpc_search_open(&s, &p, &cfg), CAV_OK);
         struct mpc_future fut[2] = {{0}, {0}}; /* no wave in either */
@@ -431,6 +432,38 @@ static void decisions_follow_the_period_and_the_law(void **state)
     draw_release(&dr);
 }
 
+/* With beat_law the paper's law is the plan mpc starts from: on the two
+ * futures of the harm rule's test above (no wave; a wave the law of the
+ * actuator at 1 km dissolves) the law beats nobody on the mean, though
+ * only on one future of two, and is applied; every other plan must beat
+ * the law on both, and none can on the future without a wave, where the
+ * law commands nobody (a tie: no win). */
+static void beat_law_starts_from_the_law(void **state)
+{
+    (void)state;
+    struct params p;
+    quiet_params(&p, 3200.0);
+    double rho[PARAMS_MAX_CELLS];
+    for (int i = 0; i < p.n_cells; i++)
+        rho[i] = p.q0_vehh / p.v_kmh;
+    struct mpc_config cfg;
+    config(&cfg, 2, MPC_HARM_QUANTILE, 0.9);
+    cfg.beat_law = true;
+    struct mpc_search s;
+    assert_int_equal(mpc_search_open(&s, &p, &cfg), CAV_OK);
+    struct mpc_future fut[2] = {{0}, {0}};
+    fut[1].n = 1;
+    fut[1].w[0] = (struct draw_wave){100.0, 60.0, 110.0};
+    struct mpc_candidate act[1] = {{1.0, p.v_kmh, {40.0}, true}};
+    struct mpc_act_plan choice[1];
+    double gain = mpc_decide(&s, rho, NULL, NULL, 100.0, act, 1, fut, 2, choice);
+    assert_true(gain > 1.0);
+    assert_near(gain, s.none_mean - s.law_mean, 1e-12);
+    assert_int_equal(choice[0].mode, MPC_ACT_LAW);
+    assert_int_equal(s.law_applied, 0);
+    mpc_search_close(&s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -442,6 +475,7 @@ int main(void)
         cmocka_unit_test(decisions_follow_the_period_and_the_law),
         cmocka_unit_test(free_road_decides_nobody),
         cmocka_unit_test(harm_rule_refuses_a_plan_that_loses_on_a_future),
+        cmocka_unit_test(beat_law_starts_from_the_law),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

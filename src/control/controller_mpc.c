@@ -108,6 +108,7 @@ struct mpc_params {
     double later_s[2];
     int max_actuators;
     double law_u_min_kmh[MPC_MAX_LAWS - 1], law_sigma_b[MPC_MAX_LAWS - 1];
+    int beat_law;
 };
 
 /* The decision's configuration from the block: a hold or a delay of 0 is
@@ -127,6 +128,7 @@ static void config_of(const struct mpc_params *q, bool oracle, struct mpc_config
         if (q->later_s[k] > 0.0)
             c->later_s[c->n_later++] = q->later_s[k];
     c->max_actuators = q->max_actuators;
+    c->beat_law = q->beat_law != 0;
     c->laws[0] = (struct mpc_law){0.0, 0.0}; /* the scenario's */
     c->n_laws = 1;
     for (int k = 0; k < MPC_MAX_LAWS - 1; k++)
@@ -510,6 +512,8 @@ static const struct controller_key mpc_keys[] = {
      "mpc: delay 2 of later/wait, s (0: none)"},
     {"max_actuators", "mpc_max_actuators", MPC_I(max_actuators), 2, 1, 8, 0, "",
      "mpc: candidate actuators per decision"},
+    {"beat_law", "mpc_beat_law", MPC_I(beat_law), 1, 0, 1, 0, "",
+     "mpc: 1: a plan but the law must beat the law too, by the harm rule"},
     {"law1_u_min_kmh", "mpc_law1_u_min_kmh", MPC_D(law_u_min_kmh[0]), 20.0, 0, INFINITY, 0, "km/h",
      "mpc: the law's setting 1: its u_min, km/h (0: the scenario's)"},
     {"law1_sigma_b", "mpc_law1_sigma_b", MPC_D(law_sigma_b[0]), 0.0, 0, INFINITY, 0, "veh/km",

@@ -294,10 +294,11 @@ int mpc_search_open(struct mpc_search *s, const struct params *p, const struct m
     mpc_rollouts_laws(&s->ro, cfg->n_laws, cfg->laws);
     s->none_score = malloc((size_t)F * sizeof(double));
     s->cur_score = malloc((size_t)F * sizeof(double));
+    s->law_score = malloc((size_t)F * sizeof(double));
     s->score = malloc((size_t)R * sizeof(double));
     s->diff = malloc((size_t)F * sizeof(double));
     s->sorted = malloc((size_t)F * sizeof(double));
-    if (!s->none_score || !s->cur_score || !s->score || !s->diff || !s->sorted) {
+    if (!s->none_score || !s->cur_score || !s->law_score || !s->score || !s->diff || !s->sorted) {
         mpc_search_close(s);
         return CAV_ENOMEM;
     }
@@ -309,6 +310,7 @@ void mpc_search_close(struct mpc_search *s)
     mpc_rollouts_close(&s->ro);
     free(s->none_score);
     free(s->cur_score);
+    free(s->law_score);
     free(s->score);
     free(s->diff);
     free(s->sorted);
@@ -406,14 +408,30 @@ static void run_batch(struct mpc_search *s, struct decision *dc, int a,
     take_scores(s, K * F);
 }
 
-/* Whether the plan scored sc[0..F-1] is allowed and better than the best so far. */
-static bool better_allowed(struct mpc_search *s, const struct decision *dc, const double *sc)
+/* Whether sc[0..F-1] passes the harm rule against the scores ref[]. */
+static bool beats(struct mpc_search *s, const double *sc, const double *ref, int F)
 {
-    if (!(mean_of(sc, dc->F) < dc->best_mean))
+    for (int f = 0; f < F; f++)
+        s->diff[f] = sc[f] - ref[f];
+    return mpc_harm_ok(s->diff, F, s->cfg.harm_rule, s->cfg.harm_level, s->sorted);
+}
+
+/* Whether the plan scored sc[0..F-1] is allowed and better than the best
+ * so far.  The law at the scenario's setting (is_law) is allowed when it
+ * beats nobody on the mean: it is the paper's controller, the plan mpc
+ * starts from.  Any other plan must beat nobody under the harm rule and
+ * (beat_law) the law too. */
+static bool better_allowed(struct mpc_search *s, const struct decision *dc, const double *sc,
+                           bool is_law)
+{
+    double mean = mean_of(sc, dc->F);
+    if (!(mean < dc->best_mean))
         return false;
-    for (int f = 0; f < dc->F; f++)
-        s->diff[f] = sc[f] - s->none_score[f];
-    return mpc_harm_ok(s->diff, dc->F, s->cfg.harm_rule, s->cfg.harm_level, s->sorted);
+    if (is_law && s->cfg.beat_law)
+        return mean < s->none_mean - MPC_TIE_VEH_H;
+    if (!beats(s, sc, s->none_score, dc->F))
+        return false;
+    return is_law || !s->cfg.beat_law || beats(s, sc, s->law_score, dc->F);
 }
 
 /* Every actuator on the law at each setting (one batch); cur's setting
@@ -429,11 +447,13 @@ static void laws_turn(struct mpc_search *s, struct decision *dc)
     for (int k = 0; k < K; k++) {
         const double *sc = s->score + (ptrdiff_t)k * F;
         double mean = mean_of(sc, F);
-        if (k == 0)
-            s->law_mean = mean; /* every actuator on the scenario's law */
+        if (k == 0) { /* every actuator on the scenario's law */
+            s->law_mean = mean;
+            memcpy(s->law_score, sc, (size_t)F * sizeof(double));
+        }
         if (mean < min_mean)
             min_mean = mean, argmin = k;
-        if (!better_allowed(s, dc, sc))
+        if (!better_allowed(s, dc, sc, k == 0))
             continue;
         dc->best_mean = mean;
         dc->best_law = k;
@@ -461,7 +481,7 @@ static void actuator_turn(struct mpc_search *s, struct decision *dc, int a)
         double mean = mean_of(sc, F);
         if (mean < min_mean)
             min_mean = mean, argmin = k;
-        if (!better_allowed(s, dc, sc))
+        if (!better_allowed(s, dc, sc, false))
             continue;
         dc->best_mean = mean;
         dc->best_law = dc->law;

@@ -54,7 +54,12 @@
  *             below 0 (it wins even on average over its worst futures);
  *   mean:     the mean difference is below 0.
  * Of the plans scored in a decision, the allowed one of least mean score
- * is applied; "nobody" is always allowed.
+ * is applied; "nobody" is always allowed.  With beat_law (mpc's default)
+ * the reference is the paper's law, the controller mpc starts from: every
+ * actuator on the law at the scenario's setting is allowed when it beats
+ * nobody on the mean, and any other plan only if it passes the rule
+ * against nobody and against that law as well (d_f = S(plan, f) - S(law,
+ * f)): mpc leaves the law only where the futures agree that it gains.
  */
 #ifndef CAVSIM_MPC_PLAN_H
 #define CAVSIM_MPC_PLAN_H
@@ -88,6 +93,7 @@ struct mpc_config {
     double later_s[MPC_MAX_LATER];
     int max_actuators; /* candidates per decision, downstream first (<= 8)      */
     int n_laws;        /* settings of the law tried (laws[0]: the scenario's; 0 or 1: only it) */
+    bool beat_law;     /* a plan but the scenario's law must beat that law too (harm rule) */
     struct mpc_law laws[MPC_MAX_LAWS];
 };
 
@@ -172,6 +178,7 @@ struct mpc_search {
     struct mpc_rollouts ro;
     double *none_score; /* [F] nobody commanded, per future     */
     double *cur_score;  /* [F] the coordinate descent's current plan */
+    double *law_score;  /* [F] every actuator on the scenario's law */
     double *score;      /* [K F] this batch's                    */
     double *diff;       /* [F] scratch                           */
     double *sorted;     /* [F] scratch                           */
