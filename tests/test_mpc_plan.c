@@ -191,7 +191,8 @@ static void true_waves_at_the_kinematic_head(void **state)
  * vehicle already drives at V, so nobody is the least TTS of any plan and
  * every plan that holds someone loses on every future.  The decision is
  * nobody for each actuator, with no advantage, whatever the rule; with the
- * mean rule too, since a hold loses on average. */
+ * mean rule too, since a hold loses on average.  With beat_law it is the
+ * law, which commands nobody here. */
 static void free_road_decides_nobody(void **state)
 {
     (void)state;
@@ -204,7 +205,6 @@ static void free_road_decides_nobody(void **state)
     for (int c = 0; c < 3; c++) {
         struct mpc_config cfg;
         config(&cfg, 2, rules[c], 0.9);
-        cfg.beat_law = c == 0; /* the law ties with nobody there: no win either */
         struct mpc_search s;
         assert_int_equal(mpc_search_open(&s, &p, &cfg), CAV_OK);
         struct mpc_future fut[2] = {{0}, {0}}; /* no wave in either */
@@ -217,6 +217,20 @@ static void free_road_decides_nobody(void **state)
         assert_int_equal(choice[0].then, MPC_ACT_FREE);
         mpc_search_close(&s);
     }
+    /* with beat_law the law stays (nobody does not beat it: it commands
+       nobody here, a tie), and no hold beats it */
+    struct mpc_config cfg;
+    config(&cfg, 2, MPC_HARM_QUANTILE, 0.9);
+    cfg.beat_law = true;
+    struct mpc_search s;
+    assert_int_equal(mpc_search_open(&s, &p, &cfg), CAV_OK);
+    struct mpc_future fut[2] = {{0}, {0}};
+    struct mpc_candidate act[2] = {{3.0, p.v_kmh, {40.0}, true}, {1.0, p.v_kmh, {35.0}, true}};
+    struct mpc_act_plan choice[2];
+    assert_near(mpc_decide(&s, rho, NULL, NULL, 100.0, act, 2, fut, 2, choice), 0.0, 1e-12);
+    for (int a = 0; a < 2; a++)
+        assert_int_equal(choice[a].mode, MPC_ACT_LAW);
+    mpc_search_close(&s);
 }
 
 /* A plan that wins big on one constructed future and loses on another is
@@ -434,10 +448,11 @@ static void decisions_follow_the_period_and_the_law(void **state)
 
 /* With beat_law the paper's law is the plan mpc starts from: on the two
  * futures of the harm rule's test above (no wave; a wave the law of the
- * actuator at 1 km dissolves) the law beats nobody on the mean, though
- * only on one future of two, and is applied; every other plan must beat
- * the law on both, and none can on the future without a wave, where the
- * law commands nobody (a tie: no win). */
+ * actuator at 1 km dissolves) the law beats nobody on one future of two
+ * and ties on the other, and nobody does not beat it on both: the law is
+ * applied.  Every other plan must beat the law on both, and none can on
+ * the future without a wave, where the law commands nobody (a tie: no
+ * win). */
 static void beat_law_starts_from_the_law(void **state)
 {
     (void)state;

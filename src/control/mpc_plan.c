@@ -417,21 +417,26 @@ static bool beats(struct mpc_search *s, const double *sc, const double *ref, int
 }
 
 /* Whether the plan scored sc[0..F-1] is allowed and better than the best
- * so far.  The law at the scenario's setting (is_law) is allowed when it
- * beats nobody on the mean: it is the paper's controller, the plan mpc
- * starts from.  Any other plan must beat nobody under the harm rule and
- * (beat_law) the law too. */
+ * so far: it beats nobody under the harm rule and (beat_law) the law at
+ * the scenario's setting too, unless it is that law (is_law). */
 static bool better_allowed(struct mpc_search *s, const struct decision *dc, const double *sc,
                            bool is_law)
 {
-    double mean = mean_of(sc, dc->F);
-    if (!(mean < dc->best_mean))
-        return false;
-    if (is_law && s->cfg.beat_law)
-        return mean < s->none_mean - MPC_TIE_VEH_H;
-    if (!beats(s, sc, s->none_score, dc->F))
+    if (!(mean_of(sc, dc->F) < dc->best_mean) || !beats(s, sc, s->none_score, dc->F))
         return false;
     return is_law || !s->cfg.beat_law || beats(s, sc, s->law_score, dc->F);
+}
+
+/* beat_law: the law at the scenario's setting (scored sc) is the plan
+ * mpc starts from, nobody only where it beats that law under the harm rule. */
+static void start_from_the_law(struct mpc_search *s, struct decision *dc, const double *sc)
+{
+    if (beats(s, s->none_score, sc, dc->F))
+        return; /* nobody stays the best so far */
+    dc->best_mean = mean_of(sc, dc->F);
+    dc->best_law = 0;
+    for (int b = 0; b < dc->A; b++)
+        dc->best[b] = dc->cur[b];
 }
 
 /* Every actuator on the law at each setting (one batch); cur's setting
@@ -453,6 +458,10 @@ static void laws_turn(struct mpc_search *s, struct decision *dc)
         }
         if (mean < min_mean)
             min_mean = mean, argmin = k;
+        if (k == 0 && s->cfg.beat_law) {
+            start_from_the_law(s, dc, sc);
+            continue;
+        }
         if (!better_allowed(s, dc, sc, k == 0))
             continue;
         dc->best_mean = mean;

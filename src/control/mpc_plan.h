@@ -56,10 +56,11 @@
  * Of the plans scored in a decision, the allowed one of least mean score
  * is applied; "nobody" is always allowed.  With beat_law (mpc's default)
  * the reference is the paper's law, the controller mpc starts from: every
- * actuator on the law at the scenario's setting is allowed when it beats
- * nobody on the mean, and any other plan only if it passes the rule
- * against nobody and against that law as well (d_f = S(plan, f) - S(law,
- * f)): mpc leaves the law only where the futures agree that it gains.
+ * actuator on the law at the scenario's setting is the plan applied
+ * unless nobody passes the rule against it (d_f = S(nobody, f) - S(law,
+ * f)), and any other plan only if it passes the rule against nobody and
+ * against that law as well: mpc leaves the law only where the futures
+ * agree that it gains.
  */
 #ifndef CAVSIM_MPC_PLAN_H
 #define CAVSIM_MPC_PLAN_H
