@@ -479,6 +479,47 @@ static void beat_law_starts_from_the_law(void **state)
     mpc_search_close(&s);
 }
 
+/* A tracked jam at the road's end (z = l, tail 4 cells back, read at 90
+ * veh/km) in the futures: rho_c from U[100, 120] (the reading is below the
+ * range), the spill-back so far e = 0.4 km / |s| with s = (q0 - W (P -
+ * rho_c)) / (q0 / V - rho_c): 44.5 s at rho_c = 100 (s = -32.4 km/h), 39.6
+ * s at 120 (-36.4), so the head enters within 60 - 39.6 = 20.4 s; a wave
+ * inside stays as tracked (NAN). */
+static void tracked_jam_at_the_end_spills_back(void **state)
+{
+    (void)state;
+    struct params p;
+    quiet_params(&p, 3200.0);
+    struct tracker tr;
+    tracker_init(&tr);
+    tr.n = 2;
+    tr.w[0] = (struct tracked_wave){3,
+                                    p.n_cells - 4,
+                                    p.n_cells,
+                                    p.road_km,
+                                    90.0,
+                                    params_rho_discharge(&p, 90.0),
+                                    params_lambda_d(&p),
+                                    true};
+    tr.w[1] = (struct tracked_wave){
+        2, 20, 25, 2.55, 110.0, params_rho_discharge(&p, 110.0), params_lambda_d(&p), true};
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 5);
+    double lo = 1e9, hi = -1e9;
+    for (int k = 0; k < 500; k++) {
+        struct mpc_future f;
+        mpc_sample_tracked(rng, &p, &tr, 500.0, &f);
+        assert_int_equal(f.n_tracked, 2);
+        assert_true(f.tracked_rho_c[0] >= 100.0 && f.tracked_rho_c[0] <= 120.0);
+        double rem = f.tracked_enter_s[0] - 500.0;
+        assert_true(rem >= 0.0 && rem <= 20.5);
+        lo = rem < lo ? rem : lo, hi = rem > hi ? rem : hi;
+        assert_true(isnan(f.tracked_rho_c[1]) && isnan(f.tracked_enter_s[1]));
+    }
+    assert_true(lo < 2.0 && hi > 15.0); /* it spans the range */
+    gsl_rng_free(rng);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -486,6 +527,7 @@ int main(void)
         cmocka_unit_test(futures_follow_the_process),
         cmocka_unit_test(oracle_future_of_one_wave),
         cmocka_unit_test(true_waves_at_the_kinematic_head),
+        cmocka_unit_test(tracked_jam_at_the_end_spills_back),
         cmocka_unit_test(oracle_finds_the_release_time),
         cmocka_unit_test(decisions_follow_the_period_and_the_law),
         cmocka_unit_test(free_road_decides_nobody),

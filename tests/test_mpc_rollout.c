@@ -287,6 +287,54 @@ static void spilling_wave_is_there_once(void **state)
     draw_release(&dr);
 }
 
+/* A tracked jam at the road's end that mpc takes for a wave still spilling
+ * back (mpc_rollouts_spilling, its head entering at 60 s): the rollout is
+ * the plant's wave that starts to spill back at 0 and enters at 60 s, from
+ * t0 = 36 s on, column by column, and so is its TTS. */
+static void spilling_tracked_wave_is_the_plant(void **state)
+{
+    (void)state;
+    struct params p;
+    quiet_params(&p, 3000.0);
+    struct draw dr;
+    assert_int_equal(draw_make(&dr, &p, 5), CAV_OK);
+    dr.n_cavs = 0;
+    dr.n_waves = 1;
+    dr.wave[0] = (struct draw_wave){0.0, 60.0, 112.0};
+    struct plant pl;
+    assert_int_equal(plant_ctm_open(NULL, &p, &dr, NULL, &pl, NULL), CAV_OK);
+    const struct plant_ctm *pc = pl.impl;
+    const int t0 = 10;
+    for (int s = 0; s < t0; s++)
+        assert_int_equal(pl.ops->advance(pl.impl, NULL), CAV_OK);
+    struct tracker tr;
+    tracker_init(&tr);
+    tr.n = 1;
+    tr.w[0] = (struct tracked_wave){0,
+                                    p.n_cells - 2,
+                                    p.n_cells,
+                                    p.road_km,
+                                    95.0,
+                                    params_rho_discharge(&p, 95.0),
+                                    params_lambda_d(&p),
+                                    true};
+    struct mpc_rollouts ro;
+    assert_int_equal(mpc_rollouts_open(&ro, &p, 1, 1), CAV_OK);
+    mpc_rollouts_begin(&ro, 1, 0, pc->road.rho, 0.0, &tr, t0 * p.step_s);
+    mpc_rollouts_spilling(&ro, 0, 0, 60.0, 112.0);
+    const int steps = 200;
+    mpc_rollouts_run(&ro, steps, p.q0_vehh);
+    double tts0 = pc->tts_veh_h;
+    for (int s = 0; s < steps; s++)
+        assert_int_equal(pl.ops->advance(pl.impl, NULL), CAV_OK);
+    for (int i = 0; i < p.n_cells; i++)
+        assert_near(mpc_rollouts_rho(&ro, 0, i), pc->road.rho[i], 1e-9);
+    assert_near(ro.tts[0], pc->tts_veh_h - tts0, 1e-9);
+    pl.ops->destroy(pl.impl);
+    mpc_rollouts_close(&ro);
+    draw_release(&dr);
+}
+
 /* The state of a closed loop under the paper's law at one step. */
 struct loop_state {
     double rho[PARAMS_MAX_CELLS], queue, tts;
@@ -402,6 +450,7 @@ int main(void)
         cmocka_unit_test(forecast_of_a_free_road),
         cmocka_unit_test(arrival_waits_for_the_queue),
         cmocka_unit_test(spilling_wave_is_there_once),
+        cmocka_unit_test(spilling_tracked_wave_is_the_plant),
         cmocka_unit_test(rollout_is_the_closed_loop),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -387,9 +387,11 @@ static void decide(struct mpc_state *st, const struct controller_input *in)
         mpc_true_waves(p, st->dr, in->t_s, in->tr, st->gone, in->measured, &st->true_tr);
         truth = &st->true_tr;
     } else {
-        for (int f = 0; f < F; f++)
+        for (int f = 0; f < F; f++) {
             mpc_sample_future(st->rng, p, in->t_s, st->waves_seen, st->search.cfg.horizon_s,
                               &st->fut[f]);
+            mpc_sample_tracked(st->rng, p, in->tr, in->t_s, &st->fut[f]);
+        }
         followed_waves(st, in, &st->true_tr);
         truth = &st->true_tr;
     }

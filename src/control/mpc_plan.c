@@ -165,6 +165,7 @@ void mpc_sample_future(gsl_rng *rng, const struct params *p, double t_s, int m_s
                      (p->wave_spill_max_s - p->wave_spill_min_s) * gsl_rng_uniform(rng);
     }
     sample_arrivals(rng, p, t_s, horizon_s, out);
+    out->n_tracked = 0;
     struct inflow_process ip = {p, rng};
     inflow_blocks(p, t_s, horizon_s, &out->inflow, sampled_block, &ip);
 }
@@ -182,6 +183,30 @@ void mpc_true_future(const struct params *p, const struct draw *dr, double t_s, 
             dr->cav[j].time_s <= t_s + horizon_s)
             out->arr_s[out->n_arr++] = dr->cav[j].time_s;
     inflow_blocks(p, t_s, horizon_s, &out->inflow, draw_block, (void *)dr);
+    out->n_tracked = 0;
+}
+
+void mpc_sample_tracked(gsl_rng *rng, const struct params *p, const struct tracker *tr, double t_s,
+                        struct mpc_future *out)
+{
+    out->n_tracked = 0;
+    for (int k = 0; tr && k < tr->n && k < PARAMS_MAX_WAVES; k++) {
+        const struct tracked_wave *tw = &tr->w[k];
+        out->tracked_rho_c[k] = out->tracked_enter_s[k] = NAN;
+        out->n_tracked = k + 1;
+        if (tw->z_km < p->road_km - 1e-9)
+            continue; /* inside: as tracked */
+        double lo = max_of(tw->rho_c, p->wave_rho_c_min), hi = p->wave_rho_c_max;
+        double rho_c = lo < hi ? lo + (hi - lo) * gsl_rng_uniform(rng) : tw->rho_c;
+        double s_kmh =
+            (p->q0_vehh - p->w_kmh * (p->p_jam - rho_c)) / (p->q0_vehh / p->v_kmh - rho_c);
+        double len_km = p->road_km - tw->tail_cell * p->cell_km;
+        double e_s = s_kmh < 0.0 ? 3600.0 * len_km / -s_kmh : 0.0;
+        double tau_lo = max_of(p->wave_spill_min_s, e_s), tau_hi = p->wave_spill_max_s;
+        double tau = tau_lo < tau_hi ? tau_lo + (tau_hi - tau_lo) * gsl_rng_uniform(rng) : tau_lo;
+        out->tracked_rho_c[k] = rho_c;
+        out->tracked_enter_s[k] = t_s + tau - e_s;
+    }
 }
 
 double mpc_lattice_head(const struct params *p, long k)
@@ -395,6 +420,10 @@ static void run_batch(struct mpc_search *s, struct decision *dc, int a,
         for (int f = 0; f < F; f++) {
             int r = k * F + f;
             mpc_rollouts_inflow(ro, r, &dc->fut[f].inflow);
+            for (int w = 0; w < dc->fut[f].n_tracked; w++)
+                if (!isnan(dc->fut[f].tracked_enter_s[w]))
+                    mpc_rollouts_spilling(ro, r, w, dc->fut[f].tracked_enter_s[w],
+                                          dc->fut[f].tracked_rho_c[w]);
             mpc_rollouts_law(ro, r, law_k ? law_k[k] : dc->law);
             for (int b = 0; b < dc->A; b++)
                 mpc_rollouts_plan(ro, r, b, dc->act[b].y_km, dc->act[b].v_kmh,

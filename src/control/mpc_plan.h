@@ -111,7 +111,10 @@ struct mpc_future {
     struct draw_wave w[PARAMS_MAX_WAVES];
     int n_arr;
     double arr_s[MPC_MAX_ARRIVALS];
-    struct mpc_inflow inflow; /* q_in over the horizon, the draw's blocks */
+    struct mpc_inflow inflow;                 /* q_in over the horizon, the draw's blocks */
+    int n_tracked;                            /* the tracked waves in this future (0: as tracked) */
+    double tracked_rho_c[PARAMS_MAX_WAVES];   /* their rho_c (NAN: the tracker's)       */
+    double tracked_enter_s[PARAMS_MAX_WAVES]; /* still spilling back until then (NAN: inside) */
 };
 
 /* The seed of mpc's own generator for the draw made from seed: the draw's
@@ -123,6 +126,20 @@ uint64_t mpc_plan_rng_seed(uint64_t draw_seed);
  * arrivals over horizon_s. */
 void mpc_sample_future(gsl_rng *rng, const struct params *p, double t_s, int m_seen,
                        double horizon_s, struct mpc_future *out);
+
+/* The waves of tr at the road's end in future out: a tracked head at z = l
+ * is a jam still spilling back (waves.c), of unknown rho_c and spill-back
+ * time.  Its rho_c is drawn from the scenario's U[wave_rho_c_min,
+ * wave_rho_c_max] above what the tracker has read (its densest jam cell:
+ * a jam fills towards its rho_c, so the reading is a lower bound, and an
+ * early one far below it); the time e it has spilled back so far is what
+ * its jam's length took at the shock speed s = (q0 - W (P - rho_c)) /
+ * (q0 / V - rho_c) behind the road's end, which lets only W (P - rho_c)
+ * out; its spill-back time tau is U[max(wave_spill_min_s, e),
+ * wave_spill_max_s], and its head enters at t_s + tau - e.  The other
+ * waves stay as tracked. */
+void mpc_sample_tracked(gsl_rng *rng, const struct params *p, const struct tracker *tr, double t_s,
+                        struct mpc_future *out);
 
 /* The oracle's future: dr's waves that have not entered by t_s, its
  * actuators arriving in (t_s, t_s + horizon_s], its inflow blocks

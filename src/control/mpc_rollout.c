@@ -261,6 +261,21 @@ void mpc_rollouts_true_heads(struct mpc_rollouts *ro, const struct tracker *trut
     }
 }
 
+void mpc_rollouts_spilling(struct mpc_rollouts *ro, int r, int k, double enter_s, double rho_c)
+{
+    const struct params *p = ro->p;
+    struct wave_truth *w = &ro->ws[r].w[k];
+    if (k >= ro->ws[r].n || w->phase != WAVE_INSIDE)
+        return;
+    w->phase = enter_s > ro->t0_s ? WAVE_SPILLING : WAVE_INSIDE;
+    w->start_s = ro->t0_s;
+    w->enter_s = enter_s;
+    w->rho_c = rho_c;
+    w->rho_d = params_rho_discharge(p, rho_c);
+    w->z_km = p->road_km;
+    w->head_cell = p->n_cells;
+}
+
 void mpc_rollouts_plan(struct mpc_rollouts *ro, int r, int a, double y_km, double v_kmh,
                        const struct mpc_act_plan *plan)
 {

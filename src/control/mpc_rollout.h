@@ -169,6 +169,13 @@ void mpc_rollouts_begin(struct mpc_rollouts *ro, int R, int A, const double *rho
  * added. */
 void mpc_rollouts_true_heads(struct mpc_rollouts *ro, const struct tracker *truth);
 
+/* Tracked wave k of rollout r (begin's tr, in its order), a jam at the
+ * road's end, is still spilling back in this rollout: its head enters at
+ * enter_s (absolute; at once if not after t0), with jam density rho_c
+ * (and its rho_d) in the rollout's model; the law keeps reading the
+ * tracker's rho_c.  Ignored for a wave that is not inside. */
+void mpc_rollouts_spilling(struct mpc_rollouts *ro, int r, int k, double enter_s, double rho_c);
+
 /* A future wave of rollout r: it starts to spill back at start_s (absolute
  * time, s), its head enters spill_s later; jam density rho_c.  Ignored
  * when the rollout already holds PARAMS_MAX_WAVES waves.  A wave that
