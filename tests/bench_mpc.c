@@ -92,8 +92,10 @@ static int time_decisions(const struct params *p, struct experiment_session *s)
     const int reps = 20;
     double c0 = cpu_s(), w0 = now_s(), sink = 0.0;
     for (int r = 0; r < reps; r++) {
-        for (int f = 0; f < 16; f++)
+        for (int f = 0; f < 16; f++) {
             mpc_sample_future(rng, p, t_s, 1, cfg.horizon_s, &fut[f]);
+            mpc_sample_tracked(rng, p, experiment_session_tracker(s), t_s, &fut[f]);
+        }
         struct mpc_act_plan choice[MPC_MAX_ACTUATORS];
         sink += mpc_decide(&search, experiment_session_estimate(s), experiment_session_tracker(s),
                            NULL, t_s, act, A, fut, 16, choice);
