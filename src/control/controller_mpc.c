@@ -316,6 +316,8 @@ static void follow_heads(struct mpc_state *st, const struct controller_input *in
                 mpc_wave_lives(p, in->rho_hat, in->measured, head_now(p, &h, step), tw->rho_c);
         nh[n++] = h;
     }
+    /* only the n entries written above are copied */
+    /* cppcheck-suppress uninitvar */
     memcpy(st->heads, nh, (size_t)n * sizeof nh[0]);
     st->n_heads = n;
 }
