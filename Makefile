@@ -156,12 +156,14 @@ endif
 
 test: $(BUILD)/cavsim $(BUILD)/libcavsim.so $(SUMO_MODULES) $(TEST_BINS) $(NET_FILES) $(REPLAY_BINS) \
       $(PLUGIN_SOS)
-	@fail=0; $(MAKE) --no-print-directory -s fuzz-replay || fail=1; \
+	@fail=0; start=$$(date +%s); $(MAKE) --no-print-directory -s fuzz-replay || fail=1; \
 	CAVSIM=$(CURDIR)/$(BUILD)/cavsim BUILD=$(BUILD) PYTHON=$(PYTHON) \
 	    tests/run_tests.sh $(TEST_BINS) || fail=1; \
-	echo "== pytest tests/python"; \
-	$(PYTEST_ENV) $(PYTHON) -m pytest -v -p no:cacheprovider tests/python || \
-	    { echo "FAILED: pytest"; fail=1; }; exit $$fail
+	echo "== pytest tests/python"; pstart=$$(date +%s); \
+	$(PYTEST_ENV) $(PYTHON) -m pytest -v --durations=10 -p no:cacheprovider tests/python || \
+	    { echo "FAILED: pytest"; fail=1; }; \
+	echo "== pytest: $$(($$(date +%s) - pstart)) s"; \
+	echo "== make test: $$(($$(date +%s) - start)) s"; exit $$fail
 
 check:
 	@$(MAKE) --no-print-directory lint

@@ -42,6 +42,8 @@ static void default_config(struct mpc_config *c)
     c->n_hold = 3, c->hold_kmh[0] = 30.0, c->hold_kmh[1] = 50.0, c->hold_kmh[2] = 70.0;
     c->n_later = 2, c->later_s[0] = 120.0, c->later_s[1] = 300.0;
     c->max_actuators = 2;
+    c->n_laws = 2, c->laws[1] = (struct mpc_law){20.0, 0.0};
+    c->beat_law = true;
 }
 
 /* Step s until the law has commanded someone for 30 steps; false if never. */
@@ -77,7 +79,7 @@ static int time_decisions(const struct params *p, struct experiment_session *s)
             continue;
         bool cand = u[c->id] < p->v_kmh && n_cand < 2;
         n_cand += cand;
-        act[A++] = (struct mpc_candidate){c->y_km, c->v_kmh, u[c->id], cand};
+        act[A++] = (struct mpc_candidate){c->y_km, c->v_kmh, {u[c->id]}, cand};
     }
     struct mpc_config cfg;
     default_config(&cfg);
@@ -90,11 +92,13 @@ static int time_decisions(const struct params *p, struct experiment_session *s)
     const int reps = 20;
     double c0 = cpu_s(), w0 = now_s(), sink = 0.0;
     for (int r = 0; r < reps; r++) {
-        for (int f = 0; f < 16; f++)
+        for (int f = 0; f < 16; f++) {
             mpc_sample_future(rng, p, t_s, 1, cfg.horizon_s, &fut[f]);
+            mpc_sample_tracked(rng, p, experiment_session_tracker(s), t_s, &fut[f]);
+        }
         struct mpc_act_plan choice[MPC_MAX_ACTUATORS];
         sink += mpc_decide(&search, experiment_session_estimate(s), experiment_session_tracker(s),
-                           t_s, act, A, fut, 16, choice);
+                           NULL, t_s, act, A, fut, 16, choice);
     }
     double cpu = (cpu_s() - c0) / reps, wall = (now_s() - w0) / reps;
     printf("bench_mpc: one decision (G 0.5 km, t = %.0f s, %d actuators, %d candidates, 16 "
