@@ -238,14 +238,14 @@ static void arrival_waits_for_the_queue(void **state)
     mpc_rollouts_close(&ro);
 }
 
-/* A tracked wave with its head at x = l while the same wave still spills
- * back (the tracker sees the jam growing in): the oracle adds that wave as
- * a future one, and the rollout keeps one of the two, so it is the plant
- * (the plant's wave alone, column by column) and not a second jam behind
- * the first. */
-static void spilling_wave_is_there_once(void **state)
+/* The plant's one wave (spilling back from 0 s, its head entering at 60 s,
+ * rho_c 112) tracked at t0 = 36 s as a jam at the road's end whose densest
+ * cell so far is tracked_rho_c, and given to the rollout as a future wave
+ * (spilling false: mpc_rollouts_add_wave, the oracle's) or as that jam still
+ * spilling back (mpc_rollouts_spilling, mpc's): the rollout is the plant,
+ * column by column, and so is its TTS. */
+static void check_spilling_wave_is_the_plant(double tracked_rho_c, bool spilling)
 {
-    (void)state;
     struct params p;
     quiet_params(&p, 3000.0);
     struct draw dr;
@@ -266,14 +266,17 @@ static void spilling_wave_is_there_once(void **state)
                                     p.n_cells - 2,
                                     p.n_cells,
                                     p.road_km,
-                                    112.0,
-                                    params_rho_discharge(&p, 112.0),
+                                    tracked_rho_c,
+                                    params_rho_discharge(&p, tracked_rho_c),
                                     params_lambda_d(&p),
                                     true};
     struct mpc_rollouts ro;
     assert_int_equal(mpc_rollouts_open(&ro, &p, 1, 1), CAV_OK);
     mpc_rollouts_begin(&ro, 1, 0, pc->road.rho, 0.0, &tr, t0 * p.step_s);
-    mpc_rollouts_add_wave(&ro, 0, 0.0, 60.0, 112.0);
+    if (spilling)
+        mpc_rollouts_spilling(&ro, 0, 0, 60.0, 112.0);
+    else
+        mpc_rollouts_add_wave(&ro, 0, 0.0, 60.0, 112.0);
     const int steps = 200;
     mpc_rollouts_run(&ro, steps, p.q0_vehh);
     double tts0 = pc->tts_veh_h;
@@ -287,52 +290,23 @@ static void spilling_wave_is_there_once(void **state)
     draw_release(&dr);
 }
 
-/* A tracked jam at the road's end that mpc takes for a wave still spilling
- * back (mpc_rollouts_spilling, its head entering at 60 s): the rollout is
- * the plant's wave that starts to spill back at 0 and enters at 60 s, from
- * t0 = 36 s on, column by column, and so is its TTS. */
+/* A tracked wave with its head at x = l while the same wave still spills
+ * back (the tracker sees the jam growing in): the oracle adds that wave as
+ * a future one, and the rollout keeps one of the two, so it is the plant
+ * (the plant's wave alone) and not a second jam behind the first. */
+static void spilling_wave_is_there_once(void **state)
+{
+    (void)state;
+    check_spilling_wave_is_the_plant(112.0, false);
+}
+
+/* A tracked jam at the road's end, read at 95 veh/km, that mpc takes for a
+ * wave still spilling back (its head entering at 60 s, rho_c 112): the
+ * rollout is the plant's wave. */
 static void spilling_tracked_wave_is_the_plant(void **state)
 {
     (void)state;
-    struct params p;
-    quiet_params(&p, 3000.0);
-    struct draw dr;
-    assert_int_equal(draw_make(&dr, &p, 5), CAV_OK);
-    dr.n_cavs = 0;
-    dr.n_waves = 1;
-    dr.wave[0] = (struct draw_wave){0.0, 60.0, 112.0};
-    struct plant pl;
-    assert_int_equal(plant_ctm_open(NULL, &p, &dr, NULL, &pl, NULL), CAV_OK);
-    const struct plant_ctm *pc = pl.impl;
-    const int t0 = 10;
-    for (int s = 0; s < t0; s++)
-        assert_int_equal(pl.ops->advance(pl.impl, NULL), CAV_OK);
-    struct tracker tr;
-    tracker_init(&tr);
-    tr.n = 1;
-    tr.w[0] = (struct tracked_wave){0,
-                                    p.n_cells - 2,
-                                    p.n_cells,
-                                    p.road_km,
-                                    95.0,
-                                    params_rho_discharge(&p, 95.0),
-                                    params_lambda_d(&p),
-                                    true};
-    struct mpc_rollouts ro;
-    assert_int_equal(mpc_rollouts_open(&ro, &p, 1, 1), CAV_OK);
-    mpc_rollouts_begin(&ro, 1, 0, pc->road.rho, 0.0, &tr, t0 * p.step_s);
-    mpc_rollouts_spilling(&ro, 0, 0, 60.0, 112.0);
-    const int steps = 200;
-    mpc_rollouts_run(&ro, steps, p.q0_vehh);
-    double tts0 = pc->tts_veh_h;
-    for (int s = 0; s < steps; s++)
-        assert_int_equal(pl.ops->advance(pl.impl, NULL), CAV_OK);
-    for (int i = 0; i < p.n_cells; i++)
-        assert_near(mpc_rollouts_rho(&ro, 0, i), pc->road.rho[i], 1e-9);
-    assert_near(ro.tts[0], pc->tts_veh_h - tts0, 1e-9);
-    pl.ops->destroy(pl.impl);
-    mpc_rollouts_close(&ro);
-    draw_release(&dr);
+    check_spilling_wave_is_the_plant(95.0, true);
 }
 
 /* The state of a closed loop under the paper's law at one step. */
