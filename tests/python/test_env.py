@@ -90,6 +90,8 @@ def episode(env, action=None, **reset):
 
 def test_return_is_minus_tts_and_the_last_observation_is_real():
     env = cavsim.env.CavsimEnv("scenarios/short.ini")
+    obs, info = env.reset(seed=3)
+    assert obs.shape == (20,) and info["t_s"] == 0.0  # one density a cell, at t = 0
     obs, info, total, n = episode(env, seed=3)
     assert n == 200 and info["t_s"] == pytest.approx(720.0)  # t = duration_h, not the step before
     assert np.array_equal(obs, np.clip(env.sim.estimate, 0, env.rho_max))
