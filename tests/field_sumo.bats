@@ -90,3 +90,23 @@ EOF
     [ "$fronts" -ge 3 ]
     awk -v v="$speed" 'BEGIN { exit !(v >= -25 && v <= -12) }'
 }
+
+@test "field.ini on SUMO: with no gate the sweep takes case none for the run without waves and does not run it again" {
+    short=(--plant sumo --seed 4 --runs 1 --set duration_h=0.05 --set wave_start_max_h=0.05
+        --set sweep.gap_km=0.5 --set sweep.cases=none,full --sumo-output fcd)
+    "$CAVSIM" sweep scenarios/field.ini "${short[@]}" --out "$T/nogate.csv" 2>/dev/null
+    "$CAVSIM" sweep scenarios/field.ini "${short[@]}" --set sumo_gate=1 --out "$T/gate.csv" 2>/dev/null
+    # SUMO ran each case once without the gate, and the draw without waves beside them with it
+    run ls "$T/nogate.sumo/G0.5_pp0.1_pa0.3_run0"
+    assert_output $'full\nnone'
+    run ls "$T/gate.sumo/G0.5_pp0.1_pa0.3_run0"
+    assert_output $'full\nnone\nnowaves'
+    # the gate's run without waves is the gateless case none, vehicle for vehicle
+    # (field.ini's first test): the one TTS reached two ways
+    run "$PYTHON" -c 'import csv,sys
+a = list(csv.DictReader(open(sys.argv[1]))); b = list(csv.DictReader(open(sys.argv[2])))
+none = a[0]["tts_veh_h"]
+print(a[0]["case"], [r["tts_free_veh_h"] == none for r in a + b], float(b[0]["tts_veh_h"]) > float(none))' \
+        "$T/nogate.csv" "$T/gate.csv"
+    assert_output "none [True, True, True, True] True"
+}

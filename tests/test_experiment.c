@@ -16,7 +16,12 @@
  *      one seed, with the exact channel and with a noisy, lossy one read by
  *      the EnKF: what plant_ctm_factory.uncontrolled_ignores_cavs claims
  *      and a sweep relies on when it runs them once per seed.  The
- *      predefined case on the same draws differs, so the CAVs do differ.
+ *      predefined case on the same draws differs, so the CAVs do differ;
+ *   5. on a plant the drawn waves do not act on (SUMO with sumo_gate = 0,
+ *      here the CTM plant behind a factory that says so), the measure of
+ *      case none opens one plant, not two, and its TTS is TTS_free; where
+ *      they act (the CTM's own factory) the run without waves is run, and
+ *      a controlled case after it opens one plant more.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -183,6 +188,71 @@ static void uncontrolled_runs_ignore_the_cavs(void **state)
     }
 }
 
+/* 5. The CTM plant behind a factory that counts its opens and says, or
+ * not, that the drawn waves act on it. */
+static int opens;
+
+static int counting_open(void *ctx, const struct params *p, const struct draw *dr,
+                         const struct plant_needs *needs, struct plant *out, struct diag *d)
+{
+    (void)ctx;
+    opens++;
+    return plant_ctm_factory.open(plant_ctm_factory.ctx, p, dr, needs, out, d);
+}
+
+static bool waves_never_act(const struct params *p)
+{
+    (void)p;
+    return false;
+}
+
+static void measure_none_then_full(const struct plant_factory *pf, int opens_for_none,
+                                   double want_free)
+{
+    struct params p;
+    paper_params(&p);
+    struct draw dr;
+    assert_int_equal(draw_make(&dr, &p, 30), CAV_OK); /* two waves */
+    struct experiment_refs refs = EXPERIMENT_REFS_UNKNOWN;
+    struct experiment_measurement none, full;
+    struct diag d;
+    opens = 0;
+    assert_int_equal(experiment_measure(&p, &dr, CASE_NONE, pf, NULL, &refs, &none, &d), CAV_OK);
+    assert_int_equal(opens, opens_for_none);
+    double free_tts = isnan(want_free) ? none.res.tts_veh_h : want_free;
+    assert_true(refs.have_free && refs.tts_free_veh_h == free_tts);
+    assert_true(none.tts_free_veh_h == free_tts);
+    assert_int_equal(experiment_measure(&p, &dr, CASE_FULL, pf, NULL, &refs, &full, &d), CAV_OK);
+    assert_int_equal(opens, opens_for_none + 1);
+    assert_true(full.tts_free_veh_h == free_tts);
+    draw_release(&dr);
+}
+
+static void free_run_is_case_none_where_waves_do_not_act(void **state)
+{
+    (void)state;
+    assert_true(plant_factory_drawn_waves_act(&plant_ctm_factory, NULL));
+    struct plant_factory acting = plant_ctm_factory;
+    acting.open = counting_open;
+    struct plant_factory wavesless = acting;
+    wavesless.drawn_waves_act = waves_never_act;
+    assert_false(plant_factory_drawn_waves_act(&wavesless, NULL));
+
+    struct params p;
+    paper_params(&p);
+    struct draw dr;
+    assert_int_equal(draw_make(&dr, &p, 30), CAV_OK);
+    double free_tts;
+    struct diag d;
+    assert_int_equal(experiment_free_tts(&p, &dr, &plant_ctm_factory, &free_tts, &d), CAV_OK);
+    double none_tts = run_tts(&p, &dr, CASE_NONE);
+    assert_true(none_tts > free_tts + 1.0); /* the waves cost something here */
+    draw_release(&dr);
+
+    measure_none_then_full(&acting, 2, free_tts);
+    measure_none_then_full(&wavesless, 1, NAN);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -190,6 +260,7 @@ int main(void)
         cmocka_unit_test(without_waves_runs_as_a_no_wave_draw),
         cmocka_unit_test(free_tts_on_the_ctm_is_the_shifted_draw),
         cmocka_unit_test(uncontrolled_runs_ignore_the_cavs),
+        cmocka_unit_test(free_run_is_case_none_where_waves_do_not_act),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -75,16 +75,15 @@ int sweep_job_run(const struct scenario *s, const struct sweep_plan *js,
     bool reused = r && r->key == key;
     if (reused) {
         refs.tts_free_veh_h = r->tts_free;
-    } else {
+        refs.have_free = true;
+    } else if (plant_factory_drawn_waves_act(pf, &p)) {
         char label[200];
         snprintf(label, sizeof label, "%s/nowaves", prefix);
         rc = plant_factory_label(pf, label, d);
         if (rc == CAV_OK)
             rc = experiment_free_tts(&p, &dr, pf, &refs.tts_free_veh_h, d);
-        if (r && rc == CAV_OK)
-            *r = (struct sweep_reuse){.key = key, .tts_free = refs.tts_free_veh_h};
-    }
-    refs.have_free = rc == CAV_OK;
+        refs.have_free = rc == CAV_OK;
+    } /* else case none, first, is the run without waves too (experiment_measure_refs) */
     for (int k = 0; rc == CAV_OK && k < g->n_cases; k++) {
         enum control_case c = g->cases[k];
         struct experiment_measurement m;
@@ -97,6 +96,7 @@ int sweep_job_run(const struct scenario *s, const struct sweep_plan *js,
                    CAV_OK) {
             break;
         } else if (c == CASE_NONE && r) {
+            *r = (struct sweep_reuse){.key = key, .tts_free = refs.tts_free_veh_h};
             r->have_none = true;
             r->none = m.res;
         }

@@ -122,6 +122,10 @@ int experiment_measure_refs(const struct params *p, const struct draw *dr, enum 
             (rc = experiment_run(p, dr, CASE_NONE, pf, NULL, &unc, d)) == CAV_OK)
             experiment_refs_take_unc(refs, &unc);
     }
+    if (rc == CAV_OK && !refs->have_free && !plant_factory_drawn_waves_act(pf, p)) {
+        refs->tts_free_veh_h = refs->tts_unc_veh_h; /* the run without waves is case none's */
+        refs->have_free = true;
+    }
     if (rc == CAV_OK && !refs->have_free) {
         if ((rc = label_next(pf, label_prefix, "nowaves", d)) == CAV_OK &&
             (rc = experiment_free_tts(p, dr, pf, &refs->tts_free_veh_h, d)) == CAV_OK)

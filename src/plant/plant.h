@@ -147,9 +147,18 @@ struct plant_factory {
      * they give INFINITY and NaN (the CTM has no gaps), and a controller
      * that needs them is refused at open (controller_open_on). */
     bool has_local_view;
+    /* Whether the draw's waves act on the plants opened for p; NULL:
+     * always (the CTM, whose downstream boundary they are).  SUMO with
+     * sumo_gate = 0 closes no gate for them: its run of the draw without
+     * waves is then its case none, vehicle for vehicle, and is not run a
+     * second time (experiment_measure_refs, the sweep). */
+    bool (*drawn_waves_act)(const struct params *p);
 };
 
 /* Set pf's run label if it has one (see plant_factory.label). */
 int plant_factory_label(const struct plant_factory *pf, const char *label, struct diag *d);
+
+/* Whether the draw's waves act on pf's plants for p (plant_factory.drawn_waves_act). */
+bool plant_factory_drawn_waves_act(const struct plant_factory *pf, const struct params *p);
 
 #endif

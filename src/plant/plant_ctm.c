@@ -145,9 +145,14 @@ int plant_ctm_open(void *ctx, const struct params *p, const struct draw *dr,
     return CAV_OK;
 }
 
-const struct plant_factory plant_ctm_factory = {"ctm", plant_ctm_open, NULL, NULL, true, false};
+const struct plant_factory plant_ctm_factory = {"ctm", plant_ctm_open, NULL, NULL, true, false, NULL};
 
 int plant_factory_label(const struct plant_factory *pf, const char *label, struct diag *d)
 {
     return pf->label ? pf->label(pf->ctx, label, d) : CAV_OK;
+}
+
+bool plant_factory_drawn_waves_act(const struct plant_factory *pf, const struct params *p)
+{
+    return !pf->drawn_waves_act || pf->drawn_waves_act(p);
 }

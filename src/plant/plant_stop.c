@@ -96,5 +96,6 @@ void plant_stop_wrap(struct plant_stop_factory *sf, const struct plant_factory *
                                    sf,
                                    inner->label ? sf_label : NULL,
                                    inner->uncontrolled_ignores_cavs,
-                                   inner->has_local_view};
+                                   inner->has_local_view,
+                                   inner->drawn_waves_act};
 }

@@ -343,6 +343,12 @@ static int plant_sumo_label(void *ctx, const char *label, struct diag *d)
     return CAV_OK;
 }
 
+/* The drawn waves close SUMO's gate only with sumo_gate = 1 (psumo_waves_setup). */
+static bool plant_sumo_drawn_waves_act(const struct params *p)
+{
+    return p->sumo_gate != 0;
+}
+
 int plant_sumo_factory_init(struct plant_factory *pf, const struct sumo_options *opt,
                             struct diag *d)
 {
@@ -366,6 +372,7 @@ int plant_sumo_factory_init(struct plant_factory *pf, const struct sumo_options 
     pf->open = plant_sumo_open;
     pf->ctx = s;
     pf->label = plant_sumo_label;
+    pf->drawn_waves_act = plant_sumo_drawn_waves_act;
     return CAV_OK;
 }
 
