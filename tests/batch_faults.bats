@@ -14,7 +14,8 @@
 #  - the delay ratio is empty where case none's delay is under 1 veh h, and
 #    summarize counts the rows that have one;
 #  - merge refuses shards of different --runs; a refused sweep or merge
-#    creates no FILE.lock or FILE.meta; an empty output name writes nothing.
+#    creates no FILE.lock or FILE.meta, nor does a sweep whose plant will
+#    not open at its first job; an empty output name writes nothing.
 load helper
 
 S=scenarios/short.ini
@@ -355,6 +356,25 @@ few_waves() {
     assert_failure 2
     [ ! -e "$T/o.csv.lock" ]
     assert_same "$T/o.csv.meta" "$T/meta.before"
+}
+
+@test "a sweep whose plant will not open (no SUMO network here) leaves no FILE, FILE.meta or FILE.lock" {
+    mkdir "$T/cwd"
+    cd "$T/cwd"
+    run "$CAVSIM" sweep "$ROOT/$S" --plant sumo --runs 1 --jobs 1 --quiet --out "$T/cwd/o.csv"
+    assert_failure 1
+    assert_output --partial "build/sumo/freeway.net.xml: sumo-net: cannot read the SUMO network"
+    [ "${#lines[@]}" -eq 1 ]
+    run ls -A "$T/cwd"
+    assert_output ""
+    # a FILE.lock already there (its FILE removed since) is not this sweep's
+    # to remove: kept (holding, as always, the pid of its last holder)
+    printf '4242\n' >"$T/cwd/o.csv.lock"
+    run "$CAVSIM" sweep "$ROOT/$S" --plant sumo --runs 1 --jobs 1 --quiet --out "$T/cwd/o.csv"
+    assert_failure 1
+    run ls -A "$T/cwd"
+    assert_output "o.csv.lock"
+    cd "$ROOT"
 }
 
 @test "a --fill-in refused (nothing to fill) creates no FILE.lock or FILE.meta" {

@@ -6,6 +6,9 @@
  *   open_output   check FILE, take its lock, check again, create or repair it
  *   plan_todo     the jobs of this shard not yet whole in FILE
  *   run_jobs      the worker pool: each finished job's rows appended whole
+ *
+ * A sweep that created FILE and fails before its first job is written (a
+ * plant that will not open) removes what it created.
  */
 #define _DEFAULT_SOURCE /* sysconf */
 #include "batch/sweep.h"
@@ -37,6 +40,8 @@ struct sweep_state {
     long n_todo;
     struct sweep_estimate est;
     int lock_fd, out_fd; /* -1: not open                          */
+    bool created;        /* this call created FILE and FILE.meta   */
+    bool lock_created;   /* ... and FILE.lock                      */
 };
 
 void sweep_options_default(struct sweep_options *o)
@@ -136,14 +141,16 @@ static int open_output(const struct sweep_options *o, const char *plant, struct 
     struct sweep_file_state fs;
     const char *path = o->out_path;
     if ((rc = sweep_file_check(path, &st->js, plant, st->m, st->have, &fs, d)) != CAV_OK ||
-        (rc = sweep_file_lock(path, &st->lock_fd, d)) != CAV_OK)
+        (rc = sweep_file_lock(path, &st->lock_fd, &st->lock_created, d)) != CAV_OK)
         return rc;
     if (fs.existed) /* read once: again from nothing, under the lock */
         memset(st->have, 0, (size_t)st->js.n_jobs * sizeof *st->have);
     if ((rc = sweep_file_check(path, &st->js, plant, st->m, st->have, &fs, d)) != CAV_OK)
         return rc;
-    return fs.existed ? sweep_file_finish(path, st->js.g, st->m, d)
-                      : sweep_file_create(path, st->js.g, st->m, d);
+    if (fs.existed)
+        return sweep_file_finish(path, st->js.g, st->m, d);
+    st->created = true;
+    return sweep_file_create(path, st->js.g, st->m, d);
 }
 
 /* The jobs of this shard whose rows are not all in FILE, into st->todo. */
@@ -266,6 +273,8 @@ int sweep_run(const struct scenario *s, const struct sweep_options *o, struct sw
         if (st.n_todo > 0)
             rc = run_jobs(s, o, pf, &st, n_workers, report, d);
     }
+    if (rc != CAV_OK && st.created && report->jobs_done == 0) /* refused: nothing behind */
+        sweep_file_remove_created(o->out_path, st.lock_created);
     state_release(&st);
     return rc;
 }

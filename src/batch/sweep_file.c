@@ -148,13 +148,16 @@ static int scan_existing(const char *path, const struct sweep_plan *js, const ch
     return rc;
 }
 
-int sweep_file_lock(const char *path, int *fd_out, struct diag *d)
+/* One try at the lock: *fd the locked descriptor, or -1 when LOCK was
+ * removed (and maybe made again) between its open and its lock: a sweep
+ * that created nothing it could keep removes its lock while holding it
+ * (sweep_file_remove_created), so the descriptor's file must still be
+ * LOCK's. */
+static int lock_once(const char *lock, const char *path, int *fd_out, bool *created,
+                     struct diag *d)
 {
-    char lock[4096 + 8];
     *fd_out = -1;
-    if (strlen(path) > 4096)
-        return diag_set(d, CAV_EIO, path, 0, NULL, "path too long");
-    snprintf(lock, sizeof lock, "%s.lock", path);
+    *created = !safefile_exists(lock);
     int fd = safefile_open(lock, SAFEFILE_APPEND, d); /* no symlink, FIFO or device */
     if (fd < 0)
         return CAV_EIO;
@@ -171,13 +174,56 @@ int sweep_file_lock(const char *path, int *fd_out, struct diag *d)
                             holder);
         return diag_set(d, CAV_EIO, lock, 0, NULL, "cannot lock: %s", strerror(err));
     }
+    struct stat held, now;
+    if (fstat(fd, &held) != 0 || lstat(lock, &now) != 0 || held.st_ino != now.st_ino ||
+        held.st_dev != now.st_dev) {
+        close(fd); /* removed under us: lock the one there now */
+        return CAV_OK;
+    }
+    *fd_out = fd;
+    return CAV_OK;
+}
+
+int sweep_file_lock(const char *path, int *fd_out, bool *created, struct diag *d)
+{
+    char lock[4096 + 8];
+    bool made = false;
+    *fd_out = -1;
+    if (strlen(path) > 4096)
+        return diag_set(d, CAV_EIO, path, 0, NULL, "path too long");
+    snprintf(lock, sizeof lock, "%s.lock", path);
+    int fd = -1;
+    for (int tries = 0; fd < 0 && tries < 8; tries++) {
+        int rc = lock_once(lock, path, &fd, &made, d);
+        if (rc != CAV_OK)
+            return rc;
+    }
+    if (fd < 0)
+        return diag_set(d, CAV_ECONFLICT, path, 0, NULL,
+                        "its lock %s keeps being removed and made again: another cavsim "
+                        "is at it",
+                        lock);
     char pid[32];
     int n = snprintf(pid, sizeof pid, "%ld\n", (long)getpid());
     if (ftruncate(fd, 0) != 0 || write(fd, pid, (size_t)n) != n) {
         /* the pid is a courtesy: the lock itself holds */
     }
     *fd_out = fd;
+    if (created)
+        *created = made;
     return CAV_OK;
+}
+
+void sweep_file_remove_created(const char *path, bool lock_created)
+{
+    char other[RUN_DIR_PATH_MAX + 8];
+    unlink(path);
+    sweep_meta_path(other, sizeof other, path);
+    unlink(other);
+    if (lock_created) { /* still held: one that opened it meanwhile finds it gone (lock_once) */
+        snprintf(other, sizeof other, "%s.lock", path);
+        unlink(other);
+    }
 }
 
 long sweep_file_writer(const char *csv_path)

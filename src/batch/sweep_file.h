@@ -91,10 +91,17 @@ int sweep_file_header_refuse(const char *path, enum sweep_header_kind kind, cons
  * on disk; it holds the pid of the last holder).  A second sweep or merge
  * into the same file is refused, naming the holder.  The lock goes with the
  * process (or sweep_file_unlock); forked workers do not hold it.  *fd gets
- * the lock's descriptor (-1 on error).  CAV_OK, CAV_ECONFLICT (held) or
- * CAV_EIO.
+ * the lock's descriptor (-1 on error); *created (NULL: not asked) whether
+ * this call made PATH.lock.  A lock removed between its open and its lock
+ * (sweep_file_remove_created) is opened again.  CAV_OK, CAV_ECONFLICT
+ * (held) or CAV_EIO.
  */
-int sweep_file_lock(const char *path, int *fd, struct diag *d);
+int sweep_file_lock(const char *path, int *fd, bool *created, struct diag *d);
+
+/* Remove PATH and PATH.meta, which this call created (sweep_file_create)
+ * and wrote no row to, and PATH.lock if lock_created, the lock still held:
+ * a sweep refused at its first job leaves nothing behind. */
+void sweep_file_remove_created(const char *path, bool lock_created);
 void sweep_file_unlock(int fd);
 
 /* The pid of the cavsim that holds the lock of csv_path (a sweep or merge

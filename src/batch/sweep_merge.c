@@ -257,7 +257,7 @@ int sweep_merge(const char *out, const char *const *in, int n_in, const char *co
     qsort(keys, (size_t)n_keys, sizeof *keys, merge_key_cmp);
     if ((rc = merge_find_twice(keys, n_keys, r, in, d)) != CAV_OK)
         goto out;
-    if ((rc = sweep_file_lock(out, &lock_fd, d)) != CAV_OK ||
+    if ((rc = sweep_file_lock(out, &lock_fd, NULL, d)) != CAV_OK ||
         (rc = merge_out_absent(out, d)) != CAV_OK)
         goto out;
     snprintf(first->command, sizeof first->command, "%s", command_line ? command_line : "");
