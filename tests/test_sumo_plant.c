@@ -115,10 +115,12 @@ static void run_views(enum sumo_backend b, int method, const char *net, const st
 }
 
 /* net_path with each lane of main drawn as two collinear segments: the
- * same road, which the context read no longer takes for straight. */
-static void bent_net(char *out, size_t size)
+ * same road, which the context read no longer takes for straight; in a
+ * directory of its own (dir), so that two suites at once never share it. */
+static void bent_net(char *dir, size_t dsize, char *out, size_t size)
 {
-    snprintf(out, size, "%s/bent.net.xml", getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp");
+    assert_int_equal(temp_dir(dir, dsize, "bent"), 0);
+    snprintf(out, size, "%s/bent.net.xml", dir);
     FILE *in = fopen(net_path, "r"), *w = fopen(out, "w");
     assert_true(in && w);
     char line[4096];
@@ -175,8 +177,8 @@ static void test_read_methods_agree(void **state)
     for (size_t i = 0; i < cells; i++)
         on_road += rho_b[i];
     assert_true(on_road > 0.0); /* the road was not empty */
-    char bent[512];
-    bent_net(bent, sizeof bent);
+    char bent_dir[512], bent[600];
+    bent_net(bent_dir, sizeof bent_dir, bent, sizeof bent);
     memset(y_a, 0, slots * sizeof *y_a);
     memset(v_a, 0, slots * sizeof *v_a);
     run_views(SUMO_BACKEND_TRACI, SHIM_READ_CONTEXT, bent, &p, &dr, rho_a, y_a, v_a, n_a);
@@ -184,7 +186,7 @@ static void test_read_methods_agree(void **state)
     assert_memory_equal(n_a, n_b, (size_t)p.n_steps * sizeof *n_a);
     assert_memory_equal(y_a, y_b, slots * sizeof *y_a);
     assert_memory_equal(v_a, v_b, slots * sizeof *v_a);
-    unlink(bent);
+    assert_int_equal(remove_tree(bent_dir), 0);
     free(rho_a), free(rho_b), free(y_a), free(y_b), free(v_a), free(v_b), free(n_a), free(n_b);
     draw_release(&dr);
 }
