@@ -284,12 +284,14 @@ compare_removable() {
 
 # ---- a run refused when its plant opens puts DIR back as it was ----
 
-@test "run: a SUMO that cannot start leaves no new DIR (nothing but headers was written)" {
+@test "run: a SUMO that cannot start leaves no new DIR, nor the parents it made (nothing but headers was written)" {
+    mkdir "$T/kept"
     run "$CAVSIM" run scenarios/paper.ini --plant sumo --sumo-backend traci \
-        --sumo-binary "$T/no-such-sumo" --case none --out "$T/new/run"
+        --sumo-binary "$T/no-such-sumo" --case none --out "$T/kept/new/run"
     assert_failure 1
     assert_output --partial "did not start"
-    [ ! -e "$T/new/run" ] || fail "a refused run left $(ls -A "$T/new/run")"
+    [ ! -e "$T/kept/new" ] || fail "a refused run left $(find "$T/kept/new")"
+    [ -d "$T/kept" ]
 }
 
 @test "run: ... and an empty DIR given by the user stays, empty" {

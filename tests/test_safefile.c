@@ -2,7 +2,9 @@
  * test_safefile.c - the files cavsim writes: a symlink, a dangling symlink,
  * a FIFO or a directory in place of the file is refused and left exactly as
  * it was; temporaries are exclusive and committed by rename; a tree of
- * tables' headers only is told from one holding a row.
+ * tables' headers only is told from one holding a row; mkdir -p names the
+ * shallowest directory it made, and those parents go again, only while
+ * empty and never above it.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -185,6 +187,34 @@ static void tree_of_headers_only(void **state)
     assert_int_equal(safefile_tree_only_headers("/nonexistent-dir-of-cavsim", 2), -1);
 }
 
+/* DIR/a exists; mkdir -p DIR/a/b/c makes DIR/a/b first. */
+static void made_parents_go_again(void **state)
+{
+    struct dirs *t = *state;
+    char a[300], b[320], c[340], top[400], other[400];
+    snprintf(a, sizeof a, "%s/a", t->dir);
+    snprintf(b, sizeof b, "%s/b", a);
+    snprintf(c, sizeof c, "%s//c", b); /* a doubled separator: the same path */
+    assert_int_equal(mkdir(a, 0777), 0);
+    struct diag d;
+    assert_int_equal(safefile_mkdirs_top(c, top, sizeof top, &d), CAV_OK);
+    assert_string_equal(top, b);
+    assert_int_equal(safefile_mkdirs_top(c, top, sizeof top, &d), CAV_OK);
+    assert_string_equal(top, ""); /* there already */
+    snprintf(other, sizeof other, "%s/kept", b);
+    write_text(other, "x\n");
+    assert_int_equal(rmdir(c), 0);
+    safefile_rmdir_parents(c, b); /* b holds a file: stays */
+    assert_int_equal(access(b, F_OK), 0);
+    assert_int_equal(unlink(other), 0);
+    safefile_rmdir_parents(c, ""); /* nothing made: nothing removed */
+    assert_int_equal(access(b, F_OK), 0);
+    safefile_rmdir_parents(c, b);
+    assert_int_equal(access(b, F_OK), -1); /* gone, */
+    assert_int_equal(access(a, F_OK), 0);  /* not above it */
+    assert_int_equal(rmdir(a), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -195,6 +225,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(regular_file_modes, setup, teardown),
         cmocka_unit_test_setup_teardown(temporary_commits_by_rename, setup, teardown),
         cmocka_unit_test_setup_teardown(tree_of_headers_only, setup, teardown),
+        cmocka_unit_test_setup_teardown(made_parents_go_again, setup, teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -625,8 +625,7 @@ int run_out_begin(struct run_out *o, const char *dir, enum run_out_kind kind, st
     remove_dead_temps(o);
     if (!o->had_old) { /* nothing to keep: the run writes in DIR itself */
         snprintf(o->tmp, sizeof o->tmp, "%s", o->dir);
-        o->made_dir = !safefile_exists(o->dir);
-        return safefile_mkdirs(o->dir, d);
+        return safefile_mkdirs_top(o->dir, o->made_top, sizeof o->made_top, d);
     }
     return make_temp(o, d);
 }
@@ -675,8 +674,9 @@ void run_out_abort(struct run_out *o, struct diag *d)
 {
     run_out_rename_diag(o, d);
     if (!o->had_old) { /* refused before its first row: DIR as it was before */
-        if (safefile_tree_only_headers(o->dir, 2) == 1)
-            safefile_remove_contents(o->dir, o->made_dir);
+        if (safefile_tree_only_headers(o->dir, 2) == 1 &&
+            safefile_remove_contents(o->dir, o->made_top[0] != '\0') == 0)
+            safefile_rmdir_parents(o->dir, o->made_top);
         return;
     }
     remove_tree(o->tmp); /* the old DIR stays; what the failed run wrote goes */

@@ -146,7 +146,8 @@ struct run_out {
     char dir[RUN_DIR_PATH_MAX];      /* DIR as given, without a trailing slash */
     char tmp[RUN_DIR_PATH_MAX + 16]; /* where the command writes: DIR or DIR.tmp.XXXXXX */
     bool had_old;                    /* DIR held a run, which is replaced at the end  */
-    bool made_dir;                   /* DIR did not exist: run_out_begin made it      */
+    char made_top[RUN_DIR_PATH_MAX]; /* the shallowest of DIR and its parents that
+                                        run_out_begin made; "": DIR was there */
     int lock_fd; /* the temporary's lock (RUN_OUT_LOCK), held to the end; -1: none */
     int n_stale; /* temporaries of other commands found beside DIR and left (see below) */
     char stale[RUN_OUT_STALE_MAX][RUN_DIR_PATH_MAX + 16]; /* the first of them */

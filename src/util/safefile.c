@@ -219,7 +219,14 @@ int safefile_exists(const char *path)
 
 int safefile_mkdirs(const char *dir, struct diag *d)
 {
+    return safefile_mkdirs_top(dir, NULL, 0, d);
+}
+
+int safefile_mkdirs_top(const char *dir, char *top, size_t size, struct diag *d)
+{
     char buf[4096];
+    if (top && size > 0)
+        top[0] = '\0';
     if (!dir[0])
         return diag_set(d, CAV_EIO, NULL, 0, NULL, "empty output directory name");
     if (strlen(dir) >= sizeof buf)
@@ -230,9 +237,13 @@ int safefile_mkdirs(const char *dir, struct diag *d)
         if (*p == '/' || end) {
             char saved = *p;
             *p = '\0';
-            if (mkdir(buf, 0777) != 0 && errno != EEXIST)
+            if (mkdir(buf, 0777) == 0) {
+                if (top && size > 0 && !top[0])
+                    snprintf(top, size, "%s", buf);
+            } else if (errno != EEXIST) {
                 return diag_set(d, CAV_EIO, buf, 0, NULL, "cannot create directory: %s",
                                 strerror(errno));
+            }
             struct stat st;
             if (stat(buf, &st) != 0 || !S_ISDIR(st.st_mode))
                 return diag_set(d, CAV_EIO, buf, 0, NULL, "not a directory");
@@ -242,6 +253,26 @@ int safefile_mkdirs(const char *dir, struct diag *d)
             break;
     }
     return CAV_OK;
+}
+
+void safefile_rmdir_parents(const char *dir, const char *top)
+{
+    char buf[4096];
+    size_t n_top = strlen(top);
+    if (!n_top || strlen(dir) >= sizeof buf)
+        return;
+    snprintf(buf, sizeof buf, "%s", dir);
+    for (;;) {
+        char *slash = strrchr(buf, '/');
+        while (slash && slash > buf && slash[-1] == '/') /* a//b: one separator */
+            slash--;
+        if (!slash || slash == buf)
+            return;
+        *slash = '\0';
+        if (strlen(buf) < n_top || strncmp(buf, top, n_top) != 0 || rmdir(buf) != 0 ||
+            strcmp(buf, top) == 0)
+            return;
+    }
 }
 
 int safefile_tree_only_headers(const char *dir, int depth)

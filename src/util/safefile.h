@@ -65,6 +65,14 @@ int safefile_commit(FILE *f, const char *tmp, const char *path, struct diag *d);
  * component that failed or is not a directory. */
 int safefile_mkdirs(const char *dir, struct diag *d);
 
+/* safefile_mkdirs, and the shallowest directory it made (dir itself or one
+ * of its parents) into top[0..size), "" when dir was there already. */
+int safefile_mkdirs_top(const char *dir, char *top, size_t size, struct diag *d);
+
+/* Remove the parents of dir up to and including top (safefile_mkdirs_top's),
+ * deepest first, each only while empty; nothing when top is "" or dir. */
+void safefile_rmdir_parents(const char *dir, const char *top);
+
 /* true if path exists as anything (a dangling symlink counts). */
 int safefile_exists(const char *path);
 
