@@ -92,7 +92,8 @@ def fail(path, what, line=None):
 
 def run_main(main):
     """Call main(sys.argv[1:]) and exit: 0, its return code, 2 on InputError or
-    1 on OutputError, each error one line on stderr prefixed with the script's name."""
+    1 on OutputError, each error one line on stderr prefixed with the script's name;
+    1 without a word when stdout's reader has gone (a pipe into head)."""
     global PROG
     PROG = os.path.basename(sys.argv[0]) or PROG
     try:
@@ -101,6 +102,11 @@ def run_main(main):
         msg = " ".join(str(e).split())  # always one line
         print(f"{PROG}: {msg}", file=sys.stderr)
         sys.exit(2 if isinstance(e, InputError) else 1)
+    except BrokenPipeError:
+        # the reader of stdout left (a pipe into head): no traceback, now or
+        # at the interpreter's last flush, and the status of a failed write
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        sys.exit(1)
     sys.exit(rc or 0)
 
 

@@ -94,3 +94,16 @@ def test_bad_arguments_one_line(tmp_path):
     assert rc == 2 and "expected LABEL=FILE.csv" in err and len(err.splitlines()) == 1, err
     rc, _, err = run(tmp_path / "f.png", "X=" + str(tmp_path / "missing.csv"))
     assert rc == 2 and "missing.csv" in err and len(err.splitlines()) == 1, err
+
+
+def test_a_reader_that_leaves_is_no_crash(tmp_path):
+    """stdout into `head -1`, which exits after the first line: no Python
+    traceback (BrokenPipeError)."""
+    rows = [row(r, "full", lead, 1, 10, 1) for r in range(3) for lead in (1, 5, 10, 20)]
+    f = forecast(tmp_path, rows)
+    big = [f"L{k}={f}" for k in range(400)]  # more lines than a pipe buffers
+    r = subprocess.run(["sh", "-c", '"$@" | head -1', "sh", PY, SCRIPT,
+                        str(tmp_path / "f.png"), *big], capture_output=True, text=True,
+                       timeout=300)
+    assert r.stdout.startswith("| plant |")
+    assert "Traceback" not in r.stderr and "Error" not in r.stderr, r.stderr
