@@ -153,8 +153,7 @@ static int scan_existing(const char *path, const struct sweep_plan *js, const ch
  * that created nothing it could keep removes its lock while holding it
  * (sweep_file_remove_created), so the descriptor's file must still be
  * LOCK's. */
-static int lock_once(const char *lock, const char *path, int *fd_out, bool *created,
-                     struct diag *d)
+static int lock_once(const char *lock, const char *path, int *fd_out, bool *created, struct diag *d)
 {
     *fd_out = -1;
     *created = !safefile_exists(lock);

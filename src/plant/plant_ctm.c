@@ -145,7 +145,8 @@ int plant_ctm_open(void *ctx, const struct params *p, const struct draw *dr,
     return CAV_OK;
 }
 
-const struct plant_factory plant_ctm_factory = {"ctm", plant_ctm_open, NULL, NULL, true, false, NULL};
+const struct plant_factory plant_ctm_factory = {"ctm", plant_ctm_open, NULL, NULL,
+                                                true,  false,          NULL};
 
 int plant_factory_label(const struct plant_factory *pf, const char *label, struct diag *d)
 {
