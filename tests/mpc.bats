@@ -52,4 +52,10 @@ for run in sorted({r["run"] for r in rows}):
 print(f"{statistics.median(s):6.3f}".strip())' "$T/s.csv")
     [ -n "$got" ]
     [ "$got" = "$want" ]
+    # without the oracle's rows of case full (a case it was not run in): said so, not a NaN
+    awk -F, 'NR == 1 || !($NF == "oracle" && $7 == "full")' "$T/s.csv" >"$T/no_full.csv"
+    run "$CAVSIM" summarize "$T/no_full.csv"
+    assert_success
+    assert_line --regexp '^  ctm +0\.50 +0\.10 +paper +full +no oracle row of this case$'
+    refute_output --partial "nan"
 }

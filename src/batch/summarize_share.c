@@ -49,11 +49,14 @@ bool summarize_has_oracle(const struct sweep_rows *sr)
     return false;
 }
 
-/* The shares of the group of row k (its controller, case, grid point) into v; their count. */
-static long shares_of(const struct sweep_rows *sr, const double *tts, long k, bool *done, double *v)
+/* The shares of the group of row k (its controller, case, grid point) into v; their count.
+ * *n_ref: the group's draws that have an oracle row of their case at all. */
+static long shares_of(const struct sweep_rows *sr, const double *tts, long k, bool *done, double *v,
+                      long *n_ref)
 {
     const struct sweep_row *g = &sr->row[k];
     long n = 0;
+    *n_ref = 0;
     for (long r = k; r < sr->n; r++) {
         const struct sweep_row *x = &sr->row[r];
         if (done[r] || x->c != g->c || strcmp(x->controller, g->controller) != 0 ||
@@ -63,6 +66,7 @@ static long shares_of(const struct sweep_rows *sr, const double *tts, long k, bo
         done[r] = true;
         double none = tts_of(sr, tts, x, x->controller, CASE_NONE);
         double best = tts_of(sr, tts, x, SHARE_REFERENCE, (int)x->c);
+        *n_ref += !isnan(best);
         if (none - best >= EXPERIMENT_REMOVABLE_MIN_VEH_H && !isnan(tts[r]))
             v[n++] = (none - tts[r]) / (none - best);
     }
@@ -92,7 +96,12 @@ int summarize_print_share(FILE *out, const struct sweep_rows *sr)
         if (done[k] || x->c == CASE_NONE || !x->controller ||
             strcmp(x->controller, SHARE_REFERENCE) == 0)
             continue;
-        long n = shares_of(sr, tts, k, done, v);
+        long n_ref, n = shares_of(sr, tts, k, done, v, &n_ref);
+        if (n_ref == 0) { /* e.g. a case the oracle was not run in */
+            fprintf(out, "  %-5s %5.2f %5.2f  %-26s %-9s no oracle row of this case\n", x->plant,
+                    x->gap_km, x->p_probe, x->controller, control_case_name(x->c));
+            continue;
+        }
         struct stats_median s;
         if ((rc = summarize_interval(v, n, rng, &s)) != CAV_OK)
             break;

@@ -108,6 +108,11 @@ static const char summarize_intro[] =
     "wilcox.test: zeros dropped, mid-ranks for ties, exact for n <= 25 without ties\n"
     "or zeros, else the normal approximation with tie and continuity correction\n"
     "(the method is printed with each p).\n"
+    "\n"
+    "A sweep with rows of controller oracle (the hindsight bound) ends with each other\n"
+    "controller's share of the achievable per case: (TTS_none - TTS_C) / (TTS_none -\n"
+    "TTS_oracle) of each draw, over the draws where the oracle removes at least 1 veh h,\n"
+    "its median and interval; 'no oracle row of this case' where the oracle did not run.\n"
     "\n";
 
 static const char summarize_outro[] =
