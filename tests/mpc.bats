@@ -23,6 +23,7 @@ load helper
 @test "forecast: a row per draw, case and lead; an existing FILE is refused untouched" {
     run "$CAVSIM" forecast scenarios/paper.ini --runs 2 --seed 11 --out "$T/fc.csv"
     assert_success
+    assert_line --regexp '^forecast: 6/6 jobs, .*, ETA 0s$' # progress on stderr: 2 draws x 3 cases
     [ "$(head -1 "$T/fc.csv")" = "plant,run,seed,case,lead_min,origins,rmse_vehkm,tts_pred_veh_h,tts_plant_veh_h,tts_abs_err_veh_h" ]
     [ "$(tail -n +2 "$T/fc.csv" | wc -l)" -eq 24 ] # 2 draws x 3 cases x 4 leads
     [ "$(cut -d, -f5 "$T/fc.csv" | tail -n +2 | sort -un | tr '\n' ' ')" = "1 5 10 20 " ]

@@ -205,7 +205,7 @@ static int collect(struct sweep_pool *pool, const struct sweep_options *o, struc
                    struct sweep_report *report, struct diag *d)
 {
     struct sweep_progress pg;
-    sweep_progress_start(&pg, o->progress, st->n_todo);
+    sweep_progress_start(&pg, "sweep", o->progress, st->n_todo);
     int rc = CAV_OK;
     while (report->jobs_done < st->n_todo && rc == CAV_OK && !stop_signal_caught()) {
         struct sweep_result res;

@@ -67,13 +67,14 @@ void sweep_progress_show(struct sweep_progress *pg, bool final)
     if (pg->done > 0)
         sweep_progress_duration(eta, sizeof eta,
                                 el / (double)pg->done * (double)(pg->total - pg->done));
-    fprintf(stderr, "%ssweep: %ld/%ld jobs, %s, elapsed %s, ETA %s%s", pg->tty ? "\r" : "",
+    fprintf(stderr, "%s%s: %ld/%ld jobs, %s, elapsed %s, ETA %s%s", pg->tty ? "\r" : "", pg->what,
             pg->done, pg->total, rate, elapsed, eta, pg->tty ? (final ? "\n" : "  ") : "\n");
     fflush(stderr);
 }
 
-void sweep_progress_start(struct sweep_progress *pg, bool on, long total)
+void sweep_progress_start(struct sweep_progress *pg, const char *what, bool on, long total)
 {
+    pg->what = what;
     pg->on = on;
     pg->tty = isatty(STDERR_FILENO) != 0;
     pg->t0 = pg->last = sweep_now_s();

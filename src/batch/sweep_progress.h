@@ -20,15 +20,16 @@
 #define SWEEP_PROGRESS_LOG_SHARE 0.1
 
 struct sweep_progress {
+    const char *what; /* the command, first on each line     */
     bool on, tty;
     double t0, last;  /* start, time of the last line (s)     */
     long done, total; /* jobs finished by this call, to run   */
     long shown;       /* done at the last line, -1 before any */
 };
 
-/* Start pg at the time now: lines when on, as on a terminal when
- * stderr is one; total jobs to run. */
-void sweep_progress_start(struct sweep_progress *pg, bool on, long total);
+/* Start pg at the time now: lines "WHAT: done/total jobs, ..." when on,
+ * as on a terminal when stderr is one; total jobs to run. */
+void sweep_progress_start(struct sweep_progress *pg, const char *what, bool on, long total);
 
 /* Whether a line is due at time t (s, the clock of now_s) by the policy
  * above; final: the last line of the sweep. */

@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "batch/sweep_progress.h"
 #include "cli/cli_common.h"
 #include "core/draw.h"
 #include "experiment/forecast.h"
@@ -96,6 +97,8 @@ static int forecast_all(const struct scenario *s, struct forecast_args *a, struc
     const struct plant_factory *pf = NULL;
     int rc = plant_choose(&a->plant, &pf, d);
     const enum control_case cases[3] = {CASE_NONE, CASE_ADAPTIVE, CASE_FULL};
+    struct sweep_progress pg; /* a job: one run of a draw and case */
+    sweep_progress_start(&pg, "forecast", true, (long)a->runs * (a->cc >= 0 ? 1 : 3));
     for (int run = 0; rc == CAV_OK && run < a->runs; run++) {
         uint64_t seed = draw_run_seed(s->p.seed, run);
         struct draw dr;
@@ -108,11 +111,14 @@ static int forecast_all(const struct scenario *s, struct forecast_args *a, struc
             struct forecast_result fr;
             if ((rc = experiment_forecast(&s->p, &dr, c, pf, FORECAST_EVERY_S, &fr, d)) == CAV_OK)
                 write_rows(w, pf->name, run, seed, c, &fr);
+            pg.done += rc == CAV_OK;
+            sweep_progress_show(&pg, false);
             if (a->cc >= 0)
                 break;
         }
         draw_release(&dr);
     }
+    sweep_progress_show(&pg, true);
     plant_choice_release(&a->plant);
     return rc;
 }
