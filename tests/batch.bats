@@ -14,10 +14,11 @@ setup_file() {
     load helper
     # 40 runs x 4 combinations = 160 fast jobs: one line per 16 jobs, at most 10
     record p "$CAVSIM" sweep "$S" --runs 40 --jobs 2 --out "$F/p.csv"
-    # slow jobs: 2 jobs of one case over 600 simulated hours (2 x 170 000 CTM
-    # steps, over a second each): at most a line per finished job, the rate in
-    # s per job
-    record q "$CAVSIM" sweep "$S" --runs 2 --jobs 1 --set duration_h=600 --set sweep.cases=none \
+    # slow jobs: 2 jobs of one case over 1000 simulated hours (2 x 10^6 CTM
+    # steps, 2.8 s each here; at 600 h they took 1.1 s, and under a second on
+    # a quiet machine the rate is rightly in jobs/s): at most a line per
+    # finished job, the rate in s per job
+    record q "$CAVSIM" sweep "$S" --runs 2 --jobs 1 --set duration_h=1000 --set sweep.cases=none \
         --set sweep.gap_km=0.5 --set sweep.p_probe=0.1 --out "$F/q.csv"
     record v "$CAVSIM" --version
     record r "$CAVSIM" run "$S" --seed 5 --case predefined --out "$F/r"

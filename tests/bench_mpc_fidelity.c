@@ -27,6 +27,8 @@
 #include "experiment/experiment.h"
 #include "plant/plant_ctm.h"
 
+#include "mpc_loop.h"
+
 #define HORIZON 250 /* steps: 15 min */
 #define DRAWS 20
 #define VARIANTS 4
@@ -36,53 +38,15 @@ static const char *const variant_name[VARIANTS] = {"the oracle's", "q0-bar inflo
                                                    "no life watch"};
 
 /* The state of the closed loop at one step. */
-struct state {
-    double rho[PARAMS_MAX_CELLS], queue, tts;
-    struct tracker tr;
-    bool gone[PARAMS_MAX_WAVES];
-    int n_act;
-    double y[MPC_MAX_ACTUATORS], v[MPC_MAX_ACTUATORS];
-};
-
 struct tally {
     int n;
     double sum[VARIANTS], max[VARIANTS];
 };
 
-/* Run draw dr under the paper's law into S[0..]; the number of steps. */
-static int record(const struct params *p, const struct draw *dr, struct state *S)
-{
-    struct experiment_session *s;
-    struct diag d;
-    if (experiment_session_open(p, dr, CASE_FULL, &plant_ctm_factory, NULL, &s, &d) != CAV_OK)
-        return -1;
-    bool gone[PARAMS_MAX_WAVES] = {false};
-    int k = 0;
-    for (;; k++) {
-        const struct plant_view *v = experiment_session_view(s);
-        struct state *q = &S[k];
-        memcpy(q->rho, experiment_session_estimate(s), (size_t)p->n_cells * sizeof(double));
-        mpc_draw_heads_step(p, dr, k * p->step_s, q->rho, NULL, gone);
-        memcpy(q->gone, gone, sizeof gone);
-        q->queue = v->queue_veh, q->tts = v->tts_veh_h;
-        q->tr = *experiment_session_tracker(s);
-        q->n_act = 0;
-        for (int j = 0; j < v->n_cavs && q->n_act < MPC_MAX_ACTUATORS; j++)
-            if (v->cavs[j].type == CAV_ACTUATOR) {
-                q->y[q->n_act] = v->cavs[j].y_km;
-                q->v[q->n_act++] = v->cavs[j].v_kmh;
-            }
-        if (experiment_session_done(s) || experiment_session_step(s, &d) != CAV_OK)
-            break;
-    }
-    experiment_session_close(s);
-    return k;
-}
-
 /* The rollout of every actuator on the law from state q at step t0, one
  * part of the oracle's knowledge left out (variant); its TTS. */
 static double rollout_tts(struct mpc_rollouts *ro, const struct params *p, const struct draw *dr,
-                          const struct state *q, int t0, int variant)
+                          const struct mpc_loop_state *q, int t0, int variant)
 {
     const struct mpc_act_plan law = {MPC_ACT_LAW, 0.0, INFINITY, MPC_ACT_LAW};
     double t_s = t0 * p->step_s;
@@ -108,10 +72,10 @@ static double rollout_tts(struct mpc_rollouts *ro, const struct params *p, const
 
 /* Every checked state of one draw into t. */
 static void draw_errors(struct mpc_rollouts *ro, const struct params *p, const struct draw *dr,
-                        const struct state *S, int last, struct tally *t)
+                        const struct mpc_loop_state *S, int last, struct tally *t)
 {
     for (int t0 = 10; t0 + HORIZON <= last; t0 += 10) {
-        const struct state *q = &S[t0];
+        const struct mpc_loop_state *q = &S[t0];
         if (q->tr.n == 0 || q->queue > 0.0)
             continue;
         double plant = S[t0 + HORIZON].tts - q->tts;
@@ -126,7 +90,7 @@ static void draw_errors(struct mpc_rollouts *ro, const struct params *p, const s
 
 int main(void)
 {
-    static struct state S[MAX_STEPS];
+    static struct mpc_loop_state S[MAX_STEPS];
     const double gaps[3] = {0.5, 1.5, 2.5};
     for (int g = 0; g < 3; g++) {
         struct params p;
@@ -145,7 +109,7 @@ int main(void)
             struct draw dr;
             if (draw_make(&dr, &p, draw_run_seed(777001, run)) != CAV_OK)
                 return 1;
-            int last = record(&p, &dr, S);
+            int last = mpc_loop_record(&p, &dr, S, MAX_STEPS);
             if (last > 0)
                 draw_errors(&ro, &p, &dr, S, last, &t);
             draw_release(&dr);

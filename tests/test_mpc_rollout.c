@@ -14,6 +14,7 @@
 
 #include <cmocka.h>
 
+#include "mpc_loop.h"
 #include "testutil.h"
 
 #include "control/controller.h"
@@ -166,8 +167,10 @@ static void held_actuator_drives_at_u(void **state)
     mpc_rollouts_hold(&ro, 1, 0, y0, p.v_kmh, 0.0);
     mpc_rollouts_run(&ro, steps, q);
     assert_near(ro.y_km[0], y0 + u * steps * p.step_s / 3600.0, 1e-9);
-    /* the free one left at x = l (after 41 steps of 0.1 km) and is gone from the road */
+    /* the free one drove at V (0.1 km a step) until it reached x = l, within
+       the step that took it there, and is gone from the road */
     assert_true(ro.y_km[1] >= p.road_km);
+    assert_true(ro.y_km[1] < p.road_km + p.v_kmh * p.step_s / 3600.0 + 1e-9);
     assert_int_equal(ro.a_lo[1], 1);
     assert_int_equal(ro.a_lo[0], 0);
     double H = steps * p.step_s / 3600.0;
@@ -309,15 +312,6 @@ static void spilling_tracked_wave_is_the_plant(void **state)
     check_spilling_wave_is_the_plant(95.0, true);
 }
 
-/* The state of a closed loop under the paper's law at one step. */
-struct loop_state {
-    double rho[PARAMS_MAX_CELLS], queue, tts;
-    struct tracker tr;
-    bool gone[PARAMS_MAX_WAVES]; /* the oracle's watch (mpc_draw_heads_step) */
-    int n_act;
-    double y[MPC_MAX_ACTUATORS], v[MPC_MAX_ACTUATORS];
-};
-
 /* The CTM plant under the paper's law (case full) on draw `run` of base
  * seed 777001 at gap G: every 10th step where a wave is tracked, no
  * vehicle queues at x = 0 (the rollouts start with an empty queue: the
@@ -338,38 +332,16 @@ static int closed_loop_checked(double G, int run)
     assert_int_equal(params_check(&p, &d), CAV_OK);
     struct draw dr;
     assert_int_equal(draw_make(&dr, &p, draw_run_seed(777001, run)), CAV_OK);
-    static struct loop_state S[1001];
-    struct experiment_session *s;
-    assert_int_equal(experiment_session_open(&p, &dr, CASE_FULL, &plant_ctm_factory, NULL, &s, &d),
-                     CAV_OK);
-    int last = 0;
-    bool gone[PARAMS_MAX_WAVES] = {false};
-    for (;; last++) {
-        const struct plant_view *v = experiment_session_view(s);
-        struct loop_state *q = &S[last];
-        memcpy(q->rho, experiment_session_estimate(s), (size_t)p.n_cells * sizeof(double));
-        mpc_draw_heads_step(&p, &dr, last * p.step_s, q->rho, NULL, gone);
-        memcpy(q->gone, gone, sizeof gone);
-        q->queue = v->queue_veh, q->tts = v->tts_veh_h;
-        q->tr = *experiment_session_tracker(s);
-        q->n_act = 0;
-        for (int j = 0; j < v->n_cavs && q->n_act < MPC_MAX_ACTUATORS; j++)
-            if (v->cavs[j].type == CAV_ACTUATOR) {
-                q->y[q->n_act] = v->cavs[j].y_km;
-                q->v[q->n_act++] = v->cavs[j].v_kmh;
-            }
-        if (experiment_session_done(s))
-            break;
-        assert_int_equal(experiment_session_step(s, &d), CAV_OK);
-    }
-    experiment_session_close(s);
+    static struct mpc_loop_state S[1001]; /* an hour of 3.6 s steps, and the one after */
+    int last = mpc_loop_record(&p, &dr, S, 1001);
+    assert_true(last > 0);
     struct mpc_rollouts ro;
     assert_int_equal(mpc_rollouts_open(&ro, &p, 1, MPC_MAX_ACTUATORS), CAV_OK);
     const struct mpc_act_plan law = {MPC_ACT_LAW, 0.0, INFINITY, MPC_ACT_LAW};
     const int H = 250;
     int checked = 0;
     for (int t0 = 10; t0 + H <= last; t0 += 10) {
-        const struct loop_state *q = &S[t0];
+        const struct mpc_loop_state *q = &S[t0];
         if (q->tr.n == 0 || q->queue > 0.0)
             continue;
         double t_s = t0 * p.step_s;
